@@ -1,0 +1,1 @@
+//! The FTSMC controller (being written).

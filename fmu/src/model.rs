@@ -1,0 +1,230 @@
+//! What a model supplies to the layer: its description, its variables and its equations.
+//!
+//! The layer owns every value a master can get or set ([`Values`], indexed by value reference)
+//! and the FMI state machine; a model only computes. It never sees a pointer.
+
+use crate::var::{EnumType, Kind, Variable};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+
+/// `DefaultExperiment` of the model description.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub tolerance: Option<f64>,
+}
+
+/// Co-simulation capabilities that differ between models. The others are the same for every
+/// model of this layer (variable step size, FMU state get/set and serialization, no memory
+/// management functions needed, not limited to one instance per process).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capabilities {
+    /// `canInterpolateInputs`: the model uses the derivatives of `fmi2SetRealInputDerivatives`.
+    pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder`: orders `fmi2GetRealOutputDerivatives` answers.
+    pub max_output_derivative_order: u32,
+    /// `providesDirectionalDerivative`.
+    pub provides_directional_derivative: bool,
+}
+
+/// The model-level attributes of `modelDescription.xml`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInfo {
+    /// `modelName` and `modelIdentifier` (the shared library's file name).
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub license: &'static str,
+    pub default_experiment: DefaultExperiment,
+    pub types: &'static [EnumType],
+    pub capabilities: Capabilities,
+}
+
+/// Every value a master can get or set, indexed by value reference. Reals and integer-like
+/// values (Integer, Enumeration, Boolean as 0/1) have one slot per variable each, so a value
+/// reference indexes both without a lookup table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values {
+    reals: Vec<f64>,
+    integers: Vec<i32>,
+}
+
+impl Values {
+    /// The start values of `variables`; variables without a start are 0.
+    #[must_use]
+    pub fn from_start(variables: &[Variable]) -> Self {
+        let mut values = Self {
+            reals: vec![0.0; variables.len()],
+            integers: vec![0; variables.len()],
+        };
+        for (i, v) in variables.iter().enumerate() {
+            match v.kind {
+                Kind::Real { start } => values.reals[i] = start.unwrap_or(0.0),
+                Kind::Integer { start } | Kind::Enumeration { start, .. } => {
+                    values.integers[i] = start.unwrap_or(0)
+                }
+                Kind::Boolean { start } => values.integers[i] = i32::from(start.unwrap_or(false)),
+            }
+        }
+        values
+    }
+
+    /// The real value of `vr`. Panics on a value reference the model did not declare: model
+    /// code only uses its own `vr::` constants, the layer checks the host's.
+    #[must_use]
+    #[inline]
+    pub fn real(&self, vr: u32) -> f64 {
+        self.reals[vr as usize]
+    }
+
+    #[inline]
+    pub fn set_real(&mut self, vr: u32, value: f64) {
+        self.reals[vr as usize] = value;
+    }
+
+    /// The integer or enumeration value of `vr`.
+    #[must_use]
+    #[inline]
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.integers[vr as usize]
+    }
+
+    #[inline]
+    pub fn set_integer(&mut self, vr: u32, value: i32) {
+        self.integers[vr as usize] = value;
+    }
+
+    #[must_use]
+    #[inline]
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.integers[vr as usize] != 0
+    }
+
+    #[inline]
+    pub fn set_boolean(&mut self, vr: u32, value: bool) {
+        self.integers[vr as usize] = i32::from(value);
+    }
+}
+
+/// Input derivatives a master gave with `fmi2SetRealInputDerivatives` for the coming step
+/// (orders 1 and 2; zero where none was given).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputDerivatives {
+    first: Vec<f64>,
+    second: Vec<f64>,
+}
+
+impl InputDerivatives {
+    /// The highest order stored.
+    pub const MAX_ORDER: u32 = 2;
+
+    #[must_use]
+    pub fn new(len: usize) -> Self {
+        Self {
+            first: vec![0.0; len],
+            second: vec![0.0; len],
+        }
+    }
+
+    /// Stores the `order`-th derivative (1 or 2) of input `vr`. The layer checks both.
+    pub fn set(&mut self, vr: u32, order: u32, value: f64) {
+        match order {
+            1 => self.first[vr as usize] = value,
+            _ => self.second[vr as usize] = value,
+        }
+    }
+
+    /// Forgets every derivative: they hold for one step only.
+    pub fn clear(&mut self) {
+        self.first.fill(0.0);
+        self.second.fill(0.0);
+    }
+
+    /// Input `vr` at `dt` after the communication point, extrapolated by its Taylor polynomial:
+    /// `u + u' dt + u'' dt^2 / 2`.
+    #[must_use]
+    #[inline]
+    pub fn extrapolate(&self, values: &Values, vr: u32, dt: f64) -> f64 {
+        let i = vr as usize;
+        values.real(vr) + dt * (self.first[i] + 0.5 * dt * self.second[i])
+    }
+}
+
+/// One `fmi2DoStep`: from `time` to `time + step_size`.
+#[derive(Clone, Copy, Debug)]
+pub struct Step<'a> {
+    pub time: f64,
+    pub step_size: f64,
+    pub input_derivatives: &'a InputDerivatives,
+}
+
+/// Why a model call did not succeed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// `fmi2Discard`: the step could not be completed; the model is left at
+    /// `last_successful_time`, a state from which the master may go on (for example by
+    /// restoring an FMU state or resetting).
+    Discard {
+        message: String,
+        last_successful_time: f64,
+    },
+    /// `fmi2Error`: invalid parameters or inputs, or a failed computation.
+    Error(String),
+}
+
+/// A model: its declaration and its equations, in plain safe Rust.
+///
+/// The layer calls these in the order the FMI state machine allows, with values it has
+/// already checked against the declaration (known value reference, allowed causality,
+/// variability and state, finite reals).
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    const INFO: ModelInfo;
+
+    /// Every variable, in value-reference order (the `VARIABLES` of [`variables!`](crate::variables)).
+    fn variables() -> &'static [Variable];
+
+    /// A fresh model, as after `fmi2Instantiate` or `fmi2Reset`.
+    fn new() -> Self;
+
+    /// Computes the calculated parameters and every initial unknown from the knowns in
+    /// `values` (start values, parameters and inputs as set so far), at start time `t0`.
+    /// Called in Initialization Mode before a get that follows a set, and on leaving it.
+    fn initialize(&mut self, values: &mut Values, t0: f64) -> Result<(), ModelError>;
+
+    /// Checks the parameters; called on `fmi2ExitInitializationMode` (after
+    /// [`initialize`](Model::initialize)) and before the next step after a tunable parameter
+    /// changed. The message names the parameter and its allowed range.
+    fn validate(&self, values: &Values) -> Result<(), ModelError> {
+        let _ = values;
+        Ok(())
+    }
+
+    /// Advances from `step.time` to `step.time + step.step_size`, reading inputs and writing
+    /// outputs in `values`.
+    fn do_step(&mut self, values: &mut Values, step: &Step) -> Result<(), ModelError>;
+
+    /// The `order`-th time derivative of output `vr` at the current communication point
+    /// (1 <= order <= `max_output_derivative_order`, `vr` an output: the layer checks both).
+    fn output_derivative(&self, values: &Values, vr: u32, order: u32) -> Result<f64, ModelError> {
+        let _ = (values, vr, order);
+        Err(ModelError::Error(
+            "output derivatives are not provided by this model".into(),
+        ))
+    }
+
+    /// The partial derivative of `unknown` with respect to `known` at the current point
+    /// (both declared value references, checked by the layer).
+    fn partial_derivative(
+        &self,
+        values: &Values,
+        unknown: u32,
+        known: u32,
+    ) -> Result<f64, ModelError> {
+        let _ = (values, unknown, known);
+        Err(ModelError::Error(
+            "directional derivatives are not provided by this model".into(),
+        ))
+    }
+}

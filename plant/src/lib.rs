@@ -1,0 +1,1 @@
+//! The TCIPC plant (being written).
