@@ -13,3 +13,5 @@ pub use model::{
 pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Variable};
 
 pub mod xml;
+pub mod docs;
+pub mod ffi;

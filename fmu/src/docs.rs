@@ -1,0 +1,2 @@
+//! `documentation/index.html` and the README's variable tables, generated from a model's
+//! declaration. (Being written.)
