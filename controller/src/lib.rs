@@ -1,1 +1,18 @@
-//! The FTSMC controller (being written).
+//! The FTSMC controller of the TCIPC (two connected inverted pendulums on carts), with the
+//! conventional SMC baseline, as an FMI 2.0 co-simulation FMU (`FtsmcController`).
+//!
+//! - [`laws`]: the equations of `MODEL.md` as pure functions (paper eq. 1, 2, 7, 9; CSMC).
+//! - [`vars`]: the one declaration of the FMU's variables.
+//! - [`Controller`]: the sampled controller the FMI layer drives.
+//!
+//! See `controller/README.md` for the equations, the interface and the sampled semantics.
+
+#![forbid(unsafe_code)]
+
+mod controller;
+pub mod laws;
+pub mod vars;
+
+pub use controller::Controller;
+
+fmu::export_fmu!(Controller);

@@ -1,0 +1,270 @@
+//! The controller's variables, declared once; value references, XML and docs derive from here.
+
+use fmu::{EnumType, Variable};
+
+/// `law`: which control law drives `U`.
+pub const CONTROL_LAW: EnumType = EnumType {
+    name: "ControlLaw",
+    description: "Control law",
+    items: &[
+        (
+            "FTSMC",
+            1,
+            "Fast terminal sliding mode control with fixed-time integral manifold (eq. 7, 9)",
+        ),
+        (
+            "CSMC",
+            2,
+            "Conventional sliding mode control with boundary layer (MODEL.md baseline)",
+        ),
+    ],
+};
+
+/// `integral_start`: the initial value of the FTSMC integral `I_i(t0)`.
+pub const INTEGRAL_START: EnumType = EnumType {
+    name: "IntegralStart",
+    description: "Initial value of the FTSMC integral I_i(t0)",
+    items: &[
+        ("zero", 1, "I_i(t0) = 0, as in the paper"),
+        (
+            "on_manifold",
+            2,
+            "I_i(t0) = -e_i2(t0), so S_i(t0) = 0 (no reaching phase)",
+        ),
+    ],
+};
+
+/// `law = FTSMC`.
+pub const LAW_FTSMC: i32 = 1;
+/// `law = CSMC`.
+pub const LAW_CSMC: i32 = 2;
+/// `integral_start = zero`.
+pub const START_ZERO: i32 = 1;
+/// `integral_start = on_manifold`.
+pub const START_ON_MANIFOLD: i32 = 2;
+
+/// The knowns `U1` depends on in Initialization Mode: its own measurements, references and
+/// gains, `theta2` (through the coupling of `Xi_1`), and the parameters of both laws.
+const U1_DEPENDS: &[&str] = &[
+    "theta1",
+    "dtheta1",
+    "theta2",
+    "yr1",
+    "dyr1",
+    "ddyr1",
+    "law",
+    "B11",
+    "B12",
+    "C11",
+    "C12",
+    "alpha11",
+    "alpha12",
+    "beta11",
+    "beta12",
+    "zeta",
+    "kappa",
+    "lambda",
+    "phi",
+    "zeta2",
+    "kappa2",
+    "integral_start",
+    "U_max",
+    "g",
+    "M",
+    "m",
+    "l",
+    "k",
+    "omega",
+    "omega1",
+    "omega2",
+    "F",
+];
+/// The knowns `U2` depends on in Initialization Mode (`theta1` through `Xi_2`'s coupling).
+const U2_DEPENDS: &[&str] = &[
+    "theta1",
+    "theta2",
+    "dtheta2",
+    "yr2",
+    "dyr2",
+    "ddyr2",
+    "law",
+    "B21",
+    "B22",
+    "C21",
+    "C22",
+    "alpha21",
+    "alpha22",
+    "beta21",
+    "beta22",
+    "zeta",
+    "kappa",
+    "lambda",
+    "phi",
+    "zeta2",
+    "kappa2",
+    "integral_start",
+    "U_max",
+    "g",
+    "M",
+    "m",
+    "l",
+    "k",
+    "omega",
+    "omega1",
+    "omega2",
+    "F",
+];
+
+const fn gain(start: f64, unit: &'static str, description: &'static str) -> Variable {
+    Variable::real_parameter(start)
+        .tunable()
+        .min(0.0)
+        .unit(unit)
+        .describe(description)
+}
+
+const fn exponent(start: f64, description: &'static str) -> Variable {
+    Variable::real_parameter(start)
+        .tunable()
+        .unit("1")
+        .describe(description)
+}
+
+/// A nominal plant parameter (fixed: the law's structure is designed around them).
+const fn nominal(start: f64, unit: &'static str, description: &'static str) -> Variable {
+    Variable::real_parameter(start)
+        .unit(unit)
+        .describe(description)
+}
+
+/// A sampled output: it changes in `fmi2DoStep` only, so it depends on no input at a
+/// communication point.
+const fn output(unit: &'static str, description: &'static str) -> Variable {
+    Variable::real_output()
+        .output_depends_on(&[])
+        .unit(unit)
+        .describe(description)
+}
+
+fmu::variables! {
+    /// Value references of the controller (position in this list).
+    pub mod vr {
+        theta1 = Variable::real_input(0.0).unit("rad").describe("Measured angle of pendulum 1"),
+        dtheta1 = Variable::real_input(0.0)
+            .unit("rad/s")
+            .describe("Measured angular velocity of pendulum 1"),
+        theta2 = Variable::real_input(0.0).unit("rad").describe("Measured angle of pendulum 2"),
+        dtheta2 = Variable::real_input(0.0)
+            .unit("rad/s")
+            .describe("Measured angular velocity of pendulum 2"),
+        yr1 = Variable::real_input(0.0).unit("rad").describe("Reference angle of pendulum 1"),
+        dyr1 = Variable::real_input(0.0)
+            .unit("rad/s")
+            .describe("Reference angular velocity of pendulum 1"),
+        ddyr1 = Variable::real_input(0.0)
+            .unit("rad/s2")
+            .describe("Reference angular acceleration of pendulum 1"),
+        yr2 = Variable::real_input(0.0).unit("rad").describe("Reference angle of pendulum 2"),
+        dyr2 = Variable::real_input(0.0)
+            .unit("rad/s")
+            .describe("Reference angular velocity of pendulum 2"),
+        ddyr2 = Variable::real_input(0.0)
+            .unit("rad/s2")
+            .describe("Reference angular acceleration of pendulum 2"),
+
+        U1 = output("N.m", "Control torque on pendulum 1, held until the next step")
+            .initial_depends_on(U1_DEPENDS),
+        U2 = output("N.m", "Control torque on pendulum 2, held until the next step")
+            .initial_depends_on(U2_DEPENDS),
+        S1 = output("rad/s", "Sliding variable of pendulum 1 (S1 for FTSMC, s1 for CSMC)")
+            .initial_depends_on(&[
+                "theta1", "dtheta1", "yr1", "dyr1", "law", "lambda", "integral_start",
+            ]),
+        S2 = output("rad/s", "Sliding variable of pendulum 2 (S2 for FTSMC, s2 for CSMC)")
+            .initial_depends_on(&[
+                "theta2", "dtheta2", "yr2", "dyr2", "law", "lambda", "integral_start",
+            ]),
+        e1 = output("rad", "Angle tracking error e11 = theta1 - yr1")
+            .initial_depends_on(&["theta1", "yr1"]),
+        e2 = output("rad", "Angle tracking error e21 = theta2 - yr2")
+            .initial_depends_on(&["theta2", "yr2"]),
+        de1 = output("rad/s", "Rate tracking error e12 = dtheta1 - dyr1")
+            .initial_depends_on(&["dtheta1", "dyr1"]),
+        de2 = output("rad/s", "Rate tracking error e22 = dtheta2 - dyr2")
+            .initial_depends_on(&["dtheta2", "dyr2"]),
+
+        law = Variable::enum_parameter(CONTROL_LAW.name, LAW_FTSMC)
+            .describe("Control law: FTSMC (the paper's, eq. 9) or CSMC (the baseline)"),
+        B11 = gain(32.0, "1/s2", "FTSMC manifold gain B11 of sig^beta11(e11), eq. 7"),
+        B12 = gain(5.0, "1/s", "FTSMC manifold gain B12 of sig^beta12(e12), eq. 7"),
+        B21 = gain(32.0, "1/s2", "FTSMC manifold gain B21 of sig^beta21(e21), eq. 7"),
+        B22 = gain(5.0, "1/s", "FTSMC manifold gain B22 of sig^beta22(e22), eq. 7"),
+        C11 = gain(32.0, "1/s2", "FTSMC manifold gain C11 of sig^alpha11(e11), eq. 7"),
+        C12 = gain(5.0, "1/s", "FTSMC manifold gain C12 of sig^alpha12(e12), eq. 7"),
+        C21 = gain(32.0, "1/s2", "FTSMC manifold gain C21 of sig^alpha21(e21), eq. 7"),
+        C22 = gain(5.0, "1/s", "FTSMC manifold gain C22 of sig^alpha22(e22), eq. 7"),
+        alpha11 = exponent(7.0 / 13.0, "FTSMC exponent alpha11, in (0, 1)")
+            .min(0.0)
+            .max(1.0),
+        alpha12 = exponent(0.7, "FTSMC exponent alpha12, in (0, 1)").min(0.0).max(1.0),
+        alpha21 = exponent(7.0 / 13.0, "FTSMC exponent alpha21, in (0, 1)")
+            .min(0.0)
+            .max(1.0),
+        alpha22 = exponent(0.7, "FTSMC exponent alpha22, in (0, 1)").min(0.0).max(1.0),
+        beta11 = exponent(
+            21.0 / 19.0,
+            "FTSMC exponent beta11, > 1 (21/19: consistent set; the paper prints 21/20)",
+        )
+        .min(1.0),
+        beta12 = exponent(
+            21.0 / 20.0,
+            "FTSMC exponent beta12, > 1 (21/20: consistent set; the paper prints 21/19)",
+        )
+        .min(1.0),
+        beta21 = exponent(
+            21.0 / 19.0,
+            "FTSMC exponent beta21, > 1 (21/19: consistent set; the paper prints 21/20)",
+        )
+        .min(1.0),
+        beta22 = exponent(
+            21.0 / 20.0,
+            "FTSMC exponent beta22, > 1 (21/20: consistent set; the paper prints 21/19)",
+        )
+        .min(1.0),
+        zeta = gain(5.0, "1/s", "Reaching gain zeta of both laws (eq. 9; CSMC switching gain)"),
+        kappa = exponent(0.9, "FTSMC reaching exponent kappa, in (0, 1)").min(0.0).max(1.0),
+        lambda = gain(3.0, "1/s", "CSMC surface slope lambda, s = de + lambda e"),
+        phi = gain(0.01, "rad/s", "CSMC boundary layer width phi, sat(s/phi)"),
+        zeta2 = gain(
+            0.0,
+            "1/s",
+            "Fixed-time reaching gain zeta2 of sig^kappa2(S) (extension; 0 = off)",
+        ),
+        kappa2 = exponent(1.5, "Fixed-time reaching exponent kappa2, > 1 (extension)").min(1.0),
+        integral_start = Variable::enum_parameter(INTEGRAL_START.name, START_ZERO)
+            .describe("Initial value of the FTSMC integral: zero (paper) or on_manifold"),
+        U_max = Variable::real_parameter(0.0)
+            .tunable()
+            .min(0.0)
+            .unit("N.m")
+            .describe("Actuator limit: U is clamped to [-U_max, U_max]; 0 means no limit"),
+
+        g = nominal(9.8, "m/s2", "Nominal gravitational acceleration g"),
+        M = nominal(10.0, "kg", "Nominal cart mass M").min(0.0),
+        m = nominal(10.0, "kg", "Nominal pendulum mass m").min(0.0),
+        l = nominal(1.0, "m", "Nominal pendulum length l").min(0.0),
+        k = nominal(1.0, "N/m", "Nominal spring constant k"),
+        omega = nominal(5.0, "rad/s", "Nominal frequency omega of xi(t) = sin(omega t)"),
+        omega1 = nominal(2.0, "rad/s", "Nominal frequency omega1 of cart 1, xt1 = sin(omega1 t)"),
+        omega2 = nominal(
+            2.0,
+            "rad/s",
+            "Nominal frequency omega2 of cart 2, xt2 = sin(omega2 t) + F",
+        ),
+        F = nominal(1.0, "m", "Nominal offset F of cart 2"),
+        c = Variable::real_calculated_parameter()
+            .unit("1")
+            .describe("Nominal c = 1 - M/(m + M)")
+            .initial_depends_on(&["M", "m"]),
+    }
+}
