@@ -1,2 +1,279 @@
 //! `documentation/index.html` and the README's variable tables, generated from a model's
-//! declaration. (Being written.)
+//! declaration, so the documentation cannot disagree with the model description.
+//!
+//! Both are deterministic (no dates), like the model description.
+
+use crate::model::ModelInfo;
+use crate::var::{EnumType, Kind, Variable};
+use crate::xml;
+use crate::Model;
+use std::fmt::Write as _;
+
+/// `documentation/index.html` of `M`: its description, default experiment, capabilities, every
+/// variable and the enumeration types, as plain HTML5.
+///
+/// # Panics
+/// If the declaration is invalid (as [`xml::model_description`]).
+#[must_use]
+pub fn html<M: Model>() -> String {
+    xml::try_model_description::<M>().unwrap_or_else(|e| panic!("{e}"));
+    html_of(&M::INFO, M::variables(), &xml::guid::<M>())
+}
+
+/// The Markdown table of `M`'s variables, for its README.
+#[must_use]
+pub fn markdown_table<M: Model>() -> String {
+    markdown_table_of(&M::INFO, M::variables())
+}
+
+/// `s` escaped for HTML text and attribute values.
+fn h(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `s` as one Markdown table cell: pipes escaped, line breaks as spaces.
+fn md(s: &str) -> String {
+    s.replace('\\', "\\\\")
+        .replace('|', "\\|")
+        .replace(['\r', '\n'], " ")
+}
+
+/// The start value as a reader wants it: enumeration starts with their item name.
+fn start_shown(v: &Variable, types: &[EnumType]) -> String {
+    let Some(text) = xml::start_text(&v.kind) else {
+        return String::new();
+    };
+    if let Kind::Enumeration {
+        type_name,
+        start: Some(s),
+    } = v.kind
+    {
+        let item = types
+            .iter()
+            .find(|t| t.name == type_name)
+            .and_then(|t| t.items.iter().find(|i| i.1 == s));
+        if let Some((name, _, _)) = item {
+            return format!("{text} ({name})");
+        }
+    }
+    text
+}
+
+fn type_shown(v: &Variable) -> String {
+    match v.kind {
+        Kind::Enumeration { type_name, .. } => format!("Enumeration {type_name}"),
+        ref k => xml::type_name(k).to_owned(),
+    }
+}
+
+fn bound(v: &Variable, x: Option<f64>) -> String {
+    match (x, &v.kind) {
+        (None, _) => String::new(),
+        (Some(x), Kind::Real { .. }) => xml::real(x),
+        (Some(x), _) => format!("{x}"),
+    }
+}
+
+fn initial_shown(v: &Variable) -> &'static str {
+    if xml::allowed_initials(v.causality, v.variability).is_empty() {
+        ""
+    } else {
+        xml::effective_initial(v).map_or("", xml::initial_name)
+    }
+}
+
+/// The description, with the state a derivative belongs to.
+fn description_shown(v: &Variable) -> String {
+    match v.derivative_of {
+        Some(state) if v.description.is_empty() => format!("d{state}/dt"),
+        Some(state) => format!("{} (d{state}/dt)", v.description),
+        None => v.description.to_owned(),
+    }
+}
+
+/// The HTML page of the model `info` with `variables` and `guid`.
+#[must_use]
+pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
+    let id = h(info.model_identifier);
+    let mut o = String::with_capacity(4096 + 400 * variables.len());
+    o.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    let _ = writeln!(o, "<title>{id}: FMI 2.0 co-simulation FMU</title>");
+    o.push_str(
+        "<style>\nbody { font-family: sans-serif; margin: 2em; max-width: 80em; }\n\
+         table { border-collapse: collapse; margin-bottom: 1.5em; }\n\
+         th, td { border: 1px solid #999; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }\n\
+         th { background: #eee; }\n\
+         td.num { text-align: right; font-family: monospace; }\n\
+         </style>\n</head>\n<body>\n",
+    );
+    let _ = writeln!(o, "<h1>{id}</h1>");
+    let _ = writeln!(o, "<p>{}</p>", h(info.description));
+
+    o.push_str("<table>\n<tbody>\n");
+    let caps = &info.capabilities;
+    let yes_no = |b: bool| if b { "yes" } else { "no" };
+    for (k, v) in [
+        ("FMI version", "2.0, co-simulation".to_owned()),
+        ("Model identifier", info.model_identifier.to_owned()),
+        ("GUID", guid.to_owned()),
+        ("Version", info.version.to_owned()),
+        ("Author", info.author.to_owned()),
+        ("License", info.license.to_owned()),
+        (
+            "Interpolates inputs",
+            yes_no(caps.can_interpolate_inputs).to_owned(),
+        ),
+        (
+            "Output derivatives up to order",
+            caps.max_output_derivative_order.to_string(),
+        ),
+        (
+            "Directional derivatives",
+            yes_no(caps.provides_directional_derivative).to_owned(),
+        ),
+        (
+            "FMU state",
+            "get, set and serialize; variable communication step size".to_owned(),
+        ),
+    ] {
+        let _ = writeln!(o, "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>", h(&v));
+    }
+    o.push_str("</tbody>\n</table>\n");
+
+    let e = &info.default_experiment;
+    o.push_str("<h2>Default experiment</h2>\n<table>\n<tbody>\n");
+    let mut rows = vec![
+        ("Start time", xml::real(e.start_time)),
+        ("Stop time", xml::real(e.stop_time)),
+        ("Step size", xml::real(e.step_size)),
+    ];
+    if let Some(t) = e.tolerance {
+        rows.push(("Tolerance", xml::real(t)));
+    }
+    for (k, v) in rows {
+        let _ = writeln!(
+            o,
+            "<tr><th scope=\"row\">{k}</th><td class=\"num\">{}</td></tr>",
+            h(&v)
+        );
+    }
+    o.push_str("</tbody>\n</table>\n");
+
+    o.push_str("<h2>Variables</h2>\n<table>\n<thead>\n<tr>");
+    for c in [
+        "VR",
+        "Name",
+        "Causality",
+        "Variability",
+        "Initial",
+        "Type",
+        "Start",
+        "Unit",
+        "Min",
+        "Max",
+        "Description",
+    ] {
+        let _ = write!(o, "<th scope=\"col\">{c}</th>");
+    }
+    o.push_str("</tr>\n</thead>\n<tbody>\n");
+    for (i, v) in variables.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "<tr id=\"{}\"><td class=\"num\">{i}</td><td><code>{}</code></td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td>\
+             <td class=\"num\">{}</td><td>{}</td></tr>",
+            h(v.name),
+            h(v.name),
+            xml::causality_name(v.causality),
+            xml::variability_name(v.variability),
+            initial_shown(v),
+            h(&type_shown(v)),
+            h(&start_shown(v, info.types)),
+            h(v.unit.unwrap_or("")),
+            h(&bound(v, v.min)),
+            h(&bound(v, v.max)),
+            h(&description_shown(v)),
+        );
+    }
+    o.push_str("</tbody>\n</table>\n");
+
+    if !info.types.is_empty() {
+        o.push_str("<h2>Enumeration types</h2>\n");
+        for t in info.types {
+            let _ = writeln!(o, "<h3 id=\"type-{}\">{}</h3>", h(t.name), h(t.name));
+            if !t.description.is_empty() {
+                let _ = writeln!(o, "<p>{}</p>", h(t.description));
+            }
+            o.push_str(
+                "<table>\n<thead>\n<tr><th scope=\"col\">Value</th><th scope=\"col\">Item</th>\
+                 <th scope=\"col\">Description</th></tr>\n</thead>\n<tbody>\n",
+            );
+            for (name, value, description) in t.items {
+                let _ = writeln!(
+                    o,
+                    "<tr><td class=\"num\">{value}</td><td><code>{}</code></td><td>{}</td></tr>",
+                    h(name),
+                    h(description)
+                );
+            }
+            o.push_str("</tbody>\n</table>\n");
+        }
+    }
+
+    o.push_str(
+        "<p>Generated from the model's declaration, like its modelDescription.xml.</p>\n\
+         </body>\n</html>\n",
+    );
+    o
+}
+
+/// The Markdown variable table of `variables` (and the items of `info`'s enumeration types).
+#[must_use]
+pub fn markdown_table_of(info: &ModelInfo, variables: &[Variable]) -> String {
+    let mut o = String::new();
+    o.push_str(
+        "| VR | Name | Causality | Variability | Type | Start | Unit | Min | Max | Description |\n",
+    );
+    o.push_str(
+        "|---:|------|-----------|-------------|------|------:|------|----:|----:|-------------|\n",
+    );
+    for (i, v) in variables.iter().enumerate() {
+        let causality = match initial_shown(v) {
+            "" => xml::causality_name(v.causality).to_owned(),
+            init => format!("{} ({init})", xml::causality_name(v.causality)),
+        };
+        let _ = writeln!(
+            o,
+            "| {i} | `{}` | {} | {} | {} | {} | {} | {} | {} | {} |",
+            md(v.name),
+            causality,
+            xml::variability_name(v.variability),
+            md(&type_shown(v)),
+            md(&start_shown(v, info.types)),
+            md(v.unit.unwrap_or("")),
+            md(&bound(v, v.min)),
+            md(&bound(v, v.max)),
+            md(&description_shown(v)),
+        );
+    }
+    for t in info.types {
+        let items: Vec<String> = t
+            .items
+            .iter()
+            .map(|(name, value, _)| format!("{value} = `{}`", md(name)))
+            .collect();
+        let _ = write!(o, "\nEnumeration `{}`: {}.\n", md(t.name), items.join(", "));
+    }
+    o
+}
