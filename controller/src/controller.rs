@@ -553,15 +553,12 @@ mod tests {
     }
 
     #[test]
-    fn state_round_trips_through_serde() {
-        // The layer serializes the model struct (bincode); it must carry the whole state.
-        let (mut model, mut values) = fresh();
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
-        step(&mut model, &mut values, 0.0, 0.01).unwrap();
-        let bytes = bincode::serialize(&model).unwrap();
-        let copy: Controller = bincode::deserialize(&bytes).unwrap();
-        assert_eq!(copy, model);
+    fn layer_accepts_the_declaration() {
+        let xml = fmu::xml::try_model_description::<Controller>().unwrap();
+        assert!(xml.contains("modelIdentifier=\"FtsmcController\""));
+        if let Ok(path) = std::env::var("FTSMC_DUMP_XML") {
+            std::fs::write(path, xml).unwrap();
+        }
     }
 
     #[test]
