@@ -12,6 +12,15 @@ pub use model::{
 };
 pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Variable};
 
-pub mod xml;
 pub mod docs;
 pub mod ffi;
+pub mod xml;
+
+pub mod c;
+pub mod fmu_state;
+pub mod instance;
+pub mod logging;
+pub mod state;
+pub mod status;
+
+pub use logging::LOG_CATEGORIES;

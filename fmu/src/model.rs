@@ -106,6 +106,22 @@ impl Values {
     pub fn set_boolean(&mut self, vr: u32, value: bool) {
         self.integers[vr as usize] = i32::from(value);
     }
+
+    /// The number of variables these values are for (the layer checks a deserialized FMU
+    /// state against the declaration with it).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        if self.reals.len() == self.integers.len() {
+            self.reals.len()
+        } else {
+            usize::MAX
+        }
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// Input derivatives a master gave with `fmi2SetRealInputDerivatives` for the coming step
@@ -134,6 +150,21 @@ impl InputDerivatives {
             1 => self.first[vr as usize] = value,
             _ => self.second[vr as usize] = value,
         }
+    }
+
+    /// The number of variables these derivatives are for (see [`Values::len`]).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        if self.first.len() == self.second.len() {
+            self.first.len()
+        } else {
+            usize::MAX
+        }
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     /// Forgets every derivative: they hold for one step only.

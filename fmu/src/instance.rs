@@ -1,0 +1,640 @@
+//! One FMU instance: the values, the model, time and the state machine, in safe Rust. The C
+//! boundary ([`crate::ffi`]) has already checked the pointers and the call's state mask; the
+//! methods here check everything else (value references, types, causality, numbers).
+
+use crate::logging::{Category, LogSettings, Logger};
+use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
+use crate::state::{settable_in, state_names, Call, State};
+use crate::status::{error, Fail, FmiResult, Res};
+use crate::var::{Causality, Kind, Variability, Variable};
+use serde::{Deserialize, Serialize};
+
+/// Everything an FMU state holds: all that a master can observe or that influences the
+/// continuation of a run (FMI 2.0.5 section 2.1.8: "the complete internal state").
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    pub values: Values,
+    pub model: M,
+    pub state: State,
+    /// The current communication point.
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    /// `fmi2LastSuccessfulTime`: the end of the last completed step.
+    pub last_successful_time: f64,
+    pub input_derivatives: InputDerivatives,
+    /// Knowns were set in Initialization Mode since the last [`Model::initialize`].
+    pub dirty: bool,
+    /// A tunable parameter was set since the last step: [`Model::validate`] before the next.
+    pub needs_validate: bool,
+}
+
+impl<M: Model> Snapshot<M> {
+    /// As after `fmi2Instantiate`: start values, a new model, default start time.
+    #[must_use]
+    pub fn fresh() -> Self {
+        let variables = M::variables();
+        let start = M::INFO.default_experiment.start_time;
+        Self {
+            values: Values::from_start(variables),
+            model: M::new(),
+            state: State::Instantiated,
+            time: start,
+            start_time: start,
+            stop_time: None,
+            tolerance: None,
+            last_successful_time: start,
+            input_derivatives: InputDerivatives::new(variables.len()),
+            // The calculated values follow from the start values only once computed.
+            dirty: true,
+            needs_validate: false,
+        }
+    }
+
+    /// Whether the vectors of a deserialized snapshot fit the model's declaration.
+    #[must_use]
+    pub fn fits_declaration(&self) -> bool {
+        let n = M::variables().len();
+        self.values.len() == n && self.input_derivatives.len() == n
+    }
+}
+
+/// Tag at the start of every instance, checked on every call so that a stale or foreign
+/// pointer is refused rather than used (a cheap check, not a proof).
+pub const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+
+/// An FMU instance. `repr(C)` keeps `tag` first, where the boundary reads it.
+#[repr(C)]
+pub struct Instance<M> {
+    pub tag: u64,
+    pub logger: Logger,
+    /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
+    pub initial_logging_on: bool,
+    /// The model's GUID, computed once (it goes into every serialized FMU state).
+    pub guid: String,
+    pub sim: Snapshot<M>,
+}
+
+/// The FMI type name of a variable's kind.
+const fn type_name(kind: &Kind) -> &'static str {
+    match kind {
+        Kind::Real { .. } => "Real",
+        Kind::Integer { .. } => "Integer",
+        Kind::Boolean { .. } => "Boolean",
+        Kind::Enumeration { .. } => "Enumeration",
+    }
+}
+
+/// What a `fmi2Get*`/`fmi2Set*` function accepts.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Access {
+    Real,
+    /// Integer and Enumeration (FMI 2.0.5 section 2.1.7: enumerations go through the Integer
+    /// functions).
+    Integer,
+    Boolean,
+    String,
+}
+
+impl Access {
+    const fn accepts(self, kind: &Kind) -> bool {
+        matches!(
+            (self, kind),
+            (Self::Real, Kind::Real { .. })
+                | (
+                    Self::Integer,
+                    Kind::Integer { .. } | Kind::Enumeration { .. }
+                )
+                | (Self::Boolean, Kind::Boolean { .. })
+        )
+    }
+
+    const fn name(self) -> &'static str {
+        match self {
+            Self::Real => "Real",
+            Self::Integer => "Integer or Enumeration",
+            Self::Boolean => "Boolean",
+            Self::String => "String",
+        }
+    }
+}
+
+/// The variable of value reference `vr`, or an error naming the number.
+fn variable<M: Model>(vr: u32) -> FmiResult<&'static Variable> {
+    let variables = M::variables();
+    match variables.get(vr as usize) {
+        Some(v) => Ok(v),
+        None => error!(
+            "unknown value reference {vr} (expected 0 to {})",
+            variables.len().saturating_sub(1)
+        ),
+    }
+}
+
+/// The variable of `vr`, checked to be of a type `access` handles.
+fn typed<M: Model>(vr: u32, access: Access) -> FmiResult<&'static Variable> {
+    let v = variable::<M>(vr)?;
+    if access.accepts(&v.kind) {
+        Ok(v)
+    } else {
+        error!(
+            "'{}' (value reference {vr}) is of type {}, expected {}",
+            v.name,
+            type_name(&v.kind),
+            access.name()
+        )
+    }
+}
+
+/// `[min, max]` of a declaration, as a message fragment.
+fn range_text(v: &Variable) -> String {
+    let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
+    let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
+    format!("[{lo}, {hi}]")
+}
+
+fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
+    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
+        return error!(
+            "cannot set '{}': expected a value in {} but was {x}",
+            v.name,
+            range_text(v)
+        );
+    }
+    Ok(())
+}
+
+/// The relative tolerance with which communication points are compared: masters that
+/// compute `t += h` drift from `t0 + n h` by a few ulps per step.
+const TIME_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// How far apart two times `a`, `b` may be and still be the same communication point of a
+/// step of size `h`: relative to the times, never more than a hundredth of the step, never
+/// less than a few ulps.
+fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
+    let scale = a.abs().max(b.abs());
+    (TIME_RELATIVE_TOLERANCE * scale)
+        .min(0.01 * h)
+        .max(4.0 * f64::EPSILON * scale)
+}
+
+impl<M: Model> Instance<M> {
+    #[must_use]
+    pub fn new(logger: Logger, guid: String) -> Self {
+        let initial_logging_on = logger.settings.logging_on;
+        Self {
+            tag: INSTANCE_TAG,
+            logger,
+            initial_logging_on,
+            guid,
+            sim: Snapshot::fresh(),
+        }
+    }
+
+    /// Logs a debug message of `category` (built only if it is sent).
+    pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
+        self.logger.log(category, message);
+    }
+
+    /// Turns a failed call into its status: logs `"<function>: <message>"` and moves to the
+    /// error or fatal state (FMI 2.0.5 section 2.1.3). A discard changes no state here;
+    /// `fmi2DoStep` moves to stepFailed itself.
+    pub fn fail(&mut self, call: &Call, fail: &Fail) -> crate::c::fmi2Status {
+        let category = match fail {
+            Fail::Discard(_) => Category::StatusDiscard,
+            Fail::Error(_) => Category::StatusError,
+            Fail::Fatal(_) => Category::StatusFatal,
+        };
+        self.log(category, || format!("{}: {}", call.name, fail.message()));
+        match fail {
+            Fail::Discard(_) => {}
+            Fail::Error(_) => {
+                if self.sim.state != State::Fatal {
+                    self.sim.state = State::Error;
+                }
+            }
+            Fail::Fatal(_) => self.sim.state = State::Fatal,
+        }
+        fail.status()
+    }
+
+    /// Refuses `call` unless the table allows it in the current state.
+    pub fn check_state(&self, call: &Call) -> FmiResult<()> {
+        let state = self.sim.state;
+        if state == State::Fatal && !call.allows(state) {
+            return Err(Fail::Fatal(
+                "not allowed in state fatal (only fmi2FreeInstance is)".into(),
+            ));
+        }
+        if call.allows(state) {
+            Ok(())
+        } else {
+            error!(
+                "not allowed in state {} (expected one of: {})",
+                state.name(),
+                call.allowed_names()
+            )
+        }
+    }
+
+    // ---- logging, experiment, mode changes ----------------------------------------------
+
+    /// `fmi2SetDebugLogging` (FMI 2.0.5 section 2.1.5).
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&[u8]]) -> FmiResult {
+        self.logger
+            .settings
+            .set(logging_on, categories)
+            .map_err(Fail::Error)?;
+        Ok(Res::Ok)
+    }
+
+    /// `fmi2SetupExperiment` (FMI 2.0.5 section 2.1.6).
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> FmiResult {
+        if !start_time.is_finite() {
+            return error!("expected a finite startTime but was {start_time}");
+        }
+        if let Some(stop) = stop_time {
+            if !stop.is_finite() || stop < start_time {
+                return error!("expected a stopTime >= startTime = {start_time} but was {stop}");
+            }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return error!("expected a finite tolerance > 0 but was {tol}");
+            }
+        }
+        let sim = &mut self.sim;
+        sim.tolerance = tolerance;
+        sim.start_time = start_time;
+        sim.stop_time = stop_time;
+        sim.time = start_time;
+        sim.last_successful_time = start_time;
+        self.log(Category::Events, || {
+            format!(
+                "experiment: start {start_time}, stop {}, tolerance {}",
+                stop_time.map_or("undefined".into(), |t| t.to_string()),
+                tolerance.map_or("undefined".into(), |t| t.to_string())
+            )
+        });
+        Ok(Res::Ok)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+        self.sim.state = State::InitializationMode;
+        self.sim.dirty = true;
+        self.log(Category::Events, || "entered initializationMode".into());
+        Ok(Res::Ok)
+    }
+
+    /// Computes the initial unknowns once more and checks the parameters (FMI 2.0.5 section
+    /// 4.2.4: on leaving Initialization Mode the slave is ready to step).
+    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+        let sim = &mut self.sim;
+        sim.model.initialize(&mut sim.values, sim.start_time)?;
+        sim.dirty = false;
+        sim.model.validate(&sim.values)?;
+        sim.needs_validate = false;
+        sim.state = State::StepComplete;
+        self.log(Category::Events, || "entered stepComplete".into());
+        Ok(Res::Ok)
+    }
+
+    pub fn terminate(&mut self) -> FmiResult {
+        self.sim.state = State::Terminated;
+        self.log(Category::Events, || "terminated".into());
+        Ok(Res::Ok)
+    }
+
+    /// `fmi2Reset` (FMI 2.0.5 section 2.1.6): "the same state as if fmi2Instantiate would have
+    /// been called": start values, a new model, no experiment, and the logging settings of
+    /// `fmi2Instantiate` (a `fmi2SetDebugLogging` since then is undone too).
+    pub fn reset(&mut self) -> FmiResult {
+        self.sim = Snapshot::fresh();
+        self.logger.settings = LogSettings::new(self.initial_logging_on);
+        self.log(Category::Events, || "reset to instantiated".into());
+        Ok(Res::Ok)
+    }
+
+    // ---- values ---------------------------------------------------------------------------
+
+    /// In Initialization Mode a get after a set sees the initial unknowns computed from the
+    /// knowns set so far (FMI 2.0.5 section 3.2.3, "InitialUnknowns").
+    fn refresh(&mut self) -> FmiResult<()> {
+        let sim = &mut self.sim;
+        if sim.state == State::InitializationMode && sim.dirty {
+            sim.model.initialize(&mut sim.values, sim.start_time)?;
+            sim.dirty = false;
+        }
+        Ok(())
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        if !vrs.is_empty() {
+            self.refresh()?;
+        }
+        for (&vr, o) in vrs.iter().zip(out) {
+            typed::<M>(vr, Access::Real)?;
+            *o = self.sim.values.real(vr);
+        }
+        Ok(Res::Ok)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+        if !vrs.is_empty() {
+            self.refresh()?;
+        }
+        for (&vr, o) in vrs.iter().zip(out) {
+            typed::<M>(vr, Access::Integer)?;
+            *o = self.sim.values.integer(vr);
+        }
+        Ok(Res::Ok)
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> FmiResult {
+        if !vrs.is_empty() {
+            self.refresh()?;
+        }
+        for (&vr, o) in vrs.iter().zip(out) {
+            typed::<M>(vr, Access::Boolean)?;
+            *o = self.sim.values.boolean(vr);
+        }
+        Ok(Res::Ok)
+    }
+
+    /// The layer declares no String variables: every value reference is refused.
+    pub fn check_strings(vrs: &[u32]) -> FmiResult {
+        for &vr in vrs {
+            typed::<M>(vr, Access::String)?;
+        }
+        Ok(Res::Ok)
+    }
+
+    /// The variable of `vr` if a `fmi2Set*` of `access` may set it in the current state.
+    fn settable(&self, vr: u32, access: Access) -> FmiResult<&'static Variable> {
+        let v = typed::<M>(vr, access)?;
+        let state = self.sim.state;
+        match settable_in(v) {
+            Err(why) => error!("cannot set '{}' ({why})", v.name),
+            Ok(mask) if mask & state.bit() == 0 => error!(
+                "cannot set '{}' in state {} (causality {:?}, variability {:?}: settable in {})",
+                v.name,
+                state.name(),
+                v.causality,
+                v.variability,
+                state_names(mask)
+            ),
+            Ok(_) => Ok(v),
+        }
+    }
+
+    /// Bookkeeping after a successful set of `vrs`.
+    fn after_set(&mut self, vrs: &[u32]) {
+        let sim = &mut self.sim;
+        match sim.state {
+            State::Instantiated | State::InitializationMode => sim.dirty = true,
+            State::StepComplete => {
+                let tunable = vrs.iter().any(|&vr| {
+                    M::variables().get(vr as usize).is_some_and(|v| {
+                        v.causality == Causality::Parameter && v.variability == Variability::Tunable
+                    })
+                });
+                sim.needs_validate |= tunable;
+            }
+            _ => {}
+        }
+    }
+
+    /// Sets reals, all or none: every value is checked before any is stored.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(vr, Access::Real)?;
+            if !x.is_finite() {
+                return error!(
+                    "cannot set '{}': expected a finite value but was {x}",
+                    v.name
+                );
+            }
+            check_range(v, x)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.sim.values.set_real(vr, x);
+        }
+        self.after_set(vrs);
+        Ok(Res::Ok)
+    }
+
+    /// Sets integers and enumerations, all or none.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(vr, Access::Integer)?;
+            if let Kind::Enumeration { type_name, .. } = v.kind {
+                let Some(t) = M::INFO.types.iter().find(|t| t.name == type_name) else {
+                    return error!(
+                        "'{}' has the undeclared enumeration type '{type_name}'",
+                        v.name
+                    );
+                };
+                if !t.items.iter().any(|(_, value, _)| *value == x) {
+                    let items: Vec<String> = t
+                        .items
+                        .iter()
+                        .map(|(name, value, _)| format!("{value} ({name})"))
+                        .collect();
+                    return error!(
+                        "cannot set '{}': expected one of {} but was {x}",
+                        v.name,
+                        items.join(", ")
+                    );
+                }
+            }
+            check_range(v, f64::from(x))?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.sim.values.set_integer(vr, x);
+        }
+        self.after_set(vrs);
+        Ok(Res::Ok)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult {
+        for &vr in vrs {
+            self.settable(vr, Access::Boolean)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.sim.values.set_boolean(vr, x);
+        }
+        self.after_set(vrs);
+        Ok(Res::Ok)
+    }
+
+    // ---- derivatives ----------------------------------------------------------------------
+
+    /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.2): Real inputs only, orders
+    /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> FmiResult {
+        if !M::INFO.capabilities.can_interpolate_inputs {
+            return error!("not supported by this model (canInterpolateInputs is false)");
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = typed::<M>(vr, Access::Real)?;
+            if v.causality != Causality::Input {
+                return error!("'{}' is not an input (causality {:?})", v.name, v.causality);
+            }
+            if !(1..=InputDerivatives::MAX_ORDER as i32).contains(&order) {
+                return error!(
+                    "derivative of '{}': expected an order in 1..={} but was {order}",
+                    v.name,
+                    InputDerivatives::MAX_ORDER
+                );
+            }
+            if !x.is_finite() {
+                return error!(
+                    "derivative of '{}': expected a finite value but was {x}",
+                    v.name
+                );
+            }
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            // `order` was checked to be in 1..=MAX_ORDER above.
+            self.sim.input_derivatives.set(vr, order.unsigned_abs(), x);
+        }
+        Ok(Res::Ok)
+    }
+
+    /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.3): outputs only, orders 1 to
+    /// `maxOutputDerivativeOrder`.
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> FmiResult {
+        let max = M::INFO.capabilities.max_output_derivative_order;
+        if max == 0 {
+            return error!("not supported by this model (maxOutputDerivativeOrder is 0)");
+        }
+        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out) {
+            let v = typed::<M>(vr, Access::Real)?;
+            if v.causality != Causality::Output {
+                return error!(
+                    "'{}' is not an output (causality {:?})",
+                    v.name, v.causality
+                );
+            }
+            if order < 1 || order.unsigned_abs() > max {
+                return error!(
+                    "derivative of '{}': expected an order in 1..={max} but was {order}",
+                    v.name
+                );
+            }
+            *o = self
+                .sim
+                .model
+                .output_derivative(&self.sim.values, vr, order.unsigned_abs())?;
+        }
+        Ok(Res::Ok)
+    }
+
+    /// `fmi2GetDirectionalDerivative` (FMI 2.0.5 section 2.1.9):
+    /// `dvUnknown_i = sum_j (d unknown_i / d known_j) dvKnown_j`.
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> FmiResult {
+        if !M::INFO.capabilities.provides_directional_derivative {
+            return error!("not supported by this model (providesDirectionalDerivative is false)");
+        }
+        for &vr in unknowns.iter().chain(knowns) {
+            typed::<M>(vr, Access::Real)?;
+        }
+        if !unknowns.is_empty() {
+            self.refresh()?;
+        }
+        for (&u, out) in unknowns.iter().zip(dv_unknown) {
+            let mut sum = 0.0;
+            for (&k, &dk) in knowns.iter().zip(dv_known) {
+                sum += self.sim.model.partial_derivative(&self.sim.values, u, k)? * dk;
+            }
+            *out = sum;
+        }
+        Ok(Res::Ok)
+    }
+
+    // ---- stepping -------------------------------------------------------------------------
+
+    /// `fmi2DoStep` (FMI 2.0.5 section 4.2.2).
+    ///
+    /// The step must be finite, positive and large enough to advance time; it must start at
+    /// the current communication point (the start time first, then the end of the previous
+    /// step), compared with a relative tolerance; with a defined stop time it may not end
+    /// past it. The new time is `current_communication_point + h`.
+    pub fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
+        let tc = current_communication_point;
+        let time = self.sim.time;
+        if !(h.is_finite() && h > 0.0) {
+            return error!("expected a finite communicationStepSize > 0 but was {h}");
+        }
+        if !tc.is_finite() {
+            return error!("expected a finite currentCommunicationPoint but was {tc}");
+        }
+        if (tc - time).abs() > time_tolerance(tc, time, h) {
+            return error!("expected currentCommunicationPoint = {time} but was {tc}");
+        }
+        let end = tc + h;
+        if !(end.is_finite() && end > tc) {
+            return error!(
+                "communicationStepSize {h} does not advance time from {tc} (expected a step that changes the time)"
+            );
+        }
+        if let Some(stop) = self.sim.stop_time {
+            if end - stop > time_tolerance(end, stop, h) {
+                return error!("the step would end at {end}, past the stop time {stop}");
+            }
+        }
+        self.log(Category::All, || format!("fmi2DoStep(t = {tc}, h = {h})"));
+        let sim = &mut self.sim;
+        if sim.needs_validate {
+            sim.model.validate(&sim.values)?;
+            sim.needs_validate = false;
+        }
+        let step = Step {
+            time: tc,
+            step_size: h,
+            input_derivatives: &sim.input_derivatives,
+        };
+        let result = sim.model.do_step(&mut sim.values, &step);
+        // Input derivatives hold for one step only (section 4.2.2).
+        sim.input_derivatives.clear();
+        match result {
+            Ok(()) => {
+                sim.time = end;
+                sim.last_successful_time = end;
+                Ok(Res::Ok)
+            }
+            Err(ModelError::Discard {
+                message,
+                last_successful_time,
+            }) => {
+                sim.state = State::StepFailed;
+                sim.time = last_successful_time;
+                sim.last_successful_time = last_successful_time;
+                Err(Fail::Discard(message))
+            }
+            Err(e @ ModelError::Error(_)) => Err(e.into()),
+        }
+    }
+}

@@ -1,0 +1,224 @@
+//! Logging through the host's `fmi2CallbackLogger` (FMI 2.0.5 section 2.1.5).
+//!
+//! Policy:
+//! - Messages of status `fmi2Error` and `fmi2Fatal` are always sent to the logger (when the host
+//!   gave one), whatever `loggingOn` and `fmi2SetDebugLogging` say: they explain a failed call,
+//!   and a master that switched debug logging off still needs to know why.
+//! - Everything else (warnings, discards, events, call traces) is debug logging: sent only when
+//!   debug logging is on and its category enabled. `logAll` enables every category.
+//! - A message is only formatted when it will be sent (it is built by a closure).
+//! - The logger always receives the FMU's own copy of the instance name, the host's
+//!   `componentEnvironment`, a category of [`LOG_CATEGORIES`], and the format `"%s"` with the
+//!   message as its argument, so that a `%` in a message is never read as a conversion.
+//! - A null logger means no logging at all.
+
+use crate::c::{
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
+    fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+};
+use std::ffi::{CStr, CString};
+
+/// The log categories of every FMU of this layer, `(name, description)`, in the order of
+/// `modelDescription.xml`'s `LogCategories`.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
+    (
+        "logStatusError",
+        "Messages of calls that return fmi2Error (always reported)",
+    ),
+    (
+        "logStatusFatal",
+        "Messages of calls that return fmi2Fatal (always reported)",
+    ),
+    (
+        "logEvents",
+        "State-machine transitions: initialization, steps, termination, reset, FMU states",
+    ),
+    (
+        "logAll",
+        "Every FMI function call with its arguments; enabling it enables every category",
+    ),
+];
+
+/// A category of [`LOG_CATEGORIES`], by position.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    StatusWarning = 0,
+    StatusDiscard = 1,
+    StatusError = 2,
+    StatusFatal = 3,
+    Events = 4,
+    All = 5,
+}
+
+const CATEGORY_COUNT: usize = 6;
+
+impl Category {
+    const fn c_name(self) -> &'static CStr {
+        match self {
+            Self::StatusWarning => c"logStatusWarning",
+            Self::StatusDiscard => c"logStatusDiscard",
+            Self::StatusError => c"logStatusError",
+            Self::StatusFatal => c"logStatusFatal",
+            Self::Events => c"logEvents",
+            Self::All => c"logAll",
+        }
+    }
+}
+
+/// Which categories debug logging currently sends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LogSettings {
+    pub logging_on: bool,
+    enabled: [bool; CATEGORY_COUNT],
+}
+
+impl LogSettings {
+    /// `loggingOn` of `fmi2Instantiate`: every category, on or off.
+    #[must_use]
+    pub const fn new(logging_on: bool) -> Self {
+        Self {
+            logging_on,
+            enabled: [true; CATEGORY_COUNT],
+        }
+    }
+
+    /// `fmi2SetDebugLogging(loggingOn, categories)`: an empty list means every category.
+    /// Refuses (changing nothing) a name that is not in [`LOG_CATEGORIES`].
+    pub fn set(&mut self, logging_on: bool, categories: &[&[u8]]) -> Result<(), String> {
+        let mut enabled = [categories.is_empty(); CATEGORY_COUNT];
+        for name in categories {
+            match LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n.as_bytes() == *name)
+            {
+                Some(i) => enabled[i] = true,
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                    return Err(format!(
+                        "unknown log category '{}' (expected one of {})",
+                        String::from_utf8_lossy(name),
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        if enabled[Category::All as usize] {
+            enabled = [true; CATEGORY_COUNT];
+        }
+        *self = Self {
+            logging_on,
+            enabled,
+        };
+        Ok(())
+    }
+
+    #[must_use]
+    pub const fn sends(&self, category: Category) -> bool {
+        match category {
+            Category::StatusError | Category::StatusFatal => true,
+            _ => self.logging_on && self.enabled[category as usize],
+        }
+    }
+}
+
+/// The host's logger, with the instance's own name.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    pub settings: LogSettings,
+}
+
+// SAFETY: the environment pointer is the host's opaque value, only ever handed back to the
+// host's logger; FMI 2.0.5 section 2.1.4 lets a host call an instance from any thread (one at a
+// time), so the host's logger must accept being called from the thread that calls the FMU.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    #[must_use]
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Self {
+            callback,
+            environment,
+            instance_name,
+            settings: LogSettings::new(logging_on),
+        }
+    }
+
+    #[must_use]
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// Sends the message `message()` builds, if `category` is sent; `message` is not called
+    /// otherwise.
+    pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        if !self.settings.sends(category) {
+            return;
+        }
+        let status = match category {
+            Category::StatusWarning => fmi2Status_fmi2Warning,
+            Category::StatusDiscard => fmi2Status_fmi2Discard,
+            Category::StatusError => fmi2Status_fmi2Error,
+            Category::StatusFatal => fmi2Status_fmi2Fatal,
+            Category::Events | Category::All => fmi2Status_fmi2OK,
+        };
+        send(
+            callback,
+            self.environment,
+            &self.instance_name,
+            status,
+            category,
+            message(),
+        );
+    }
+}
+
+/// Calls the host's logger with format `"%s"` and `message` as its one argument.
+fn send(
+    callback: unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        *const std::os::raw::c_char,
+        fmi2Status,
+        *const std::os::raw::c_char,
+        *const std::os::raw::c_char,
+        ...
+    ),
+    environment: fmi2ComponentEnvironment,
+    instance_name: &CStr,
+    status: fmi2Status,
+    category: Category,
+    message: String,
+) {
+    // A NUL inside the message would cut it short in C; show it instead.
+    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    // SAFETY: every pointer is a valid NUL-terminated string that outlives the call, and the
+    // format "%s" consumes exactly the one `char *` argument passed.
+    unsafe {
+        callback(
+            environment,
+            instance_name.as_ptr(),
+            status,
+            category.c_name().as_ptr(),
+            c"%s".as_ptr(),
+            message.as_ptr(),
+        );
+    }
+}

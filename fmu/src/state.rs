@@ -1,0 +1,208 @@
+//! The FMI 2.0 co-simulation state machine (FMI 2.0.5 section 4.2.4, "State Machine of Calling
+//! Sequence from Master to Slave") as a table: each function has a bit mask of the states it may
+//! be called in, checked once, at the top of every exported function.
+
+use crate::var::{Causality, Initial, Variability, Variable};
+use serde::{Deserialize, Serialize};
+
+/// The states of a co-simulation slave. `StartAndEnd` has no instance, so it is not here.
+/// `StepInProgress` and `StepCanceled` are never entered: `fmi2DoStep` never returns
+/// `fmi2Pending` (the layer runs steps synchronously), but they stay in the table so that it
+/// reads like the standard's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    /// `slaveInitialized` in the standard's diagram: ready for the next step.
+    StepComplete,
+    StepInProgress,
+    /// After `fmi2DoStep` returned `fmi2Discard`.
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    /// After any function returned `fmi2Error`: only reset, free, restoring an FMU state and
+    /// getting values for diagnosis remain.
+    Error,
+    /// After any function returned `fmi2Fatal`: only `fmi2FreeInstance` remains.
+    Fatal,
+}
+
+impl State {
+    /// This state's bit in a [`Call`] mask.
+    #[must_use]
+    pub const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+
+    /// The state's name as the standard writes it.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Instantiated => "instantiated",
+            Self::InitializationMode => "initializationMode",
+            Self::StepComplete => "stepComplete",
+            Self::StepInProgress => "stepInProgress",
+            Self::StepFailed => "stepFailed",
+            Self::StepCanceled => "stepCanceled",
+            Self::Terminated => "terminated",
+            Self::Error => "error",
+            Self::Fatal => "fatal",
+        }
+    }
+
+    const ALL: [State; 9] = [
+        Self::Instantiated,
+        Self::InitializationMode,
+        Self::StepComplete,
+        Self::StepInProgress,
+        Self::StepFailed,
+        Self::StepCanceled,
+        Self::Terminated,
+        Self::Error,
+        Self::Fatal,
+    ];
+}
+
+const INSTANTIATED: u16 = State::Instantiated.bit();
+const INIT: u16 = State::InitializationMode.bit();
+const STEP_COMPLETE: u16 = State::StepComplete.bit();
+const STEP_IN_PROGRESS: u16 = State::StepInProgress.bit();
+const STEP_FAILED: u16 = State::StepFailed.bit();
+const STEP_CANCELED: u16 = State::StepCanceled.bit();
+const TERMINATED: u16 = State::Terminated.bit();
+const ERROR: u16 = State::Error.bit();
+const FATAL: u16 = State::Fatal.bit();
+
+/// One FMI function: its name (for messages) and the states it may be called in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Call {
+    pub name: &'static str,
+    pub allowed: u16,
+}
+
+impl Call {
+    const fn new(name: &'static str, allowed: u16) -> Self {
+        Self { name, allowed }
+    }
+
+    #[must_use]
+    pub const fn allows(&self, state: State) -> bool {
+        self.allowed & state.bit() != 0
+    }
+
+    /// The names of the states this call is allowed in, for messages.
+    #[must_use]
+    pub fn allowed_names(&self) -> String {
+        let names: Vec<&str> = State::ALL
+            .iter()
+            .filter(|s| self.allows(**s))
+            .map(|s| s.name())
+            .collect();
+        names.join(", ")
+    }
+}
+
+// The masks of FMI 2.0.5 section 4.2.4 (the table after the state diagram), in the order of
+// the table. `fatal` allows nothing but `fmi2FreeInstance` (section 2.1.3, fmi2Fatal).
+
+/// Everything after instantiation except the step in progress and fatal.
+const ANY_BUT_BUSY: u16 =
+    INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+const GETTABLE: u16 = INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+
+pub const SET_DEBUG_LOGGING: Call =
+    Call::new("fmi2SetDebugLogging", ANY_BUT_BUSY | STEP_IN_PROGRESS);
+pub const FREE_INSTANCE: Call = Call::new("fmi2FreeInstance", ANY_BUT_BUSY | FATAL);
+pub const SETUP_EXPERIMENT: Call = Call::new("fmi2SetupExperiment", INSTANTIATED);
+pub const ENTER_INITIALIZATION_MODE: Call = Call::new("fmi2EnterInitializationMode", INSTANTIATED);
+pub const EXIT_INITIALIZATION_MODE: Call = Call::new("fmi2ExitInitializationMode", INIT);
+/// Not after an error: section 4.2.4 allows `fmi2Terminate` in stepComplete and stepFailed only.
+pub const TERMINATE: Call = Call::new("fmi2Terminate", STEP_COMPLETE | STEP_FAILED);
+pub const RESET: Call = Call::new("fmi2Reset", ANY_BUT_BUSY);
+/// In stepFailed, terminated and error the values are for diagnosis (section 4.2.4, note 7).
+pub const GET_REAL: Call = Call::new("fmi2GetReal", GETTABLE);
+pub const GET_INTEGER: Call = Call::new("fmi2GetInteger", GETTABLE);
+pub const GET_BOOLEAN: Call = Call::new("fmi2GetBoolean", GETTABLE);
+pub const GET_STRING: Call = Call::new("fmi2GetString", GETTABLE);
+/// Which variables may be set in which of these states is [`settable_in`]'s business.
+pub const SET_REAL: Call = Call::new("fmi2SetReal", INSTANTIATED | INIT | STEP_COMPLETE);
+pub const SET_INTEGER: Call = Call::new("fmi2SetInteger", INSTANTIATED | INIT | STEP_COMPLETE);
+pub const SET_BOOLEAN: Call = Call::new("fmi2SetBoolean", INSTANTIATED | INIT | STEP_COMPLETE);
+pub const SET_STRING: Call = Call::new("fmi2SetString", INSTANTIATED | INIT | STEP_COMPLETE);
+pub const GET_FMU_STATE: Call = Call::new("fmi2GetFMUstate", ANY_BUT_BUSY);
+pub const SET_FMU_STATE: Call = Call::new("fmi2SetFMUstate", ANY_BUT_BUSY);
+pub const FREE_FMU_STATE: Call = Call::new("fmi2FreeFMUstate", ANY_BUT_BUSY);
+pub const SERIALIZED_FMU_STATE_SIZE: Call = Call::new("fmi2SerializedFMUstateSize", ANY_BUT_BUSY);
+pub const SERIALIZE_FMU_STATE: Call = Call::new("fmi2SerializeFMUstate", ANY_BUT_BUSY);
+pub const DESERIALIZE_FMU_STATE: Call = Call::new("fmi2DeSerializeFMUstate", ANY_BUT_BUSY);
+pub const GET_DIRECTIONAL_DERIVATIVE: Call = Call::new("fmi2GetDirectionalDerivative", GETTABLE);
+pub const SET_REAL_INPUT_DERIVATIVES: Call = Call::new(
+    "fmi2SetRealInputDerivatives",
+    INSTANTIATED | INIT | STEP_COMPLETE,
+);
+pub const GET_REAL_OUTPUT_DERIVATIVES: Call = Call::new(
+    "fmi2GetRealOutputDerivatives",
+    STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR,
+);
+pub const DO_STEP: Call = Call::new("fmi2DoStep", STEP_COMPLETE);
+pub const CANCEL_STEP: Call = Call::new("fmi2CancelStep", STEP_IN_PROGRESS);
+const STATUS: u16 = STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
+pub const GET_STATUS: Call = Call::new("fmi2GetStatus", STATUS);
+pub const GET_REAL_STATUS: Call = Call::new("fmi2GetRealStatus", STATUS);
+pub const GET_INTEGER_STATUS: Call = Call::new("fmi2GetIntegerStatus", STATUS);
+pub const GET_BOOLEAN_STATUS: Call = Call::new("fmi2GetBooleanStatus", STATUS);
+pub const GET_STRING_STATUS: Call = Call::new("fmi2GetStringStatus", STATUS);
+
+/// The `initial` a variable has when the declaration leaves it out (FMI 2.0.5 section 2.2.7,
+/// the table of defaults per causality and variability).
+#[must_use]
+pub const fn effective_initial(v: &Variable) -> Option<Initial> {
+    if let Some(i) = v.initial {
+        return Some(i);
+    }
+    match (v.causality, v.variability) {
+        (Causality::Input | Causality::Independent, _) => None,
+        (Causality::Parameter, _) | (_, Variability::Constant) => Some(Initial::Exact),
+        _ => Some(Initial::Calculated),
+    }
+}
+
+/// The states in which `fmi2Set*` may set `v`, or why it never may.
+///
+/// FMI 2.0.5 section 4.2.4, notes to the table ("settable in state"):
+/// - instantiated: variability ≠ constant with initial exact or approx, or causality input;
+/// - initializationMode: variability ≠ constant with initial exact, or causality input;
+/// - stepComplete: causality input, or causality parameter with variability tunable.
+///
+/// Stricter than the standard in one point, on purpose: outputs are never settable, even with
+/// `initial` exact or approx, because this layer's models compute every output themselves
+/// and a guess set by the master would be silently overwritten.
+pub fn settable_in(v: &Variable) -> Result<u16, String> {
+    match v.causality {
+        Causality::Output => return Err("causality output".into()),
+        Causality::CalculatedParameter => return Err("causality calculatedParameter".into()),
+        Causality::Independent => return Err("causality independent".into()),
+        Causality::Parameter | Causality::Input | Causality::Local => {}
+    }
+    if v.variability == Variability::Constant {
+        return Err("variability constant".into());
+    }
+    if v.causality == Causality::Input {
+        return Ok(INSTANTIATED | INIT | STEP_COMPLETE);
+    }
+    let mut mask = match effective_initial(v) {
+        Some(Initial::Exact) => INSTANTIATED | INIT,
+        Some(Initial::Approx) => INSTANTIATED,
+        Some(Initial::Calculated) | None => return Err("initial calculated".into()),
+    };
+    if v.causality == Causality::Parameter && v.variability == Variability::Tunable {
+        mask |= STEP_COMPLETE;
+    }
+    Ok(mask)
+}
+
+/// Names the states of `mask`, for messages.
+#[must_use]
+pub fn state_names(mask: u16) -> String {
+    Call::new("", mask).allowed_names()
+}
