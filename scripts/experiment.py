@@ -83,7 +83,12 @@ def _slaves() -> tuple[Slave, Slave]:
     global _SLAVES
     if _SLAVES is None:
         assert _PATHS is not None
-        _SLAVES = (Slave(_PATHS[0], "plant"), Slave(_PATHS[1], "controller"))
+        if _PATHS[0] == "python":  # --reference-models: the pure-Python models of MODEL.md
+            import reference_model as rm
+
+            _SLAVES = (rm.PyPlant(substeps=4), rm.PyController())
+        else:
+            _SLAVES = (Slave(_PATHS[0], "plant"), Slave(_PATHS[1], "controller"))
     return _SLAVES
 
 
@@ -379,7 +384,8 @@ def growth(rows: list[dict[str, Any]], key: str = "settle_1e-3") -> dict[str, An
 
 def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: dict[str, Any], h_main: float,
                  runtime: float, path: Path):
-    P = {k: v["metrics"] for k, v in paper.items()}
+    P = {t["key"]: paper[t["key"]]["metrics"] for t in paper_tasks(tuple(sorted(
+        {v["meta"]["step"] for v in paper.values()}, reverse=True)))}
     L = []
     w = L.append
     w("# Results: the paper's experiment reproduced from the two FMUs\n")
@@ -390,7 +396,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("Settling time = the time after which |e1| and |e2| stay below the tolerance until t = 10 s "
       "(max over both pendulums). Reaching time = first time |S_i| < 1e-3 (max over i). "
       "T_reach = the bound of MODEL.md from V0 = (S1(0)^2+S2(0)^2)/2.\n")
-    w("| law | betas | h [s] | settle 1e-2 [s] | settle 1e-3 [s] | settle 1e-6 [s] | first |S|<1e-3 [s] | T_reach bound [s] | peak abs U1 [N m] | peak abs U2 [N m] | max abs e over last 2 s [rad] |")
+    w("| law | betas | h [s] | settle 1e-2 [s] | settle 1e-3 [s] | settle 1e-6 [s] | first abs S<1e-3 [s] | T_reach bound [s] | peak abs U1 [N m] | peak abs U2 [N m] | max abs e over last 2 s [rad] |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     for k, m in P.items():
         law, beta, hs = k.split("/")
@@ -489,6 +495,15 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         for r in failed:
             w(f"- {r['variant']}, {r['init']} (initial error {r['initial_error']:.3g}): {r['message'][:300]}")
         w("")
+    man = summary.get("FTSMC+start on manifold", {}).get("all", {})
+    fx = summary.get("FTSMC+fixed-time reaching", {})
+    if man.get("slope_s_per_decade") is not None:
+        w(f"Reaching against settling: with the start on the manifold there is no reaching phase at all "
+          f"(S(0) = 0), yet its settling time still changes by {man['slope_s_per_decade']:+.3f} s per decade "
+          f"of initial error; the fixed-time reaching extension caps the reaching time (at most "
+          f"{_fmt(fx.get('max_reach'))} s, V0-free bound {_fmt(fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2))} s) "
+          f"but its settling time changes by {_fmt(fx.get('all', {}).get('slope_s_per_decade'))} s per decade. "
+          "Whatever part of the growth remains comes from the sliding phase (eq. 8), not from reaching.\n")
     # verdicts
     thr = 0.05
     w(f"**Verdicts** (a variant's settling time is called growing when its slope over all initial "
@@ -524,6 +539,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
 # ------------------------------------------------------------------------------------------
 
 def main(argv=None) -> int:
+    global RESULTS
     ap = argparse.ArgumentParser(prog="scripts/experiment", description=__doc__.split("\n")[0])
     ap.add_argument("--plant", default=str(cosim.DEFAULT_PLANT))
     ap.add_argument("--controller", default=str(cosim.DEFAULT_CONTROLLER))
@@ -532,7 +548,14 @@ def main(argv=None) -> int:
                     help="communication steps of the paper scenario (default 1e-3 1e-4)")
     ap.add_argument("--no-study", action="store_true", help="skip the fixed-time study")
     ap.add_argument("--no-docs", action="store_true", help="do not copy the PNGs into docs/")
+    ap.add_argument("--reference-models", action="store_true",
+                    help="run the pure-Python models of scripts/reference_model.py instead of the FMUs "
+                         "(a check of the master and of the pipeline; slow)")
+    ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
     args = ap.parse_args(argv)
+    if args.reference_models:
+        args.plant = args.controller = "python"
+    RESULTS = Path(args.results)
 
     t_start = time.perf_counter()
     RESULTS.mkdir(parents=True, exist_ok=True)
