@@ -1,0 +1,157 @@
+//! The exported functions have exactly the C types `fmi-sys` generates from the standard's
+//! headers: each generic function coerces to `fmi-sys`'s `fmi2…TYPE` (which only compiles if
+//! every argument and result type is identical), and `fmi2CallbackFunctions` has its layout.
+mod common;
+
+use common::Osc;
+use fmi_sys::fmi2 as sys;
+use fmu::ffi;
+use std::mem::{align_of, offset_of, size_of};
+
+#[test]
+fn generic_functions_have_the_standard_signatures() {
+    let _: sys::fmi2GetTypesPlatformTYPE = Some(ffi::fmi2GetTypesPlatform);
+    let _: sys::fmi2GetVersionTYPE = Some(ffi::fmi2GetVersion);
+    let _: sys::fmi2SetDebugLoggingTYPE = Some(ffi::fmi2SetDebugLogging::<Osc>);
+    let _: sys::fmi2FreeInstanceTYPE = Some(ffi::fmi2FreeInstance::<Osc>);
+    let _: sys::fmi2SetupExperimentTYPE = Some(ffi::fmi2SetupExperiment::<Osc>);
+    let _: sys::fmi2EnterInitializationModeTYPE = Some(ffi::fmi2EnterInitializationMode::<Osc>);
+    let _: sys::fmi2ExitInitializationModeTYPE = Some(ffi::fmi2ExitInitializationMode::<Osc>);
+    let _: sys::fmi2TerminateTYPE = Some(ffi::fmi2Terminate::<Osc>);
+    let _: sys::fmi2ResetTYPE = Some(ffi::fmi2Reset::<Osc>);
+    let _: sys::fmi2GetRealTYPE = Some(ffi::fmi2GetReal::<Osc>);
+    let _: sys::fmi2GetIntegerTYPE = Some(ffi::fmi2GetInteger::<Osc>);
+    let _: sys::fmi2GetBooleanTYPE = Some(ffi::fmi2GetBoolean::<Osc>);
+    let _: sys::fmi2GetStringTYPE = Some(ffi::fmi2GetString::<Osc>);
+    let _: sys::fmi2SetRealTYPE = Some(ffi::fmi2SetReal::<Osc>);
+    let _: sys::fmi2SetIntegerTYPE = Some(ffi::fmi2SetInteger::<Osc>);
+    let _: sys::fmi2SetBooleanTYPE = Some(ffi::fmi2SetBoolean::<Osc>);
+    let _: sys::fmi2SetStringTYPE = Some(ffi::fmi2SetString::<Osc>);
+    let _: sys::fmi2GetFMUstateTYPE = Some(ffi::fmi2GetFMUstate::<Osc>);
+    let _: sys::fmi2SetFMUstateTYPE = Some(ffi::fmi2SetFMUstate::<Osc>);
+    let _: sys::fmi2FreeFMUstateTYPE = Some(ffi::fmi2FreeFMUstate::<Osc>);
+    let _: sys::fmi2SerializedFMUstateSizeTYPE = Some(ffi::fmi2SerializedFMUstateSize::<Osc>);
+    let _: sys::fmi2SerializeFMUstateTYPE = Some(ffi::fmi2SerializeFMUstate::<Osc>);
+    let _: sys::fmi2DeSerializeFMUstateTYPE = Some(ffi::fmi2DeSerializeFMUstate::<Osc>);
+    let _: sys::fmi2GetDirectionalDerivativeTYPE = Some(ffi::fmi2GetDirectionalDerivative::<Osc>);
+    let _: sys::fmi2SetRealInputDerivativesTYPE = Some(ffi::fmi2SetRealInputDerivatives::<Osc>);
+    let _: sys::fmi2GetRealOutputDerivativesTYPE = Some(ffi::fmi2GetRealOutputDerivatives::<Osc>);
+    let _: sys::fmi2DoStepTYPE = Some(ffi::fmi2DoStep::<Osc>);
+    let _: sys::fmi2CancelStepTYPE = Some(ffi::fmi2CancelStep::<Osc>);
+    let _: sys::fmi2GetStatusTYPE = Some(ffi::fmi2GetStatus::<Osc>);
+    let _: sys::fmi2GetRealStatusTYPE = Some(ffi::fmi2GetRealStatus::<Osc>);
+    let _: sys::fmi2GetIntegerStatusTYPE = Some(ffi::fmi2GetIntegerStatus::<Osc>);
+    let _: sys::fmi2GetBooleanStatusTYPE = Some(ffi::fmi2GetBooleanStatus::<Osc>);
+    let _: sys::fmi2GetStringStatusTYPE = Some(ffi::fmi2GetStringStatus::<Osc>);
+}
+
+/// `fmi2Instantiate` takes the layer's own `fmi2CallbackFunctions`: same fields, same types,
+/// same layout as `fmi-sys`'s, so the two are the same C type.
+#[test]
+fn instantiate_matches_the_standard_signature() {
+    type Ours = fmu::c::fmi2CallbackFunctions;
+    type Theirs = sys::fmi2CallbackFunctions;
+    assert_eq!(size_of::<Ours>(), size_of::<Theirs>());
+    assert_eq!(align_of::<Ours>(), align_of::<Theirs>());
+    assert_eq!(offset_of!(Ours, logger), offset_of!(Theirs, logger));
+    assert_eq!(
+        offset_of!(Ours, allocateMemory),
+        offset_of!(Theirs, allocateMemory)
+    );
+    assert_eq!(offset_of!(Ours, freeMemory), offset_of!(Theirs, freeMemory));
+    assert_eq!(
+        offset_of!(Ours, stepFinished),
+        offset_of!(Theirs, stepFinished)
+    );
+    assert_eq!(
+        offset_of!(Ours, componentEnvironment),
+        offset_of!(Theirs, componentEnvironment)
+    );
+    // The field types are identical: each assignment compiles only if they are.
+    let theirs = Theirs {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let ours = Ours {
+        logger: theirs.logger,
+        allocateMemory: theirs.allocateMemory,
+        freeMemory: theirs.freeMemory,
+        stepFinished: theirs.stepFinished,
+        componentEnvironment: theirs.componentEnvironment,
+    };
+    // Everything but the callbacks argument is the standard's type.
+    let _: unsafe extern "C" fn(
+        sys::fmi2String,
+        sys::fmi2Type,
+        sys::fmi2String,
+        sys::fmi2String,
+        *const Ours,
+        sys::fmi2Boolean,
+        sys::fmi2Boolean,
+    ) -> sys::fmi2Component = ffi::fmi2Instantiate::<Osc>;
+    let _ = ours;
+}
+
+#[test]
+fn constants_match_the_standard() {
+    use fmu::c;
+    assert_eq!(c::fmi2Status_fmi2OK, sys::fmi2Status_fmi2OK);
+    assert_eq!(c::fmi2Status_fmi2Warning, sys::fmi2Status_fmi2Warning);
+    assert_eq!(c::fmi2Status_fmi2Discard, sys::fmi2Status_fmi2Discard);
+    assert_eq!(c::fmi2Status_fmi2Error, sys::fmi2Status_fmi2Error);
+    assert_eq!(c::fmi2Status_fmi2Fatal, sys::fmi2Status_fmi2Fatal);
+    assert_eq!(c::fmi2Status_fmi2Pending, sys::fmi2Status_fmi2Pending);
+    assert_eq!(c::fmi2Type_fmi2CoSimulation, sys::fmi2Type_fmi2CoSimulation);
+    assert_eq!(
+        c::fmi2Type_fmi2ModelExchange,
+        sys::fmi2Type_fmi2ModelExchange
+    );
+    assert_eq!(
+        c::fmi2StatusKind_fmi2DoStepStatus,
+        sys::fmi2StatusKind_fmi2DoStepStatus
+    );
+    assert_eq!(
+        c::fmi2StatusKind_fmi2PendingStatus,
+        sys::fmi2StatusKind_fmi2PendingStatus
+    );
+    assert_eq!(
+        c::fmi2StatusKind_fmi2LastSuccessfulTime,
+        sys::fmi2StatusKind_fmi2LastSuccessfulTime
+    );
+    assert_eq!(
+        c::fmi2StatusKind_fmi2Terminated,
+        sys::fmi2StatusKind_fmi2Terminated
+    );
+    assert_eq!(c::fmi2True as u32, sys::fmi2True);
+    assert_eq!(c::fmi2False as u32, sys::fmi2False);
+    let version = unsafe { std::ffi::CStr::from_ptr(ffi::fmi2GetVersion()) };
+    assert_eq!(version.to_bytes_with_nul(), sys::fmi2Version);
+    let platform = unsafe { std::ffi::CStr::from_ptr(ffi::fmi2GetTypesPlatform()) };
+    assert_eq!(platform.to_bytes_with_nul(), sys::fmi2TypesPlatform);
+}
+
+#[test]
+fn instance_is_send() {
+    fn send<T: Send>() {}
+    send::<fmu::instance::Instance<Osc>>();
+}
+
+#[test]
+fn log_categories_are_the_declared_ones() {
+    let names: Vec<&str> = fmu::LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names,
+        [
+            "logStatusWarning",
+            "logStatusDiscard",
+            "logStatusError",
+            "logStatusFatal",
+            "logEvents",
+            "logAll"
+        ]
+    );
+    assert!(fmu::LOG_CATEGORIES.iter().all(|(_, d)| !d.is_empty()));
+}

@@ -1,0 +1,517 @@
+//! Every FMI function in every state of the co-simulation state machine (FMI 2.0.5 section
+//! 4.2.4): allowed calls pass the state check, refused ones return `fmi2Error` (`fmi2Fatal` in
+//! the fatal state), log "<function>: not allowed in state <state>" and move to the error
+//! state. The expected table is written out here from the standard, independently of the
+//! layer's own table.
+mod common;
+
+use common::*;
+use fmu::c::*;
+use fmu::ffi;
+use fmu::state::State;
+use std::ptr::{null, null_mut};
+
+type Call = fn(&Fmu<Osc>, fmi2FMUstate, &[u8]) -> fmi2Status;
+
+const INSTANTIATED: &str = "instantiated";
+const INIT: &str = "initializationMode";
+const STEP_COMPLETE: &str = "stepComplete";
+const STEP_FAILED: &str = "stepFailed";
+const TERMINATED: &str = "terminated";
+const ERROR_STATE: &str = "error";
+
+/// The states reachable by this FMU (stepInProgress and stepCanceled never are: no call
+/// returns fmi2Pending) and how to reach them.
+fn reach(state: &str) -> Fmu<Osc> {
+    let f = Fmu::<Osc>::new(state);
+    match state {
+        INSTANTIATED => {}
+        INIT => {
+            assert_eq!(f.setup(0.0, None), OK);
+            assert_eq!(f.enter(), OK);
+        }
+        STEP_COMPLETE => f.init(),
+        STEP_FAILED => {
+            f.init();
+            assert_eq!(f.set_real(common::vr::limit, 0.0), OK);
+            assert_eq!(f.step(0.0, 0.1), DISCARD);
+        }
+        TERMINATED => {
+            f.init();
+            assert_eq!(f.terminate(), OK);
+        }
+        ERROR_STATE => {
+            f.init();
+            assert_eq!(f.step(5.0, 0.1), ERROR);
+        }
+        _ => panic!("unknown state {state}"),
+    }
+    assert_eq!(f.state().name(), state);
+    f.clear_log();
+    f
+}
+
+/// `(function, call with benign arguments, states where the standard allows it)`.
+fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
+    const ALL_BUT_FATAL: &[&str] = &[
+        INSTANTIATED,
+        INIT,
+        STEP_COMPLETE,
+        STEP_FAILED,
+        TERMINATED,
+        ERROR_STATE,
+    ];
+    const GETTABLE: &[&str] = &[INIT, STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE];
+    const SETTABLE: &[&str] = &[INSTANTIATED, INIT, STEP_COMPLETE];
+    const STATUS: &[&str] = &[STEP_COMPLETE, STEP_FAILED, TERMINATED];
+    vec![
+        (
+            "fmi2SetDebugLogging",
+            |f, _, _| unsafe { ffi::fmi2SetDebugLogging::<Osc>(f.c, fmi2True, 0, null()) },
+            ALL_BUT_FATAL,
+        ),
+        (
+            "fmi2SetupExperiment",
+            |f, _, _| f.setup(0.0, Some(10.0)),
+            &[INSTANTIATED],
+        ),
+        (
+            "fmi2EnterInitializationMode",
+            |f, _, _| f.enter(),
+            &[INSTANTIATED],
+        ),
+        ("fmi2ExitInitializationMode", |f, _, _| f.exit(), &[INIT]),
+        (
+            "fmi2Terminate",
+            |f, _, _| f.terminate(),
+            &[STEP_COMPLETE, STEP_FAILED],
+        ),
+        ("fmi2Reset", |f, _, _| f.reset(), ALL_BUT_FATAL),
+        (
+            "fmi2GetReal",
+            |f, _, _| unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+            GETTABLE,
+        ),
+        (
+            "fmi2GetInteger",
+            |f, _, _| unsafe { ffi::fmi2GetInteger::<Osc>(f.c, null(), 0, null_mut()) },
+            GETTABLE,
+        ),
+        (
+            "fmi2GetBoolean",
+            |f, _, _| unsafe { ffi::fmi2GetBoolean::<Osc>(f.c, null(), 0, null_mut()) },
+            GETTABLE,
+        ),
+        (
+            "fmi2GetString",
+            |f, _, _| unsafe { ffi::fmi2GetString::<Osc>(f.c, null(), 0, null_mut()) },
+            GETTABLE,
+        ),
+        (
+            "fmi2SetReal",
+            |f, _, _| unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+            SETTABLE,
+        ),
+        (
+            "fmi2SetInteger",
+            |f, _, _| unsafe { ffi::fmi2SetInteger::<Osc>(f.c, null(), 0, null()) },
+            SETTABLE,
+        ),
+        (
+            "fmi2SetBoolean",
+            |f, _, _| unsafe { ffi::fmi2SetBoolean::<Osc>(f.c, null(), 0, null()) },
+            SETTABLE,
+        ),
+        (
+            "fmi2SetString",
+            |f, _, _| unsafe { ffi::fmi2SetString::<Osc>(f.c, null(), 0, null()) },
+            SETTABLE,
+        ),
+        (
+            "fmi2GetFMUstate",
+            |f, _, _| {
+                let mut s = null_mut();
+                let status = unsafe { ffi::fmi2GetFMUstate::<Osc>(f.c, &mut s) };
+                if !s.is_null() {
+                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                }
+                status
+            },
+            ALL_BUT_FATAL,
+        ),
+        ("fmi2SetFMUstate", |f, s, _| f.set_state(s), ALL_BUT_FATAL),
+        (
+            "fmi2FreeFMUstate",
+            |f, _, _| {
+                let mut s = null_mut();
+                unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) }
+            },
+            ALL_BUT_FATAL,
+        ),
+        (
+            "fmi2SerializedFMUstateSize",
+            |f, s, _| {
+                let mut size = 0;
+                unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, s, &mut size) }
+            },
+            ALL_BUT_FATAL,
+        ),
+        (
+            "fmi2SerializeFMUstate",
+            |f, s, blob| {
+                let mut buffer = vec![0u8; blob.len()];
+                unsafe {
+                    ffi::fmi2SerializeFMUstate::<Osc>(
+                        f.c,
+                        s,
+                        buffer.as_mut_ptr().cast(),
+                        buffer.len(),
+                    )
+                }
+            },
+            ALL_BUT_FATAL,
+        ),
+        (
+            "fmi2DeSerializeFMUstate",
+            |f, _, blob| {
+                let (status, mut s) = f.deserialize(blob);
+                if !s.is_null() {
+                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                }
+                status
+            },
+            ALL_BUT_FATAL,
+        ),
+        (
+            "fmi2GetDirectionalDerivative",
+            |f, _, _| unsafe {
+                ffi::fmi2GetDirectionalDerivative::<Osc>(
+                    f.c,
+                    null(),
+                    0,
+                    null(),
+                    0,
+                    null(),
+                    null_mut(),
+                )
+            },
+            GETTABLE,
+        ),
+        (
+            "fmi2SetRealInputDerivatives",
+            |f, _, _| unsafe {
+                ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, null(), 0, null(), null())
+            },
+            SETTABLE,
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            |f, _, _| unsafe {
+                ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, null(), 0, null(), null_mut())
+            },
+            &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE],
+        ),
+        ("fmi2DoStep", |f, _, _| f.step(0.0, 0.1), &[STEP_COMPLETE]),
+        (
+            "fmi2CancelStep",
+            |f, _, _| unsafe { ffi::fmi2CancelStep::<Osc>(f.c) },
+            &[],
+        ),
+        (
+            "fmi2GetStatus",
+            |f, _, _| {
+                let mut v = OK;
+                unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut v) }
+            },
+            STATUS,
+        ),
+        (
+            "fmi2GetRealStatus",
+            |f, _, _| {
+                let mut v = 0.0;
+                unsafe {
+                    ffi::fmi2GetRealStatus::<Osc>(
+                        f.c,
+                        fmi2StatusKind_fmi2LastSuccessfulTime,
+                        &mut v,
+                    )
+                }
+            },
+            STATUS,
+        ),
+        (
+            "fmi2GetIntegerStatus",
+            |f, _, _| {
+                let mut v = 0;
+                unsafe {
+                    ffi::fmi2GetIntegerStatus::<Osc>(
+                        f.c,
+                        fmi2StatusKind_fmi2LastSuccessfulTime,
+                        &mut v,
+                    )
+                }
+            },
+            STATUS,
+        ),
+        (
+            "fmi2GetBooleanStatus",
+            |f, _, _| {
+                let mut v = 0;
+                unsafe {
+                    ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
+                }
+            },
+            STATUS,
+        ),
+        (
+            "fmi2GetStringStatus",
+            |f, _, _| {
+                let mut v = null();
+                unsafe {
+                    ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut v)
+                }
+            },
+            STATUS,
+        ),
+    ]
+}
+
+/// A valid FMU state (and its serialized form) from another instance of the same model.
+fn donor() -> (Fmu<Osc>, fmi2FMUstate, Vec<u8>) {
+    let d = Fmu::<Osc>::new("donor");
+    d.init();
+    let s = d.get_state();
+    let blob = d.serialize(s);
+    (d, s, blob)
+}
+
+#[test]
+fn every_function_in_every_state() {
+    let (_d, donor_state, blob) = donor();
+    let states = [
+        INSTANTIATED,
+        INIT,
+        STEP_COMPLETE,
+        STEP_FAILED,
+        TERMINATED,
+        ERROR_STATE,
+    ];
+    let mut checked = 0;
+    let functions = table().len();
+    for (name, call, allowed) in table() {
+        for state in states {
+            let f = reach(state);
+            let status = call(&f, donor_state, &blob);
+            let refusal = format!("{name}: not allowed in state {state}");
+            let refused = has(&f.messages(), &refusal);
+            if allowed.contains(&state) {
+                assert!(!refused, "{name} refused in {state}: {:?}", f.messages());
+                assert_ne!(status, ERROR, "{name} in {state}: {:?}", f.messages());
+                assert_ne!(status, FATAL, "{name} in {state}: {:?}", f.messages());
+            } else {
+                assert_eq!(status, ERROR, "{name} in {state} should be refused");
+                assert!(
+                    refused,
+                    "{name} in {state}: expected {refusal:?} in {:?}",
+                    f.messages()
+                );
+                assert_eq!(f.state(), State::Error, "{name} in {state}");
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, functions * states.len());
+    // Every FMI 2.0 co-simulation function but the instance-less three and fmi2FreeInstance.
+    assert_eq!(functions, 34 - 4);
+}
+
+/// In the fatal state nothing but fmi2FreeInstance is allowed (FMI 2.0.5 section 2.1.3).
+#[test]
+fn fatal_allows_only_free() {
+    let (_d, donor_state, blob) = donor();
+    for (name, call, _) in table() {
+        let f = Fmu::<Osc>::new("fatal");
+        f.init();
+        PANIC_IN_NEW.with(|p| p.set(true));
+        let status = f.reset();
+        PANIC_IN_NEW.with(|p| p.set(false));
+        assert_eq!(status, FATAL);
+        assert_eq!(f.state(), State::Fatal);
+        assert!(has(
+            &f.messages(),
+            "fmi2Reset: internal error (panic: Osc::new asked to panic)"
+        ));
+        assert_eq!(call(&f, donor_state, &blob), FATAL, "{name} in fatal");
+        assert!(
+            has(
+                &f.messages(),
+                &format!("{name}: not allowed in state fatal")
+            ),
+            "{name}"
+        );
+        assert_eq!(f.state(), State::Fatal);
+        // Dropping `f` frees it: allowed in fatal.
+    }
+}
+
+#[test]
+fn free_instance_in_every_state() {
+    for state in [
+        INSTANTIATED,
+        INIT,
+        STEP_COMPLETE,
+        STEP_FAILED,
+        TERMINATED,
+        ERROR_STATE,
+    ] {
+        let f = reach(state);
+        drop(f);
+    }
+    unsafe { ffi::fmi2FreeInstance::<Osc>(null_mut()) };
+}
+
+/// The normal life cycle, with the state after each transition.
+#[test]
+fn life_cycle() {
+    let f = Fmu::<Osc>::new("life");
+    assert_eq!(f.state(), State::Instantiated);
+    assert_eq!(f.setup(0.0, Some(1.0)), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.state(), State::InitializationMode);
+    assert_eq!(f.exit(), OK);
+    assert_eq!(f.state(), State::StepComplete);
+    let mut t = 0.0;
+    for _ in 0..10 {
+        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        t += 0.1;
+    }
+    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.state(), State::Terminated);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.state(), State::Instantiated);
+    f.init();
+}
+
+/// A failed step: stepFailed, where the master may still terminate (several masters do).
+#[test]
+fn discard_then_terminate() {
+    let f = reach(STEP_FAILED);
+    let mut t = f64::NAN;
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+        },
+        OK
+    );
+    assert_eq!(t, 0.0);
+    let mut terminated = -1;
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut terminated)
+        },
+        OK
+    );
+    assert_eq!(terminated, fmi2False);
+    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.state(), State::Terminated);
+}
+
+/// After an error, fmi2Terminate is refused; reset and restoring an FMU state recover.
+#[test]
+fn error_recovery() {
+    let f = Fmu::<Osc>::new("recover");
+    f.init();
+    let saved = f.get_state();
+    assert_eq!(f.step(1.0, 0.1), ERROR);
+    assert_eq!(f.state(), State::Error);
+    assert_eq!(f.terminate(), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2Terminate: not allowed in state error"
+    ));
+    assert_eq!(f.set_state(saved), OK);
+    assert_eq!(f.state(), State::StepComplete);
+    assert_eq!(f.step(0.0, 0.1), OK);
+    assert_eq!(f.step(5.0, 0.1), ERROR);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.state(), State::Instantiated);
+    f.free_state(saved);
+}
+
+/// Status queries answer as the standard says for an FMU that never returns fmi2Pending.
+#[test]
+fn status_queries() {
+    let f = reach(STEP_COMPLETE);
+    let mut s = OK;
+    assert_eq!(
+        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s) },
+        DISCARD
+    );
+    assert_eq!(
+        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s) },
+        DISCARD
+    );
+    let mut text = null();
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut text)
+        },
+        DISCARD
+    );
+    let mut i = 0;
+    assert_eq!(
+        unsafe { ffi::fmi2GetIntegerStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i) },
+        DISCARD
+    );
+    let mut r = 0.0;
+    assert_eq!(
+        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut r) },
+        DISCARD
+    );
+    // A discard of a status query changes no state.
+    assert_eq!(f.state(), State::StepComplete);
+    assert_eq!(f.step(0.0, 0.25), OK);
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r)
+        },
+        OK
+    );
+    assert_eq!(r, 0.25);
+    // Unknown kind, null value: errors.
+    assert_eq!(
+        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, 99, &mut r) },
+        ERROR
+    );
+    assert!(has(
+        &f.messages(),
+        "fmi2GetRealStatus: unknown fmi2StatusKind 99"
+    ));
+    let g = reach(STEP_COMPLETE);
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealStatus::<Osc>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut())
+        },
+        ERROR
+    );
+    assert!(has(&g.messages(), "fmi2GetRealStatus: value is NULL"));
+}
+
+#[test]
+fn null_instance_is_refused() {
+    let c = null_mut();
+    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    assert_eq!(unsafe { ffi::fmi2Reset::<Osc>(c) }, ERROR);
+    assert_eq!(
+        unsafe { ffi::fmi2GetReal::<Osc>(c, null(), 0, null_mut()) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { ffi::fmi2SetDebugLogging::<Osc>(c, 1, 0, null()) },
+        ERROR
+    );
+    // A pointer to something that is not an instance is refused by its tag.
+    let mut not_an_instance = [0u64; 64];
+    let c = not_an_instance.as_mut_ptr().cast();
+    assert_eq!(unsafe { ffi::fmi2Terminate::<Osc>(c) }, ERROR);
+}
