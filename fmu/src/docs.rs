@@ -42,6 +42,11 @@ fn h(s: &str) -> String {
     out
 }
 
+/// `s` as an HTML `id`: HTML5 ids cannot contain whitespace.
+fn html_id(s: &str) -> String {
+    h(&s.replace(char::is_whitespace, "_"))
+}
+
 /// `s` as one Markdown table cell: pipes escaped, line breaks as spaces.
 fn md(s: &str) -> String {
     s.replace('\\', "\\\\")
@@ -193,7 +198,7 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
             "<tr id=\"{}\"><td class=\"num\">{i}</td><td><code>{}</code></td><td>{}</td><td>{}</td>\
              <td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td>\
              <td class=\"num\">{}</td><td>{}</td></tr>",
-            h(v.name),
+            html_id(v.name),
             h(v.name),
             xml::causality_name(v.causality),
             xml::variability_name(v.variability),
@@ -211,7 +216,7 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
     if !info.types.is_empty() {
         o.push_str("<h2>Enumeration types</h2>\n");
         for t in info.types {
-            let _ = writeln!(o, "<h3 id=\"type-{}\">{}</h3>", h(t.name), h(t.name));
+            let _ = writeln!(o, "<h3 id=\"type-{}\">{}</h3>", html_id(t.name), h(t.name));
             if !t.description.is_empty() {
                 let _ = writeln!(o, "<p>{}</p>", h(t.description));
             }

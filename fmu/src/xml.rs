@@ -6,6 +6,11 @@
 //! units this layer knows) is a [`DeclarationError`] that names the variable. This runs when the
 //! model description is written or packaged, and in tests, never silently.
 //!
+//! Dependencies come from the declaration: a variable's `output_dependencies` are its entry in
+//! `Outputs` (and, for a state derivative, in `Derivatives`); its `initial_dependencies` its
+//! entry in `InitialUnknowns`. Which variables are listed is not declared but follows from the
+//! standard's rules; giving dependencies to a variable that is not listed is an error.
+//!
 //! The output is byte-deterministic (no date, no random GUID), so the committed
 //! `modelDescription/*.xml` can be compared with what the declaration generates.
 

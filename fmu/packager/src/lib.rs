@@ -1,0 +1,311 @@
+//! Writes the project's `modelDescription/*.xml`, and packages each model's release library
+//! with its model description and documentation into a deterministic `dist/<id>.fmu`.
+//!
+//! Deterministic means byte-identical on every run from the same sources: fixed entry order,
+//! timestamps (1980-01-01, the earliest a ZIP can carry), permissions and compression level.
+
+use fmu::xml::DeclarationError;
+use fmu::Model;
+use std::io::{Cursor, Write};
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// One model of the project, as the packager needs it.
+#[derive(Clone, Copy)]
+pub struct Fmu {
+    /// `modelIdentifier`: the name of the `.fmu`, the `.so` in it and the committed XML.
+    pub id: &'static str,
+    /// The crate's folder in the workspace (holds its optional `README.md`).
+    pub crate_dir: &'static str,
+    /// The `[lib] name` of the crate: cargo writes `lib<lib>.so`.
+    pub lib: &'static str,
+    pub model_description: fn() -> Result<String, DeclarationError>,
+    pub html: fn() -> String,
+    pub markdown: fn() -> String,
+}
+
+impl Fmu {
+    fn of<M: Model>(crate_dir: &'static str, lib: &'static str) -> Self {
+        Self {
+            id: M::INFO.model_identifier,
+            crate_dir,
+            lib,
+            model_description: fmu::xml::try_model_description::<M>,
+            html: fmu::docs::html::<M>,
+            markdown: fmu::docs::markdown_table::<M>,
+        }
+    }
+
+    /// `modelDescription/<id>.xml` under `root`.
+    #[must_use]
+    pub fn committed_xml(&self, root: &Path) -> PathBuf {
+        root.join("modelDescription")
+            .join(format!("{}.xml", self.id))
+    }
+
+    /// The release library cargo builds for this model under `target_dir`.
+    #[must_use]
+    pub fn library(&self, target_dir: &Path) -> PathBuf {
+        target_dir
+            .join("release")
+            .join(format!("lib{}.so", self.lib))
+    }
+}
+
+/// Every model of the project, in a fixed order.
+#[must_use]
+pub fn models() -> [Fmu; 2] {
+    [
+        Fmu::of::<tcipc_plant::Plant>("plant", "tcipc_plant"),
+        Fmu::of::<ftsmc_controller::Controller>("controller", "ftsmc_controller"),
+    ]
+}
+
+/// The workspace root (the packager lives in `fmu/packager`).
+#[must_use]
+pub fn workspace_root() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::canonicalize(&root).unwrap_or(root)
+}
+
+/// Every function an FMI 2.0 co-simulation FMU exports (FMI 2.0.5 sections 2.1 and 4.2).
+pub const REQUIRED_SYMBOLS: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// An error of the packager, with what it concerns.
+pub type Error = String;
+
+fn read_u16(b: &[u8], at: usize) -> Result<u16, Error> {
+    b.get(at..at + 2)
+        .map(|s| u16::from_le_bytes([s[0], s[1]]))
+        .ok_or_else(|| format!("ELF truncated at byte {at}"))
+}
+
+fn read_u32(b: &[u8], at: usize) -> Result<u32, Error> {
+    b.get(at..at + 4)
+        .map(|s| u32::from_le_bytes([s[0], s[1], s[2], s[3]]))
+        .ok_or_else(|| format!("ELF truncated at byte {at}"))
+}
+
+fn read_u64(b: &[u8], at: usize) -> Result<u64, Error> {
+    b.get(at..at + 8)
+        .map(|s| {
+            let mut a = [0; 8];
+            a.copy_from_slice(s);
+            u64::from_le_bytes(a)
+        })
+        .ok_or_else(|| format!("ELF truncated at byte {at}"))
+}
+
+fn usize_of(x: u64) -> Result<usize, Error> {
+    usize::try_from(x).map_err(|_| format!("ELF offset {x} too large"))
+}
+
+/// The names of the functions a 64-bit little-endian ELF shared library defines and exports
+/// (`.dynsym` entries of type FUNC, binding GLOBAL or WEAK, default or protected visibility,
+/// defined in a section).
+pub fn exported_functions(elf: &[u8]) -> Result<Vec<String>, Error> {
+    const SHT_DYNSYM: u32 = 11;
+    if elf.get(..4) != Some(b"\x7fELF".as_slice()) {
+        return Err("not an ELF file".into());
+    }
+    if elf.get(4) != Some(&2) || elf.get(5) != Some(&1) {
+        return Err("expected a 64-bit little-endian ELF (linux64)".into());
+    }
+    let shoff = usize_of(read_u64(elf, 0x28)?)?;
+    let shentsize = usize::from(read_u16(elf, 0x3a)?);
+    let shnum = usize::from(read_u16(elf, 0x3c)?);
+    let section = |i: usize| -> Result<(u32, usize, usize, u32, usize), Error> {
+        let at = shoff + i * shentsize;
+        Ok((
+            read_u32(elf, at + 4)?,
+            usize_of(read_u64(elf, at + 0x18)?)?,
+            usize_of(read_u64(elf, at + 0x20)?)?,
+            read_u32(elf, at + 0x28)?,
+            usize_of(read_u64(elf, at + 0x38)?)?,
+        ))
+    };
+    let mut names = Vec::new();
+    for i in 0..shnum {
+        let (kind, offset, size, link, entsize) = section(i)?;
+        if kind != SHT_DYNSYM {
+            continue;
+        }
+        let (_, str_offset, str_size, _, _) = section(link as usize)?;
+        let strtab = elf
+            .get(str_offset..str_offset + str_size)
+            .ok_or("ELF string table out of range")?;
+        let entsize = if entsize == 0 { 24 } else { entsize };
+        for s in (offset..offset + size).step_by(entsize) {
+            let name = read_u32(elf, s)? as usize;
+            let info = *elf.get(s + 4).ok_or("ELF symbol out of range")?;
+            let other = *elf.get(s + 5).ok_or("ELF symbol out of range")?;
+            let shndx = read_u16(elf, s + 6)?;
+            let (binding, kind, visibility) = (info >> 4, info & 0xf, other & 0x3);
+            let exported = matches!(binding, 1 | 2) && kind == 2 && matches!(visibility, 0 | 3);
+            if !exported || shndx == 0 {
+                continue;
+            }
+            let bytes = strtab.get(name..).ok_or("ELF symbol name out of range")?;
+            let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+            names.push(String::from_utf8_lossy(&bytes[..end]).into_owned());
+        }
+    }
+    names.sort();
+    Ok(names)
+}
+
+/// Checks that `elf` exports every [`REQUIRED_SYMBOLS`] function; the error names the missing.
+pub fn check_exports(elf: &[u8]) -> Result<(), Error> {
+    let exported = exported_functions(elf)?;
+    let missing: Vec<&str> = REQUIRED_SYMBOLS
+        .iter()
+        .copied()
+        .filter(|s| exported.binary_search_by(|e| e.as_str().cmp(s)).is_err())
+        .collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "does not export {} (is fmu::export_fmu! called in the crate root?)",
+            missing.join(", ")
+        ))
+    }
+}
+
+/// One file of an archive: its path in the archive, its bytes, its Unix permissions.
+pub struct Entry {
+    pub path: String,
+    pub bytes: Vec<u8>,
+    pub mode: u32,
+}
+
+/// A ZIP archive of `entries`, in their order, deterministic: fixed timestamps, permissions
+/// and deflate level, no extra fields.
+pub fn zip(entries: &[Entry]) -> Result<Vec<u8>, Error> {
+    let mut w = ZipWriter::new(Cursor::new(Vec::new()));
+    for e in entries {
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .compression_level(Some(9))
+            .last_modified_time(DateTime::default())
+            .unix_permissions(e.mode);
+        w.start_file(e.path.as_str(), options)
+            .map_err(|err| format!("{}: {err}", e.path))?;
+        w.write_all(&e.bytes)
+            .map_err(|err| format!("{}: {err}", e.path))?;
+    }
+    let cursor = w.finish().map_err(|e| e.to_string())?;
+    Ok(cursor.into_inner())
+}
+
+/// The entries of `model`'s FMU, with `library` as its binary.
+pub fn entries(model: &Fmu, root: &Path, library: &[u8]) -> Result<Vec<Entry>, Error> {
+    let xml = (model.model_description)().map_err(|e| e.to_string())?;
+    let mut entries = vec![
+        Entry {
+            path: "modelDescription.xml".into(),
+            bytes: xml.into_bytes(),
+            mode: 0o644,
+        },
+        Entry {
+            path: format!("binaries/linux64/{}.so", model.id),
+            bytes: library.to_vec(),
+            mode: 0o755,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            bytes: (model.html)().into_bytes(),
+            mode: 0o644,
+        },
+    ];
+    let readme = root.join(model.crate_dir).join("README.md");
+    if readme.is_file() {
+        let bytes = std::fs::read(&readme).map_err(|e| format!("{}: {e}", readme.display()))?;
+        entries.push(Entry {
+            path: "documentation/README.md".into(),
+            bytes,
+            mode: 0o644,
+        });
+    }
+    Ok(entries)
+}
+
+/// Writes `bytes` to `path` through a temporary file beside it, so a reader never sees half
+/// a file and an unchanged file keeps its modification time.
+pub fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<bool, Error> {
+    if std::fs::read(path).is_ok_and(|old| old == bytes) {
+        return Ok(false);
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(true)
+}
+
+/// Packages `model` with the shared library at `lib_path` into `out/<id>.fmu`, after checking
+/// that the library exports every FMI function.
+pub fn package(model: &Fmu, root: &Path, lib_path: &Path, out: &Path) -> Result<PathBuf, Error> {
+    let library = std::fs::read(lib_path).map_err(|e| {
+        format!(
+            "{}: {e} (build it with cargo build --release -p <crate>)",
+            lib_path.display()
+        )
+    })?;
+    check_exports(&library).map_err(|e| format!("{}: {e}", lib_path.display()))?;
+    let archive = zip(&entries(model, root, &library)?)?;
+    let path = out.join(format!("{}.fmu", model.id));
+    write_if_changed(&path, &archive)?;
+    Ok(path)
+}
+
+/// The committed model descriptions that differ from what the declarations generate.
+pub fn stale_descriptions(root: &Path) -> Result<Vec<PathBuf>, Error> {
+    let mut stale = Vec::new();
+    for m in models() {
+        let xml = (m.model_description)().map_err(|e| e.to_string())?;
+        let path = m.committed_xml(root);
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+            stale.push(path);
+        }
+    }
+    Ok(stale)
+}

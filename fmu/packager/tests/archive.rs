@@ -1,0 +1,145 @@
+//! The `.fmu` archive: its entries, their fixed metadata, byte-identical repeat builds, and the
+//! check of the library's exported FMI functions.
+
+use fmu_packager::{check_exports, entries, exported_functions, models, package, zip, Entry};
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The debug cdylib cargo built for `lib` as a dependency of this test (`target/debug/deps`).
+fn debug_library(lib: &str) -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent().unwrap().join(format!("lib{lib}.so"))
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn zip_is_deterministic_with_fixed_metadata() {
+    let files = [
+        Entry {
+            path: "a.txt".into(),
+            bytes: b"hello hello hello".to_vec(),
+            mode: 0o644,
+        },
+        Entry {
+            path: "bin/b.so".into(),
+            bytes: vec![7; 10_000],
+            mode: 0o755,
+        },
+    ];
+    let one = zip(&files).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    let two = zip(&files).unwrap();
+    assert_eq!(one, two, "a second archive a second later differs");
+
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(one)).unwrap();
+    let names: Vec<&str> = archive.file_names().collect();
+    assert_eq!(names, ["a.txt", "bin/b.so"]);
+    for (i, mode) in [(0, 0o644), (1, 0o755)] {
+        let mut f = archive.by_index(i).unwrap();
+        assert_eq!(f.compression(), zip::CompressionMethod::Deflated);
+        assert_eq!(f.unix_mode().unwrap() & 0o777, mode);
+        let t = f.last_modified().unwrap();
+        assert_eq!(
+            (t.year(), t.month(), t.day(), t.hour(), t.minute()),
+            (1980, 1, 1, 0, 0)
+        );
+        let mut bytes = Vec::new();
+        f.read_to_end(&mut bytes).unwrap();
+        assert_eq!(bytes, files[i].bytes);
+    }
+}
+
+#[test]
+fn fmu_entries_in_fixed_order() {
+    let root = fmu_packager::workspace_root();
+    for m in models() {
+        let e = entries(&m, &root, b"\x7fELF").unwrap();
+        let paths: Vec<&str> = e.iter().map(|e| e.path.as_str()).collect();
+        let so = format!("binaries/linux64/{}.so", m.id);
+        let mut expected = vec![
+            "modelDescription.xml",
+            so.as_str(),
+            "documentation/index.html",
+        ];
+        if root.join(m.crate_dir).join("README.md").is_file() {
+            expected.push("documentation/README.md");
+        }
+        assert_eq!(paths, expected);
+        assert_eq!(e[0].bytes, (m.model_description)().unwrap().into_bytes());
+    }
+}
+
+#[test]
+fn packaging_twice_gives_identical_fmus() {
+    let root = fmu_packager::workspace_root();
+    for m in models() {
+        let lib = debug_library(m.lib);
+        let a = package(&m, &root, &lib, &out_dir("fmu-a")).unwrap();
+        let b = package(&m, &root, &lib, &out_dir("fmu-b")).unwrap();
+        assert_eq!(
+            std::fs::read(a).unwrap(),
+            std::fs::read(b).unwrap(),
+            "{}",
+            m.id
+        );
+    }
+}
+
+#[test]
+fn the_libraries_export_every_fmi_function() {
+    for m in models() {
+        let lib = std::fs::read(debug_library(m.lib)).unwrap();
+        check_exports(&lib).unwrap_or_else(|e| panic!("{}: {e}", m.id));
+    }
+}
+
+#[test]
+fn a_missing_export_is_named() {
+    // This test binary is an ELF with a dynamic symbol table but no FMI functions.
+    let elf = std::fs::read(std::env::current_exe().unwrap()).unwrap();
+    let e = check_exports(&elf).unwrap_err();
+    assert!(
+        e.contains("fmi2GetTypesPlatform") && e.contains("fmi2GetStringStatus"),
+        "{e}"
+    );
+    assert!(check_exports(b"not an elf")
+        .unwrap_err()
+        .contains("not an ELF"));
+    assert!(
+        check_exports(b"\x7fELF\x02\x01").is_err(),
+        "a truncated ELF is refused"
+    );
+}
+
+#[test]
+fn exported_functions_agree_with_nm() {
+    let lib = debug_library(models()[0].lib);
+    let Ok(out) = Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(&lib)
+        .output()
+    else {
+        eprintln!("skipped: no nm");
+        return;
+    };
+    // nm's POSIX format: "name type value size"; T/W/i are defined functions.
+    let mut nm: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| {
+            let mut f = l.split_whitespace();
+            let (name, kind) = (f.next()?, f.next()?);
+            matches!(kind, "T" | "W" | "i").then(|| name.split('@').next().unwrap().to_owned())
+        })
+        .collect();
+    nm.sort();
+    nm.dedup();
+    let mut ours = exported_functions(&std::fs::read(&lib).unwrap()).unwrap();
+    ours.dedup();
+    assert_eq!(ours, nm);
+}

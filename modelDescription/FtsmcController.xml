@@ -1,0 +1,321 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Generated from the model's variables! declaration by the fmu-packager write command; edit the declaration, not this file. -->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="FtsmcController"
+  guid="{b75b7429-7d7b-8cd4-b317-a64ba69ad7f1}"
+  description="Fast terminal sliding mode controller with fixed-time integral manifolds (and the conventional SMC baseline) for two connected inverted pendulums on carts, as a sampled co-simulation controller"
+  author="ftsmc-fmu contributors"
+  version="0.1.0"
+  license="MIT OR Apache-2.0"
+  generationTool="fmu (the FMI 2.0 layer of this workspace)"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="FtsmcController"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ControlLaw" description="Control law">
+      <Enumeration>
+        <Item name="FTSMC" value="1" description="Fast terminal sliding mode control with fixed-time integral manifold (eq. 7, 9)"/>
+        <Item name="CSMC" value="2" description="Conventional sliding mode control with boundary layer (MODEL.md baseline)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="IntegralStart" description="Initial value of the FTSMC integral I_i(t0)">
+      <Enumeration>
+        <Item name="zero" value="1" description="I_i(t0) = 0, as in the paper"/>
+        <Item name="on_manifold" value="2" description="I_i(t0) = -e_i2(t0), so S_i(t0) = 0 (no reaching phase)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Log events: initialization, steps, state changes"/>
+    <Category name="logStatusWarning" description="Log messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Log messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Log messages with status fmi2Error"/>
+    <Category name="logStatusFatal" description="Log messages with status fmi2Fatal"/>
+    <Category name="logAll" description="Log everything"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="theta1" valueReference="0" description="Measured angle of pendulum 1" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="dtheta1" valueReference="1" description="Measured angular velocity of pendulum 1" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="theta2" valueReference="2" description="Measured angle of pendulum 2" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="dtheta2" valueReference="3" description="Measured angular velocity of pendulum 2" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="yr1" valueReference="4" description="Reference angle of pendulum 1" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="dyr1" valueReference="5" description="Reference angular velocity of pendulum 1" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="ddyr1" valueReference="6" description="Reference angular acceleration of pendulum 1" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="yr2" valueReference="7" description="Reference angle of pendulum 2" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="dyr2" valueReference="8" description="Reference angular velocity of pendulum 2" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="ddyr2" valueReference="9" description="Reference angular acceleration of pendulum 2" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="U1" valueReference="10" description="Control torque on pendulum 1, held until the next step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="U2" valueReference="11" description="Control torque on pendulum 2, held until the next step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="S1" valueReference="12" description="Sliding variable of pendulum 1 (S1 for FTSMC, s1 for CSMC)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="S2" valueReference="13" description="Sliding variable of pendulum 2 (S2 for FTSMC, s2 for CSMC)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="e1" valueReference="14" description="Angle tracking error e11 = theta1 - yr1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="e2" valueReference="15" description="Angle tracking error e21 = theta2 - yr2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="de1" valueReference="16" description="Rate tracking error e12 = dtheta1 - dyr1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="de2" valueReference="17" description="Rate tracking error e22 = dtheta2 - dyr2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="law" valueReference="18" description="Control law: FTSMC (the paper&apos;s, eq. 9) or CSMC (the baseline)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ControlLaw" start="1"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="B11" valueReference="19" description="FTSMC manifold gain B11 of sig^beta11(e11), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s2" min="0" start="32"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="B12" valueReference="20" description="FTSMC manifold gain B12 of sig^beta12(e12), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="5"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="B21" valueReference="21" description="FTSMC manifold gain B21 of sig^beta21(e21), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s2" min="0" start="32"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="B22" valueReference="22" description="FTSMC manifold gain B22 of sig^beta22(e22), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="5"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="C11" valueReference="23" description="FTSMC manifold gain C11 of sig^alpha11(e11), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s2" min="0" start="32"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="C12" valueReference="24" description="FTSMC manifold gain C12 of sig^alpha12(e12), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="5"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="C21" valueReference="25" description="FTSMC manifold gain C21 of sig^alpha21(e21), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s2" min="0" start="32"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="C22" valueReference="26" description="FTSMC manifold gain C22 of sig^alpha22(e22), eq. 7" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="5"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="alpha11" valueReference="27" description="FTSMC exponent alpha11, in (0, 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.5384615384615384"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="alpha12" valueReference="28" description="FTSMC exponent alpha12, in (0, 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.7"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="alpha21" valueReference="29" description="FTSMC exponent alpha21, in (0, 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.5384615384615384"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="alpha22" valueReference="30" description="FTSMC exponent alpha22, in (0, 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.7"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="beta11" valueReference="31" description="FTSMC exponent beta11, &gt; 1 (21/19: consistent set; the paper prints 21/20)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="1" start="1.105263157894737"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="beta12" valueReference="32" description="FTSMC exponent beta12, &gt; 1 (21/20: consistent set; the paper prints 21/19)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="1" start="1.05"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="beta21" valueReference="33" description="FTSMC exponent beta21, &gt; 1 (21/19: consistent set; the paper prints 21/20)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="1" start="1.105263157894737"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="beta22" valueReference="34" description="FTSMC exponent beta22, &gt; 1 (21/20: consistent set; the paper prints 21/19)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="1" start="1.05"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="zeta" valueReference="35" description="Reaching gain zeta of both laws (eq. 9; CSMC switching gain)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="5"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="kappa" valueReference="36" description="FTSMC reaching exponent kappa, in (0, 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.9"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="lambda" valueReference="37" description="CSMC surface slope lambda, s = de + lambda e" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="phi" valueReference="38" description="CSMC boundary layer width phi, sat(s/phi)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s" min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="zeta2" valueReference="39" description="Fixed-time reaching gain zeta2 of sig^kappa2(S) (extension; 0 = off)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="kappa2" valueReference="40" description="Fixed-time reaching exponent kappa2, &gt; 1 (extension)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="1" start="1.5"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="integral_start" valueReference="41" description="Initial value of the FTSMC integral: zero (paper) or on_manifold" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="IntegralStart" start="1"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="U_max" valueReference="42" description="Actuator limit: U is clamped to [-U_max, U_max]; 0 means no limit" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="g" valueReference="43" description="Nominal gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="9.8"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="M" valueReference="44" description="Nominal cart mass M" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="10"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="m" valueReference="45" description="Nominal pendulum mass m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="10"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="l" valueReference="46" description="Nominal pendulum length l" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="1"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="k" valueReference="47" description="Nominal spring constant k" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="1"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="omega" valueReference="48" description="Nominal frequency omega of xi(t) = sin(omega t)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="5"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="omega1" valueReference="49" description="Nominal frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="2"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="omega2" valueReference="50" description="Nominal frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="2"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="F" valueReference="51" description="Nominal offset F of cart 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="1"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="c" valueReference="52" description="Nominal c = 1 - M/(m + M)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="11" dependencies="1 2 3 5 6 7 19 20 21 24 25 28 29 32 33 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
+      <Unknown index="12" dependencies="1 3 4 8 9 10 19 22 23 26 27 30 31 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
+      <Unknown index="13" dependencies="1 2 5 6 19 38 42"/>
+      <Unknown index="14" dependencies="3 4 8 9 19 38 42"/>
+      <Unknown index="15" dependencies="1 5"/>
+      <Unknown index="16" dependencies="3 8"/>
+      <Unknown index="17" dependencies="2 6"/>
+      <Unknown index="18" dependencies="4 9"/>
+      <Unknown index="53" dependencies="45 46"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
