@@ -4,7 +4,8 @@
 //! [`Snapshot`]). The header carries a magic, the format version, the model's GUID, the
 //! payload's length and a checksum of it, so that a truncated, corrupt or foreign blob is
 //! refused with a message before the payload is decoded. Decoding is bounded by the blob's own
-//! size, so a corrupt length prefix cannot make it allocate more than that.
+//! size, so a corrupt length prefix cannot make it allocate more than that. Zero bytes after
+//! the payload are accepted (a host may pass a larger, zero-padded buffer); others are not.
 
 use crate::instance::Snapshot;
 use crate::model::Model;
@@ -110,13 +111,17 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> 
             header.guid
         );
     }
-    if header.payload_len != rest.len() as u64 {
+    // A buffer larger than the state (as `fmi2SerializeFMUstate` fills it, zero-padded) is
+    // fine; anything else after the payload is not.
+    let payload_len = usize::try_from(header.payload_len).unwrap_or(usize::MAX);
+    if payload_len > rest.len() || rest[payload_len..].iter().any(|&b| b != 0) {
         return error!(
             "expected {} bytes of FMU state after the header but got {} (truncated or corrupt)",
             header.payload_len,
             rest.len()
         );
     }
+    let rest = &rest[..payload_len];
     if fnv1a(rest) != header.checksum {
         return error!("the serialized FMU state is corrupt (checksum mismatch)");
     }

@@ -605,7 +605,6 @@ impl<M: Model> Instance<M> {
                 return error!("the step would end at {end}, past the stop time {stop}");
             }
         }
-        self.log(Category::All, || format!("fmi2DoStep(t = {tc}, h = {h})"));
         let sim = &mut self.sim;
         if sim.needs_validate {
             sim.model.validate(&sim.values)?;

@@ -43,7 +43,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
     (
         "logAll",
-        "Every FMI function call with its arguments; enabling it enables every category",
+        "A trace of every FMI function call; enabling it enables every category",
     ),
 ];
 

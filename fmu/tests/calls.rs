@@ -1,0 +1,924 @@
+//! The C functions with good and bad arguments: instantiation, values, stepping, derivatives,
+//! logging, panics.
+mod common;
+
+use common::vr;
+use common::*;
+use fmu::c::*;
+use fmu::ffi;
+use fmu::state::State;
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+// ---- fmi2Instantiate ------------------------------------------------------------------------
+
+fn instantiate(
+    name: Option<&CString>,
+    fmu_type: fmi2Type,
+    guid: Option<&CString>,
+    cb: Option<&fmi2CallbackFunctions>,
+) -> fmi2Component {
+    unsafe {
+        ffi::fmi2Instantiate::<Osc>(
+            name.map_or(null(), |n| n.as_ptr()),
+            fmu_type,
+            guid.map_or(null(), |g| g.as_ptr()),
+            null(),
+            cb.map_or(null(), |c| c as *const _),
+            fmi2False,
+            fmi2False,
+        )
+    }
+}
+
+fn messages(log: &Log) -> Vec<String> {
+    log.records
+        .lock()
+        .map(|r| r.iter().map(|x| x.message.clone()).collect())
+        .unwrap_or_default()
+}
+
+#[test]
+fn instantiate_refuses_bad_arguments() {
+    let name = CString::new("bad").unwrap();
+    let good = guid::<Osc>();
+    let log = Log::default();
+    let cb = callbacks(&log);
+
+    let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+    assert!(instantiate(
+        Some(&name),
+        fmi2Type_fmi2CoSimulation,
+        Some(&wrong),
+        Some(&cb)
+    )
+    .is_null());
+    assert!(has(
+        &messages(&log),
+        &format!(
+            "fmi2Instantiate: expected GUID {} but was {{00000000",
+            good.to_str().unwrap()
+        )
+    ));
+
+    assert!(instantiate(
+        Some(&name),
+        fmi2Type_fmi2ModelExchange,
+        Some(&good),
+        Some(&cb)
+    )
+    .is_null());
+    assert!(has(
+        &messages(&log),
+        "fmi2Instantiate: expected fmuType fmi2CoSimulation (1) but was 0"
+    ));
+
+    assert!(instantiate(None, fmi2Type_fmi2CoSimulation, Some(&good), Some(&cb)).is_null());
+    assert!(has(
+        &messages(&log),
+        "fmi2Instantiate: instanceName is NULL"
+    ));
+
+    assert!(instantiate(Some(&name), fmi2Type_fmi2CoSimulation, None, Some(&cb)).is_null());
+    assert!(has(&messages(&log), "fmi2Instantiate: fmuGUID is NULL"));
+
+    // Errors are reported although loggingOn is false, with the FMU's copy of the name.
+    let records = log.records.lock().unwrap().clone();
+    assert!(records
+        .iter()
+        .all(|r| r.status == ERROR && r.category == "logStatusError"));
+    assert!(records
+        .iter()
+        .filter(|r| !r.message.contains("instanceName is NULL"))
+        .all(|r| r.instance == "bad"));
+
+    // No callbacks at all: NULL, nothing to log with.
+    assert!(instantiate(Some(&name), fmi2Type_fmi2CoSimulation, Some(&good), None).is_null());
+}
+
+#[test]
+fn a_null_logger_means_no_logging() {
+    let name = CString::new("quiet").unwrap();
+    let good = guid::<Osc>();
+    let cb = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
+    let c = instantiate(
+        Some(&name),
+        fmi2Type_fmi2CoSimulation,
+        Some(&good),
+        Some(&cb),
+    );
+    assert!(!c.is_null());
+    // An error with nobody to tell: still the right status, no crash.
+    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+    // A wrong GUID without a logger: NULL, no crash.
+    let wrong = CString::new("x").unwrap();
+    assert!(instantiate(
+        Some(&name),
+        fmi2Type_fmi2CoSimulation,
+        Some(&wrong),
+        Some(&cb)
+    )
+    .is_null());
+}
+
+/// The logger receives the FMU's own copy of the instance name, not the caller's pointer.
+#[test]
+fn the_instance_name_is_copied() {
+    let log = Log::default();
+    let cb = callbacks(&log);
+    let good = guid::<Osc>();
+    let mut name = *b"original\0";
+    let c = unsafe {
+        ffi::fmi2Instantiate::<Osc>(
+            name.as_ptr().cast(),
+            fmi2Type_fmi2CoSimulation,
+            good.as_ptr(),
+            null(),
+            &cb,
+            fmi2False,
+            fmi2True,
+        )
+    };
+    assert!(!c.is_null());
+    name.copy_from_slice(b"changed!\0");
+    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    let records = log.records.lock().unwrap().clone();
+    assert!(!records.is_empty());
+    assert!(
+        records.iter().all(|r| r.instance == "original"),
+        "{records:?}"
+    );
+    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+}
+
+// ---- values ---------------------------------------------------------------------------------
+
+#[test]
+fn unknown_value_references_are_named() {
+    let f = Fmu::<Osc>::new("unknown");
+    f.init();
+    let (s, _) = f.get_reals(&[vr::x, 99]);
+    assert_eq!(s, ERROR);
+    assert!(
+        has(
+            &f.messages(),
+            "fmi2GetReal: unknown value reference 99 (expected 0 to 15)"
+        ),
+        "{:?}",
+        f.messages()
+    );
+    assert_eq!(f.state(), State::Error);
+
+    let g = Fmu::<Osc>::new("unknown-set");
+    assert_eq!(g.set_real(1000, 1.0), ERROR);
+    assert!(has(
+        &g.messages(),
+        "fmi2SetReal: unknown value reference 1000"
+    ));
+}
+
+#[test]
+fn types_must_match() {
+    let f = Fmu::<Osc>::new("types");
+    f.init();
+    assert_eq!(f.get_integer(vr::x).0, ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2GetInteger: 'x' (value reference 1) is of type Real, expected Integer or Enumeration"
+    ));
+    let g = Fmu::<Osc>::new("types2");
+    g.init();
+    let mut out = [0.0];
+    assert_eq!(
+        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::substeps, 1, out.as_mut_ptr()) },
+        ERROR
+    );
+    assert!(has(&g.messages(), "is of type Integer, expected Real"));
+    // No String variables: a string get of any variable is refused.
+    let h = Fmu::<Osc>::new("strings");
+    h.init();
+    let mut text = [null()];
+    assert_eq!(
+        unsafe { ffi::fmi2GetString::<Osc>(h.c, &vr::x, 1, text.as_mut_ptr()) },
+        ERROR
+    );
+    assert!(has(
+        &h.messages(),
+        "fmi2GetString: 'x' (value reference 1) is of type Real, expected String"
+    ));
+}
+
+#[test]
+fn null_arrays() {
+    let f = Fmu::<Osc>::new("null");
+    f.init();
+    // NULL with nvr = 0 is fine.
+    assert_eq!(
+        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+        OK
+    );
+    assert_eq!(
+        unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+        OK
+    );
+    // NULL with nvr > 0 is refused.
+    let mut out = [0.0];
+    assert_eq!(
+        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 1, out.as_mut_ptr()) },
+        ERROR
+    );
+    assert!(has(
+        &f.messages(),
+        "fmi2GetReal: vr[] is NULL but its length is 1"
+    ));
+    let g = Fmu::<Osc>::new("null2");
+    g.init();
+    assert_eq!(
+        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::x, 1, null_mut()) },
+        ERROR
+    );
+    assert!(has(
+        &g.messages(),
+        "fmi2GetReal: value[] is NULL but its length is 1"
+    ));
+    let h = Fmu::<Osc>::new("null3");
+    assert_eq!(
+        unsafe { ffi::fmi2SetInteger::<Osc>(h.c, &vr::substeps, 1, null()) },
+        ERROR
+    );
+    assert!(has(&h.messages(), "fmi2SetInteger: value[] is NULL"));
+    let i = Fmu::<Osc>::new("null4");
+    assert_eq!(
+        unsafe { ffi::fmi2SetDebugLogging::<Osc>(i.c, 1, 2, null()) },
+        ERROR
+    );
+    assert!(has(
+        &i.messages(),
+        "fmi2SetDebugLogging: categories is NULL but its length is 2"
+    ));
+    let j = Fmu::<Osc>::new("null5");
+    let cats = [null()];
+    assert_eq!(
+        unsafe { ffi::fmi2SetDebugLogging::<Osc>(j.c, 1, 1, cats.as_ptr()) },
+        ERROR
+    );
+    assert!(has(
+        &j.messages(),
+        "fmi2SetDebugLogging: categories[0] is NULL"
+    ));
+}
+
+#[test]
+fn non_finite_reals_are_refused_and_not_stored() {
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let f = Fmu::<Osc>::new("nan");
+        f.init();
+        assert_eq!(f.set_real(vr::u, 2.0), OK);
+        assert_eq!(f.set_reals(&[vr::k, vr::u], &[5.0, bad]), ERROR);
+        assert!(
+            has(
+                &f.messages(),
+                &format!("fmi2SetReal: cannot set 'u': expected a finite value but was {bad}")
+            ),
+            "{:?}",
+            f.messages()
+        );
+        // Nothing of the refused call was stored (gets are allowed in the error state).
+        assert_eq!(f.get_real(vr::u), 2.0);
+        assert_eq!(f.get_real(vr::k), 4.0);
+    }
+}
+
+#[test]
+fn min_and_max_are_enforced() {
+    let f = Fmu::<Osc>::new("range");
+    assert_eq!(f.set_real(vr::k, -1.0), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetReal: cannot set 'k': expected a value in [0, inf] but was -1"
+    ));
+    let g = Fmu::<Osc>::new("range2");
+    assert_eq!(g.set_integer(vr::substeps, 0), ERROR);
+    assert!(has(
+        &g.messages(),
+        "fmi2SetInteger: cannot set 'substeps': expected a value in [1, 1000] but was 0"
+    ));
+}
+
+#[test]
+fn enumerations_must_be_items() {
+    let f = Fmu::<Osc>::new("enum");
+    assert_eq!(f.set_integer(vr::method, 2), OK);
+    assert_eq!(f.set_integer(vr::method, 3), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetInteger: cannot set 'method': expected one of 1 (euler), 2 (midpoint) but was 3"
+    ));
+    assert_eq!(f.get_integer(vr::method), (OK, 2));
+}
+
+#[test]
+fn booleans_are_zero_or_one() {
+    let f = Fmu::<Osc>::new("bool");
+    assert_eq!(f.set_boolean(vr::hold, 7), OK);
+    f.init();
+    assert_eq!(f.get_boolean(vr::hold), (OK, fmi2True));
+    assert_eq!(f.set_boolean(vr::hold, fmi2False), OK);
+    assert_eq!(f.get_boolean(vr::hold), (OK, fmi2False));
+    assert_eq!(f.get_boolean(vr::x).0, ERROR);
+}
+
+/// Settable in state, FMI 2.0.5 section 4.2.4 (notes to the table), with messages naming the
+/// function, the variable and the reason.
+#[test]
+fn who_may_be_set_when() {
+    let refuse = |f: &Fmu<Osc>, vr: u32, expected: &str| {
+        assert_eq!(f.set_real(vr, 0.5), ERROR, "{expected}");
+        assert!(
+            has(&f.messages(), expected),
+            "{expected}: {:?}",
+            f.messages()
+        );
+        assert_eq!(f.reset(), OK);
+    };
+    let f = Fmu::<Osc>::new("settable");
+    // Never: outputs, calculated parameters, constants.
+    refuse(&f, vr::x, "fmi2SetReal: cannot set 'x' (causality output)");
+    refuse(
+        &f,
+        vr::omega,
+        "fmi2SetReal: cannot set 'omega' (causality calculatedParameter)",
+    );
+    refuse(
+        &f,
+        vr::g,
+        "fmi2SetReal: cannot set 'g' (variability constant)",
+    );
+    // Instantiated: parameters, inputs, exact and approx locals.
+    for vr in [vr::u, vr::x0, vr::k, vr::guess] {
+        assert_eq!(f.set_real(vr, 0.5), OK);
+    }
+    // Initialization Mode: no longer the approx local.
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter(), OK);
+    for vr in [vr::u, vr::x0, vr::k] {
+        assert_eq!(f.set_real(vr, 0.5), OK);
+    }
+    assert_eq!(f.set_real(vr::guess, 0.5), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetReal: cannot set 'guess' in state initializationMode"
+    ));
+    assert_eq!(f.reset(), OK);
+    // stepComplete: inputs and tunable parameters only.
+    f.init();
+    assert_eq!(f.set_real(vr::u, 0.5), OK);
+    assert_eq!(f.set_real(vr::k, 0.5), OK);
+    assert_eq!(f.set_real(vr::x0, 0.5), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetReal: cannot set 'x0' in state stepComplete (causality Parameter, variability Fixed: settable in instantiated, initializationMode)"
+    ));
+    assert_eq!(f.reset(), OK);
+    f.init();
+    assert_eq!(f.set_integer(vr::substeps, 5), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetInteger: cannot set 'substeps' in state stepComplete"
+    ));
+}
+
+/// In Initialization Mode a get after a set recomputes the initial unknowns.
+#[test]
+fn initialization_mode_recomputes_after_a_set() {
+    let f = Fmu::<Osc>::new("dirty");
+    assert_eq!(f.set_real(vr::k, 9.0), OK);
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.get_real(vr::omega), 3.0);
+    assert_eq!(f.set_real(vr::k, 16.0), OK);
+    assert_eq!(f.get_real(vr::omega), 4.0);
+    assert_eq!(f.set_real(vr::x0, 2.0), OK);
+    assert_eq!(f.get_real(vr::x), 2.0);
+    assert_eq!(f.exit(), OK);
+    assert_eq!(f.get_real(vr::omega), 4.0);
+}
+
+/// exitInitializationMode validates; a tunable set in stepComplete validates before the step.
+#[test]
+fn validation() {
+    let f = Fmu::<Osc>::new("validate");
+    assert_eq!(f.set_real(vr::d, -1.0), OK);
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.exit(), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2ExitInitializationMode: d = -1: expected d >= 0"
+    ));
+
+    let g = Fmu::<Osc>::new("validate2");
+    g.init();
+    assert_eq!(g.set_real(vr::d, -1.0), OK);
+    assert_eq!(g.step(0.0, 0.1), ERROR);
+    assert!(has(&g.messages(), "fmi2DoStep: d = -1: expected d >= 0"));
+}
+
+// ---- stepping -------------------------------------------------------------------------------
+
+#[test]
+fn step_sizes_must_be_finite_and_positive() {
+    for (h, text) in [
+        (0.0, "0"),
+        (-0.1, "-0.1"),
+        (f64::NAN, "NaN"),
+        (f64::INFINITY, "inf"),
+    ] {
+        let f = Fmu::<Osc>::new("h");
+        f.init();
+        assert_eq!(f.step(0.0, h), ERROR);
+        assert!(
+            has(
+                &f.messages(),
+                &format!("fmi2DoStep: expected a finite communicationStepSize > 0 but was {text}")
+            ),
+            "{:?}",
+            f.messages()
+        );
+    }
+    // A step too small to change the time is refused at once (never a loop for ever).
+    let f = Fmu::<Osc>::new("tiny");
+    assert_eq!(f.setup(1e9, None), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.exit(), OK);
+    assert_eq!(f.step(1e9, 1e-12), ERROR);
+    assert!(has(&f.messages(), "does not advance time"));
+}
+
+#[test]
+fn steps_start_where_the_last_ended() {
+    let f = Fmu::<Osc>::new("time");
+    assert_eq!(f.setup(1.0, None), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.exit(), OK);
+    // Masters that add steps up (t += h) drift by ulps: accepted.
+    let mut t = 1.0;
+    for _ in 0..1000 {
+        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        t += 0.1;
+    }
+    // And masters that compute t0 + n h as well.
+    let mut n = 1000.0;
+    for _ in 0..1000 {
+        assert_eq!(f.step(1.0 + n * 0.1, 0.1), OK, "{}", f.last_error());
+        n += 1.0;
+    }
+    // A step that does not start at the current time is refused.
+    assert_eq!(f.step(500.0, 0.1), ERROR);
+    assert_eq!(
+        f.last_error(),
+        "fmi2DoStep: expected currentCommunicationPoint = 201 but was 500"
+    );
+
+    // The first step starts at the start time.
+    let g = Fmu::<Osc>::new("first");
+    assert_eq!(g.setup(2.0, None), OK);
+    assert_eq!(g.enter(), OK);
+    assert_eq!(g.exit(), OK);
+    assert_eq!(g.step(0.0, 0.1), ERROR);
+    assert!(has(
+        &g.messages(),
+        "fmi2DoStep: expected currentCommunicationPoint = 2 but was 0"
+    ));
+}
+
+#[test]
+fn the_stop_time_is_not_passed() {
+    let f = Fmu::<Osc>::new("stop");
+    assert_eq!(f.setup(0.0, Some(1.0)), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.exit(), OK);
+    // Ten steps of 0.1 summed up end a few ulps past 1.0: still accepted.
+    let mut t = 0.0;
+    for _ in 0..10 {
+        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        t += 0.1;
+    }
+    assert_eq!(f.step(t, 0.1), ERROR);
+    assert!(
+        has(&f.messages(), "past the stop time 1"),
+        "{:?}",
+        f.messages()
+    );
+
+    let g = Fmu::<Osc>::new("stop2");
+    assert_eq!(g.setup(0.0, Some(-1.0)), ERROR);
+    assert!(has(
+        &g.messages(),
+        "fmi2SetupExperiment: expected a stopTime >= startTime = 0 but was -1"
+    ));
+}
+
+#[test]
+fn a_discarded_step_keeps_the_last_successful_time() {
+    let f = Fmu::<Osc>::new("discard");
+    f.init();
+    assert_eq!(f.step(0.0, 0.5), OK);
+    let x = f.get_real(vr::x);
+    assert_eq!(f.set_real(vr::limit, 1e-9), OK);
+    assert_eq!(f.step(0.5, 0.5), DISCARD);
+    assert_eq!(f.state(), State::StepFailed);
+    let discard = f
+        .records()
+        .into_iter()
+        .find(|r| r.status == DISCARD)
+        .expect("a discard message");
+    assert_eq!(discard.category, "logStatusDiscard");
+    assert!(discard.message.starts_with("fmi2DoStep: |x| = "));
+    let mut t = 0.0;
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+        },
+        OK
+    );
+    assert_eq!(t, 0.5);
+    assert_eq!(f.get_real(vr::x), x);
+    assert_eq!(f.step(0.5, 0.5), ERROR);
+}
+
+#[test]
+fn reset_restores_the_fresh_instance() {
+    let f = Fmu::<Osc>::with_logging("reset", false);
+    assert_eq!(f.set_real(vr::k, 9.0), OK);
+    f.init();
+    assert_eq!(f.step(0.0, 0.5), OK);
+    assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.state(), State::Instantiated);
+    f.clear_log();
+    f.init();
+    assert_eq!(f.get_real(vr::k), 4.0);
+    assert_eq!(f.get_real(vr::x), 1.0);
+    // The logging settings of fmi2Instantiate (off) are back: no event messages.
+    assert!(f.records().is_empty(), "{:?}", f.records());
+    // The experiment is forgotten: the first step starts at the default start time again.
+    assert_eq!(f.step(0.0, 0.5), OK);
+}
+
+#[test]
+fn a_panic_is_an_error_not_a_crash() {
+    let f = Fmu::<Osc>::new("panic");
+    f.init();
+    assert_eq!(f.set_real(vr::u, PANIC_INPUT), OK);
+    assert_eq!(f.step(0.0, 0.1), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2DoStep: internal error (panic: do_step asked to panic)"
+    ));
+    assert_eq!(f.state(), State::Error);
+    assert_eq!(f.reset(), OK);
+    f.init();
+    assert_eq!(f.step(0.0, 0.1), OK);
+}
+
+// ---- derivatives ----------------------------------------------------------------------------
+
+/// Runs one step of 1 s from rest at x = 0 with input 0 and the given input derivatives.
+fn x_after_one_step(derivatives: &[(i32, f64)]) -> (Fmu<Osc>, f64) {
+    let f = Fmu::<Osc>::new("derivatives");
+    assert_eq!(f.set_real(vr::x0, 0.0), OK);
+    f.init();
+    let vrs = vec![vr::u; derivatives.len()];
+    let orders: Vec<i32> = derivatives.iter().map(|d| d.0).collect();
+    let values: Vec<f64> = derivatives.iter().map(|d| d.1).collect();
+    assert_eq!(
+        unsafe {
+            ffi::fmi2SetRealInputDerivatives::<Osc>(
+                f.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        },
+        OK,
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(f.step(0.0, 1.0), OK);
+    let x = f.get_real(vr::x);
+    (f, x)
+}
+
+#[test]
+fn input_derivatives_hold_for_one_step() {
+    let (_, still) = x_after_one_step(&[]);
+    assert_eq!(still, 0.0);
+    let (f, ramp) = x_after_one_step(&[(1, 1.0)]);
+    assert!(ramp > 0.0);
+    let (_, ramp2) = x_after_one_step(&[(1, 1.0), (2, 1.0)]);
+    assert!(ramp2 > ramp);
+    // Cleared after the step: the next step is the same as one with zero derivatives given.
+    let state = f.get_state();
+    assert_eq!(f.step(1.0, 1.0), OK);
+    let cleared = f.get_real(vr::x);
+    assert_eq!(f.set_state(state), OK);
+    let (vrs, orders, zeros) = ([vr::u, vr::u], [1, 2], [0.0, 0.0]);
+    assert_eq!(
+        unsafe {
+            ffi::fmi2SetRealInputDerivatives::<Osc>(
+                f.c,
+                vrs.as_ptr(),
+                2,
+                orders.as_ptr(),
+                zeros.as_ptr(),
+            )
+        },
+        OK
+    );
+    assert_eq!(f.step(1.0, 1.0), OK);
+    assert_eq!(f.get_real(vr::x).to_bits(), cleared.to_bits());
+    f.free_state(state);
+}
+
+#[test]
+fn input_derivatives_are_checked() {
+    let call = |f: &Fmu<Osc>, vr: u32, order: i32, value: f64| unsafe {
+        ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr, 1, &order, &value)
+    };
+    let f = Fmu::<Osc>::new("der");
+    assert_eq!(call(&f, vr::x, 1, 1.0), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetRealInputDerivatives: 'x' is not an input (causality Output)"
+    ));
+    let f = Fmu::<Osc>::new("der2");
+    assert_eq!(call(&f, vr::u, 3, 1.0), ERROR);
+    assert!(has(
+        &f.messages(),
+        "derivative of 'u': expected an order in 1..=2 but was 3"
+    ));
+    let f = Fmu::<Osc>::new("der3");
+    assert_eq!(call(&f, vr::u, 1, f64::NAN), ERROR);
+    assert!(has(
+        &f.messages(),
+        "derivative of 'u': expected a finite value but was NaN"
+    ));
+    let f = Fmu::<Osc>::new("der4");
+    assert_eq!(call(&f, vr::hold, 1, 1.0), ERROR);
+    assert!(has(
+        &f.messages(),
+        "'hold' (value reference 13) is of type Boolean, expected Real"
+    ));
+}
+
+#[test]
+fn output_derivatives() {
+    let f = Fmu::<Osc>::new("outder");
+    f.init();
+    assert_eq!(f.step(0.0, 0.1), OK);
+    let (v, a) = (f.get_real(vr::v), f.get_real(vr::a));
+    let vrs = [vr::x, vr::x, vr::v];
+    let orders = [1, 2, 1];
+    let mut out = [0.0; 3];
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealOutputDerivatives::<Osc>(
+                f.c,
+                vrs.as_ptr(),
+                3,
+                orders.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        },
+        OK
+    );
+    assert_eq!(out, [v, a, a]);
+    let mut one = 0.0;
+    assert_eq!(
+        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, &vr::x, 1, &3, &mut one) },
+        ERROR
+    );
+    assert!(has(
+        &f.messages(),
+        "fmi2GetRealOutputDerivatives: derivative of 'x': expected an order in 1..=2 but was 3"
+    ));
+    let g = Fmu::<Osc>::new("outder2");
+    g.init();
+    assert_eq!(
+        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(g.c, &vr::u, 1, &1, &mut one) },
+        ERROR
+    );
+    assert!(has(&g.messages(), "'u' is not an output (causality Input)"));
+}
+
+#[test]
+fn directional_derivatives() {
+    let f = Fmu::<Osc>::new("dir");
+    f.init();
+    let unknowns = [vr::a, vr::x];
+    let knowns = [vr::u, vr::k];
+    let dv_known = [2.0, 0.5];
+    let mut dv_unknown = [f64::NAN; 2];
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetDirectionalDerivative::<Osc>(
+                f.c,
+                unknowns.as_ptr(),
+                2,
+                knowns.as_ptr(),
+                2,
+                dv_known.as_ptr(),
+                dv_unknown.as_mut_ptr(),
+            )
+        },
+        ERROR,
+        "x by k has no partial derivative in the test model"
+    );
+    let g = Fmu::<Osc>::new("dir2");
+    g.init();
+    let x = g.get_real(vr::x);
+    let mut out = [f64::NAN];
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetDirectionalDerivative::<Osc>(
+                g.c,
+                &vr::a,
+                1,
+                knowns.as_ptr(),
+                2,
+                dv_known.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        },
+        OK
+    );
+    assert_eq!(out[0], 2.0 * 1.0 + 0.5 * (-x));
+}
+
+#[test]
+fn unsupported_capabilities_are_errors_with_reasons() {
+    let f = Fmu::<Bare>::new("bare");
+    f.init();
+    let (vr, order, value) = (common::bare_vr::s, 1, 1.0);
+    assert_eq!(
+        unsafe { ffi::fmi2SetRealInputDerivatives::<Bare>(f.c, &vr, 1, &order, &value) },
+        ERROR
+    );
+    assert!(has(
+        &f.messages(),
+        "fmi2SetRealInputDerivatives: not supported by this model (canInterpolateInputs is false)"
+    ));
+    let g = Fmu::<Bare>::new("bare2");
+    g.init();
+    let mut out = 0.0;
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetRealOutputDerivatives::<Bare>(g.c, &common::bare_vr::y, 1, &order, &mut out)
+        },
+        ERROR
+    );
+    assert!(has(
+        &g.messages(),
+        "not supported by this model (maxOutputDerivativeOrder is 0)"
+    ));
+    let h = Fmu::<Bare>::new("bare3");
+    h.init();
+    assert_eq!(
+        unsafe {
+            ffi::fmi2GetDirectionalDerivative::<Bare>(
+                h.c,
+                &common::bare_vr::y,
+                1,
+                &vr,
+                1,
+                &value,
+                &mut out,
+            )
+        },
+        ERROR
+    );
+    assert!(has(
+        &h.messages(),
+        "not supported by this model (providesDirectionalDerivative is false)"
+    ));
+}
+
+// ---- logging --------------------------------------------------------------------------------
+
+#[test]
+fn debug_logging_categories() {
+    let f = Fmu::<Osc>::with_logging("log", false);
+    // Off: no debug messages.
+    f.init();
+    assert!(f.records().is_empty(), "{:?}", f.records());
+    // logEvents only.
+    assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(f.terminate(), OK);
+    let records = f.records();
+    assert!(!records.is_empty());
+    assert!(
+        records
+            .iter()
+            .all(|r| r.category == "logEvents" && r.status == OK),
+        "{records:?}"
+    );
+    assert!(has(&f.messages(), "terminated"));
+    // n = 0: every category, call traces (logAll) included.
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.set_debug_logging(true, &[]), OK);
+    f.clear_log();
+    f.init();
+    assert!(f.records().iter().any(|r| r.category == "logAll"));
+    assert!(f.records().iter().any(|r| r.category == "logEvents"));
+}
+
+#[test]
+fn unknown_categories_are_refused() {
+    let f = Fmu::<Osc>::new("cat");
+    // A `%` in the text must reach the host as text, never as a format.
+    assert_eq!(f.set_debug_logging(true, &["logEvents", "%s%n%s"]), ERROR);
+    let records = f.records();
+    let r = records
+        .iter()
+        .find(|r| r.status == ERROR)
+        .expect("an error message");
+    assert!(
+        r.message.starts_with(
+            "fmi2SetDebugLogging: unknown log category '%s%n%s' (expected one of logStatusWarning"
+        ),
+        "{}",
+        r.message
+    );
+    assert_eq!(r.category, "logStatusError");
+    assert_eq!(r.instance, "cat");
+}
+
+#[test]
+fn errors_are_reported_with_logging_off() {
+    let f = Fmu::<Osc>::with_logging("off", false);
+    f.init();
+    assert_eq!(f.set_debug_logging(false, &[]), OK);
+    assert_eq!(f.set_real(vr::x, 1.0), ERROR);
+    let records = f.records();
+    assert_eq!(records.len(), 1, "{records:?}");
+    assert_eq!(
+        records[0].message,
+        "fmi2SetReal: cannot set 'x' (causality output)"
+    );
+    assert_eq!(records[0].category, "logStatusError");
+    assert_eq!(records[0].status, ERROR);
+}
+
+// ---- threads --------------------------------------------------------------------------------
+
+/// Runs `n` steps with input `u` and returns the trajectory of x.
+fn run(f: &Fmu<Osc>, n: usize, u: f64) -> Vec<f64> {
+    assert_eq!(f.set_real(vr::u, u), OK);
+    f.init();
+    let mut t = 0.0;
+    let mut xs = Vec::with_capacity(n);
+    for _ in 0..n {
+        assert_eq!(f.step(t, 0.01), OK, "{}", f.last_error());
+        t += 0.01;
+        xs.push(f.get_real(vr::x));
+    }
+    xs
+}
+
+#[test]
+fn two_instances_on_two_threads() {
+    let reference_a = run(&Fmu::<Osc>::new("ref-a"), 2000, 0.5);
+    let reference_b = run(&Fmu::<Osc>::new("ref-b"), 2000, -1.5);
+    let a = Fmu::<Osc>::new("a");
+    let b = Fmu::<Osc>::new("b");
+    let ta = std::thread::spawn(move || run(&a, 2000, 0.5));
+    let tb = std::thread::spawn(move || run(&b, 2000, -1.5));
+    let (xa, xb) = (ta.join().expect("thread a"), tb.join().expect("thread b"));
+    assert_eq!(xa, reference_a);
+    assert_eq!(xb, reference_b);
+    assert_ne!(xa, xb);
+}
+
+/// An instance created on one thread and stepped on another (some masters do).
+#[test]
+fn an_instance_moves_between_threads() {
+    let f = Fmu::<Osc>::new("moving");
+    f.init();
+    let f = std::thread::spawn(move || {
+        assert_eq!(f.step(0.0, 0.1), OK);
+        f
+    })
+    .join()
+    .expect("thread");
+    assert_eq!(f.step(0.1, 0.1), OK);
+    assert!(f.records().iter().all(|r| r.instance == "moving"));
+}
