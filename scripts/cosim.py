@@ -671,7 +671,7 @@ class ClosedLoop:
             except _StepStatus as st:
                 n = st.n
                 self.n = n
-                self.data[n + 1:, 1:] = np.nan
+                self._clear_from(n + 1)
                 if st.status == FMI_DISCARD:
                     self.ok = False
                     last = st.slave.last_successful_time()
@@ -692,10 +692,15 @@ class ClosedLoop:
                 bad = int(np.argmax(~np.all(np.isfinite(block), axis=1))) + start_n + 1
                 self.ok = False
                 self.message = f"non-finite value at t={self.data[bad, 0]:.6g}"
-                self.data[bad:, 1:] = np.nan
+                self._clear_from(bad)
                 self.n = bad - 1
                 return
         self.n = n
+
+    def _clear_from(self, row: int):
+        """NaN in every simulated column (not time, not the references) from ``row`` on."""
+        self.data[row:, self.c_meas:self.c_ref] = np.nan
+        self.data[row:, self.c_other:] = np.nan
 
     def save_state(self):
         """Both FMUs' states and the master's position."""
@@ -708,7 +713,7 @@ class ClosedLoop:
         self.n = n
         self.ok = True
         self.message = ""
-        self.data[n + 1:, 1:] = np.nan
+        self._clear_from(n + 1)
         # re-set the inputs of the exchange at t_n (the FMU state need not include them)
         self.plant.fast_set_real(self.plant.component, self.vr_u, 2, self._addr(n, self.c_ctrl))
         self.controller.fast_set_real(self.controller.component, self.vr_cin, 10, self._addr(n, self.c_meas))
