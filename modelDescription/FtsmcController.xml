@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="FtsmcController"
-  guid="{b75b7429-7d7b-8cd4-b317-a64ba69ad7f1}"
+  guid="{d8d33e6a-7866-8adb-9774-6a436ae725b0}"
   description="Fast terminal sliding mode controller with fixed-time integral manifolds (and the conventional SMC baseline) for two connected inverted pendulums on carts, as a sampled co-simulation controller"
   author="ftsmc-fmu contributors"
   version="0.1.0"
@@ -73,12 +73,12 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Log events: initialization, steps, state changes"/>
-    <Category name="logStatusWarning" description="Log messages with status fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Log messages with status fmi2Discard"/>
-    <Category name="logStatusError" description="Log messages with status fmi2Error"/>
-    <Category name="logStatusFatal" description="Log messages with status fmi2Fatal"/>
-    <Category name="logAll" description="Log everything"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (always reported)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always reported)"/>
+    <Category name="logEvents" description="State-machine transitions: initialization, steps, termination, reset, FMU states"/>
+    <Category name="logAll" description="A trace of every FMI function call; enabling it enables every category"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>

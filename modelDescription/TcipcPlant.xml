@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="TcipcPlant"
-  guid="{4da4fc53-8b89-8daa-b080-4cbbcdaf0b9f}"
+  guid="{58e3281a-3ce6-8821-81bc-26f42c84778c}"
   description="Two connected inverted pendulums on carts (MODEL.md eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
   author="tcipc contributors"
   version="0.1.0"
@@ -53,12 +53,12 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Log events: initialization, steps, state changes"/>
-    <Category name="logStatusWarning" description="Log messages with status fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Log messages with status fmi2Discard"/>
-    <Category name="logStatusError" description="Log messages with status fmi2Error"/>
-    <Category name="logStatusFatal" description="Log messages with status fmi2Fatal"/>
-    <Category name="logAll" description="Log everything"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (always reported)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always reported)"/>
+    <Category name="logEvents" description="State-machine transitions: initialization, steps, termination, reset, FMU states"/>
+    <Category name="logAll" description="A trace of every FMI function call; enabling it enables every category"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>

@@ -9,6 +9,7 @@ from pathlib import Path
 import fmpy
 import numpy as np
 import pytest
+from fmpy.validation import validate_fmu
 from lxml import etree
 
 from conftest import DIST, ROOT
@@ -23,15 +24,15 @@ def fmu(request, plant_fmu, controller_fmu) -> Path:
 
 
 def test_validate_fmu_finds_no_problem(fmu):
-    assert fmpy.validate_fmu(str(fmu)) == []
+    assert validate_fmu(str(fmu)) == []
 
 
 def test_simulates_its_default_experiment(fmu):
     md = fmpy.read_model_description(str(fmu))
     experiment = md.defaultExperiment
     result = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation")
-    assert result["time"][0] == pytest.approx(experiment.startTime)
-    assert result["time"][-1] == pytest.approx(experiment.stopTime)
+    assert result["time"][0] == pytest.approx(float(experiment.startTime))
+    assert result["time"][-1] == pytest.approx(float(experiment.stopTime))
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     assert outputs
     for name in outputs:

@@ -26,19 +26,9 @@ use std::sync::{OnceLock, RwLock};
 /// description, and a new release of the tool alone must not change a model's GUID.
 pub const GENERATION_TOOL: &str = "fmu (the FMI 2.0 layer of this workspace)";
 
-/// The log categories every FMU of this layer declares, as `(name, description)`.
-// Provisional until `ffi` exposes the list it logs with; then this re-exports that one.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Log events: initialization, steps, state changes",
-    ),
-    ("logStatusWarning", "Log messages with status fmi2Warning"),
-    ("logStatusDiscard", "Log messages with status fmi2Discard"),
-    ("logStatusError", "Log messages with status fmi2Error"),
-    ("logStatusFatal", "Log messages with status fmi2Fatal"),
-    ("logAll", "Log everything"),
-];
+/// The log categories every FMU of this layer declares, as `(name, description)`: the ones
+/// the FFI layer logs with.
+pub use crate::logging::LOG_CATEGORIES;
 
 /// A unit's SI base-unit exponents, factor and offset (`UnitDefinitions/Unit/BaseUnit`):
 /// a value `v` in this unit is `factor * v + offset` in `kg^kg * m^m * ... * rad^rad`.
