@@ -201,7 +201,7 @@ fn refuse_instantiate(logger: &Logger, message: &str) -> fmi2Component {
     std::ptr::null_mut()
 }
 
-/// `fmi2Instantiate` (section 2.1.6): NULL, after logging why, unless `fmuType` is
+/// `fmi2Instantiate` (section 2.1.5): NULL, after logging why, unless `fmuType` is
 /// `fmi2CoSimulation`, the GUID is this model's and `instanceName` and `functions` are given.
 /// `functions` is copied; `functions->logger` may be NULL (no logging). The instance name is
 /// copied, and the logger always receives the copy. `visible` has no effect (the FMU has no
@@ -273,7 +273,7 @@ pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
     .unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi2FreeInstance` (section 2.1.6): allowed in every state, fatal included; NULL is
+/// `fmi2FreeInstance` (section 2.1.5): allowed in every state, fatal included; NULL is
 /// ignored.
 pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(|| {
@@ -605,7 +605,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
     }
 }
 
-// ---- derivatives (sections 2.1.9, 4.2.2, 4.2.3) ---------------------------------------------
+// ---- derivatives (sections 2.1.9, 4.2.1) ----------------------------------------------------
 
 /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` from the model's partial
 /// derivatives; `fmi2Error` unless the model provides directional derivatives.
@@ -702,9 +702,9 @@ fn status_kind_name(kind: fmi2StatusKind) -> Option<&'static str> {
     }
 }
 
-/// `fmi2Discard` for a status this FMU cannot give (section 4.2.3: "If a status is required
-/// which cannot be retrieved by the slave it returns fmi2Discard"); `fmi2Error` for a kind
-/// that does not exist.
+/// `fmi2Discard` for a status this FMU cannot give (section 2.1.3: "fmi2Discard is returned
+/// also if the slave is not able to return the required status information"; section 4.2.3);
+/// `fmi2Error` for a kind that does not exist.
 fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
     match status_kind_name(kind) {
         Some(name) => Err(Fail::Discard(format!(

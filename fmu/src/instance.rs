@@ -324,7 +324,7 @@ impl<M: Model> Instance<M> {
     // ---- values ---------------------------------------------------------------------------
 
     /// In Initialization Mode a get after a set sees the initial unknowns computed from the
-    /// knowns set so far (FMI 2.0.5 section 3.2.3, "InitialUnknowns").
+    /// knowns set so far (FMI 2.0.5 section 2.2.8, `InitialUnknowns`).
     fn refresh(&mut self) -> FmiResult<()> {
         let sim = &mut self.sim;
         if sim.state == State::InitializationMode && sim.dirty {
@@ -475,7 +475,7 @@ impl<M: Model> Instance<M> {
 
     // ---- derivatives ----------------------------------------------------------------------
 
-    /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.2): Real inputs only, orders
+    /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
     /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
     pub fn set_input_derivatives(
         &mut self,
@@ -512,7 +512,7 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.3): outputs only, orders 1 to
+    /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only, orders 1 to
     /// `maxOutputDerivativeOrder`.
     pub fn get_output_derivatives(
         &mut self,
@@ -616,7 +616,7 @@ impl<M: Model> Instance<M> {
             input_derivatives: &sim.input_derivatives,
         };
         let result = sim.model.do_step(&mut sim.values, &step);
-        // Input derivatives hold for one step only (section 4.2.2).
+        // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
         match result {
             Ok(()) => {

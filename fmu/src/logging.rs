@@ -5,7 +5,8 @@
 //!   gave one), whatever `loggingOn` and `fmi2SetDebugLogging` say: they explain a failed call,
 //!   and a master that switched debug logging off still needs to know why.
 //! - Everything else (warnings, discards, events, call traces) is debug logging: sent only when
-//!   debug logging is on and its category enabled. `logAll` enables every category.
+//!   debug logging is on and its category enabled. `logAll` enables every category. (FMI 2.0.5
+//!   section 2.1.3 asks the same of discards: shown "if the FMU was called in debug mode".)
 //! - A message is only formatted when it will be sent (it is built by a closure).
 //! - The logger always receives the FMU's own copy of the instance name, the host's
 //!   `componentEnvironment`, a category of [`LOG_CATEGORIES`], and the format `"%s"` with the
@@ -139,7 +140,7 @@ pub struct Logger {
 }
 
 // SAFETY: the environment pointer is the host's opaque value, only ever handed back to the
-// host's logger; FMI 2.0.5 section 2.1.4 lets a host call an instance from any thread (one at a
+// host's logger. The standard lets a host call an instance from any thread (one call at a
 // time), so the host's logger must accept being called from the thread that calls the FMU.
 unsafe impl Send for Logger {}
 

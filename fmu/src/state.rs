@@ -119,7 +119,7 @@ pub const EXIT_INITIALIZATION_MODE: Call = Call::new("fmi2ExitInitializationMode
 /// Not after an error: section 4.2.4 allows `fmi2Terminate` in stepComplete and stepFailed only.
 pub const TERMINATE: Call = Call::new("fmi2Terminate", STEP_COMPLETE | STEP_FAILED);
 pub const RESET: Call = Call::new("fmi2Reset", ANY_BUT_BUSY);
-/// In stepFailed, terminated and error the values are for diagnosis (section 4.2.4, note 7).
+/// In stepFailed, terminated and error the values are for diagnosis only (section 4.2.4).
 pub const GET_REAL: Call = Call::new("fmi2GetReal", GETTABLE);
 pub const GET_INTEGER: Call = Call::new("fmi2GetInteger", GETTABLE);
 pub const GET_BOOLEAN: Call = Call::new("fmi2GetBoolean", GETTABLE);
