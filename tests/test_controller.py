@@ -44,7 +44,7 @@ DEFAULTS = {
     "zeta2": 0.0, "kappa2": 1.5, "U_max": 0.0,
     "g": 9.8, "M": 10.0, "m": 10.0, "l": 1.0, "k": 1.0,
     "omega": 5.0, "omega1": 2.0, "omega2": 2.0, "F": 1.0,
-}  # fmt: skip
+}
 PRINTED_BETAS = {"beta11": 21 / 20, "beta12": 21 / 19, "beta21": 21 / 20, "beta22": 21 / 19}
 
 
@@ -80,9 +80,9 @@ class Reference:
         spring = p["k"] * (xi - c * l) / (c * m * l**2)
         # MODEL.md correction 1: Xi_2 is eq. (1)'s second line.
         terms1 = [p["g"] / (c * l) * th1, -(m / p["M"]) * w1**2 * math.sin(th1),
-                  spring * (-xi * th1 + xi * th2 - xt1 + xt2)]  # fmt: skip
+                  spring * (-xi * th1 + xi * th2 - xt1 + xt2)]
         terms2 = [p["g"] / (c * l) * th2, -(m / p["M"]) * w2**2 * math.sin(th2),
-                  spring * (-xi * th2 + xi * th1 - xt2 + xt1)]  # fmt: skip
+                  spring * (-xi * th2 + xi * th1 - xt2 + xt1)]
         return [(sum(t_), sum(map(abs, t_))) for t_ in (terms1, terms2)]
 
     def errors(self, x: dict):
@@ -117,12 +117,12 @@ class Reference:
             if self.law == FTSMC:
                 S = de[i] + self.I[i]
                 terms = [xis[i][0], -ddyr[i], S, p["zeta"] * sig(S, p["kappa"]),
-                         p["zeta2"] * sig(S, p["kappa2"]), phi[i]]  # fmt: skip
+                         p["zeta2"] * sig(S, p["kappa2"]), phi[i]]
                 s_scale = abs(de[i]) + abs(self.I[i])
             else:
                 S = de[i] + p["lambda"] * e[i]
                 terms = [xis[i][0], -ddyr[i], p["lambda"] * de[i], S,
-                         p["zeta"] * sat(S / p["phi"])]  # fmt: skip
+                         p["zeta"] * sat(S / p["phi"])]
                 s_scale = abs(de[i]) + abs(p["lambda"] * e[i])
             U = -(1 / K) * sum(terms)
             if p["U_max"] > 0:
@@ -233,7 +233,7 @@ def paper_like(t: float) -> dict:
     """A decaying trajectory from the paper's initial state, references zero."""
     d = math.exp(-2 * t)
     return {"theta1": 0.3 * d, "dtheta1": -0.3 * d + 0.1 * t, "theta2": -0.5 * d,
-            "dtheta2": 0.5 * d - 0.2 * t}  # fmt: skip
+            "dtheta2": 0.5 * d - 0.2 * t}
 
 
 def tracking(t: float) -> dict:
@@ -242,14 +242,14 @@ def tracking(t: float) -> dict:
     y2, dy2, ddy2 = smooth(t, -0.1, 2.5, 0.4)
     return {"yr1": y1, "dyr1": dy1, "ddyr1": ddy1, "yr2": y2, "dyr2": dy2, "ddyr2": ddy2,
             "theta1": y1 + 0.05 * math.cos(3 * t), "dtheta1": dy1 - 0.15 * math.sin(3 * t),
-            "theta2": y2 - 0.02 * math.exp(-t), "dtheta2": dy2 + 0.02 * math.exp(-t)}  # fmt: skip
+            "theta2": y2 - 0.02 * math.exp(-t), "dtheta2": dy2 + 0.02 * math.exp(-t)}
 
 
 def on_reference(t: float) -> dict:
     """Measurements exactly on the references: every error is 0 (sig at 0)."""
     y1, dy1, ddy1 = smooth(t, 0.1, 1.0, 0.0)
     return {"yr1": y1, "dyr1": dy1, "ddyr1": ddy1, "theta1": y1, "dtheta1": dy1,
-            "theta2": 0.0, "dtheta2": 0.0}  # fmt: skip
+            "theta2": 0.0, "dtheta2": 0.0}
 
 
 def noisy(t: float) -> dict:
@@ -257,21 +257,21 @@ def noisy(t: float) -> dict:
     n = round(t * 1000)
     return {"theta1": 0.4 * math.sin(7.1 * n), "dtheta1": -2.0 * math.cos(3.3 * n),
             "theta2": 0.25 * math.sin(1.7 * n + 1), "dtheta2": 1.5 * math.sin(5.9 * n),
-            "yr2": 0.05, "ddyr1": 0.3 * math.cos(n)}  # fmt: skip
+            "yr2": 0.05, "ddyr1": 0.3 * math.cos(n)}
 
 
 def small(t: float) -> dict:
     """Small errors: CSMC inside its boundary layer."""
     return {"theta1": 1e-3 * math.cos(4 * t), "dtheta1": -4e-3 * math.sin(4 * t),
-            "theta2": -5e-4 * math.cos(2 * t), "dtheta2": 1e-3 * math.sin(2 * t)}  # fmt: skip
+            "theta2": -5e-4 * math.cos(2 * t), "dtheta2": 1e-3 * math.sin(2 * t)}
 
 
 PLANT = {"g": 9.81, "M": 5.0, "m": 2.0, "l": 0.5, "k": 3.0, "omega": 4.0, "omega1": 1.0,
-         "omega2": 3.0, "F": 0.5}  # fmt: skip
+         "omega2": 3.0, "F": 0.5}
 GAINS = {"B11": 20.0, "B12": 4.0, "B21": 25.0, "B22": 6.0, "C11": 18.0, "C12": 3.0,
          "C21": 22.0, "C22": 7.0, "alpha11": 0.6, "alpha12": 0.75, "alpha21": 0.5,
          "alpha22": 0.8, "beta11": 1.2, "beta12": 1.1, "beta21": 1.3, "beta22": 1.05,
-         "zeta": 3.0, "kappa": 0.7}  # fmt: skip
+         "zeta": 3.0, "kappa": 0.7}
 
 # (name, law, integral_start, parameters, sequence, t0, step sizes)
 CASES = [
@@ -292,7 +292,7 @@ CASES = [
     ("csmc-boundary-layer", CSMC, ON_MANIFOLD, {"lambda": 2.0, "phi": 0.05}, small, 0.0,
      [1e-2] * 15),
     ("csmc-noisy-other-plant", CSMC, ZERO, {**PLANT, "U_max": 5.0}, noisy, 0.0, [1e-3] * 15),
-]  # fmt: skip
+]
 
 
 def sample(seq, t: float) -> dict:
@@ -444,7 +444,7 @@ OUTSIDE = [
     ("alpha11", 1.2), ("alpha22", -0.5), ("beta12", 0.9), ("kappa", 1.5), ("kappa2", 0.5),
     ("B12", -1.0), ("C22", -5.0), ("zeta", -1.0), ("zeta2", -0.1), ("U_max", -1.0),
     ("m", -1.0), ("l", -1.0), ("law", 3), ("integral_start", 0),
-]  # fmt: skip
+]
 
 
 def refused(u: Unpacked, name: str, value) -> list[str]:
@@ -483,5 +483,20 @@ def test_validation_after_tunable_change_refuses_the_step(unpacked):
         with pytest.raises(FMICallException):
             s.fmu.doStep(1e-3, 1e-3)
         assert any("alpha12 = 1 is outside (0, 1)" in m for st, m in LOG if st >= 3), LOG
+    finally:
+        s.fmu.freeInstance()
+
+
+def test_non_finite_law_refuses_the_step(unpacked):
+    x0 = sample(paper_like, 0.0)
+    s, first = start(unpacked, FTSMC, ZERO, {}, x0, 0.0)
+    try:
+        assert s.get() == first  # after exit, before any step: still U(t0)
+        LOG.clear()
+        # Finite inputs whose powers overflow: the sample must not enter the integral.
+        s.set({**x0, "theta1": 1e300})
+        with pytest.raises(FMICallException):
+            s.fmu.doStep(0.0, 1e-3)
+        assert any("not finite" in m for st, m in LOG if st >= 3), LOG
     finally:
         s.fmu.freeInstance()
