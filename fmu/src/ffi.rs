@@ -802,6 +802,11 @@ pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
 /// `cdylib` crate, with the standard's C names and signatures, each a one-line forward to the
 /// generic function of the same name in [`fmu::ffi`](crate::ffi). Call it once, at the crate
 /// root: `fmu::export_fmu!(MyModel);`.
+///
+/// The symbols are `#[no_mangle]`, so a binary that links two model crates as rlibs (a packager,
+/// an in-process test of both models) would see each `fmi2*` twice. Such crates gate the call
+/// with a feature of their own, on by default and off for those dependents:
+/// `#[cfg(feature = "export")] fmu::export_fmu!(MyModel);`.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {

@@ -1,6 +1,6 @@
 //! FMU states (FMI 2.0.5 section 2.1.8): snapshots of an instance, and their serialized form.
 //!
-//! A serialized FMU state is a bincode [`Header`] followed by the bincode payload (a
+//! A serialized FMU state is a bincode `Header` followed by the bincode payload (a
 //! [`Snapshot`]). The header carries a magic, the format version, the model's GUID, the
 //! payload's length and a checksum of it, so that a truncated, corrupt or foreign blob is
 //! refused with a message before the payload is decoded. Decoding is bounded by the blob's own
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 /// The first bytes of every serialized FMU state of this layer.
 pub const MAGIC: [u8; 8] = *b"FMI2STAT";
-/// Changes whenever the layout of [`Header`] or [`Snapshot`] changes.
+/// Changes whenever the layout of `Header` or [`Snapshot`] changes.
 pub const FORMAT_VERSION: u32 = 1;
 
 #[derive(Serialize, Deserialize)]
