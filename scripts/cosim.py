@@ -110,6 +110,56 @@ _DoStep = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, cty
 _GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p])
 
 
+# One process-wide logger. fmpy's native logger proxy (which formats the FMU's variadic message
+# before it reaches Python) keeps a single global pointer to the Python logger: the last one
+# registered receives the messages of every instance. So there is exactly one Python logger; it
+# dispatches by the componentEnvironment each instance was given (FMI 2.0 hands it back), and
+# messages of instances that are not ours are printed the way fmpy prints them.
+_LOG_SINKS: dict[int, "collections.deque[str]"] = {}
+_LOGGER = None
+
+
+def _dispatch_log(env, instance, status, category, message):
+    label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+    cat = category.decode("utf-8", "replace") if category else ""
+    msg = message.decode("utf-8", "replace") if message else ""
+    sink = _LOG_SINKS.get(env or 0)
+    if sink is None:
+        print(f"[{label}] {msg}")
+        return
+    sink.append(f"[{label}] {cat}: {msg}" if cat else f"[{label}] {msg}")
+
+
+def _logger_cfunc():
+    global _LOGGER
+    if _LOGGER is None:
+        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+
+        _LOGGER = fmi2CallbackLoggerTYPE(_dispatch_log)  # lives as long as the process
+    return _LOGGER
+
+
+def _register_log_sink(sink) -> int:
+    env = 0x5A000000 + len(_LOG_SINKS) + 1
+    _LOG_SINKS[env] = sink
+    return env
+
+
+def _install_logger_proxy(callbacks=None):
+    """Point fmpy's global proxy at our logger (again: other fmpy users may have moved it)."""
+    from fmpy.fmi2 import fmi2CallbackFunctions
+
+    if callbacks is None:
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = _logger_cfunc()
+    try:
+        from fmpy.logging import addLoggerProxy
+
+        addLoggerProxy(ctypes.byref(callbacks))
+    except Exception:  # pragma: no cover - fmpy ships the proxy for linux64
+        pass
+
+
 class Slave:
     """An instantiated FMI 2.0 co-simulation FMU (fmpy ``FMU2Slave``) with a name table.
 
@@ -134,7 +184,6 @@ class Slave:
             fmi2CallbackAllocateMemoryTYPE,
             fmi2CallbackFreeMemoryTYPE,
             fmi2CallbackFunctions,
-            fmi2CallbackLoggerTYPE,
         )
         from fmpy import calloc, free
 
@@ -151,24 +200,14 @@ class Slave:
         self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
         self._own_unzipdir = self.path.is_file()
 
-        def _logger(env, instance, status, category, message):  # noqa: ARG001 (FMI signature)
-            label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
-            cat = category.decode("utf-8", "replace") if category else ""
-            msg = message.decode("utf-8", "replace") if message else ""
-            self.messages.append(f"[{label}] {cat}: {msg}" if cat else f"[{label}] {msg}")
-
+        self._env_id = _register_log_sink(self.messages)
         callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(_logger)
+        callbacks.logger = _logger_cfunc()
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:  # a native proxy formats the variadic message before it reaches Python
-            from fmpy.logging import addLoggerProxy
-
-            addLoggerProxy(ctypes.byref(callbacks))
-        except Exception:  # pragma: no cover - fmpy always ships it on linux64
-            pass
+        callbacks.componentEnvironment = self._env_id
+        _install_logger_proxy(callbacks)
         self._callbacks = callbacks  # keep alive as long as the instance
-        self._logger_ref = _logger
 
         self.fmu = FMU2Slave(
             guid=self.md.guid,
@@ -178,6 +217,13 @@ class Slave:
         )
         self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
         self.component = self.fmu.component
+        self._log_categories: list[str] = []
+        if not logging_on:
+            # Status messages only (a Discard's reason, warnings), not a trace of every call:
+            # the categories the FMU declares for them, if any (FMI 2.0 leaves names to the FMU).
+            self._log_categories = [c.name for c in self.md.logCategories
+                                    if any(w in c.name.lower() for w in ("warn", "discard", "error", "fatal"))]
+        self._enable_status_logging()
         self.used = False  # set once a run has started; run_scenario calls fmi2Reset then
 
         lib = ctypes.CDLL(self.fmu.dll._name)  # own function objects: fmpy's keep their argtypes
@@ -191,6 +237,15 @@ class Slave:
         self.fast_get_real = proto("fmi2GetReal", _GetSetReal)
         self.fast_set_real = proto("fmi2SetReal", _GetSetReal)
         self._lib = lib
+
+    def _enable_status_logging(self):
+        """fmi2SetDebugLogging for the status categories (again after fmi2Reset, which returns
+        an FMU to the state fmi2Instantiate left it in, logging settings included)."""
+        if self._log_categories:
+            try:
+                self.fmu.setDebugLogging(True, self._log_categories)
+            except Exception:
+                self.messages.clear()
 
     # -- names --------------------------------------------------------------------------------
     def resolve(self, name: str) -> str:
@@ -253,6 +308,7 @@ class Slave:
 
     def reset(self):
         self._call("fmi2Reset", self.fmu.reset)
+        self._enable_status_logging()
         self.used = False
 
     def get_real(self, names: Iterable[str]) -> list[float]:
@@ -551,6 +607,7 @@ class ClosedLoop:
 
     def initialize(self):
         p, c, sc = self.plant, self.controller, self.sc
+        _install_logger_proxy()
         for s in (p, c):
             s.messages.clear()
             if s.used:

@@ -303,17 +303,23 @@ def plot_study(study: dict[str, Any], outdir: Path) -> list[Path]:
     fig.suptitle(f"Fixed-time study (h = {STUDY_STEP:g} s): settling time and peak torque")
     files.append(_save(fig, outdir / "study_settling_time.png"))
 
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5))
+    fx = fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2)
+    lim = 0.0
     for variant in VARIANTS:
-        rows = sorted((r for r in study.values() if r["meta"]["variant"] == variant),
-                      key=lambda r: r["meta"]["initial_error"])
+        rows = [r for r in study.values() if r["meta"]["variant"] == variant]
         x = np.array([r["meta"]["initial_error"] for r in rows])
         y = np.array([r["metrics"]["reach_S_1e-3"] if r["metrics"].get("reach_S_1e-3") is not None else np.nan for r in rows])
         ax.scatter(x, y, marker=MARKERS[variant], color=COLORS[variant], label=f"{variant}: first |S|<1e-3")
         b = np.array([r["metrics"]["T_reach_bound_V0"] if r["metrics"].get("T_reach_bound_V0") is not None else np.nan for r in rows])
-        if variant == "FTSMC" and np.isfinite(b).any():
-            ax.plot(x, b, "-", color=COLORS[variant], label="bound ln(1+aV0^(1-rho)/b)/(a(1-rho))")
-    fx = fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2)
+        if variant == "FTSMC":
+            ax.scatter(x, b, marker="_", s=200, color=COLORS[variant],
+                       label="its bound ln(1+aV0^(1-rho)/b)/(a(1-rho))")
+        bb = np.array([r["metrics"]["T_reach_bound"] if r["metrics"].get("T_reach_bound") is not None else np.nan for r in rows])
+        okb = np.isfinite(bb) & np.isfinite(y) & (bb > 0)
+        if okb.any():
+            bx.scatter(bb[okb], y[okb], marker=MARKERS[variant], color=COLORS[variant], label=variant)
+            lim = max(lim, float(np.nanmax(bb[okb])))
     ax.axhline(fx, color=COLORS["FTSMC+fixed-time reaching"], ls="--",
                label=f"V0-free bound, zeta2={ZETA2:g}: {fx:.2f} s")
     ax.set_xscale("log")
@@ -321,7 +327,16 @@ def plot_study(study: dict[str, Any], outdir: Path) -> list[Path]:
     ax.set_ylabel("reaching time [s]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title("Reaching time of S against the bounds of MODEL.md")
+    ax.set_title("first |S| < 1e-3 against the initial error (S(0) = de(0): V0 depends on the rates only)")
+    ax.title.set_fontsize(9)
+    bx.plot([0, lim * 1.05], [0, lim * 1.05], "k-", lw=0.8, label="measured = bound")
+    bx.set_xlabel("MODEL.md bound T_reach [s] (min of the V0 and the V0-free bound)")
+    bx.set_ylabel("measured first |S| < 1e-3 [s]")
+    bx.grid(True, alpha=0.3)
+    bx.legend(fontsize=8)
+    bx.set_title("every point below the diagonal: the bound holds")
+    bx.title.set_fontsize(9)
+    fig.suptitle("Reaching time of S against the bounds of MODEL.md")
     files.append(_save(fig, outdir / "study_reaching_time.png"))
     return files
 

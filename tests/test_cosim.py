@@ -99,8 +99,9 @@ def test_parameters_are_applied_and_read_back(slaves):
 
 
 def test_bad_override_reports_the_fmus_log_message(slaves):
-    """alpha11 = 2 is outside 0 < alpha < 1: the controller refuses it at
-    fmi2ExitInitializationMode, and the exception carries the FMU's own log message."""
+    """alpha11 = 2 is outside 0 < alpha < 1: the controller refuses it (its fmi2SetReal checks the
+    declared range; fmi2ExitInitializationMode checks the design ranges), and the exception
+    carries the FMU's own log message."""
     plant, ctrl = slaves
     with pytest.raises(FMIError) as info:
         run_scenario(plant, ctrl, Scenario(stop=0.01, step=1e-3, controller_params={"alpha11": 2.0}))
@@ -233,17 +234,22 @@ def test_agrees_with_an_independent_python_closed_loop(slaves, law):
 
 
 def test_discard_of_a_diverging_plant_is_a_failed_run_not_a_crash(slaves):
-    """A huge initial state with the controller's torque limited drives the plant beyond its
-    divergence bound: fmi2Discard ends the run with ok=False and the FMU's message."""
+    """A large initial state with the controller's torque limited to 1 N m (U_max) lets the
+    pendulums fall: the plant's divergence check ends the step with fmi2Discard. The run ends
+    with ok=False and the plant's own message (not the controller's: the log is per instance),
+    and the instances recover with fmi2Reset. Measured: Discard in the step from t = 1.61 s,
+    last successful time 1.6131 s, 'dtheta1 would reach 1.00003e6'."""
     plant, ctrl = slaves
     sc = Scenario(stop=10.0, step=1e-2, law="CSMC", x0=(3.0, 50.0, -3.0, -50.0),
-                  controller_params={"U_max": 1.0} if ctrl.has("U_max") else {"zeta": 1e-3})
+                  controller_params={"U_max": 1.0})
     res = run_scenario(plant, ctrl, sc)
-    if res.ok:
-        pytest.skip("the plant did not diverge in this scenario (no Discard to test)")
-    assert res.n_done < sc.n_steps()
-    assert "Discard" in res.message or "non-finite" in res.message
+    assert not res.ok
+    assert 0 < res.n_done < sc.n_steps()
+    assert res.message.startswith("plant: fmi2DoStep")
+    assert "fmi2Discard" in res.message and "diverged" in res.message
+    assert not any("diverged" in m for m in ctrl.messages)
+    assert np.all(np.isfinite(res.data[: res.n_done + 1, 1:]))
+    assert np.all(np.isnan(res["theta1"][res.n_done + 1:]))
     m = cosim.compute_metrics(res)
     assert m["ok"] is False and m["settle_1e-3"] is None
-    # the instances recover with fmi2Reset
     assert run_scenario(plant, ctrl, Scenario(stop=0.1, step=1e-3)).ok
