@@ -233,42 +233,51 @@ pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
             name.clone().unwrap_or_else(|| c"(null)".to_owned()),
             logging_on != fmi2False,
         );
-        if name.is_none() {
-            return refuse_instantiate(&logger, "instanceName is NULL");
-        }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return refuse_instantiate(
+        // The model's parts (its GUID, `M::new`) may panic: that is reported, then NULL.
+        let created = catch_unwind(AssertUnwindSafe(|| {
+            if name.is_none() {
+                return refuse_instantiate(&logger, "instanceName is NULL");
+            }
+            if fmu_type != fmi2Type_fmi2CoSimulation {
+                return refuse_instantiate(
+                    &logger,
+                    &format!(
+                        "expected fmuType fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type} (this FMU supports co-simulation only)"
+                    ),
+                );
+            }
+            if fmu_guid.is_null() {
+                return refuse_instantiate(&logger, "fmuGUID is NULL");
+            }
+            let guid = crate::xml::guid::<M>();
+            // SAFETY: non-null, NUL-terminated by the host.
+            let given = unsafe { CStr::from_ptr(fmu_guid) };
+            if given.to_bytes() != guid.as_bytes() {
+                return refuse_instantiate(
+                    &logger,
+                    &format!(
+                        "expected GUID {guid} but was {} (the modelDescription.xml does not belong to this binary)",
+                        given.to_string_lossy()
+                    ),
+                );
+            }
+            let inst = Instance::<M>::new(logger.clone(), guid);
+            inst.log(Category::Events, || {
+                format!(
+                    "instantiated {} (visible = {}, loggingOn = {})",
+                    M::INFO.model_identifier,
+                    visible != fmi2False,
+                    logging_on != fmi2False
+                )
+            });
+            Box::into_raw(Box::new(inst)).cast::<c_void>()
+        }));
+        created.unwrap_or_else(|payload| {
+            refuse_instantiate(
                 &logger,
-                &format!(
-                    "expected fmuType fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type} (this FMU supports co-simulation only)"
-                ),
-            );
-        }
-        let guid = crate::xml::guid::<M>();
-        if fmu_guid.is_null() {
-            return refuse_instantiate(&logger, "fmuGUID is NULL");
-        }
-        // SAFETY: non-null, NUL-terminated by the host.
-        let given = unsafe { CStr::from_ptr(fmu_guid) };
-        if given.to_bytes() != guid.as_bytes() {
-            return refuse_instantiate(
-                &logger,
-                &format!(
-                    "expected GUID {guid} but was {} (the modelDescription.xml does not belong to this binary)",
-                    given.to_string_lossy()
-                ),
-            );
-        }
-        let inst = Instance::<M>::new(logger, guid);
-        inst.log(Category::Events, || {
-            format!(
-                "instantiated {} (visible = {}, loggingOn = {})",
-                M::INFO.model_identifier,
-                visible != fmi2False,
-                logging_on != fmi2False
+                &format!("internal error (panic: {})", panic_message(&*payload)),
             )
-        });
-        Box::into_raw(Box::new(inst)).cast::<c_void>()
+        })
     })
     .unwrap_or(std::ptr::null_mut())
 }

@@ -165,6 +165,14 @@ fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
     Ok(())
 }
 
+/// A model failure outside `fmi2DoStep` is an error: FMI 2.0.5 section 2.1.3 allows
+/// `fmi2Discard` in co-simulation only from `fmi2DoStep`, the setters and the status queries.
+fn error_only(e: ModelError) -> Fail {
+    match e {
+        ModelError::Discard { message, .. } | ModelError::Error(message) => Fail::Error(message),
+    }
+}
+
 /// The relative tolerance with which communication points are compared: masters that
 /// compute `t += h` drift from `t0 + n h` by a few ulps per step.
 const TIME_RELATIVE_TOLERANCE: f64 = 1e-9;
@@ -296,9 +304,11 @@ impl<M: Model> Instance<M> {
     /// 4.2.4: on leaving Initialization Mode the slave is ready to step).
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         let sim = &mut self.sim;
-        sim.model.initialize(&mut sim.values, sim.start_time)?;
+        sim.model
+            .initialize(&mut sim.values, sim.start_time)
+            .map_err(error_only)?;
         sim.dirty = false;
-        sim.model.validate(&sim.values)?;
+        sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
         sim.state = State::StepComplete;
         self.log(Category::Events, || "entered stepComplete".into());
@@ -328,7 +338,9 @@ impl<M: Model> Instance<M> {
     fn refresh(&mut self) -> FmiResult<()> {
         let sim = &mut self.sim;
         if sim.state == State::InitializationMode && sim.dirty {
-            sim.model.initialize(&mut sim.values, sim.start_time)?;
+            sim.model
+                .initialize(&mut sim.values, sim.start_time)
+                .map_err(error_only)?;
             sim.dirty = false;
         }
         Ok(())
@@ -541,7 +553,8 @@ impl<M: Model> Instance<M> {
             *o = self
                 .sim
                 .model
-                .output_derivative(&self.sim.values, vr, order.unsigned_abs())?;
+                .output_derivative(&self.sim.values, vr, order.unsigned_abs())
+                .map_err(error_only)?;
         }
         Ok(Res::Ok)
     }
@@ -567,7 +580,12 @@ impl<M: Model> Instance<M> {
         for (&u, out) in unknowns.iter().zip(dv_unknown) {
             let mut sum = 0.0;
             for (&k, &dk) in knowns.iter().zip(dv_known) {
-                sum += self.sim.model.partial_derivative(&self.sim.values, u, k)? * dk;
+                let partial = self
+                    .sim
+                    .model
+                    .partial_derivative(&self.sim.values, u, k)
+                    .map_err(error_only)?;
+                sum += partial * dk;
             }
             *out = sum;
         }
@@ -607,7 +625,7 @@ impl<M: Model> Instance<M> {
         }
         let sim = &mut self.sim;
         if sim.needs_validate {
-            sim.model.validate(&sim.values)?;
+            sim.model.validate(&sim.values).map_err(error_only)?;
             sim.needs_validate = false;
         }
         let step = Step {

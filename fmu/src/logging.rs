@@ -131,7 +131,7 @@ impl LogSettings {
 }
 
 /// The host's logger, with the instance's own name.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Logger {
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,

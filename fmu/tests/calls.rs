@@ -128,6 +128,20 @@ fn a_null_logger_means_no_logging() {
     .is_null());
 }
 
+/// A panic while creating the model is reported, and the answer is NULL.
+#[test]
+fn a_panic_in_instantiate_is_reported() {
+    let name = CString::new("panicky").unwrap();
+    let good = guid::<Osc>();
+    let log = Log::default();
+    let cb = callbacks(&log);
+    PANIC_IN_NEW.with(|p| p.set(true));
+    let c = instantiate(Some(&name), fmi2Type_fmi2CoSimulation, Some(&good), Some(&cb));
+    PANIC_IN_NEW.with(|p| p.set(false));
+    assert!(c.is_null());
+    assert!(has(&messages(&log), "fmi2Instantiate: internal error (panic: Osc::new asked to panic)"));
+}
+
 /// The logger receives the FMU's own copy of the instance name, not the caller's pointer.
 #[test]
 fn the_instance_name_is_copied() {
