@@ -136,10 +136,18 @@ fn a_panic_in_instantiate_is_reported() {
     let log = Log::default();
     let cb = callbacks(&log);
     PANIC_IN_NEW.with(|p| p.set(true));
-    let c = instantiate(Some(&name), fmi2Type_fmi2CoSimulation, Some(&good), Some(&cb));
+    let c = instantiate(
+        Some(&name),
+        fmi2Type_fmi2CoSimulation,
+        Some(&good),
+        Some(&cb),
+    );
     PANIC_IN_NEW.with(|p| p.set(false));
     assert!(c.is_null());
-    assert!(has(&messages(&log), "fmi2Instantiate: internal error (panic: Osc::new asked to panic)"));
+    assert!(has(
+        &messages(&log),
+        "fmi2Instantiate: internal error (panic: Osc::new asked to panic)"
+    ));
 }
 
 /// The logger receives the FMU's own copy of the instance name, not the caller's pointer.
