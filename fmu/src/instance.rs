@@ -272,11 +272,21 @@ impl<M: Model> Instance<M> {
                 return error!("expected a stopTime >= startTime = {start_time} but was {stop}");
             }
         }
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0) {
-                return error!("expected a finite tolerance > 0 but was {tol}");
+        // Some masters pass toleranceDefined with a tolerance of 0: not worth failing the run
+        // for, as the models of this layer use their own tolerances; warn and ignore it.
+        let mut res = Res::Ok;
+        let tolerance = match tolerance {
+            Some(tol) if !(tol.is_finite() && tol > 0.0) => {
+                self.log(Category::StatusWarning, || {
+                    format!(
+                        "fmi2SetupExperiment: expected a finite tolerance > 0 but was {tol}; ignored"
+                    )
+                });
+                res = Res::Warning;
+                None
             }
-        }
+            t => t,
+        };
         let sim = &mut self.sim;
         sim.tolerance = tolerance;
         sim.start_time = start_time;
@@ -290,7 +300,7 @@ impl<M: Model> Instance<M> {
                 tolerance.map_or("undefined".into(), |t| t.to_string())
             )
         });
-        Ok(Res::Ok)
+        Ok(res)
     }
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult {

@@ -540,6 +540,21 @@ fn the_stop_time_is_not_passed() {
         f.messages()
     );
 
+    let t = Fmu::<Osc>::new("tolerance");
+    let s = unsafe { ffi::fmi2SetupExperiment::<Osc>(t.c, fmi2True, 0.0, 0.0, fmi2False, 0.0) };
+    assert_eq!(s, WARNING);
+    let warning = t
+        .records()
+        .into_iter()
+        .find(|r| r.status == WARNING)
+        .expect("a warning");
+    assert_eq!(warning.category, "logStatusWarning");
+    assert_eq!(
+        warning.message,
+        "fmi2SetupExperiment: expected a finite tolerance > 0 but was 0; ignored"
+    );
+    assert_eq!(t.state(), State::Instantiated);
+
     let g = Fmu::<Osc>::new("stop2");
     assert_eq!(g.setup(0.0, Some(-1.0)), ERROR);
     assert!(has(
