@@ -110,13 +110,15 @@ _DoStep = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, cty
 _GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p])
 
 
-# One process-wide logger. fmpy's native logger proxy (which formats the FMU's variadic message
-# before it reaches Python) keeps a single global pointer to the Python logger: the last one
-# registered receives the messages of every instance. So there is exactly one Python logger; it
-# dispatches by the componentEnvironment each instance was given (FMI 2.0 hands it back), and
-# messages of instances that are not ours are printed the way fmpy prints them.
+# One process-wide logger, with a private copy of fmpy's native logger proxy. The proxy (which
+# formats the FMU's variadic message before it reaches Python) keeps a single global pointer to
+# the Python logger: the last one registered would receive the messages of every instance in the
+# process, ours and those of any other fmpy user. A copy of the proxy library loaded from
+# another file has its own global, so we neither steal nor lose messages. Our logger dispatches
+# by the componentEnvironment each instance was given (FMI 2.0 hands it back to the logger).
 _LOG_SINKS: dict[int, "collections.deque[str]"] = {}
 _LOGGER = None
+_PROXY = None
 
 
 def _dispatch_log(env, instance, status, category, message):
@@ -145,19 +147,28 @@ def _register_log_sink(sink) -> int:
     return env
 
 
-def _install_logger_proxy(callbacks=None):
-    """Point fmpy's global proxy at our logger (again: other fmpy users may have moved it)."""
-    from fmpy.fmi2 import fmi2CallbackFunctions
+def _install_logger_proxy(callbacks):
+    """Replace ``callbacks.logger`` (our Python logger) by our private copy of fmpy's proxy."""
+    global _PROXY
+    if _PROXY is None:
+        import tempfile
 
-    if callbacks is None:
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = _logger_cfunc()
-    try:
-        from fmpy.logging import addLoggerProxy
+        import fmpy
 
-        addLoggerProxy(ctypes.byref(callbacks))
-    except Exception:  # pragma: no cover - fmpy ships the proxy for linux64
-        pass
+        src = Path(fmpy.__file__).parent / "logging" / fmpy.platform / ("logging" + fmpy.sharedLibraryExtension)
+        try:
+            tmp = Path(tempfile.mkdtemp(prefix="cosim-logging-"))
+            dst = tmp / ("cosim_logging" + fmpy.sharedLibraryExtension)
+            shutil.copyfile(src, dst)
+            lib = ctypes.CDLL(str(dst))
+            shutil.rmtree(tmp, ignore_errors=True)  # the loaded copy stays mapped
+            _PROXY = lib.addLoggerProxy
+            _PROXY.argtypes = [ctypes.c_void_p]
+            _PROXY.restype = None
+        except OSError:  # pragma: no cover - no proxy: messages arrive unformatted
+            _PROXY = False
+    if _PROXY:
+        _PROXY(ctypes.addressof(callbacks))
 
 
 class Slave:
@@ -607,7 +618,6 @@ class ClosedLoop:
 
     def initialize(self):
         p, c, sc = self.plant, self.controller, self.sc
-        _install_logger_proxy()
         for s in (p, c):
             s.messages.clear()
             if s.used:
