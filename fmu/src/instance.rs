@@ -267,8 +267,10 @@ impl<M: Model> Instance<M> {
         if !start_time.is_finite() {
             return error!("expected a finite startTime but was {start_time}");
         }
+        // A stop time of +inf (some masters' "no end") is no stop time.
+        let stop_time = stop_time.filter(|&t| t != f64::INFINITY);
         if let Some(stop) = stop_time {
-            if !stop.is_finite() || stop < start_time {
+            if stop.is_nan() || stop < start_time {
                 return error!("expected a stopTime >= startTime = {start_time} but was {stop}");
             }
         }

@@ -540,6 +540,19 @@ fn the_stop_time_is_not_passed() {
         f.messages()
     );
 
+    // +inf means no stop time; NaN is refused.
+    let i = Fmu::<Osc>::new("stop-inf");
+    assert_eq!(i.setup(0.0, Some(f64::INFINITY)), OK);
+    assert_eq!(i.enter(), OK);
+    assert_eq!(i.exit(), OK);
+    assert_eq!(i.step(0.0, 100.0), OK, "{}", i.last_error());
+    let n = Fmu::<Osc>::new("stop-nan");
+    assert_eq!(n.setup(0.0, Some(f64::NAN)), ERROR);
+    assert!(has(
+        &n.messages(),
+        "expected a stopTime >= startTime = 0 but was NaN"
+    ));
+
     let t = Fmu::<Osc>::new("tolerance");
     let s = unsafe { ffi::fmi2SetupExperiment::<Osc>(t.c, fmi2True, 0.0, 0.0, fmi2False, 0.0) };
     assert_eq!(s, WARNING);
