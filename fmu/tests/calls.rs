@@ -542,6 +542,7 @@ fn the_stop_time_is_not_passed() {
 
     // +inf means no stop time; NaN is refused.
     let i = Fmu::<Osc>::new("stop-inf");
+    assert_eq!(i.set_integer(vr::substeps, 1000), OK);
     assert_eq!(i.setup(0.0, Some(f64::INFINITY)), OK);
     assert_eq!(i.enter(), OK);
     assert_eq!(i.exit(), OK);
