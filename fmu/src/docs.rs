@@ -98,11 +98,12 @@ fn initial_shown(v: &Variable) -> &'static str {
     }
 }
 
-/// The description, with the state a derivative belongs to.
+/// The description, with the state a derivative belongs to (unless it already says so).
 fn description_shown(v: &Variable) -> String {
     match v.derivative_of {
-        Some(state) if v.description.is_empty() => format!("d{state}/dt"),
-        Some(state) => format!("{} (d{state}/dt)", v.description),
+        Some(state) if v.description.contains(&format!("der({state})")) => v.description.to_owned(),
+        Some(state) if v.description.is_empty() => format!("der({state})"),
+        Some(state) => format!("{} (der({state}))", v.description),
         None => v.description.to_owned(),
     }
 }

@@ -222,7 +222,7 @@ pub fn zip(entries: &[Entry]) -> Result<Vec<u8>, Error> {
     for e in entries {
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
-            .compression_level(Some(9))
+            .compression_level(Some(6))
             .last_modified_time(DateTime::default())
             .unix_permissions(e.mode);
         w.start_file(e.path.as_str(), options)

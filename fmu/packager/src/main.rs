@@ -14,6 +14,15 @@ use std::process::ExitCode;
 const USAGE: &str =
     "usage: fmu-packager write | check | package [--target-dir DIR] [--out DIR] | markdown";
 
+/// Prints `text`; a closed pipe (`| head`) is no error of the packager.
+fn print(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("stdout: {e}")),
+        _ => Ok(()),
+    }
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     let root = workspace_root();
     let (command, options) = args.split_first().ok_or(USAGE)?;
@@ -39,11 +48,11 @@ fn run(args: &[String]) -> Result<(), String> {
                 let xml = (m.model_description)().map_err(|e| e.to_string())?;
                 let path = m.committed_xml(&root);
                 let changed = write_if_changed(&path, xml.as_bytes())?;
-                println!(
-                    "{}{}",
+                print(&format!(
+                    "{}{}\n",
                     path.display(),
                     if changed { "" } else { " (unchanged)" }
-                );
+                ))?;
             }
         }
         "check" => {
@@ -59,12 +68,15 @@ fn run(args: &[String]) -> Result<(), String> {
         "package" => {
             for m in models() {
                 let library = m.library(&target_dir);
-                println!("{}", package(&m, &root, &library, &out)?.display());
+                print(&format!(
+                    "{}\n",
+                    package(&m, &root, &library, &out)?.display()
+                ))?;
             }
         }
         "markdown" => {
             for m in models() {
-                println!("### {}\n\n{}", m.id, (m.markdown)());
+                print(&format!("### {}\n\n{}\n", m.id, (m.markdown)()))?;
             }
         }
         _ => return Err(format!("unknown command {command:?}\n{USAGE}")),
