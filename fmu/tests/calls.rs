@@ -973,3 +973,19 @@ fn an_instance_moves_between_threads() {
     assert_eq!(f.step(0.1, 0.1), OK);
     assert!(f.records().iter().all(|r| r.instance == "moving"));
 }
+
+/// Instances share nothing: logging settings and values of one do not touch the other.
+#[test]
+fn instances_are_independent() {
+    let a = Fmu::<Osc>::with_logging("a", false);
+    let b = Fmu::<Osc>::with_logging("b", false);
+    assert_eq!(a.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(a.set_real(vr::k, 9.0), OK);
+    a.init();
+    b.init();
+    assert!(a.records().iter().any(|r| r.category == "logEvents"));
+    assert!(b.records().is_empty(), "{:?}", b.records());
+    assert_eq!(a.get_real(vr::omega), 3.0);
+    assert_eq!(b.get_real(vr::omega), 2.0);
+    assert!(a.records().iter().all(|r| r.instance == "a"));
+}
