@@ -879,7 +879,7 @@ macro_rules! __export_fmu_functions {
             #[no_mangle]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn $name() -> $ret {
-                $crate::ffi::$name()
+                unsafe { $crate::ffi::$name() }
             }
         )*
     };
@@ -898,7 +898,8 @@ macro_rules! __export_fmu_generic {
             #[no_mangle]
             #[allow(non_snake_case, clippy::too_many_arguments)]
             pub unsafe extern "C" fn $name( $($arg : $t),* ) -> $ret {
-                $crate::ffi::$name::<$model>( $($arg),* )
+                // A block, so that callers that deny `unsafe_op_in_unsafe_fn` compile too.
+                unsafe { $crate::ffi::$name::<$model>( $($arg),* ) }
             }
         )*
     };

@@ -1,6 +1,9 @@
 //! `export_fmu!` exports the standard's C names: this test binary expands it for the test
 //! model and calls the exported symbols by their C names (resolved by the linker, as a host's
 //! `dlsym` would), checking that each forwards to the layer.
+// The expansion must compile under the strictest unsafe lint a caller may set.
+#![deny(unsafe_op_in_unsafe_fn)]
+
 mod common;
 
 use common::{callbacks, guid, vr, Log, Osc, DISCARD, ERROR, OK};
