@@ -181,6 +181,28 @@ def initial_states() -> list[tuple[str, np.ndarray]]:
     return states
 
 
+EXTRA_SCALES = (30.0, 100.0, 300.0, 1000.0)
+EXTRA_STEPS = (1e-3, 1e-4)
+EXTRA_VARIANTS = ("CSMC", "FTSMC", "FTSMC+start on manifold")
+
+
+def extra_tasks() -> list[dict[str, Any]]:
+    """Beyond the study's range: does the growth of the settling time stop somewhere? Larger
+    scales (physically meaningless angles; the plant's gravity term is linear as printed) at
+    both steps."""
+    tasks = []
+    for s in EXTRA_SCALES:
+        for h in EXTRA_STEPS:
+            for variant in EXTRA_VARIANTS:
+                spec = VARIANTS[variant]
+                sc = Scenario(stop=10.0, step=h, law=spec["law"], beta="consistent",
+                              x0=tuple(float(v) for v in s * np.array(PAPER_X0)),
+                              controller_params=dict(spec["controller_params"]))
+                tasks.append({"key": f"{variant}|x{s:g}|h={h:g}", "scenario": sc,
+                              "meta": {"variant": variant, "scale": s, "step": h}})
+    return tasks
+
+
 def study_tasks() -> list[dict[str, Any]]:
     tasks = []
     for name, x in initial_states():
@@ -398,7 +420,7 @@ def growth(rows: list[dict[str, Any]], key: str = "settle_1e-3") -> dict[str, An
 
 
 def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: dict[str, Any], h_main: float,
-                 runtime: float, path: Path):
+                 runtime: float, path: Path, extra: dict[str, Any] | None = None):
     P = {t["key"]: paper[t["key"]]["metrics"] for t in paper_tasks(tuple(sorted(
         {v["meta"]["step"] for v in paper.values()}, reverse=True)))}
     L = []
@@ -540,6 +562,31 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
       + " The reaching bound with V0 grows with V0; the V0-free bound of the fixed-time reaching "
         "extension and the absence of a reaching phase with the start on the manifold remove that "
         "growth from the theory; the table shows what the runs do.\n")
+    if extra:
+        w("## Beyond the study's range\n")
+        w("Does the growth stop at some initial error, as a fixed-time bound on the sliding phase would "
+          "eventually force? Settling time to 1e-3 rad / first |S| < 1e-3 / MODEL.md reaching bound [s], "
+          "larger scales of the paper's x0 (angles far beyond any physical meaning):\n")
+        w("| variant | h [s] | " + " | ".join(f"x{s:g}" for s in EXTRA_SCALES) + " |")
+        w("|---|---|" + "---|" * len(EXTRA_SCALES))
+        for v in EXTRA_VARIANTS:
+            for h in EXTRA_STEPS:
+                cells = []
+                for s in EXTRA_SCALES:
+                    m = extra[f"{v}|x{s:g}|h={h:g}"]["metrics"]
+                    if not m.get("ok"):
+                        cells.append("failed")
+                    else:
+                        cells.append(f"{_fmt(m['settle_1e-3'])} / {_fmt(m['reach_S_1e-3'])} / {_fmt(m['T_reach_bound'])}")
+                w(f"| {v} | {h:g} | " + " | ".join(cells) + " |")
+        w("")
+        ex_viol = [(k, r["metrics"]) for k, r in extra.items() if r["metrics"].get("reach_S_1e-3") is not None
+                   and r["metrics"].get("T_reach_bound") is not None
+                   and r["metrics"]["reach_S_1e-3"] > r["metrics"]["T_reach_bound"]]
+        w("Reaching slower than the bound here: " + (", ".join(
+            f"{k} ({m['reach_S_1e-3']:.3f} s > {m['T_reach_bound']:.3f} s)" for k, m in ex_viol)
+            if ex_viol else "none") + ". The bound is for the continuous-time law; the sampled loop "
+            "holds U over each step, which matters when the torques are huge.\n")
     w("## Settings\n")
     w(f"- Study: h = {STUDY_STEP:g} s, consistent betas, t = 0..10 s; scales {', '.join(f'{s:g}' for s in SCALES)} "
       f"of the paper's x0 and {N_RANDOM} random initial states (seed {SEED}: uniform direction in "
@@ -592,17 +639,23 @@ def main(argv=None) -> int:
             reach = [r["reach_S_1e-3"] for r in rows if r["reach_S_1e-3"] is not None]
             summary[v] = {"all": growth(rows), "scales": growth(scale_rows),
                           "max_peak_U": max(peaks) if peaks else None, "max_reach": max(reach) if reach else None}
+        extra = run_all(extra_tasks(), args.jobs, args.plant, args.controller, "beyond the study")
+    else:
+        extra = {}
     runtime = time.perf_counter() - t_start
     metrics = {
         "paper_scenario": {k: v["metrics"] for k, v in paper.items()},
         "study": {"step": STUDY_STEP, "seed": SEED, "zeta2": ZETA2, "kappa2": KAPPA2,
                   "scales": list(SCALES), "table": table, "summary": summary,
                   "fixed_time_reaching_bound": fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2)},
+        "beyond_the_study": [{**r["meta"], **{k: r["metrics"].get(k) for k in
+                              ("ok", "message", "settle_1e-3", "reach_S_1e-3", "T_reach_bound", "peak_abs_U")}}
+                             for r in extra.values()],
         "runtime_s": runtime,
     }
     (RESULTS / "metrics.json").write_text(to_json(metrics) + "\n")
     if not args.no_study:
-        write_report(paper, table, summary, h_plot, runtime, RESULTS / "REPORT.md")
+        write_report(paper, table, summary, h_plot, runtime, RESULTS / "REPORT.md", extra)
     if not args.no_docs:
         DOCS.mkdir(exist_ok=True)
         for f in files:

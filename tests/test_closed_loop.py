@@ -200,8 +200,9 @@ def test_sine_reference_tracking_converges(slaves):
 
 def test_jacobi_order_converges_and_differs_by_the_one_step_delay(slaves):
     """Jacobi order: the controller sees the measurement one step late. It still converges; the
-    difference from Gauss-Seidel is first order in h (measured max |dtheta| 2.77e-3 at h=1e-3 and
-    1.38e-3 at h=5e-4 in the Python closed loop: ratio 2.0)."""
+    difference from Gauss-Seidel is first order in h (measured with the FMUs: max |dtheta| 2.770e-3
+    at h=1e-3 and 1.378e-3 at h=5e-4, ratio 2.01; the Python closed loop gives the same numbers).
+    Jacobi settles to 1e-3 at 0.877 s (Gauss-Seidel 0.881 s)."""
     plant, ctrl = slaves
     diffs = []
     for h in (1e-3, 5e-4):
