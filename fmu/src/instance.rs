@@ -7,6 +7,7 @@ use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
 use crate::state::{settable_in, state_names, Call, State};
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Kind, Variability, Variable};
+use crate::xml::{causality_name, variability_name};
 use serde::{Deserialize, Serialize};
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
@@ -406,11 +407,11 @@ impl<M: Model> Instance<M> {
         match settable_in(v) {
             Err(why) => error!("cannot set '{}' ({why})", v.name),
             Ok(mask) if mask & state.bit() == 0 => error!(
-                "cannot set '{}' in state {} (causality {:?}, variability {:?}: settable in {})",
+                "cannot set '{}' in state {} (causality {}, variability {}: settable in {})",
                 v.name,
                 state.name(),
-                v.causality,
-                v.variability,
+                causality_name(v.causality),
+                variability_name(v.variability),
                 state_names(mask)
             ),
             Ok(_) => Ok(v),
@@ -513,7 +514,11 @@ impl<M: Model> Instance<M> {
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let v = typed::<M>(vr, Access::Real)?;
             if v.causality != Causality::Input {
-                return error!("'{}' is not an input (causality {:?})", v.name, v.causality);
+                return error!(
+                    "'{}' is not an input (causality {})",
+                    v.name,
+                    causality_name(v.causality)
+                );
             }
             if !(1..=InputDerivatives::MAX_ORDER as i32).contains(&order) {
                 return error!(
@@ -552,8 +557,9 @@ impl<M: Model> Instance<M> {
             let v = typed::<M>(vr, Access::Real)?;
             if v.causality != Causality::Output {
                 return error!(
-                    "'{}' is not an output (causality {:?})",
-                    v.name, v.causality
+                    "'{}' is not an output (causality {})",
+                    v.name,
+                    causality_name(v.causality)
                 );
             }
             if order < 1 || order.unsigned_abs() > max {

@@ -406,7 +406,7 @@ fn who_may_be_set_when() {
     assert_eq!(f.set_real(vr::x0, 0.5), ERROR);
     assert!(has(
         &f.messages(),
-        "fmi2SetReal: cannot set 'x0' in state stepComplete (causality Parameter, variability Fixed: settable in instantiated, initializationMode)"
+        "fmi2SetReal: cannot set 'x0' in state stepComplete (causality parameter, variability fixed: settable in instantiated, initializationMode)"
     ));
     assert_eq!(f.reset(), OK);
     f.init();
@@ -709,7 +709,7 @@ fn input_derivatives_are_checked() {
     assert_eq!(call(&f, vr::x, 1, 1.0), ERROR);
     assert!(has(
         &f.messages(),
-        "fmi2SetRealInputDerivatives: 'x' is not an input (causality Output)"
+        "fmi2SetRealInputDerivatives: 'x' is not an input (causality output)"
     ));
     let f = Fmu::<Osc>::new("der2");
     assert_eq!(call(&f, vr::u, 3, 1.0), ERROR);
@@ -768,7 +768,7 @@ fn output_derivatives() {
         unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(g.c, &vr::u, 1, &1, &mut one) },
         ERROR
     );
-    assert!(has(&g.messages(), "'u' is not an output (causality Input)"));
+    assert!(has(&g.messages(), "'u' is not an output (causality input)"));
 }
 
 #[test]
