@@ -461,7 +461,9 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         return [b - a for a, b in zip(vals, vals[1:])]
 
     sf, sc_ = spacing(tf), spacing(tc)
+    shrinking = bool(sf) and len(sf) > 1 and sf[-1] < sf[0]
     w("**Does FTSMC converge in finite time?** "
+      + ("Yes, as far as a sampled loop can show it. " if shrinking else "Not by these numbers. ")
       + (f"Its error falls through the decades 1e-2 .. 1e-8 with gaps of "
          f"{', '.join(f'{d:.3f}' for d in sf)} s per decade, against {', '.join(f'{d:.3f}' for d in sc_)} s for CSMC "
          f"(an exponential with rate lambda = 3 needs ln(10)/3 = 0.768 s per decade). "
@@ -469,7 +471,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
       + f"The largest |e| over the last 2 s is {_fmt(ft['floor_last_2s'])} rad for FTSMC and "
         f"{_fmt(cs['floor_last_2s'])} rad for CSMC. "
       + ("Shrinking gaps per decade are the signature of finite-time convergence (in the sampled "
-         "loop it ends at the floor the sampling leaves)." if sf and len(sf) > 1 and sf[-1] < sf[0] else
+         "loop it ends at the floor the sampling leaves)." if shrinking else
          "The gaps do not shrink: the numbers do not show finite-time convergence.") + "\n")
     faster = (ft["settle_1e-3"] is not None and (cs["settle_1e-3"] is None or ft["settle_1e-3"] < cs["settle_1e-3"]))
     w(f"**Faster than CSMC?** {'Yes' if faster else 'No'}: to 1e-3 rad FTSMC settles after "
@@ -510,6 +512,12 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
             r = next(r for r in table if r["variant"] == v and r["init"] == f"scale {s:g}")
             vals.append(_fmt(r["peak_abs_U"]))
         w(f"| {v} | " + " | ".join(vals) + " |")
+    ratios = []
+    for sc_ in SCALES:
+        a = next(r for r in table if r["variant"] == "FTSMC" and r["init"] == f"scale {sc_:g}")["peak_abs_U"]
+        b = next(r for r in table if r["variant"] == "CSMC" and r["init"] == f"scale {sc_:g}")["peak_abs_U"]
+        ratios.append(_fmt(a / b, 2) if a and b else "—")
+    w("| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
     w("")
     w(f"Reaching (first |S| < 1e-3) against the bounds [s] over the scales (bound: V0 form for FTSMC; "
       f"with zeta2 = {ZETA2:g} the min of it and the V0-free bound):\n")
@@ -557,8 +565,20 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("")
     indep = [v for v, s in summary.items() if s["all"]["slope_s_per_decade"] is not None
              and s["all"]["slope_s_per_decade"] <= thr and s["all"]["not_settled"] == 0]
+    diffs = {}
+    for v in ("FTSMC+fixed-time reaching", "FTSMC+start on manifold"):
+        d = []
+        for r in table:
+            if r["variant"] != v or r["settle_1e-3"] is None:
+                continue
+            base = next(b for b in table if b["variant"] == "FTSMC" and b["init"] == r["init"])
+            if base["settle_1e-3"] is not None:
+                d.append(r["settle_1e-3"] - base["settle_1e-3"])
+        diffs[v] = (min(d), max(d)) if d else None
     w("**Which extension makes the settling time independent of the initial state?** "
       + (", ".join(indep) + " (by the criterion above)." if indep else "None by the criterion above.")
+      + " Against the paper's FTSMC, over the 26 initial states, the settling time changes by "
+      + "; ".join(f"{v}: {d[0]:+.3f} .. {d[1]:+.3f} s" for v, d in diffs.items() if d) + "."
       + " The reaching bound with V0 grows with V0; the V0-free bound of the fixed-time reaching "
         "extension and the absence of a reaching phase with the start on the manifold remove that "
         "growth from the theory; the table shows what the runs do.\n")
