@@ -218,7 +218,8 @@ def test_agrees_with_an_independent_python_closed_loop(slaves, law):
     """The FMU closed loop equals the same master running the pure-Python models of MODEL.md
     (scripts/reference_model.py: RK4 plant with 20 substeps, sampled controller with the
     trapezoid rule), over 1 s at h = 1e-3, for both laws. The Python plant's RK4 error is
-    ~1e-13; the tolerance leaves room for the FMU's integrator tolerances."""
+    ~1e-14 (20 against 5 substeps); measured differences: states <= 1e-11, U <= 9e-9 (of
+    ~190 N m), S <= 7e-12. The tolerances leave room for the FMU's integrator tolerances."""
     import reference_model as rm
 
     plant, ctrl = slaves
@@ -227,10 +228,10 @@ def test_agrees_with_an_independent_python_closed_loop(slaves, law):
     py = run_scenario(rm.PyPlant(substeps=20), rm.PyController(), sc)
     assert fmu.columns == py.columns
     for name in ("theta1", "dtheta1", "theta2", "dtheta2", "xi", "xt1", "xt2"):
-        assert np.max(np.abs(fmu[name] - py[name])) < 1e-7, name
+        assert np.max(np.abs(fmu[name] - py[name])) < 1e-9, name
     for name in ("U1", "U2", "S1", "S2", "e1", "e2", "de1", "de2"):
         scale = max(1.0, float(np.max(np.abs(py[name]))))
-        assert np.max(np.abs(fmu[name] - py[name])) < 1e-6 * scale, name
+        assert np.max(np.abs(fmu[name] - py[name])) < 1e-9 * scale, name
 
 
 def test_discard_of_a_diverging_plant_is_a_failed_run_not_a_crash(slaves):
@@ -253,3 +254,22 @@ def test_discard_of_a_diverging_plant_is_a_failed_run_not_a_crash(slaves):
     m = cosim.compute_metrics(res)
     assert m["ok"] is False and m["settle_1e-3"] is None
     assert run_scenario(plant, ctrl, Scenario(stop=0.1, step=1e-3)).ok
+
+
+def test_bound_formulas_and_metric_helpers():
+    """MODEL.md's bounds by hand: rho = 0.95, b = 5 * 2^0.95, a = 2."""
+    rho = 0.95
+    b = 5.0 * 2.0 ** rho
+    v0 = 0.17
+    assert cosim.reaching_bound(v0, 5.0, 0.9) == pytest.approx(np.log(1 + 2 * v0 ** (1 - rho) / b) / (2 * (1 - rho)))
+    assert cosim.reaching_bound(v0, 5.0, 0.9) == pytest.approx(1.7353, abs=1e-4)
+    assert cosim.reaching_bound(0.0, 5.0, 0.9) == 0.0
+    assert cosim.fixed_time_reaching_bound(5.0, 0.9, 10.0, 1.5) == pytest.approx(
+        1 / (b * (1 - rho)) + 1 / (2 * 10.0 * (1.25 - 1)))
+    assert cosim.fixed_time_reaching_bound(5.0, 0.9, 0.0, 1.5) is None
+    t = np.arange(6) * 0.1
+    assert cosim.settle_time(t, np.array([1, 0.5, 2e-3, 5e-4, 1e-4, 0]), 1e-3) == pytest.approx(0.3)
+    assert cosim.settle_time(t, np.array([1, 0, 0, 0, 0, 2e-3]), 1e-3) is None
+    assert cosim.settle_time(t, np.zeros(6), 1e-3) == 0.0
+    assert cosim.first_time(t, np.array([1, 1, -1e-4, 1, 1, 1]), 1e-3) == pytest.approx(0.2)
+    assert cosim.first_time(t, np.ones(6), 1e-3) is None
