@@ -236,7 +236,31 @@ class Slave:
                                     if any(w in c.name.lower() for w in ("warn", "discard", "error", "fatal"))]
         self._enable_status_logging()
         self.used = False  # set once a run has started; run_scenario calls fmi2Reset then
+        self._bind_fast_calls()
 
+    @classmethod
+    def adopt(cls, fmu, model_description, mapping: Mapping[str, str] | None = None,
+              name: str | None = None) -> "Slave":
+        """Wrap an fmpy ``FMU2Slave`` that is already instantiated (by its owner, with its own
+        callbacks), e.g. in a sweep worker that instantiates once. The FMU's log messages then
+        go to the owner's logger, not to ``self.messages``; ``close()`` does not free it."""
+        self = cls.__new__(cls)
+        self.path = Path(fmu.unzipDirectory)
+        self.md = model_description
+        self.name = name or fmu.instanceName
+        self.mapping = dict(mapping or {})
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.messages = collections.deque(maxlen=200)
+        self._unzipdir, self._own_unzipdir = fmu.unzipDirectory, False
+        self.fmu = fmu
+        self.component = fmu.component
+        self._log_categories = []
+        self.used = True  # unknown history: reset before the first run
+        self._owned = False
+        self._bind_fast_calls()
+        return self
+
+    def _bind_fast_calls(self):
         lib = ctypes.CDLL(self.fmu.dll._name)  # own function objects: fmpy's keep their argtypes
 
         def proto(fname, sig):
@@ -398,7 +422,10 @@ class Slave:
             return None
 
     def close(self):
-        """Free the instance and delete the extracted files."""
+        """Free the instance and delete the extracted files (not for adopted instances)."""
+        if not getattr(self, "_owned", True):
+            self.fmu = None
+            return
         if getattr(self, "fmu", None) is not None:
             try:
                 self.fmu.freeInstance()

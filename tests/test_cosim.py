@@ -273,3 +273,22 @@ def test_bound_formulas_and_metric_helpers():
     assert cosim.settle_time(t, np.zeros(6), 1e-3) == 0.0
     assert cosim.first_time(t, np.array([1, 1, -1e-4, 1, 1, 1]), 1e-3) == pytest.approx(0.2)
     assert cosim.first_time(t, np.ones(6), 1e-3) is None
+
+
+def test_run_scenario_on_adopted_fmu2slave_objects(plant_fmu, controller_fmu, slaves):
+    """A sweep worker may instantiate fmpy FMU2Slave objects itself and hand them over."""
+    from fmpy import extract, instantiate_fmu, read_model_description
+
+    sc = Scenario(stop=0.5, step=1e-3)
+    own = run_scenario(*slaves, sc).data.copy()
+    objs = []
+    for path in (plant_fmu, controller_fmu):
+        md = read_model_description(str(path))
+        fmu = instantiate_fmu(extract(str(path)), md, fmi_type="CoSimulation")
+        objs.append((fmu, md))
+    plant = Slave.adopt(*objs[0], name="plant")
+    ctrl = Slave.adopt(*objs[1], name="controller")
+    for _ in range(2):  # fmi2Reset between runs
+        assert np.array_equal(run_scenario(plant, ctrl, sc).data, own)
+    for fmu, _ in objs:
+        fmu.freeInstance()
