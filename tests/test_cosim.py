@@ -292,3 +292,28 @@ def test_run_scenario_on_adopted_fmu2slave_objects(plant_fmu, controller_fmu, sl
         assert np.array_equal(run_scenario(plant, ctrl, sc).data, own)
     for fmu, _ in objs:
         fmu.freeInstance()
+
+
+def test_serialized_fmu_states_restore_the_same_trajectory(slaves):
+    """fmi2SerializeFMUstate of both FMUs at t = 0.5 s, run on to 1 s, fmi2DeSerializeFMUstate
+    and restore: the same trajectory again, bit for bit."""
+    plant, ctrl = slaves
+    for s in (plant, ctrl):
+        assert s.md.coSimulation.canSerializeFMUstate
+        s.reset()
+    loop = ClosedLoop(plant, ctrl, Scenario(stop=1.0, step=1e-3, law="CSMC"), rollback=True)
+    loop.initialize()
+    loop.advance(500)
+    blobs = []
+    for s in (plant, ctrl):
+        st = s.get_state()
+        blobs.append(s.fmu.serializeFMUstate(st))
+        s.free_state(st)
+    loop.advance()
+    first = loop.result().data.copy()
+    states = [s.fmu.deSerializeFMUstate(b) for s, b in zip((plant, ctrl), blobs)]
+    loop.restore_state((500, states[0], states[1]))
+    loop.advance()
+    assert np.array_equal(loop.result().data, first)
+    loop.free_state((500, states[0], states[1]))
+    loop.finish()
