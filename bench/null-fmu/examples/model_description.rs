@@ -1,0 +1,7 @@
+//! Prints `NullFmu`'s `modelDescription.xml` (scripts/bench packages it with the library).
+//!
+//!     cargo run -q -p null-fmu --example model_description > modelDescription.xml
+
+fn main() {
+    print!("{}", fmu::xml::model_description::<null_fmu::NullModel>());
+}

@@ -1,0 +1,1 @@
+//! Benchmarks of the project's FMUs (issue 7): see `docs/performance.md`.
