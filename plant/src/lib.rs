@@ -365,13 +365,13 @@ impl Model for Plant {
                         component,
                         value,
                     } => format!(
-                        "the state diverged: {} would reach {value:e} after t = {time} \
-                         (bound |x| <= {STATE_BOUND:e}); stopped at t = {time}",
+                        "the state diverged: {} would reach {value:.4e} in the step after \
+                         t = {time} (bound |x| <= {STATE_BOUND:e}); the state is left at t = {time}",
                         STATE_NAMES[component]
                     ),
                     Failure::StepSizeUnderflow { time, step } => format!(
                         "step size underflow: the error control asked for a step of {step:e} s \
-                         at t = {time}; stopped at t = {time}"
+                         at t = {time}; the state is left at t = {time}"
                     ),
                 };
                 Err(ModelError::Discard {
