@@ -607,6 +607,13 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
             f"{k} ({m['reach_S_1e-3']:.3f} s > {m['T_reach_bound']:.3f} s)" for k, m in ex_viol)
             if ex_viol else "none") + ". The bound is for the continuous-time law; the sampled loop "
             "holds U over each step, which matters when the torques are huge.\n")
+    w("## Commands\n")
+    w("- Everything: `scripts/experiment` (setup, packaging, every run, the plots, this report).")
+    w("- One run of the paper scenario: `scripts/cosim --law FTSMC --beta consistent --step 1e-3 --stop 10 "
+      "--out results/run.csv --metrics results/run.json` (`--law CSMC`, `--beta printed`, "
+      "`--set controller.zeta2=10`, `--set controller.integral_start=on_manifold`, "
+      "`--x0 9 -9 -15 15` for the other rows).")
+    w("")
     w("## Settings\n")
     w(f"- Study: h = {STUDY_STEP:g} s, consistent betas, t = 0..10 s; scales {', '.join(f'{s:g}' for s in SCALES)} "
       f"of the paper's x0 and {N_RANDOM} random initial states (seed {SEED}: uniform direction in "
