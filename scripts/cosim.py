@@ -1082,13 +1082,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         status = "ok" if res.ok else f"FAILED: {res.message}"
         print(f"{sc.law or '-'} beta={sc.beta} h={sc.step:g} {sc.order}: {res.n_done} steps in "
               f"{res.wall_time:.2f} s, {status}")
-        def g(x):
-            return "never" if x is None else f"{x:.6g}"
+        def g(x, unit="s"):
+            return "never" if x is None else f"{x:.6g} {unit}"
 
         for i, p in ((1, p1), (2, p2)):
-            print(f"  pendulum {i}: |e|<1e-2 after {g(p['settle_1e-2'])} s, <1e-3 after {g(p['settle_1e-3'])} s, "
-                  f"|S|<1e-3 first at {g(p['first_S_below_1e-3'])} s, peak |U| {g(p['peak_abs_U'])} N m, "
-                  f"final e {g(p['final_e'])} rad")
+            print(f"  pendulum {i}: |e|<1e-2 after {g(p['settle_1e-2'])}, <1e-3 after {g(p['settle_1e-3'])}, "
+                  f"|S|<1e-3 first at {g(p['first_S_below_1e-3'])}, peak |U| {g(p['peak_abs_U'], 'N m')}, "
+                  f"final e {g(p['final_e'], 'rad')}")
         if metrics["T_reach_bound"] is not None:
             print(f"  reaching bound T_reach = {metrics['T_reach_bound']:.6g} s (V0 = {metrics['V0']:.6g})")
     return 0 if res.ok else 3
