@@ -18,21 +18,44 @@ SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.
 MODELS = {"TcipcPlant": "plant", "FtsmcController": "controller"}
 
 
+def _packaged(request, model_id: str) -> Path:
+    """dist/<model_id>.fmu through conftest's fixtures (which say how to build it)."""
+    return request.getfixturevalue(f"{MODELS[model_id]}_fmu")
+
+
 @pytest.fixture(params=sorted(MODELS))
-def fmu(request, plant_fmu, controller_fmu) -> Path:
-    return {"TcipcPlant": plant_fmu, "FtsmcController": controller_fmu}[request.param]
+def fmu(request) -> Path:
+    return _packaged(request, request.param)
 
 
 def test_validate_fmu_finds_no_problem(fmu):
     assert validate_fmu(str(fmu)) == []
 
 
-def test_simulates_its_default_experiment(fmu):
+# Open loop the plant's pendulums fall, and the plant ends its default experiment with a
+# discard at the divergence bound (plant/README.md); fmpy then stops where the FMU says it
+# terminated. The layer does not say so yet (tests/test_plant.py has the same strict xfail).
+PLANT_ENDS_EARLY = pytest.mark.xfail(
+    strict=True,
+    reason="layer gap: fmi2GetBooleanStatus(fmi2Terminated) is always false, so fmpy retries "
+    "the plant's discarded step instead of ending the run",
+)
+
+
+@pytest.mark.parametrize(
+    "model_id", [pytest.param("TcipcPlant", marks=PLANT_ENDS_EARLY), "FtsmcController"]
+)
+def test_simulates_its_default_experiment(request, model_id):
+    fmu = _packaged(request, model_id)
     md = fmpy.read_model_description(str(fmu))
-    experiment = md.defaultExperiment
+    start = float(md.defaultExperiment.startTime)
+    stop = float(md.defaultExperiment.stopTime)
     result = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation")
-    assert result["time"][0] == pytest.approx(float(experiment.startTime))
-    assert result["time"][-1] == pytest.approx(float(experiment.stopTime))
+    assert result["time"][0] == pytest.approx(start)
+    if model_id == "TcipcPlant":
+        assert start < result["time"][-1] <= stop
+    else:
+        assert result["time"][-1] == pytest.approx(stop)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     assert outputs
     for name in outputs:
