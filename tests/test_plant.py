@@ -8,13 +8,19 @@ inputs and the next doStep (FMI 2.0.5 section 4.2.4)."""
 
 from __future__ import annotations
 
+import ctypes
+import shutil
+import tempfile
 from math import cos, sin
+from pathlib import Path
 
+import fmpy
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2LastSuccessfulTime
+from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
+                       fmi2CallbackLoggerTYPE, fmi2Discard, fmi2LastSuccessfulTime)
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
@@ -45,6 +51,39 @@ def tcipc(t, x, u, p=PAPER):
     return [dth1, dd1, dth2, dd2]
 
 
+# ---- log capture --------------------------------------------------------------------------------
+# fmpy's native proxy formats the FMU's variadic log messages but sends every one to a single
+# process-global target, which other test modules re-point at their own loggers. A private copy
+# of the proxy library has its own global, so this module's messages always arrive here.
+
+LOG: list[str] = []
+
+
+def _logger(env, instance, status, category, message):
+    LOG.append(message.decode("utf-8", "replace") if message else "")
+
+
+def _callbacks():
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _LOGGER
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    src = Path(fmpy.__file__).parent / "logging" / fmpy.platform / ("logging" + fmpy.sharedLibraryExtension)
+    tmp = Path(tempfile.mkdtemp(prefix="test-plant-logging-"))
+    dst = tmp / ("test_plant_logging" + fmpy.sharedLibraryExtension)
+    shutil.copyfile(src, dst)
+    proxy = ctypes.CDLL(str(dst)).addLoggerProxy
+    shutil.rmtree(tmp, ignore_errors=True)  # the loaded copy stays mapped
+    proxy.argtypes = [ctypes.c_void_p]
+    proxy.restype = None
+    proxy(ctypes.addressof(callbacks))
+    return callbacks
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_logger)
+CALLBACKS = _callbacks()
+
+
 @pytest.fixture(scope="module")
 def md(plant_fmu):
     return read_model_description(plant_fmu)
@@ -69,7 +108,7 @@ def slave(md, unzipped):
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                         modelIdentifier=md.coSimulation.modelIdentifier,
                         instanceName=f"plant{len(made)}")
-        fmu.instantiate(loggingOn=logging)
+        fmu.instantiate(callbacks=CALLBACKS, loggingOn=logging)
         made.append(fmu)
         initialize(fmu, md, start_values)
         return fmu
@@ -294,8 +333,9 @@ def test_directional_derivatives_are_the_jacobian(slave, vr):
         np.testing.assert_allclose(column, fd, rtol=1e-7, atol=1e-7, err_msg=known)
 
 
-def test_divergence_is_a_discard_at_the_last_good_time(slave, vr, md, capsys):
+def test_divergence_is_a_discard_at_the_last_good_time(slave, vr, md):
     fmu = slave(logging=True)
+    LOG.clear()
     fmu.setReal([vr["U1"]], [1e9])
     with pytest.raises(FMICallException) as e:
         fmu.doStep(0.0, 1.0)
@@ -304,8 +344,8 @@ def test_divergence_is_a_discard_at_the_last_good_time(slave, vr, md, capsys):
     assert 0.0 < last < 1.0
     x = np.array(fmu.getReal([vr[s] for s in STATES]))
     assert np.all(np.isfinite(x)) and np.all(np.abs(x) <= 1e6) and abs(x[1]) > 1e3
-    log = capsys.readouterr().out
-    assert "diverged" in log and "dtheta1" in log, log
+    log = "\n".join(LOG)
+    assert "diverged" in log and "dtheta1" in log and f"t = {last}" in log, log
     # Usable after fmi2Reset: a normal run from the start again.
     fmu.reset()
     initialize(fmu, md)
