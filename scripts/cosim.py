@@ -50,7 +50,7 @@ import sys
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -116,20 +116,20 @@ _GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t,
 # process, ours and those of any other fmpy user. A copy of the proxy library loaded from
 # another file has its own global, so we neither steal nor lose messages. Our logger dispatches
 # by the componentEnvironment each instance was given (FMI 2.0 hands it back to the logger).
-_LOG_SINKS: dict[int, "collections.deque[str]"] = {}
+_LOG_SINKS: dict[int, Callable[[int, str, str], None]] = {}
 _LOGGER = None
 _PROXY = None
 
 
 def _dispatch_log(env, instance, status, category, message):
-    label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
     cat = category.decode("utf-8", "replace") if category else ""
     msg = message.decode("utf-8", "replace") if message else ""
-    sink = _LOG_SINKS.get(env or 0)
-    if sink is None:
+    receive = _LOG_SINKS.get(env or 0)
+    if receive is None:
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
         print(f"[{label}] {msg}")
         return
-    sink.append(f"[{label}] {cat}: {msg}" if cat else f"[{label}] {msg}")
+    receive(status, cat, msg)
 
 
 def _logger_cfunc():
@@ -139,12 +139,6 @@ def _logger_cfunc():
 
         _LOGGER = fmi2CallbackLoggerTYPE(_dispatch_log)  # lives as long as the process
     return _LOGGER
-
-
-def _register_log_sink(sink) -> int:
-    env = 0x5A000000 + len(_LOG_SINKS) + 1
-    _LOG_SINKS[env] = sink
-    return env
 
 
 def _install_logger_proxy(callbacks):
@@ -171,6 +165,32 @@ def _install_logger_proxy(callbacks):
         _PROXY(ctypes.addressof(callbacks))
 
 
+def log_callbacks(receive: Callable[[int, str, str], None]):
+    """FMI 2.0 callbacks whose logger calls ``receive(status, category, message)`` with the
+    formatted message of every instance instantiated with them. Keep the returned struct alive
+    as long as the instance."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
+
+    env = 0x5A000000 + len(_LOG_SINKS) + 1
+    _LOG_SINKS[env] = receive
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _logger_cfunc()
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    callbacks.componentEnvironment = env
+    _install_logger_proxy(callbacks)
+    return callbacks
+
+
+def _append_labelled(sink):
+    def receive(status, category, message):
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+        sink.append(f"[{label}] {category}: {message}" if category else f"[{label}] {message}")
+
+    return receive
+
+
 class Slave:
     """An instantiated FMI 2.0 co-simulation FMU (fmpy ``FMU2Slave``) with a name table.
 
@@ -190,13 +210,7 @@ class Slave:
         max_messages: int = 200,
     ):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import (
-            FMU2Slave,
-            fmi2CallbackAllocateMemoryTYPE,
-            fmi2CallbackFreeMemoryTYPE,
-            fmi2CallbackFunctions,
-        )
-        from fmpy import calloc, free
+        from fmpy.fmi2 import FMU2Slave
 
         self.path = Path(path)
         if not self.path.exists():
@@ -211,13 +225,7 @@ class Slave:
         self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
         self._own_unzipdir = self.path.is_file()
 
-        self._env_id = _register_log_sink(self.messages)
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = _logger_cfunc()
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        callbacks.componentEnvironment = self._env_id
-        _install_logger_proxy(callbacks)
+        callbacks = log_callbacks(_append_labelled(self.messages))
         self._callbacks = callbacks  # keep alive as long as the instance
 
         self.fmu = FMU2Slave(

@@ -9,21 +9,18 @@ inputs there) and after a doStep, never after a set without a step in between.
 from __future__ import annotations
 
 import math
-from ctypes import byref
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    defaultCallbacks,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+from cosim import log_callbacks  # noqa: E402
 
 REL = 1e-12
 
@@ -152,20 +149,8 @@ class Reference:
 # --- Driving the FMU ------------------------------------------------------------------------
 
 LOG: list[tuple[int, str]] = []
-
-
-def _logger(env, instance, status, category, message):
-    LOG.append((status, message.decode("utf-8", "replace") if message else ""))
-
-
-# One callbacks struct for the module; fmpy's proxy formats the variadic message (its target
-# is process-global, so it is installed once).
-_LOGGER = fmi2CallbackLoggerTYPE(_logger)
-CALLBACKS = fmi2CallbackFunctions()
-CALLBACKS.logger = _LOGGER
-CALLBACKS.allocateMemory = defaultCallbacks.allocateMemory
-CALLBACKS.freeMemory = defaultCallbacks.freeMemory
-addLoggerProxy(byref(CALLBACKS))
+# The master's logger keeps each module's messages apart (fmpy's own proxy has one global target).
+CALLBACKS = log_callbacks(lambda status, category, message: LOG.append((status, message)))
 
 
 @dataclass
