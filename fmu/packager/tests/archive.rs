@@ -79,15 +79,24 @@ fn fmu_entries_in_fixed_order() {
 fn packaging_twice_gives_identical_fmus() {
     let root = fmu_packager::workspace_root();
     for m in models() {
-        let lib = debug_library(m.lib);
-        let a = package(&m, &root, &lib, &out_dir("fmu-a")).unwrap();
-        let b = package(&m, &root, &lib, &out_dir("fmu-b")).unwrap();
-        assert_eq!(
-            std::fs::read(a).unwrap(),
-            std::fs::read(b).unwrap(),
-            "{}",
-            m.id
-        );
+        // The library read once: other builds in the same target directory may replace it.
+        let lib = std::fs::read(debug_library(m.lib)).unwrap();
+        let a = zip(&entries(&m, &root, &lib).unwrap()).unwrap();
+        let b = zip(&entries(&m, &root, &lib).unwrap()).unwrap();
+        assert!(a == b, "{}: two archives of the same inputs differ", m.id);
+    }
+}
+
+#[test]
+fn package_writes_the_fmu_named_by_its_identifier() {
+    let root = fmu_packager::workspace_root();
+    for m in models() {
+        let path = package(&m, &root, &debug_library(m.lib), &out_dir("fmu")).unwrap();
+        assert!(path.ends_with(format!("{}.fmu", m.id)));
+        let file = std::fs::File::open(&path).unwrap();
+        let archive = zip::ZipArchive::new(file).unwrap();
+        let so = format!("binaries/linux64/{}.so", m.id);
+        assert!(archive.file_names().any(|n| n == so), "{}: no {so}", m.id);
     }
 }
 
