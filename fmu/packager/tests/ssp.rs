@@ -1,0 +1,257 @@
+//! The SSP writer: connections, types and units from the declarations, the paper's parameter
+//! set, a deterministic archive. Schema validation and simulation with fmpy are in
+//! `tests/test_ssp.py`.
+
+// The writer is compiled into this test from its source: the packager's lib.rs does not
+// declare `pub mod ssp` yet (its owner wires it). `ssp.rs` takes these from the crate root.
+#[path = "../src/ssp.rs"]
+mod ssp;
+use fmu_packager::{write_if_changed, zip, Entry, Error};
+
+use fmu::{Causality, Variable};
+use ssp::{closed_loop, connect, Component, End};
+
+/// MODEL.md "Plant" and "Controller" paper values (the plant's and the controller's nominal
+/// parameters, the initial state, the FTSMC/CSMC defaults).
+const PAPER: &[(&str, f64)] = &[
+    ("plant.g", 9.8),
+    ("plant.M", 10.0),
+    ("plant.m", 10.0),
+    ("plant.l", 1.0),
+    ("plant.k", 1.0),
+    ("plant.omega", 5.0),
+    ("plant.omega1", 2.0),
+    ("plant.omega2", 2.0),
+    ("plant.F", 1.0),
+    ("plant.theta1_0", 0.3),
+    ("plant.dtheta1_0", -0.3),
+    ("plant.theta2_0", -0.5),
+    ("plant.dtheta2_0", 0.5),
+    ("controller.g", 9.8),
+    ("controller.M", 10.0),
+    ("controller.m", 10.0),
+    ("controller.l", 1.0),
+    ("controller.k", 1.0),
+    ("controller.omega", 5.0),
+    ("controller.omega1", 2.0),
+    ("controller.omega2", 2.0),
+    ("controller.F", 1.0),
+    ("controller.B11", 32.0),
+    ("controller.B21", 32.0),
+    ("controller.B12", 5.0),
+    ("controller.B22", 5.0),
+    ("controller.C11", 32.0),
+    ("controller.C21", 32.0),
+    ("controller.C12", 5.0),
+    ("controller.C22", 5.0),
+    ("controller.alpha11", 7.0 / 13.0),
+    ("controller.alpha21", 7.0 / 13.0),
+    ("controller.alpha12", 0.7),
+    ("controller.alpha22", 0.7),
+    ("controller.beta11", 21.0 / 19.0),
+    ("controller.beta21", 21.0 / 19.0),
+    ("controller.beta12", 21.0 / 20.0),
+    ("controller.beta22", 21.0 / 20.0),
+    ("controller.zeta", 5.0),
+    ("controller.kappa", 0.9),
+    ("controller.lambda", 3.0),
+    ("controller.phi", 0.01),
+    ("controller.zeta2", 0.0),
+];
+
+fn end(element: Option<&'static str>, connector: &'static str) -> End {
+    End { element, connector }
+}
+
+#[test]
+fn closed_loop_connects_measurements_and_torques_by_name() {
+    let system = closed_loop().unwrap();
+    let between: Vec<(End, End)> = system
+        .connections
+        .iter()
+        .filter(|c| c.start.element.is_some())
+        .map(|c| (c.start, c.end))
+        .collect();
+    let mut expected: Vec<(End, End)> = ["theta1", "dtheta1", "theta2", "dtheta2"]
+        .iter()
+        .map(|&n| (end(Some("plant"), n), end(Some("controller"), n)))
+        .collect();
+    expected.extend(
+        ["U1", "U2"]
+            .iter()
+            .map(|&n| (end(Some("controller"), n), end(Some("plant"), n))),
+    );
+    let mut got = between.clone();
+    got.sort_by_key(|(a, b)| (a.connector, b.connector));
+    expected.sort_by_key(|(a, b)| (a.connector, b.connector));
+    assert_eq!(got, expected);
+}
+
+#[test]
+fn every_component_input_is_connected_once() {
+    // fmpy's simulate_ssp looks a connection up for every input connector.
+    let system = closed_loop().unwrap();
+    for c in &system.components {
+        for v in c
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+        {
+            let n = system
+                .connections
+                .iter()
+                .filter(|k| k.end == end(Some(c.name), v.name))
+                .count();
+            assert_eq!(n, 1, "{}.{} is connected {n} times", c.name, v.name);
+        }
+    }
+    let inputs: Vec<&str> = system.inputs.iter().map(|v| v.name).collect();
+    for name in ["d1", "d2", "yr1", "dyr1", "ddyr1", "yr2", "dyr2", "ddyr2"] {
+        assert!(
+            inputs.contains(&name),
+            "{name} is not a system input: {inputs:?}"
+        );
+    }
+}
+
+#[test]
+fn connectors_carry_the_declared_types_and_units() {
+    let system = closed_loop().unwrap();
+    let ssd = ssp::system_structure(&system).unwrap();
+    for (name, unit) in [
+        ("theta1", "rad"),
+        ("dtheta1", "rad/s"),
+        ("theta2", "rad"),
+        ("dtheta2", "rad/s"),
+        ("U1", "N.m"),
+        ("U2", "N.m"),
+        ("d1", "rad/s2"),
+    ] {
+        let connector = format!("<ssd:Connector name=\"{name}\"");
+        let at = ssd
+            .find(&connector)
+            .unwrap_or_else(|| panic!("no connector {name}"));
+        let rest = &ssd[at..];
+        let close = rest.find("</ssd:Connector>").unwrap();
+        assert!(
+            rest[..close].contains(&format!("<ssc:Real unit=\"{unit}\"/>")),
+            "{name}: {}",
+            &rest[..close]
+        );
+    }
+    for unit in ["rad", "rad/s", "rad/s2", "N.m"] {
+        assert!(
+            ssd.contains(&format!("<ssc:Unit name=\"{unit}\">")),
+            "no unit {unit}"
+        );
+    }
+    assert!(ssd.contains("source=\"resources/TcipcPlant.fmu\""));
+    assert!(ssd.contains("source=\"resources/FtsmcController.fmu\""));
+    assert!(ssd.contains(&format!("source=\"{}\"", ssp::PARAMETER_SET_PATH)));
+}
+
+static WRONG_UNIT: [Variable; 1] = [Variable::real_output().unit("m").named("theta1")];
+static ONE_INPUT: [Variable; 1] = [Variable::real_input(0.0).unit("rad").named("theta1")];
+
+fn fake(name: &'static str, variables: &'static [Variable]) -> Component {
+    Component {
+        name,
+        id: name,
+        variables,
+        types: &[],
+        author: "",
+        license: "",
+        start_time: 0.0,
+        stop_time: 1.0,
+    }
+}
+
+#[test]
+fn a_unit_mismatch_names_both_ends() {
+    let err = connect(vec![fake("a", &WRONG_UNIT), fake("b", &ONE_INPUT)])
+        .err()
+        .expect("a unit mismatch must fail");
+    assert!(
+        err.contains("a.theta1") && err.contains("b.theta1"),
+        "{err}"
+    );
+    assert!(err.contains("\"m\"") && err.contains("\"rad\""), "{err}");
+}
+
+#[test]
+fn an_input_fed_twice_is_an_error() {
+    static RIGHT: [Variable; 1] = [Variable::real_output().unit("rad").named("theta1")];
+    let err = connect(vec![
+        fake("a", &RIGHT),
+        fake("b", &RIGHT),
+        fake("c", &ONE_INPUT),
+    ])
+    .err()
+    .expect("two feeds must fail");
+    assert!(
+        err.contains("c.theta1 would be fed by a.theta1 and b.theta1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_parameter_set_is_the_papers_scenario() {
+    let system = closed_loop().unwrap();
+    let params = ssp::parameter_values(&system);
+    for (name, value) in PAPER {
+        let p = params
+            .iter()
+            .find(|p| p.name == *name)
+            .unwrap_or_else(|| panic!("{name} is not in the parameter set"));
+        assert!(
+            (p.value - value).abs() <= 1e-15 * value.abs().max(1.0),
+            "{name}: expected {value} but was {}",
+            p.value
+        );
+    }
+    let ssv = ssp::parameter_set(&system).unwrap();
+    assert!(ssv.contains("<ssv:Parameter name=\"plant.theta1_0\""));
+    assert!(ssv.contains("<ssv:Real value=\"0.3\" unit=\"rad\"/>"));
+    // fmpy cannot set an enumeration from an SSV item name; their starts are the paper's
+    assert!(!ssv.contains("controller.law"));
+}
+
+#[test]
+fn the_archive_is_deterministic_and_ordered() {
+    let system = closed_loop().unwrap();
+    let fmus = vec![b"plant fmu".to_vec(), b"controller fmu".to_vec()];
+    let entries = ssp::entries(&system, &fmus).unwrap();
+    let paths: Vec<&str> = entries.iter().map(|e| e.path.as_str()).collect();
+    assert_eq!(
+        paths,
+        [
+            "SystemStructure.ssd",
+            "resources/PaperScenario.ssv",
+            "resources/TcipcPlant.fmu",
+            "resources/FtsmcController.fmu"
+        ]
+    );
+    let a = zip(&entries).unwrap();
+    let b = zip(&ssp::entries(&system, &fmus).unwrap()).unwrap();
+    assert_eq!(a, b);
+    assert!(ssp::entries(&system, &fmus[..1]).is_err());
+}
+
+#[test]
+fn package_needs_the_fmus() {
+    let dir = std::env::temp_dir().join(format!("ssp-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let err = ssp::package(&dir, &dir).expect_err("no FMUs: an error");
+    assert!(
+        err.contains("TcipcPlant.fmu") && err.contains("package them first"),
+        "{err}"
+    );
+    std::fs::write(dir.join("TcipcPlant.fmu"), b"p").unwrap();
+    std::fs::write(dir.join("FtsmcController.fmu"), b"c").unwrap();
+    let path = ssp::package(&dir, &dir).unwrap();
+    let first = std::fs::read(&path).unwrap();
+    assert_eq!(&first[..2], b"PK");
+    ssp::package(&dir, &dir).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), first);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

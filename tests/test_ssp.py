@@ -1,0 +1,336 @@
+"""dist/TcipcClosedLoop.ssp (scripts/package; fmu/packager/src/ssp.rs): SSP 1.0 schema
+validity, contents, and fmpy's ``simulate_ssp`` against the project's master (scripts/cosim.py).
+
+What differs between fmpy 0.3.32's SSP master and ours, measured here (docs/performance.md,
+"Monte Carlo sweep on Dask", reports the figures):
+
+* **Order.** fmpy steps every component from the previous exchange (Jacobi). Our master's
+  default is Gauss-Seidel, which applies the sampled law without the one-step delay.
+* **Start.** fmpy starts every connector at 0 and does no exchange in Initialization Mode:
+  the plant's first step runs with ``U = 0`` and the controller's first sample is all zeros.
+  Our master exchanges ``y(t0)`` and ``U(t0)`` in Initialization Mode (MODEL.md).
+* **Grid.** fmpy sums ``time += h`` and loops while ``time < stop``, so 10 s at 1e-3 takes one
+  step more (10001), and each row is labelled with the time at the *start* of its step.
+
+With fmpy's start reproduced (:class:`FmpyStart`), our Jacobi master gives fmpy's trajectory
+to rounding; Gauss-Seidel differs by the one-step delay (O(h)).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lxml import etree
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import cosim  # noqa: E402
+
+DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))
+SSP = DIST / "TcipcClosedLoop.ssp"
+MEASUREMENTS = ("theta1", "dtheta1", "theta2", "dtheta2")
+#: Measured: our Jacobi master with fmpy's start and simulate_ssp differ by < 2e-15 in the
+#: states and < 5e-12 N.m in U (|U| up to 190 N.m) over the paper's 10 s at h = 1e-3.
+TOL_STATE = 1e-12
+TOL_U = 1e-9
+
+
+def _wired(path: str, text: str) -> bool:
+    """Whether the packaging calls the SSP/win64 code yet (its owner wires it in)."""
+    return text in (ROOT / path).read_text()
+
+
+@pytest.fixture(scope="module")
+def ssp() -> Path:
+    if not SSP.is_file():
+        if not _wired("fmu/packager/src/main.rs", "ssp::package"):
+            pytest.skip("fmu-packager does not write the SSP yet (main.rs not wired)")
+        pytest.fail(f"{SSP} is missing: run scripts/package first")
+    return SSP
+
+
+@pytest.fixture(scope="module")
+def schema_dir() -> Path:
+    import fmpy.ssp
+
+    return Path(fmpy.ssp.__file__).parent / "schema"
+
+
+@pytest.fixture(scope="module")
+def parameter_set(ssp):
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(ssp))  # validates the .ssd against the SSP 1.0 schema itself
+    (binding,) = ssd.system.parameterBindings
+    (ps,) = binding.parameterValues
+    return ps
+
+
+class FmpyStart(cosim.ClosedLoop):
+    """Our master with fmpy's start: no exchange in Initialization Mode, so the plant's first
+    step has ``U = 0`` (its start value) and the controller's first sample is its inputs' start
+    values (0). Every later step is the master's own loop, unchanged."""
+
+    def initialize(self):
+        plant_set, ctrl_set = self.plant.fast_set_real, self.controller.fast_set_real
+        self.plant.fast_set_real = self.controller.fast_set_real = lambda *args: cosim.FMI_OK
+        try:
+            super().initialize()
+        finally:
+            self.plant.fast_set_real, self.controller.fast_set_real = plant_set, ctrl_set
+        # what fmpy's connectors hold before its first step
+        self.data[0, self.c_meas:self.c_ref] = 0.0
+        self.data[0, self.c_ctrl:self.c_ctrl + 2] = 0.0
+
+
+@pytest.fixture(scope="module")
+def slaves(ssp):
+    with zipfile.ZipFile(ssp) as z:
+        tmp = Path(os.environ.get("TMPDIR", "/tmp")) / f"test-ssp-{os.getpid()}"
+        z.extractall(tmp)
+    plant = cosim.Slave(tmp / "resources" / "TcipcPlant.fmu", "plant")
+    ctrl = cosim.Slave(tmp / "resources" / "FtsmcController.fmu", "controller")
+    yield plant, ctrl
+    plant.close()
+    ctrl.close()
+    import shutil
+
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+def run_master(slaves, loop_class, order, stop, step):
+    plant, ctrl = slaves
+    for s in (plant, ctrl):
+        s.messages.clear()
+        if s.used:
+            s.reset()
+        s.used = False
+    loop = loop_class(plant, ctrl, cosim.Scenario(order=order, stop=stop, step=step))
+    loop.initialize()
+    loop.advance()
+    loop.finish()
+    res = loop.result()
+    assert res.ok, res.message
+    return res
+
+
+def run_ssp(ssp, parameter_set, stop, step, **kw):
+    from fmpy.ssp.simulation import simulate_ssp
+
+    return simulate_ssp(str(ssp), stop_time=stop, step_size=step, parameter_set=parameter_set, **kw)
+
+
+def column(r, name):
+    return r[("plant." if name in MEASUREMENTS else "controller.") + name]
+
+
+def differences(res, r, names=MEASUREMENTS + ("U1", "U2"), skip=0):
+    """max |ours - fmpy's| per variable; fmpy's row k holds the values at t_{k+1}."""
+    n = res.n_done
+    return {name: float(np.max(np.abs(res[name][1 + skip:n + 1] - column(r, name)[skip:n]))) for name in names}
+
+
+# --------------------------------------------------------------------------------------------
+# The archive and its XML
+# --------------------------------------------------------------------------------------------
+
+def test_ssd_and_ssv_follow_the_ssp_1_0_schemas(ssp, schema_dir):
+    with zipfile.ZipFile(ssp) as z:
+        ssd = etree.fromstring(z.read("SystemStructure.ssd"))
+        ssv = etree.fromstring(z.read("resources/PaperScenario.ssv"))
+    for doc, xsd in ((ssd, "SystemStructureDescription.xsd"), (ssv, "SystemStructureParameterValues.xsd")):
+        schema = etree.XMLSchema(etree.parse(str(schema_dir / xsd)))
+        assert schema.validate(doc), f"{xsd}: {schema.error_log}"
+    assert ssd.get("version") == "1.0"
+
+
+def test_archive_holds_the_packaged_fmus_deterministically(ssp):
+    with zipfile.ZipFile(ssp) as z:
+        infos = z.infolist()
+        assert [i.filename for i in infos] == [
+            "SystemStructure.ssd", "resources/PaperScenario.ssv",
+            "resources/TcipcPlant.fmu", "resources/FtsmcController.fmu"]
+        assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in infos)
+        for model_id in ("TcipcPlant", "FtsmcController"):
+            assert z.read(f"resources/{model_id}.fmu") == (DIST / f"{model_id}.fmu").read_bytes(), model_id
+
+
+def test_connections_types_and_units_agree_with_the_fmus(ssp):
+    from fmpy import read_model_description
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(ssp))
+    system = ssd.system
+    between = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
+               for c in system.connections if c.startElement is not None}
+    expected = {("plant", n, "controller", n) for n in MEASUREMENTS}
+    expected |= {("controller", n, "plant", n) for n in ("U1", "U2")}
+    assert between == expected
+    # the plant's disturbances and the controller's references are inputs of the system
+    assert {c.name for c in system.connectors} == {"d1", "d2", "yr1", "dyr1", "ddyr1", "yr2", "dyr2", "ddyr2"}
+
+    # connector kinds and units against the FMUs' own model descriptions
+    with zipfile.ZipFile(ssp) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+    for comp in root.iterfind(".//ssd:Component", ns):
+        md = read_model_description(str(ssp.parent / Path(comp.get("source")).name))
+        variables = {v.name: v for v in md.modelVariables}
+        for conn in comp.iterfind("ssd:Connectors/ssd:Connector", ns):
+            v = variables[conn.get("name")]
+            assert conn.get("kind") == v.causality, v.name
+            real = conn.find("ssc:Real", ns)
+            assert real is not None and real.get("unit") == v.unit, v.name
+        inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+        declared = {c.get("name") for c in comp.iterfind("ssd:Connectors/ssd:Connector[@kind='input']", ns)}
+        assert declared == inputs, comp.get("name")
+
+
+def test_parameter_set_binds_hierarchical_names_to_existing_parameters(ssp, parameter_set):
+    from fmpy import read_model_description
+
+    mds = {name: read_model_description(str(ssp.parent / f"{mid}.fmu"))
+           for name, mid in (("plant", "TcipcPlant"), ("controller", "FtsmcController"))}
+    names = [p.name for p in parameter_set.parameters]
+    assert "plant.m" in names and "controller.m" in names and "plant.theta1_0" in names
+    for p in parameter_set.parameters:
+        comp, _, var = p.name.partition(".")
+        v = {v.name: v for v in mds[comp].modelVariables}[var]
+        assert v.causality == "parameter" and v.type == "Real", p.name
+        assert float(p.value) == float(v.start), p.name  # the declared start: the paper's values
+
+
+# --------------------------------------------------------------------------------------------
+# fmpy's simulate_ssp against our master
+# --------------------------------------------------------------------------------------------
+
+def test_simulate_ssp_is_our_jacobi_master_with_fmpys_start(ssp, parameter_set, slaves):
+    stop, h = 10.0, 1e-3
+    r = run_ssp(ssp, parameter_set, stop, h)
+    assert len(r) == 10001  # fmpy's summed time: one step past 10 s
+    res = run_master(slaves, FmpyStart, "jacobi", stop, h)
+    d = differences(res, r)
+    print(f"\nsimulate_ssp vs our Jacobi master with fmpy's start (10 s, h=1e-3): {d}")
+    for name in MEASUREMENTS:
+        assert d[name] < TOL_STATE, (name, d)
+    for name in ("U1", "U2"):
+        assert d[name] < TOL_U, (name, d)
+
+
+def test_gauss_seidel_differs_from_simulate_ssp_by_a_one_step_delay(ssp, parameter_set, slaves):
+    stop = 2.0
+    gaps = {}
+    for h in (1e-3, 5e-4):
+        r = run_ssp(ssp, parameter_set, stop, h)
+        gs = differences(run_master(slaves, FmpyStart, "gauss-seidel", stop, h), r, MEASUREMENTS)
+        jac = differences(run_master(slaves, FmpyStart, "jacobi", stop, h), r, MEASUREMENTS)
+        gaps[h] = gs
+        print(f"\nh={h:g}: Gauss-Seidel vs simulate_ssp {gs}; Jacobi {jac}")
+        for name in MEASUREMENTS:
+            assert gs[name] > 1e6 * max(jac[name], 1e-18), (name, gs, jac)
+    # a one-step delay is an O(h) perturbation: halving h halves the gap
+    for name in MEASUREMENTS:
+        ratio = gaps[1e-3][name] / gaps[5e-4][name]
+        assert 1.6 < ratio < 2.5, (name, ratio, gaps)
+
+
+def test_our_master_with_its_own_start_converges_to_simulate_ssp(ssp, parameter_set, slaves):
+    """Our master's real start (exchange in Initialization Mode) against fmpy's zero start:
+    a transient at the start that the closed loop forgets."""
+    stop, h = 10.0, 1e-3
+    r = run_ssp(ssp, parameter_set, stop, h)
+    res = run_master(slaves, cosim.ClosedLoop, "jacobi", stop, h)
+    whole = differences(res, r, MEASUREMENTS)
+    tail = differences(res, r, MEASUREMENTS, skip=5000)
+    print(f"\nour Jacobi master (own start) vs simulate_ssp: whole run {whole}; last 5 s {tail}")
+    assert max(whole.values()) > 1e-3  # the start differs: not hidden
+    # measured over the last 5 s: 3e-8 rad in the angles, 1.2e-5 rad/s in the rates (the
+    # sliding mode's chattering keeps a little of the phase difference)
+    for name in ("theta1", "theta2"):
+        assert tail[name] < 1e-6, (name, tail)
+    for name in ("dtheta1", "dtheta2"):
+        assert tail[name] < 1e-4, (name, tail)
+
+
+def test_system_inputs_carry_a_disturbance(ssp, parameter_set):
+    """The SSP's system input d1 reaches the plant: a disturbance changes the run."""
+    stop, h = 1.0, 1e-3
+    calm = run_ssp(ssp, parameter_set, stop, h)
+    pushed = run_ssp(ssp, parameter_set, stop, h, input={"d1": lambda t: 5.0 * np.sin(6.0 * t)})
+    assert np.max(np.abs(pushed["plant.d1"] - 5.0 * np.sin(6.0 * pushed["time"]))) < 1e-12
+    assert np.max(np.abs(pushed["plant.theta1"] - calm["plant.theta1"])) > 1e-6
+    assert np.max(np.abs(pushed["plant.theta2"] - calm["plant.theta2"])) < np.max(
+        np.abs(pushed["plant.theta1"] - calm["plant.theta1"]))
+
+
+# --------------------------------------------------------------------------------------------
+# Windows binaries (packaging; fmu/packager/src/win64.rs)
+# --------------------------------------------------------------------------------------------
+
+def _win64_available() -> bool:
+    import shutil
+
+    if shutil.which("x86_64-w64-mingw32-gcc") is None or shutil.which("rustup") is None:
+        return False
+    out = subprocess.run(["rustup", "target", "list", "--installed"], capture_output=True, text=True)
+    return "x86_64-pc-windows-gnu" in out.stdout.split()
+
+
+def _packager() -> Path:
+    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "fmu-packager"
+
+
+@pytest.mark.parametrize("model_id", ["TcipcPlant", "FtsmcController"])
+def test_fmus_carry_win64_dlls_with_every_fmi_function(model_id, tmp_path):
+    if not _win64_available():
+        pytest.skip("no x86_64-pc-windows-gnu target or mingw-w64 here: linux64 only")
+    if not _wired("scripts/package", "--win64"):
+        pytest.skip("scripts/package does not build win64 yet (not wired)")
+    from fmpy import read_model_description
+
+    fmu = DIST / f"{model_id}.fmu"
+    with zipfile.ZipFile(fmu) as z:
+        dll = tmp_path / f"{model_id}.dll"
+        dll.write_bytes(z.read(f"binaries/win64/{model_id}.dll"))
+    out = subprocess.run([str(_packager()), "exports", str(dll)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    exported = [n for n in lines if n.startswith("fmi2")]
+    assert len(exported) == 34 and "fmi2DoStep" in exported
+    imports = lines[-1].removeprefix("imports: ").split()
+    # the packager's PE reader against binutils' (mingw-w64's objdump)
+    objdump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True)
+    if objdump.returncode == 0:
+        names = [l.split("DLL Name:")[1].strip() for l in objdump.stdout.splitlines() if "DLL Name:" in l]
+        assert names == imports
+        table = objdump.stdout.split("[Ordinal/Name Pointer] Table")[1]
+        assert sorted(w for w in table.split() if w.startswith("fmi2")) == exported
+    lowered = {i.lower() for i in imports}
+    assert not any(i.startswith(("libgcc", "libwinpthread", "libstdc++")) for i in lowered), imports
+    assert read_model_description(str(fmu)).coSimulation.modelIdentifier == model_id
+
+
+def test_packaging_without_the_windows_toolchain_builds_linux64_only(tmp_path):
+    """FMU_WIN64=0 takes the path of a machine without the target: it says so, and the FMUs
+    carry linux64 only (reusing the release build: cargo only checks it is up to date)."""
+    if not _wired("scripts/package", "FMU_WIN64"):
+        pytest.skip("scripts/package has no win64 part yet (not wired)")
+    env = dict(os.environ, FMU_WIN64="0")
+    out = subprocess.run([str(ROOT / "scripts" / "package"), "--out", str(tmp_path)],
+                         capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert "linux64 only" in out.stderr
+    for model_id in ("TcipcPlant", "FtsmcController"):
+        with zipfile.ZipFile(tmp_path / f"{model_id}.fmu") as z:
+            names = z.namelist()
+        assert f"binaries/linux64/{model_id}.so" in names
+        assert not any(n.startswith("binaries/win64/") for n in names), names
+    assert (tmp_path / "TcipcClosedLoop.ssp").is_file()
