@@ -32,19 +32,10 @@ def test_validate_fmu_finds_no_problem(fmu):
     assert validate_fmu(str(fmu)) == []
 
 
-# Open loop the plant's pendulums fall, and the plant ends its default experiment with a
-# discard at the divergence bound (plant/README.md); fmpy then stops where the FMU says it
-# terminated. The layer does not say so yet (tests/test_plant.py has the same strict xfail).
-PLANT_ENDS_EARLY = pytest.mark.xfail(
-    strict=True,
-    reason="layer gap: fmi2GetBooleanStatus(fmi2Terminated) is always false, so fmpy retries "
-    "the plant's discarded step instead of ending the run",
-)
-
-
-@pytest.mark.parametrize(
-    "model_id", [pytest.param("TcipcPlant", marks=PLANT_ENDS_EARLY), "FtsmcController"]
-)
+# Open loop the plant's pendulums fall: the plant ends its default experiment with a discard at
+# the divergence bound (plant/README.md) and fmi2Terminated, and fmpy stops at the last
+# successful time.
+@pytest.mark.parametrize("model_id", ["TcipcPlant", "FtsmcController"])
 def test_simulates_its_default_experiment(request, model_id):
     fmu = _packaged(request, model_id)
     md = fmpy.read_model_description(str(fmu))
@@ -53,7 +44,7 @@ def test_simulates_its_default_experiment(request, model_id):
     result = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation")
     assert result["time"][0] == pytest.approx(start)
     if model_id == "TcipcPlant":
-        assert start < result["time"][-1] <= stop
+        assert start < result["time"][-1] < stop
     else:
         assert result["time"][-1] == pytest.approx(stop)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]

@@ -768,17 +768,23 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
     }
 }
 
-/// `fmi2GetBooleanStatus(fmi2Terminated)`: always false, the FMU never asks to stop.
+/// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a discarded step (section 4.2.3: the
+/// slave wants to end the simulation at `fmi2LastSuccessfulTime`), since a model discards only
+/// when it cannot go on from there; false otherwise.
 pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_BOOLEAN_STATUS, |_| {
+        guard::<M>(c, &state::GET_BOOLEAN_STATUS, |inst| {
             let value = out(value, "value")?;
             if s == fmi2StatusKind_fmi2Terminated {
-                *value = fmi2False;
+                *value = if inst.sim.state == State::StepFailed {
+                    fmi2True
+                } else {
+                    fmi2False
+                };
                 return Ok(Res::Ok);
             }
             no_status(s, "Boolean")

@@ -194,9 +194,9 @@ pub struct Step<'a> {
 /// Why a model call did not succeed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
-    /// `fmi2Discard`: the step could not be completed; the model is left at
-    /// `last_successful_time`, a state from which the master may go on (for example by
-    /// restoring an FMU state or resetting).
+    /// `fmi2Discard`: the step could not be completed and the model cannot go on past
+    /// `last_successful_time`, where it is left; `fmi2GetBooleanStatus(fmi2Terminated)` then
+    /// answers true. The master may still restore an FMU state or reset.
     Discard {
         message: String,
         last_successful_time: f64,

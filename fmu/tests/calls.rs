@@ -582,9 +582,19 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     let f = Fmu::<Osc>::new("discard");
     f.init();
     assert_eq!(f.step(0.0, 0.5), OK);
+    let terminated = || {
+        let mut v = -1;
+        let status = unsafe {
+            ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
+        };
+        assert_eq!(status, OK);
+        v
+    };
+    assert_eq!(terminated(), fmi2False);
     let x = f.get_real(vr::x);
     assert_eq!(f.set_real(vr::limit, 1e-9), OK);
     assert_eq!(f.step(0.5, 0.5), DISCARD);
+    assert_eq!(terminated(), fmi2True);
     assert_eq!(f.state(), State::StepFailed);
     let discard = f
         .records()

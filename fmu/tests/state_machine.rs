@@ -392,7 +392,8 @@ fn life_cycle() {
     f.init();
 }
 
-/// A failed step: stepFailed, where the master may still terminate (several masters do).
+/// A failed step: stepFailed, the slave asks to end at the last successful time, and the
+/// master may still terminate (several masters do).
 #[test]
 fn discard_then_terminate() {
     let f = reach(STEP_FAILED);
@@ -411,7 +412,7 @@ fn discard_then_terminate() {
         },
         OK
     );
-    assert_eq!(terminated, fmi2False);
+    assert_eq!(terminated, fmi2True);
     assert_eq!(f.terminate(), OK);
     assert_eq!(f.state(), State::Terminated);
 }
