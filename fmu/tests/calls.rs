@@ -584,9 +584,8 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     assert_eq!(f.step(0.0, 0.5), OK);
     let terminated = || {
         let mut v = -1;
-        let status = unsafe {
-            ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
-        };
+        let status =
+            unsafe { ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v) };
         assert_eq!(status, OK);
         v
     };
