@@ -8,21 +8,20 @@ inputs and the next doStep (FMI 2.0.5 section 4.2.4)."""
 
 from __future__ import annotations
 
-import ctypes
-import shutil
-import tempfile
+import sys
 from math import cos, sin
 from pathlib import Path
 
-import fmpy
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
-                       fmi2CallbackLoggerTYPE, fmi2Discard, fmi2LastSuccessfulTime)
+from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2LastSuccessfulTime
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+import cosim  # noqa: E402
 
 STATES = ["theta1", "dtheta1", "theta2", "dtheta2"]
 OUTPUTS = STATES + ["xi", "xt1", "xt2"]
@@ -52,36 +51,12 @@ def tcipc(t, x, u, p=PAPER):
 
 
 # ---- log capture --------------------------------------------------------------------------------
-# fmpy's native proxy formats the FMU's variadic log messages but sends every one to a single
-# process-global target, which other test modules re-point at their own loggers. A private copy
-# of the proxy library has its own global, so this module's messages always arrive here.
+# fmpy's native proxy (which formats the FMU's variadic messages) has one process-global target;
+# cosim.log_callbacks routes each instance's messages to its own receiver, whatever other test
+# modules register.
 
 LOG: list[str] = []
-
-
-def _logger(env, instance, status, category, message):
-    LOG.append(message.decode("utf-8", "replace") if message else "")
-
-
-def _callbacks():
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = _LOGGER
-    callbacks.allocateMemory = defaultCallbacks.allocateMemory
-    callbacks.freeMemory = defaultCallbacks.freeMemory
-    src = Path(fmpy.__file__).parent / "logging" / fmpy.platform / ("logging" + fmpy.sharedLibraryExtension)
-    tmp = Path(tempfile.mkdtemp(prefix="test-plant-logging-"))
-    dst = tmp / ("test_plant_logging" + fmpy.sharedLibraryExtension)
-    shutil.copyfile(src, dst)
-    proxy = ctypes.CDLL(str(dst)).addLoggerProxy
-    shutil.rmtree(tmp, ignore_errors=True)  # the loaded copy stays mapped
-    proxy.argtypes = [ctypes.c_void_p]
-    proxy.restype = None
-    proxy(ctypes.addressof(callbacks))
-    return callbacks
-
-
-_LOGGER = fmi2CallbackLoggerTYPE(_logger)
-CALLBACKS = _callbacks()
+CALLBACKS = cosim.log_callbacks(lambda status, category, message: LOG.append(message))
 
 
 @pytest.fixture(scope="module")
@@ -208,9 +183,9 @@ def test_model_description(md, vr):
 
 @pytest.mark.parametrize("interval", [None] + STEPS)
 def test_simulate_fmu_open_loop(plant_fmu, interval):
-    """fmpy's own driver, the default experiment's start, step and tolerance (stop at 1 s: the
-    open-loop pendulums fall, see test_default_experiment_ends_when_the_pendulums_fall), and
-    every output interval; the end state agrees with the reference."""
+    """fmpy's own driver, the default experiment's start, step and tolerance, stopped at 1 s
+    (before the open-loop pendulums fall), at every output interval; the end state agrees with
+    the reference."""
     result = simulate_fmu(plant_fmu, stop_time=1.0, output_interval=interval)
     assert result["time"][0] == 0.0 and result["time"][-1] == pytest.approx(1.0, abs=1e-12)
     expected_rows = round(1.0 / (interval or 1e-3)) + 1
@@ -239,11 +214,17 @@ def test_default_experiment_ends_when_the_pendulums_fall(slave, vr, md):
     assert np.all(np.isfinite(x)) and np.all(np.abs(x) <= 1e6)
 
 
-@pytest.mark.xfail(strict=True, reason="layer gap: fmi2GetBooleanStatus(fmi2Terminated) is "
-                   "always false, so fmpy retries the discarded step instead of ending the run")
-def test_simulate_fmu_default_experiment_ends_gracefully(plant_fmu):
+def test_simulate_fmu_default_experiment_ends_when_the_pendulums_fall(plant_fmu):
+    """The full default experiment in fmpy's driver: the discarded step reports fmi2Terminated,
+    so fmpy ends the run at fmi2LastSuccessfulTime, every output finite and within the bound."""
     result = simulate_fmu(plant_fmu)
-    assert 2.0 < result["time"][-1] < 4.0
+    assert result["time"][0] == 0.0 and 2.0 < result["time"][-1] < 4.0
+    for name in OUTPUTS:
+        assert np.all(np.isfinite(result[name])) and np.all(np.abs(result[name]) <= 1e6), name
+    i = np.searchsorted(result["time"], 1.0)
+    t = result["time"][i]
+    ref = solve_ivp(tcipc, (0, t), X0, args=((0, 0, 0, 0),), **REF_TOL).y[:, -1]
+    np.testing.assert_allclose([result[s][i] for s in STATES], ref, rtol=1e-8, atol=1e-9)
 
 
 @pytest.mark.parametrize("h", STEPS)

@@ -443,6 +443,9 @@ impl Model for Plant {
     }
 }
 
+// Gated so that a binary can link this crate and another model crate together (see
+// `fmu::export_fmu!`).
+#[cfg(feature = "export")]
 fmu::export_fmu!(Plant);
 
 #[cfg(test)]
