@@ -271,6 +271,40 @@ def test_system_inputs_carry_a_disturbance(ssp, parameter_set):
         np.abs(pushed["plant.theta1"] - calm["plant.theta1"]))
 
 
+def test_sweep_disturbances_match_simulate_ssp_with_system_inputs(ssp, parameter_set, slaves):
+    """scripts/sweep.py's disturbed master against fmpy driving the SSP's system inputs d1, d2
+    with the same sines. fmpy evaluates a system input at t_n but hands it on to the plant with
+    the connections after the step, so the plant's step from t_n holds d(t_{n-1}) (0 first):
+    the table given to our master is shifted by that step."""
+    import sweep
+
+    class Disturbed(FmpyStart, sweep.DisturbedLoop):
+        pass
+
+    stop, h = 2.0, 1e-3
+    sample = {"A1": 3.0, "w1": 4.0, "p1": 0.5, "A2": 2.0, "w2": 1.5, "p2": 0.0}
+    r = run_ssp(ssp, parameter_set, stop, h, input={
+        "d1": lambda t: 3.0 * np.sin(4.0 * t + 0.5), "d2": lambda t: 2.0 * np.sin(1.5 * t)})
+    plant, ctrl = slaves
+    for s in (plant, ctrl):
+        if s.used:
+            s.reset()
+        s.used = False
+    sc = cosim.Scenario(order="jacobi", stop=stop, step=h)
+    table = np.zeros((sc.n_steps() + 1, 2))
+    table[1:] = sweep.disturbance_table(sample, sweep._grid(sc))[:-1]
+    loop = Disturbed(plant, ctrl, sc, table)
+    loop.initialize()
+    loop.advance()
+    loop.finish()
+    d = differences(loop.result(), r)
+    print(f"\nsweep's disturbed Jacobi master vs simulate_ssp with inputs d1, d2: {d}")
+    for name in MEASUREMENTS:
+        assert d[name] < TOL_STATE, (name, d)
+    for name in ("U1", "U2"):
+        assert d[name] < TOL_U, (name, d)
+
+
 # --------------------------------------------------------------------------------------------
 # Windows binaries (packaging; fmu/packager/src/win64.rs)
 # --------------------------------------------------------------------------------------------
