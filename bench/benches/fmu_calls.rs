@@ -1,7 +1,191 @@
-//! Placeholder while the benches are written.
-use fmu::Model;
-fn main() {
-    let p = tcipc_plant::Plant::new();
-    let c = ftsmc_controller::Controller::new();
-    std::hint::black_box((p, c));
+//! Per call, for each FMU: `fmi2DoStep` at h = 1e-4 and 1e-3, one `fmi2GetReal` of all
+//! outputs, one `fmi2SetReal` of all inputs, each twice: on the model crate's Rust API
+//! (`Model::do_step` on `Values`, `Values::real`/`set_real`) and through the packaged shared
+//! library's C ABI (loaded with `libloading`; `bench::library_path`).
+//!
+//!     scripts/bench                       (builds, packages, runs everything)
+//!     CARGO_PROFILE_BENCH_LTO=false cargo bench -p bench --bench fmu_calls -- \
+//!         --warm-up-time 1 --measurement-time 3
+//!
+//! Steps run in chunks of 0.2 s of simulated time from the paper's initial state, inputs held
+//! (the plant's at 0, the controller's at the initial measurement), each chunk on a fresh,
+//! initialized instance that has taken one untimed step; only the steps are timed.
+
+use bench::cabi::{Functions, Slave};
+use bench::closed_loop::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS};
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use fmu::{InputDerivatives, Model, Step, Values};
+use ftsmc_controller::Controller;
+use std::time::{Duration, Instant};
+use tcipc_plant::Plant;
+
+/// Simulated time per chunk of timed steps.
+const CHUNK_TIME: f64 = 0.2;
+
+/// One FMU's benchmark setting.
+struct Case {
+    inputs: &'static [u32],
+    input_values: Vec<f64>,
+    outputs: &'static [u32],
+    library: &'static str,
 }
+
+fn plant_case() -> Case {
+    Case {
+        inputs: &PLANT_INPUTS,
+        input_values: vec![0.0; 4],
+        outputs: &PLANT_OUTPUTS,
+        library: "tcipc_plant",
+    }
+}
+
+fn controller_case() -> Case {
+    let mut input_values = vec![0.0; 10];
+    input_values[..4].copy_from_slice(&[0.3, -0.3, -0.5, 0.5]);
+    Case {
+        inputs: &CONTROLLER_INPUTS,
+        input_values,
+        outputs: &CONTROLLER_OUTPUTS,
+        library: "ftsmc_controller",
+    }
+}
+
+/// A model initialized with `case`'s inputs, after one step of `h`.
+fn fresh_model<M: Model>(case: &Case, h: f64, derivatives: &InputDerivatives) -> (M, Values) {
+    let mut values = Values::from_start(M::variables());
+    for (&v, &x) in case.inputs.iter().zip(&case.input_values) {
+        values.set_real(v, x);
+    }
+    let mut model = M::new();
+    model.initialize(&mut values, 0.0).unwrap();
+    model.validate(&values).unwrap();
+    let step = Step {
+        time: 0.0,
+        step_size: h,
+        input_derivatives: derivatives,
+    };
+    model.do_step(&mut values, &step).unwrap();
+    (model, values)
+}
+
+/// An instance through initialization mode with `case`'s inputs, after one step of `h`.
+fn fresh_slave<'a>(f: &'a Functions, case: &Case, h: f64, guid: &str) -> Slave<'a> {
+    let slave = Slave::instantiate(f, "bench", guid, None).unwrap();
+    slave.setup(0.0, None).unwrap();
+    slave.try_set_real(case.inputs, &case.input_values).unwrap();
+    slave.exit_initialization_mode().unwrap();
+    slave.try_do_step(0.0, h).unwrap();
+    slave
+}
+
+/// Times `iters` steps of `h`, in chunks on fresh models.
+fn steps_rust<M: Model>(case: &Case, h: f64, iters: u64) -> Duration {
+    let derivatives = InputDerivatives::new(M::variables().len());
+    let chunk = (CHUNK_TIME / h).round() as u64;
+    let mut total = Duration::ZERO;
+    let mut left = iters;
+    while left > 0 {
+        let n = left.min(chunk);
+        let (mut model, mut values) = fresh_model::<M>(case, h, &derivatives);
+        let start = Instant::now();
+        for i in 1..=n {
+            let step = Step {
+                time: i as f64 * h,
+                step_size: h,
+                input_derivatives: &derivatives,
+            };
+            model.do_step(black_box(&mut values), &step).unwrap();
+        }
+        total += start.elapsed();
+        left -= n;
+    }
+    total
+}
+
+/// Times `iters` calls of `fmi2DoStep(h)`, in chunks on fresh instances.
+fn steps_c<M: Model>(f: &Functions, case: &Case, h: f64, iters: u64) -> Duration {
+    let guid = fmu::xml::guid::<M>();
+    let chunk = (CHUNK_TIME / h).round() as u64;
+    let mut total = Duration::ZERO;
+    let mut left = iters;
+    while left > 0 {
+        let n = left.min(chunk);
+        let slave = fresh_slave(f, case, h, &guid);
+        let start = Instant::now();
+        for i in 1..=n {
+            if slave.do_step(i as f64 * h, h) != 0 {
+                panic!("fmi2DoStep failed");
+            }
+        }
+        total += start.elapsed();
+        left -= n;
+        drop(slave);
+    }
+    total
+}
+
+fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
+    let name = M::INFO.model_identifier;
+    let path = bench::library_path(case.library);
+    let f = Functions::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut g = c.benchmark_group(name);
+    for h in [1e-4, 1e-3] {
+        g.bench_function(
+            BenchmarkId::new(format!("fmi2DoStep h={h:e}"), "rust"),
+            |b| {
+                b.iter_custom(|iters| steps_rust::<M>(case, h, iters));
+            },
+        );
+        g.bench_function(
+            BenchmarkId::new(format!("fmi2DoStep h={h:e}"), "c_abi"),
+            |b| {
+                b.iter_custom(|iters| steps_c::<M>(&f, case, h, iters));
+            },
+        );
+    }
+    let derivatives = InputDerivatives::new(M::variables().len());
+    let (_, mut values) = fresh_model::<M>(case, 1e-4, &derivatives);
+    let guid = fmu::xml::guid::<M>();
+    let slave = fresh_slave(&f, case, 1e-4, &guid);
+    let mut out = vec![0.0; case.outputs.len()];
+    let get = format!("fmi2GetReal {} outputs", case.outputs.len());
+    let set = format!("fmi2SetReal {} inputs", case.inputs.len());
+    g.bench_function(BenchmarkId::new(get.as_str(), "rust"), |b| {
+        b.iter(|| {
+            let values = black_box(&values);
+            for (o, &v) in out.iter_mut().zip(black_box(case.outputs)) {
+                *o = values.real(v);
+            }
+            black_box(&mut out);
+        });
+    });
+    g.bench_function(BenchmarkId::new(get.as_str(), "c_abi"), |b| {
+        b.iter(|| black_box(slave.get_real(black_box(case.outputs), black_box(&mut out))));
+    });
+    g.bench_function(BenchmarkId::new(set.as_str(), "rust"), |b| {
+        b.iter(|| {
+            let values = black_box(&mut values);
+            for (&v, &x) in black_box(case.inputs)
+                .iter()
+                .zip(black_box(&case.input_values))
+            {
+                values.set_real(v, x);
+            }
+        });
+    });
+    g.bench_function(BenchmarkId::new(set.as_str(), "c_abi"), |b| {
+        b.iter(|| black_box(slave.set_real(black_box(case.inputs), black_box(&case.input_values))));
+    });
+    g.finish();
+}
+
+fn plant(c: &mut Criterion) {
+    bench_fmu::<Plant>(c, &plant_case());
+}
+
+fn controller(c: &mut Criterion) {
+    bench_fmu::<Controller>(c, &controller_case());
+}
+
+criterion_group!(benches, plant, controller);
+criterion_main!(benches);

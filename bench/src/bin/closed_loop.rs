@@ -1,0 +1,176 @@
+//! The paper's closed loop (100,000 communication steps at h = 1e-4) three ways, interleaved
+//! round by round in one process so that their ratios hold on a loaded machine: the model
+//! crates' Rust API (the floor), the layer's generic C functions in process, and the packaged
+//! shared libraries through their C ABI (`libloading`). Checks that the three end in the very
+//! same state, prints medians, spreads, rates and the per-round ratios, and writes them as
+//! JSON.
+//!
+//!     CARGO_PROFILE_BENCH_LTO=false cargo run --profile bench -p bench --bin closed_loop -- \
+//!         [--rounds 9] [--json target/bench/closed_loop.json]
+//!     ... --bin closed_loop -- --only 0|1|2     (one way once, BENCH_STEPS steps: for callgrind)
+//!
+//! (The bench profile is the release profile; its fat LTO cannot link the two model crates
+//! into one binary, since both export the `fmi2*` symbols, hence `LTO=false` here: thin local
+//! LTO with one codegen unit per crate. The C ABI side loads the release libraries, built with
+//! fat LTO, as shipped.)
+
+use bench::closed_loop::{Direct, Master, Pair, H, STEPS};
+use std::time::Instant;
+
+const WAYS: [&str; 3] = [
+    "direct Rust API",
+    "in-process C functions",
+    "C ABI (dlopen)",
+];
+
+fn run(
+    way: usize,
+    c_abi: &Pair,
+    in_process: &Pair,
+    steps: usize,
+) -> Result<(f64, [f64; 4]), String> {
+    Ok(match way {
+        0 => {
+            let mut d = Direct::new();
+            let start = Instant::now();
+            d.run(steps, H)?;
+            (start.elapsed().as_secs_f64(), d.state())
+        }
+        _ => {
+            let pair = if way == 1 { in_process } else { c_abi };
+            let mut m = Master::new(pair, Some(steps as f64 * H))?;
+            let start = Instant::now();
+            m.run(steps, H)?;
+            (start.elapsed().as_secs_f64(), m.state())
+        }
+    })
+}
+
+fn median(xs: &[f64]) -> f64 {
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn stats(xs: &[f64]) -> (f64, f64, f64) {
+    let min = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (median(xs), min, max)
+}
+
+fn main() -> Result<(), String> {
+    let mut rounds = 9usize;
+    let mut json = bench::workspace_root().join("target/bench/closed_loop.json");
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--rounds" => {
+                rounds = args
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .ok_or("--rounds N")?;
+            }
+            "--json" => json = args.next().ok_or("--json PATH")?.into(),
+            // For a profiler: one way (0 direct, 1 in process, 2 C ABI), once, `--steps` steps.
+            "--only" => {
+                let way: usize = args
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .filter(|w| *w < 3)
+                    .ok_or("--only 0|1|2")?;
+                let steps: usize = std::env::var("BENCH_STEPS")
+                    .ok()
+                    .and_then(|s| s.parse().ok())
+                    .unwrap_or(STEPS);
+                let (t, state) = run(way, &Pair::load()?, &Pair::in_process(), steps)?;
+                println!(
+                    "{}: {steps} steps in {t} s, final state {state:?}",
+                    WAYS[way]
+                );
+                return Ok(());
+            }
+            // `cargo bench` passes --bench to every target.
+            "--bench" => {}
+            _ => return Err(format!("unknown argument {a}")),
+        }
+    }
+    let c_abi = Pair::load()?;
+    let in_process = Pair::in_process();
+    // Warm-up round (pages, caches, the GUID cache), not counted.
+    let (_, reference) = run(0, &c_abi, &in_process, STEPS)?;
+    for (way, name) in WAYS.iter().enumerate().skip(1) {
+        let (_, state) = run(way, &c_abi, &in_process, STEPS)?;
+        if state != reference {
+            return Err(format!(
+                "{name} ends in {state:?}, the direct loop in {reference:?}"
+            ));
+        }
+    }
+    let mut times = [vec![], vec![], vec![]];
+    for r in 0..rounds {
+        // Rotate the order so that no way always runs first (or right after another).
+        for k in 0..3 {
+            let way = (r + k) % 3;
+            let (t, state) = run(way, &c_abi, &in_process, STEPS)?;
+            if state != reference {
+                return Err(format!("{} ended in another state", WAYS[way]));
+            }
+            times[way].push(t);
+        }
+    }
+    let ratio = |a: usize, b: usize| -> Vec<f64> {
+        times[a].iter().zip(&times[b]).map(|(x, y)| x / y).collect()
+    };
+    let ratios = [
+        ("in-process / direct", ratio(1, 0)),
+        ("C ABI / direct", ratio(2, 0)),
+    ];
+    println!(
+        "closed loop, paper scenario, {STEPS} communication steps at h = {H}, {rounds} rounds \
+         (interleaved), final state {reference:?} (identical all three ways)"
+    );
+    println!(
+        "{:<24} {:>12} {:>12} {:>12} {:>14} {:>10}",
+        "way", "median ms", "min ms", "max ms", "steps/s", "ns/step"
+    );
+    let mut out = String::from("{\n  \"steps\": 100000,\n  \"h\": 1e-4,\n");
+    out += &format!("  \"rounds\": {rounds},\n  \"ways\": {{\n");
+    for (w, name) in WAYS.iter().enumerate() {
+        let (med, min, max) = stats(&times[w]);
+        println!(
+            "{name:<24} {:>12.2} {:>12.2} {:>12.2} {:>14.0} {:>10.1}",
+            med * 1e3,
+            min * 1e3,
+            max * 1e3,
+            STEPS as f64 / med,
+            med / STEPS as f64 * 1e9
+        );
+        out += &format!(
+            "    \"{name}\": {{\"median_s\": {med:e}, \"min_s\": {min:e}, \"max_s\": {max:e}, \"steps_per_s\": {:.0}, \"times_s\": {:?}}}{}\n",
+            STEPS as f64 / med,
+            times[w],
+            if w + 1 < WAYS.len() { "," } else { "" }
+        );
+    }
+    out += "  },\n  \"ratios\": {\n";
+    for (i, (name, r)) in ratios.iter().enumerate() {
+        let (med, min, max) = stats(r);
+        println!("ratio {name:<22} median {med:.3} (min {min:.3}, max {max:.3})");
+        out += &format!(
+            "    \"{name}\": {{\"median\": {med:.4}, \"min\": {min:.4}, \"max\": {max:.4}}}{}\n",
+            if i + 1 < ratios.len() { "," } else { "" }
+        );
+    }
+    out += "  }\n}\n";
+    if let Some(dir) = json.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    }
+    std::fs::write(&json, out).map_err(|e| format!("{}: {e}", json.display()))?;
+    println!("wrote {}", json.display());
+    Ok(())
+}
