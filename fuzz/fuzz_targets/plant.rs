@@ -1,6 +1,10 @@
-//! Random FMI call sequences against the plant (see `reliability::harness`).
+//! Random FMI call sequences against the plant (see `reliability::harness`); every call must
+//! return within 5 s of CPU time.
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    reliability::harness::run::<tcipc_plant::Plant>(data);
+    reliability::harness::run_with_limit::<tcipc_plant::Plant>(
+        data,
+        Some(std::time::Duration::from_secs(5)),
+    );
 });

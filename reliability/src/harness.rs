@@ -144,6 +144,35 @@ fn install_panic_hook() {
     });
 }
 
+/// The CPU time of the calling thread: the per-call bound is on CPU, not wall-clock, time, so
+/// that a loaded machine does not make a bounded call look like a hang.
+#[cfg(target_os = "linux")]
+fn thread_cpu_time() -> std::time::Duration {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut t = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid out-pointer; the clock exists on Linux.
+    if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) } != 0 {
+        return std::time::Duration::ZERO;
+    }
+    std::time::Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn thread_cpu_time() -> std::time::Duration {
+    std::time::Duration::ZERO
+}
+
 /// `RELIABILITY_TRACE=1` prints every call, its status and what it logged (to read a
 /// reproducer).
 fn trace() -> bool {
@@ -153,9 +182,16 @@ fn trace() -> bool {
 
 /// Runs the program `data` against model `M`; panics on a broken invariant.
 pub fn run<M: Model>(data: &[u8]) {
+    run_with_limit::<M>(data, None);
+}
+
+/// [`run`], and each FMI call must return within `limit` (the fuzz targets use 5 s: a bound
+/// per call, where libFuzzer's `-timeout` bounds a whole input).
+pub fn run_with_limit<M: Model>(data: &[u8], limit: Option<std::time::Duration>) {
     install_panic_hook();
     let panics_before = PANICKED.with(Cell::get);
     let mut host = Host::<M>::new(data);
+    host.limit = limit;
     let mut ops = 0;
     while !host.input.done() && ops < MAX_OPS {
         host.op();
@@ -281,6 +317,7 @@ struct Host<'a, M> {
     slots: [Option<Slot>; SLOTS],
     blobs: Vec<Vec<u8>>,
     reals: Vec<u32>,
+    limit: Option<std::time::Duration>,
     _model: PhantomData<M>,
 }
 
@@ -306,6 +343,7 @@ impl<'a, M: Model> Host<'a, M> {
             slots: [None, None, None],
             blobs: Vec::new(),
             reals,
+            limit: None,
             _model: PhantomData,
         }
     }
@@ -352,8 +390,13 @@ impl<'a, M: Model> Host<'a, M> {
         let c = self.c(s);
         let before = self.state(s);
         let clock = std::time::Instant::now();
+        let cpu = thread_cpu_time();
         let status = f(c);
         let elapsed = clock.elapsed();
+        let cpu = thread_cpu_time().saturating_sub(cpu);
+        if let Some(limit) = self.limit {
+            assert!(cpu <= limit, "{name} took {cpu:?} of CPU (limit {limit:?})");
+        }
         assert!(status <= fmi2Status_fmi2Fatal, "{name}: status {status}");
         let Some(slot) = self.slots[s].as_mut() else {
             assert_eq!(status, fmi2Status_fmi2Error, "{name} with a NULL instance");
@@ -384,7 +427,7 @@ impl<'a, M: Model> Host<'a, M> {
         }
         if trace() {
             eprintln!(
-                "[{s}] {name} -> {status} ({before:?} -> {after:?}) in {elapsed:?} {records:?}"
+                "[{s}] {name} -> {status} ({before:?} -> {after:?}) in {elapsed:?} (CPU {cpu:?}) {records:?}"
             );
         }
         check_records(slot, name, status, &records);
