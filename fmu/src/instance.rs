@@ -292,6 +292,7 @@ impl<M: Model> Instance<M> {
         };
         let sim = &mut self.sim;
         sim.tolerance = tolerance;
+        sim.model.setup_experiment(tolerance);
         sim.start_time = start_time;
         sim.stop_time = stop_time;
         sim.time = start_time;

@@ -219,6 +219,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A fresh model, as after `fmi2Instantiate` or `fmi2Reset`.
     fn new() -> Self;
 
+    /// `fmi2SetupExperiment`'s tolerance (`None` unless `toleranceDefined`), for a model with
+    /// an internal integrator (FMI 2.0.5 section 4.2.1: the relative tolerance of the FMU's
+    /// integrator). Called before Initialization Mode.
+    fn setup_experiment(&mut self, tolerance: Option<f64>) {
+        let _ = tolerance;
+    }
+
     /// Computes the calculated parameters and every initial unknown from the knowns in
     /// `values` (start values, parameters and inputs as set so far), at start time `t0`.
     /// Called in Initialization Mode before a get that follows a set, and on leaving it.

@@ -129,6 +129,9 @@ pub struct Plant {
     /// `xdot` without a new evaluation (inputs enter eq. (1) additively).
     w_end: [f64; 2],
     integrator: Integrator,
+    /// `fmi2SetupExperiment`'s tolerance: tightens `rtol`, never loosens it, so a master's
+    /// generic default (often 1e-4) cannot silently cost accuracy.
+    experiment_rtol: Option<f64>,
 }
 
 /// The right-hand side of one `fmi2DoStep`: the coupling and input drive at each stage time
@@ -190,9 +193,10 @@ impl Plant {
         INPUTS.map(|v| values.real(v))
     }
 
-    fn tolerances(values: &Values) -> Tolerances {
+    fn tolerances(&self, values: &Values) -> Tolerances {
+        let rtol = values.real(vr::rtol);
         Tolerances {
-            rtol: values.real(vr::rtol),
+            rtol: self.experiment_rtol.map_or(rtol, |t| t.min(rtol)),
             atol: values.real(vr::atol),
         }
     }
@@ -257,7 +261,12 @@ impl Model for Plant {
             xdot: [0.0; 4],
             w_end: [0.0; 2],
             integrator: Integrator::new(Policy::Auto),
+            experiment_rtol: None,
         }
+    }
+
+    fn setup_experiment(&mut self, tolerance: Option<f64>) {
+        self.experiment_rtol = tolerance;
     }
 
     fn initialize(&mut self, values: &mut Values, t0: f64) -> Result<(), ModelError> {
@@ -325,7 +334,7 @@ impl Model for Plant {
             x: self.x,
             f: k1,
         };
-        let tol = Self::tolerances(values);
+        let tol = self.tolerances(values);
         let mut rhs = StepRhs {
             co: &self.co,
             values,

@@ -297,3 +297,16 @@ fn a_clone_continues_identically() {
     saved.do_step(&mut saved_values, &step(0.05)).unwrap();
     assert_eq!(values, saved_values);
 }
+
+/// `fmi2SetupExperiment`'s tolerance tightens `rtol` and never loosens it.
+#[test]
+fn the_experiment_tolerance_only_tightens_rtol() {
+    let rtol_of = |tolerance: Option<f64>| {
+        let (mut plant, values, _) = instance();
+        plant.setup_experiment(tolerance);
+        plant.tolerances(&values).rtol
+    };
+    assert_eq!(rtol_of(None), 1e-10);
+    assert_eq!(rtol_of(Some(1e-4)), 1e-10);
+    assert_eq!(rtol_of(Some(1e-13)), 1e-13);
+}
