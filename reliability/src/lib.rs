@@ -12,6 +12,7 @@
 
 pub mod harness;
 pub mod host;
+pub mod load;
 pub mod sink;
 
 use fmu::c::{fmi2CallbackFunctions, fmi2ComponentEnvironment};

@@ -1,0 +1,76 @@
+//! Numerical faults of the plant (issue 6): pushed to diverge by a huge input, it answers
+//! `fmi2Discard` with the last good time, keeps finite outputs of that time, and is as good as
+//! new after `fmi2Reset`.
+
+use fmu::c::*;
+use fmu::state::State;
+use reliability::host::Host;
+use reliability::sink::Sink;
+use std::time::Instant;
+use tcipc_plant::{vr, Plant};
+
+const OUTPUTS: [u32; 7] = [
+    vr::theta1,
+    vr::dtheta1,
+    vr::theta2,
+    vr::dtheta2,
+    vr::xi,
+    vr::xt1,
+    vr::xt2,
+];
+
+/// `n` clean steps of 1 ms from a freshly initialized instance: the outputs after each.
+fn clean_run(host: &mut Host<Plant>, n: usize) -> Vec<Vec<u64>> {
+    host.initialize();
+    let h = 1e-3;
+    (0..n)
+        .map(|i| {
+            assert_eq!(host.do_step(i as f64 * h, h), fmi2Status_fmi2OK);
+            host.get_real(&OUTPUTS)
+                .iter()
+                .map(|x| x.to_bits())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn huge_input_discards_with_last_good_time_and_reset_recovers() {
+    let mut reference = Host::<Plant>::quiet();
+    let expected = clean_run(&mut reference, 200);
+
+    let mut host = Host::<Plant>::new("plant", Some(Sink::recording()), true);
+    host.initialize();
+    let h = 1e-3;
+    for i in 0..10 {
+        assert_eq!(host.do_step(i as f64 * h, h), fmi2Status_fmi2OK);
+    }
+    let t = 10.0 * h;
+    assert_eq!(
+        host.set_real(&[vr::U1, vr::U2], &[1e12, -1e12]),
+        fmi2Status_fmi2OK
+    );
+    host.records();
+    let clock = Instant::now();
+    let status = host.do_step(t, 1.0);
+    let took = clock.elapsed();
+    assert_eq!(status, fmi2Status_fmi2Discard, "{:?}", host.records());
+    assert!(took.as_secs_f64() < 2.0, "the diverging step took {took:?}");
+    assert_eq!(host.state(), Some(State::StepFailed));
+    let last = host.last_successful_time();
+    assert!((t..t + 1.0).contains(&last), "last successful time {last}");
+    let outputs = host.get_real(&OUTPUTS);
+    assert!(outputs.iter().all(|x| x.is_finite()), "{outputs:?}");
+    let records = host.records();
+    assert!(
+        records.iter().any(|r| r.status == fmi2Status_fmi2Discard
+            && r.category == "logStatusDiscard"
+            && r.message.starts_with("fmi2DoStep: ")),
+        "{records:?}"
+    );
+
+    // Usable again after fmi2Reset: the same run as a fresh instance, bit for bit.
+    assert_eq!(host.reset(), fmi2Status_fmi2OK);
+    assert_eq!(host.state(), Some(State::Instantiated));
+    assert_eq!(clean_run(&mut host, 200), expected);
+}
