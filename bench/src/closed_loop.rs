@@ -96,9 +96,22 @@ impl Direct {
     /// If a model refuses its start values (a bug).
     #[must_use]
     pub fn new() -> Self {
+        Self::with_plant_values(Values::from_start(&pvr::VARIABLES))
+    }
+
+    /// As [`new`](Self::new), with the plant's integrator tolerances `rtol`, `atol`.
+    #[must_use]
+    pub fn with_plant_tolerances(rtol: f64, atol: f64) -> Self {
+        let mut values = Values::from_start(&pvr::VARIABLES);
+        values.set_real(pvr::rtol, rtol);
+        values.set_real(pvr::atol, atol);
+        Self::with_plant_values(values)
+    }
+
+    fn with_plant_values(plant_values: Values) -> Self {
         let mut s = Self {
             plant: Plant::new(),
-            plant_values: Values::from_start(&pvr::VARIABLES),
+            plant_values,
             controller: Controller::new(),
             controller_values: Values::from_start(&cvr::VARIABLES),
             derivatives: InputDerivatives::new(pvr::VARIABLES.len()),
