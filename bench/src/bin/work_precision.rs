@@ -57,12 +57,15 @@ fn plant_run(h: f64, steps: usize, rtol: f64, every: usize) -> Run {
     run
 }
 
+/// One sampled communication step: `(t_n, x_n, U_n, x_{n+1})`.
+type SampledStep = (f64, [f64; 4], [f64; 2], [f64; 4]);
+
 /// One run's data: the sampled states, the sampled steps `(t_n, x_n, U_n, x_{n+1})` (for the
 /// local error), RHS evaluations and wall time per communication step.
 #[derive(Default)]
 struct Run {
     states: Vec<[f64; 4]>,
-    steps: Vec<(f64, [f64; 4], [f64; 2], [f64; 4])>,
+    steps: Vec<SampledStep>,
     evals_per_step: f64,
     ns_per_step: f64,
 }
@@ -160,7 +163,7 @@ fn report(
     println!("h={h:e} {name:<18} {evals:>8.5} RHS/step {ns:>8.1} ns/step");
 }
 
-fn write_steps(path: &Path, steps: &[(f64, [f64; 4], [f64; 2], [f64; 4])]) {
+fn write_steps(path: &Path, steps: &[SampledStep]) {
     let mut s = String::from("t,x1,x2,x3,x4,U1,U2,y1,y2,y3,y4\n");
     for (t, x, u, y) in steps {
         writeln!(
