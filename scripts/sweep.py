@@ -456,7 +456,11 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
 # --------------------------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="scripts/sweep", description=__doc__.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="scripts/sweep",
+                                 description="Monte Carlo robustness study of the closed loop (FTSMC and "
+                                             "CSMC) on dask.distributed: samples of the initial state, of the "
+                                             "plant's m, M, l, k against the controller's nominal values and of "
+                                             "sine disturbances d1, d2; per-run metrics to CSV, plots.",
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--samples", type=int, default=500, help="Monte Carlo samples (each runs with every law)")
     ap.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng")
