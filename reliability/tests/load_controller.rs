@@ -34,6 +34,10 @@ fn eight_threads_step_like_one() {
 
 #[test]
 fn instances_come_and_go_without_growth() {
+    // Sanitizers keep freed memory in quarantine: RSS says nothing there (scripts/asan sets it).
+    if std::env::var_os("RELIABILITY_SKIP_RSS").is_some() {
+        return;
+    }
     let round = || drop(many_at_once::<M>(1000, 2, H));
     round();
     round();
