@@ -4,6 +4,9 @@
 //! Deterministic means byte-identical on every run from the same sources: fixed entry order,
 //! timestamps (1980-01-01, the earliest a ZIP can carry), permissions and compression level.
 
+pub mod ssp;
+pub mod win64;
+
 use fmu::xml::DeclarationError;
 use fmu::Model;
 use std::io::{Cursor, Write};
@@ -284,6 +287,18 @@ pub fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<bool, Error> {
 /// Packages `model` with the shared library at `lib_path` into `out/<id>.fmu`, after checking
 /// that the library exports every FMI function.
 pub fn package(model: &Fmu, root: &Path, lib_path: &Path, out: &Path) -> Result<PathBuf, Error> {
+    package_with_win64(model, root, lib_path, None, out)
+}
+
+/// [`package`], with `win64` the model's Windows DLL (checked by [`win64::check`]) packed as
+/// `binaries/win64/<id>.dll` when given.
+pub fn package_with_win64(
+    model: &Fmu,
+    root: &Path,
+    lib_path: &Path,
+    win64: Option<&Path>,
+    out: &Path,
+) -> Result<PathBuf, Error> {
     let library = std::fs::read(lib_path).map_err(|e| {
         format!(
             "{}: {e} (build it with cargo build --release -p <crate>)",
@@ -291,7 +306,20 @@ pub fn package(model: &Fmu, root: &Path, lib_path: &Path, out: &Path) -> Result<
         )
     })?;
     check_exports(&library).map_err(|e| format!("{}: {e}", lib_path.display()))?;
-    let archive = zip(&entries(model, root, &library)?)?;
+    let mut entries = entries(model, root, &library)?;
+    if let Some(dll_path) = win64 {
+        let dll = std::fs::read(dll_path).map_err(|e| {
+            format!(
+                "{}: {e} (build it with cargo build --release --target {} -p <crate>)",
+                dll_path.display(),
+                win64::TARGET
+            )
+        })?;
+        win64::check(&dll).map_err(|e| format!("{}: {e}", dll_path.display()))?;
+        // after binaries/linux64, before the documentation
+        entries.insert(2, win64::entry(model, dll));
+    }
+    let archive = zip(&entries)?;
     let path = out.join(format!("{}.fmu", model.id));
     write_if_changed(&path, &archive)?;
     Ok(path)

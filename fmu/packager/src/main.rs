@@ -3,16 +3,25 @@
 //! ```text
 //! fmu-packager write                                  writes modelDescription/<id>.xml
 //! fmu-packager check                                  fails if those differ from the declarations
-//! fmu-packager package [--target-dir DIR] [--out DIR] writes DIR/<id>.fmu (default target, dist)
+//! fmu-packager package [--target-dir DIR] [--out DIR] [--win64]
+//!                                                     writes DIR/<id>.fmu (default target, dist),
+//!                                                     with binaries/win64 if --win64, and
+//!                                                     DIR/TcipcClosedLoop.ssp
 //! fmu-packager markdown                               prints the README variable tables
+//! fmu-packager exports FILE                           lists the fmi2* functions a .so or .dll
+//!                                                     exports (and a DLL's imports); fails if
+//!                                                     one is missing (or an import is no
+//!                                                     system DLL)
 //! ```
 
-use fmu_packager::{models, package, stale_descriptions, workspace_root, write_if_changed};
+use fmu_packager::{
+    models, package_with_win64, ssp, stale_descriptions, win64, workspace_root, write_if_changed,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: fmu-packager write | check | package [--target-dir DIR] [--out DIR] | markdown";
+    "usage: fmu-packager write | check | package [--target-dir DIR] [--out DIR] [--win64] | markdown | exports FILE";
 
 /// Prints `text`; a closed pipe (`| head`) is no error of the packager.
 fn print(text: &str) -> Result<(), String> {
@@ -26,9 +35,16 @@ fn print(text: &str) -> Result<(), String> {
 fn run(args: &[String]) -> Result<(), String> {
     let root = workspace_root();
     let (command, options) = args.split_first().ok_or(USAGE)?;
+    if command == "exports" {
+        let [file] = options else {
+            return Err(USAGE.into());
+        };
+        return exports(file);
+    }
     let mut target_dir =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let mut out = root.join("dist");
+    let mut with_win64 = false;
     let mut rest = options.iter();
     while let Some(o) = rest.next() {
         let mut value = || {
@@ -39,6 +55,7 @@ fn run(args: &[String]) -> Result<(), String> {
         match o.as_str() {
             "--target-dir" if command == "package" => target_dir = value()?,
             "--out" if command == "package" => out = value()?,
+            "--win64" if command == "package" => with_win64 = true,
             _ => return Err(format!("unexpected argument {o:?}\n{USAGE}")),
         }
     }
@@ -68,11 +85,14 @@ fn run(args: &[String]) -> Result<(), String> {
         "package" => {
             for m in models() {
                 let library = m.library(&target_dir);
+                let dll = with_win64.then(|| win64::library(&m, &target_dir));
                 print(&format!(
                     "{}\n",
-                    package(&m, &root, &library, &out)?.display()
+                    package_with_win64(&m, &root, &library, dll.as_deref(), &out)?.display()
                 ))?;
             }
+            // The closed loop as an SSP system, packing the FMUs just written.
+            print(&format!("{}\n", ssp::package(&out, &out)?.display()))?;
         }
         "markdown" => {
             for m in models() {
@@ -82,6 +102,34 @@ fn run(args: &[String]) -> Result<(), String> {
         _ => return Err(format!("unknown command {command:?}\n{USAGE}")),
     }
     Ok(())
+}
+
+/// `exports FILE`: the FMI functions an FMU binary exports, checked like `package` checks them.
+fn exports(file: &str) -> Result<(), String> {
+    let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
+    let is_pe = bytes.starts_with(b"MZ");
+    let names = if is_pe {
+        win64::exported_functions(&bytes)
+    } else {
+        fmu_packager::exported_functions(&bytes)
+    }
+    .map_err(|e| format!("{file}: {e}"))?;
+    let mut text: String = names
+        .iter()
+        .filter(|n| n.starts_with("fmi2"))
+        .map(|n| format!("{n}\n"))
+        .collect();
+    if is_pe {
+        let imports = win64::imported_dlls(&bytes).map_err(|e| format!("{file}: {e}"))?;
+        text.push_str(&format!("imports: {}\n", imports.join(" ")));
+    }
+    print(&text)?;
+    if is_pe {
+        win64::check(&bytes)
+    } else {
+        fmu_packager::check_exports(&bytes)
+    }
+    .map_err(|e| format!("{file}: {e}"))
 }
 
 fn main() -> ExitCode {
