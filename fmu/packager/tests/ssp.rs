@@ -2,11 +2,8 @@
 //! set, a deterministic archive. Schema validation and simulation with fmpy are in
 //! `tests/test_ssp.py`.
 
-// The writer is compiled into this test from its source: the packager's lib.rs does not
-// declare `pub mod ssp` yet (its owner wires it). `ssp.rs` takes these from the crate root.
-#[path = "../src/ssp.rs"]
-mod ssp;
-use fmu_packager::{write_if_changed, zip, Entry, Error};
+use fmu_packager::ssp;
+use fmu_packager::zip;
 
 use fmu::{Causality, Variable};
 use ssp::{closed_loop, connect, Component, End};
