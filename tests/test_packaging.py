@@ -63,6 +63,9 @@ def test_contents(fmu):
     if (ROOT / MODELS[model_id] / "README.md").is_file():
         expected.append("documentation/README.md")
     with zipfile.ZipFile(fmu) as z:
+        dll = f"binaries/win64/{model_id}.dll"
+        if dll in z.namelist():  # where the Windows cross toolchain is installed (tests/test_ssp.py)
+            expected.insert(2, dll)
         assert z.namelist() == expected
         for info in z.infolist():
             assert info.date_time == (1980, 1, 1, 0, 0, 0), info.filename
