@@ -42,16 +42,9 @@ TOL_STATE = 1e-12
 TOL_U = 1e-9
 
 
-def _wired(path: str, text: str) -> bool:
-    """Whether the packaging calls the SSP/win64 code yet (its owner wires it in)."""
-    return text in (ROOT / path).read_text()
-
-
 @pytest.fixture(scope="module")
 def ssp() -> Path:
     if not SSP.is_file():
-        if not _wired("fmu/packager/src/main.rs", "ssp::package"):
-            pytest.skip("fmu-packager does not write the SSP yet (main.rs not wired)")
         pytest.fail(f"{SSP} is missing: run scripts/package first")
     return SSP
 
@@ -326,8 +319,6 @@ def _packager() -> Path:
 def test_fmus_carry_win64_dlls_with_every_fmi_function(model_id, tmp_path):
     if not _win64_available():
         pytest.skip("no x86_64-pc-windows-gnu target or mingw-w64 here: linux64 only")
-    if not _wired("scripts/package", "--win64"):
-        pytest.skip("scripts/package does not build win64 yet (not wired)")
     from fmpy import read_model_description
 
     fmu = DIST / f"{model_id}.fmu"
@@ -355,8 +346,6 @@ def test_fmus_carry_win64_dlls_with_every_fmi_function(model_id, tmp_path):
 def test_packaging_without_the_windows_toolchain_builds_linux64_only(tmp_path):
     """FMU_WIN64=0 takes the path of a machine without the target: it says so, and the FMUs
     carry linux64 only (reusing the release build: cargo only checks it is up to date)."""
-    if not _wired("scripts/package", "FMU_WIN64"):
-        pytest.skip("scripts/package has no win64 part yet (not wired)")
     env = dict(os.environ, FMU_WIN64="0")
     out = subprocess.run([str(ROOT / "scripts" / "package"), "--out", str(tmp_path)],
                          capture_output=True, text=True, env=env)
