@@ -358,7 +358,8 @@ def summary(rows: list[dict[str, Any]], laws: Sequence[str] = LAWS) -> dict[str,
             continue
 
         def q(key, p):
-            v = [r[key] for r in rs if r[key] is not None]
+            # over the completed runs: a diverged run's last values are no property of the law
+            v = [r[key] for r in rs if r[key] is not None and r["ok"]]
             return float(np.percentile(v, p)) if v else None
 
         out[law] = {
