@@ -72,16 +72,24 @@ def load_instantiate_free(so: str, guid: bytes) -> bool:
     return not mapped(so)
 
 
+# Under valgrind (scripts/valgrind sets RELIABILITY_SKIP_RSS) RSS means nothing and loads are
+# slow: 50 loads, and memcheck's leak report is the check.
+UNDER_VALGRIND = bool(os.environ.get("RELIABILITY_SKIP_RSS"))
+LOADS = 50 if UNDER_VALGRIND else 1000
+
+
 def test_load_and_unload_the_shared_library_1000_times(unpacked):
     _, md, so = unpacked
     guid = md.guid.encode()
     for _ in range(20):  # warm up: first-time allocations of the loader and of Python
         load_instantiate_free(so, guid)
     before = rss_bytes()
-    unloaded = sum(load_instantiate_free(so, guid) for _ in range(1000))
+    unloaded = sum(load_instantiate_free(so, guid) for _ in range(LOADS))
     after = rss_bytes()
-    print(f"{so}: RSS {before} -> {after} bytes over 1000 loads; unloaded {unloaded}/1000 times")
-    assert after - before < 2 << 20, f"RSS grew by {after - before} bytes"
+    print(f"{so}: RSS {before} -> {after} bytes over {LOADS} loads; unloaded {unloaded}/{LOADS} times")
+    assert unloaded == LOADS, "dlclose did not unload the library"
+    if not UNDER_VALGRIND:
+        assert after - before < 2 << 20, f"RSS grew by {after - before} bytes"
 
 
 # --- numerical faults through fmpy --------------------------------------------------------
