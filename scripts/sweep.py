@@ -186,19 +186,23 @@ def run_metrics(res: cosim.Result, tail: float) -> dict[str, Any]:
 # Worker side
 # --------------------------------------------------------------------------------------------
 
-_SLAVES: dict[tuple[str, int], tuple[cosim.Slave, cosim.Slave, dict[str, float]]] = {}
+_SLAVES: dict[tuple[str, int], tuple[cosim.Slave, cosim.Slave, dict[str, float], Path]] = {}
 _SLAVES_LOCK = threading.Lock()
 
 
-def _slaves(plant_fmu: bytes, controller_fmu: bytes):
-    """This process's (and thread's) instances of the two FMUs, created on first use."""
-    digest = hashlib.sha256(plant_fmu + b"\0" + controller_fmu).hexdigest()
-    key = (digest, threading.get_ident())
+def fmu_key(plant_fmu: bytes, controller_fmu: bytes) -> str:
+    return hashlib.sha256(plant_fmu + b"\0" + controller_fmu).hexdigest()
+
+
+def _slaves(key: str, plant_fmu: bytes, controller_fmu: bytes):
+    """This process's (and thread's) instances of the two FMUs, created on first use, with
+    the controller's nominal parameters."""
+    slot = (key, threading.get_ident())
     with _SLAVES_LOCK:
-        cached = _SLAVES.get(key)
+        cached = _SLAVES.get(slot)
     if cached is not None:
-        return cached
-    folder = Path(tempfile.mkdtemp(prefix=f"sweep-{digest[:12]}-"))
+        return cached[:3]
+    folder = Path(tempfile.mkdtemp(prefix=f"sweep-{key[:12]}-"))
     paths = []
     for name, data in (("plant.fmu", plant_fmu), ("controller.fmu", controller_fmu)):
         (folder / name).write_bytes(data)
@@ -206,35 +210,54 @@ def _slaves(plant_fmu: bytes, controller_fmu: bytes):
     plant = cosim.Slave(paths[0], "plant")
     controller = cosim.Slave(paths[1], "controller")
     nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
-    cached = (plant, controller, nominal)
     with _SLAVES_LOCK:
-        _SLAVES[key] = cached
-    return cached
+        _SLAVES[slot] = (plant, controller, nominal, folder)
+    return plant, controller, nominal
+
+
+def _evict(key: str):
+    """Frees this thread's instances (the next :func:`_slaves` creates new ones)."""
+    import shutil
+
+    with _SLAVES_LOCK:
+        cached = _SLAVES.pop((key, threading.get_ident()), None)
+    if cached is not None:
+        for s in cached[:2]:
+            s.close()
+        shutil.rmtree(cached[3], ignore_errors=True)
 
 
 def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: float, step: float,
               order: str, tail: float, success_bound: float, plant_fmu: bytes,
               controller_fmu: bytes) -> list[dict[str, Any]]:
     """Runs every sample of the batch with every law in this process (a Dask task)."""
-    plant, controller, nominal = _slaves(plant_fmu, controller_fmu)
+    key = fmu_key(plant_fmu, controller_fmu)
     rows = []
     for sample in samples:
         for law in laws:
+            plant, controller, nominal = _slaves(key, plant_fmu, controller_fmu)
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
-            for s in (plant, controller):
-                s.messages.clear()
-                if s.used:
-                    s.reset()
-                s.used = False
-            loop = DisturbedLoop(plant, controller, sc, disturbance_table(sample, _grid(sc)))
-            loop.initialize()
-            loop.advance()
-            loop.finish()
-            res = loop.result()
             row = dict(sample)
             row["law"] = law
-            row.update(run_metrics(res, tail))
+            try:
+                for s in (plant, controller):
+                    s.messages.clear()
+                    if s.used:
+                        s.reset()
+                    s.used = False
+                loop = DisturbedLoop(plant, controller, sc, disturbance_table(sample, _grid(sc)))
+                loop.initialize()
+                loop.advance()
+                loop.finish()
+                row.update(run_metrics(loop.result(), tail))
+            except cosim.FMIError as exc:
+                # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
+                # failed sweep; fresh instances for the next run
+                _evict(key)
+                row.update({"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:500],
+                            "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None,
+                            "ultimate_bound": None})
             b = row["ultimate_bound"]
             row["success"] = bool(row["ok"] and b is not None and b < success_bound)
             row["wall_s"] = round(time.perf_counter() - t_wall, 4)

@@ -105,7 +105,7 @@ def test_metrics_of_a_run(plant_fmu, controller_fmu):
     sample = sweep.make_samples(1, seed=3)[0]
     plant_b, ctrl_b = Path(plant_fmu).read_bytes(), Path(controller_fmu).read_bytes()
     (row,) = sweep.run_batch([sample], ("FTSMC",), 2.0, 1e-3, "gauss-seidel", 0.5, 1e-2, plant_b, ctrl_b)
-    plant, ctrl, nominal = sweep._slaves(plant_b, ctrl_b)
+    plant, ctrl, nominal = sweep._slaves(sweep.fmu_key(plant_b, ctrl_b), plant_b, ctrl_b)
     assert nominal == {"m": 10.0, "M": 10.0, "l": 1.0, "k": 1.0}
     sc = sweep.scenario_for(sample, "FTSMC", 2.0, 1e-3, "gauss-seidel", nominal)
     assert sc.plant_params["m"] == pytest.approx(10.0 * sample["f_m"])
@@ -125,6 +125,20 @@ def test_metrics_of_a_run(plant_fmu, controller_fmu):
     assert row["settle_1e-2"] == pytest.approx(t[below[-1] + 1])
     assert row["success"] == (row["ok"] and row["ultimate_bound"] < 1e-2)
     assert row["law"] == "FTSMC" and row["sample"] == 0
+
+
+def test_a_run_the_fmu_refuses_is_a_failed_row_not_a_failed_batch(plant_fmu, controller_fmu):
+    """A negative pendulum mass: the plant answers fmi2Error; the batch goes on, on fresh
+    instances, and the next sample's row equals that of a batch without the bad one."""
+    good = sweep.make_samples(2, seed=4)[1]
+    bad = dict(good, sample=0, f_m=-1.0)
+    plant_b, ctrl_b = Path(plant_fmu).read_bytes(), Path(controller_fmu).read_bytes()
+    args = (("CSMC",), 0.5, 1e-3, "gauss-seidel", 0.25, 1e-2, plant_b, ctrl_b)
+    failed, after = sweep.run_batch([bad, good], *args)
+    assert not failed["ok"] and not failed["success"] and failed["peak_abs_U"] is None
+    assert "fmi2Error" in failed["message"] and "plant" in failed["message"], failed["message"]
+    (alone,) = sweep.run_batch([good], *args)
+    assert after["ok"] and comparable([after]) == comparable([alone])
 
 
 # --------------------------------------------------------------------------------------------
