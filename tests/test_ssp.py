@@ -155,6 +155,17 @@ def test_archive_holds_the_packaged_fmus_deterministically(ssp):
             assert z.read(f"resources/{model_id}.fmu") == (DIST / f"{model_id}.fmu").read_bytes(), model_id
 
 
+def test_packaging_twice_gives_the_same_ssp(ssp, tmp_path):
+    # reuses the release builds of scripts/package: cargo only checks they are up to date
+    for out in ("a", "b"):
+        subprocess.run([str(ROOT / "scripts" / "package"), "--out", str(tmp_path / out)],
+                       check=True, capture_output=True)
+    a = (tmp_path / "a" / "TcipcClosedLoop.ssp").read_bytes()
+    assert a == (tmp_path / "b" / "TcipcClosedLoop.ssp").read_bytes()
+    if DIST == ROOT / "dist":
+        assert a == ssp.read_bytes(), f"{ssp} is stale: run scripts/package"
+
+
 def test_connections_types_and_units_agree_with_the_fmus(ssp):
     from fmpy import read_model_description
     from fmpy.ssp.ssd import read_ssd
