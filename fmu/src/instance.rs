@@ -364,9 +364,19 @@ impl<M: Model> Instance<M> {
         if !vrs.is_empty() {
             self.refresh()?;
         }
+        let variables = M::variables();
         for (&vr, o) in vrs.iter().zip(out) {
-            typed::<M>(vr, Access::Real)?;
-            *o = self.sim.values.real(vr);
+            match variables.get(vr as usize) {
+                // The hot path of every master's step: a declared Real.
+                Some(Variable {
+                    kind: Kind::Real { .. },
+                    ..
+                }) => *o = self.sim.values.real(vr),
+                // Anything else is refused, with the message `typed` gives.
+                _ => {
+                    typed::<M>(vr, Access::Real)?;
+                }
+            }
         }
         Ok(Res::Ok)
     }
@@ -438,6 +448,36 @@ impl<M: Model> Instance<M> {
 
     /// Sets reals, all or none: every value is checked before any is stored.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        // The hot path of every master's step: only Real inputs, finite and within their
+        // bounds, in a state where inputs are settable (FMI 2.0.5 section 4.2.4: instantiated,
+        // initializationMode, stepComplete). Then the checks below cannot fail and the
+        // bookkeeping of `after_set` reduces to `dirty` (inputs are never tunable parameters),
+        // so the values are stored at once. Anything else takes the full path, with its
+        // messages. (bench/ measured the general path at ~190 instructions per value, most of
+        // the layer's cost in the paper's closed loop; see docs/performance.md.)
+        let state = self.sim.state;
+        let variables = M::variables();
+        let inputs_only = matches!(
+            state,
+            State::Instantiated | State::InitializationMode | State::StepComplete
+        ) && vrs.iter().zip(values).all(|(&vr, &x)| {
+            variables.get(vr as usize).is_some_and(|v| {
+                v.causality == Causality::Input
+                    && matches!(v.kind, Kind::Real { .. })
+                    && x.is_finite()
+                    && v.min.is_none_or(|lo| x >= lo)
+                    && v.max.is_none_or(|hi| x <= hi)
+            })
+        });
+        if inputs_only {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                self.sim.values.set_real(vr, x);
+            }
+            if matches!(state, State::Instantiated | State::InitializationMode) {
+                self.sim.dirty = true;
+            }
+            return Ok(Res::Ok);
+        }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {
