@@ -1,5 +1,6 @@
 //! The paper's closed loop (100,000 communication steps at h = 1e-4) three ways, interleaved
-//! round by round in one process so that their ratios hold on a loaded machine: the model
+//! in blocks of 2,000 steps in one process so that their ratios hold on a loaded machine: the
+//! model
 //! crates' Rust API (the floor), the layer's generic C functions in process, and the packaged
 //! shared libraries through their C ABI (`libloading`). Checks that the three end in the very
 //! same state, prints medians, spreads, rates and the per-round ratios, and writes them as
@@ -16,6 +17,9 @@
 
 use bench::closed_loop::{Direct, Master, Pair, H, STEPS};
 use std::time::Instant;
+
+/// Steps per block of the interleaving.
+const BLOCK: usize = 2_000;
 
 const WAYS: [&str; 3] = [
     "direct Rust API",
@@ -111,16 +115,32 @@ fn main() -> Result<(), String> {
             ));
         }
     }
+    // Each round runs the three whole loops side by side in blocks of BLOCK steps, rotating
+    // which goes first, and sums each way's block times: a burst of load from elsewhere hits
+    // the three alike, so the per-round ratios stay meaningful on a shared machine.
     let mut times = [vec![], vec![], vec![]];
     for r in 0..rounds {
-        // Rotate the order so that no way always runs first (or right after another).
-        for k in 0..3 {
-            let way = (r + k) % 3;
-            let (t, state) = run(way, &c_abi, &in_process, STEPS)?;
-            if state != reference {
-                return Err(format!("{} ended in another state", WAYS[way]));
+        let mut direct = Direct::new();
+        let mut ffi = Master::new(&in_process, Some(STEPS as f64 * H))?;
+        let mut dl = Master::new(&c_abi, Some(STEPS as f64 * H))?;
+        let mut total = [0.0; 3];
+        for b in 0..STEPS / BLOCK {
+            for k in 0..3 {
+                let way = (r + b + k) % 3;
+                let start = Instant::now();
+                match way {
+                    0 => direct.run(BLOCK, H)?,
+                    1 => ffi.run(BLOCK, H)?,
+                    _ => dl.run(BLOCK, H)?,
+                }
+                total[way] += start.elapsed().as_secs_f64();
             }
-            times[way].push(t);
+        }
+        if direct.state() != reference || ffi.state() != reference || dl.state() != reference {
+            return Err("the three ways ended in different states".into());
+        }
+        for (w, t) in total.iter().enumerate() {
+            times[w].push(*t);
         }
     }
     let ratio = |a: usize, b: usize| -> Vec<f64> {
@@ -132,7 +152,7 @@ fn main() -> Result<(), String> {
     ];
     println!(
         "closed loop, paper scenario, {STEPS} communication steps at h = {H}, {rounds} rounds \
-         (interleaved), final state {reference:?} (identical all three ways)"
+         (interleaved in blocks of {BLOCK} steps), final state {reference:?} (identical all three ways)"
     );
     println!(
         "{:<24} {:>12} {:>12} {:>12} {:>14} {:>10}",
