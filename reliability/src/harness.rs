@@ -642,6 +642,9 @@ impl<'a, M: Model> Host<'a, M> {
         let (a, vrs) = self.vrs();
         let values: Vec<f64> = vrs.iter().map(|_| self.input.f64()).collect();
         let null_values = self.input.u8() % 16 == 0 && !vrs.is_empty();
+        if trace() {
+            eprintln!("[{s}] fmi2SetReal({vrs:?}, {values:?})");
+        }
         self.call(s, "fmi2SetReal", |c| unsafe {
             match a {
                 Array::Null(n) => ffi::fmi2SetReal::<M>(c, null(), n, values.as_ptr()),
@@ -759,6 +762,9 @@ impl<'a, M: Model> Host<'a, M> {
     /// One `fmi2DoStep` from `tc` by `h`, with the checks of the step's outcome.
     fn step_at(&mut self, s: usize, tc: f64, h: f64) -> fmi2Status {
         let no_prior = self.input.fmi_bool();
+        if trace() {
+            eprintln!("[{s}] fmi2DoStep({tc:e}, {h:e})");
+        }
         let status = self.call(s, "fmi2DoStep", |c| unsafe {
             ffi::fmi2DoStep::<M>(c, tc, h, no_prior)
         });
@@ -1352,8 +1358,15 @@ fn free_with_janitor<M: Model>(states: Vec<fmi2FMUstate>) {
     unsafe { ffi::fmi2FreeInstance::<M>(c) };
 }
 
-/// Runs every file of `dir` through [`run`], in name order; the number of files. Each
-/// failure names its file.
+/// The bounds of [`replay`]: each FMI call at most [`REPLAY_CALL_CPU`] of CPU (four times the
+/// fuzz targets' 5 s, for unoptimized test builds), and each file at most [`REPLAY_FILE_WALL`]
+/// of wall-clock time: a call that never returns (a hang) ends the test process with a message,
+/// since a thread cannot be interrupted.
+pub const REPLAY_CALL_CPU: std::time::Duration = std::time::Duration::from_secs(20);
+pub const REPLAY_FILE_WALL: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// Runs every file of `dir` through [`run_with_limit`] (see [`REPLAY_CALL_CPU`]), in name
+/// order; the number of files. Each failure names its file.
 pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -1364,7 +1377,27 @@ pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
     files.sort();
     for file in &files {
         let data = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        if let Err(payload) = std::panic::catch_unwind(|| run::<M>(&data)) {
+        let (done, watched) = std::sync::mpsc::channel::<()>();
+        let name = file.display().to_string();
+        let watchdog = std::thread::spawn(move || {
+            if let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
+                watched.recv_timeout(REPLAY_FILE_WALL)
+            {
+                // Straight to stderr: the test harness's capture would be lost with the exit.
+                use std::io::Write as _;
+                let _ = writeln!(
+                    std::io::stderr().lock(),
+                    "{name}: no return within {REPLAY_FILE_WALL:?} (a hang): \
+                     RELIABILITY_TRACE=1 shows the call"
+                );
+                std::process::exit(101);
+            }
+        });
+        let outcome =
+            std::panic::catch_unwind(|| run_with_limit::<M>(&data, Some(REPLAY_CALL_CPU)));
+        let _ = done.send(());
+        let _ = watchdog.join();
+        if let Err(payload) = outcome {
             let why = payload
                 .downcast_ref::<String>()
                 .cloned()
