@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 /// The first bytes of every serialized FMU state of this layer.
 pub const MAGIC: [u8; 8] = *b"FMI2STAT";
 /// Changes whenever the layout of `Header` or [`Snapshot`] changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
 struct Header {

@@ -229,22 +229,29 @@ impl<M: Model> Instance<M> {
     }
 
     /// Refuses `call` unless the table allows it in the current state.
+    #[inline]
     pub fn check_state(&self, call: &Call) -> FmiResult<()> {
+        if call.allows(self.sim.state) {
+            Ok(())
+        } else {
+            self.refuse(call)
+        }
+    }
+
+    // Off the hot path: every allowed call pays only the table lookup.
+    #[cold]
+    fn refuse(&self, call: &Call) -> FmiResult<()> {
         let state = self.sim.state;
-        if state == State::Fatal && !call.allows(state) {
+        if state == State::Fatal {
             return Err(Fail::Fatal(
                 "not allowed in state fatal (only fmi2FreeInstance is)".into(),
             ));
         }
-        if call.allows(state) {
-            Ok(())
-        } else {
-            error!(
-                "not allowed in state {} (expected one of: {})",
-                state.name(),
-                call.allowed_names()
-            )
-        }
+        error!(
+            "not allowed in state {} (expected one of: {})",
+            state.name(),
+            call.allowed_names()
+        )
     }
 
     // ---- logging, experiment, mode changes ----------------------------------------------

@@ -130,6 +130,9 @@ impl Values {
 pub struct InputDerivatives {
     first: Vec<f64>,
     second: Vec<f64>,
+    /// Some derivative was set since the last [`clear`](Self::clear): most masters never
+    /// give any, and then a step need not touch the vectors.
+    given: bool,
 }
 
 impl InputDerivatives {
@@ -141,11 +144,20 @@ impl InputDerivatives {
         Self {
             first: vec![0.0; len],
             second: vec![0.0; len],
+            given: false,
         }
+    }
+
+    /// Whether any derivative was given for the coming step.
+    #[must_use]
+    #[inline]
+    pub fn given(&self) -> bool {
+        self.given
     }
 
     /// Stores the `order`-th derivative (1 or 2) of input `vr`. The layer checks both.
     pub fn set(&mut self, vr: u32, order: u32, value: f64) {
+        self.given = true;
         match order {
             1 => self.first[vr as usize] = value,
             _ => self.second[vr as usize] = value,
@@ -168,9 +180,13 @@ impl InputDerivatives {
     }
 
     /// Forgets every derivative: they hold for one step only.
+    #[inline]
     pub fn clear(&mut self) {
-        self.first.fill(0.0);
-        self.second.fill(0.0);
+        if self.given {
+            self.first.fill(0.0);
+            self.second.fill(0.0);
+            self.given = false;
+        }
     }
 
     /// Input `vr` at `dt` after the communication point, extrapolated by its Taylor polynomial:

@@ -186,7 +186,13 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
     refuse(&magic, "wrong magic");
     let mut version = blob.clone();
     version[8] = 99;
-    refuse(&version, "expected FMU state format version 1 but was 99");
+    refuse(
+        &version,
+        &format!(
+            "expected FMU state format version {} but was 99",
+            fmu::fmu_state::FORMAT_VERSION
+        ),
+    );
     let guid = guid::<Osc>();
     let guid = guid.as_bytes();
     let at = blob

@@ -168,10 +168,16 @@ impl Integrator {
     ) -> Result<(), Failure> {
         let mut after_reject = false;
         while p.t < t_end {
-            if self.h_high <= 0.0 {
-                self.initial_step(sys, p, tol);
-            }
             let r = t_end - p.t;
+            if self.h_high <= 0.0 {
+                // A communication step shorter than `hinit`'s first guess is tried whole: that
+                // saves `hinit`'s extra evaluation on the short steps masters take.
+                if r <= first_guess(p, tol) {
+                    (self.h_low, self.h_high) = (r, r);
+                } else {
+                    self.initial_step(sys, p, tol);
+                }
+            }
             // RK4(3) when it is predicted to cover the rest in one step, or as a probe when one
             // DOPRI5 step would (its proposal may be stale: it only learns when it runs).
             let low = r <= self.h_low || (self.cooldown == 0 && r <= self.h_high);
@@ -262,20 +268,13 @@ impl Integrator {
     ) {
         let (t, x, k1) = (p.t, &p.x, &p.f);
         let scale = |i: usize| tol.atol + tol.rtol * x[i].abs();
-        let rms =
-            |v: &dyn Fn(usize) -> f64| ((0..N).map(|i| v(i) * v(i)).sum::<f64>() / N as f64).sqrt();
-        let d0 = rms(&|i| x[i] / scale(i));
-        let d1 = rms(&|i| k1[i] / scale(i));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
+        let d1 = rms::<N>(&|i| k1[i] / scale(i));
+        let h0 = first_guess(p, tol);
         let x1: [f64; N] = std::array::from_fn(|i| x[i] + h0 * k1[i]);
         sys.prepare(t, h0, &[0.0, 1.0]);
         let f1 = sys.eval(1, &x1);
         self.stats.evaluations += 1;
-        let d2 = rms(&|i| (f1[i] - k1[i]) / scale(i)) / h0;
+        let d2 = rms::<N>(&|i| (f1[i] - k1[i]) / scale(i)) / h0;
         let dmax = d1.max(d2);
         let h_of = |order: f64| {
             let h1 = if dmax <= 1e-15 {
@@ -287,6 +286,24 @@ impl Integrator {
         };
         self.h_high = h_of(5.0);
         self.h_low = h_of(4.0).min(self.h_high);
+    }
+}
+
+/// The root mean square of `v(0) .. v(N-1)`.
+fn rms<const N: usize>(v: &dyn Fn(usize) -> f64) -> f64 {
+    ((0..N).map(|i| v(i) * v(i)).sum::<f64>() / N as f64).sqrt()
+}
+
+/// `hinit`'s first guess `h0 = 0.01 |x|/|f|` in the tolerance-scaled norm, which needs no
+/// evaluation.
+fn first_guess<const N: usize>(p: &Point<N>, tol: &Tolerances) -> f64 {
+    let scale = |i: usize| tol.atol + tol.rtol * p.x[i].abs();
+    let d0 = rms::<N>(&|i| p.x[i] / scale(i));
+    let d1 = rms::<N>(&|i| p.f[i] / scale(i));
+    if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
     }
 }
 

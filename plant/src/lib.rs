@@ -316,10 +316,11 @@ impl Model for Plant {
         let u0 = Self::inputs(values);
         let w0 = self.co.drive(&u0);
         // Exactly zero derivatives extrapolate to the same value: then the inputs are held.
-        let ramp = INPUTS
-            .iter()
-            .zip(u0)
-            .any(|(&v, u)| step.input_derivatives.extrapolate(values, v, 1.0) != u);
+        let ramp = step.input_derivatives.given()
+            && INPUTS
+                .iter()
+                .zip(u0)
+                .any(|(&v, u)| step.input_derivatives.extrapolate(values, v, 1.0) != u);
         let mut k1 = self.xdot;
         if (step.time - self.t).abs() <= 1e-12 * (1.0 + step.time.abs()) {
             // FSAL: only the input drive changed since `xdot` was computed.
