@@ -1358,12 +1358,12 @@ fn free_with_janitor<M: Model>(states: Vec<fmi2FMUstate>) {
     unsafe { ffi::fmi2FreeInstance::<M>(c) };
 }
 
-/// The bounds of [`replay`]: each FMI call at most [`REPLAY_CALL_CPU`] of CPU (four times the
+/// The bounds of [`replay`]: each FMI call at most [`REPLAY_CALL_CPU`] of CPU (twice the
 /// fuzz targets' 5 s, for unoptimized test builds), and each file at most [`REPLAY_FILE_WALL`]
 /// of wall-clock time: a call that never returns (a hang) ends the test process with a message,
 /// since a thread cannot be interrupted.
-pub const REPLAY_CALL_CPU: std::time::Duration = std::time::Duration::from_secs(20);
-pub const REPLAY_FILE_WALL: std::time::Duration = std::time::Duration::from_secs(30);
+pub const REPLAY_CALL_CPU: std::time::Duration = std::time::Duration::from_secs(10);
+pub const REPLAY_FILE_WALL: std::time::Duration = std::time::Duration::from_secs(15);
 
 /// Runs every file of `dir` through [`run_with_limit`] (see [`REPLAY_CALL_CPU`]), in name
 /// order; the number of files. Each failure names its file.
