@@ -62,38 +62,160 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` on a checked instance and turns the outcome into an `fmi2Status`: the one
 /// place where statuses are made.
+///
+/// The success path is a tag check, the state table's bit test, one byte for the call trace and
+/// the body under one `catch_unwind`; everything that reports (a refusal, a failure, a panic,
+/// the trace) is in `#[cold]` functions, each under its own `catch_unwind`, so that a panic
+/// while reporting is `fmi2Fatal` as before (nothing is left to report it with but the status).
+#[inline(always)]
 unsafe fn guard<M: Model>(
     c: fmi2Component,
-    call: &Call,
+    call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
-    // The outer catch covers a panic while reporting a failure (nothing is left to report it
-    // with but the status).
+    // SAFETY: see the module's pointer rules.
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
+        // Nothing to log with: a null or foreign `c` has no logger.
+        return fmi2Status_fmi2Error;
+    };
+    if !call.allows(inst.sim.state) {
+        return refused(inst, call);
+    }
+    if inst.logger.settings.traces_calls() {
+        if let Some(status) = trace(inst, call) {
+            return status;
+        }
+    }
+    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
+    // go through memory on the success path); `failed` catches its own panics.
+    let outcome = catch_unwind(AssertUnwindSafe(|| match body(&mut *inst) {
+        Ok(res) => res.status(),
+        Err(fail) => failed(&mut *inst, call, fail),
+    }));
+    match outcome {
+        Ok(status) => status,
+        Err(payload) => panicked(inst, call, payload),
+    }
+}
+
+/// A call the state table refuses.
+#[cold]
+#[inline(never)]
+fn refused<M: Model>(inst: &mut Instance<M>, call: &Call) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: see the module's pointer rules.
-        let Some(inst) = (unsafe { instance::<M>(c) }) else {
-            // Nothing to log with: a null or foreign `c` has no logger.
-            return fmi2Status_fmi2Error;
-        };
-        if let Err(fail) = inst.check_state(call) {
-            return inst.fail(call, &fail);
-        }
-        inst.log(Category::All, || format!("{} called", call.name));
-        match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
-            Ok(Ok(res)) => res.status(),
-            Ok(Err(fail)) => inst.fail(call, &fail),
-            Err(payload) => {
-                let message = format!("internal error (panic: {})", panic_message(&*payload));
-                let fail = if *call == state::RESET || *call == state::SET_FMU_STATE {
-                    Fail::Fatal(message)
-                } else {
-                    Fail::Error(message)
-                };
-                inst.fail(call, &fail)
-            }
-        }
+        let fail = inst.refusal(call);
+        inst.fail(call, &fail)
     }))
     .unwrap_or(fmi2Status_fmi2Fatal)
+}
+
+/// The `logAll` trace of a call; `Some(fmi2Fatal)` if logging it panicked.
+#[cold]
+#[inline(never)]
+fn trace<M: Model>(inst: &Instance<M>, call: &Call) -> Option<fmi2Status> {
+    catch_unwind(AssertUnwindSafe(|| {
+        inst.log(Category::All, || format!("{} called", call.name));
+    }))
+    .err()
+    .map(|_| fmi2Status_fmi2Fatal)
+}
+
+/// A body that returned a failure.
+#[cold]
+#[inline(never)]
+fn failed<M: Model>(inst: &mut Instance<M>, call: &Call, fail: Fail) -> fmi2Status {
+    catch_unwind(AssertUnwindSafe(|| inst.fail(call, &fail))).unwrap_or(fmi2Status_fmi2Fatal)
+}
+
+/// A body that panicked.
+#[cold]
+#[inline(never)]
+fn panicked<M: Model>(
+    inst: &mut Instance<M>,
+    call: &Call,
+    payload: Box<dyn std::any::Any + Send>,
+) -> fmi2Status {
+    catch_unwind(AssertUnwindSafe(|| {
+        let message = format!("internal error (panic: {})", panic_message(&*payload));
+        drop(payload);
+        let fail = if *call == state::RESET || *call == state::SET_FMU_STATE {
+            Fail::Fatal(message)
+        } else {
+            Fail::Error(message)
+        };
+        inst.fail(call, &fail)
+    }))
+    .unwrap_or(fmi2Status_fmi2Fatal)
+}
+
+/// The longest array of `T` and `V` elements that fits in memory.
+const fn max_len<T, V>() -> usize {
+    let (t, v) = (std::mem::size_of::<T>(), std::mem::size_of::<V>());
+    isize::MAX as usize / if t > v { t } else { v }
+}
+
+/// `(vr[0..n], value[0..n])` of a get: the rules of [`slice`] and [`slice_mut`], with their
+/// messages in the same order, and one test on the success path.
+#[inline(always)]
+unsafe fn get_slices<'a, T, V>(
+    vr: *const T,
+    n: usize,
+    value: *mut V,
+) -> FmiResult<(&'a [T], &'a mut [V])> {
+    if n == 0 || vr.is_null() || value.is_null() || n > max_len::<T, V>() {
+        // SAFETY: the callers' pointer rules.
+        return unsafe { get_slices_checked(vr, n, value) };
+    }
+    // SAFETY: non-null, a possible length; the host promises `n` valid elements of each,
+    // `value` writable and not aliasing `vr` (module pointer rules).
+    Ok(unsafe {
+        (
+            std::slice::from_raw_parts(vr, n),
+            std::slice::from_raw_parts_mut(value, n),
+        )
+    })
+}
+
+#[cold]
+#[inline(never)]
+unsafe fn get_slices_checked<'a, T, V>(
+    vr: *const T,
+    n: usize,
+    value: *mut V,
+) -> FmiResult<(&'a [T], &'a mut [V])> {
+    // SAFETY: the callers' pointer rules.
+    unsafe { Ok((slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
+}
+
+/// `(vr[0..n], value[0..n])` of a set, as [`get_slices`] with `value` read only.
+#[inline(always)]
+unsafe fn set_slices<'a, T, V>(
+    vr: *const T,
+    n: usize,
+    value: *const V,
+) -> FmiResult<(&'a [T], &'a [V])> {
+    if n == 0 || vr.is_null() || value.is_null() || n > max_len::<T, V>() {
+        // SAFETY: the callers' pointer rules.
+        return unsafe { set_slices_checked(vr, n, value) };
+    }
+    // SAFETY: non-null, a possible length; the host promises `n` valid elements of each.
+    Ok(unsafe {
+        (
+            std::slice::from_raw_parts(vr, n),
+            std::slice::from_raw_parts(value, n),
+        )
+    })
+}
+
+#[cold]
+#[inline(never)]
+unsafe fn set_slices_checked<'a, T, V>(
+    vr: *const T,
+    n: usize,
+    value: *const V,
+) -> FmiResult<(&'a [T], &'a [V])> {
+    // SAFETY: the callers' pointer rules.
+    unsafe { Ok((slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
 }
 
 /// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise.
@@ -354,8 +476,7 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, &state::GET_REAL, |inst| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            let out = slice_mut(value, nvr, "value[]")?;
+            let (vrs, out) = get_slices(vr, nvr, value)?;
             inst.get_real(vrs, out)
         })
     }
@@ -423,8 +544,7 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, &state::SET_REAL, |inst| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            let values = slice(value, nvr, "value[]")?;
+            let (vrs, values) = set_slices(vr, nvr, value)?;
             inst.set_real(vrs, values)
         })
     }

@@ -75,6 +75,23 @@ pub struct Instance<M> {
     /// The model's GUID, computed once (it goes into every serialized FMU state).
     pub guid: String,
     pub sim: Snapshot<M>,
+    /// Per value reference, the values `fmi2SetReal` may store without further checks:
+    /// `[lo, hi]` for a Real input (its `min`/`max`, within the finite numbers, so that the
+    /// one range test also refuses NaN and infinities), an empty range for every other
+    /// variable. Depends on the declaration only, so it is built once, in [`Instance::new`].
+    real_input_range: Box<[(f64, f64)]>,
+}
+
+/// The `real_input_range` entry of a variable.
+fn real_input_range(v: &Variable) -> (f64, f64) {
+    if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
+        (
+            v.min.unwrap_or(f64::MIN).max(f64::MIN),
+            v.max.unwrap_or(f64::MAX).min(f64::MAX),
+        )
+    } else {
+        (f64::INFINITY, f64::NEG_INFINITY)
+    }
 }
 
 /// The FMI type name of a variable's kind.
@@ -188,6 +205,75 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
         .max(4.0 * f64::EPSILON * scale)
 }
 
+/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, passes
+/// every check of [`step_refusal`]: the same tests, cheap on the success path. The time
+/// tolerance is only computed when the step does not start within `4 eps scale` of the current
+/// communication point (`time_tolerance` never goes below that; masters that compute `n h`
+/// against the FMU's `t + h` are a few ulps off), and against the stop time only when the step
+/// ends past it. `h <= MAX` with `h > 0` is "finite and positive"; `end <= MAX` with `end > tc`
+/// (tc finite) is "finite and after tc". Each test is the negation of `step_refusal`'s, so
+/// that NaN goes the same way (`unit tests`: `step_checks_agree`).
+// `!(a > b)` on purpose: true for NaN, as `step_check`'s `a > b` is false for it.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[inline]
+fn step_is_valid(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
+    let end = tc + h;
+    h > 0.0
+        && h <= f64::MAX
+        && tc.abs() <= f64::MAX
+        && (tc == time
+            || (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs().max(time.abs())
+            || !((tc - time).abs() > time_tolerance(tc, time, h)))
+        && end > tc
+        && end <= f64::MAX
+        && stop.is_none_or(|stop| end <= stop || !(end - stop > time_tolerance(end, stop, h)))
+}
+
+/// Why `fmi2DoStep(tc, h)` is refused ([`step_is_valid`] is false), in the order of the checks:
+/// the step must be finite, positive and large enough to advance time; it must start at the
+/// current communication point `time`, compared with a relative tolerance; with a defined stop
+/// time it may not end past it.
+#[cold]
+#[inline(never)]
+fn step_refusal(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Fail {
+    step_check(tc, h, time, stop)
+        .unwrap_or_else(|| Fail::Error(format!("fmi2DoStep({tc}, {h}) refused without a reason")))
+}
+
+/// The first check `fmi2DoStep(tc, h)` fails, if any.
+fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
+    let fail = |m: String| Some(Fail::Error(m));
+    if !(h.is_finite() && h > 0.0) {
+        return fail(format!(
+            "expected a finite communicationStepSize > 0 but was {h}"
+        ));
+    }
+    if !tc.is_finite() {
+        return fail(format!(
+            "expected a finite currentCommunicationPoint but was {tc}"
+        ));
+    }
+    if (tc - time).abs() > time_tolerance(tc, time, h) {
+        return fail(format!(
+            "expected currentCommunicationPoint = {time} but was {tc}"
+        ));
+    }
+    let end = tc + h;
+    if !(end.is_finite() && end > tc) {
+        return fail(format!(
+            "communicationStepSize {h} does not advance time from {tc} (expected a step that changes the time)"
+        ));
+    }
+    if let Some(stop) = stop {
+        if end - stop > time_tolerance(end, stop, h) {
+            return fail(format!(
+                "the step would end at {end}, past the stop time {stop}"
+            ));
+        }
+    }
+    None
+}
+
 impl<M: Model> Instance<M> {
     #[must_use]
     pub fn new(logger: Logger, guid: String) -> Self {
@@ -198,10 +284,12 @@ impl<M: Model> Instance<M> {
             initial_logging_on,
             guid,
             sim: Snapshot::fresh(),
+            real_input_range: M::variables().iter().map(real_input_range).collect(),
         }
     }
 
     /// Logs a debug message of `category` (built only if it is sent).
+    #[inline]
     pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
         self.logger.log(category, message);
     }
@@ -234,24 +322,24 @@ impl<M: Model> Instance<M> {
         if call.allows(self.sim.state) {
             Ok(())
         } else {
-            self.refuse(call)
+            Err(self.refusal(call))
         }
     }
 
+    /// Why `call` is refused in the current state (which the table does not allow it in).
     // Off the hot path: every allowed call pays only the table lookup.
     #[cold]
-    fn refuse(&self, call: &Call) -> FmiResult<()> {
+    #[inline(never)]
+    pub fn refusal(&self, call: &Call) -> Fail {
         let state = self.sim.state;
         if state == State::Fatal {
-            return Err(Fail::Fatal(
-                "not allowed in state fatal (only fmi2FreeInstance is)".into(),
-            ));
+            return Fail::Fatal("not allowed in state fatal (only fmi2FreeInstance is)".into());
         }
-        error!(
+        Fail::Error(format!(
             "not allowed in state {} (expected one of: {})",
             state.name(),
             call.allowed_names()
-        )
+        ))
     }
 
     // ---- logging, experiment, mode changes ----------------------------------------------
@@ -356,17 +444,28 @@ impl<M: Model> Instance<M> {
 
     /// In Initialization Mode a get after a set sees the initial unknowns computed from the
     /// knowns set so far (FMI 2.0.5 section 2.2.8, `InitialUnknowns`).
+    #[inline]
     fn refresh(&mut self) -> FmiResult<()> {
-        let sim = &mut self.sim;
-        if sim.state == State::InitializationMode && sim.dirty {
-            sim.model
-                .initialize(&mut sim.values, sim.start_time)
-                .map_err(error_only)?;
-            sim.dirty = false;
+        // `dirty` first: it is false in every state after Initialization Mode.
+        if self.sim.dirty && self.sim.state == State::InitializationMode {
+            self.refresh_now()
+        } else {
+            Ok(())
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refresh_now(&mut self) -> FmiResult<()> {
+        let sim = &mut self.sim;
+        sim.model
+            .initialize(&mut sim.values, sim.start_time)
+            .map_err(error_only)?;
+        sim.dirty = false;
         Ok(())
     }
 
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
@@ -380,12 +479,18 @@ impl<M: Model> Instance<M> {
                     ..
                 }) => *o = self.sim.values.real(vr),
                 // Anything else is refused, with the message `typed` gives.
-                _ => {
-                    typed::<M>(vr, Access::Real)?;
-                }
+                _ => return Self::not_real(vr),
             }
         }
         Ok(Res::Ok)
+    }
+
+    /// The refusal of `vr`, which is not a declared Real.
+    #[cold]
+    #[inline(never)]
+    fn not_real(vr: u32) -> FmiResult {
+        typed::<M>(vr, Access::Real)?;
+        error!("value reference {vr} is not a Real")
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
@@ -454,37 +559,42 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets reals, all or none: every value is checked before any is stored.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         // The hot path of every master's step: only Real inputs, finite and within their
-        // bounds, in a state where inputs are settable (FMI 2.0.5 section 4.2.4: instantiated,
-        // initializationMode, stepComplete). Then the checks below cannot fail and the
+        // bounds (one range test per value, `real_input_range`), in a state where inputs are
+        // settable (FMI 2.0.5 section 4.2.4: instantiated, initializationMode, stepComplete,
+        // which are exactly the states the state table allows fmi2SetReal in, checked before
+        // this is called). Then the checks of `set_real_checked` cannot fail and the
         // bookkeeping of `after_set` reduces to `dirty` (inputs are never tunable parameters),
         // so the values are stored at once. Anything else takes the full path, with its
-        // messages. (bench/ measured the general path at ~190 instructions per value, most of
-        // the layer's cost in the paper's closed loop; see docs/performance.md.)
-        let state = self.sim.state;
-        let variables = M::variables();
-        let inputs_only = matches!(
-            state,
-            State::Instantiated | State::InitializationMode | State::StepComplete
-        ) && vrs.iter().zip(values).all(|(&vr, &x)| {
-            variables.get(vr as usize).is_some_and(|v| {
-                v.causality == Causality::Input
-                    && matches!(v.kind, Kind::Real { .. })
-                    && x.is_finite()
-                    && v.min.is_none_or(|lo| x >= lo)
-                    && v.max.is_none_or(|hi| x <= hi)
-            })
+        // messages.
+        let ranges = &*self.real_input_range;
+        let inputs_only = vrs.iter().zip(values).all(|(&vr, &x)| {
+            ranges
+                .get(vr as usize)
+                .is_some_and(|&(lo, hi)| x >= lo && x <= hi)
         });
-        if inputs_only {
-            for (&vr, &x) in vrs.iter().zip(values) {
-                self.sim.values.set_real(vr, x);
-            }
-            if matches!(state, State::Instantiated | State::InitializationMode) {
-                self.sim.dirty = true;
-            }
-            return Ok(Res::Ok);
+        if !inputs_only {
+            return self.set_real_checked(vrs, values);
         }
+        debug_assert!(matches!(
+            self.sim.state,
+            State::Instantiated | State::InitializationMode | State::StepComplete
+        ));
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.sim.values.set_real(vr, x);
+        }
+        if self.sim.state != State::StepComplete {
+            self.sim.dirty = true;
+        }
+        Ok(Res::Ok)
+    }
+
+    /// [`set_real`](Self::set_real) with every check and message.
+    #[cold]
+    #[inline(never)]
+    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {
@@ -666,33 +776,17 @@ impl<M: Model> Instance<M> {
     /// the current communication point (the start time first, then the end of the previous
     /// step), compared with a relative tolerance; with a defined stop time it may not end
     /// past it. The new time is `current_communication_point + h`.
+    #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
         let time = self.sim.time;
-        if !(h.is_finite() && h > 0.0) {
-            return error!("expected a finite communicationStepSize > 0 but was {h}");
-        }
-        if !tc.is_finite() {
-            return error!("expected a finite currentCommunicationPoint but was {tc}");
-        }
-        if (tc - time).abs() > time_tolerance(tc, time, h) {
-            return error!("expected currentCommunicationPoint = {time} but was {tc}");
-        }
         let end = tc + h;
-        if !(end.is_finite() && end > tc) {
-            return error!(
-                "communicationStepSize {h} does not advance time from {tc} (expected a step that changes the time)"
-            );
-        }
-        if let Some(stop) = self.sim.stop_time {
-            if end - stop > time_tolerance(end, stop, h) {
-                return error!("the step would end at {end}, past the stop time {stop}");
-            }
+        if !step_is_valid(tc, h, time, self.sim.stop_time) {
+            return Err(step_refusal(tc, h, time, self.sim.stop_time));
         }
         let sim = &mut self.sim;
         if sim.needs_validate {
-            sim.model.validate(&sim.values).map_err(error_only)?;
-            sim.needs_validate = false;
+            Self::validate(sim)?;
         }
         let step = Step {
             time: tc,
@@ -708,16 +802,152 @@ impl<M: Model> Instance<M> {
                 sim.last_successful_time = end;
                 Ok(Res::Ok)
             }
-            Err(ModelError::Discard {
+            Err(e) => Err(Self::step_failed(sim, e)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn validate(sim: &mut Snapshot<M>) -> FmiResult<()> {
+        sim.model.validate(&sim.values).map_err(error_only)?;
+        sim.needs_validate = false;
+        Ok(())
+    }
+
+    /// A step the model did not complete.
+    #[cold]
+    #[inline(never)]
+    fn step_failed(sim: &mut Snapshot<M>, e: ModelError) -> Fail {
+        match e {
+            ModelError::Discard {
                 message,
                 last_successful_time,
-            }) => {
+            } => {
                 sim.state = State::StepFailed;
                 sim.time = last_successful_time;
                 sim.last_successful_time = last_successful_time;
-                Err(Fail::Discard(message))
+                Fail::Discard(message)
             }
-            Err(e @ ModelError::Error(_)) => Err(e.into()),
+            e @ ModelError::Error(_) => e.into(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast test of `do_step` accepts exactly the steps the full checks accept.
+    #[test]
+    fn step_checks_agree() {
+        let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
+        let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
+        times.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]);
+        let steps = [
+            1e-4,
+            1e-3,
+            0.5,
+            1.0,
+            1e-300,
+            5e-324,
+            0.0,
+            -1e-4,
+            f64::NAN,
+            f64::INFINITY,
+            f64::MAX,
+        ];
+        let (mut checked, mut accepted, mut near) = (0, 0, 0);
+        for &time in &times {
+            let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
+            for n in [
+                -100_000,
+                -9,
+                -5,
+                -4,
+                -3,
+                -1,
+                1,
+                2,
+                3,
+                4,
+                5,
+                9,
+                100_000,
+                1 << 40,
+            ] {
+                starts.push(ulps(time, n));
+            }
+            for &h in &steps {
+                starts.extend([time + 0.009 * h, time - 0.011 * h, time + 1e-9 * time]);
+                for &tc in &starts {
+                    let mut stops = vec![None, Some(tc), Some(tc + h), Some(time)];
+                    for n in [-9, -3, -1, 1, 3] {
+                        stops.push(Some(ulps(tc + h, n)));
+                    }
+                    stops.extend([Some(tc + 0.995 * h), Some(tc + 0.98 * h), Some(f64::MAX)]);
+                    for &stop in &stops {
+                        let valid = step_is_valid(tc, h, time, stop);
+                        let refused = step_check(tc, h, time, stop);
+                        assert_eq!(
+                            valid,
+                            refused.is_none(),
+                            "tc {tc}, h {h}, time {time}, stop {stop:?}: {refused:?}"
+                        );
+                        checked += 1;
+                        accepted += usize::from(valid);
+                        near += usize::from(valid && tc != time);
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 10_000 && accepted > 1_000 && near > 500,
+            "{checked} {accepted} {near}"
+        );
+    }
+
+    /// The range test of `set_real`'s fast path: finite values in `[min, max]` of Real inputs
+    /// only.
+    #[test]
+    fn real_input_ranges() {
+        let input = Variable::real_input(0.0);
+        let bounded = Variable {
+            min: Some(-1.0),
+            max: Some(2.0),
+            ..input
+        };
+        let wide = Variable {
+            min: Some(f64::NEG_INFINITY),
+            max: Some(f64::INFINITY),
+            ..input
+        };
+        let output = Variable {
+            causality: Causality::Output,
+            ..input
+        };
+        let accepts = |v: &Variable, x: f64| {
+            let (lo, hi) = real_input_range(v);
+            x >= lo && x <= hi
+        };
+        for v in [&input, &bounded, &wide] {
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(!accepts(v, x), "{x}");
+            }
+            assert!(accepts(v, 0.0));
+        }
+        for x in [f64::MAX, f64::MIN, 1e300] {
+            assert!(accepts(&input, x) && accepts(&wide, x) && !accepts(&bounded, x));
+        }
+        assert!(accepts(&bounded, -1.0) && accepts(&bounded, 2.0));
+        assert!(!accepts(&bounded, -1.0 - 1e-15) && !accepts(&bounded, 2.0 + 1e-15));
+        for x in [0.0, 1.0, f64::NAN] {
+            assert!(!accepts(&output, x));
         }
     }
 }

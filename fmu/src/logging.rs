@@ -79,6 +79,9 @@ impl Category {
 pub struct LogSettings {
     pub logging_on: bool,
     enabled: [bool; CATEGORY_COUNT],
+    /// `sends(Category::All)`, kept so that the call trace every FMI function checks is one
+    /// byte (the fields are only changed by `new` and `set`).
+    traces: bool,
 }
 
 impl LogSettings {
@@ -88,6 +91,7 @@ impl LogSettings {
         Self {
             logging_on,
             enabled: [true; CATEGORY_COUNT],
+            traces: logging_on,
         }
     }
 
@@ -117,11 +121,20 @@ impl LogSettings {
         *self = Self {
             logging_on,
             enabled,
+            traces: logging_on && enabled[Category::All as usize],
         };
         Ok(())
     }
 
+    /// Whether the `logAll` call trace is sent (if there is a logger): one load.
     #[must_use]
+    #[inline(always)]
+    pub const fn traces_calls(&self) -> bool {
+        self.traces
+    }
+
+    #[must_use]
+    #[inline]
     pub const fn sends(&self, category: Category) -> bool {
         match category {
             Category::StatusError | Category::StatusFatal => true,
@@ -167,6 +180,7 @@ impl Logger {
 
     /// Sends the message `message()` builds, if `category` is sent; `message` is not called
     /// otherwise.
+    #[inline]
     pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
         let Some(callback) = self.callback else {
             return;
