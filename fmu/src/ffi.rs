@@ -37,6 +37,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 // ---- the guard and pointer helpers ----------------------------------------------------------
 
 /// The instance behind `c`, if `c` is non-null and tagged as an instance of this layer.
+#[inline(always)]
 unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
     if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
         return None;
@@ -73,6 +74,25 @@ unsafe fn guard<M: Model>(
     call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
+    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
+    // go through memory on the success path); `failed` catches its own panics.
+    unsafe {
+        guard_status::<M>(c, call, move |inst| match body(&mut *inst) {
+            Ok(res) => res.status(),
+            Err(fail) => failed(inst, call, fail),
+        })
+    }
+}
+
+/// [`guard`] for a body that makes its status itself (reporting any failure with [`failed`]):
+/// the hot paths of `fmi2GetReal` and `fmi2SetReal`, whose every way off the success path is
+/// a call in tail position, so that the success path needs no saved registers.
+#[inline(always)]
+unsafe fn guard_status<M: Model>(
+    c: fmi2Component,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> fmi2Status {
     // SAFETY: see the module's pointer rules.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         // Nothing to log with: a null or foreign `c` has no logger.
@@ -82,20 +102,37 @@ unsafe fn guard<M: Model>(
         return refused(inst, call);
     }
     if inst.logger.settings.traces_calls() {
-        if let Some(status) = trace(inst, call) {
-            return status;
-        }
+        return traced(inst, call, body);
     }
-    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
-    // go through memory on the success path); `failed` catches its own panics.
-    let outcome = catch_unwind(AssertUnwindSafe(|| match body(&mut *inst) {
-        Ok(res) => res.status(),
-        Err(fail) => failed(&mut *inst, call, fail),
-    }));
-    match outcome {
+    run(inst, call, body)
+}
+
+/// The body under `catch_unwind`; a panic is reported by [`panicked`].
+#[inline(always)]
+fn run<M: Model>(
+    inst: &mut Instance<M>,
+    call: &Call,
+    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> fmi2Status {
+    let this = &mut *inst;
+    match catch_unwind(AssertUnwindSafe(move || body(this))) {
         Ok(status) => status,
         Err(payload) => panicked(inst, call, payload),
     }
+}
+
+/// [`run`] after the `logAll` trace of the call.
+#[cold]
+#[inline(never)]
+fn traced<M: Model>(
+    inst: &mut Instance<M>,
+    call: &Call,
+    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> fmi2Status {
+    if let Some(status) = trace(inst, call) {
+        return status;
+    }
+    run(inst, call, body)
 }
 
 /// A call the state table refuses.
@@ -154,68 +191,47 @@ const fn max_len<T, V>() -> usize {
     isize::MAX as usize / if t > v { t } else { v }
 }
 
-/// `(vr[0..n], value[0..n])` of a get: the rules of [`slice`] and [`slice_mut`], with their
-/// messages in the same order, and one test on the success path.
-#[inline(always)]
-unsafe fn get_slices<'a, T, V>(
-    vr: *const T,
-    n: usize,
-    value: *mut V,
-) -> FmiResult<(&'a [T], &'a mut [V])> {
-    if n == 0 || vr.is_null() || value.is_null() || n > max_len::<T, V>() {
-        // SAFETY: the callers' pointer rules.
-        return unsafe { get_slices_checked(vr, n, value) };
-    }
-    // SAFETY: non-null, a possible length; the host promises `n` valid elements of each,
-    // `value` writable and not aliasing `vr` (module pointer rules).
-    Ok(unsafe {
-        (
-            std::slice::from_raw_parts(vr, n),
-            std::slice::from_raw_parts_mut(value, n),
-        )
-    })
-}
-
+/// `fmi2GetReal` with every check and message (the hot path found something to report, or
+/// initial unknowns to compute).
 #[cold]
 #[inline(never)]
-unsafe fn get_slices_checked<'a, T, V>(
-    vr: *const T,
-    n: usize,
-    value: *mut V,
-) -> FmiResult<(&'a [T], &'a mut [V])> {
-    // SAFETY: the callers' pointer rules.
-    unsafe { Ok((slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
-}
-
-/// `(vr[0..n], value[0..n])` of a set, as [`get_slices`] with `value` read only.
-#[inline(always)]
-unsafe fn set_slices<'a, T, V>(
-    vr: *const T,
-    n: usize,
-    value: *const V,
-) -> FmiResult<(&'a [T], &'a [V])> {
-    if n == 0 || vr.is_null() || value.is_null() || n > max_len::<T, V>() {
-        // SAFETY: the callers' pointer rules.
-        return unsafe { set_slices_checked(vr, n, value) };
+unsafe fn get_real_checked<M: Model>(
+    inst: &mut Instance<M>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let result = (|| {
+        // SAFETY: the module's pointer rules.
+        let vrs = unsafe { slice(vr, nvr, "vr[]")? };
+        let out = unsafe { slice_mut(value, nvr, "value[]")? };
+        inst.get_real(vrs, out)
+    })();
+    match result {
+        Ok(res) => res.status(),
+        Err(fail) => failed(inst, &state::GET_REAL, fail),
     }
-    // SAFETY: non-null, a possible length; the host promises `n` valid elements of each.
-    Ok(unsafe {
-        (
-            std::slice::from_raw_parts(vr, n),
-            std::slice::from_raw_parts(value, n),
-        )
-    })
 }
 
+/// `fmi2SetReal` with every check and message.
 #[cold]
 #[inline(never)]
-unsafe fn set_slices_checked<'a, T, V>(
-    vr: *const T,
-    n: usize,
-    value: *const V,
-) -> FmiResult<(&'a [T], &'a [V])> {
-    // SAFETY: the callers' pointer rules.
-    unsafe { Ok((slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
+unsafe fn set_real_checked<M: Model>(
+    inst: &mut Instance<M>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let result = (|| {
+        // SAFETY: the module's pointer rules.
+        let vrs = unsafe { slice(vr, nvr, "vr[]")? };
+        let values = unsafe { slice(value, nvr, "value[]")? };
+        inst.set_real(vrs, values)
+    })();
+    match result {
+        Ok(res) => res.status(),
+        Err(fail) => failed(inst, &state::SET_REAL, fail),
+    }
 }
 
 /// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise.
@@ -475,9 +491,23 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_REAL, |inst| {
-            let (vrs, out) = get_slices(vr, nvr, value)?;
-            inst.get_real(vrs, out)
+        guard_status::<M>(c, &state::GET_REAL, move |inst| {
+            // The hot path: non-empty arrays, every value reference a declared Real, no
+            // initial unknowns to compute first; anything else is `get_real_checked`.
+            if nvr == 0 || vr.is_null() || value.is_null() || nvr > max_len::<u32, f64>() {
+                return get_real_checked(inst, vr, nvr, value);
+            }
+            // SAFETY: non-null, a possible length; the host promises `nvr` valid elements
+            // of each, `value` writable and not aliasing `vr` (module pointer rules).
+            let (vrs, out) = (
+                std::slice::from_raw_parts(vr, nvr),
+                std::slice::from_raw_parts_mut(value, nvr),
+            );
+            if inst.get_real_fast(vrs, out) {
+                fmi2Status_fmi2OK
+            } else {
+                get_real_checked(inst, vr, nvr, value)
+            }
         })
     }
 }
@@ -543,9 +573,23 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_REAL, |inst| {
-            let (vrs, values) = set_slices(vr, nvr, value)?;
-            inst.set_real(vrs, values)
+        guard_status::<M>(c, &state::SET_REAL, move |inst| {
+            // The hot path: non-empty arrays of Real inputs within their ranges; anything
+            // else is `set_real_checked`.
+            if nvr == 0 || vr.is_null() || value.is_null() || nvr > max_len::<u32, f64>() {
+                return set_real_checked(inst, vr, nvr, value);
+            }
+            // SAFETY: non-null, a possible length; the host promises `nvr` valid elements
+            // of each (module pointer rules).
+            let (vrs, values) = (
+                std::slice::from_raw_parts(vr, nvr),
+                std::slice::from_raw_parts(value, nvr),
+            );
+            if inst.set_real_fast(vrs, values) {
+                fmi2Status_fmi2OK
+            } else {
+                set_real_checked(inst, vr, nvr, value)
+            }
         })
     }
 }
@@ -805,7 +849,7 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
 ) -> fmi2Status {
     let _ = no_set_fmu_state_prior_to_current_point;
     unsafe {
-        guard::<M>(c, &state::DO_STEP, |inst| {
+        guard::<M>(c, &state::DO_STEP, move |inst| {
             inst.do_step(current_communication_point, communication_step_size)
         })
     }

@@ -207,8 +207,10 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
 
 /// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, passes
 /// every check of [`step_refusal`]: the same tests, cheap on the success path. The time
-/// tolerance is only computed when the step does not start within `4 eps scale` of the current
-/// communication point (`time_tolerance` never goes below that; masters that compute `n h`
+/// tolerance is only computed when the step does not start within a few ulps of the current
+/// communication point (`2 eps |tc| + 2 eps |time|`, at most `4 eps scale`, below which
+/// `time_tolerance` never goes, without `max`'s NaN handling and without overflow; masters
+/// that compute `n h`
 /// against the FMU's `t + h` are a few ulps off), and against the stop time only when the step
 /// ends past it. `h <= MAX` with `h > 0` is "finite and positive"; `end <= MAX` with `end > tc`
 /// (tc finite) is "finite and after tc". Each test is the negation of `step_refusal`'s, so
@@ -222,7 +224,7 @@ fn step_is_valid(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
         && h <= f64::MAX
         && tc.abs() <= f64::MAX
         && (tc == time
-            || (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs().max(time.abs())
+            || (tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
             || !((tc - time).abs() > time_tolerance(tc, time, h)))
         && end > tc
         && end <= f64::MAX
@@ -485,6 +487,28 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
+    /// The hot path of `fmi2GetReal` (non-empty arrays): true if every value reference is a
+    /// declared Real and no initial unknowns are to be computed first, with the values in
+    /// `out`; false (and `out` partly written) for [`get_real`](Self::get_real) to redo it
+    /// with every check and message.
+    #[inline]
+    pub fn get_real_fast(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+        if self.sim.dirty && self.sim.state == State::InitializationMode {
+            return false;
+        }
+        let variables = M::variables();
+        for (&vr, o) in vrs.iter().zip(out) {
+            match variables.get(vr as usize) {
+                Some(Variable {
+                    kind: Kind::Real { .. },
+                    ..
+                }) => *o = self.sim.values.real(vr),
+                _ => return false,
+            }
+        }
+        true
+    }
+
     /// The refusal of `vr`, which is not a declared Real.
     #[cold]
     #[inline(never)]
@@ -559,16 +583,25 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets reals, all or none: every value is checked before any is stored.
-    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        // The hot path of every master's step: only Real inputs, finite and within their
-        // bounds (one range test per value, `real_input_range`), in a state where inputs are
-        // settable (FMI 2.0.5 section 4.2.4: instantiated, initializationMode, stepComplete,
-        // which are exactly the states the state table allows fmi2SetReal in, checked before
-        // this is called). Then the checks of `set_real_checked` cannot fail and the
-        // bookkeeping of `after_set` reduces to `dirty` (inputs are never tunable parameters),
-        // so the values are stored at once. Anything else takes the full path, with its
-        // messages.
+        if self.set_real_fast(vrs, values) {
+            return Ok(Res::Ok);
+        }
+        self.set_real_checked(vrs, values)
+    }
+
+    /// The hot path of `fmi2SetReal`: true if every value is for a Real input and within its
+    /// range (finite, and within `min`/`max`: one range test per value, `real_input_range`),
+    /// with the values stored; false, with nothing stored, for
+    /// [`set_real`](Self::set_real)'s checks and messages.
+    ///
+    /// Only called in a state where inputs are settable (FMI 2.0.5 section 4.2.4:
+    /// instantiated, initializationMode, stepComplete, which are exactly the states the state
+    /// table allows `fmi2SetReal` in, checked before this is called). Then the checks of
+    /// `set_real_checked` cannot fail and the bookkeeping of `after_set` reduces to `dirty`
+    /// (inputs are never tunable parameters).
+    #[inline]
+    pub fn set_real_fast(&mut self, vrs: &[u32], values: &[f64]) -> bool {
         let ranges = &*self.real_input_range;
         let inputs_only = vrs.iter().zip(values).all(|(&vr, &x)| {
             ranges
@@ -576,7 +609,7 @@ impl<M: Model> Instance<M> {
                 .is_some_and(|&(lo, hi)| x >= lo && x <= hi)
         });
         if !inputs_only {
-            return self.set_real_checked(vrs, values);
+            return false;
         }
         debug_assert!(matches!(
             self.sim.state,
@@ -588,7 +621,7 @@ impl<M: Model> Instance<M> {
         if self.sim.state != State::StepComplete {
             self.sim.dirty = true;
         }
-        Ok(Res::Ok)
+        true
     }
 
     /// [`set_real`](Self::set_real) with every check and message.
