@@ -17,10 +17,8 @@
 use crate::model::{DefaultExperiment, ModelInfo};
 use crate::var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Variable};
 use crate::Model;
-use std::any::TypeId;
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::{self, Write as _};
-use std::sync::{OnceLock, RwLock};
 
 /// The `generationTool` attribute. It carries no version on purpose: the GUID hashes the whole
 /// description, and a new release of the tool alone must not change a model's GUID.
@@ -160,27 +158,15 @@ pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String,
 /// empty GUID), formatted as a UUID (version 8, "custom") in braces. The same interface gives
 /// the same GUID on every build and Rust version; any change of the description changes it.
 ///
-/// `fmi2Instantiate` calls this, so the result is computed once per model type and cached.
+/// `fmi2Instantiate` calls this once per instance (about 70 us in a release build). It is not
+/// memoized: a process-wide cache would be heap that unloading the library orphans.
 ///
 /// # Panics
 /// If the declaration is invalid (as [`model_description`]); packaging refuses such a model
 /// first, so a shipped FMU never panics here.
 #[must_use]
 pub fn guid<M: Model>() -> String {
-    // A `static` in a generic function is one for all `M`, hence the map by type.
-    static CACHE: OnceLock<RwLock<HashMap<TypeId, &'static str>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(Default::default);
-    let key = TypeId::of::<M>();
-    if let Some(g) = cache.read().unwrap_or_else(|e| e.into_inner()).get(&key) {
-        return (*g).to_owned();
-    }
-    let g = describe_guid(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"));
-    // One leaked string per model type of the process: a bounded, immutable memo.
-    let mut map = cache.write().unwrap_or_else(|e| e.into_inner());
-    (*map
-        .entry(key)
-        .or_insert_with(|| Box::leak(g.into_boxed_str())))
-    .to_owned()
+    describe_guid(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// 128-bit FNV-1a: stable by definition, unlike `std`'s `DefaultHasher`.

@@ -83,7 +83,14 @@ pub enum Failure {
     },
     /// The error control asked for a step shorter than the resolution of time at `time`.
     StepSizeUnderflow { time: f64, step: f64 },
+    /// [`MAX_STEPS`] steps (accepted or rejected) did not reach the end: the call's cost is
+    /// bounded whatever step size the master asks for.
+    TooManySteps { time: f64 },
 }
+
+/// The most steps one [`Integrator::advance`] takes: about 0.1 s of CPU, far beyond what a
+/// communication step of the paper's scenario needs (one step at h <= 1e-3, a few dozen at 0.1).
+pub const MAX_STEPS: u32 = 200_000;
 
 /// The adaptive driver. Its step-size proposals carry over from one call to the next, so a
 /// communication step costs no more than its share of the integration.
@@ -167,7 +174,12 @@ impl Integrator {
         bound: f64,
     ) -> Result<(), Failure> {
         let mut after_reject = false;
+        let mut steps = 0u32;
         while p.t < t_end {
+            if steps == MAX_STEPS {
+                return Err(Failure::TooManySteps { time: p.t });
+            }
+            steps += 1;
             let r = t_end - p.t;
             if self.h_high <= 0.0 {
                 // A communication step shorter than `hinit`'s first guess is tried whole: that

@@ -13,7 +13,7 @@ use fmu::{
     Capabilities, Causality, DefaultExperiment, InputDerivatives, Model, ModelError, ModelInfo,
     Step, Values, Variable,
 };
-use integrator::{Failure, Integrator, Point, Policy, Stages, Tolerances};
+use integrator::{Failure, Integrator, Point, Policy, Stages, Tolerances, MAX_STEPS};
 use serde::{Deserialize, Serialize};
 
 /// A state component beyond this magnitude (rad or rad/s), or a non-finite one, ends the step
@@ -382,6 +382,12 @@ impl Model for Plant {
                     Failure::StepSizeUnderflow { time, step } => format!(
                         "step size underflow: the error control asked for a step of {step:e} s \
                          at t = {time}; the state is left at t = {time}"
+                    ),
+                    Failure::TooManySteps { time } => format!(
+                        "{MAX_STEPS} internal steps did not reach the end of the communication \
+                         step ({} s): take shorter communication steps or looser tolerances; \
+                         the state is left at t = {time}",
+                        step.step_size
                     ),
                 };
                 Err(ModelError::Discard {

@@ -310,3 +310,32 @@ fn the_experiment_tolerance_only_tightens_rtol() {
     assert_eq!(rtol_of(Some(1e-4)), 1e-10);
     assert_eq!(rtol_of(Some(1e-13)), 1e-13);
 }
+
+/// An absurd communication step (the fuzzer's `g = 0`, `h = 1e300`) costs a bounded number of
+/// internal steps and ends in a discard, not a hang.
+#[test]
+fn an_absurd_step_is_a_bounded_discard() {
+    let mut values = Values::from_start(&vr::VARIABLES);
+    values.set_real(vr::g, 0.0);
+    let mut plant = Plant::new();
+    plant.initialize(&mut values, 0.0).unwrap();
+    let derivs = InputDerivatives::new(vr::VARIABLES.len());
+    let step = Step {
+        time: 0.0,
+        step_size: 1e300,
+        input_derivatives: &derivs,
+    };
+    match plant.do_step(&mut values, &step) {
+        Err(ModelError::Discard {
+            message,
+            last_successful_time,
+        }) => {
+            assert!(message.contains("internal steps"), "{message}");
+            assert!(last_successful_time > 0.0 && last_successful_time < 1e300);
+            assert_eq!(plant.t, last_successful_time);
+        }
+        other => panic!("expected a discard but was {other:?}"),
+    }
+    let stats = plant.stats();
+    assert!(stats.accepted + stats.rejected <= u64::from(MAX_STEPS));
+}
