@@ -223,8 +223,9 @@ fn step_is_valid(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
     h > 0.0
         && h <= f64::MAX
         && tc.abs() <= f64::MAX
-        && (tc == time
-            || (tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
+        // No `tc == time ||` first: that is true or false from step to step (`n h` against
+        // `t + h`), a branch the processor mispredicts; this test covers it (d = 0).
+        && ((tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
             || !((tc - time).abs() > time_tolerance(tc, time, h)))
         && end > tc
         && end <= f64::MAX
