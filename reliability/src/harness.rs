@@ -1360,6 +1360,7 @@ fn free_with_janitor<M: Model>(states: Vec<fmi2FMUstate>) {
 
 /// The bounds of [`replay`]: each FMI call at most [`REPLAY_CALL_CPU`] of CPU (twice the
 /// fuzz targets' 5 s, for unoptimized test builds), and each file at most [`REPLAY_FILE_WALL`]
+/// (both times `RELIABILITY_SLOWDOWN`, default 1, for instrumented builds: `scripts/asan` sets 4)
 /// of wall-clock time: a call that never returns (a hang) ends the test process with a message,
 /// since a thread cannot be interrupted.
 pub const REPLAY_CALL_CPU: std::time::Duration = std::time::Duration::from_secs(10);
@@ -1375,26 +1376,30 @@ pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
         .filter(|p| p.is_file())
         .collect();
     files.sort();
+    let slowdown = std::env::var("RELIABILITY_SLOWDOWN")
+        .ok()
+        .and_then(|s| s.parse::<u32>().ok())
+        .unwrap_or(1)
+        .max(1);
+    let (call_cpu, file_wall) = (REPLAY_CALL_CPU * slowdown, REPLAY_FILE_WALL * slowdown);
     for file in &files {
         let data = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         let (done, watched) = std::sync::mpsc::channel::<()>();
         let name = file.display().to_string();
         let watchdog = std::thread::spawn(move || {
-            if let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
-                watched.recv_timeout(REPLAY_FILE_WALL)
+            if let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = watched.recv_timeout(file_wall)
             {
                 // Straight to stderr: the test harness's capture would be lost with the exit.
                 use std::io::Write as _;
                 let _ = writeln!(
                     std::io::stderr().lock(),
-                    "{name}: no return within {REPLAY_FILE_WALL:?} (a hang): \
+                    "{name}: no return within {file_wall:?} (a hang): \
                      RELIABILITY_TRACE=1 shows the call"
                 );
                 std::process::exit(101);
             }
         });
-        let outcome =
-            std::panic::catch_unwind(|| run_with_limit::<M>(&data, Some(REPLAY_CALL_CPU)));
+        let outcome = std::panic::catch_unwind(|| run_with_limit::<M>(&data, Some(call_cpu)));
         let _ = done.send(());
         let _ = watchdog.join();
         if let Err(payload) = outcome {
