@@ -8,7 +8,8 @@
 //! Every function goes through one guard: the instance pointer is checked (null, tag), the
 //! call is checked against the state table ([`crate::state`]), the body runs under
 //! `catch_unwind`, and a failure becomes an `fmi2Status` with a log line naming the function.
-//! A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
+//! (`fmi2DoStep` makes the same checks, and its argument checks, before its `catch_unwind`,
+//! and takes the guard's full way for anything they refuse.) A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
 //! instance only (there is no shared state), and every way out of the error state (`fmi2Reset`,
 //! `fmi2SetFMUstate`, `fmi2FreeInstance`) replaces all of the instance's data. A panic while
 //! resetting or restoring is `fmi2Fatal`. (No panic hook is installed: that would change
@@ -848,11 +849,25 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     let _ = no_set_fmu_state_prior_to_current_point;
-    unsafe {
-        guard::<M>(c, &state::DO_STEP, move |inst| {
-            inst.do_step(current_communication_point, communication_step_size)
-        })
+    let (tc, h) = (current_communication_point, communication_step_size);
+    // The argument checks (comparisons, no side effects, no panic) before the `catch_unwind`,
+    // so that what runs under it is small enough to be inlined in the release build; any
+    // refusal goes the full way, with its message.
+    // SAFETY: see the module's pointer rules.
+    if let Some(inst) = unsafe { instance::<M>(c) } {
+        if state::DO_STEP.allows(inst.sim.state)
+            && !inst.logger.settings.traces_calls()
+            && inst.step_is_valid(tc, h)
+        {
+            return run(inst, &state::DO_STEP, move |inst| {
+                match inst.advance(tc, h) {
+                    Ok(res) => res.status(),
+                    Err(fail) => failed(inst, &state::DO_STEP, fail),
+                }
+            });
+        }
     }
+    unsafe { guard::<M>(c, &state::DO_STEP, move |inst| inst.do_step(tc, h)) }
 }
 
 /// `fmi2CancelStep`: only allowed in stepInProgress, which this FMU never enters (it never

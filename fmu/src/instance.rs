@@ -813,11 +813,25 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
-        let time = self.sim.time;
-        let end = tc + h;
-        if !step_is_valid(tc, h, time, self.sim.stop_time) {
-            return Err(step_refusal(tc, h, time, self.sim.stop_time));
+        if !self.step_is_valid(tc, h) {
+            return Err(step_refusal(tc, h, self.sim.time, self.sim.stop_time));
         }
+        self.advance(tc, h)
+    }
+
+    /// Whether `do_step(tc, h)` passes its argument checks (no side effects, cannot panic).
+    #[inline]
+    #[must_use]
+    pub fn step_is_valid(&self, tc: f64, h: f64) -> bool {
+        step_is_valid(tc, h, self.sim.time, self.sim.stop_time)
+    }
+
+    /// [`do_step`](Self::do_step) after its argument checks passed ([`step_is_valid`]).
+    ///
+    /// [`step_is_valid`]: Self::step_is_valid
+    #[inline]
+    pub fn advance(&mut self, tc: f64, h: f64) -> FmiResult {
+        let end = tc + h;
         let sim = &mut self.sim;
         if sim.needs_validate {
             Self::validate(sim)?;
