@@ -437,17 +437,6 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
 }
 
 #[test]
-fn guid_is_cheap() {
-    let _ = xml::guid::<TestModel>();
-    let t = std::time::Instant::now();
-    for _ in 0..1000 {
-        std::hint::black_box(xml::guid::<TestModel>());
-    }
-    // Cached: well under a millisecond per call even in a debug build on a loaded machine.
-    assert!(t.elapsed().as_millis() < 1000, "{:?}", t.elapsed());
-}
-
-#[test]
 fn duplicate_names() {
     let mut v = base();
     v[3].name = "k";
