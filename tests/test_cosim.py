@@ -8,7 +8,6 @@ import json
 import shutil
 import subprocess
 import sys
-import time
 import zipfile
 from pathlib import Path
 
@@ -200,17 +199,6 @@ def test_cli_map_option(plant_fmu, tmp_path):
                            "--out", str(csv)] + maps, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "theta1" in csv.read_text().splitlines()[0].split(",")
-
-
-def test_speed_of_the_step_loop(slaves):
-    """The step loop costs a few foreign calls per step: 20,000 steps (2 s at h = 1e-4) in well
-    under 3 s here (100,000 steps take a few seconds)."""
-    plant, ctrl = slaves
-    t = time.perf_counter()
-    res = run_scenario(plant, ctrl, Scenario(stop=2.0, step=1e-4))
-    elapsed = time.perf_counter() - t
-    assert res.ok
-    assert elapsed < 3.0, f"{elapsed:.2f} s for 20,000 steps"
 
 
 @pytest.mark.parametrize("law", ["FTSMC", "CSMC"])

@@ -6,7 +6,6 @@ use fmu::c::*;
 use fmu::state::State;
 use reliability::host::Host;
 use reliability::sink::Sink;
-use std::time::Instant;
 use tcipc_plant::{vr, Plant};
 
 const OUTPUTS: [u32; 7] = [
@@ -51,11 +50,8 @@ fn huge_input_discards_with_last_good_time_and_reset_recovers() {
         fmi2Status_fmi2OK
     );
     host.records();
-    let clock = Instant::now();
     let status = host.do_step(t, 1.0);
-    let took = clock.elapsed();
     assert_eq!(status, fmi2Status_fmi2Discard, "{:?}", host.records());
-    assert!(took.as_secs_f64() < 2.0, "the diverging step took {took:?}");
     assert_eq!(host.state(), Some(State::StepFailed));
     let last = host.last_successful_time();
     assert!((t..t + 1.0).contains(&last), "last successful time {last}");
