@@ -252,7 +252,9 @@ def test_fmu_state_restores_exactly(slave, vr):
     blob = fmu.serializeFMUstate(state)
     fmu.freeFMUstate(state)
     other = slave()
-    other.setFMUstate(other.deSerializeFMUstate(blob))
+    restored = other.deSerializeFMUstate(blob)
+    other.setFMUstate(restored)
+    other.freeFMUstate(restored)
     assert np.array_equal(first, run_schedule(other, vr, h, 0.5, 1.0, OUTPUTS))
 
 
