@@ -431,6 +431,15 @@ pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
             // Untag first, so that a later call with the dangling pointer is more likely to
             // be refused than to use freed memory.
             inst.tag = 0;
+            for &address in &inst.fmu_states {
+                let p = address as *mut FmuState<M>;
+                // SAFETY: registered by fmi2GetFMUstate/fmi2DeSerializeFMUstate from
+                // `Box::into_raw`, and removed from the list when fmi2FreeFMUstate frees it.
+                unsafe {
+                    (*p).tag = 0;
+                    drop(Box::from_raw(p));
+                }
+            }
             // SAFETY: `c` came from `Box::into_raw` in fmi2Instantiate and is freed once.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
         }
@@ -656,6 +665,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
             let tag = state_tag(&inst.guid);
             if slot.is_null() {
                 *slot = boxed_state(tag, inst.sim.clone());
+                inst.fmu_states.push(*slot as usize);
             } else {
                 fmu_state_mut::<M>(*slot, tag)?.snapshot = inst.sim.clone();
             }
@@ -698,10 +708,16 @@ pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
             if slot.is_null() {
                 return Ok(Res::Ok);
             }
+            // Only the instance that made a state frees it: its fmi2FreeInstance would free it
+            // again otherwise.
+            let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
+                return error!("the FMUstate was not made by this instance (or is already freed)");
+            };
             let stored = fmu_state_mut::<M>(*slot, state_tag(&inst.guid))?;
             stored.tag = 0;
             // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
             drop(Box::from_raw((*slot).cast::<FmuState<M>>()));
+            inst.fmu_states.swap_remove(i);
             *slot = std::ptr::null_mut();
             Ok(Res::Ok)
         })
@@ -772,7 +788,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
             let snapshot = fmu_state::deserialize::<M>(bytes, &inst.guid)?;
             match target {
                 Some(existing) => existing.snapshot = snapshot,
-                None => *slot = boxed_state(tag, snapshot),
+                None => {
+                    *slot = boxed_state(tag, snapshot);
+                    inst.fmu_states.push(*slot as usize);
+                }
             }
             Ok(Res::Ok)
         })

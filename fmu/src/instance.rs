@@ -80,6 +80,11 @@ pub struct Instance<M> {
     /// one range test also refuses NaN and infinities), an empty range for every other
     /// variable. Depends on the declaration only, so it is built once, in [`Instance::new`].
     real_input_range: Box<[(f64, f64)]>,
+    /// The addresses of the FMU states this instance handed out and that are not freed yet:
+    /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
+    /// functions allocated), so a host that forgets one, or an instance that went fatal (where
+    /// `fmi2FreeFMUstate` is refused), leaks nothing.
+    pub fmu_states: Vec<usize>,
 }
 
 /// The `real_input_range` entry of a variable.
@@ -288,6 +293,7 @@ impl<M: Model> Instance<M> {
             guid,
             sim: Snapshot::fresh(),
             real_input_range: M::variables().iter().map(real_input_range).collect(),
+            fmu_states: Vec::new(),
         }
     }
 

@@ -269,3 +269,24 @@ fn serialize_checks_its_buffer() {
     assert_eq!(f.reset(), OK);
     f.free_state(saved);
 }
+
+/// Only the instance that made a state frees it (its fmi2FreeInstance would free it again
+/// otherwise); fmi2FreeInstance frees the states left (section 2.1.5), which `scripts/asan`
+/// and `scripts/valgrind` would report as leaks if it did not.
+#[test]
+fn states_belong_to_the_instance_that_made_them() {
+    let a = started();
+    let b = Fmu::<Osc>::new("other");
+    let s = a.get_state();
+    let mut p = s;
+    assert_eq!(unsafe { ffi::fmi2FreeFMUstate::<Osc>(b.c, &mut p) }, ERROR);
+    assert!(
+        b.last_error().contains("not made by this instance"),
+        "{}",
+        b.last_error()
+    );
+    assert_eq!(p, s);
+    // `a` keeps one on purpose: dropping `a` calls fmi2FreeInstance.
+    let _kept = a.get_state();
+    a.free_state(s);
+}

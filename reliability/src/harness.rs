@@ -571,24 +571,25 @@ impl<'a, M: Model> Host<'a, M> {
         });
     }
 
-    /// Frees the instance's FMU states (as a host must before freeing it), then the instance.
+    /// Frees the instance's FMU states (as a host should before freeing it), then the
+    /// instance, which frees the states it could not (a fatal instance refuses
+    /// fmi2FreeFMUstate) or that are left on purpose: an odd slot keeps one.
     fn free(&mut self, s: usize) {
         let Some(slot) = self.slots[s].as_mut() else {
             unsafe { ffi::fmi2FreeInstance::<M>(null_mut()) };
             return;
         };
-        let mut leftover = Vec::new();
-        for (mut p, _) in std::mem::take(&mut slot.states) {
+        for (k, (mut p, _)) in std::mem::take(&mut slot.states).into_iter().enumerate() {
+            if s % 2 == 1 && k == 0 {
+                continue;
+            }
             let status = unsafe { ffi::fmi2FreeFMUstate::<M>(slot.c, &mut p) };
             if status_ok(status) {
                 assert!(p.is_null(), "fmi2FreeFMUstate left the pointer set");
-            } else {
-                leftover.push(p);
             }
         }
         unsafe { ffi::fmi2FreeInstance::<M>(slot.c) };
         self.slots[s] = None;
-        free_with_janitor::<M>(leftover);
     }
 
     fn setup_experiment(&mut self, s: usize) {
@@ -1329,33 +1330,6 @@ fn fix_checksum(b: &mut [u8]) {
     }
     let sum = fnv1a(&b[start..]);
     b[at..start].copy_from_slice(&sum.to_le_bytes());
-}
-
-/// Frees FMU states whose own instance could not (it was in fatal): through a new instance of
-/// the same model, as FMU states of one model are interchangeable in this layer.
-fn free_with_janitor<M: Model>(states: Vec<fmi2FMUstate>) {
-    if states.is_empty() {
-        return;
-    }
-    let functions = callbacks(null_mut(), false);
-    let guid = guid::<M>();
-    let c = unsafe {
-        ffi::fmi2Instantiate::<M>(
-            c"janitor".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            null(),
-            &functions,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null(), "janitor instance");
-    for mut p in states {
-        let status = unsafe { ffi::fmi2FreeFMUstate::<M>(c, &mut p) };
-        assert_eq!(status, fmi2Status_fmi2OK, "janitor could not free a state");
-    }
-    unsafe { ffi::fmi2FreeInstance::<M>(c) };
 }
 
 /// The bounds of [`replay`]: each FMI call at most [`REPLAY_CALL_CPU`] of CPU (twice the
