@@ -422,7 +422,7 @@ pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
 }
 
 /// `fmi2FreeInstance` (section 2.1.5): allowed in every state, fatal included; NULL is
-/// ignored.
+/// ignored. Frees the FMU states of this instance that the host did not free.
 pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
