@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paper's closed loop through fmpy's FMU2Slave, against the same loop over a do-nothing FMU.
 
-Runs the loop of ``bench/src/closed_loop.rs`` (MODEL.md scenario, 10 s at h = 1e-4: 100,000
+Runs the loop of ``fmu/bench/src/closed_loop.rs`` (MODEL.md scenario, 10 s at h = 1e-4: 100,000
 communication steps, Gauss-Seidel order, six calls per step)::
 
     plant.doStep(t_n, h); y = plant.getReal(theta1, dtheta1, theta2, dtheta2)
@@ -12,7 +12,7 @@ with fmpy's public ``FMU2Slave`` methods (``doStep``, ``getReal``, ``setReal``: 
 ctypes arrays and checks the status, as any fmpy user's loop does), over
 
 * the two FMUs of the project (``TcipcPlant``, ``FtsmcController``), and
-* two instances of ``NullFmu`` (``bench/null-fmu``: built with the same FMI layer, its step does
+* two instances of ``NullFmu`` (``fmu/bench/null-fmu``: built with the same FMI layer, its step does
   nothing) called with exactly the same argument shapes (set 2 / get 4 on the "plant", set 4 /
   get 2 on the "controller"): the fmpy floor, i.e. what fmpy, ctypes and the layer's guard cost.
 
@@ -120,7 +120,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--plant", required=True)
     ap.add_argument("--controller", required=True)
-    ap.add_argument("--null", required=True, help="NullFmu.fmu (bench/null-fmu)")
+    ap.add_argument("--null", required=True, help="NullFmu.fmu (fmu/bench/null-fmu)")
     ap.add_argument("--steps", type=int, default=100_000)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--json", type=Path)

@@ -3,7 +3,7 @@
 (rtol 1e-13) and RHS evaluations per communication step, for the plant's tolerances 1e-4 ..
 1e-12 and for fixed-step classical RK4; writes the plot (docs/work_precision.png) and a JSON.
 
-The runs come from ``bench/src/bin/work_precision.rs`` (the paper's closed loop with the
+The runs come from ``fmu/bench/src/bin/work_precision.rs`` (the paper's closed loop with the
 project's controller; only the plant's integration differs). The reference is the same closed
 loop with the controller FMU itself (loaded with fmpy, so the control law is bit for bit the
 one of the runs) and the plant of MODEL.md eq. (1), written here from MODEL.md, integrated by

@@ -4,7 +4,7 @@
 
 #[test]
 fn plant_corpus_replays_clean() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/plant");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/plant");
     let n = reliability::harness::replay::<tcipc_plant::Plant>(&dir);
     assert!(n > 0, "empty corpus in {}", dir.display());
 }

@@ -4,7 +4,7 @@
 
 #[test]
 fn controller_corpus_replays_clean() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/controller");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/controller");
     let n = reliability::harness::replay::<ftsmc_controller::Controller>(&dir);
     assert!(n > 0, "empty corpus in {}", dir.display());
 }

@@ -15,10 +15,10 @@ pub mod closed_loop;
 
 use std::path::PathBuf;
 
-/// The workspace root (this crate lives in `bench/`).
+/// The workspace root (this crate lives in `fmu/bench/`).
 #[must_use]
 pub fn workspace_root() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     std::fs::canonicalize(&root).unwrap_or(root)
 }
 
