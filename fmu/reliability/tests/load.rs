@@ -1,15 +1,16 @@
-//! Load and lifetime of the controller (issue 6): 1,000 instances alive at once in one process, all
+//! Load and lifetime of both FMUs (issue 6): 1,000 instances alive at once in one process, all
 //! equal to a lone instance's run; 8 threads each stepping its own instances, bit for bit the
 //! results of a sequential run; creating and freeing instances does not grow memory.
 
+use fmu::Model;
+use ftsmc_controller::Controller;
 use reliability::host::Host;
 use reliability::load::{many_at_once, rss_bytes, sequential, threaded, trajectory};
+use tcipc_plant::Plant;
 
-type M = ftsmc_controller::Controller;
 const H: f64 = 1e-3;
 
-#[test]
-fn a_thousand_instances_at_once() {
+fn a_thousand_instances_at_once<M: Model>() {
     let steps = 20;
     let results = many_at_once::<M>(1000, steps, H);
     assert_eq!(results.len(), 1000);
@@ -24,16 +25,14 @@ fn a_thousand_instances_at_once() {
     }
 }
 
-#[test]
-fn eight_threads_step_like_one() {
+fn eight_threads_step_like_one<M: Model>() {
     let (threads, per_thread, steps) = (8, 4, 100);
     let concurrent = threaded::<M>(threads, per_thread, steps, H);
     let one_by_one = sequential::<M>(threads * per_thread, steps, H);
     assert_eq!(concurrent, one_by_one);
 }
 
-#[test]
-fn instances_come_and_go_without_growth() {
+fn instances_come_and_go_without_growth<M: Model>() {
     // Sanitizers keep freed memory in quarantine: RSS says nothing there (scripts/asan sets it).
     if std::env::var_os("RELIABILITY_SKIP_RSS").is_some() {
         return;
@@ -51,4 +50,34 @@ fn instances_come_and_go_without_growth() {
         after <= before + (8 << 20),
         "RSS grew from {before} to {after} bytes"
     );
+}
+
+#[test]
+fn plant_a_thousand_instances_at_once() {
+    a_thousand_instances_at_once::<Plant>();
+}
+
+#[test]
+fn controller_a_thousand_instances_at_once() {
+    a_thousand_instances_at_once::<Controller>();
+}
+
+#[test]
+fn plant_eight_threads_step_like_one() {
+    eight_threads_step_like_one::<Plant>();
+}
+
+#[test]
+fn controller_eight_threads_step_like_one() {
+    eight_threads_step_like_one::<Controller>();
+}
+
+#[test]
+fn plant_instances_come_and_go_without_growth() {
+    instances_come_and_go_without_growth::<Plant>();
+}
+
+#[test]
+fn controller_instances_come_and_go_without_growth() {
+    instances_come_and_go_without_growth::<Controller>();
 }
