@@ -8,8 +8,12 @@
 //! Every function goes through one guard: the instance pointer is checked (null, tag), the
 //! call is checked against the state table ([`crate::state`]), the body runs under
 //! `catch_unwind`, and a failure becomes an `fmi2Status` with a log line naming the function.
-//! (`fmi2DoStep` makes the same checks, and its argument checks, before its `catch_unwind`,
-//! and takes the guard's full way for anything they refuse.) A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
+//! (The hot paths are ahead of the guard: `fmi2GetReal` and `fmi2SetReal` make the same checks
+//! and then their work in code that cannot panic, without `catch_unwind`; `fmi2DoStep` makes
+//! them, and a stricter test of its arguments, before its `catch_unwind`. Anything they refuse
+//! takes the guard's full way, with its messages.)
+//!
+//! A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
 //! instance only (there is no shared state), and every way out of the error state (`fmi2Reset`,
 //! `fmi2SetFMUstate`, `fmi2FreeInstance`) replaces all of the instance's data. A panic while
 //! resetting or restoring is `fmi2Fatal`. (No panic hook is installed: that would change
@@ -75,25 +79,6 @@ unsafe fn guard<M: Model>(
     call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
-    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
-    // go through memory on the success path); `failed` catches its own panics.
-    unsafe {
-        guard_status::<M>(c, call, move |inst| match body(&mut *inst) {
-            Ok(res) => res.status(),
-            Err(fail) => failed(inst, call, fail),
-        })
-    }
-}
-
-/// [`guard`] for a body that makes its status itself (reporting any failure with [`failed`]):
-/// the hot paths of `fmi2GetReal` and `fmi2SetReal`, whose every way off the success path is
-/// a call in tail position, so that the success path needs no saved registers.
-#[inline(always)]
-unsafe fn guard_status<M: Model>(
-    c: fmi2Component,
-    call: &'static Call,
-    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
-) -> fmi2Status {
     // SAFETY: see the module's pointer rules.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         // Nothing to log with: a null or foreign `c` has no logger.
@@ -102,10 +87,24 @@ unsafe fn guard_status<M: Model>(
     if !call.allows(inst.sim.state) {
         return refused(inst, call);
     }
+    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
+    // go through memory on the success path); `failed` catches its own panics.
+    let body = move |inst: &mut Instance<M>| match body(&mut *inst) {
+        Ok(res) => res.status(),
+        Err(fail) => failed(inst, call, fail),
+    };
     if inst.logger.settings.traces_calls() {
         return traced(inst, call, body);
     }
     run(inst, call, body)
+}
+
+/// Whether `fmi2GetReal`'s or `fmi2SetReal`'s arrays `vr[0..n]` and `value[0..n]` can be
+/// taken as they are: non-empty, non-null and of a possible length (anything else is for the
+/// full checks and their messages).
+#[inline(always)]
+fn plain_arrays<V>(vr: *const fmi2ValueReference, n: usize, value: *const V) -> bool {
+    n != 0 && !vr.is_null() && !value.is_null() && n <= max_len::<fmi2ValueReference, V>()
 }
 
 /// The body under `catch_unwind`; a panic is reported by [`panicked`].
@@ -190,49 +189,6 @@ fn panicked<M: Model>(
 const fn max_len<T, V>() -> usize {
     let (t, v) = (std::mem::size_of::<T>(), std::mem::size_of::<V>());
     isize::MAX as usize / if t > v { t } else { v }
-}
-
-/// `fmi2GetReal` with every check and message (the hot path found something to report, or
-/// initial unknowns to compute).
-#[cold]
-#[inline(never)]
-unsafe fn get_real_checked<M: Model>(
-    inst: &mut Instance<M>,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    let result = (|| {
-        // SAFETY: the module's pointer rules.
-        let vrs = unsafe { slice(vr, nvr, "vr[]")? };
-        let out = unsafe { slice_mut(value, nvr, "value[]")? };
-        inst.get_real(vrs, out)
-    })();
-    match result {
-        Ok(res) => res.status(),
-        Err(fail) => failed(inst, &state::GET_REAL, fail),
-    }
-}
-
-/// `fmi2SetReal` with every check and message.
-#[cold]
-#[inline(never)]
-unsafe fn set_real_checked<M: Model>(
-    inst: &mut Instance<M>,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    let result = (|| {
-        // SAFETY: the module's pointer rules.
-        let vrs = unsafe { slice(vr, nvr, "vr[]")? };
-        let values = unsafe { slice(value, nvr, "value[]")? };
-        inst.set_real(vrs, values)
-    })();
-    match result {
-        Ok(res) => res.status(),
-        Err(fail) => failed(inst, &state::SET_REAL, fail),
-    }
 }
 
 /// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise.
@@ -500,24 +456,44 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    // The hot path, before and without `catch_unwind` since nothing in it can panic: a live
+    // instance in a state that allows the call, no call trace, plain arrays, every value
+    // reference a declared Real and no initial unknowns to compute first. Anything else takes
+    // the guarded way, with every check and message.
+    // SAFETY: see the module's pointer rules; the arrays are non-null, of a possible length,
+    // and the host promises `nvr` valid elements of each, `value` writable and not aliasing
+    // `vr`.
     unsafe {
-        guard_status::<M>(c, &state::GET_REAL, move |inst| {
-            // The hot path: non-empty arrays, every value reference a declared Real, no
-            // initial unknowns to compute first; anything else is `get_real_checked`.
-            if nvr == 0 || vr.is_null() || value.is_null() || nvr > max_len::<u32, f64>() {
-                return get_real_checked(inst, vr, nvr, value);
+        if let Some(inst) = instance::<M>(c) {
+            if state::GET_REAL.allows(inst.sim.state)
+                && !inst.logger.settings.traces_calls()
+                && plain_arrays(vr, nvr, value)
+                && inst.get_real_fast(
+                    std::slice::from_raw_parts(vr, nvr),
+                    std::slice::from_raw_parts_mut(value, nvr),
+                )
+            {
+                return fmi2Status_fmi2OK;
             }
-            // SAFETY: non-null, a possible length; the host promises `nvr` valid elements
-            // of each, `value` writable and not aliasing `vr` (module pointer rules).
-            let (vrs, out) = (
-                std::slice::from_raw_parts(vr, nvr),
-                std::slice::from_raw_parts_mut(value, nvr),
-            );
-            if inst.get_real_fast(vrs, out) {
-                fmi2Status_fmi2OK
-            } else {
-                get_real_checked(inst, vr, nvr, value)
-            }
+        }
+        get_real_guarded::<M>(c, vr, nvr, value)
+    }
+}
+
+/// `fmi2GetReal` with every check and message.
+#[cold]
+#[inline(never)]
+unsafe fn get_real_guarded<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::GET_REAL, |inst| {
+            let vrs = slice(vr, nvr, "vr[]")?;
+            let out = slice_mut(value, nvr, "value[]")?;
+            inst.get_real(vrs, out)
         })
     }
 }
@@ -582,24 +558,40 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    // The hot path, without `catch_unwind` as in `fmi2GetReal`: Real inputs within their
+    // ranges, in a state that allows the call (exactly the states where inputs are settable).
+    // SAFETY: as in `fmi2GetReal`.
     unsafe {
-        guard_status::<M>(c, &state::SET_REAL, move |inst| {
-            // The hot path: non-empty arrays of Real inputs within their ranges; anything
-            // else is `set_real_checked`.
-            if nvr == 0 || vr.is_null() || value.is_null() || nvr > max_len::<u32, f64>() {
-                return set_real_checked(inst, vr, nvr, value);
+        if let Some(inst) = instance::<M>(c) {
+            if state::SET_REAL.allows(inst.sim.state)
+                && !inst.logger.settings.traces_calls()
+                && plain_arrays(vr, nvr, value)
+                && inst.set_real_fast(
+                    std::slice::from_raw_parts(vr, nvr),
+                    std::slice::from_raw_parts(value, nvr),
+                )
+            {
+                return fmi2Status_fmi2OK;
             }
-            // SAFETY: non-null, a possible length; the host promises `nvr` valid elements
-            // of each (module pointer rules).
-            let (vrs, values) = (
-                std::slice::from_raw_parts(vr, nvr),
-                std::slice::from_raw_parts(value, nvr),
-            );
-            if inst.set_real_fast(vrs, values) {
-                fmi2Status_fmi2OK
-            } else {
-                set_real_checked(inst, vr, nvr, value)
-            }
+        }
+        set_real_guarded::<M>(c, vr, nvr, value)
+    }
+}
+
+/// `fmi2SetReal` with every check and message.
+#[cold]
+#[inline(never)]
+unsafe fn set_real_guarded<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::SET_REAL, |inst| {
+            let vrs = slice(vr, nvr, "vr[]")?;
+            let values = slice(value, nvr, "value[]")?;
+            inst.set_real(vrs, values)
         })
     }
 }
@@ -869,14 +861,14 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
 ) -> fmi2Status {
     let _ = no_set_fmu_state_prior_to_current_point;
     let (tc, h) = (current_communication_point, communication_step_size);
-    // The argument checks (comparisons, no side effects, no panic) before the `catch_unwind`,
-    // so that what runs under it is small enough to be inlined in the release build; any
-    // refusal goes the full way, with its message.
+    // The state, trace and argument tests (comparisons, no side effects, no panic) before the
+    // `catch_unwind`, so that what runs under it is small enough to be inlined; anything they
+    // refuse goes the guarded way, with its message.
     // SAFETY: see the module's pointer rules.
     if let Some(inst) = unsafe { instance::<M>(c) } {
         if state::DO_STEP.allows(inst.sim.state)
             && !inst.logger.settings.traces_calls()
-            && inst.step_is_valid(tc, h)
+            && inst.steps_at_once(tc, h)
         {
             return run(inst, &state::DO_STEP, move |inst| {
                 match inst.advance(tc, h) {
@@ -886,6 +878,13 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
             });
         }
     }
+    unsafe { do_step_guarded::<M>(c, tc, h) }
+}
+
+/// `fmi2DoStep` with every check and message.
+#[cold]
+#[inline(never)]
+unsafe fn do_step_guarded<M: Model>(c: fmi2Component, tc: f64, h: f64) -> fmi2Status {
     unsafe { guard::<M>(c, &state::DO_STEP, move |inst| inst.do_step(tc, h)) }
 }
 

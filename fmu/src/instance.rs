@@ -210,42 +210,23 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
         .max(4.0 * f64::EPSILON * scale)
 }
 
-/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, passes
-/// every check of [`step_refusal`]: the same tests, cheap on the success path. The time
-/// tolerance is only computed when the step does not start within a few ulps of the current
-/// communication point (`2 eps |tc| + 2 eps |time|`, at most `4 eps scale`, below which
-/// `time_tolerance` never goes, without `max`'s NaN handling and without overflow; masters
-/// that compute `n h`
-/// against the FMU's `t + h` are a few ulps off), and against the stop time only when the step
-/// ends past it. `h <= MAX` with `h > 0` is "finite and positive"; `end <= MAX` with `end > tc`
-/// (tc finite) is "finite and after tc". Each test is the negation of `step_refusal`'s, so
-/// that NaN goes the same way (`unit tests`: `step_checks_agree`).
-// `!(a > b)` on purpose: true for NaN, as `step_check`'s `a > b` is false for it.
-#[allow(clippy::neg_cmp_op_on_partial_ord)]
+/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
+/// step at once: a cheap test that accepts only steps [`step_check`] accepts (unit test
+/// `fast_step_test_is_stricter`), so that anything it refuses can take the full checks.
+///
+/// `h > 0`, `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that
+/// advances time. The start may be a few ulps off the current point (`2 eps |tc| + 2 eps |time|`,
+/// below `time_tolerance`'s least value; masters that compute `n h` are that far from the FMU's
+/// `t + h`, and an exact test would be mispredicted from step to step); the end may not pass
+/// the stop time at all.
 #[inline]
-fn step_is_valid(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
+fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
     let end = tc + h;
     h > 0.0
-        && h <= f64::MAX
-        && tc.abs() <= f64::MAX
-        // No `tc == time ||` first: that is true or false from step to step (`n h` against
-        // `t + h`), a branch the processor mispredicts; this test covers it (d = 0).
-        && ((tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
-            || !((tc - time).abs() > time_tolerance(tc, time, h)))
         && end > tc
         && end <= f64::MAX
-        && stop.is_none_or(|stop| end <= stop || !(end - stop > time_tolerance(end, stop, h)))
-}
-
-/// Why `fmi2DoStep(tc, h)` is refused ([`step_is_valid`] is false), in the order of the checks:
-/// the step must be finite, positive and large enough to advance time; it must start at the
-/// current communication point `time`, compared with a relative tolerance; with a defined stop
-/// time it may not end past it.
-#[cold]
-#[inline(never)]
-fn step_refusal(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Fail {
-    step_check(tc, h, time, stop)
-        .unwrap_or_else(|| Fail::Error(format!("fmi2DoStep({tc}, {h}) refused without a reason")))
+        && (tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
+        && stop.is_none_or(|stop| end <= stop)
 }
 
 /// The first check `fmi2DoStep(tc, h)` fails, if any.
@@ -497,19 +478,27 @@ impl<M: Model> Instance<M> {
     /// The hot path of `fmi2GetReal` (non-empty arrays): true if every value reference is a
     /// declared Real and no initial unknowns are to be computed first, with the values in
     /// `out`; false (and `out` partly written) for [`get_real`](Self::get_real) to redo it
-    /// with every check and message.
+    /// with every check and message. Cannot panic (it runs outside `catch_unwind`).
     #[inline]
     pub fn get_real_fast(&self, vrs: &[u32], out: &mut [f64]) -> bool {
         if self.sim.dirty && self.sim.state == State::InitializationMode {
             return false;
         }
         let variables = M::variables();
+        // As long as the declaration (always, but the compiler does not know), so that one
+        // test per value covers both.
+        let Some(reals) = self.sim.values.reals().get(..variables.len()) else {
+            return false;
+        };
         for (&vr, o) in vrs.iter().zip(out) {
-            match variables.get(vr as usize) {
-                Some(Variable {
-                    kind: Kind::Real { .. },
-                    ..
-                }) => *o = self.sim.values.real(vr),
+            match (variables.get(vr as usize), reals.get(vr as usize)) {
+                (
+                    Some(Variable {
+                        kind: Kind::Real { .. },
+                        ..
+                    }),
+                    Some(&x),
+                ) => *o = x,
                 _ => return false,
             }
         }
@@ -600,7 +589,8 @@ impl<M: Model> Instance<M> {
     /// The hot path of `fmi2SetReal`: true if every value is for a Real input and within its
     /// range (finite, and within `min`/`max`: one range test per value, `real_input_range`),
     /// with the values stored; false, with nothing stored, for
-    /// [`set_real`](Self::set_real)'s checks and messages.
+    /// [`set_real`](Self::set_real)'s checks and messages. Cannot panic (it runs outside
+    /// `catch_unwind`).
     ///
     /// Only called in a state where inputs are settable (FMI 2.0.5 section 4.2.4:
     /// instantiated, initializationMode, stepComplete, which are exactly the states the state
@@ -609,7 +599,15 @@ impl<M: Model> Instance<M> {
     /// (inputs are never tunable parameters).
     #[inline]
     pub fn set_real_fast(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        let ranges = &*self.real_input_range;
+        let n = M::variables().len();
+        // Both as long as the declaration (always, but the compiler does not know), so that
+        // the range test also proves the store in bounds.
+        let (Some(ranges), Some(reals)) = (
+            self.real_input_range.get(..n),
+            self.sim.values.reals_mut().get_mut(..n),
+        ) else {
+            return false;
+        };
         let inputs_only = vrs.iter().zip(values).all(|(&vr, &x)| {
             ranges
                 .get(vr as usize)
@@ -618,12 +616,10 @@ impl<M: Model> Instance<M> {
         if !inputs_only {
             return false;
         }
-        debug_assert!(matches!(
-            self.sim.state,
-            State::Instantiated | State::InitializationMode | State::StepComplete
-        ));
         for (&vr, &x) in vrs.iter().zip(values) {
-            self.sim.values.set_real(vr, x);
+            if let Some(r) = reals.get_mut(vr as usize) {
+                *r = x;
+            }
         }
         if self.sim.state != State::StepComplete {
             self.sim.dirty = true;
@@ -816,25 +812,24 @@ impl<M: Model> Instance<M> {
     /// the current communication point (the start time first, then the end of the previous
     /// step), compared with a relative tolerance; with a defined stop time it may not end
     /// past it. The new time is `current_communication_point + h`.
-    #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
-        if !self.step_is_valid(tc, h) {
-            return Err(step_refusal(tc, h, self.sim.time, self.sim.stop_time));
+        if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
+            return Err(fail);
         }
         self.advance(tc, h)
     }
 
-    /// Whether `do_step(tc, h)` passes its argument checks (no side effects, cannot panic).
+    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test
+    /// (no side effects, cannot panic): true means [`advance`](Self::advance) may be called
+    /// at once.
     #[inline]
     #[must_use]
-    pub fn step_is_valid(&self, tc: f64, h: f64) -> bool {
-        step_is_valid(tc, h, self.sim.time, self.sim.stop_time)
+    pub fn steps_at_once(&self, tc: f64, h: f64) -> bool {
+        steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
     }
 
-    /// [`do_step`](Self::do_step) after its argument checks passed ([`step_is_valid`]).
-    ///
-    /// [`step_is_valid`]: Self::step_is_valid
+    /// [`do_step`](Self::do_step) after its argument checks passed.
     #[inline]
     pub fn advance(&mut self, tc: f64, h: f64) -> FmiResult {
         let end = tc + h;
@@ -891,9 +886,10 @@ impl<M: Model> Instance<M> {
 mod tests {
     use super::*;
 
-    /// The fast test of `do_step` accepts exactly the steps the full checks accept.
+    /// The fast test of `do_step` accepts only steps the full checks accept, and accepts the
+    /// steps masters make.
     #[test]
-    fn step_checks_agree() {
+    fn fast_step_test_is_stricter() {
         let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
         let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
         times.extend([
@@ -946,11 +942,10 @@ mod tests {
                     }
                     stops.extend([Some(tc + 0.995 * h), Some(tc + 0.98 * h), Some(f64::MAX)]);
                     for &stop in &stops {
-                        let valid = step_is_valid(tc, h, time, stop);
+                        let valid = steps_at_once(tc, h, time, stop);
                         let refused = step_check(tc, h, time, stop);
-                        assert_eq!(
-                            valid,
-                            refused.is_none(),
+                        assert!(
+                            !valid || refused.is_none(),
                             "tc {tc}, h {h}, time {time}, stop {stop:?}: {refused:?}"
                         );
                         checked += 1;
@@ -964,6 +959,27 @@ mod tests {
             checked > 10_000 && accepted > 1_000 && near > 500,
             "{checked} {accepted} {near}"
         );
+        // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
+        // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
+        // last step that ends a few ulps past the stop time takes the full checks.
+        for h in [1e-4, 1e-3, 0.1, 1.0 / 3.0] {
+            let n_steps = 100_000;
+            let stop = Some(f64::from(n_steps) * h);
+            let (mut fmu_time, mut t) = (0.0, 0.0);
+            for n in 0..n_steps {
+                let tc = f64::from(n) * h;
+                for (tc, time, how) in [(tc, fmu_time, "n h"), (t, t, "t += h")] {
+                    let last = n == n_steps - 1;
+                    assert!(
+                        steps_at_once(tc, h, time, stop)
+                            || last && step_check(tc, h, time, stop).is_none(),
+                        "{how}: n {n}, h {h}"
+                    );
+                }
+                fmu_time = tc + h;
+                t += h;
+            }
+        }
     }
 
     /// The range test of `set_real`'s fast path: finite values in `[min, max]` of Real inputs

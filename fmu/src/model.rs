@@ -84,6 +84,18 @@ impl Values {
         self.reals[vr as usize] = value;
     }
 
+    /// The real values, indexed by value reference (the layer's hot paths, which must not
+    /// panic).
+    #[inline]
+    pub(crate) fn reals(&self) -> &[f64] {
+        &self.reals
+    }
+
+    #[inline]
+    pub(crate) fn reals_mut(&mut self) -> &mut [f64] {
+        &mut self.reals
+    }
+
     /// The integer or enumeration value of `vr`.
     #[must_use]
     #[inline]
