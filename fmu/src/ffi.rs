@@ -104,7 +104,7 @@ unsafe fn guard<M: Model>(
 /// full checks and their messages).
 #[inline(always)]
 fn plain_arrays<V>(vr: *const fmi2ValueReference, n: usize, value: *const V) -> bool {
-    n != 0 && !vr.is_null() && !value.is_null() && n <= max_len::<fmi2ValueReference, V>()
+    n != 0 && n <= max_len::<fmi2ValueReference, V>() && !vr.is_null() && !value.is_null()
 }
 
 /// The body under `catch_unwind`; a panic is reported by [`panicked`].
@@ -481,9 +481,11 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
 }
 
 /// `fmi2GetReal` with every check and message.
+// `extern "C"` (cannot unwind: the guard catches every panic), so that the hot path's
+// call of it can be a tail call.
 #[cold]
 #[inline(never)]
-unsafe fn get_real_guarded<M: Model>(
+unsafe extern "C" fn get_real_guarded<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -579,9 +581,11 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
 }
 
 /// `fmi2SetReal` with every check and message.
+// `extern "C"` (cannot unwind: the guard catches every panic), so that the hot path's
+// call of it can be a tail call.
 #[cold]
 #[inline(never)]
-unsafe fn set_real_guarded<M: Model>(
+unsafe extern "C" fn set_real_guarded<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -862,29 +866,39 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     let _ = no_set_fmu_state_prior_to_current_point;
     let (tc, h) = (current_communication_point, communication_step_size);
     // The state, trace and argument tests (comparisons, no side effects, no panic) before the
-    // `catch_unwind`, so that what runs under it is small enough to be inlined; anything they
-    // refuse goes the guarded way, with its message.
+    // `catch_unwind`, in a function of their own that needs no stack; anything they refuse
+    // goes the guarded way, with its message.
     // SAFETY: see the module's pointer rules.
     if let Some(inst) = unsafe { instance::<M>(c) } {
         if state::DO_STEP.allows(inst.sim.state)
             && !inst.logger.settings.traces_calls()
             && inst.steps_at_once(tc, h)
         {
-            return run(inst, &state::DO_STEP, move |inst| {
-                match inst.advance(tc, h) {
-                    Ok(res) => res.status(),
-                    Err(fail) => failed(inst, &state::DO_STEP, fail),
-                }
-            });
+            return step_at_once(inst, tc, h);
         }
     }
     unsafe { do_step_guarded::<M>(c, tc, h) }
 }
 
+/// `fmi2DoStep` after its checks passed: the step under `catch_unwind`. `extern "C"`, as the
+/// guarded ways below, so that the calls of them are tail calls.
+#[inline(never)]
+#[allow(improper_ctypes_definitions)] // Called from Rust only.
+extern "C" fn step_at_once<M: Model>(inst: &mut Instance<M>, tc: f64, h: f64) -> fmi2Status {
+    run(inst, &state::DO_STEP, move |inst| {
+        match inst.advance(tc, h) {
+            Ok(res) => res.status(),
+            Err(fail) => failed(inst, &state::DO_STEP, fail),
+        }
+    })
+}
+
 /// `fmi2DoStep` with every check and message.
+// `extern "C"` (cannot unwind: the guard catches every panic), so that the hot path's
+// call of it can be a tail call.
 #[cold]
 #[inline(never)]
-unsafe fn do_step_guarded<M: Model>(c: fmi2Component, tc: f64, h: f64) -> fmi2Status {
+unsafe extern "C" fn do_step_guarded<M: Model>(c: fmi2Component, tc: f64, h: f64) -> fmi2Status {
     unsafe { guard::<M>(c, &state::DO_STEP, move |inst| inst.do_step(tc, h)) }
 }
 

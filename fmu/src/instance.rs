@@ -78,8 +78,10 @@ pub struct Instance<M> {
     /// Per value reference, the values `fmi2SetReal` may store without further checks:
     /// `[lo, hi]` for a Real input (its `min`/`max`, within the finite numbers, so that the
     /// one range test also refuses NaN and infinities), an empty range for every other
-    /// variable. Depends on the declaration only, so it is built once, in [`Instance::new`].
-    real_input_range: Box<[(f64, f64)]>,
+    /// variable; all the `lo` first, then all the `hi`, so that both are at a constant offset
+    /// from one index. Depends on the declaration only, so it is built once, in
+    /// [`Instance::new`].
+    real_input_bounds: Box<[f64]>,
     /// The addresses of the FMU states this instance handed out and that are not freed yet:
     /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
     /// functions allocated), so a host that forgets one, or an instance that went fatal (where
@@ -87,7 +89,7 @@ pub struct Instance<M> {
     pub fmu_states: Vec<usize>,
 }
 
-/// The `real_input_range` entry of a variable.
+/// The `real_input_bounds` entries `(lo, hi)` of a variable.
 fn real_input_range(v: &Variable) -> (f64, f64) {
     if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
         (
@@ -214,18 +216,17 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
 /// step at once: a cheap test that accepts only steps [`step_check`] accepts (unit test
 /// `fast_step_test_is_stricter`), so that anything it refuses can take the full checks.
 ///
-/// `h > 0`, `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that
-/// advances time. The start may be a few ulps off the current point (`2 eps |tc| + 2 eps |time|`,
-/// below `time_tolerance`'s least value; masters that compute `n h` are that far from the FMU's
-/// `t + h`, and an exact test would be mispredicted from step to step); the end may not pass
-/// the stop time at all.
+/// `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that advances
+/// time (NaN fails both). The start may be a few ulps off the current point (`4 eps |tc|`, at
+/// most `time_tolerance`'s least value; masters that compute `n h` are that far from the
+/// FMU's `t + h`, and an exact test would be mispredicted from step to step); the end may not
+/// pass the stop time at all.
 #[inline]
 fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
     let end = tc + h;
-    h > 0.0
-        && end > tc
+    end > tc
         && end <= f64::MAX
-        && (tc - time).abs() <= 2.0 * f64::EPSILON * tc.abs() + 2.0 * f64::EPSILON * time.abs()
+        && (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs()
         && stop.is_none_or(|stop| end <= stop)
 }
 
@@ -273,7 +274,14 @@ impl<M: Model> Instance<M> {
             initial_logging_on,
             guid,
             sim: Snapshot::fresh(),
-            real_input_range: M::variables().iter().map(real_input_range).collect(),
+            real_input_bounds: {
+                let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
+                ranges
+                    .iter()
+                    .map(|r| r.0)
+                    .chain(ranges.iter().map(|r| r.1))
+                    .collect()
+            },
             fmu_states: Vec::new(),
         }
     }
@@ -587,7 +595,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The hot path of `fmi2SetReal`: true if every value is for a Real input and within its
-    /// range (finite, and within `min`/`max`: one range test per value, `real_input_range`),
+    /// range (finite, and within `min`/`max`: one range test per value, `real_input_bounds`),
     /// with the values stored; false, with nothing stored, for
     /// [`set_real`](Self::set_real)'s checks and messages. Cannot panic (it runs outside
     /// `catch_unwind`).
@@ -600,26 +608,23 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn set_real_fast(&mut self, vrs: &[u32], values: &[f64]) -> bool {
         let n = M::variables().len();
-        // Both as long as the declaration (always, but the compiler does not know), so that
-        // the range test also proves the store in bounds.
-        let (Some(ranges), Some(reals)) = (
-            self.real_input_range.get(..n),
+        // All three as long as the declaration (always, but the compiler does not know), so
+        // that one test per value proves every index in bounds.
+        let (Some((lo, hi)), Some(reals)) = (
+            self.real_input_bounds.get(..2 * n).map(|b| b.split_at(n)),
             self.sim.values.reals_mut().get_mut(..n),
         ) else {
             return false;
         };
-        let inputs_only = vrs.iter().zip(values).all(|(&vr, &x)| {
-            ranges
-                .get(vr as usize)
-                .is_some_and(|&(lo, hi)| x >= lo && x <= hi)
-        });
-        if !inputs_only {
-            return false;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let vr = vr as usize;
+            if !(vr < n && x >= lo[vr] && x <= hi[vr]) {
+                return false;
+            }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(r) = reals.get_mut(vr as usize) {
-                *r = x;
-            }
+            // SAFETY: `vr < n = reals.len()`, tested in the loop above.
+            unsafe { *reals.get_unchecked_mut(vr as usize) = x };
         }
         if self.sim.state != State::StepComplete {
             self.sim.dirty = true;
