@@ -30,7 +30,7 @@
 
 use crate::c::*;
 use crate::fmu_state::{self, state_tag, FmuState};
-use crate::instance::{Instance, INSTANCE_TAG};
+use crate::instance::{instance_tag, Instance};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::state::{self, Call, State};
@@ -49,7 +49,7 @@ unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>
     }
     // SAFETY: `c` is non-null and aligned; the host promises it came from fmi2Instantiate.
     // The tag is the first field (`repr(C)`), read before anything else is trusted.
-    if unsafe { *(c as *const u64) } != INSTANCE_TAG {
+    if unsafe { *(c as *const u64) } != const { instance_tag::<M>() } {
         return None;
     }
     Some(unsafe { &mut *(c as *mut Instance<M>) })

@@ -61,9 +61,16 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// Tag at the start of every instance, checked on every call so that a stale or foreign
-/// pointer is refused rather than used (a cheap check, not a proof).
-pub const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+/// Tag at the start of every instance of `M`, checked on every call so that a stale or foreign
+/// pointer is refused rather than used (a cheap check, not a proof): "FMI2INST" mixed with the
+/// model identifier and version, so that an instance of another FMU of this layer in the same
+/// process (whose functions have the same names) is refused too, not taken for one of `M`.
+#[must_use]
+pub const fn instance_tag<M: Model>() -> u64 {
+    0x464d_4932_494e_5354 // "FMI2INST"
+        ^ crate::fmu_state::fnv1a(M::INFO.model_identifier.as_bytes())
+        ^ crate::fmu_state::fnv1a(M::INFO.version.as_bytes()).rotate_left(32)
+}
 
 /// An FMU instance. `repr(C)` keeps `tag` first, where the boundary reads it.
 #[repr(C)]
@@ -269,7 +276,7 @@ impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, guid: String) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
-            tag: INSTANCE_TAG,
+            tag: instance_tag::<M>(),
             logger,
             initial_logging_on,
             guid,

@@ -516,3 +516,35 @@ fn null_instance_is_refused() {
     let c = not_an_instance.as_mut_ptr().cast();
     assert_eq!(unsafe { ffi::fmi2Terminate::<Osc>(c) }, ERROR);
 }
+
+/// An instance of another model of this layer (another FMU in the same process, whose
+/// functions have the same names) is refused by every function, not taken for one of this
+/// model: the hot paths and the guarded ones alike.
+#[test]
+fn another_models_instance_is_refused() {
+    let f = Fmu::<Osc>::new("osc");
+    let c = f.c;
+    let (vr, mut x) = ([0u32], [0.0]);
+    unsafe {
+        assert_eq!(ffi::fmi2DoStep::<Bare>(c, 0.0, 0.1, 0), ERROR);
+        assert_eq!(
+            ffi::fmi2GetReal::<Bare>(c, vr.as_ptr(), 1, x.as_mut_ptr()),
+            ERROR
+        );
+        assert_eq!(
+            ffi::fmi2SetReal::<Bare>(c, vr.as_ptr(), 1, x.as_ptr()),
+            ERROR
+        );
+        assert_eq!(ffi::fmi2Terminate::<Bare>(c), ERROR);
+        // Not freed by the other model's function: the instance still works.
+        ffi::fmi2FreeInstance::<Bare>(c);
+        assert_eq!(ffi::fmi2EnterInitializationMode::<Osc>(c), OK);
+    }
+    assert!(f
+        .log
+        .records
+        .lock()
+        .unwrap()
+        .iter()
+        .all(|r| r.status != ERROR));
+}
