@@ -100,11 +100,11 @@ unsafe fn guard<M: Model>(
 }
 
 /// Whether `fmi2GetReal`'s or `fmi2SetReal`'s arrays `vr[0..n]` and `value[0..n]` can be
-/// taken as they are: non-empty, non-null and of a possible length (anything else is for the
-/// full checks and their messages).
+/// taken as they are: non-null and of a possible length (anything else, such as NULL arrays
+/// of length 0, is for the full checks and their messages).
 #[inline(always)]
 fn plain_arrays<V>(vr: *const fmi2ValueReference, n: usize, value: *const V) -> bool {
-    n != 0 && n <= max_len::<fmi2ValueReference, V>() && !vr.is_null() && !value.is_null()
+    n <= max_len::<fmi2ValueReference, V>() && !vr.is_null() && !value.is_null()
 }
 
 /// The body under `catch_unwind`; a panic is reported by [`panicked`].
@@ -880,17 +880,20 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     unsafe { do_step_guarded::<M>(c, tc, h) }
 }
 
-/// `fmi2DoStep` after its checks passed: the step under `catch_unwind`. `extern "C"`, as the
-/// guarded ways below, so that the calls of them are tail calls.
+/// `fmi2DoStep` after its checks passed: the model's step under `catch_unwind`, then the
+/// bookkeeping, which cannot panic. `extern "C"`, as the guarded ways below, so that the calls
+/// of them are tail calls.
 #[inline(never)]
 #[allow(improper_ctypes_definitions)] // Called from Rust only.
 extern "C" fn step_at_once<M: Model>(inst: &mut Instance<M>, tc: f64, h: f64) -> fmi2Status {
-    run(inst, &state::DO_STEP, move |inst| {
-        match inst.advance(tc, h) {
+    let this = &mut *inst;
+    match catch_unwind(AssertUnwindSafe(move || this.step_model(tc, h))) {
+        Ok(result) => match inst.stepped(tc + h, result) {
             Ok(res) => res.status(),
             Err(fail) => failed(inst, &state::DO_STEP, fail),
-        }
-    })
+        },
+        Err(payload) => panicked(inst, &state::DO_STEP, payload),
+    }
 }
 
 /// `fmi2DoStep` with every check and message.

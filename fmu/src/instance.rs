@@ -490,7 +490,7 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    /// The hot path of `fmi2GetReal` (non-empty arrays): true if every value reference is a
+    /// The hot path of `fmi2GetReal`: true if every value reference is a
     /// declared Real and no initial unknowns are to be computed first, with the values in
     /// `out`; false (and `out` partly written) for [`get_real`](Self::get_real) to redo it
     /// with every check and message. Cannot panic (it runs outside `catch_unwind`).
@@ -832,29 +832,44 @@ impl<M: Model> Instance<M> {
         self.advance(tc, h)
     }
 
-    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test
-    /// (no side effects, cannot panic): true means [`advance`](Self::advance) may be called
-    /// at once.
+    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test,
+    /// with no tunable parameter to validate first (no side effects, cannot panic): true means
+    /// [`step_model`](Self::step_model) and [`stepped`](Self::stepped) may be called at once.
     #[inline]
     #[must_use]
     pub fn steps_at_once(&self, tc: f64, h: f64) -> bool {
-        steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
+        !self.sim.needs_validate && steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
     }
 
     /// [`do_step`](Self::do_step) after its argument checks passed.
     #[inline]
     pub fn advance(&mut self, tc: f64, h: f64) -> FmiResult {
-        let end = tc + h;
-        let sim = &mut self.sim;
-        if sim.needs_validate {
-            Self::validate(sim)?;
+        if self.sim.needs_validate {
+            Self::validate(&mut self.sim)?;
         }
+        let result = self.step_model(tc, h);
+        self.stepped(tc + h, result)
+    }
+
+    /// The model's step from `tc` over `h`, nothing else: with [`stepped`](Self::stepped)
+    /// after it, [`advance`](Self::advance) when no tunable parameter changed
+    /// ([`steps_at_once`](Self::steps_at_once)), so that `fmi2DoStep` needs `catch_unwind`
+    /// around the model's code only.
+    #[inline]
+    pub fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
+        let sim = &mut self.sim;
         let step = Step {
             time: tc,
             step_size: h,
             input_derivatives: &sim.input_derivatives,
         };
-        let result = sim.model.do_step(&mut sim.values, &step);
+        sim.model.do_step(&mut sim.values, &step)
+    }
+
+    /// The bookkeeping after the model's step to `end` (cannot panic).
+    #[inline]
+    pub fn stepped(&mut self, end: f64, result: Result<(), ModelError>) -> FmiResult {
+        let sim = &mut self.sim;
         // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
         match result {
