@@ -99,6 +99,15 @@ unsafe fn guard<M: Model>(
     run(inst, call, body)
 }
 
+/// The instance behind `c` if `call` may take its hot path: a live instance of this model, in
+/// a state that allows the call, with no call trace to log.
+#[inline(always)]
+unsafe fn hot<'a, M: Model>(c: fmi2Component, call: &Call) -> Option<&'a mut Instance<M>> {
+    // SAFETY: see the module's pointer rules.
+    let inst = unsafe { instance::<M>(c) }?;
+    (call.allows(inst.sim.state) && !inst.logger.settings.traces_calls()).then_some(inst)
+}
+
 /// Whether `fmi2GetReal`'s or `fmi2SetReal`'s arrays `vr[0..n]` and `value[0..n]` can be
 /// taken as they are: non-null and of a possible length (anything else, such as NULL arrays
 /// of length 0, is for the full checks and their messages).
@@ -456,18 +465,15 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // The hot path, before and without `catch_unwind` since nothing in it can panic: a live
-    // instance in a state that allows the call, no call trace, plain arrays, every value
-    // reference a declared Real and no initial unknowns to compute first. Anything else takes
-    // the guarded way, with every check and message.
+    // The hot path, before and without `catch_unwind` since nothing in it can panic: `hot`,
+    // plain arrays, every value reference a declared Real and no initial unknowns to compute
+    // first. Anything else takes the guarded way, with every check and message.
     // SAFETY: see the module's pointer rules; the arrays are non-null, of a possible length,
     // and the host promises `nvr` valid elements of each, `value` writable and not aliasing
     // `vr`.
     unsafe {
-        if let Some(inst) = instance::<M>(c) {
-            if state::GET_REAL.allows(inst.sim.state)
-                && !inst.logger.settings.traces_calls()
-                && plain_arrays(vr, nvr, value)
+        if let Some(inst) = hot::<M>(c, &state::GET_REAL) {
+            if plain_arrays(vr, nvr, value)
                 && inst.get_real_fast(
                     std::slice::from_raw_parts(vr, nvr),
                     std::slice::from_raw_parts_mut(value, nvr),
@@ -564,10 +570,8 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     // ranges, in a state that allows the call (exactly the states where inputs are settable).
     // SAFETY: as in `fmi2GetReal`.
     unsafe {
-        if let Some(inst) = instance::<M>(c) {
-            if state::SET_REAL.allows(inst.sim.state)
-                && !inst.logger.settings.traces_calls()
-                && plain_arrays(vr, nvr, value)
+        if let Some(inst) = hot::<M>(c, &state::SET_REAL) {
+            if plain_arrays(vr, nvr, value)
                 && inst.set_real_fast(
                     std::slice::from_raw_parts(vr, nvr),
                     std::slice::from_raw_parts(value, nvr),
@@ -869,11 +873,8 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     // `catch_unwind`, in a function of their own that needs no stack; anything they refuse
     // goes the guarded way, with its message.
     // SAFETY: see the module's pointer rules.
-    if let Some(inst) = unsafe { instance::<M>(c) } {
-        if state::DO_STEP.allows(inst.sim.state)
-            && !inst.logger.settings.traces_calls()
-            && inst.steps_at_once(tc, h)
-        {
+    if let Some(inst) = unsafe { hot::<M>(c, &state::DO_STEP) } {
+        if inst.steps_at_once(tc, h) {
             return step_at_once(inst, tc, h);
         }
     }
