@@ -30,7 +30,7 @@
 
 use crate::c::*;
 use crate::fmu_state::{self, state_tag, FmuState};
-use crate::instance::{instance_tag, Instance};
+use crate::instance::{hot_tag, Instance};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::state::{self, Call, State};
@@ -41,15 +41,40 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 // ---- the guard and pointer helpers ----------------------------------------------------------
 
-/// The instance behind `c`, if `c` is non-null and tagged as an instance of this layer.
+/// The instance behind `c`, if `c` is non-null and tagged as an instance of this model.
 #[inline(always)]
 unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    // Either tag: they differ in bit 0 only.
+    unsafe { tagged(c, |tag| tag | 1 == const { hot_tag::<M>() }) }
+}
+
+/// The instance behind `c` if it may take the hot paths of `fmi2DoStep`, `fmi2GetReal` and
+/// `fmi2SetReal` (its tag is [`hot_tag`]: stepComplete, where the standard allows all three,
+/// no call trace, no tunable parameter to validate).
+#[inline(always)]
+unsafe fn hot<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    unsafe { tagged(c, |tag| tag == const { hot_tag::<M>() }) }
+}
+
+// The hot paths do not test the state: the standard allows all three calls in stepComplete.
+const _: () = assert!(
+    state::DO_STEP.allows(State::StepComplete)
+        && state::GET_REAL.allows(State::StepComplete)
+        && state::SET_REAL.allows(State::StepComplete)
+);
+
+/// The instance behind `c`, if `c` is non-null, aligned, and its tag passes `test`.
+#[inline(always)]
+unsafe fn tagged<'a, M: Model>(
+    c: fmi2Component,
+    test: impl FnOnce(u64) -> bool,
+) -> Option<&'a mut Instance<M>> {
     if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
         return None;
     }
     // SAFETY: `c` is non-null and aligned; the host promises it came from fmi2Instantiate.
     // The tag is the first field (`repr(C)`), read before anything else is trusted.
-    if unsafe { *(c as *const u64) } != const { instance_tag::<M>() } {
+    if !test(unsafe { *(c as *const u64) }) {
         return None;
     }
     Some(unsafe { &mut *(c as *mut Instance<M>) })
@@ -84,28 +109,23 @@ unsafe fn guard<M: Model>(
         // Nothing to log with: a null or foreign `c` has no logger.
         return fmi2Status_fmi2Error;
     };
-    if !call.allows(inst.sim.state) {
-        return refused(inst, call);
-    }
-    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
-    // go through memory on the success path); `failed` catches its own panics.
-    let body = move |inst: &mut Instance<M>| match body(&mut *inst) {
-        Ok(res) => res.status(),
-        Err(fail) => failed(inst, call, fail),
+    let status = if !call.allows(inst.sim.state) {
+        refused(inst, call)
+    } else {
+        // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
+        // go through memory on the success path); `failed` catches its own panics.
+        let body = move |inst: &mut Instance<M>| match body(&mut *inst) {
+            Ok(res) => res.status(),
+            Err(fail) => failed(inst, call, fail),
+        };
+        if inst.logger.settings.traces_calls() {
+            traced(inst, call, body)
+        } else {
+            run(inst, call, body)
+        }
     };
-    if inst.logger.settings.traces_calls() {
-        return traced(inst, call, body);
-    }
-    run(inst, call, body)
-}
-
-/// The instance behind `c` if `call` may take its hot path: a live instance of this model, in
-/// a state that allows the call, with no call trace to log.
-#[inline(always)]
-unsafe fn hot<'a, M: Model>(c: fmi2Component, call: &Call) -> Option<&'a mut Instance<M>> {
-    // SAFETY: see the module's pointer rules.
-    let inst = unsafe { instance::<M>(c) }?;
-    (call.allows(inst.sim.state) && !inst.logger.settings.traces_calls()).then_some(inst)
+    inst.retag();
+    status
 }
 
 /// Whether `fmi2GetReal`'s or `fmi2SetReal`'s arrays `vr[0..n]` and `value[0..n]` can be
@@ -472,7 +492,7 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     // and the host promises `nvr` valid elements of each, `value` writable and not aliasing
     // `vr`.
     unsafe {
-        if let Some(inst) = hot::<M>(c, &state::GET_REAL) {
+        if let Some(inst) = hot::<M>(c) {
             if plain_arrays(vr, nvr, value)
                 && inst.get_real_fast(
                     std::slice::from_raw_parts(vr, nvr),
@@ -570,7 +590,7 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     // ranges, in a state that allows the call (exactly the states where inputs are settable).
     // SAFETY: as in `fmi2GetReal`.
     unsafe {
-        if let Some(inst) = hot::<M>(c, &state::SET_REAL) {
+        if let Some(inst) = hot::<M>(c) {
             if plain_arrays(vr, nvr, value)
                 && inst.set_real_fast(
                     std::slice::from_raw_parts(vr, nvr),
@@ -873,7 +893,7 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     // `catch_unwind`, in a function of their own that needs no stack; anything they refuse
     // goes the guarded way, with its message.
     // SAFETY: see the module's pointer rules.
-    if let Some(inst) = unsafe { hot::<M>(c, &state::DO_STEP) } {
+    if let Some(inst) = unsafe { hot::<M>(c) } {
         if inst.steps_at_once(tc, h) {
             return step_at_once(inst, tc, h);
         }
@@ -888,13 +908,16 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
 #[allow(improper_ctypes_definitions)] // Called from Rust only.
 extern "C" fn step_at_once<M: Model>(inst: &mut Instance<M>, tc: f64, h: f64) -> fmi2Status {
     let this = &mut *inst;
-    match catch_unwind(AssertUnwindSafe(move || this.step_model(tc, h))) {
+    let status = match catch_unwind(AssertUnwindSafe(move || this.step_model(tc, h))) {
         Ok(result) => match inst.stepped(tc + h, result) {
-            Ok(res) => res.status(),
+            Ok(res) => return res.status(),
             Err(fail) => failed(inst, &state::DO_STEP, fail),
         },
         Err(payload) => panicked(inst, &state::DO_STEP, payload),
-    }
+    };
+    // A step that failed moved to stepFailed, error or fatal.
+    inst.retag();
+    status
 }
 
 /// `fmi2DoStep` with every check and message.
@@ -1026,6 +1049,15 @@ pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
 /// `c` is NULL or a live instance of this FMU (the module's pointer rules).
 pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
     unsafe { instance::<M>(c) }.map(|inst| inst.sim.state)
+}
+
+/// Whether the instance's tag says what [`Instance::takes_hot_paths`] says, for tests of the
+/// boundary's bookkeeping; `None` for a null or foreign `c`.
+///
+/// # Safety
+/// `c` is NULL or a live instance of this FMU (the module's pointer rules).
+pub unsafe fn tag_is_current<M: Model>(c: fmi2Component) -> Option<bool> {
+    unsafe { instance::<M>(c) }.map(|inst| (inst.tag == hot_tag::<M>()) == inst.takes_hot_paths())
 }
 
 /// Exports every FMI 2.0 co-simulation function for model type `$model` from the calling

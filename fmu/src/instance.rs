@@ -65,11 +65,21 @@ impl<M: Model> Snapshot<M> {
 /// pointer is refused rather than used (a cheap check, not a proof): "FMI2INST" mixed with the
 /// model identifier and version, so that an instance of another FMU of this layer in the same
 /// process (whose functions have the same names) is refused too, not taken for one of `M`.
+/// Bit 0 is clear: an instance whose calls may take the hot paths carries [`hot_tag`].
 #[must_use]
 pub const fn instance_tag<M: Model>() -> u64 {
-    0x464d_4932_494e_5354 // "FMI2INST"
+    (0x464d_4932_494e_5354 // "FMI2INST"
         ^ crate::fmu_state::fnv1a(M::INFO.model_identifier.as_bytes())
-        ^ crate::fmu_state::fnv1a(M::INFO.version.as_bytes()).rotate_left(32)
+        ^ crate::fmu_state::fnv1a(M::INFO.version.as_bytes()).rotate_left(32))
+        & !1
+}
+
+/// The tag of an instance of `M` in stepComplete with no call trace to log and no tunable
+/// parameter to validate: then `fmi2DoStep`, `fmi2GetReal` and `fmi2SetReal` may take their
+/// hot paths, after one comparison of the tag. [`Instance::retag`] keeps it current.
+#[must_use]
+pub const fn hot_tag<M: Model>() -> u64 {
+    instance_tag::<M>() | 1
 }
 
 /// An FMU instance. `repr(C)` keeps `tag` first, where the boundary reads it.
@@ -291,6 +301,26 @@ impl<M: Model> Instance<M> {
             },
             fmu_states: Vec::new(),
         }
+    }
+
+    /// Sets the tag to [`hot_tag`] or [`instance_tag`], as the state, the logging settings
+    /// and the tunable parameters now are. The boundary calls it after every call that can
+    /// change them (every guarded call, a step that failed): the hot paths, which change none
+    /// of them, trust the tag.
+    pub fn retag(&mut self) {
+        self.tag = if self.takes_hot_paths() {
+            hot_tag::<M>()
+        } else {
+            instance_tag::<M>()
+        };
+    }
+
+    /// Whether calls may take the hot paths now (see [`hot_tag`]).
+    #[must_use]
+    pub fn takes_hot_paths(&self) -> bool {
+        self.sim.state == State::StepComplete
+            && !self.logger.settings.traces_calls()
+            && !self.sim.needs_validate
     }
 
     /// Logs a debug message of `category` (built only if it is sent).
@@ -832,13 +862,14 @@ impl<M: Model> Instance<M> {
         self.advance(tc, h)
     }
 
-    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test,
-    /// with no tunable parameter to validate first (no side effects, cannot panic): true means
-    /// [`step_model`](Self::step_model) and [`stepped`](Self::stepped) may be called at once.
+    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test
+    /// (no side effects, cannot panic): with [`takes_hot_paths`](Self::takes_hot_paths), true
+    /// means [`step_model`](Self::step_model) and [`stepped`](Self::stepped) may be called at
+    /// once.
     #[inline]
     #[must_use]
     pub fn steps_at_once(&self, tc: f64, h: f64) -> bool {
-        !self.sim.needs_validate && steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
+        steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
     }
 
     /// [`do_step`](Self::do_step) after its argument checks passed.

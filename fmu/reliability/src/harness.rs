@@ -17,6 +17,7 @@
 //!   call but `fmi2FreeInstance` answers `fmi2Fatal`; leaving error takes `fmi2Reset` or
 //!   `fmi2SetFMUstate`;
 //! - a call with a NULL instance answers `fmi2Error`;
+//! - the instance's tag says whether the hot paths may be taken ([`fmu::ffi::tag_is_current`]);
 //! - every `fmi2Error`/`fmi2Fatal` of an instance with a logger was logged, with status error or
 //!   fatal, as `"<function>: <reason>"`; every message names the instance's own name and a
 //!   declared category; with debug logging off only error and fatal messages arrive;
@@ -405,6 +406,13 @@ impl<'a, M: Model> Host<'a, M> {
         let before = before.unwrap_or(State::Fatal);
         // SAFETY: live instance.
         let after = unsafe { ffi::instance_state::<M>(slot.c) }.expect("a live instance");
+        // SAFETY: live instance.
+        let tag_current = unsafe { ffi::tag_is_current::<M>(slot.c) };
+        assert_eq!(
+            tag_current,
+            Some(true),
+            "{name}: the hot paths' tag is stale"
+        );
         if before == State::Fatal {
             assert_eq!(status, fmi2Status_fmi2Fatal, "{name} in fatal");
         }
