@@ -520,15 +520,13 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    /// The hot path of `fmi2GetReal`: true if every value reference is a
-    /// declared Real and no initial unknowns are to be computed first, with the values in
-    /// `out`; false (and `out` partly written) for [`get_real`](Self::get_real) to redo it
-    /// with every check and message. Cannot panic (it runs outside `catch_unwind`).
+    /// The hot path of `fmi2GetReal`, for an instance that [takes the hot
+    /// paths](Self::takes_hot_paths) (in stepComplete, so with no initial unknowns to compute
+    /// first): true if every value reference is a declared Real, with the values in `out`;
+    /// false (and `out` partly written) for [`get_real`](Self::get_real) to redo it with every
+    /// check and message. Cannot panic (it runs outside `catch_unwind`).
     #[inline]
     pub fn get_real_fast(&self, vrs: &[u32], out: &mut [f64]) -> bool {
-        if self.sim.dirty && self.sim.state == State::InitializationMode {
-            return false;
-        }
         let variables = M::variables();
         // As long as the declaration (always, but the compiler does not know), so that one
         // test per value covers both.
