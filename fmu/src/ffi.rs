@@ -485,9 +485,10 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // The hot path, before and without `catch_unwind` since nothing in it can panic: `hot`,
-    // plain arrays, every value reference a declared Real and no initial unknowns to compute
-    // first. Anything else takes the guarded way, with every check and message.
+    // The hot path, before and without `catch_unwind` since nothing in it can panic: `hot`
+    // (stepComplete, so no initial unknowns to compute first), plain arrays, every value
+    // reference a declared Real. Anything else takes the guarded way, with every check and
+    // message.
     // SAFETY: see the module's pointer rules; the arrays are non-null, of a possible length,
     // and the host promises `nvr` valid elements of each, `value` writable and not aliasing
     // `vr`.
