@@ -85,6 +85,7 @@ pub const fn hot_tag<M: Model>() -> u64 {
 /// An FMU instance. `repr(C)` keeps `tag` first, where the boundary reads it.
 #[repr(C)]
 pub struct Instance<M> {
+    /// [`instance_tag`] or [`hot_tag`] (see [`Instance::retag`]); 0 once freed.
     pub tag: u64,
     pub logger: Logger,
     /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
