@@ -909,16 +909,32 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
 #[allow(improper_ctypes_definitions)] // Called from Rust only.
 extern "C" fn step_at_once<M: Model>(inst: &mut Instance<M>, tc: f64, h: f64) -> fmi2Status {
     let this = &mut *inst;
+    // `Ok(Ok(()))` first: tested where `catch_unwind` left it, not moved out (32 bytes).
     let status = match catch_unwind(AssertUnwindSafe(move || this.step_model(tc, h))) {
-        Ok(result) => match inst.stepped(tc + h, result) {
+        Ok(Ok(())) => match inst.stepped(tc + h, Ok(())) {
             Ok(res) => return res.status(),
             Err(fail) => failed(inst, &state::DO_STEP, fail),
         },
+        Ok(Err(e)) => step_not_completed(inst, tc + h, e),
         Err(payload) => panicked(inst, &state::DO_STEP, payload),
     };
     // A step that failed moved to stepFailed, error or fatal.
     inst.retag();
     status
+}
+
+/// [`step_at_once`] after a step the model did not complete.
+#[cold]
+#[inline(never)]
+fn step_not_completed<M: Model>(
+    inst: &mut Instance<M>,
+    end: f64,
+    e: crate::model::ModelError,
+) -> fmi2Status {
+    match inst.stepped(end, Err(e)) {
+        Ok(res) => res.status(),
+        Err(fail) => failed(inst, &state::DO_STEP, fail),
+    }
 }
 
 /// `fmi2DoStep` with every check and message.
