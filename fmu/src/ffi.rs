@@ -479,31 +479,53 @@ pub unsafe extern "C" fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 // ---- getting and setting values (section 2.1.7) ---------------------------------------------
 
+/// The hot path of `fmi2GetReal` and `fmi2SetReal`, before and without `catch_unwind` since
+/// nothing in it can panic: a [`hot`] instance (stepComplete, so no initial unknowns to compute
+/// first), plain arrays, and `fast` true for the value references; anything else is `guarded`,
+/// the call with every check and message (an `extern "C"` function, so that this is a tail
+/// call).
+///
+/// # Safety
+/// The module's pointer rules; `fast` may take `value[0..nvr]` as a slice (non-null, of a
+/// possible length when it runs).
+#[inline(always)]
+unsafe fn hot_or_guarded<M: Model, V>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const V,
+    fast: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference]) -> bool,
+    guarded: impl FnOnce() -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: see the module's pointer rules; `vr` is non-null, of a possible length, and the
+    // host promises `nvr` valid elements.
+    if let Some(inst) = unsafe { hot::<M>(c) } {
+        if plain_arrays(vr, nvr, value)
+            && fast(inst, unsafe { std::slice::from_raw_parts(vr, nvr) })
+        {
+            return fmi2Status_fmi2OK;
+        }
+    }
+    guarded()
+}
+
 pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // The hot path, before and without `catch_unwind` since nothing in it can panic: `hot`
-    // (stepComplete, so no initial unknowns to compute first), plain arrays, every value
-    // reference a declared Real. Anything else takes the guarded way, with every check and
-    // message.
-    // SAFETY: see the module's pointer rules; the arrays are non-null, of a possible length,
-    // and the host promises `nvr` valid elements of each, `value` writable and not aliasing
-    // `vr`.
+    // SAFETY: the module's pointer rules: `value` has `nvr` writable elements that do not
+    // alias `vr`.
     unsafe {
-        if let Some(inst) = hot::<M>(c) {
-            if plain_arrays(vr, nvr, value)
-                && inst.get_real_fast(
-                    std::slice::from_raw_parts(vr, nvr),
-                    std::slice::from_raw_parts_mut(value, nvr),
-                )
-            {
-                return fmi2Status_fmi2OK;
-            }
-        }
-        get_real_guarded::<M>(c, vr, nvr, value)
+        hot_or_guarded::<M, _>(
+            c,
+            vr,
+            nvr,
+            value,
+            |inst, vrs| inst.get_real_fast(vrs, std::slice::from_raw_parts_mut(value, nvr)),
+            || get_real_guarded::<M>(c, vr, nvr, value),
+        )
     }
 }
 
@@ -587,21 +609,17 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // The hot path, without `catch_unwind` as in `fmi2GetReal`: Real inputs within their
-    // ranges, in a state that allows the call (exactly the states where inputs are settable).
-    // SAFETY: as in `fmi2GetReal`.
+    // The hot path takes Real inputs within their ranges.
+    // SAFETY: the module's pointer rules: `value` has `nvr` elements.
     unsafe {
-        if let Some(inst) = hot::<M>(c) {
-            if plain_arrays(vr, nvr, value)
-                && inst.set_real_fast(
-                    std::slice::from_raw_parts(vr, nvr),
-                    std::slice::from_raw_parts(value, nvr),
-                )
-            {
-                return fmi2Status_fmi2OK;
-            }
-        }
-        set_real_guarded::<M>(c, vr, nvr, value)
+        hot_or_guarded::<M, _>(
+            c,
+            vr,
+            nvr,
+            value,
+            |inst, vrs| inst.set_real_fast(vrs, std::slice::from_raw_parts(value, nvr)),
+            || set_real_guarded::<M>(c, vr, nvr, value),
+        )
     }
 }
 
