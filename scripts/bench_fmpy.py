@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paper's closed loop through fmpy's FMU2Slave, against the same loop over a do-nothing FMU.
 
-Runs the loop of ``fmu/bench/src/closed_loop.rs`` (MODEL.md scenario, 10 s at h = 1e-4: 100,000
+Runs the loop of ``fmu/bench/src/closed_loop.rs`` (docs/model.md scenario, 10 s at h = 1e-4: 100,000
 communication steps, Gauss-Seidel order, six calls per step)::
 
     plant.doStep(t_n, h); y = plant.getReal(theta1, dtheta1, theta2, dtheta2)

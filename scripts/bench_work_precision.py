@@ -6,7 +6,7 @@
 The runs come from ``fmu/bench/src/bin/work_precision.rs`` (the paper's closed loop with the
 project's controller; only the plant's integration differs). The reference is the same closed
 loop with the controller FMU itself (loaded with fmpy, so the control law is bit for bit the
-one of the runs) and the plant of MODEL.md eq. (1), written here from MODEL.md, integrated by
+one of the runs) and the plant of docs/model.md eq. (1), written here from docs/model.md, integrated by
 scipy's DOP853 (Hairer's Fortran code, ``scipy.integrate.ode``) at rtol 1e-13, atol 1e-15 over
 each communication step with the control held. The error of a run is
 
@@ -42,7 +42,7 @@ from scipy.integrate import ode
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-# MODEL.md, paper values
+# docs/model.md, paper values
 G, BIG_M, M, L, K, W, W1, W2, F = 9.8, 10.0, 10.0, 1.0, 1.0, 5.0, 2.0, 2.0, 1.0
 C = 1.0 - BIG_M / (M + BIG_M)
 X0 = [0.3, -0.3, -0.5, 0.5]
@@ -51,7 +51,7 @@ BAR_RTOL = 1e-8
 
 
 def rhs(t, x, u1, u2):
-    """MODEL.md eq. (1), inputs U held, d = 0."""
+    """docs/model.md eq. (1), inputs U held, d = 0."""
     th1, d1, th2, d2 = x
     xi = math.sin(W * t)
     xt1 = math.sin(W1 * t)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Closed-loop co-simulation master for a plant FMU and a controller FMU (FMI 2.0 co-simulation).
 
-The master implements the "Co-simulation semantics" of ``/work/shared/MODEL.md``:
+The master implements the "Co-simulation semantics" of the specification, ``docs/model.md``:
 
 * **Initialization Mode.** Parameters (and constant inputs such as ``d1, d2``) are set before
   ``fmi2EnterInitializationMode``. In Initialization Mode the master reads the plant outputs
@@ -58,7 +58,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_PLANT = ROOT / "dist" / "TcipcPlant.fmu"
 DEFAULT_CONTROLLER = ROOT / "dist" / "FtsmcController.fmu"
 
-# Canonical interface names (issues 3 and 4). A plant or controller with other names is
+# Canonical interface names. A plant or controller with other names is
 # connected with a mapping canonical -> actual (``--map plant.theta1=phi1``).
 MEASUREMENTS = ("theta1", "dtheta1", "theta2", "dtheta2")
 REFERENCES = ("yr1", "dyr1", "ddyr1", "yr2", "dyr2", "ddyr2")
@@ -67,10 +67,10 @@ CONTROLLER_OUTPUTS = ("U1", "U2", "S1", "S2", "e1", "e2", "de1", "de2")
 PLANT_INPUTS = ("U1", "U2")
 PLANT_X0 = ("theta1_0", "dtheta1_0", "theta2_0", "dtheta2_0")
 
-#: The paper's initial state (MODEL.md).
+#: The paper's initial state (docs/model.md).
 PAPER_X0 = (0.3, -0.3, -0.5, 0.5)
 
-#: The two beta sets of MODEL.md, correction 5. ``consistent`` is the controller's default
+#: The two beta sets of docs/model.md, correction 5. ``consistent`` is the controller's default
 #: (b_i1 = b_i2 / (2 - b_i2)); ``printed`` is the paper's print, with the two swapped.
 BETA_SETS: dict[str, dict[str, float]] = {
     "consistent": {"beta11": 21 / 19, "beta21": 21 / 19, "beta12": 21 / 20, "beta22": 21 / 20},
@@ -877,7 +877,7 @@ def run_scenario(plant: Slave, controller: Slave, scenario: Scenario, progress: 
 # --------------------------------------------------------------------------------------------
 
 def reaching_bound(v0: float, zeta: float, kappa: float) -> float:
-    """Finite-time reaching bound of MODEL.md ("What the theory promises").
+    """Finite-time reaching bound of docs/model.md ("What the theory promises").
 
     With ``V = (S1^2 + S2^2)/2`` the FTSMC law gives ``dV/dt <= -a V - b V^rho``, with
     ``a = 2``, ``b = zeta 2^rho``, ``rho = (kappa + 1)/2``, so ``S = 0`` is reached by::
@@ -895,7 +895,7 @@ def reaching_bound(v0: float, zeta: float, kappa: float) -> float:
 
 
 def fixed_time_reaching_bound(zeta: float, kappa: float, zeta2: float, kappa2: float) -> float | None:
-    """V0-free reaching bound of MODEL.md's fixed-time reaching extension.
+    """V0-free reaching bound of docs/model.md's fixed-time reaching extension.
 
     With ``zeta2 sig^kappa2(S_i)`` added (``kappa2 > 1``)::
 
@@ -976,7 +976,7 @@ def compute_metrics(res: Result) -> dict[str, Any]:
         m["T_reach_bound_V0"] = tb
         m["T_reach_bound_fixed"] = tf
         m["T_reach_bound"] = tb if tf is None else min(tb, tf)
-    else:  # the MODEL.md bound is for the FTSMC reaching law only
+    else:  # the docs/model.md bound is for the FTSMC reaching law only
         m["T_reach_bound_V0"] = m["T_reach_bound_fixed"] = m["T_reach_bound"] = None
     return m
 
@@ -1000,7 +1000,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="scripts/cosim",
         description="Run a controller FMU and a plant FMU in closed loop (FMI 2.0 co-simulation, "
-                    "MODEL.md 'Co-simulation semantics').")
+                    "docs/model.md 'Co-simulation semantics').")
     ap.add_argument("--plant", default=str(DEFAULT_PLANT), help="plant FMU (default: %(default)s)")
     ap.add_argument("--controller", default=str(DEFAULT_CONTROLLER), help="controller FMU (default: %(default)s)")
     ap.add_argument("--start", type=float, default=0.0, help="start time [s] (default 0)")

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """The paper's experiment, reproduced from the two FMUs (run it with ``scripts/experiment``).
 
-1. The paper's scenario (MODEL.md values, t = 0..10 s) at h = 1e-3 and 1e-4, for FTSMC and
+1. The paper's scenario (docs/model.md values, t = 0..10 s) at h = 1e-3 and 1e-4, for FTSMC and
    CSMC and both beta sets (``consistent``: the controller's default, ``printed``: the paper's
    print). Figures 2-5 of the paper and FTSMC against CSMC on one log-scale error plot.
 2. The fixed-time study at h = 1e-3 (consistent betas): the paper's initial state scaled by
    0.1, 0.3, 1, 3, 10, 30 and 20 random initial states, each with CSMC, the paper's FTSMC,
    FTSMC + fixed-time reaching (``zeta2 = ZETA2``, ``kappa2 = 1.5``) and FTSMC started on the
    manifold (``integral_start = on_manifold``). Settling time to 1e-3 rad and peak |U| against
-   the initial error, and the reaching time of S against the bounds of MODEL.md.
+   the initial error, and the reaching time of S against the bounds of docs/model.md.
 3. ``results/metrics.json`` and ``results/REPORT.md`` generated from the numbers; the PNGs are
    copied to ``docs/``.
 
@@ -16,7 +16,7 @@ Random initial states (seed ``SEED``): a direction drawn uniformly in [-1, 1]^4 
 scaled to a 2-norm of ``|x0_paper| * 10^u`` with ``u`` uniform in [-1, 1.5], so that the
 random states span the same range of initial errors as the scales (0.1x .. ~30x).
 
-Choice of ``zeta2 = 10`` (fixed-time reaching): MODEL.md's V0-free bound is
+Choice of ``zeta2 = 10`` (fixed-time reaching): docs/model.md's V0-free bound is
 ``1/(zeta 2^rho (1-rho)) + 1/(2 zeta2 (rho2-1))`` = 2.07 s + 0.20 s with the paper's
 ``zeta = 5, kappa = 0.9`` and ``kappa2 = 1.5``. ``zeta2 = 10`` makes its own share small
 (0.2 s) without making the sampled loop stiff: at the largest initial S of the study
@@ -83,7 +83,7 @@ def _slaves() -> tuple[Slave, Slave]:
     global _SLAVES
     if _SLAVES is None:
         assert _PATHS is not None
-        if _PATHS[0] == "python":  # --reference-models: the pure-Python models of MODEL.md
+        if _PATHS[0] == "python":  # --reference-models: the pure-Python models of docs/model.md
             import reference_model as rm
 
             _SLAVES = (rm.PyPlant(substeps=4), rm.PyController())
@@ -352,13 +352,13 @@ def plot_study(study: dict[str, Any], outdir: Path) -> list[Path]:
     ax.set_title("first |S| < 1e-3 against the initial error (S(0) = de(0): V0 depends on the rates only)")
     ax.title.set_fontsize(9)
     bx.plot([0, lim * 1.05], [0, lim * 1.05], "k-", lw=0.8, label="measured = bound")
-    bx.set_xlabel("MODEL.md bound T_reach [s] (min of the V0 and the V0-free bound)")
+    bx.set_xlabel("docs/model.md bound T_reach [s] (min of the V0 and the V0-free bound)")
     bx.set_ylabel("measured first |S| < 1e-3 [s]")
     bx.grid(True, alpha=0.3)
     bx.legend(fontsize=8)
     bx.set_title("every point below the diagonal: the bound holds")
     bx.title.set_fontsize(9)
-    fig.suptitle("Reaching time of S against the bounds of MODEL.md")
+    fig.suptitle("Reaching time of S against the bounds of docs/model.md")
     files.append(_save(fig, outdir / "study_reaching_time.png"))
     return files
 
@@ -432,7 +432,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("## Paper scenario (x0 = [0.3, -0.3, -0.5, 0.5], zero references, t = 0..10 s)\n")
     w("Settling time = the time after which |e1| and |e2| stay below the tolerance until t = 10 s "
       "(max over both pendulums). Reaching time = first time |S_i| < 1e-3 (max over i). "
-      "T_reach = the bound of MODEL.md from V0 = (S1(0)^2+S2(0)^2)/2.\n")
+      "T_reach = the bound of docs/model.md from V0 = (S1(0)^2+S2(0)^2)/2.\n")
     w("| law | betas | h [s] | settle 1e-2 [s] | settle 1e-3 [s] | settle 1e-6 [s] | first abs S<1e-3 [s] | T_reach bound [s] | peak abs U1 [N m] | peak abs U2 [N m] | max abs e over last 2 s [rad] |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     for k, m in P.items():
@@ -585,7 +585,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     if extra:
         w("## Beyond the study's range\n")
         w("Does the growth stop at some initial error, as a fixed-time bound on the sliding phase would "
-          "eventually force? Settling time to 1e-3 rad / first |S| < 1e-3 / MODEL.md reaching bound [s], "
+          "eventually force? Settling time to 1e-3 rad / first |S| < 1e-3 / docs/model.md reaching bound [s], "
           "larger scales of the paper's x0 (angles far beyond any physical meaning):\n")
         w("| variant | h [s] | " + " | ".join(f"x{s:g}" for s in EXTRA_SCALES) + " |")
         w("|---|---|" + "---|" * len(EXTRA_SCALES))
@@ -621,7 +621,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w(f"- Fixed-time reaching: zeta2 = {ZETA2:g}, kappa2 = {KAPPA2:g} (why: see scripts/experiment.py).")
     w("- Start on the manifold: controller parameter integral_start = on_manifold (I_i(0) = -e_i2(0)).")
     w("- Master: scripts/cosim.py, Gauss-Seidel order (plant steps first, controller gets the new "
-      "measurement), MODEL.md 'Co-simulation semantics'.")
+      "measurement), docs/model.md 'Co-simulation semantics'.")
     path.write_text("\n".join(L) + "\n")
 
 

@@ -1,8 +1,8 @@
-"""Independent pure-Python models of the plant and the controller of MODEL.md, with the same
+"""Independent pure-Python models of the plant and the controller of docs/model.md, with the same
 interface as :class:`cosim.Slave`, so that :class:`cosim.ClosedLoop` can run them.
 
 Uses: a reference closed loop for the tests (the FMUs' closed loop must agree with it), and a
-way to exercise the master without the FMUs. Written from MODEL.md only, not from the Rust code.
+way to exercise the master without the FMUs. Written from docs/model.md only, not from the Rust code.
 
 * :class:`PyPlant` integrates eq. (1) with the classic fourth-order Runge-Kutta method and
   ``substeps`` equal substeps per communication step, inputs held over the step.

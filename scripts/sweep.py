@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Monte Carlo robustness study of the closed loop on Dask (issue 8): ``scripts/sweep --help``.
+"""Monte Carlo robustness study of the closed loop on Dask: ``scripts/sweep --help``.
 
 Each sample draws an initial state, a mismatch of the plant's ``m, M, l, k`` against the
 controller's nominal values (factors in ``[1 - r, 1 + r]``, ``r = 0.2`` by default) and

@@ -1,5 +1,5 @@
 """Closed loop of the two FMUs (scripts/cosim.py): the paper's scenario, the reaching bound of
-MODEL.md, the behaviour over initial-state scales, sine tracking, and the Jacobi order.
+docs/model.md, the behaviour over initial-state scales, sine tracking, and the Jacobi order.
 
 The bounds asserted here were measured with ``scripts/experiment`` / ``scripts/cosim`` (the
 commands are in each comment) and agree with the independent Python closed loop of
@@ -106,7 +106,7 @@ def test_ftsmc_error_decays_faster_than_exponential(paper):
 
 
 def test_sliding_variable_reaches_zero_within_the_theoretical_bound(paper):
-    """|S_i| < 1e-3 first happens no later than T_reach of MODEL.md (from V0 = (S1(0)^2+S2(0)^2)/2,
+    """|S_i| < 1e-3 first happens no later than T_reach of docs/model.md (from V0 = (S1(0)^2+S2(0)^2)/2,
     here V0 = 0.17, T_reach = 1.735 s; measured: 0.818 s)."""
     _, m = paper["FTSMC"]
     assert m["V0"] == pytest.approx(0.5 * (0.3 ** 2 + 0.5 ** 2))

@@ -1,6 +1,6 @@
-"""The packaged FtsmcController FMU against MODEL.md, through fmpy's FMU2Slave.
+"""The packaged FtsmcController FMU against docs/model.md, through fmpy's FMU2Slave.
 
-The reference below is written from MODEL.md's formulas and its co-simulation semantics
+The reference below is written from docs/model.md's formulas and its co-simulation semantics
 ("Controller: FTSMC", "Baseline: conventional SMC", "Extensions", "Co-simulation semantics"),
 independently of the Rust code. Outputs are read only in Initialization Mode (after setting the
 inputs there) and after a doStep, never after a set without a step in between.
@@ -45,7 +45,7 @@ DEFAULTS = {
 PRINTED_BETAS = {"beta11": 21 / 20, "beta12": 21 / 19, "beta21": 21 / 20, "beta22": 21 / 19}
 
 
-# --- The reference, from MODEL.md ---------------------------------------------------------
+# --- The reference, from docs/model.md ---------------------------------------------------------
 
 
 def sig(x: float, a: float) -> float:
@@ -58,7 +58,7 @@ def sat(x: float) -> float:
 
 
 class Reference:
-    """The sampled controller of MODEL.md; each method returns (outputs, magnitude), the
+    """The sampled controller of docs/model.md; each method returns (outputs, magnitude), the
     magnitude being the sum of the absolute terms of each output, for the tolerance."""
 
     def __init__(self, p: dict, law: int, start: int):
@@ -75,7 +75,7 @@ class Reference:
         xt2 = math.sin(p["omega2"] * t) + p["F"]
         th1, th2, w1, w2 = x["theta1"], x["theta2"], x["dtheta1"], x["dtheta2"]
         spring = p["k"] * (xi - c * l) / (c * m * l**2)
-        # MODEL.md correction 1: Xi_2 is eq. (1)'s second line.
+        # docs/model.md correction 1: Xi_2 is eq. (1)'s second line.
         terms1 = [p["g"] / (c * l) * th1, -(m / p["M"]) * w1**2 * math.sin(th1),
                   spring * (-xi * th1 + xi * th2 - xt1 + xt2)]
         terms2 = [p["g"] / (c * l) * th2, -(m / p["M"]) * w2**2 * math.sin(th2),

@@ -203,7 +203,7 @@ def test_cli_map_option(plant_fmu, tmp_path):
 
 @pytest.mark.parametrize("law", ["FTSMC", "CSMC"])
 def test_agrees_with_an_independent_python_closed_loop(slaves, law):
-    """The FMU closed loop equals the same master running the pure-Python models of MODEL.md
+    """The FMU closed loop equals the same master running the pure-Python models of docs/model.md
     (scripts/reference_model.py: RK4 plant with 20 substeps, sampled controller with the
     trapezoid rule), over 1 s at h = 1e-3, for both laws. The Python plant's RK4 error is
     ~1e-14 (20 against 5 substeps); measured differences: states <= 1e-11, U <= 9e-9 (of
@@ -245,7 +245,7 @@ def test_discard_of_a_diverging_plant_is_a_failed_run_not_a_crash(slaves):
 
 
 def test_bound_formulas_and_metric_helpers():
-    """MODEL.md's bounds by hand: rho = 0.95, b = 5 * 2^0.95, a = 2."""
+    """docs/model.md's bounds by hand: rho = 0.95, b = 5 * 2^0.95, a = 2."""
     rho = 0.95
     b = 5.0 * 2.0 ** rho
     v0 = 0.17

@@ -1,5 +1,5 @@
 """The plant FMU (dist/TcipcPlant.fmu) through fmpy: it validates and simulates, its trajectory
-agrees with scipy on MODEL.md eq. (1) written independently here, FMU states restore exactly,
+agrees with scipy on docs/model.md eq. (1) written independently here, FMU states restore exactly,
 input derivatives are followed, output and directional derivatives are right, and a diverging
 state ends the step with fmi2Discard at the last good time.
 
@@ -34,7 +34,7 @@ REF_TOL = dict(method="DOP853", rtol=1e-12, atol=1e-12)
 
 
 def tcipc(t, x, u, p=PAPER):
-    """MODEL.md eq. (1), written from the page: x = [theta1, dtheta1, theta2, dtheta2],
+    """docs/model.md eq. (1), written from the page: x = [theta1, dtheta1, theta2, dtheta2],
     u = (U1, U2, d1, d2)."""
     g, M, m, l, k = p["g"], p["M"], p["m"], p["l"], p["k"]
     c = 1 - M / (m + M)

@@ -1,4 +1,4 @@
-"""Reliability checks of the packaged FMUs (issue 6), through ctypes and fmpy.
+"""Reliability checks of the packaged FMUs, through ctypes and fmpy.
 
 * The shared library of each FMU is loaded and unloaded 1,000 times (with an instance made and
   freed each time) without memory growth.

@@ -8,7 +8,7 @@ What differs between fmpy 0.3.32's SSP master and ours, measured here (docs/perf
   default is Gauss-Seidel, which applies the sampled law without the one-step delay.
 * **Start.** fmpy starts every connector at 0 and does no exchange in Initialization Mode:
   the plant's first step runs with ``U = 0`` and the controller's first sample is all zeros.
-  Our master exchanges ``y(t0)`` and ``U(t0)`` in Initialization Mode (MODEL.md).
+  Our master exchanges ``y(t0)`` and ``U(t0)`` in Initialization Mode (docs/model.md).
 * **Grid.** fmpy sums ``time += h`` and loops while ``time < stop``, so 10 s at 1e-3 takes one
   step more (10001), and each row is labelled with the time at the *start* of its step.
 

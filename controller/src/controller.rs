@@ -1,6 +1,6 @@
 //! The sampled controller: the laws of [`crate::laws`] behind the FMI co-simulation interface.
 //!
-//! MODEL.md, "Co-simulation semantics": `U(t0)` comes from the inputs set in Initialization
+//! docs/model.md, "Co-simulation semantics": `U(t0)` comes from the inputs set in Initialization
 //! Mode; each `fmi2DoStep(t, h)` takes the current inputs as the sample at `t + h`, advances
 //! `I_i` by the trapezoid rule and leaves `U(t + h)` on the outputs until the next step.
 

@@ -1,4 +1,4 @@
-//! The control laws of `MODEL.md` as pure functions, with the paper's equation numbers.
+//! The control laws of `docs/model.md` as pure functions, with the paper's equation numbers.
 //!
 //! Notation: pendulum `i` has angle error `e_i1 = theta_i - yr_i` and rate error
 //! `e_i2 = dtheta_i - dyr_i`. Nothing here knows about FMI; the model in
@@ -76,7 +76,7 @@ impl Nominal {
     ///        + k (xi - c l)/(c m l^2) (-xi theta2 + xi theta1 - xt2 + xt1)
     /// xi = sin(omega t),  xt1 = sin(omega1 t),  xt2 = sin(omega2 t) + F
     /// ```
-    /// `Xi_2` is eq. (1)'s second line: eq. (2) prints a copy of `Xi_1` (MODEL.md correction 1);
+    /// `Xi_2` is eq. (1)'s second line: eq. (2) prints a copy of `Xi_1` (docs/model.md correction 1);
     /// `xi = sin(omega t)` (correction 6).
     #[must_use]
     #[inline]
@@ -113,7 +113,7 @@ impl Surface {
     /// The integrand of eq. (7) for pendulum `i`, the right-hand side of eq. (8) negated:
     /// `Phi_i = C_i1 sig^{a_i1}(e_i1) + C_i2 sig^{a_i2}(e_i2) + B_i1 sig^{b_i1}(e_i1)
     ///        + B_i2 sig^{b_i2}(e_i2)`.
-    /// Each pendulum uses its own gains (MODEL.md correction 3).
+    /// Each pendulum uses its own gains (docs/model.md correction 3).
     #[must_use]
     #[inline]
     pub fn phi(&self, e1: f64, e2: f64) -> f64 {
@@ -124,7 +124,7 @@ impl Surface {
     }
 }
 
-/// The reaching law's gains of eq. (9), with the fixed-time extension of MODEL.md.
+/// The reaching law's gains of eq. (9), with the fixed-time extension of docs/model.md.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reaching {
     pub zeta: f64,
@@ -180,7 +180,7 @@ pub fn csmc_surface(e1: f64, e2: f64, lambda: f64) -> f64 {
     e2 + lambda * e1
 }
 
-/// The CSMC baseline law of MODEL.md (the paper's Fig. 5 comparison, not given there):
+/// The CSMC baseline law of docs/model.md (the paper's Fig. 5 comparison, not given there):
 /// `U_i = -(1/K_i) (Xi_i - ddyr_i + lambda e_i2 + s_i + zeta sat(s_i/phi))`.
 #[must_use]
 #[inline]
@@ -198,7 +198,7 @@ pub fn csmc_control(
     -inv_gain * (xi - ddyr + lambda * e2 + s + zeta * sat(s / phi))
 }
 
-/// One trapezoid step of `dI/dt = Phi` (co-simulation semantics of MODEL.md):
+/// One trapezoid step of `dI/dt = Phi` (co-simulation semantics of docs/model.md):
 /// `I + h (Phi_prev + Phi_new) / 2`.
 #[must_use]
 #[inline]

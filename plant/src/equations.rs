@@ -1,11 +1,11 @@
-//! The plant's equations: MODEL.md eq. (1), its prescribed signals and its analytic Jacobian.
+//! The plant's equations: docs/model.md eq. (1), its prescribed signals and its analytic Jacobian.
 //!
 //! States `x = [theta1, dtheta1, theta2, dtheta2]` (rad, rad/s); inputs
 //! `u = [U1, U2, d1, d2]` (N.m, N.m, rad/s2, rad/s2).
 
 use serde::{Deserialize, Serialize};
 
-/// The physical parameters of MODEL.md, section "Plant".
+/// The physical parameters of docs/model.md, section "Plant".
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     /// Gravitational acceleration `g` (m/s2).
@@ -29,7 +29,7 @@ pub struct Params {
 }
 
 impl Params {
-    /// The paper's values (MODEL.md): `g=9.8, M=10, m=10, l=1, k=1, omega=5, omega1=omega2=2, F=1`.
+    /// The paper's values (docs/model.md): `g=9.8, M=10, m=10, l=1, k=1, omega=5, omega1=omega2=2, F=1`.
     pub const PAPER: Self = Self {
         g: 9.8,
         big_m: 10.0,
@@ -42,7 +42,7 @@ impl Params {
         f: 1.0,
     };
 
-    /// `c = 1 - M/(m + M)` (MODEL.md, eq. 1).
+    /// `c = 1 - M/(m + M)` (docs/model.md, eq. 1).
     #[must_use]
     pub fn c(&self) -> f64 {
         1.0 - self.big_m / (self.m + self.big_m)
@@ -88,7 +88,7 @@ impl Coefficients {
     }
 
     /// The prescribed signals at `t`: `xi = sin(omega t)`, `xt1 = sin(omega1 t)`,
-    /// `xt2 = sin(omega2 t) + F` (MODEL.md, eq. 1).
+    /// `xt2 = sin(omega2 t) + F` (docs/model.md, eq. 1).
     #[must_use]
     pub fn signals(&self, t: f64) -> Signals {
         let (xt1, xt2) = self.carts(t);
@@ -159,7 +159,7 @@ pub struct Forcing {
     pub b: f64,
 }
 
-/// The right-hand side of MODEL.md eq. (1) at time `t`, state `x` and inputs
+/// The right-hand side of docs/model.md eq. (1) at time `t`, state `x` and inputs
 /// `u = [U1, U2, d1, d2]`:
 ///
 /// ```text

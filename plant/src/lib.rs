@@ -1,4 +1,4 @@
-//! The two connected inverted pendulums on carts (TCIPC) of MODEL.md, section "Plant", as an
+//! The two connected inverted pendulums on carts (TCIPC) of docs/model.md, section "Plant", as an
 //! FMI 2.0 co-simulation FMU (`TcipcPlant`).
 //!
 //! [`equations`] holds eq. (1), its signals and its Jacobian; [`integrator`] the adaptive

@@ -1,4 +1,4 @@
-//! The paper's closed loop (MODEL.md scenario, 10 s at h = 1e-4: 100,000 communication steps,
+//! The paper's closed loop (docs/model.md scenario, 10 s at h = 1e-4: 100,000 communication steps,
 //! Gauss-Seidel order; see `bench::closed_loop`) three ways in one run: the model crates'
 //! Rust API (the floor), the layer's generic C functions in process, and both packaged shared
 //! libraries through their C ABI. One iteration is one whole run from a fresh initialization

@@ -1,6 +1,6 @@
-//! The paper's closed loop (MODEL.md scenario: paper parameters and initial state, FTSMC with
+//! The paper's closed loop (docs/model.md scenario: paper parameters and initial state, FTSMC with
 //! the consistent exponents, references 0, `t` from 0 to 10 s, h = 1e-4, so 100,000
-//! communication steps) in the Gauss-Seidel order of MODEL.md "Co-simulation semantics":
+//! communication steps) in the Gauss-Seidel order of docs/model.md "Co-simulation semantics":
 //!
 //! ```text
 //! initialization mode: y(t0) = plant outputs; controller inputs <- y(t0); U(t0) = controller

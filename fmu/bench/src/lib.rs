@@ -1,8 +1,8 @@
-//! Benchmarks of the project's FMUs (issue 7; the figures are in `docs/performance.md`).
+//! Benchmarks of the project's FMUs (the figures are in `docs/performance.md`).
 //!
 //! - [`cabi`]: an FMU's C functions, from a shared library loaded with `libloading` (as a
 //!   third-party master calls them) or in process from the layer's generic functions.
-//! - [`closed_loop`]: the paper's closed loop (MODEL.md scenario, Gauss-Seidel order) three
+//! - [`closed_loop`]: the paper's closed loop (docs/model.md scenario, Gauss-Seidel order) three
 //!   ways: the model crates' Rust API directly, the layer's generic C functions in process, and
 //!   the packaged shared libraries through their C ABI.
 //!

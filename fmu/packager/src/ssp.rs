@@ -12,7 +12,7 @@
 //! - connector types and units from the variables, the SSD's `Units` from the layer's
 //!   [`fmu::xml::UNITS`] table;
 //! - the parameter set from the real parameters' start values, which are the paper's
-//!   (MODEL.md; the packager's tests check them against it).
+//!   (docs/model.md; the packager's tests check them against it).
 //!
 //! Choices made so that fmpy 0.3.32's `fmpy.ssp.simulate_ssp` runs it, all within SSP 1.0:
 //! - every input connector of a component is connected: fmpy looks a connection up for each
@@ -26,7 +26,7 @@
 //!   `integral_start = zero`) are the paper's.
 //!
 //! fmpy starts every connector at 0 and steps all components from the previous exchange
-//! (Jacobi order, MODEL.md "Co-simulation semantics"): the controller's first sample is zero.
+//! (Jacobi order, docs/model.md "Co-simulation semantics"): the controller's first sample is zero.
 
 use crate::{write_if_changed, zip, Entry, Error};
 use fmu::xml::{base_unit, escape, real};
@@ -354,7 +354,7 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
     attr(
         &mut o,
         "description",
-        "Two connected inverted pendulums on carts under FTSMC/CSMC control, in closed loop (MODEL.md)",
+        "Two connected inverted pendulums on carts under FTSMC/CSMC control, in closed loop",
     );
     attr(&mut o, "author", first.author);
     attr(&mut o, "license", first.license);
@@ -468,7 +468,7 @@ pub fn parameter_set(system: &System) -> Result<String, Error> {
     attr(
         &mut o,
         "description",
-        "The paper's scenario (MODEL.md): plant values, initial state [0.3, -0.3, -0.5, 0.5], controller gains",
+        "The paper's scenario: plant values, initial state [0.3, -0.3, -0.5, 0.5], controller gains",
     );
     attr(&mut o, "generationTool", GENERATION_TOOL);
     o.push_str(">\n  <ssv:Parameters>\n");

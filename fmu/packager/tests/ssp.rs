@@ -8,7 +8,7 @@ use fmu_packager::zip;
 use fmu::{Causality, Variable};
 use ssp::{closed_loop, connect, Component, End};
 
-/// MODEL.md "Plant" and "Controller" paper values (the plant's and the controller's nominal
+/// docs/model.md "Plant" and "Controller" paper values (the plant's and the controller's nominal
 /// parameters, the initial state, the FTSMC/CSMC defaults).
 const PAPER: &[(&str, f64)] = &[
     ("plant.g", 9.8),

@@ -1,4 +1,4 @@
-//! The soak run of issue 6 (`scripts/soak`): the plant and the controller FMUs, loaded as the
+//! The soak run (`scripts/soak`): the plant and the controller FMUs, loaded as the
 //! shared libraries they ship as (`dlopen`), in closed loop for 10^7 communication steps.
 //!
 //! Checks, and reports: memory stays flat (RSS from `/proc/self/statm` every 10^6 steps), and

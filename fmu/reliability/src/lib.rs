@@ -1,4 +1,4 @@
-//! Reliability checks of the project's FMUs (issue 6).
+//! Reliability checks of the project's FMUs.
 //!
 //! - [`harness`]: the FMI call-sequence interpreter that the `cargo fuzz` targets (`fuzz/`) and
 //!   the stable corpus replay (`tests/corpus.rs`) share: `run::<M>(bytes)` drives a model

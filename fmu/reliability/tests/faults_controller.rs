@@ -1,4 +1,4 @@
-//! Numerical faults of the controller (issue 6): NaN or infinite measurements are refused at
+//! Numerical faults of the controller: NaN or infinite measurements are refused at
 //! `fmi2SetReal` with a message naming the variable, nothing of the call is stored, and after
 //! recovery (`fmi2SetFMUstate` to a state before the fault, or `fmi2Reset`) the outputs equal
 //! those of a clean run bit for bit: the integral of the FTSMC surface is not poisoned.

@@ -1,4 +1,4 @@
-//! Numerical faults of the plant (issue 6): pushed to diverge by a huge input, it answers
+//! Numerical faults of the plant: pushed to diverge by a huge input, it answers
 //! `fmi2Discard` with the last good time, keeps finite outputs of that time, and is as good as
 //! new after `fmi2Reset`.
 

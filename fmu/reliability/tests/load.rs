@@ -1,4 +1,4 @@
-//! Load and lifetime of both FMUs (issue 6): 1,000 instances alive at once in one process, all
+//! Load and lifetime of both FMUs: 1,000 instances alive at once in one process, all
 //! equal to a lone instance's run; 8 threads each stepping its own instances, bit for bit the
 //! results of a sequential run; creating and freeing instances does not grow memory.
 
