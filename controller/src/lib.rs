@@ -14,5 +14,3 @@ pub mod laws;
 pub mod vars;
 
 pub use controller::Controller;
-
-fmu::export_fmu!(Controller);

@@ -1097,13 +1097,11 @@ pub unsafe fn tag_is_current<M: Model>(c: fmi2Component) -> Option<bool> {
 
 /// Exports every FMI 2.0 co-simulation function for model type `$model` from the calling
 /// `cdylib` crate, with the standard's C names and signatures, each a one-line forward to the
-/// generic function of the same name in [`fmu::ffi`](crate::ffi). Call it once, at the crate
-/// root: `fmu::export_fmu!(MyModel);`.
-///
-/// The symbols are `#[no_mangle]`, so a binary that links two model crates as rlibs (a packager,
-/// an in-process test of both models) would see each `fmi2*` twice. Such crates gate the call
-/// with a feature of their own, on by default and off for those dependents:
-/// `#[cfg(feature = "export")] fmu::export_fmu!(MyModel);`.
+/// generic function of the same name in [`fmu::ffi`](crate::ffi). Call it once, at the root
+/// of the model's one-line FMU crate (`crate-type = ["cdylib"]`):
+/// `fmu::export_fmu!(my_model::MyModel);`. The symbols are `#[no_mangle]`, so only that crate
+/// calls it: the model crate itself stays a plain library that any binary can link beside
+/// other models.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {

@@ -1,7 +1,7 @@
 //! The FMI 2.0 co-simulation layer every model of this project shares.
 //!
-//! A model crate declares its variables once ([`variables!`]), implements [`Model`] in plain
-//! safe Rust, and calls [`export_fmu!`] once; this crate owns every `extern "C"` function,
+//! A model crate declares its variables once ([`variables!`]) and implements [`Model`] in plain
+//! safe Rust; a one-line FMU crate calls [`export_fmu!`] for it. This crate owns every `extern "C"` function,
 //! every `unsafe` block, the FMI state machine, logging, FMU state and the model description.
 //!
 //! # Where things are

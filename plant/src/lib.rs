@@ -5,6 +5,8 @@
 //! Runge-Kutta driver; this module the interface (declared once in [`vr`]) and
 //! [`fmu::Model`] glue. Plain safe Rust: the `fmu` layer owns every C function.
 
+#![forbid(unsafe_code)]
+
 pub mod equations;
 pub mod integrator;
 
@@ -458,11 +460,6 @@ impl Model for Plant {
         )))
     }
 }
-
-// Gated so that a binary can link this crate and another model crate together (see
-// `fmu::export_fmu!`).
-#[cfg(feature = "export")]
-fmu::export_fmu!(Plant);
 
 #[cfg(test)]
 mod tests;

@@ -207,8 +207,8 @@ impl Pair {
     /// When a library cannot be loaded.
     pub fn load() -> Result<Self, String> {
         Ok(Self {
-            plant: Functions::load(&crate::library_path("tcipc_plant"))?,
-            controller: Functions::load(&crate::library_path("ftsmc_controller"))?,
+            plant: Functions::load(&crate::library_path("tcipc_plant_fmu"))?,
+            controller: Functions::load(&crate::library_path("ftsmc_controller_fmu"))?,
         })
     }
 

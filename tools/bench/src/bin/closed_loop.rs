@@ -6,7 +6,7 @@
 //! same state, prints medians, spreads, rates and the per-round ratios, and writes them as
 //! JSON.
 //!
-//!     CARGO_PROFILE_BENCH_LTO=false cargo run --profile bench -p bench --bin closed_loop -- \
+//!     cargo run --profile bench -p bench --bin closed_loop -- \
 //!         [--rounds 9] [--json target/bench/closed_loop.json]
 //!     ... --bin closed_loop -- --only 0|1|2     (one way once, BENCH_STEPS steps: for callgrind)
 //!

@@ -4,7 +4,7 @@
 //! library's C ABI (loaded with `libloading`; `bench::library_path`).
 //!
 //!     scripts/bench                       (builds, packages, runs everything)
-//!     CARGO_PROFILE_BENCH_LTO=false cargo bench -p bench --bench fmu_calls -- \
+//!     cargo bench -p bench --bench fmu_calls -- \
 //!         --warm-up-time 1 --measurement-time 3
 //!
 //! Steps run in chunks of 0.2 s of simulated time from the paper's initial state, inputs held
@@ -35,7 +35,7 @@ fn plant_case() -> Case {
         inputs: &PLANT_INPUTS,
         input_values: vec![0.0; 4],
         outputs: &PLANT_OUTPUTS,
-        library: "tcipc_plant",
+        library: "tcipc_plant_fmu",
     }
 }
 
@@ -46,7 +46,7 @@ fn controller_case() -> Case {
         inputs: &CONTROLLER_INPUTS,
         input_values,
         outputs: &CONTROLLER_OUTPUTS,
-        library: "ftsmc_controller",
+        library: "ftsmc_controller_fmu",
     }
 }
 

@@ -21,7 +21,7 @@
 //! `runs.csv` (run, method, rtol, substeps, RHS evaluations per communication step, ns per
 //! step of the whole loop).
 //!
-//!     CARGO_PROFILE_BENCH_LTO=false cargo run --profile bench -p bench --bin work_precision
+//!     cargo run --profile bench -p bench --bin work_precision
 
 use bench::closed_loop::{Direct, CONTROLLER_MEASUREMENTS, CONTROLLER_U, PLANT_U};
 use fmu::{InputDerivatives, Model, Step, Values};

@@ -15,14 +15,14 @@ pub mod closed_loop;
 
 use std::path::PathBuf;
 
-/// The workspace root (this crate lives in `fmu/bench/`).
+/// The workspace root (this crate lives in `tools/bench/`).
 #[must_use]
 pub fn workspace_root() -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     std::fs::canonicalize(&root).unwrap_or(root)
 }
 
-/// The shared library of `lib` (the `[lib] name` of a model crate) that the C ABI benches load:
+/// The shared library of `lib` (the `[lib] name` of an FMU crate) that the C ABI benches load:
 /// `$BENCH_LIB_DIR/lib<lib>.so` if `BENCH_LIB_DIR` is set (`scripts/bench` points it at a copy
 /// of the libraries it packaged, so that a concurrent build cannot swap them mid-run), else
 /// `target/release/lib<lib>.so`.

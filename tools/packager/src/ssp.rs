@@ -344,7 +344,7 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
         .ok_or("a system needs a component")?;
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (fmu/packager/src/ssp.rs). -->\n");
+    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (tools/packager/src/ssp.rs). -->\n");
     o.push_str("<ssd:SystemStructureDescription");
     attr(&mut o, "xmlns:ssc", NS_SSC);
     attr(&mut o, "xmlns:ssd", NS_SSD);
@@ -459,7 +459,7 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
 pub fn parameter_set(system: &System) -> Result<String, Error> {
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (fmu/packager/src/ssp.rs). -->\n");
+    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (tools/packager/src/ssp.rs). -->\n");
     o.push_str("<ssv:ParameterSet");
     attr(&mut o, "xmlns:ssc", NS_SSC);
     attr(&mut o, "xmlns:ssv", NS_SSV);

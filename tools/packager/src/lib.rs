@@ -21,7 +21,7 @@ pub struct Fmu {
     pub id: &'static str,
     /// The crate's folder in the workspace (holds its optional `README.md`).
     pub crate_dir: &'static str,
-    /// The `[lib] name` of the crate: cargo writes `lib<lib>.so`.
+    /// The `[lib] name` of the model's FMU crate (`fmus/`): cargo writes `lib<lib>.so`.
     pub lib: &'static str,
     pub model_description: fn() -> Result<String, DeclarationError>,
     pub html: fn() -> String,
@@ -60,12 +60,12 @@ impl Fmu {
 #[must_use]
 pub fn models() -> [Fmu; 2] {
     [
-        Fmu::of::<tcipc_plant::Plant>("plant", "tcipc_plant"),
-        Fmu::of::<ftsmc_controller::Controller>("controller", "ftsmc_controller"),
+        Fmu::of::<tcipc_plant::Plant>("plant", "tcipc_plant_fmu"),
+        Fmu::of::<ftsmc_controller::Controller>("controller", "ftsmc_controller_fmu"),
     ]
 }
 
-/// The workspace root (the packager lives in `fmu/packager`).
+/// The workspace root (the packager lives in `tools/packager`).
 #[must_use]
 pub fn workspace_root() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -205,7 +205,7 @@ pub fn check_exports(elf: &[u8]) -> Result<(), Error> {
         Ok(())
     } else {
         Err(format!(
-            "does not export {} (is fmu::export_fmu! called in the crate root?)",
+            "does not export {} (is fmu::export_fmu! called in its FMU crate's root?)",
             missing.join(", ")
         ))
     }

@@ -4,7 +4,7 @@
 //! libraries through their C ABI. One iteration is one whole run from a fresh initialization
 //! (not timed). `src/bin/closed_loop.rs` measures the same three interleaved, for ratios.
 //!
-//!     CARGO_PROFILE_BENCH_LTO=false cargo bench -p bench --bench closed_loop -- \
+//!     cargo bench -p bench --bench closed_loop -- \
 //!         --warm-up-time 1 --measurement-time 3
 
 use bench::closed_loop::{Direct, Master, Pair, H, STEPS};
