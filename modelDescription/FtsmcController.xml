@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="FtsmcController"
-  guid="{d8d33e6a-7866-8adb-9774-6a436ae725b0}"
+  guid="{8d4c2484-51d3-81ee-ace2-f0ffcbd11c1e}"
   description="Fast terminal sliding mode controller with fixed-time integral manifolds (and the conventional SMC baseline) for two connected inverted pendulums on carts, as a sampled co-simulation controller"
   author="ftsmc-fmu contributors"
   version="0.1.0"
@@ -62,7 +62,7 @@
     <SimpleType name="ControlLaw" description="Control law">
       <Enumeration>
         <Item name="FTSMC" value="1" description="Fast terminal sliding mode control with fixed-time integral manifold (eq. 7, 9)"/>
-        <Item name="CSMC" value="2" description="Conventional sliding mode control with boundary layer (MODEL.md baseline)"/>
+        <Item name="CSMC" value="2" description="Conventional sliding mode control with boundary layer (the baseline of the specification)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="IntegralStart" description="Initial value of the FTSMC integral I_i(t0)">

@@ -3,8 +3,8 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="TcipcPlant"
-  guid="{58e3281a-3ce6-8821-81bc-26f42c84778c}"
-  description="Two connected inverted pendulums on carts (MODEL.md eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
+  guid="{5fd3f126-45b8-8ad3-860e-fed383741586}"
+  description="Two connected inverted pendulums on carts (eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
   author="tcipc contributors"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -159,7 +159,7 @@
       <Real unit="m" start="1"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="c" valueReference="24" description="c = 1 - M/(m + M) (MODEL.md, eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="c" valueReference="24" description="c = 1 - M/(m + M) (eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 26 -->

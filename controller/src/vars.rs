@@ -15,7 +15,7 @@ pub const CONTROL_LAW: EnumType = EnumType {
         (
             "CSMC",
             2,
-            "Conventional sliding mode control with boundary layer (MODEL.md baseline)",
+            "Conventional sliding mode control with boundary layer (the baseline of the specification)",
         ),
     ],
 };

@@ -90,7 +90,7 @@ fmu::variables! {
             .describe("Frequency of cart 2, xt2 = sin(omega2 t) + F"),
         F = Variable::real_parameter(1.0).unit("m").describe("Offset of cart 2"),
         c = Variable::real_calculated_parameter().unit("1")
-            .describe("c = 1 - M/(m + M) (MODEL.md, eq. 1)").initial_depends_on(&["M", "m"]),
+            .describe("c = 1 - M/(m + M) (eq. 1)").initial_depends_on(&["M", "m"]),
 
         theta1_0 = Variable::real_parameter(0.3).unit("rad").describe("Initial theta1"),
         dtheta1_0 = Variable::real_parameter(-0.3).unit("rad/s").describe("Initial dtheta1"),
@@ -228,7 +228,7 @@ impl Plant {
 impl Model for Plant {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "TcipcPlant",
-        description: "Two connected inverted pendulums on carts (MODEL.md eq. 1), integrated \
+        description: "Two connected inverted pendulums on carts (eq. 1), integrated \
                       by an adaptive embedded Runge-Kutta pair inside each communication step",
         author: "tcipc contributors",
         version: env!("CARGO_PKG_VERSION"),
