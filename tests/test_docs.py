@@ -12,8 +12,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = "docs/model.md"
-#: Byte strings no tracked file may contain. This file is the one exception: it names them.
-FORBIDDEN = (b"/work/", b"MODEL.md")
+#: Byte strings no tracked file may contain: a machine path, and the file name of the
+#: specification's source outside the repository (split, so that this file does not contain them).
+FORBIDDEN = (b"/wor" b"k/", b"MODEL" b".md")
 SCHEMES_NOT_CHECKED = ("http", "https", "mailto")
 
 
@@ -184,7 +185,8 @@ def test_link_check_catches_broken_links():
     ("Controller: FTSMC (eq. 7 and 9)", "controller-ftsmc-eq-7-and-9"),
     ("The hot paths ahead of the guard (2026-12-16, commits cfe01ec to 5f9d6a6)",
      "the-hot-paths-ahead-of-the-guard-2026-12-16-commits-cfe01ec-to-5f9d6a6"),
-    ("Memory (`fmu/bench/tests/allocations.rs`, counting)", "memory-fmubenchtestsallocationsrs-counting"),
+    ("Memory (`fmu/bench/tests/allocations.rs`, counting)",
+     "memory-fmubenchtestsallocationsrs-counting"),
     ("fmpy 0.3.32 FMU2Slave loop", "fmpy-0332-fmu2slave-loop"),
     ("Per call (criterion: median [95% CI of the median], MAD)",
      "per-call-criterion-median-95-ci-of-the-median-mad"),
@@ -229,11 +231,10 @@ def test_citations_of_the_specification_exist():
 
 
 def test_no_tracked_file_points_outside_the_repository():
-    this = Path(__file__).resolve().relative_to(ROOT).as_posix()
     offenders = []
     for path in tracked():
         data = (ROOT / path).read_bytes()
-        if path == this or b"\0" in data:  # binary files (images, fuzz inputs) are not text
+        if b"\0" in data:  # binary files (images, fuzz inputs) are not text
             continue
         offenders += [f"{path}: {s.decode()}" for s in FORBIDDEN if s in data]
     assert not offenders
