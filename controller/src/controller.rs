@@ -553,15 +553,6 @@ mod tests {
     }
 
     #[test]
-    fn layer_accepts_the_declaration() {
-        let xml = fmu::xml::try_model_description::<Controller>().unwrap();
-        assert!(xml.contains("modelIdentifier=\"FtsmcController\""));
-        if let Ok(path) = std::env::var("FTSMC_DUMP_XML") {
-            std::fs::write(path, xml).unwrap();
-        }
-    }
-
-    #[test]
     fn declaration_is_consistent() {
         let names: Vec<&str> = vr::VARIABLES.iter().map(|v| v.name).collect();
         for v in &vr::VARIABLES {

@@ -8,6 +8,8 @@
 //!
 //!     cargo run --release -p tcipc-plant --example work_precision
 
+#![forbid(unsafe_code)]
+
 use fmu::{InputDerivatives, Model, Step, Values};
 use std::time::Instant;
 use tcipc_plant::integrator::Policy;

@@ -1,6 +1,8 @@
 //! The `.fmu` archive: its entries, their fixed metadata, byte-identical repeat builds, and the
 //! check of the library's exported FMI functions.
 
+#![forbid(unsafe_code)]
+
 use fmu_packager::{check_exports, entries, exported_functions, models, package, zip, Entry};
 use std::io::Read;
 use std::path::PathBuf;

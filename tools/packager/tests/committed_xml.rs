@@ -1,5 +1,7 @@
 //! The committed `modelDescription/*.xml` are what the declarations generate.
 
+#![forbid(unsafe_code)]
+
 #[test]
 fn committed_model_descriptions_match_the_declarations() {
     let root = fmu_packager::workspace_root();

@@ -2,6 +2,8 @@
 //! master would load it: instantiate, set up, initialize, step over the default experiment's
 //! first steps, and read every real output.
 
+#![forbid(unsafe_code)]
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::fmi2::schema::Causality;

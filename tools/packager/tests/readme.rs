@@ -1,5 +1,7 @@
 //! The README's variable tables are the ones the declarations generate.
 
+#![forbid(unsafe_code)]
+
 #[test]
 fn readme_variable_tables_match_the_declarations() {
     let root = fmu_packager::workspace_root();

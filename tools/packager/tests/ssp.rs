@@ -2,6 +2,8 @@
 //! set, a deterministic archive. Schema validation and simulation with fmpy are in
 //! `tests/test_ssp.py`.
 
+#![forbid(unsafe_code)]
+
 use fmu_packager::ssp;
 use fmu_packager::zip;
 

@@ -2,6 +2,8 @@
 //! (exports, forwarders, imports), the refusal of missing FMI functions and of MinGW runtime
 //! DLLs, and the real cross-compiled DLLs where they were built.
 
+#![forbid(unsafe_code)]
+
 use fmu_packager::win64;
 use fmu_packager::{models, REQUIRED_SYMBOLS};
 

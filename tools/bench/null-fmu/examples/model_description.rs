@@ -2,6 +2,8 @@
 //!
 //!     cargo run -q -p null-fmu --example model_description > modelDescription.xml
 
+#![forbid(unsafe_code)]
+
 fn main() {
     print!("{}", fmu::xml::model_description::<null_fmu::NullModel>());
 }
