@@ -28,23 +28,28 @@ STEP = 1e-3
 MEASUREMENTS = ("theta1", "dtheta1", "theta2", "dtheta2")
 TORQUES = ("U1", "U2")
 
-# wine64 itself (Debian's wine64 package) rather than the wine wrapper, which needs wine32 for
-# its version banner and comes only with the package's recommends.
-WINE64 = shutil.which("wine64") or next(
-    (p for p in ("/usr/lib/wine/wine64",) if os.access(p, os.X_OK)), None)
-WINESERVER = shutil.which("wineserver") or next(
-    (p for p in ("/usr/lib/wine/wineserver64",) if os.access(p, os.X_OK)), None)
+
+def _program(name: str, debian_path: str) -> str | None:
+    if found := shutil.which(name):
+        return found
+    return debian_path if os.access(debian_path, os.X_OK) else None
+
+
+# wine64 itself (Debian's wine64 package, which installs it outside PATH) rather than the wine
+# wrapper, which comes only with the package's recommends and asks for wine32.
+WINE64 = _program("wine64", "/usr/lib/wine/wine64")
+WINESERVER = _program("wineserver", "/usr/lib/wine/wineserver64")
 MINGW = shutil.which("x86_64-w64-mingw32-gcc")
 CC = shutil.which("gcc") or shutil.which("cc")
 
-# wineboot creates the prefix: measured 8 s on an idle machine; generous for a loaded one.
+# wineboot creates the prefix: measured 8 s on a busy 2-core machine.
 WINEBOOT_TIMEOUT = 180
 # the closed loop itself: measured 0.3 s under Wine
 RUN_TIMEOUT = 120
 
-# Both binaries come from the same Rust source; they differ only in the C runtime's libm
-# (Wine's msvcrt against glibc) in the last bits of pow, sin and cos. Measured over the 2 s:
-# at most 1.1e-15 in the angles and rates and 6.3e-12 N.m in U (the law's fractional powers
+# Both binaries come from the same Rust source; the DLLs import pow, sin and cos from msvcrt
+# (Wine's), the .so files from glibc, and the two differ in the last bits. Measured over the
+# 2 s: at most 1.1e-15 in the angles and rates and 6.3e-12 N.m in U (the law's fractional powers
 # sig^alpha(e), alpha < 1, amplify last-bit differences as e -> 0). The bounds leave 1000x and
 # 160x of that; a change of the loop itself (e.g. the Jacobi order's one-step delay) moves the
 # angles by 1.8e-3 rad and U by 5 N.m.
@@ -53,9 +58,9 @@ TORQUE_TOLERANCE = 1e-9
 
 
 class Model:
-    """What the C master needs of one FMU, and its binaries extracted into ``dir``."""
+    """What the C master needs of one FMU, and its binaries extracted into ``folder``."""
 
-    def __init__(self, fmu: Path, dir: Path, inputs: tuple[str, ...], outputs: tuple[str, ...]):
+    def __init__(self, fmu: Path, folder: Path, inputs: tuple[str, ...], outputs: tuple[str, ...]):
         md = read_model_description(fmu)
         self.identifier = md.coSimulation.modelIdentifier
         self.guid = md.guid
@@ -64,14 +69,14 @@ class Model:
         self.outputs = ",".join(str(vrs[n]) for n in outputs)
         with zipfile.ZipFile(fmu) as z:
             self.members = z.namelist()
-            self.so = self._extract(z, f"binaries/linux64/{self.identifier}.so", dir)
-            self.dll = self._extract(z, f"binaries/win64/{self.identifier}.dll", dir)
+            self.so = self._extract(z, f"binaries/linux64/{self.identifier}.so", folder)
+            self.dll = self._extract(z, f"binaries/win64/{self.identifier}.dll", folder)
 
     @staticmethod
-    def _extract(z: zipfile.ZipFile, member: str, dir: Path) -> Path | None:
+    def _extract(z: zipfile.ZipFile, member: str, folder: Path) -> Path | None:
         if member not in z.namelist():
             return None
-        path = dir / Path(member).name
+        path = folder / Path(member).name
         path.write_bytes(z.read(member))
         return path
 
@@ -95,9 +100,9 @@ def _compile(compiler: str, source: str, output: Path, *flags: str):
 
 @pytest.fixture(scope="module")
 def models(plant_fmu, controller_fmu, tmp_path_factory):
-    dir = tmp_path_factory.mktemp("binaries")
-    plant = Model(plant_fmu, dir, TORQUES, MEASUREMENTS)
-    ctrl = Model(controller_fmu, dir, MEASUREMENTS, TORQUES)
+    folder = tmp_path_factory.mktemp("binaries")
+    plant = Model(plant_fmu, folder, TORQUES, MEASUREMENTS)
+    ctrl = Model(controller_fmu, folder, MEASUREMENTS, TORQUES)
     return plant, ctrl
 
 
