@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="FtsmcController"
-  guid="{d8d33e6a-7866-8adb-9774-6a436ae725b0}"
+  guid="{4f7484cf-622f-849d-b1d0-9e9561654632}"
   description="Fast terminal sliding mode controller with fixed-time integral manifolds (and the conventional SMC baseline) for two connected inverted pendulums on carts, as a sampled co-simulation controller"
   author="ftsmc-fmu contributors"
   version="0.1.0"
@@ -62,7 +62,7 @@
     <SimpleType name="ControlLaw" description="Control law">
       <Enumeration>
         <Item name="FTSMC" value="1" description="Fast terminal sliding mode control with fixed-time integral manifold (eq. 7, 9)"/>
-        <Item name="CSMC" value="2" description="Conventional sliding mode control with boundary layer (MODEL.md baseline)"/>
+        <Item name="CSMC" value="2" description="Conventional sliding mode control with boundary layer (docs/model.md baseline)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="IntegralStart" description="Initial value of the FTSMC integral I_i(t0)">
@@ -255,43 +255,43 @@
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="g" valueReference="43" description="Nominal gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.8"/>
+    <ScalarVariable name="g" valueReference="43" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="M" valueReference="44" description="Nominal cart mass M" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="M" valueReference="44" description="Cart mass M" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="10"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="m" valueReference="45" description="Nominal pendulum mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m" valueReference="45" description="Pendulum mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="10"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="l" valueReference="46" description="Nominal pendulum length l" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l" valueReference="46" description="Pendulum length l" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="1"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="k" valueReference="47" description="Nominal spring constant k" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="1"/>
+    <ScalarVariable name="k" valueReference="47" description="Spring constant k of the coupling" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="omega" valueReference="48" description="Nominal frequency omega of xi(t) = sin(omega t)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega" valueReference="48" description="Frequency omega of xi = sin(omega t)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="5"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="omega1" valueReference="49" description="Nominal frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega1" valueReference="49" description="Frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="2"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="omega2" valueReference="50" description="Nominal frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega2" valueReference="50" description="Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="2"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="F" valueReference="51" description="Nominal offset F of cart 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="F" valueReference="51" description="Offset F of cart 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="c" valueReference="52" description="Nominal c = 1 - M/(m + M)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="c" valueReference="52" description="c = 1 - M/(m + M) (docs/model.md, eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>

@@ -3,8 +3,8 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="TcipcPlant"
-  guid="{58e3281a-3ce6-8821-81bc-26f42c84778c}"
-  description="Two connected inverted pendulums on carts (MODEL.md eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
+  guid="{95f75022-4871-8c0c-a687-889811d62343}"
+  description="Two connected inverted pendulums on carts (docs/model.md, eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
   author="tcipc contributors"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -123,43 +123,43 @@
       <Real unit="rad/s2" derivative="8"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="g" valueReference="15" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="g" valueReference="15" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="M" valueReference="16" description="Cart mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="1e-9" start="10"/>
+    <ScalarVariable name="M" valueReference="16" description="Cart mass M" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="10"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="m" valueReference="17" description="Pendulum mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="1e-9" start="10"/>
+    <ScalarVariable name="m" valueReference="17" description="Pendulum mass m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="10"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="l" valueReference="18" description="Pendulum length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="1e-9" start="1"/>
+    <ScalarVariable name="l" valueReference="18" description="Pendulum length l" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="1"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="k" valueReference="19" description="Spring constant of the coupling" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="1"/>
+    <ScalarVariable name="k" valueReference="19" description="Spring constant k of the coupling" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="omega" valueReference="20" description="Frequency of xi = sin(omega t)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega" valueReference="20" description="Frequency omega of xi = sin(omega t)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="5"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="omega1" valueReference="21" description="Frequency of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega1" valueReference="21" description="Frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="2"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="omega2" valueReference="22" description="Frequency of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega2" valueReference="22" description="Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="2"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="F" valueReference="23" description="Offset of cart 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="F" valueReference="23" description="Offset F of cart 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="c" valueReference="24" description="c = 1 - M/(m + M) (MODEL.md, eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="c" valueReference="24" description="c = 1 - M/(m + M) (docs/model.md, eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 26 -->

@@ -4,10 +4,11 @@
 //! Mode; each `fmi2DoStep(t, h)` takes the current inputs as the sample at `t + h`, advances
 //! `I_i` by the trapezoid rule and leaves `U(t + h)` on the outputs until the next step.
 
-use crate::laws::{self, Nominal, Reaching, Surface};
+use crate::laws::{self, Reaching, Surface};
 use crate::vars::{vr, CONTROL_LAW, INTEGRAL_START, LAW_CSMC, LAW_FTSMC, START_ON_MANIFOLD};
 use fmu::{Capabilities, DefaultExperiment, Model, ModelError, ModelInfo, Step, Values, Variable};
 use serde::{Deserialize, Serialize};
+use tcipc_dynamics::{parameters, Coefficients, Params, State};
 
 /// The FTSMC/CSMC controller of the TCIPC. Its state is the FTSMC integral and the last
 /// integrand sample the trapezoid rule needs; everything else lives in the layer's [`Values`].
@@ -21,8 +22,8 @@ pub struct Controller {
 
 /// The measurement and reference sample one evaluation of the law uses.
 struct Sample {
-    theta: [f64; 2],
-    dtheta: [f64; 2],
+    /// `[theta1, dtheta1, theta2, dtheta2]`.
+    x: State,
     /// `e_i1 = theta_i - yr_i`.
     e: [f64; 2],
     /// `e_i2 = dtheta_i - dyr_i`.
@@ -44,8 +45,7 @@ impl Sample {
                 dtheta[1] - values.real(vr::dyr2),
             ],
             ddyr: [values.real(vr::ddyr1), values.real(vr::ddyr2)],
-            theta,
-            dtheta,
+            x: State::new(theta[0], dtheta[0], theta[1], dtheta[1]),
         }
     }
 }
@@ -97,18 +97,21 @@ fn reaching(values: &Values) -> Reaching {
     }
 }
 
-fn nominal(values: &Values) -> Nominal {
-    Nominal {
-        g: values.real(vr::g),
-        big_m: values.real(vr::M),
-        m: values.real(vr::m),
-        l: values.real(vr::l),
-        k: values.real(vr::k),
-        omega: values.real(vr::omega),
-        omega1: values.real(vr::omega1),
-        omega2: values.real(vr::omega2),
-        f: values.real(vr::F),
-    }
+/// The nominal plant parameters, in [`parameters::ALL`] order.
+const NOMINAL: [u32; 9] = [
+    vr::g,
+    vr::M,
+    vr::m,
+    vr::l,
+    vr::k,
+    vr::omega,
+    vr::omega1,
+    vr::omega2,
+    vr::F,
+];
+
+fn nominal(values: &Values) -> Params {
+    Params::from_array(NOMINAL.map(|v| values.real(v)))
 }
 
 /// The allowed ranges of the real parameters; FMI min/max are inclusive, so the open ends
@@ -146,7 +149,8 @@ impl Range {
 }
 
 /// Every range-checked real parameter: the exponents the fixed-time design needs
-/// (`0 < alpha < 1 < beta`, `0 < kappa < 1 < kappa2`), positive gains, a physical plant.
+/// (`0 < alpha < 1 < beta`, `0 < kappa < 1 < kappa2`), positive gains; the nominal plant's
+/// ranges are [`parameters::ALL`]'s.
 const RANGES: &[(u32, Range)] = &[
     (vr::B11, Range::Positive),
     (vr::B12, Range::Positive),
@@ -171,9 +175,6 @@ const RANGES: &[(u32, Range)] = &[
     (vr::zeta2, Range::NonNegative),
     (vr::kappa2, Range::AboveOne),
     (vr::U_max, Range::NonNegative),
-    (vr::M, Range::Positive),
-    (vr::m, Range::Positive),
-    (vr::l, Range::Positive),
 ];
 
 fn check_enum(values: &Values, r: u32, ty: &fmu::EnumType) -> Result<(), ModelError> {
@@ -208,7 +209,7 @@ impl Controller {
     ) -> Result<(), ModelError> {
         let plant = nominal(values);
         let inv_gain = plant.inv_gain();
-        let xi = plant.xi(sample.theta, sample.dtheta, t);
+        let xi = tcipc_dynamics::big_xi_at(&Coefficients::new(&plant), t, &sample.x);
         let u_max = values.real(vr::U_max);
         let mut u = [0.0; 2];
         let mut s = [0.0; 2];
@@ -345,6 +346,16 @@ impl Model for Controller {
                 )));
             }
         }
+        for (&r, p) in NOMINAL.iter().zip(&parameters::ALL) {
+            let value = values.real(r);
+            if !p.admits(value) {
+                return Err(ModelError::Error(format!(
+                    "{} = {value} is outside {}",
+                    p.name,
+                    p.range_text()
+                )));
+            }
+        }
         Ok(())
     }
 
@@ -382,6 +393,12 @@ mod tests {
         values.set_real(vr::dtheta2, x[3]);
     }
 
+    /// `[Xi_1, Xi_2]` with the nominal parameters of `values`, at state `x` and time `t`.
+    fn xi_of(values: &Values, x: [f64; 4], t: f64) -> [f64; 2] {
+        let co = Coefficients::new(&nominal(values));
+        tcipc_dynamics::big_xi_at(&co, t, &State::from(x)).into()
+    }
+
     fn step(model: &mut Controller, values: &mut Values, t: f64, h: f64) -> Result<(), ModelError> {
         let d = InputDerivatives::new(vr::VARIABLES.len());
         model.do_step(
@@ -410,8 +427,7 @@ mod tests {
         assert_eq!(values.real(vr::S2), 0.5);
         assert_eq!(values.real(vr::e2), -0.5);
         assert_eq!(values.real(vr::de1), -0.3);
-        let plant = nominal(&values);
-        let xi = plant.xi([0.3, -0.5], [-0.3, 0.5], 0.0);
+        let xi = xi_of(&values, [0.3, -0.3, -0.5, 0.5], 0.0);
         let r = reaching(&values);
         let phi1 = surface(&values, 0).phi(0.3, -0.3);
         let u1 = -5.0 * (xi[0] + r.term(-0.3) + phi1);
@@ -443,7 +459,7 @@ mod tests {
         assert_eq!(model.integral(), i1);
         assert!(close(values.real(vr::S1), -0.2 + i1[0]));
         // U at t + h = 0.01: Xi there.
-        let xi = nominal(&values).xi([0.29, -0.45], [-0.2, 0.4], 0.01);
+        let xi = xi_of(&values, [0.29, -0.2, -0.45, 0.4], 0.01);
         let u2 = -5.0 * (xi[1] + reaching(&values).term(0.4 + i1[1]) + phi1[1]);
         assert!(close(values.real(vr::U2), u2));
     }
@@ -456,7 +472,7 @@ mod tests {
         model.initialize(&mut values, 0.0).unwrap();
         // s1 = -0.3 + 3 * 0.3 = 0.6, far outside the layer.
         assert!(close(values.real(vr::S1), 0.6));
-        let xi = nominal(&values).xi([0.3, -0.5], [-0.3, 0.5], 0.0);
+        let xi = xi_of(&values, [0.3, -0.3, -0.5, 0.5], 0.0);
         assert!(close(values.real(vr::U1), -5.0 * (xi[0] - 0.9 + 0.6 + 5.0)));
         step(&mut model, &mut values, 0.0, 0.1).unwrap();
         assert_eq!(model.integral(), [0.0; 2]);
@@ -522,6 +538,8 @@ mod tests {
             (vr::m, 0.0, "m = 0 is outside (0, inf)"),
             (vr::M, -10.0, "M = -10 is outside (0, inf)"),
             (vr::l, 0.0, "l = 0 is outside (0, inf)"),
+            (vr::g, -1.0, "g = -1 is outside [0, inf)"),
+            (vr::k, f64::NAN, "k = NaN is outside [0, inf)"),
         ];
         for &(r, value, expected) in cases {
             let mut values = Values::from_start(&vr::VARIABLES);
@@ -543,6 +561,18 @@ mod tests {
             message(&values),
             "integral_start = 0 is not a IntegralStart (zero = 1, on_manifold = 2)"
         );
+    }
+
+    #[test]
+    fn nominal_parameters_are_declared_as_the_plant_declares_them() {
+        for (&r, p) in NOMINAL.iter().zip(&parameters::ALL) {
+            let var = &vr::VARIABLES[r as usize];
+            assert_eq!(var.name, p.name);
+            assert_eq!(var.real_start(), Some(p.start), "{}", p.name);
+            assert_eq!(var.unit, Some(p.unit), "{}", p.name);
+            assert_eq!(var.min, p.min, "{}", p.name);
+            assert_eq!(var.description, p.description, "{}", p.name);
+        }
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //!
 //! Notation: pendulum `i` has angle error `e_i1 = theta_i - yr_i` and rate error
 //! `e_i2 = dtheta_i - dyr_i`. Nothing here knows about FMI; the model in
-//! [`crate::controller`] reads its inputs and parameters and calls these.
+//! [`crate::controller`] reads its inputs and parameters and calls these. `Xi_i` and
+//! `K_i = 1/(c m l^2)` (eq. 2) are the plant's, from [`tcipc_dynamics`] with the controller's
+//! nominal parameters.
 
 /// `sig^a(x) = |x|^a sgn(x)`, with `sig^a(0) = 0` (notation of eq. 7).
 ///
@@ -26,73 +28,6 @@ pub fn sat(x: f64) -> f64 {
         x
     } else {
         x.signum()
-    }
-}
-
-/// The controller's nominal plant parameters, used for `Xi_i` and `K_i`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Nominal {
-    /// Gravity `g` (m/s2).
-    pub g: f64,
-    /// Cart mass `M` (kg).
-    pub big_m: f64,
-    /// Pendulum mass `m` (kg).
-    pub m: f64,
-    /// Pendulum length `l` (m).
-    pub l: f64,
-    /// Spring constant `k` (N/m).
-    pub k: f64,
-    /// `omega` of `xi(t) = sin(omega t)` (rad/s).
-    pub omega: f64,
-    /// `omega1` of the cart position `xt1 = sin(omega1 t)` (rad/s).
-    pub omega1: f64,
-    /// `omega2` of the cart position `xt2 = sin(omega2 t) + F` (rad/s).
-    pub omega2: f64,
-    /// Offset `F` of cart 2 (m).
-    pub f: f64,
-}
-
-impl Nominal {
-    /// `c = 1 - M/(m + M)` (below eq. 1), the calculated parameter.
-    #[must_use]
-    #[inline]
-    pub fn c(&self) -> f64 {
-        1.0 - self.big_m / (self.m + self.big_m)
-    }
-
-    /// `1/K_i = c m l^2` (eq. 2: `K_1 = K_2 = 1/(c m l^2)`), the factor in front of both laws.
-    #[must_use]
-    #[inline]
-    pub fn inv_gain(&self) -> f64 {
-        self.c() * self.m * self.l * self.l
-    }
-
-    /// `[Xi_1, Xi_2]` at time `t`: the plant's right-hand side of eq. (1) without `U_i` and the
-    /// disturbance, for the measured `theta = [theta1, theta2]`, `dtheta = [dtheta1, dtheta2]`:
-    /// ```text
-    /// Xi_1 = g/(c l) theta1 - (m/M) dtheta1^2 sin(theta1)
-    ///        + k (xi - c l)/(c m l^2) (-xi theta1 + xi theta2 - xt1 + xt2)
-    /// Xi_2 = g/(c l) theta2 - (m/M) dtheta2^2 sin(theta2)
-    ///        + k (xi - c l)/(c m l^2) (-xi theta2 + xi theta1 - xt2 + xt1)
-    /// xi = sin(omega t),  xt1 = sin(omega1 t),  xt2 = sin(omega2 t) + F
-    /// ```
-    /// `Xi_2` is eq. (1)'s second line: eq. (2) prints a copy of `Xi_1` (docs/model.md correction 1);
-    /// `xi = sin(omega t)` (correction 6).
-    #[must_use]
-    #[inline]
-    pub fn xi(&self, theta: [f64; 2], dtheta: [f64; 2], t: f64) -> [f64; 2] {
-        let c = self.c();
-        let xi = (self.omega * t).sin();
-        let xt1 = (self.omega1 * t).sin();
-        let xt2 = (self.omega2 * t).sin() + self.f;
-        let gravity = self.g / (c * self.l);
-        let coupling = self.k * (xi - c * self.l) / (c * self.m * self.l * self.l);
-        let ratio = self.m / self.big_m;
-        let own = |i: usize| gravity * theta[i] - ratio * dtheta[i] * dtheta[i] * theta[i].sin();
-        [
-            own(0) + coupling * (-xi * theta[0] + xi * theta[1] - xt1 + xt2),
-            own(1) + coupling * (-xi * theta[1] + xi * theta[0] - xt2 + xt1),
-        ]
     }
 }
 
@@ -221,18 +156,6 @@ pub fn saturate(u: f64, u_max: f64) -> f64 {
 mod tests {
     use super::*;
 
-    const PAPER: Nominal = Nominal {
-        g: 9.8,
-        big_m: 10.0,
-        m: 10.0,
-        l: 1.0,
-        k: 1.0,
-        omega: 5.0,
-        omega1: 2.0,
-        omega2: 2.0,
-        f: 1.0,
-    };
-
     const SURFACE: Surface = Surface {
         c1: 32.0,
         c2: 5.0,
@@ -289,35 +212,6 @@ mod tests {
     }
 
     #[test]
-    fn c_and_gain_of_the_paper() {
-        assert_eq!(PAPER.c(), 0.5);
-        assert_eq!(PAPER.inv_gain(), 5.0);
-    }
-
-    #[test]
-    fn xi_by_hand() {
-        // At t = 0: xi = 0, xt1 = 0, xt2 = F = 1; coupling = k (0 - 0.5)/5 = -0.1.
-        // Xi_1 = 19.6 * 0.3 - (-0.3)^2 sin(0.3) - 0.1 * (0 - 0 - 0 + 1)
-        // Xi_2 = 19.6 * (-0.5) - 0.5^2 sin(-0.5) - 0.1 * (0 + 0 - 1 + 0)
-        let [x1, x2] = PAPER.xi([0.3, -0.5], [-0.3, 0.5], 0.0);
-        assert!(close(x1, 5.88 - 0.09 * 0.3f64.sin() - 0.1));
-        assert!(close(x2, -9.8 + 0.25 * 0.5f64.sin() + 0.1));
-        // At t with sin(omega t) = 1: t = pi/10; xt1 = xt2 - F = sin(pi/5).
-        let t = std::f64::consts::PI / 10.0;
-        let s = (std::f64::consts::PI / 5.0).sin();
-        let coupling = (1.0 - 0.5) / 5.0;
-        let [x1, x2] = PAPER.xi([0.2, 0.1], [0.0, 0.0], t);
-        assert!(close(
-            x1,
-            19.6 * 0.2 + coupling * (-0.2 + 0.1 - s + s + 1.0)
-        ));
-        assert!(close(
-            x2,
-            19.6 * 0.1 + coupling * (-0.1 + 0.2 - s - 1.0 + s)
-        ));
-    }
-
-    #[test]
     fn phi_by_hand() {
         let s = Surface {
             c1: 2.0,
@@ -356,7 +250,8 @@ mod tests {
     #[test]
     fn ftsmc_of_the_paper_at_t0() {
         // The paper's initial state, I(0) = 0 so S = e12 = -0.3.
-        let [xi1, _] = PAPER.xi([0.3, -0.5], [-0.3, 0.5], 0.0);
+        // Xi_1 at t = 0 (xi = 0, xt2 - xt1 = F = 1; see tcipc_dynamics' tests).
+        let xi1 = 19.6 * 0.3 - 0.09 * 0.3f64.sin() - 0.1;
         let phi = 32.0 * 0.3f64.powf(7.0 / 13.0) - 5.0 * 0.3f64.powf(0.7)
             + 32.0 * 0.3f64.powf(21.0 / 19.0)
             - 5.0 * 0.3f64.powf(21.0 / 20.0);

@@ -1,6 +1,7 @@
 //! The controller's variables, declared once; value references, XML and docs derive from here.
 
 use fmu::{EnumType, Variable};
+use tcipc_dynamics::parameters::{self, Declared};
 
 /// `law`: which control law drives `U`.
 pub const CONTROL_LAW: EnumType = EnumType {
@@ -15,7 +16,7 @@ pub const CONTROL_LAW: EnumType = EnumType {
         (
             "CSMC",
             2,
-            "Conventional sliding mode control with boundary layer (MODEL.md baseline)",
+            "Conventional sliding mode control with boundary layer (docs/model.md baseline)",
         ),
     ],
 };
@@ -130,11 +131,16 @@ const fn exponent(start: f64, description: &'static str) -> Variable {
         .describe(description)
 }
 
-/// A nominal plant parameter (fixed: the law's structure is designed around them).
-const fn nominal(start: f64, unit: &'static str, description: &'static str) -> Variable {
-    Variable::real_parameter(start)
-        .unit(unit)
-        .describe(description)
+/// A nominal plant parameter, declared as the plant declares its actual one (fixed: the law's
+/// structure is designed around them).
+const fn nominal(p: &Declared) -> Variable {
+    let v = Variable::real_parameter(p.start)
+        .unit(p.unit)
+        .describe(p.description);
+    match p.min {
+        Some(min) => v.min(min),
+        None => v,
+    }
 }
 
 /// A sampled output: it changes in `fmi2DoStep` only, so it depends on no input at a
@@ -249,22 +255,18 @@ fmu::variables! {
             .unit("N.m")
             .describe("Actuator limit: U is clamped to [-U_max, U_max]; 0 means no limit"),
 
-        g = nominal(9.8, "m/s2", "Nominal gravitational acceleration g"),
-        M = nominal(10.0, "kg", "Nominal cart mass M").min(0.0),
-        m = nominal(10.0, "kg", "Nominal pendulum mass m").min(0.0),
-        l = nominal(1.0, "m", "Nominal pendulum length l").min(0.0),
-        k = nominal(1.0, "N/m", "Nominal spring constant k"),
-        omega = nominal(5.0, "rad/s", "Nominal frequency omega of xi(t) = sin(omega t)"),
-        omega1 = nominal(2.0, "rad/s", "Nominal frequency omega1 of cart 1, xt1 = sin(omega1 t)"),
-        omega2 = nominal(
-            2.0,
-            "rad/s",
-            "Nominal frequency omega2 of cart 2, xt2 = sin(omega2 t) + F",
-        ),
-        F = nominal(1.0, "m", "Nominal offset F of cart 2"),
+        g = nominal(&parameters::G),
+        M = nominal(&parameters::BIG_M),
+        m = nominal(&parameters::M),
+        l = nominal(&parameters::L),
+        k = nominal(&parameters::K),
+        omega = nominal(&parameters::OMEGA),
+        omega1 = nominal(&parameters::OMEGA1),
+        omega2 = nominal(&parameters::OMEGA2),
+        F = nominal(&parameters::F),
         c = Variable::real_calculated_parameter()
-            .unit("1")
-            .describe("Nominal c = 1 - M/(m + M)")
+            .unit(parameters::C_UNIT)
+            .describe(parameters::C_DESCRIPTION)
             .initial_depends_on(&["M", "m"]),
     }
 }

@@ -1,25 +1,36 @@
 //! The two connected inverted pendulums on carts (TCIPC) of docs/model.md, section "Plant", as an
 //! FMI 2.0 co-simulation FMU (`TcipcPlant`).
 //!
-//! [`equations`] holds eq. (1), its signals and its Jacobian; [`integrator`] the adaptive
+//! [`tcipc_dynamics`] holds eq. (1), its signals and its Jacobian; [`integrator`] the adaptive
 //! Runge-Kutta driver; this module the interface (declared once in [`vr`]) and
 //! [`fmu::Model`] glue. Plain safe Rust: the `fmu` layer owns every C function.
 
-pub mod equations;
 pub mod integrator;
 
-use equations::{Coefficients, Forcing, Params};
 use fmu::{
     Capabilities, Causality, DefaultExperiment, InputDerivatives, Model, ModelError, ModelInfo,
     Step, Values, Variable,
 };
 use integrator::{Failure, Integrator, Point, Policy, Stages, Tolerances, MAX_STEPS};
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
+use tcipc_dynamics::{parameters, Coefficients, Forcing, Input, Params, State};
 
 /// A state component beyond this magnitude (rad or rad/s), or a non-finite one, ends the step
 /// with `fmi2Discard`: the pendulums have fallen far past any physical meaning, and the
 /// integrator would only spend ever smaller steps on a blow-up.
 pub const STATE_BOUND: f64 = 1e6;
+
+/// A physical parameter of eq. (1), declared as [`tcipc_dynamics::parameters`] has it.
+const fn physical(p: &parameters::Declared) -> Variable {
+    let v = Variable::real_parameter(p.start)
+        .unit(p.unit)
+        .describe(p.description);
+    match p.min {
+        Some(min) => v.min(min),
+        None => v,
+    }
+}
 
 /// A continuous local variable (the layer's constructors cover inputs, outputs and
 /// parameters; a local differs from an output only in causality).
@@ -76,21 +87,17 @@ fmu::variables! {
             .initial_depends_on(&["theta1_0", "theta2_0", "dtheta2_0", "U2", "d2",
                 "g", "M", "m", "l", "k", "omega", "omega1", "omega2", "F"]),
 
-        g = Variable::real_parameter(9.8).unit("m/s2").min(0.0)
-            .describe("Gravitational acceleration"),
-        M = Variable::real_parameter(10.0).unit("kg").min(1e-9).describe("Cart mass"),
-        m = Variable::real_parameter(10.0).unit("kg").min(1e-9).describe("Pendulum mass"),
-        l = Variable::real_parameter(1.0).unit("m").min(1e-9).describe("Pendulum length"),
-        k = Variable::real_parameter(1.0).unit("N/m").describe("Spring constant of the coupling"),
-        omega = Variable::real_parameter(5.0).unit("rad/s")
-            .describe("Frequency of xi = sin(omega t)"),
-        omega1 = Variable::real_parameter(2.0).unit("rad/s")
-            .describe("Frequency of cart 1, xt1 = sin(omega1 t)"),
-        omega2 = Variable::real_parameter(2.0).unit("rad/s")
-            .describe("Frequency of cart 2, xt2 = sin(omega2 t) + F"),
-        F = Variable::real_parameter(1.0).unit("m").describe("Offset of cart 2"),
-        c = Variable::real_calculated_parameter().unit("1")
-            .describe("c = 1 - M/(m + M) (MODEL.md, eq. 1)").initial_depends_on(&["M", "m"]),
+        g = physical(&parameters::G),
+        M = physical(&parameters::BIG_M),
+        m = physical(&parameters::M),
+        l = physical(&parameters::L),
+        k = physical(&parameters::K),
+        omega = physical(&parameters::OMEGA),
+        omega1 = physical(&parameters::OMEGA1),
+        omega2 = physical(&parameters::OMEGA2),
+        F = physical(&parameters::F),
+        c = Variable::real_calculated_parameter().unit(parameters::C_UNIT)
+            .describe(parameters::C_DESCRIPTION).initial_depends_on(&["M", "m"]),
 
         theta1_0 = Variable::real_parameter(0.3).unit("rad").describe("Initial theta1"),
         dtheta1_0 = Variable::real_parameter(-0.3).unit("rad/s").describe("Initial dtheta1"),
@@ -113,6 +120,18 @@ const DERIVATIVES: [u32; 4] = [
 ];
 const INPUTS: [u32; 4] = [vr::U1, vr::U2, vr::d1, vr::d2];
 const STATE_NAMES: [&str; 4] = ["theta1", "dtheta1", "theta2", "dtheta2"];
+/// The physical parameters, in [`parameters::ALL`] order.
+const PHYSICAL: [u32; 9] = [
+    vr::g,
+    vr::M,
+    vr::m,
+    vr::l,
+    vr::k,
+    vr::omega,
+    vr::omega1,
+    vr::omega2,
+    vr::F,
+];
 
 /// The plant FMU: the whole simulation state, so that serde serialization is an FMU state.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -144,22 +163,22 @@ struct StepRhs<'a> {
     t_comm: f64,
     /// Whether the master gave input derivatives (else the inputs are held: `w0`).
     ramp: bool,
-    w0: [f64; 2],
+    w0: Vector2<f64>,
     forcing: [Forcing; 7],
-    drive: [[f64; 2]; 7],
+    drive: [Vector2<f64>; 7],
     /// `(t, xi)` at the last stage prepared, which is `t_end` once a step lands there.
     last_xi: (f64, f64),
 }
 
 impl StepRhs<'_> {
     #[inline]
-    fn drive_at(&self, t: f64) -> [f64; 2] {
+    fn drive_at(&self, t: f64) -> Vector2<f64> {
         if !self.ramp {
             return self.w0;
         }
         let dt = t - self.t_comm;
         let u = INPUTS.map(|v| self.derivatives.extrapolate(self.values, v, dt));
-        self.co.drive(&u)
+        self.co.drive(&u.into())
     }
 }
 
@@ -184,13 +203,14 @@ impl Stages<4> for StepRhs<'_> {
 
     #[inline]
     fn eval(&mut self, stage: usize, x: &[f64; 4]) -> [f64; 4] {
-        equations::rhs_forced(self.co, &self.forcing[stage], x, &self.drive[stage])
+        let x = State::from(*x);
+        tcipc_dynamics::rhs_forced(self.co, &self.forcing[stage], &x, &self.drive[stage]).into()
     }
 }
 
 impl Plant {
-    fn inputs(values: &Values) -> [f64; 4] {
-        INPUTS.map(|v| values.real(v))
+    fn inputs(values: &Values) -> Input {
+        INPUTS.map(|v| values.real(v)).into()
     }
 
     fn tolerances(&self, values: &Values) -> Tolerances {
@@ -228,8 +248,9 @@ impl Plant {
 impl Model for Plant {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "TcipcPlant",
-        description: "Two connected inverted pendulums on carts (MODEL.md eq. 1), integrated \
-                      by an adaptive embedded Runge-Kutta pair inside each communication step",
+        description:
+            "Two connected inverted pendulums on carts (docs/model.md, eq. 1), integrated by an \
+             adaptive embedded Runge-Kutta pair inside each communication step",
         author: "tcipc contributors",
         version: env!("CARGO_PKG_VERSION"),
         license: "MIT OR Apache-2.0",
@@ -270,37 +291,31 @@ impl Model for Plant {
     }
 
     fn initialize(&mut self, values: &mut Values, t0: f64) -> Result<(), ModelError> {
-        self.params = Params {
-            g: values.real(vr::g),
-            big_m: values.real(vr::M),
-            m: values.real(vr::m),
-            l: values.real(vr::l),
-            k: values.real(vr::k),
-            omega: values.real(vr::omega),
-            omega1: values.real(vr::omega1),
-            omega2: values.real(vr::omega2),
-            f: values.real(vr::F),
-        };
+        self.params = Params::from_array(PHYSICAL.map(|v| values.real(v)));
         self.co = Coefficients::new(&self.params);
         values.set_real(vr::c, self.params.c());
         self.t = t0;
         self.x = [vr::theta1_0, vr::dtheta1_0, vr::theta2_0, vr::dtheta2_0].map(|v| values.real(v));
         let u = Self::inputs(values);
-        self.xdot = equations::rhs(&self.co, t0, &self.x, &u);
-        self.w_end = self.co.drive(&u);
+        self.xdot = tcipc_dynamics::rhs(&self.co, t0, &self.x.into(), &u).into();
+        self.w_end = self.co.drive(&u).into();
         self.integrator.restart();
         self.publish(values, self.co.signals(t0).xi);
         Ok(())
     }
 
     fn validate(&self, values: &Values) -> Result<(), ModelError> {
-        for (v, name) in [
-            (vr::M, "M"),
-            (vr::m, "m"),
-            (vr::l, "l"),
-            (vr::rtol, "rtol"),
-            (vr::atol, "atol"),
-        ] {
+        for (&v, p) in PHYSICAL.iter().zip(&parameters::ALL) {
+            let value = values.real(v);
+            if !p.admits(value) {
+                return Err(ModelError::Error(format!(
+                    "parameter {} must be in {} but was {value}",
+                    p.name,
+                    p.range_text()
+                )));
+            }
+        }
+        for (v, name) in [(vr::rtol, "rtol"), (vr::atol, "atol")] {
             let value = values.real(v);
             if value.is_nan() || value <= 0.0 {
                 return Err(ModelError::Error(format!(
@@ -319,8 +334,8 @@ impl Model for Plant {
         let ramp = step.input_derivatives.given()
             && INPUTS
                 .iter()
-                .zip(u0)
-                .any(|(&v, u)| step.input_derivatives.extrapolate(values, v, 1.0) != u);
+                .zip(&u0)
+                .any(|(&v, u)| step.input_derivatives.extrapolate(values, v, 1.0) != *u);
         let mut k1 = self.xdot;
         if (step.time - self.t).abs() <= 1e-12 * (1.0 + step.time.abs()) {
             // FSAL: only the input drive changed since `xdot` was computed.
@@ -328,7 +343,7 @@ impl Model for Plant {
             k1[3] += w0[1] - self.w_end[1];
         } else {
             // The master moved time without us (not FMI-conformant, but cheap to survive).
-            k1 = equations::rhs(&self.co, step.time, &self.x, &u0);
+            k1 = tcipc_dynamics::rhs(&self.co, step.time, &self.x.into(), &u0).into();
         }
         let mut p = Point {
             t: step.time,
@@ -344,7 +359,7 @@ impl Model for Plant {
             ramp,
             w0,
             forcing: [Forcing::default(); 7],
-            drive: [[0.0; 2]; 7],
+            drive: [Vector2::zeros(); 7],
             last_xi: (f64::NAN, 0.0),
         };
         let result = self
@@ -361,7 +376,7 @@ impl Model for Plant {
         self.t = t;
         self.x = p.x;
         self.xdot = p.f;
-        self.w_end = w_end;
+        self.w_end = w_end.into();
         match result {
             Ok(()) => {
                 self.publish(values, xi);
@@ -439,11 +454,11 @@ impl Model for Plant {
                 ))
             })?;
         if let Some(i) = DERIVATIVES.iter().position(|&v| v == unknown) {
-            let x = STATES.map(|v| values.real(v));
-            let (dx, du) = equations::jacobian(&self.co, values.real(vr::xi), &x);
+            let x = STATES.map(|v| values.real(v)).into();
+            let (dx, du) = tcipc_dynamics::jacobian(&self.co, values.real(vr::xi), &x);
             return Ok(match column {
-                (false, j) => dx[i][j],
-                (true, j) => du[i][j],
+                (false, j) => dx[(i, j)],
+                (true, j) => du[(i, j)],
             });
         }
         if let Some(i) = STATES.iter().position(|&v| v == unknown) {

@@ -50,7 +50,8 @@ fn initialization_sets_the_initial_unknowns() {
     assert_eq!(values.real(vr::xi), 0.0);
     assert_eq!(values.real(vr::xt2), 1.0);
     assert_eq!(values.real(vr::der_theta1), -0.3);
-    let f = equations::rhs(&plant.co, 0.0, &[0.3, -0.3, -0.5, 0.5], &[0.0; 4]);
+    let x = State::new(0.3, -0.3, -0.5, 0.5);
+    let f = tcipc_dynamics::rhs(&plant.co, 0.0, &x, &Input::zeros());
     assert_eq!(values.real(vr::der_dtheta1), f[1]);
 }
 
@@ -107,7 +108,8 @@ fn input_derivatives_extrapolate_the_inputs() {
     // Reference: the same equations with the ramp written into the right-hand side.
     let co = plant.co;
     let f = |t: f64, x: &[f64; 4]| {
-        equations::rhs(&co, t, x, &[2.0 + 30.0 * t, 0.0, 0.0, -1.0 + 4.0 * t])
+        let u = Input::new(2.0 + 30.0 * t, 0.0, 0.0, -1.0 + 4.0 * t);
+        <[f64; 4]>::from(tcipc_dynamics::rhs(&co, t, &State::from(*x), &u))
     };
     let mut x = [0.3, -0.3, -0.5, 0.5];
     let n = 20_000;
@@ -174,7 +176,7 @@ fn output_derivatives_are_the_state_derivatives() {
     };
     plant.do_step(&mut values, &step).unwrap();
     let x = states(&values);
-    let f = equations::rhs(&plant.co, 0.01, &x, &Plant::inputs(&values));
+    let f = tcipc_dynamics::rhs(&plant.co, 0.01, &x.into(), &Plant::inputs(&values));
     for (i, &v) in STATES.iter().enumerate() {
         let d = plant.output_derivative(&values, v, 1).unwrap();
         assert!((d - f[i]).abs() < 1e-12, "{i}: {d} vs {}", f[i]);
@@ -190,18 +192,18 @@ fn output_derivatives_are_the_state_derivatives() {
 fn partial_derivatives_are_the_jacobian() {
     let (plant, values, _) = instance();
     let x = states(&values);
-    let (dx, du) = equations::jacobian(&plant.co, values.real(vr::xi), &x);
+    let (dx, du) = tcipc_dynamics::jacobian(&plant.co, values.real(vr::xi), &x.into());
     for (i, &unknown) in DERIVATIVES.iter().enumerate() {
         for (j, &known) in STATES.iter().enumerate() {
             assert_eq!(
                 plant.partial_derivative(&values, unknown, known).unwrap(),
-                dx[i][j]
+                dx[(i, j)]
             );
         }
         for (j, &known) in INPUTS.iter().enumerate() {
             assert_eq!(
                 plant.partial_derivative(&values, unknown, known).unwrap(),
-                du[i][j]
+                du[(i, j)]
             );
         }
     }
@@ -278,8 +280,30 @@ fn invalid_parameters_are_rejected_with_their_name() {
     let (plant, mut values, _) = instance();
     values.set_real(vr::l, 0.0);
     match plant.validate(&values) {
-        Err(ModelError::Error(m)) => assert!(m.contains("parameter l"), "{m}"),
+        Err(ModelError::Error(m)) => {
+            assert_eq!(m, "parameter l must be in (0, inf) but was 0");
+        }
         other => panic!("{other:?}"),
+    }
+    values.set_real(vr::l, 1.0);
+    values.set_real(vr::g, -9.8);
+    match plant.validate(&values) {
+        Err(ModelError::Error(m)) => {
+            assert_eq!(m, "parameter g must be in [0, inf) but was -9.8");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn physical_parameters_are_declared_as_the_dynamics_crate_has_them() {
+    for (&v, p) in PHYSICAL.iter().zip(&parameters::ALL) {
+        let var = &vr::VARIABLES[v as usize];
+        assert_eq!(var.name, p.name);
+        assert_eq!(var.real_start(), Some(p.start), "{}", p.name);
+        assert_eq!(var.unit, Some(p.unit), "{}", p.name);
+        assert_eq!(var.min, p.min, "{}", p.name);
+        assert_eq!(var.description, p.description, "{}", p.name);
     }
 }
 

@@ -12,7 +12,7 @@
 //!   with `atol = rtol / 100` (the ratio of the plant's defaults), with the RHS evaluations it
 //!   counts;
 //! - fixed-step classical RK4 with `m` = 1, 2, 4, 8 substeps per communication step on the
-//!   plant's own `equations::rhs`, inputs held (4 m evaluations per step).
+//!   plant's own `tcipc_dynamics::rhs`, inputs held (4 m evaluations per step).
 //!
 //! The reference (the controller FMU with a scipy DOP853 plant at rtol 1e-13) and the plot are
 //! the Python script's. Writes, under `--out` (default `target/bench/work_precision`), per step
@@ -29,7 +29,7 @@ use ftsmc_controller::{vars::vr as cvr, Controller};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tcipc_plant::equations::{self, Coefficients, Params};
+use tcipc_dynamics::{Coefficients, Input, Params, State};
 use tcipc_plant::{vr, Plant};
 
 const T_END: f64 = 10.0;
@@ -75,13 +75,14 @@ struct Run {
 fn rk4_run(h: f64, steps: usize, m: usize, every: usize) -> Run {
     let co = Coefficients::new(&Params::PAPER);
     let start_values = Values::from_start(&vr::VARIABLES);
-    let mut x =
-        [vr::theta1_0, vr::dtheta1_0, vr::theta2_0, vr::dtheta2_0].map(|v| start_values.real(v));
+    let mut x: State = [vr::theta1_0, vr::dtheta1_0, vr::theta2_0, vr::dtheta2_0]
+        .map(|v| start_values.real(v))
+        .into();
     let mut controller = Controller::new();
     let mut cv = Values::from_start(&cvr::VARIABLES);
     let derivatives = InputDerivatives::new(cvr::VARIABLES.len());
-    let measure = |cv: &mut Values, x: &[f64; 4]| {
-        for (&v, &xi) in CONTROLLER_MEASUREMENTS.iter().zip(x) {
+    let measure = |cv: &mut Values, x: &State| {
+        for (&v, &xi) in CONTROLLER_MEASUREMENTS.iter().zip(x.iter()) {
             cv.set_real(v, xi);
         }
     };
@@ -89,25 +90,23 @@ fn rk4_run(h: f64, steps: usize, m: usize, every: usize) -> Run {
     controller.initialize(&mut cv, 0.0).unwrap();
     controller.validate(&cv).unwrap();
     let mut run = Run {
-        states: vec![x],
+        states: vec![x.into()],
         ..Run::default()
     };
-    let axpy =
-        |x: &[f64; 4], a: f64, k: &[f64; 4]| -> [f64; 4] { [0, 1, 2, 3].map(|i| x[i] + a * k[i]) };
     let dt = h / m as f64;
     let start = Instant::now();
     for n in 0..steps {
         let u = CONTROLLER_U.map(|v| cv.real(v));
-        let inputs = [u[0], u[1], 0.0, 0.0];
+        let inputs = Input::new(u[0], u[1], 0.0, 0.0);
         let t0 = n as f64 * h;
         let before = x;
         for j in 0..m {
             let t = t0 + j as f64 * dt;
-            let k1 = equations::rhs(&co, t, &x, &inputs);
-            let k2 = equations::rhs(&co, t + 0.5 * dt, &axpy(&x, 0.5 * dt, &k1), &inputs);
-            let k3 = equations::rhs(&co, t + 0.5 * dt, &axpy(&x, 0.5 * dt, &k2), &inputs);
-            let k4 = equations::rhs(&co, t + dt, &axpy(&x, dt, &k3), &inputs);
-            x = [0, 1, 2, 3].map(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+            let k1 = tcipc_dynamics::rhs(&co, t, &x, &inputs);
+            let k2 = tcipc_dynamics::rhs(&co, t + 0.5 * dt, &(x + 0.5 * dt * k1), &inputs);
+            let k3 = tcipc_dynamics::rhs(&co, t + 0.5 * dt, &(x + 0.5 * dt * k2), &inputs);
+            let k4 = tcipc_dynamics::rhs(&co, t + dt, &(x + dt * k3), &inputs);
+            x += dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4);
         }
         measure(&mut cv, &x);
         let step = Step {
@@ -117,8 +116,8 @@ fn rk4_run(h: f64, steps: usize, m: usize, every: usize) -> Run {
         };
         controller.do_step(&mut cv, &step).unwrap();
         if (n + 1) % every == 0 {
-            run.states.push(x);
-            run.steps.push((t0, before, u, x));
+            run.states.push(x.into());
+            run.steps.push((t0, before.into(), u, x.into()));
         }
     }
     run.ns_per_step = start.elapsed().as_secs_f64() * 1e9 / steps as f64;

@@ -1,0 +1,149 @@
+//! The physical parameters as both models declare them: the plant's actual parameters and the
+//! controller's nominal copy take start value, unit, range and description from here, so the
+//! two declarations cannot drift apart.
+
+/// One physical parameter of docs/model.md, section "Plant (eq. 1)".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Declared {
+    /// The variable's name in both models.
+    pub name: &'static str,
+    /// The paper's value (docs/model.md, "Paper values").
+    pub start: f64,
+    pub unit: &'static str,
+    /// The declared (FMI, inclusive) lower bound, if any.
+    pub min: Option<f64>,
+    /// Whether `min` itself is refused too. FMI's `min` is inclusive, so an open bound is the
+    /// models' validation's to enforce.
+    pub min_excluded: bool,
+    pub description: &'static str,
+}
+
+impl Declared {
+    /// Whether `x` is in the parameter's range (NaN is not).
+    #[must_use]
+    pub fn admits(&self, x: f64) -> bool {
+        match self.min {
+            Some(lo) if self.min_excluded => x > lo,
+            Some(lo) => x >= lo,
+            None => !x.is_nan(),
+        }
+    }
+
+    /// The range as a message fragment: `(0, inf)`, `[0, inf)` or `(-inf, inf)`.
+    #[must_use]
+    pub fn range_text(&self) -> String {
+        match self.min {
+            Some(lo) if self.min_excluded => format!("({lo}, inf)"),
+            Some(lo) => format!("[{lo}, inf)"),
+            None => "(-inf, inf)".to_string(),
+        }
+    }
+}
+
+/// A parameter without bound.
+const fn any(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> Declared {
+    Declared {
+        name,
+        start,
+        unit,
+        min: None,
+        min_excluded: false,
+        description,
+    }
+}
+
+/// A parameter `>= 0`.
+const fn non_negative(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> Declared {
+    Declared {
+        min: Some(0.0),
+        ..any(name, start, unit, description)
+    }
+}
+
+/// A parameter `> 0`: a mass or length, which eq. (1) divides by.
+const fn positive(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> Declared {
+    Declared {
+        min_excluded: true,
+        ..non_negative(name, start, unit, description)
+    }
+}
+
+pub const G: Declared = non_negative("g", 9.8, "m/s2", "Gravitational acceleration g");
+pub const BIG_M: Declared = positive("M", 10.0, "kg", "Cart mass M");
+pub const M: Declared = positive("m", 10.0, "kg", "Pendulum mass m");
+pub const L: Declared = positive("l", 1.0, "m", "Pendulum length l");
+pub const K: Declared = non_negative("k", 1.0, "N/m", "Spring constant k of the coupling");
+pub const OMEGA: Declared = any(
+    "omega",
+    5.0,
+    "rad/s",
+    "Frequency omega of xi = sin(omega t)",
+);
+pub const OMEGA1: Declared = any(
+    "omega1",
+    2.0,
+    "rad/s",
+    "Frequency omega1 of cart 1, xt1 = sin(omega1 t)",
+);
+pub const OMEGA2: Declared = any(
+    "omega2",
+    2.0,
+    "rad/s",
+    "Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F",
+);
+pub const F: Declared = any("F", 1.0, "m", "Offset F of cart 2");
+
+/// Unit of the calculated parameter `c`.
+pub const C_UNIT: &str = "1";
+/// Description of the calculated parameter `c`.
+pub const C_DESCRIPTION: &str = "c = 1 - M/(m + M) (docs/model.md, eq. 1)";
+
+/// Every declared parameter, in [`crate::Params`] field order.
+pub const ALL: [Declared; 9] = [G, BIG_M, M, L, K, OMEGA, OMEGA1, OMEGA2, F];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_admit_the_paper_values_and_refuse_the_unphysical() {
+        for p in ALL {
+            assert!(p.admits(p.start), "{}", p.name);
+            assert!(!p.admits(f64::NAN), "{}", p.name);
+        }
+        for p in [BIG_M, M, L] {
+            assert!(
+                !p.admits(0.0) && !p.admits(-1.0) && p.admits(1e-300),
+                "{}",
+                p.name
+            );
+            assert_eq!(p.range_text(), "(0, inf)");
+        }
+        assert!(G.admits(0.0) && !G.admits(-1e-300));
+        assert_eq!(G.range_text(), "[0, inf)");
+        assert!(OMEGA.admits(-3.0));
+        assert_eq!(F.range_text(), "(-inf, inf)");
+    }
+
+    #[test]
+    fn names_are_unique() {
+        for (i, a) in ALL.iter().enumerate() {
+            assert!(ALL[i + 1..].iter().all(|b| b.name != a.name), "{}", a.name);
+        }
+    }
+}
