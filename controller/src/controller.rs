@@ -18,6 +18,11 @@ pub struct Controller {
     integral: [f64; 2],
     /// `Phi_i` at the last sample, as computed then (with the gains of that time).
     phi_prev: [f64; 2],
+    /// Eq. (1)'s coefficients with the nominal parameters, which are fixed after
+    /// initialization: computed there once.
+    co: Coefficients,
+    /// `1/K_i = c m l^2` with the nominal parameters.
+    inv_gain: f64,
 }
 
 /// The measurement and reference sample one evaluation of the law uses.
@@ -207,9 +212,8 @@ impl Controller {
         integral: [f64; 2],
         phi: [f64; 2],
     ) -> Result<(), ModelError> {
-        let plant = nominal(values);
-        let inv_gain = plant.inv_gain();
-        let xi = tcipc_dynamics::big_xi_at(&Coefficients::new(&plant), t, &sample.x);
+        let inv_gain = self.inv_gain;
+        let xi = tcipc_dynamics::big_xi_at(&self.co, t, &sample.x);
         let u_max = values.real(vr::U_max);
         let mut u = [0.0; 2];
         let mut s = [0.0; 2];
@@ -307,6 +311,8 @@ impl Model for Controller {
         Self {
             integral: [0.0; 2],
             phi_prev: [0.0; 2],
+            co: Coefficients::new(&Params::PAPER),
+            inv_gain: Params::PAPER.inv_gain(),
         }
     }
 
@@ -317,7 +323,10 @@ impl Model for Controller {
         // Invalid parameters would give misleading numbers (or a non-finite law with no
         // hint why); refuse them here with the same message as at exit.
         self.validate(values)?;
-        values.set_real(vr::c, nominal(values).c());
+        let plant = nominal(values);
+        self.co = Coefficients::new(&plant);
+        self.inv_gain = plant.inv_gain();
+        values.set_real(vr::c, plant.c());
         let sample = Sample::read(values);
         let (integral, phi) = if values.integer(vr::law) == LAW_FTSMC {
             let integral = if values.integer(vr::integral_start) == START_ON_MANIFOLD {
