@@ -7,7 +7,7 @@
 pub struct Declared {
     /// The variable's name in both models.
     pub name: &'static str,
-    /// The paper's value (docs/model.md, "Paper values").
+    /// The paper's value (docs/model.md "Plant (eq. 1)").
     pub start: f64,
     pub unit: &'static str,
     /// The declared (FMI, inclusive) lower bound, if any.
