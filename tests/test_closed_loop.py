@@ -1,27 +1,23 @@
-"""Closed loop of the two FMUs (scripts/cosim.py): the paper's scenario, the reaching bound of
+"""Closed loop of the two FMUs (tcipc.master): the paper's scenario, the reaching bound of
 docs/model.md, the behaviour over initial-state scales, sine tracking, and the Jacobi order.
 
 The bounds asserted here were measured with ``scripts/experiment`` / ``scripts/cosim`` (the
 commands are in each comment) and agree with the independent Python closed loop of
-``scripts/reference_model.py``; they pin what is true of the FMUs, not what the paper claims.
+``tcipc.reference_model``; they pin what is true of the FMUs, not what the paper claims.
 """
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import cosim  # noqa: E402
-from cosim import Reference, Scenario, Slave, compute_metrics, run_scenario  # noqa: E402
+from tcipc import master
+from tcipc.fmu import Slave
+from tcipc.master import Reference, Scenario, run_scenario
+from tcipc.metrics import compute_metrics, fixed_time_reaching_bound, reaching_bound, settle_time
 
 H = 1e-3
-PAPER_X0 = np.array(cosim.PAPER_X0)
+PAPER_X0 = np.array(master.PAPER_X0)
 SCALES = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0)
 VARIANTS = {
     "CSMC": dict(law="CSMC"),
@@ -98,7 +94,7 @@ def test_ftsmc_error_decays_faster_than_exponential(paper):
     ~ln(10)/lambda = 0.77 s)."""
     res, _ = paper["FTSMC"]
     e = np.maximum(np.abs(res["e1"]), np.abs(res["e2"]))
-    t = [cosim.settle_time(res.time, e, tol) for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)]
+    t = [settle_time(res.time, e, tol) for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)]
     assert all(v is not None for v in t)
     gaps = np.diff(t)
     assert gaps[-1] < gaps[0]
@@ -110,7 +106,7 @@ def test_sliding_variable_reaches_zero_within_the_theoretical_bound(paper):
     here V0 = 0.17, T_reach = 1.735 s; measured: 0.818 s)."""
     _, m = paper["FTSMC"]
     assert m["V0"] == pytest.approx(0.5 * (0.3 ** 2 + 0.5 ** 2))
-    assert m["T_reach_bound"] == pytest.approx(cosim.reaching_bound(0.17, 5.0, 0.9))
+    assert m["T_reach_bound"] == pytest.approx(reaching_bound(0.17, 5.0, 0.9))
     assert m["reach_S_1e-3"] is not None
     assert m["reach_S_1e-3"] <= m["T_reach_bound"]
 
@@ -118,7 +114,7 @@ def test_sliding_variable_reaches_zero_within_the_theoretical_bound(paper):
 def test_reaching_bound_holds_over_the_initial_state_scales(study):
     """The V0 bound (FTSMC, both extensions) and the V0-free bound (fixed-time reaching) hold at
     every scale; with the start on the manifold S starts at 0."""
-    fixed = cosim.fixed_time_reaching_bound(5.0, 0.9, 10.0, 1.5)
+    fixed = fixed_time_reaching_bound(5.0, 0.9, 10.0, 1.5)
     for s in SCALES:
         for name in ("FTSMC", "FTSMC+fixed-time reaching", "FTSMC+start on manifold"):
             m = study[name, s]

@@ -9,7 +9,6 @@ inputs there) and after a doStep, never after a set without a step in between.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,8 +18,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
-from cosim import log_callbacks  # noqa: E402
+from tcipc.fmu import log_callbacks
 
 REL = 1e-12
 

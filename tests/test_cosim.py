@@ -1,26 +1,22 @@
-"""The co-simulation master (scripts/cosim.py) on the two FMUs: FMU state save/restore, reset
+"""The co-simulation master (tcipc.master, scripts/cosim) on the two FMUs: FMU state save/restore, reset
 between runs, the communication grid, the CLI outputs, FMI error reporting, name mapping of a
 plant with other variable names, and agreement with an independent Python closed loop."""
 
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tcipc import metrics, reference_model
+from tcipc.fmu import FMI_ERROR, FMIError, Slave
+from tcipc.master import PAPER_X0, ClosedLoop, Scenario, run_scenario
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import cosim  # noqa: E402
-from cosim import ClosedLoop, FMIError, Reference, Scenario, Slave, run_scenario  # noqa: E402
-
-PYTHON = str(ROOT / ".venv" / "bin" / "python") if (ROOT / ".venv" / "bin" / "python").exists() else sys.executable
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +88,7 @@ def test_parameters_are_applied_and_read_back(slaves):
     assert res.parameters["beta11"] == pytest.approx(21 / 19)
     assert res.parameters["beta22"] == pytest.approx(21 / 20)
     # initial state and measurements at t0
-    assert [res["theta1"][0], res["dtheta1"][0], res["theta2"][0], res["dtheta2"][0]] == pytest.approx(list(cosim.PAPER_X0))
+    assert [res["theta1"][0], res["dtheta1"][0], res["theta2"][0], res["dtheta2"][0]] == pytest.approx(list(PAPER_X0))
     # FTSMC with I(0) = 0: S(0) = e2(0) = dtheta(0)
     assert res["S1"][0] == pytest.approx(-0.3) and res["S2"][0] == pytest.approx(0.5)
 
@@ -106,7 +102,7 @@ def test_bad_override_reports_the_fmus_log_message(slaves):
         run_scenario(plant, ctrl, Scenario(stop=0.01, step=1e-3, controller_params={"alpha11": 2.0}))
     err = info.value
     assert err.instance == "controller"
-    assert err.status >= cosim.FMI_ERROR
+    assert err.status >= FMI_ERROR
     assert err.messages, "the FMU logged nothing"
     assert "alpha11" in str(err)
     # the instances are usable again after fmi2Reset
@@ -134,7 +130,7 @@ def test_cli_writes_csv_and_json(tmp_path):
         for key in ["settle_1e-2", "settle_1e-3", "first_S_below_1e-3", "peak_abs_U", "final_e", "final_de"]:
             assert key in p
     assert m["ok"] is True
-    assert m["T_reach_bound"] == pytest.approx(cosim.reaching_bound(m["V0"], 5.0, 0.9))
+    assert m["T_reach_bound"] == pytest.approx(metrics.reaching_bound(m["V0"], 5.0, 0.9))
 
 
 def test_cli_reports_fmi_error_with_log(tmp_path):
@@ -204,16 +200,14 @@ def test_cli_map_option(plant_fmu, tmp_path):
 @pytest.mark.parametrize("law", ["FTSMC", "CSMC"])
 def test_agrees_with_an_independent_python_closed_loop(slaves, law):
     """The FMU closed loop equals the same master running the pure-Python models of docs/model.md
-    (scripts/reference_model.py: RK4 plant with 20 substeps, sampled controller with the
+    (tcipc.reference_model: RK4 plant with 20 substeps, sampled controller with the
     trapezoid rule), over 1 s at h = 1e-3, for both laws. The Python plant's RK4 error is
     ~1e-14 (20 against 5 substeps); measured differences: states <= 1e-11, U <= 9e-9 (of
     ~190 N m), S <= 7e-12. The tolerances leave room for the FMU's integrator tolerances."""
-    import reference_model as rm
-
     plant, ctrl = slaves
     sc = Scenario(stop=1.0, step=1e-3, law=law)
     fmu = run_scenario(plant, ctrl, sc)
-    py = run_scenario(rm.PyPlant(substeps=20), rm.PyController(), sc)
+    py = run_scenario(reference_model.PyPlant(substeps=20), reference_model.PyController(), sc)
     assert fmu.columns == py.columns
     for name in ("theta1", "dtheta1", "theta2", "dtheta2", "xi", "xt1", "xt2"):
         assert np.max(np.abs(fmu[name] - py[name])) < 1e-9, name
@@ -239,7 +233,7 @@ def test_discard_of_a_diverging_plant_is_a_failed_run_not_a_crash(slaves):
     assert not any("diverged" in m for m in ctrl.messages)
     assert np.all(np.isfinite(res.data[: res.n_done + 1, 1:]))
     assert np.all(np.isnan(res["theta1"][res.n_done + 1:]))
-    m = cosim.compute_metrics(res)
+    m = metrics.compute_metrics(res)
     assert m["ok"] is False and m["settle_1e-3"] is None
     assert run_scenario(plant, ctrl, Scenario(stop=0.1, step=1e-3)).ok
 
@@ -249,18 +243,18 @@ def test_bound_formulas_and_metric_helpers():
     rho = 0.95
     b = 5.0 * 2.0 ** rho
     v0 = 0.17
-    assert cosim.reaching_bound(v0, 5.0, 0.9) == pytest.approx(np.log(1 + 2 * v0 ** (1 - rho) / b) / (2 * (1 - rho)))
-    assert cosim.reaching_bound(v0, 5.0, 0.9) == pytest.approx(1.7353, abs=1e-4)
-    assert cosim.reaching_bound(0.0, 5.0, 0.9) == 0.0
-    assert cosim.fixed_time_reaching_bound(5.0, 0.9, 10.0, 1.5) == pytest.approx(
+    assert metrics.reaching_bound(v0, 5.0, 0.9) == pytest.approx(np.log(1 + 2 * v0 ** (1 - rho) / b) / (2 * (1 - rho)))
+    assert metrics.reaching_bound(v0, 5.0, 0.9) == pytest.approx(1.7353, abs=1e-4)
+    assert metrics.reaching_bound(0.0, 5.0, 0.9) == 0.0
+    assert metrics.fixed_time_reaching_bound(5.0, 0.9, 10.0, 1.5) == pytest.approx(
         1 / (b * (1 - rho)) + 1 / (2 * 10.0 * (1.25 - 1)))
-    assert cosim.fixed_time_reaching_bound(5.0, 0.9, 0.0, 1.5) is None
+    assert metrics.fixed_time_reaching_bound(5.0, 0.9, 0.0, 1.5) is None
     t = np.arange(6) * 0.1
-    assert cosim.settle_time(t, np.array([1, 0.5, 2e-3, 5e-4, 1e-4, 0]), 1e-3) == pytest.approx(0.3)
-    assert cosim.settle_time(t, np.array([1, 0, 0, 0, 0, 2e-3]), 1e-3) is None
-    assert cosim.settle_time(t, np.zeros(6), 1e-3) == 0.0
-    assert cosim.first_time(t, np.array([1, 1, -1e-4, 1, 1, 1]), 1e-3) == pytest.approx(0.2)
-    assert cosim.first_time(t, np.ones(6), 1e-3) is None
+    assert metrics.settle_time(t, np.array([1, 0.5, 2e-3, 5e-4, 1e-4, 0]), 1e-3) == pytest.approx(0.3)
+    assert metrics.settle_time(t, np.array([1, 0, 0, 0, 0, 2e-3]), 1e-3) is None
+    assert metrics.settle_time(t, np.zeros(6), 1e-3) == 0.0
+    assert metrics.first_time(t, np.array([1, 1, -1e-4, 1, 1, 1]), 1e-3) == pytest.approx(0.2)
+    assert metrics.first_time(t, np.ones(6), 1e-3) is None
 
 
 def test_run_scenario_on_adopted_fmu2slave_objects(plant_fmu, controller_fmu, slaves):

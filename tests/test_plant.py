@@ -1,6 +1,6 @@
 """The plant FMU (dist/TcipcPlant.fmu) through fmpy: it validates and simulates, its trajectory
-agrees with scipy on docs/model.md eq. (1) written independently here, FMU states restore exactly,
-input derivatives are followed, output and directional derivatives are right, and a diverging
+agrees with scipy on docs/model.md eq. (1) written independently (tcipc.oracle), FMU states
+restore exactly, input derivatives are followed, output and directional derivatives are right, and a diverging
 state ends the step with fmi2Discard at the last good time.
 
 FMI rule followed throughout: outputs are read only after a doStep, never between setting
@@ -8,9 +8,7 @@ inputs and the next doStep (FMI 2.0.5 section 4.2.4)."""
 
 from __future__ import annotations
 
-import sys
 from math import cos, sin
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,43 +18,25 @@ from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2LastSuccessfulTime
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
-import cosim  # noqa: E402
+from tcipc.fmu import log_callbacks
+from tcipc.oracle import PAPER, rhs
 
 STATES = ["theta1", "dtheta1", "theta2", "dtheta2"]
 OUTPUTS = STATES + ["xi", "xt1", "xt2"]
 INPUTS = ["U1", "U2", "d1", "d2"]
 DERIVATIVES = ["der_theta1", "der_dtheta1", "der_theta2", "der_dtheta2"]
-PAPER = dict(g=9.8, M=10.0, m=10.0, l=1.0, k=1.0, omega=5.0, omega1=2.0, omega2=2.0, F=1.0)
 X0 = [0.3, -0.3, -0.5, 0.5]
 STEPS = [1e-4, 1e-3, 1e-2, 0.1]
 REF_TOL = dict(method="DOP853", rtol=1e-12, atol=1e-12)
 
 
-def tcipc(t, x, u, p=PAPER):
-    """docs/model.md eq. (1), written from the page: x = [theta1, dtheta1, theta2, dtheta2],
-    u = (U1, U2, d1, d2)."""
-    g, M, m, l, k = p["g"], p["M"], p["m"], p["l"], p["k"]
-    c = 1 - M / (m + M)
-    xi = sin(p["omega"] * t)
-    xt1 = sin(p["omega1"] * t)
-    xt2 = sin(p["omega2"] * t) + p["F"]
-    th1, dth1, th2, dth2 = x
-    U1, U2, d1, d2 = u
-    dd1 = (g / (c * l) * th1 + U1 / (c * m * l**2) - (m / M) * dth1**2 * sin(th1)
-           + k * (xi - c * l) / (c * m * l**2) * (-xi * th1 + xi * th2 - xt1 + xt2) + d1)
-    dd2 = (g / (c * l) * th2 + U2 / (c * m * l**2) - (m / M) * dth2**2 * sin(th2)
-           + k * (xi - c * l) / (c * m * l**2) * (-xi * th2 + xi * th1 - xt2 + xt1) + d2)
-    return [dth1, dd1, dth2, dd2]
-
-
 # ---- log capture --------------------------------------------------------------------------------
 # fmpy's native proxy (which formats the FMU's variadic messages) has one process-global target;
-# cosim.log_callbacks routes each instance's messages to its own receiver, whatever other test
+# tcipc.fmu.log_callbacks routes each instance's messages to its own receiver, whatever other test
 # modules register.
 
 LOG: list[str] = []
-CALLBACKS = cosim.log_callbacks(lambda status, category, message: LOG.append(message))
+CALLBACKS = log_callbacks(lambda status, category, message: LOG.append(message))
 
 
 @pytest.fixture(scope="module")
@@ -118,7 +98,7 @@ def _schedule_and_reference():
     for n in range(10):
         u = (-5.0 * (44.6 * x[0] + 10.0 * x[1]), -5.0 * (44.6 * x[2] + 10.0 * x[3]),
              0.5 * sin(n + 1.0), -0.3 + 0.1 * n)
-        sol = solve_ivp(tcipc, (n * SEGMENT, (n + 1) * SEGMENT), x, args=(u,),
+        sol = solve_ivp(rhs, (n * SEGMENT, (n + 1) * SEGMENT), x, args=(u,),
                         dense_output=True, **REF_TOL)
         assert sol.success
         table.append(u)
@@ -190,7 +170,7 @@ def test_simulate_fmu_open_loop(plant_fmu, interval):
     assert result["time"][0] == 0.0 and result["time"][-1] == pytest.approx(1.0, abs=1e-12)
     expected_rows = round(1.0 / (interval or 1e-3)) + 1
     assert len(result) == expected_rows
-    ref = solve_ivp(tcipc, (0, 1), X0, args=((0, 0, 0, 0),), **REF_TOL).y[:, -1]
+    ref = solve_ivp(rhs, (0, 1), X0, args=((0, 0, 0, 0),), **REF_TOL).y[:, -1]
     got = np.array([result[s][-1] for s in STATES])
     np.testing.assert_allclose(got, ref, rtol=1e-8, atol=1e-9)  # states grow ~100x open loop
     np.testing.assert_allclose(result["xi"], np.sin(5 * result["time"]), atol=1e-14)
@@ -223,7 +203,7 @@ def test_simulate_fmu_default_experiment_ends_when_the_pendulums_fall(plant_fmu)
         assert np.all(np.isfinite(result[name])) and np.all(np.abs(result[name]) <= 1e6), name
     i = np.searchsorted(result["time"], 1.0)
     t = result["time"][i]
-    ref = solve_ivp(tcipc, (0, t), X0, args=((0, 0, 0, 0),), **REF_TOL).y[:, -1]
+    ref = solve_ivp(rhs, (0, t), X0, args=((0, 0, 0, 0),), **REF_TOL).y[:, -1]
     np.testing.assert_allclose([result[s][i] for s in STATES], ref, rtol=1e-8, atol=1e-9)
 
 
@@ -264,7 +244,7 @@ def test_input_derivatives_are_followed(slave, vr):
     def u(t):
         return (2.0 + 30.0 * t, 1.0 - 5.0 * t * t, 0.2, 0.0)
 
-    ref = solve_ivp(lambda t, x: tcipc(t, x, u(t)), (0, 0.5), X0, dense_output=True, **REF_TOL)
+    ref = solve_ivp(lambda t, x: rhs(t, x, u(t)), (0, 0.5), X0, dense_output=True, **REF_TOL)
     h = 0.05
     for use_derivatives in (True, False):
         fmu = slave()
@@ -292,7 +272,7 @@ def test_output_derivatives(slave, vr):
     fmu.doStep(0.0, t)
     x = fmu.getReal([vr[s] for s in STATES])
     d = fmu.getRealOutputDerivatives([vr[o] for o in OUTPUTS], [1] * len(OUTPUTS))
-    f = tcipc(t, x, u)
+    f = rhs(t, x, u)
     np.testing.assert_allclose(d[:4], f, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(d[4:], [5 * cos(5 * t), 2 * cos(2 * t), 2 * cos(2 * t)],
                                rtol=1e-12, atol=1e-12)
@@ -311,8 +291,8 @@ def test_directional_derivatives_are_the_jacobian(slave, vr):
         column = fmu.getDirectionalDerivative([vr[d] for d in DERIVATIVES], [vr[known]], [1.0])
         dx, du = np.zeros(4), np.zeros(4)
         (dx if j < 4 else du)[j % 4] = eps
-        fd = (np.array(tcipc(t, x + dx, np.add(u, du))) -
-              np.array(tcipc(t, x - dx, np.subtract(u, du)))) / (2 * eps)
+        fd = (np.array(rhs(t, x + dx, np.add(u, du))) -
+              np.array(rhs(t, x - dx, np.subtract(u, du)))) / (2 * eps)
         np.testing.assert_allclose(column, fd, rtol=1e-7, atol=1e-7, err_msg=known)
 
 

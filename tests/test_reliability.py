@@ -11,10 +11,10 @@ step in between.
 
 from __future__ import annotations
 
+import _ctypes  # dlclose
 import ctypes
 import math
 import os
-import sys
 from pathlib import Path
 
 import pytest
@@ -22,10 +22,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
-from cosim import log_callbacks  # noqa: E402
-
-import _ctypes  # noqa: E402  (dlclose)
+from tcipc.fmu import log_callbacks
 
 PAGE = os.sysconf("SC_PAGE_SIZE")
 FMI2_LAST_SUCCESSFUL_TIME = 2

@@ -1,5 +1,5 @@
 """dist/TcipcClosedLoop.ssp (scripts/package; fmu/packager/src/ssp.rs): SSP 1.0 schema
-validity, contents, and fmpy's ``simulate_ssp`` against the project's master (scripts/cosim.py).
+validity, contents, and fmpy's ``simulate_ssp`` against the project's master (tcipc.master).
 
 What differs between fmpy 0.3.32's SSP master and ours, measured here (docs/performance.md,
 "Monte Carlo sweep on Dask", reports the figures):
@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import os
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
@@ -28,10 +27,11 @@ import numpy as np
 import pytest
 from lxml import etree
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+from tcipc import sweep
+from tcipc.fmu import FMI_OK, Slave
+from tcipc.master import ClosedLoop, Scenario
 
-import cosim  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))
 SSP = DIST / "TcipcClosedLoop.ssp"
@@ -66,14 +66,14 @@ def parameter_set(ssp):
     return ps
 
 
-class FmpyStart(cosim.ClosedLoop):
+class FmpyStart(ClosedLoop):
     """Our master with fmpy's start: no exchange in Initialization Mode, so the plant's first
     step has ``U = 0`` (its start value) and the controller's first sample is its inputs' start
     values (0). Every later step is the master's own loop, unchanged."""
 
     def initialize(self):
         plant_set, ctrl_set = self.plant.fast_set_real, self.controller.fast_set_real
-        self.plant.fast_set_real = self.controller.fast_set_real = lambda *args: cosim.FMI_OK
+        self.plant.fast_set_real = self.controller.fast_set_real = lambda *args: FMI_OK
         try:
             super().initialize()
         finally:
@@ -88,8 +88,8 @@ def slaves(ssp):
     with zipfile.ZipFile(ssp) as z:
         tmp = Path(os.environ.get("TMPDIR", "/tmp")) / f"test-ssp-{os.getpid()}"
         z.extractall(tmp)
-    plant = cosim.Slave(tmp / "resources" / "TcipcPlant.fmu", "plant")
-    ctrl = cosim.Slave(tmp / "resources" / "FtsmcController.fmu", "controller")
+    plant = Slave(tmp / "resources" / "TcipcPlant.fmu", "plant")
+    ctrl = Slave(tmp / "resources" / "FtsmcController.fmu", "controller")
     yield plant, ctrl
     plant.close()
     ctrl.close()
@@ -105,7 +105,7 @@ def run_master(slaves, loop_class, order, stop, step):
         if s.used:
             s.reset()
         s.used = False
-    loop = loop_class(plant, ctrl, cosim.Scenario(order=order, stop=stop, step=step))
+    loop = loop_class(plant, ctrl, Scenario(order=order, stop=stop, step=step))
     loop.initialize()
     loop.advance()
     loop.finish()
@@ -251,7 +251,7 @@ def test_our_master_with_its_own_start_converges_to_simulate_ssp(ssp, parameter_
     a transient at the start that the closed loop forgets."""
     stop, h = 10.0, 1e-3
     r = run_ssp(ssp, parameter_set, stop, h)
-    res = run_master(slaves, cosim.ClosedLoop, "jacobi", stop, h)
+    res = run_master(slaves, ClosedLoop, "jacobi", stop, h)
     whole = differences(res, r, MEASUREMENTS)
     tail = differences(res, r, MEASUREMENTS, skip=5000)
     print(f"\nour Jacobi master (own start) vs simulate_ssp: whole run {whole}; last 5 s {tail}")
@@ -276,11 +276,10 @@ def test_system_inputs_carry_a_disturbance(ssp, parameter_set):
 
 
 def test_sweep_disturbances_match_simulate_ssp_with_system_inputs(ssp, parameter_set, slaves):
-    """scripts/sweep.py's disturbed master against fmpy driving the SSP's system inputs d1, d2
+    """tcipc.sweep's disturbed master against fmpy driving the SSP's system inputs d1, d2
     with the same sines. fmpy evaluates a system input at t_n but hands it on to the plant with
     the connections after the step, so the plant's step from t_n holds d(t_{n-1}) (0 first):
     the table given to our master is shifted by that step."""
-    import sweep
 
     class Disturbed(FmpyStart, sweep.DisturbedLoop):
         pass
@@ -294,9 +293,9 @@ def test_sweep_disturbances_match_simulate_ssp_with_system_inputs(ssp, parameter
         if s.used:
             s.reset()
         s.used = False
-    sc = cosim.Scenario(order="jacobi", stop=stop, step=h)
+    sc = Scenario(order="jacobi", stop=stop, step=h)
     table = np.zeros((sc.n_steps() + 1, 2))
-    table[1:] = sweep.disturbance_table(sample, sweep._grid(sc))[:-1]
+    table[1:] = sweep.disturbance_table(sample, sweep.grid(sc))[:-1]
     loop = Disturbed(plant, ctrl, sc, table)
     loop.initialize()
     loop.advance()

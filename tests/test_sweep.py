@@ -1,23 +1,22 @@
-"""scripts/sweep: samples, the disturbed master, per-run metrics, and the Dask execution (same
-seed, same results on 1 and on 2 workers; an existing scheduler; the CLI's CSV and plots)."""
+"""tcipc.sweep (scripts/sweep): samples, the disturbed master, per-run metrics, and the Dask
+execution (same seed, same results on 1 and on 2 workers; the CLI's CSV and plots). A cluster of
+separate processes, with a lost worker: tests/test_cluster.py."""
 
 from __future__ import annotations
 
 import math
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tcipc import sweep
+from tcipc.fmu import Slave
+from tcipc.master import Scenario, run_scenario
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import cosim  # noqa: E402
-import sweep  # noqa: E402
-
-PYTHON = str(ROOT / ".venv" / "bin" / "python") if (ROOT / ".venv" / "bin" / "python").exists() else sys.executable
+SWEEP = str(ROOT / "scripts" / "sweep")
 #: Small sweep of the tests: short runs, so that the whole file stays well under a minute.
 SMALL = dict(stop=1.0, step=1e-3, tail=0.5)
 
@@ -56,8 +55,8 @@ def test_samples_follow_the_seed_and_stay_in_their_ranges():
 
 @pytest.fixture(scope="module")
 def slaves(plant_fmu, controller_fmu):
-    plant = cosim.Slave(plant_fmu, "plant")
-    ctrl = cosim.Slave(controller_fmu, "controller")
+    plant = Slave(plant_fmu, "plant")
+    ctrl = Slave(controller_fmu, "controller")
     yield plant, ctrl
     plant.close()
     ctrl.close()
@@ -65,8 +64,8 @@ def slaves(plant_fmu, controller_fmu):
 
 def test_without_disturbance_the_disturbed_master_is_the_master(slaves):
     plant, ctrl = slaves
-    sc = cosim.Scenario(stop=1.0, step=1e-3)
-    ref = cosim.run_scenario(plant, ctrl, sc)
+    sc = Scenario(stop=1.0, step=1e-3)
+    ref = run_scenario(plant, ctrl, sc)
     for s in (plant, ctrl):
         s.reset()
         s.used = False
@@ -82,8 +81,8 @@ def test_a_disturbance_moves_its_pendulum_and_is_held_over_each_step(slaves):
     """d1 = const is the same as setting d1 as a parameter-like input before the run: the
     hold of d(t_n) over each step is then exact, so the two runs agree to the last bit."""
     plant, ctrl = slaves
-    sc_const = cosim.Scenario(stop=1.0, step=1e-3, plant_params={"d1": 2.0})
-    ref = cosim.run_scenario(plant, ctrl, sc_const)
+    sc_const = Scenario(stop=1.0, step=1e-3, plant_params={"d1": 2.0})
+    ref = run_scenario(plant, ctrl, sc_const)
     for s in (plant, ctrl):
         s.reset()
         s.used = False
@@ -94,7 +93,7 @@ def test_a_disturbance_moves_its_pendulum_and_is_held_over_each_step(slaves):
     loop.advance()
     loop.finish()
     assert np.array_equal(loop.result().data, ref.data, equal_nan=True)
-    calm = cosim.run_scenario(plant, ctrl, cosim.Scenario(stop=1.0, step=1e-3))
+    calm = run_scenario(plant, ctrl, Scenario(stop=1.0, step=1e-3))
     assert np.max(np.abs(ref["theta1"] - calm["theta1"])) > 1e-5
     with pytest.raises(ValueError, match="disturbance table"):
         sweep.DisturbedLoop(plant, ctrl, sc_const, np.zeros((3, 2)))
@@ -105,14 +104,15 @@ def test_metrics_of_a_run(plant_fmu, controller_fmu):
     sample = sweep.make_samples(1, seed=3)[0]
     plant_b, ctrl_b = Path(plant_fmu).read_bytes(), Path(controller_fmu).read_bytes()
     (row,) = sweep.run_batch([sample], ("FTSMC",), 2.0, 1e-3, "gauss-seidel", 0.5, 1e-2, plant_b, ctrl_b)
-    plant, ctrl, nominal = sweep._slaves(sweep.fmu_key(plant_b, ctrl_b), plant_b, ctrl_b)
+    plant, ctrl = sweep.worker_cache().get(plant_b, ctrl_b)  # the instances run_batch used
+    nominal = {n: float(ctrl.var(n).start) for n in sweep.MISMATCHED}
     assert nominal == {"m": 10.0, "M": 10.0, "l": 1.0, "k": 1.0}
     sc = sweep.scenario_for(sample, "FTSMC", 2.0, 1e-3, "gauss-seidel", nominal)
     assert sc.plant_params["m"] == pytest.approx(10.0 * sample["f_m"])
     for s in (plant, ctrl):
         s.reset()
         s.used = False
-    loop = sweep.DisturbedLoop(plant, ctrl, sc, sweep.disturbance_table(sample, sweep._grid(sc)))
+    loop = sweep.DisturbedLoop(plant, ctrl, sc, sweep.disturbance_table(sample, sweep.grid(sc)))
     loop.initialize()
     loop.advance()
     loop.finish()
@@ -145,6 +145,10 @@ def test_a_run_the_fmu_refuses_is_a_failed_row_not_a_failed_batch(plant_fmu, con
 # On Dask
 # --------------------------------------------------------------------------------------------
 
+def _cached_pairs(dask_worker) -> int:
+    return len(dask_worker.plugins[sweep.PLUGIN].cache)
+
+
 def _sweep_on(n_workers, samples, plant_fmu, controller_fmu, batch_size=None):
     from dask.distributed import Client, LocalCluster
 
@@ -153,7 +157,7 @@ def _sweep_on(n_workers, samples, plant_fmu, controller_fmu, batch_size=None):
         rows = sweep.run_sweep(samples, client=client, plant=plant_fmu, controller=controller_fmu,
                                batch_size=batch_size, **SMALL)
         # each worker process instantiated the FMUs once, whatever its number of batches
-        counts = client.run(lambda: len(__import__("sweep")._SLAVES))
+        counts = client.run(_cached_pairs)
     return rows, counts
 
 
@@ -175,7 +179,7 @@ def test_cli_on_an_existing_scheduler_writes_csv_and_plots(tmp_path, plant_fmu, 
     args = ["--samples", "3", "--seed", "5", "--stop", "1", "--tail", "0.5", "--plant", str(plant_fmu),
             "--controller", str(controller_fmu)]
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        out = subprocess.run([PYTHON, str(ROOT / "scripts" / "sweep.py"), *args,
+        out = subprocess.run([SWEEP, *args,
                               "--scheduler", cluster.scheduler_address, "--out", str(tmp_path / "a.csv")],
                              capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
@@ -195,6 +199,6 @@ def test_cli_on_an_existing_scheduler_writes_csv_and_plots(tmp_path, plant_fmu, 
 
 
 def test_cli_refuses_a_bad_grid():
-    out = subprocess.run([PYTHON, str(ROOT / "scripts" / "sweep.py"), "--stop", "1", "--step", "0.3"],
+    out = subprocess.run([SWEEP, "--stop", "1", "--step", "0.3"],
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "integer" in out.stderr

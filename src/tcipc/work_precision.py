@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The plant's work-precision on the paper scenario: error against a scipy DOP853 reference
 (rtol 1e-13) and RHS evaluations per communication step, for the plant's tolerances 1e-4 ..
 1e-12 and for fixed-step classical RK4; writes the plot (docs/work_precision.png) and a JSON.
@@ -6,7 +5,7 @@
 The runs come from ``fmu/bench/src/bin/work_precision.rs`` (the paper's closed loop with the
 project's controller; only the plant's integration differs). The reference is the same closed
 loop with the controller FMU itself (loaded with fmpy, so the control law is bit for bit the
-one of the runs) and the plant of docs/model.md eq. (1), written here from docs/model.md, integrated by
+one of the runs) and the plant of docs/model.md eq. (1) (:mod:`tcipc.oracle`), integrated by
 scipy's DOP853 (Hairer's Fortran code, ``scipy.integrate.ode``) at rtol 1e-13, atol 1e-15 over
 each communication step with the control held. The error of a run is
 
@@ -22,7 +21,7 @@ the run's own state and control at t_n integrated over the step by DOP853 (rtol 
 compared with the run's state at t_{n+1}, with the same scaling; its maximum over the steps is
 the integrator's error per communication step, free of the loop's sensitivity.
 
-    .venv/bin/python scripts/bench_work_precision.py --controller target/bench/dist/FtsmcController.fmu \
+    tcipc-work-precision --controller target/bench/dist/FtsmcController.fmu \
         [--dir target/bench/work_precision] [--plot docs/work_precision.png] [--json FILE]
 """
 
@@ -42,28 +41,16 @@ from scipy.integrate import ode
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-# docs/model.md, paper values
-G, BIG_M, M, L, K, W, W1, W2, F = 9.8, 10.0, 10.0, 1.0, 1.0, 5.0, 2.0, 2.0, 1.0
-C = 1.0 - BIG_M / (M + BIG_M)
-X0 = [0.3, -0.3, -0.5, 0.5]
-MEASUREMENTS = ["theta1", "dtheta1", "theta2", "dtheta2"]
+from . import oracle
+from .master import MEASUREMENTS, PAPER_X0
+
+X0 = list(PAPER_X0)
 BAR_RTOL = 1e-8
 
 
 def rhs(t, x, u1, u2):
-    """docs/model.md eq. (1), inputs U held, d = 0."""
-    th1, d1, th2, d2 = x
-    xi = math.sin(W * t)
-    xt1 = math.sin(W1 * t)
-    xt2 = math.sin(W2 * t) + F
-    kk = K * (xi - C * L) / (C * M * L * L)
-    b = 1.0 / (C * M * L * L)
-    return [d1,
-            G / (C * L) * th1 + u1 * b - (M / BIG_M) * d1 * d1 * math.sin(th1)
-            + kk * (-xi * th1 + xi * th2 - xt1 + xt2),
-            d2,
-            G / (C * L) * th2 + u2 * b - (M / BIG_M) * d2 * d2 * math.sin(th2)
-            + kk * (-xi * th2 + xi * th1 - xt2 + xt1)]
+    """Eq. (1) (:mod:`tcipc.oracle`), paper values, inputs U held, d = 0."""
+    return oracle.rhs(t, x, (u1, u2, 0.0, 0.0))
 
 
 def reference(controller_fmu: str, h: float, steps: int, every: int) -> np.ndarray:

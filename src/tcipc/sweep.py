@@ -1,5 +1,4 @@
-#!/usr/bin/env python3
-"""Monte Carlo robustness study of the closed loop on Dask: ``scripts/sweep --help``.
+"""Monte Carlo robustness study of the closed loop on Dask (``tcipc-sweep``, ``scripts/sweep``).
 
 Each sample draws an initial state, a mismatch of the plant's ``m, M, l, k`` against the
 controller's nominal values (factors in ``[1 - r, 1 + r]``, ``r = 0.2`` by default) and
@@ -10,46 +9,47 @@ success (the run completed and the ultimate bound is below ``--success-bound``).
 
 Execution on ``dask.distributed``:
 
-* a ``LocalCluster`` by default, one worker process per core, ``threads_per_worker=1``; with
-  ``--scheduler ADDRESS`` an existing cluster, unchanged (this module and ``cosim.py`` are
-  uploaded to its workers, the FMUs are scattered to them as bytes, so no shared file system
-  is needed);
-* a task runs a batch of samples in one worker process. The process extracts and
-  instantiates the FMUs once (a cache keyed by the FMUs' hash and the thread) and
-  :func:`cosim.run_scenario`'s ``fmi2Reset`` returns them to their fresh state between runs;
-  FMU instances never leave the process (never pickled);
-* the samples are drawn up front from ``numpy.random.default_rng(seed)`` by sample index, so a
-  seed gives the same samples, and the same results, whatever the number of workers and the
-  batching.
+* a ``LocalCluster`` by default, one worker process per core, ``threads_per_worker=1``; or any
+  cluster by its scheduler's address. Its scheduler and workers import this package (the Dask
+  convention: the same software environment everywhere), or, with ``ship_code``, get its code by
+  value with every task (:func:`shipped`), for a cluster with fmpy and numpy but not this
+  package. The FMUs travel as bytes, in a task of their own that the scheduler can recompute,
+  so no shared file system is needed and no worker holds the only copy;
+* a task runs a batch of samples in one worker process, on the FMU instances of the worker's
+  :class:`~tcipc.cache.FmuCache` (held by a worker plugin, :class:`FmuCachePlugin`), which
+  extracts and instantiates the FMUs once per process and thread; the master's ``fmi2Reset``
+  returns them to their fresh state between runs, and instances never leave the process;
+* a task is pure: its rows depend on its samples only, so a batch that the scheduler runs again
+  elsewhere (its worker died) gives the same rows, and each batch's rows are taken once. The
+  samples are drawn up front from ``numpy.random.default_rng(seed)`` by sample index, so a
+  seed gives the same rows whatever the number of workers, the batching and the lost workers.
 
-Disturbances: :class:`DisturbedLoop` wraps the master's plant ``fmi2DoStep`` so that before
-each step from ``t_n`` the plant's ``d1, d2`` are set to ``d(t_n)`` and held over the step,
-without changing ``cosim.py``. (fmpy's SSP master holds ``d(t_{n-1})`` instead: it hands a
-system input on with the connections after the step; ``tests/test_ssp.py`` compares both.)
+Disturbances: :class:`DisturbedLoop` adds an ``fmi2SetReal`` of the plant's ``d1, d2`` to the
+master's step, before the plant's ``fmi2DoStep`` from ``t_n``, with ``d(t_n)`` held over the step.
+(fmpy's SSP master holds ``d(t_{n-1})`` instead: it hands a system input on with the connections
+after the step; ``tests/test_ssp.py`` compares both.)
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import ctypes
-import hashlib
 import math
-import os
+import pickle
 import sys
-import tempfile
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
+from distributed.diagnostics.plugin import WorkerPlugin
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import cosim  # noqa: E402
+from .cache import PROCESS, FmuCache, source_key
+from .fmu import FMIError
+from .master import PLANT_X0, ClosedLoop, Result, Scenario
+from .metrics import settle_time
 
-ROOT = Path(__file__).resolve().parents[1]
 LAWS = ("FTSMC", "CSMC")
 MISMATCHED = ("m", "M", "l", "k")
 
@@ -114,8 +114,8 @@ def make_samples(n: int, seed: int, ranges: Ranges = Ranges()) -> list[dict[str,
 # One run: the master with disturbances
 # --------------------------------------------------------------------------------------------
 
-class DisturbedLoop(cosim.ClosedLoop):
-    """The master of ``cosim.py`` with ``d1, d2`` set on the plant before every step.
+class DisturbedLoop(ClosedLoop):
+    """The master with ``d1, d2`` set on the plant before every plant step.
 
     ``table`` holds ``d1, d2`` at the communication points ``t_n = t0 + n h`` (rows
     ``0..N``); the value at ``t_n`` is held over the step from ``t_n`` (zero-order hold).
@@ -128,23 +128,12 @@ class DisturbedLoop(cosim.ClosedLoop):
         self.table = np.ascontiguousarray(table, dtype=np.float64)
         self.vr_d = (ctypes.c_uint * 2)(plant.vr("d1"), plant.vr("d2"))
 
-    def advance(self, n_end=None, progress=None):
+    def step_calls(self) -> list[tuple]:
+        calls = super().step_calls()
         p = self.plant
-        step, set_real = p.fast_do_step, p.fast_set_real
-        vr_d, base, t0, h = self.vr_d, self.table.ctypes.data, self.t0, self.h
-
-        def step_with_disturbance(component, t, dt, no_prior):
-            n = int(round((t - t0) / h))  # the master calls with t = t0 + n h
-            s = set_real(component, vr_d, 2, base + 16 * n)
-            if s > cosim.FMI_WARNING:
-                return s
-            return step(component, t, dt, no_prior)
-
-        p.fast_do_step = step_with_disturbance
-        try:
-            super().advance(n_end, progress)
-        finally:
-            p.fast_do_step = step
+        at = next(i for i, call in enumerate(calls) if call[6] is p and call[5] is None)  # plant's doStep
+        calls.insert(at, (p.fast_set_real, p.component, self.vr_d, 2, self.table.ctypes.data, 16, p, "fmi2SetReal"))
+        return calls
 
 
 def disturbance_table(sample: dict[str, float], t: np.ndarray) -> np.ndarray:
@@ -155,17 +144,17 @@ def disturbance_table(sample: dict[str, float], t: np.ndarray) -> np.ndarray:
 
 
 def scenario_for(sample: dict[str, float], law: str, stop: float, step: float, order: str,
-                 nominal: dict[str, float]) -> cosim.Scenario:
+                 nominal: dict[str, float]) -> Scenario:
     plant = {name: nominal[name] * sample[f"f_{name}"] for name in MISMATCHED}
     # d(t0) before Initialization Mode: the plant's initial derivatives see it
     plant["d1"] = sample["A1"] * math.sin(sample["p1"])
     plant["d2"] = sample["A2"] * math.sin(sample["p2"])
-    return cosim.Scenario(
+    return Scenario(
         stop=stop, step=step, law=law, beta="consistent",
-        x0=tuple(sample[n] for n in cosim.PLANT_X0), plant_params=plant, order=order)
+        x0=tuple(sample[n] for n in PLANT_X0), plant_params=plant, order=order)
 
 
-def run_metrics(res: cosim.Result, tail: float) -> dict[str, Any]:
+def run_metrics(res: Result, tail: float) -> dict[str, Any]:
     """The per-run metrics from a result (``None`` where undefined)."""
     n = res.n_done
     t = res.time[: n + 1]
@@ -174,7 +163,7 @@ def run_metrics(res: cosim.Result, tail: float) -> dict[str, Any]:
     err = np.max(np.abs(e), axis=0)  # both pendulums
     out: dict[str, Any] = {"ok": bool(res.ok), "steps": int(n), "message": res.message}
     for tol in (1e-2, 1e-3):
-        out[f"settle_{tol:.0e}".replace("e-0", "e-")] = cosim.settle_time(t, err, tol) if res.ok else None
+        out[f"settle_{tol:.0e}".replace("e-0", "e-")] = settle_time(t, err, tol) if res.ok else None
     out["peak_abs_U"] = float(np.nanmax(np.abs(u))) if n >= 0 else None
     window = t >= t[-1] - tail - 1e-12
     bound = float(np.max(err[window])) if res.ok else None
@@ -186,75 +175,57 @@ def run_metrics(res: cosim.Result, tail: float) -> dict[str, Any]:
 # Worker side
 # --------------------------------------------------------------------------------------------
 
-_SLAVES: dict[tuple[str, int], tuple[cosim.Slave, cosim.Slave, dict[str, float], Path]] = {}
-_SLAVES_LOCK = threading.Lock()
+#: The name of the worker plugin that holds a worker's FMU instances.
+PLUGIN = "tcipc-fmu-cache"
 
 
-def fmu_key(plant_fmu: bytes, controller_fmu: bytes) -> str:
-    return hashlib.sha256(plant_fmu + b"\0" + controller_fmu).hexdigest()
+class FmuCachePlugin(WorkerPlugin):
+    """A Dask worker's :class:`~tcipc.cache.FmuCache`: it lives as long as the worker (also
+    where this package's code comes by value with each task, which gives each task fresh module
+    globals) and frees the instances when the worker closes."""
+
+    def __init__(self):
+        self.cache = FmuCache()
+
+    def teardown(self, worker):
+        self.cache.clear()
 
 
-def _slaves(key: str, plant_fmu: bytes, controller_fmu: bytes):
-    """This process's (and thread's) instances of the two FMUs, created on first use, with
-    the controller's nominal parameters."""
-    slot = (key, threading.get_ident())
-    with _SLAVES_LOCK:
-        cached = _SLAVES.get(slot)
-    if cached is not None:
-        return cached[:3]
-    folder = Path(tempfile.mkdtemp(prefix=f"sweep-{key[:12]}-"))
-    paths = []
-    for name, data in (("plant.fmu", plant_fmu), ("controller.fmu", controller_fmu)):
-        (folder / name).write_bytes(data)
-        paths.append(folder / name)
-    plant = cosim.Slave(paths[0], "plant")
-    controller = cosim.Slave(paths[1], "controller")
-    nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
-    with _SLAVES_LOCK:
-        _SLAVES[slot] = (plant, controller, nominal, folder)
-    return plant, controller, nominal
+def worker_cache() -> FmuCache:
+    """The FMU cache of this Dask worker, or of this process outside Dask."""
+    from distributed import get_worker
 
-
-def _evict(key: str):
-    """Frees this thread's instances (the next :func:`_slaves` creates new ones)."""
-    import shutil
-
-    with _SLAVES_LOCK:
-        cached = _SLAVES.pop((key, threading.get_ident()), None)
-    if cached is not None:
-        for s in cached[:2]:
-            s.close()
-        shutil.rmtree(cached[3], ignore_errors=True)
+    try:
+        plugin = get_worker().plugins.get(PLUGIN)
+    except ValueError:  # not in a Dask task
+        plugin = None
+    return plugin.cache if plugin is not None else PROCESS
 
 
 def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: float, step: float,
               order: str, tail: float, success_bound: float, plant_fmu: bytes,
               controller_fmu: bytes) -> list[dict[str, Any]]:
     """Runs every sample of the batch with every law in this process (a Dask task)."""
-    key = fmu_key(plant_fmu, controller_fmu)
+    cache = worker_cache()
     rows = []
     for sample in samples:
         for law in laws:
-            plant, controller, nominal = _slaves(key, plant_fmu, controller_fmu)
+            plant, controller = cache.get(plant_fmu, controller_fmu)
+            nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
             row = dict(sample)
             row["law"] = law
             try:
-                for s in (plant, controller):
-                    s.messages.clear()
-                    if s.used:
-                        s.reset()
-                    s.used = False
-                loop = DisturbedLoop(plant, controller, sc, disturbance_table(sample, _grid(sc)))
+                loop = DisturbedLoop(plant, controller, sc, disturbance_table(sample, grid(sc)))
                 loop.initialize()
                 loop.advance()
                 loop.finish()
                 row.update(run_metrics(loop.result(), tail))
-            except cosim.FMIError as exc:
+            except FMIError as exc:
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run
-                _evict(key)
+                cache.drop(plant_fmu, controller_fmu)
                 row.update({"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:500],
                             "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None,
                             "ultimate_bound": None})
@@ -265,13 +236,43 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
     return rows
 
 
-def _grid(sc: cosim.Scenario) -> np.ndarray:
+def grid(sc: Scenario) -> np.ndarray:
+    """The communication points ``t0 + n h``."""
     return sc.start + np.arange(sc.n_steps() + 1) * sc.step
 
 
 # --------------------------------------------------------------------------------------------
 # Client side
 # --------------------------------------------------------------------------------------------
+
+class shipped:
+    """``fn`` pickled with this package's code by value: unpickling it (on the scheduler, which
+    unpickles the task graph, and on the workers) needs the package's dependencies, not the
+    package. The pickle is a call of ``pickle.loads`` on cloudpickle's bytes of ``fn``, so the
+    task graph that holds it pickles with the standard pickler Dask uses for it."""
+
+    def __init__(self, fn):
+        self.fn = fn
+        self.__name__ = fn.__name__
+
+    def __call__(self, *args, **kwargs):
+        return self.fn(*args, **kwargs)
+
+    def __reduce__(self):
+        import cloudpickle
+
+        return pickle.loads, (cloudpickle.dumps(self.fn),)
+
+
+def ship_code():
+    """Make cloudpickle pickle this package's functions and classes by value (for every later
+    Dask call of this process: the worker plugin too)."""
+    import cloudpickle
+
+    for name, module in list(sys.modules.items()):
+        if module is not None and (name == "tcipc" or name.startswith("tcipc.")):
+            cloudpickle.register_pickle_by_value(module)
+
 
 def batches(samples: list, size: int) -> list[list]:
     return [samples[i:i + size] for i in range(0, len(samples), size)]
@@ -280,19 +281,34 @@ def batches(samples: list, size: int) -> list[list]:
 def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controller: Path,
               laws: Sequence[str] = LAWS, stop: float = 10.0, step: float = 1e-3,
               order: str = "gauss-seidel", tail: float = 5.0, success_bound: float = 1e-2,
-              batch_size: int | None = None, progress: bool = False) -> list[dict[str, Any]]:
-    """Runs the sweep on a ``dask.distributed`` client; rows sorted by sample, then law."""
+              batch_size: int | None = None, progress: bool = False,
+              ship: bool = False) -> list[dict[str, Any]]:
+    """Runs the sweep on a ``dask.distributed`` client; rows sorted by sample, then law.
+
+    ``ship``: send this package's code with the tasks (a cluster without the package).
+    Workers may die and others join while it runs: the scheduler runs a lost worker's batches
+    again elsewhere, and the rows are checked to be exactly one per sample and law.
+    """
     from dask.distributed import as_completed
 
-    cosim.Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid before submitting
-    n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+    Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid before submitting
+    threads = max(1, sum(client.nthreads().values()))
     if batch_size is None:
-        # a few batches per worker, so that the last ones balance the load
-        batch_size = max(1, math.ceil(len(samples) / (4 * n_workers)))
+        # several batches per thread: the last ones balance the load, and a lost worker loses
+        # little work
+        batch_size = max(1, math.ceil(len(samples) / (8 * threads)))
+    task = run_batch
+    if ship:
+        ship_code()
+        task = shipped(run_batch)
+    client.register_plugin(FmuCachePlugin(), name=PLUGIN)
     plant_bytes, ctrl_bytes = Path(plant).read_bytes(), Path(controller).read_bytes()
-    fmus = client.scatter([plant_bytes, ctrl_bytes], broadcast=True)
+    key = source_key(plant_bytes, ctrl_bytes)[:16]
+    # tasks, not scattered data: the scheduler recomputes them should every holder die
+    fmus = [client.submit(bytes, data, key=f"tcipc-fmu-{name}-{key}")
+            for name, data in (("plant", plant_bytes), ("controller", ctrl_bytes))]
     futures = [
-        client.submit(run_batch, batch, tuple(laws), stop, step, order, tail, success_bound,
+        client.submit(task, batch, tuple(laws), stop, step, order, tail, success_bound,
                       fmus[0], fmus[1], pure=False)
         for batch in batches(samples, batch_size)
     ]
@@ -313,23 +329,10 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
             bar.close()
     order_of = {law: i for i, law in enumerate(laws)}
     rows.sort(key=lambda r: (r["sample"], order_of[r["law"]]))
+    expected = [(s["sample"], law) for s in sorted(samples, key=lambda s: s["sample"]) for law in laws]
+    if [(r["sample"], r["law"]) for r in rows] != expected:
+        raise RuntimeError(f"expected one row per sample and law ({len(expected)}) but got {len(rows)}")
     return rows
-
-
-_HERE = Path(__file__).resolve().parent
-
-
-def prepare_workers(client):
-    """Makes this module and cosim.py importable on the workers of an existing cluster, which
-    may have neither on their path (a LocalCluster's workers inherit this process's path).
-
-    A worker plugin, not ``client.upload_file``: that also imports the files on the scheduler,
-    which for a scheduler in this process would replace these very modules by copies in its
-    scratch directory."""
-    from distributed.diagnostics.plugin import UploadFile
-
-    for name in ("cosim.py", "sweep.py"):
-        client.register_plugin(UploadFile(str(_HERE / name)), name=f"tcipc-upload-{name}")
 
 
 def write_csv(rows: list[dict[str, Any]], path: Path):
@@ -473,114 +476,3 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
     fig.savefig(written[-1], dpi=110)
     plt.close(fig)
     return written
-
-
-# --------------------------------------------------------------------------------------------
-# Command line
-# --------------------------------------------------------------------------------------------
-
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="scripts/sweep",
-                                 description="Monte Carlo robustness study of the closed loop (FTSMC and "
-                                             "CSMC) on dask.distributed: samples of the initial state, of the "
-                                             "plant's m, M, l, k against the controller's nominal values and of "
-                                             "sine disturbances d1, d2; per-run metrics to CSV, plots.",
-                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("--samples", type=int, default=500, help="Monte Carlo samples (each runs with every law)")
-    ap.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng")
-    ap.add_argument("--laws", nargs="+", choices=LAWS, default=list(LAWS))
-    ap.add_argument("--stop", type=float, default=10.0, help="stop time [s]")
-    ap.add_argument("--step", type=float, default=1e-3, help="communication step h [s]")
-    ap.add_argument("--order", choices=("gauss-seidel", "jacobi"), default="gauss-seidel")
-    ap.add_argument("--theta", type=float, default=Ranges.theta, help="initial angles in [-THETA, THETA] rad")
-    ap.add_argument("--dtheta", type=float, default=Ranges.dtheta, help="initial rates in [-DTHETA, DTHETA] rad/s")
-    ap.add_argument("--mismatch", type=float, default=Ranges.mismatch,
-                    help="plant m, M, l, k times factors in [1-R, 1+R] against the controller's nominal")
-    ap.add_argument("--dist-max", type=float, default=Ranges.dist_max,
-                    help="disturbance amplitudes A_i in [0, DIST_MAX] rad/s^2")
-    ap.add_argument("--dist-freq", type=float, nargs=2, default=list(Ranges.dist_freq), metavar=("LO", "HI"),
-                    help="disturbance angular frequencies in [LO, HI] rad/s")
-    ap.add_argument("--tail", type=float, default=5.0, help="window of the ultimate error bound [s]")
-    ap.add_argument("--success-bound", type=float, default=1e-2,
-                    help="success: completed and max|e| over the tail window below this [rad]")
-    ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                    help="an existing Dask scheduler (e.g. tcp://host:8786); default: a LocalCluster")
-    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                    help="LocalCluster worker processes (one thread each)")
-    ap.add_argument("--batch-size", type=int, default=None,
-                    help="samples per task (default: about four tasks per worker)")
-    ap.add_argument("--plant", default=str(cosim.DEFAULT_PLANT))
-    ap.add_argument("--controller", default=str(cosim.DEFAULT_CONTROLLER))
-    ap.add_argument("--out", default=str(ROOT / "results" / "sweep.csv"), help="results CSV")
-    ap.add_argument("--plots", default=None, metavar="DIR",
-                    help="directory of the plots (default: beside --out); 'none' for no plots")
-    ap.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
-    return ap
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    try:
-        cosim.Scenario(stop=args.stop, step=args.step).n_steps()
-    except ValueError as exc:
-        print(f"sweep: {exc}", file=sys.stderr)
-        return 2
-    for path in (args.plant, args.controller):
-        if not Path(path).is_file():
-            print(f"sweep: {path}: no such FMU (run scripts/package first?)", file=sys.stderr)
-            return 2
-    ranges = Ranges(args.theta, args.dtheta, args.mismatch, args.dist_max, tuple(args.dist_freq))
-    samples = make_samples(args.samples, args.seed, ranges)
-
-    from dask.distributed import Client, LocalCluster
-
-    # the tasks must refer to the importable module ``sweep``, not to ``__main__``: functions
-    # of __main__ are pickled by value, with a fresh (empty) copy of the FMU cache each time
-    import sweep as module
-
-    t0 = time.perf_counter()
-    cluster = None
-    if args.scheduler:
-        client = Client(args.scheduler)
-    else:
-        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-    t_ready = time.perf_counter()
-    try:
-        if args.scheduler:
-            module.prepare_workers(client)
-        rows = module.run_sweep(samples, client=client, plant=Path(args.plant), controller=Path(args.controller),
-                         laws=args.laws, stop=args.stop, step=args.step, order=args.order, tail=args.tail,
-                         success_bound=args.success_bound, batch_size=args.batch_size,
-                         progress=not args.quiet and sys.stderr.isatty())
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    t_done = time.perf_counter()
-    out = Path(args.out)
-    write_csv(rows, out)
-    plots = []
-    if (args.plots or "").lower() != "none":
-        plots = plot(rows, Path(args.plots) if args.plots else out.parent, args.laws, args.mismatch)
-    if not args.quiet:
-        n_workers = "scheduler " + args.scheduler if args.scheduler else f"{args.workers} local workers"
-        print(f"{len(rows)} runs ({len(samples)} samples x {len(args.laws)} laws, {args.stop:g} s at "
-              f"h={args.step:g}) on {n_workers}: {t_done - t_ready:.1f} s "
-              f"(+{t_ready - t0:.1f} s cluster start); {out}")
-        for law, s in summary(rows, args.laws).items():
-            def f(x):
-                return "-" if x is None else f"{x:.3g}"
-            print(f"  {law}: success {100 * s['success_rate']:.1f} %, settled to 1e-2 in {s['settled_1e-2']}, "
-                  f"to 1e-3 in {s['settled_1e-3']} runs; settle 1e-2 median {f(s['settle_1e-2_median'])} s "
-                  f"(p95 {f(s['settle_1e-2_p95'])}), 1e-3 median {f(s['settle_1e-3_median'])} s; "
-                  f"peak |U| median {f(s['peak_abs_U_median'])} N.m (max {f(s['peak_abs_U_max'])}); "
-                  f"ultimate bound median {f(s['ultimate_bound_median'])} rad")
-        for p in plots:
-            print(f"  plot: {p}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

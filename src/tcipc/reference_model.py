@@ -1,10 +1,10 @@
 """Independent pure-Python models of the plant and the controller of docs/model.md, with the same
-interface as :class:`cosim.Slave`, so that :class:`cosim.ClosedLoop` can run them.
+interface as :class:`tcipc.fmu.Slave`, so that :class:`tcipc.master.ClosedLoop` can run them.
 
 Uses: a reference closed loop for the tests (the FMUs' closed loop must agree with it), and a
 way to exercise the master without the FMUs. Written from docs/model.md only, not from the Rust code.
 
-* :class:`PyPlant` integrates eq. (1) with the classic fourth-order Runge-Kutta method and
+* :class:`PyPlant` integrates eq. (1) (:mod:`tcipc.oracle`) with the classic fourth-order Runge-Kutta method and
   ``substeps`` equal substeps per communication step, inputs held over the step.
 * :class:`PyController` is the sampled controller of "Co-simulation semantics": ``U(t0)`` from
   the inputs in Initialization Mode with ``I(t0) = 0`` (or ``-e2(t0)`` on the manifold); each
@@ -19,7 +19,8 @@ import math
 from types import SimpleNamespace
 from typing import Any
 
-from cosim import FMI_DISCARD, FMI_OK, FMIError
+from .fmu import FMI_DISCARD, FMI_OK, FMIError
+from .oracle import PAPER, drift, rhs, xi_terms
 
 
 def sig(x: float, a: float) -> float:
@@ -34,7 +35,7 @@ def sat(x: float) -> float:
 
 
 class PySlave:
-    """A duck-typed stand-in for cosim.Slave backed by Python code."""
+    """A duck-typed stand-in for :class:`tcipc.fmu.Slave` backed by Python code."""
 
     VARIABLES: list[tuple[str, str, str, Any]] = []  # (name, causality, type, start)
     ENUMS: dict[str, list[str]] = {}
@@ -72,7 +73,7 @@ class PySlave:
 
         self.fast_get_real, self.fast_set_real, self.fast_do_step = get_real, set_real, do_step
 
-    # names, as in cosim.Slave
+    # names, as in tcipc.fmu.Slave
     def resolve(self, name):
         return self.mapping.get(name, name)
 
@@ -155,26 +156,7 @@ class PySlave:
         pass
 
 
-PLANT_PARAMS = [("g", 9.8), ("M", 10.0), ("m", 10.0), ("l", 1.0), ("k", 1.0), ("omega", 5.0),
-                ("omega1", 2.0), ("omega2", 2.0), ("F", 1.0)]
-
-
-def xi_terms(p: dict, t: float):
-    xi = math.sin(p["omega"] * t)
-    xt1 = math.sin(p["omega1"] * t)
-    xt2 = math.sin(p["omega2"] * t) + p["F"]
-    return xi, xt1, xt2
-
-
-def drift(p: dict, t: float, th1: float, dth1: float, th2: float, dth2: float):
-    """Right-hand side of eq. (1) without U_i and d_i (the Xi_i of the controller)."""
-    c = 1.0 - p["M"] / (p["m"] + p["M"])
-    l, m, M, g, k = p["l"], p["m"], p["M"], p["g"], p["k"]
-    xi, xt1, xt2 = xi_terms(p, t)
-    q = k * (xi - c * l) / (c * m * l * l)
-    x1 = g / (c * l) * th1 - (m / M) * dth1 * dth1 * math.sin(th1) + q * (-xi * th1 + xi * th2 - xt1 + xt2)
-    x2 = g / (c * l) * th2 - (m / M) * dth2 * dth2 * math.sin(th2) + q * (-xi * th2 + xi * th1 - xt2 + xt1)
-    return x1, x2, c
+PLANT_PARAMS = list(PAPER.items())
 
 
 class PyPlant(PySlave):
@@ -195,10 +177,7 @@ class PyPlant(PySlave):
 
     def f(self, t, x):
         v = self.values
-        c = 1.0 - v["M"] / (v["m"] + v["M"])
-        K = 1.0 / (c * v["m"] * v["l"] ** 2)
-        x1, x2, _ = drift(v, t, *x)
-        return [x[1], x1 + K * v["U1"] + v["d1"], x[3], x2 + K * v["U2"] + v["d2"]]
+        return rhs(t, x, (v["U1"], v["U2"], v["d1"], v["d2"]), v)
 
     def do_step(self, t, h):
         n = self.substeps

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The paper's closed loop through fmpy's FMU2Slave, against the same loop over a do-nothing FMU.
 
 Runs the loop of ``fmu/bench/src/closed_loop.rs`` (docs/model.md scenario, 10 s at h = 1e-4: 100,000
@@ -19,7 +18,7 @@ ctypes arrays and checks the status, as any fmpy user's loop does), over
 The two loops alternate round by round (in one process), so that the ratio holds on a loaded
 machine. Prints medians, spreads and the per-round ratios; ``--json`` writes them.
 
-    .venv/bin/python scripts/bench_fmpy.py --plant dist/TcipcPlant.fmu \
+    tcipc-bench-fmpy --plant dist/TcipcPlant.fmu \
         --controller dist/FtsmcController.fmu --null target/bench/dist/NullFmu.fmu \
         [--steps 100000] [--rounds 3] [--json target/bench/fmpy.json]
 """

@@ -1,0 +1,388 @@
+"""One FMI 2.0 co-simulation FMU instance on fmpy's ``FMU2Slave``: :class:`Slave`, with a
+name table, the FMU's log messages in every error, and ctypes prototypes of ``fmi2DoStep``,
+``fmi2GetReal`` and ``fmi2SetReal`` that take raw addresses, for the master's step loop."""
+
+from __future__ import annotations
+
+import collections
+import ctypes
+import os
+import shutil
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+FMI_OK, FMI_WARNING, FMI_DISCARD, FMI_ERROR, FMI_FATAL, FMI_PENDING = range(6)
+STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+FMI2_LAST_SUCCESSFUL_TIME = 2
+
+
+class FMIError(Exception):
+    """An FMI call returned fmi2Error/fmi2Fatal (or fmi2Discard where the master cannot go on).
+
+    The message contains the FMU's own log messages collected by the logger callback.
+    """
+
+    def __init__(self, instance: str, function: str, status: int, messages: Sequence[str]):
+        self.instance = instance
+        self.function = function
+        self.status = status
+        self.messages = list(messages)
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+        text = f"{instance}: {function} returned fmi2{label}"
+        if self.messages:
+            text += "; FMU log:\n  " + "\n  ".join(self.messages)
+        else:
+            text += " (the FMU logged no message)"
+        super().__init__(text)
+
+
+_DoStep = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int])
+_GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p])
+
+
+class _ProcessLog:
+    """One process-wide logger, with a private copy of fmpy's native logger proxy.
+
+    The proxy (which formats the FMU's variadic message before it reaches Python) keeps a single
+    global pointer to the Python logger: the last one registered would receive the messages of
+    every instance in the process, ours and those of any other fmpy user. A copy of the proxy
+    library loaded from another file has its own global, so we neither steal nor lose messages.
+    Our logger dispatches by the componentEnvironment each instance was given (FMI 2.0 hands it
+    back to the logger). Pickles as a fresh one: ctypes objects stay in their process (a sweep
+    that ships this package's code by value pickles the module's globals)."""
+
+    def __init__(self):
+        self.sinks: dict[int, Callable[[int, str, str], None]] = {}
+        self.cfunc = None
+        self.proxy = None
+
+    def __reduce__(self):
+        return (_ProcessLog, ())
+
+    def dispatch(self, env, instance, status, category, message):
+        cat = category.decode("utf-8", "replace") if category else ""
+        msg = message.decode("utf-8", "replace") if message else ""
+        receive = self.sinks.get(env or 0)
+        if receive is None:
+            label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+            print(f"[{label}] {msg}")
+            return
+        receive(status, cat, msg)
+
+    def logger(self):
+        if self.cfunc is None:
+            from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+
+            self.cfunc = fmi2CallbackLoggerTYPE(self.dispatch)  # lives as long as the process
+        return self.cfunc
+
+    def install_proxy(self, callbacks):
+        """Replace ``callbacks.logger`` (our Python logger) by our private copy of fmpy's proxy."""
+        if self.proxy is None:
+            import tempfile
+
+            import fmpy
+
+            src = Path(fmpy.__file__).parent / "logging" / fmpy.platform / ("logging" + fmpy.sharedLibraryExtension)
+            try:
+                tmp = Path(tempfile.mkdtemp(prefix="tcipc-logging-"))
+                dst = tmp / ("tcipc_logging" + fmpy.sharedLibraryExtension)
+                shutil.copyfile(src, dst)
+                lib = ctypes.CDLL(str(dst))
+                shutil.rmtree(tmp, ignore_errors=True)  # the loaded copy stays mapped
+                self.proxy = lib.addLoggerProxy
+                self.proxy.argtypes = [ctypes.c_void_p]
+                self.proxy.restype = None
+            except OSError:  # pragma: no cover - no proxy: messages arrive unformatted
+                self.proxy = False
+        if self.proxy:
+            self.proxy(ctypes.addressof(callbacks))
+
+
+_LOG = _ProcessLog()
+
+
+def log_callbacks(receive: Callable[[int, str, str], None]):
+    """FMI 2.0 callbacks whose logger calls ``receive(status, category, message)`` with the
+    formatted message of every instance instantiated with them. Keep the returned struct alive
+    as long as the instance."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
+
+    env = 0x5A000000 + len(_LOG.sinks) + 1
+    _LOG.sinks[env] = receive
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _LOG.logger()
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    callbacks.componentEnvironment = env
+    _LOG.install_proxy(callbacks)
+    return callbacks
+
+
+def _append_labelled(sink):
+    def receive(status, category, message):
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+        sink.append(f"[{label}] {category}: {message}" if category else f"[{label}] {message}")
+
+    return receive
+
+
+class Slave:
+    """An instantiated FMI 2.0 co-simulation FMU (fmpy ``FMU2Slave``) with a name table.
+
+    * ``mapping`` maps canonical names to the FMU's names (``{"theta1": "phi1"}``).
+    * A logger callback collects the FMU's log messages (``self.messages``); every failing call
+      raises :class:`FMIError` with them.
+    * ``fast_*`` are ctypes functions of the FMU's shared library that take raw addresses (no
+      argument conversion beyond ints and floats), used in the step loop.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        instance_name: str | None = None,
+        mapping: Mapping[str, str] | None = None,
+        logging_on: bool = False,
+        max_messages: int = 200,
+    ):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.path = Path(path)
+        if not self.path.exists():
+            raise FileNotFoundError(f"{self.path}: no such FMU (run scripts/package first?)")
+        self.md = read_model_description(str(self.path))
+        if self.md.fmiVersion != "2.0" or self.md.coSimulation is None:
+            raise ValueError(f"{self.path}: not an FMI 2.0 co-simulation FMU")
+        self.name = instance_name or self.md.coSimulation.modelIdentifier
+        self.mapping = dict(mapping or {})
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.messages: collections.deque[str] = collections.deque(maxlen=max_messages)
+        self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
+        self._own_unzipdir = self.path.is_file()
+
+        callbacks = log_callbacks(_append_labelled(self.messages))
+        self._callbacks = callbacks  # keep alive as long as the instance
+
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self._unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=self.name,
+        )
+        self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
+        self.component = self.fmu.component
+        self._log_categories: list[str] = []
+        if not logging_on:
+            # Status messages only (a Discard's reason, warnings), not a trace of every call:
+            # the categories the FMU declares for them, if any (FMI 2.0 leaves names to the FMU).
+            self._log_categories = [c.name for c in self.md.logCategories
+                                    if any(w in c.name.lower() for w in ("warn", "discard", "error", "fatal"))]
+        self._enable_status_logging()
+        self.used = False  # set once a run has started; run_scenario calls fmi2Reset then
+        self._bind_fast_calls()
+
+    @classmethod
+    def adopt(cls, fmu, model_description, mapping: Mapping[str, str] | None = None,
+              name: str | None = None) -> "Slave":
+        """Wrap an fmpy ``FMU2Slave`` that is already instantiated (by its owner, with its own
+        callbacks), e.g. in a sweep worker that instantiates once. The FMU's log messages then
+        go to the owner's logger, not to ``self.messages``; ``close()`` does not free it."""
+        self = cls.__new__(cls)
+        self.path = Path(fmu.unzipDirectory)
+        self.md = model_description
+        self.name = name or fmu.instanceName
+        self.mapping = dict(mapping or {})
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.messages = collections.deque(maxlen=200)
+        self._unzipdir, self._own_unzipdir = fmu.unzipDirectory, False
+        self.fmu = fmu
+        self.component = fmu.component
+        self._log_categories = []
+        self.used = True  # unknown history: reset before the first run
+        self._owned = False
+        self._bind_fast_calls()
+        return self
+
+    def _bind_fast_calls(self):
+        lib = ctypes.CDLL(self.fmu.dll._name)  # own function objects: fmpy's keep their argtypes
+
+        def proto(fname, sig):
+            f = getattr(lib, fname)
+            f.restype, f.argtypes = sig[0], sig[1]
+            return f
+
+        self.fast_do_step = proto("fmi2DoStep", _DoStep)
+        self.fast_get_real = proto("fmi2GetReal", _GetSetReal)
+        self.fast_set_real = proto("fmi2SetReal", _GetSetReal)
+        self._lib = lib
+
+    def _enable_status_logging(self):
+        """fmi2SetDebugLogging for the status categories (again after fmi2Reset, which returns
+        an FMU to the state fmi2Instantiate left it in, logging settings included)."""
+        if self._log_categories:
+            try:
+                self.fmu.setDebugLogging(True, self._log_categories)
+            except Exception:
+                self.messages.clear()
+
+    # -- names --------------------------------------------------------------------------------
+    def resolve(self, name: str) -> str:
+        """The FMU's name of a canonical name (identity unless mapped)."""
+        return self.mapping.get(name, name)
+
+    def has(self, name: str) -> bool:
+        return self.resolve(name) in self.variables
+
+    def var(self, name: str):
+        actual = self.resolve(name)
+        try:
+            return self.variables[actual]
+        except KeyError:
+            known = ", ".join(sorted(self.variables))
+            shown = name if actual == name else f"{name} (mapped to {actual})"
+            raise KeyError(f"{self.name}: no variable {shown}; the FMU has: {known}") from None
+
+    def vr(self, name: str) -> int:
+        return self.var(name).valueReference
+
+    def names_with(self, causality: str) -> list[str]:
+        return [v.name for v in self.md.modelVariables if v.causality == causality]
+
+    def canonical(self, actual: str) -> str:
+        """The canonical name of an FMU name (inverse of the mapping)."""
+        for k, v in self.mapping.items():
+            if v == actual:
+                return k
+        return actual
+
+    # -- calls --------------------------------------------------------------------------------
+    def fail(self, function: str, status: int) -> FMIError:
+        return FMIError(self.name, function, status, list(self.messages))
+
+    def _call(self, function: str, method, *args, **kwargs):
+        from fmpy.fmi1 import FMICallException
+
+        try:
+            result = method(*args, **kwargs)
+        except FMICallException as exc:
+            raise self.fail(exc.function, exc.status) from None
+        except Exception as exc:
+            if function == "fmi2Instantiate":
+                raise FMIError(self.name, function, FMI_ERROR, list(self.messages)) from exc
+            raise
+        return result
+
+    def setup_experiment(self, start: float, stop: float | None, tolerance: float | None = None):
+        self._call("fmi2SetupExperiment", self.fmu.setupExperiment, tolerance=tolerance, startTime=start, stopTime=stop)
+
+    def enter_initialization_mode(self):
+        self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+
+    def exit_initialization_mode(self):
+        self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+
+    def terminate(self):
+        self._call("fmi2Terminate", self.fmu.terminate)
+
+    def reset(self):
+        self._call("fmi2Reset", self.fmu.reset)
+        self._enable_status_logging()
+        self.used = False
+
+    def get_real(self, names: Iterable[str]) -> list[float]:
+        return self._call("fmi2GetReal", self.fmu.getReal, [self.vr(n) for n in names])
+
+    def set_real(self, names: Iterable[str], values: Iterable[float]):
+        self._call("fmi2SetReal", self.fmu.setReal, [self.vr(n) for n in names], [float(v) for v in values])
+
+    def get_value(self, name: str) -> Any:
+        v = self.var(name)
+        if v.type == "Real":
+            return self._call("fmi2GetReal", self.fmu.getReal, [v.valueReference])[0]
+        if v.type in ("Integer", "Enumeration"):
+            value = self._call("fmi2GetInteger", self.fmu.getInteger, [v.valueReference])[0]
+            if v.type == "Enumeration" and v.declaredType is not None:
+                for item in v.declaredType.items:
+                    if int(item.value) == value:
+                        return item.name
+            return value
+        if v.type == "Boolean":
+            return bool(self._call("fmi2GetBoolean", self.fmu.getBoolean, [v.valueReference])[0])
+        if v.type == "String":
+            return self._call("fmi2GetString", self.fmu.getString, [v.valueReference])[0].decode()
+        raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
+
+    def set_value(self, name: str, value: Any):
+        """Set a variable by name; enumerations take an item name or its integer value,
+        booleans true/false/1/0; strings from the command line are converted by type."""
+        v = self.var(name)
+        vr = [v.valueReference]
+        if v.type == "Real":
+            self._call("fmi2SetReal", self.fmu.setReal, vr, [float(value)])
+        elif v.type == "Integer":
+            self._call("fmi2SetInteger", self.fmu.setInteger, vr, [int(value)])
+        elif v.type == "Enumeration":
+            self._call("fmi2SetInteger", self.fmu.setInteger, vr, [self.enum_value(name, value)])
+        elif v.type == "Boolean":
+            if isinstance(value, str):
+                low = value.strip().lower()
+                if low not in ("true", "false", "1", "0"):
+                    raise ValueError(f"{self.name}.{name}: expected true/false but was {value!r}")
+                value = low in ("true", "1")
+            self._call("fmi2SetBoolean", self.fmu.setBoolean, vr, [bool(value)])
+        elif v.type == "String":
+            self._call("fmi2SetString", self.fmu.setString, vr, [str(value)])
+        else:
+            raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
+
+    def enum_value(self, name: str, value: Any) -> int:
+        v = self.var(name)
+        items = v.declaredType.items if v.declaredType is not None else []
+        if isinstance(value, str):
+            for item in items:
+                if item.name == value:
+                    return int(item.value)
+            try:
+                return int(value)
+            except ValueError:
+                names = ", ".join(i.name for i in items)
+                raise ValueError(f"{self.name}.{name}: no enumeration item {value!r}; items: {names}") from None
+        return int(value)
+
+    def get_state(self):
+        return self._call("fmi2GetFMUstate", self.fmu.getFMUstate)
+
+    def set_state(self, state):
+        self._call("fmi2SetFMUstate", self.fmu.setFMUstate, state)
+
+    def free_state(self, state):
+        self._call("fmi2FreeFMUstate", self.fmu.freeFMUstate, state)
+
+    def last_successful_time(self) -> float | None:
+        try:
+            return self.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
+        except Exception:
+            return None
+
+    def close(self):
+        """Free the instance and delete the extracted files (not for adopted instances)."""
+        if not getattr(self, "_owned", True):
+            self.fmu = None
+            return
+        if getattr(self, "fmu", None) is not None:
+            try:
+                self.fmu.freeInstance()
+            except Exception:
+                pass
+            self.fmu = None
+        if self._own_unzipdir:
+            shutil.rmtree(self._unzipdir, ignore_errors=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
