@@ -202,6 +202,14 @@ def sweep(argv: Sequence[str] | None = None) -> int:
                             laws=args.laws, stop=args.stop, step=args.step, order=args.order, tail=args.tail,
                             success_bound=args.success_bound, batch_size=args.batch_size,
                             progress=not args.quiet and sys.stderr.isatty(), ship=args.ship_code)
+    except Exception as exc:
+        # the scheduler unpickles the task graph, the workers the plugin and the tasks
+        text = str(exc)
+        if args.ship_code or not ("deserialization" in text or "No module named 'tcipc'" in text):
+            raise
+        print(f"sweep: the cluster cannot import the package tcipc ({text.splitlines()[0]}): install it "
+              "in the scheduler's and the workers' environment, or pass --ship-code", file=sys.stderr)
+        return 1
     finally:
         client.close()
         if cluster is not None:
