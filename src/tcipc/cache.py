@@ -48,9 +48,10 @@ class FmuCache:
     def __len__(self) -> int:
         return len(self._pairs)
 
-    def get(self, plant: Source, controller: Source):
-        """This thread's (plant, controller) instances of the pair, made on first use."""
-        slot = (source_key(plant, controller), threading.get_ident())
+    def get(self, plant: Source, controller: Source, key: str | None = None):
+        """This thread's (plant, controller) instances of the pair, made on first use (``key``:
+        :func:`source_key` of the pair, if known, spares hashing the archives again)."""
+        slot = (key or source_key(plant, controller), threading.get_ident())
         with self._lock:
             cached = self._pairs.get(slot)
         if cached is None:
@@ -59,11 +60,11 @@ class FmuCache:
                 self._pairs[slot] = cached
         return cached[0], cached[1]
 
-    def drop(self, plant: Source, controller: Source):
+    def drop(self, plant: Source, controller: Source, key: str | None = None):
         """Frees this thread's instances of the pair (after an FMI error they may be unusable);
         the next :meth:`get` makes new ones."""
         with self._lock:
-            cached = self._pairs.pop((source_key(plant, controller), threading.get_ident()), None)
+            cached = self._pairs.pop((key or source_key(plant, controller), threading.get_ident()), None)
         if cached is not None:
             _free(cached)
 

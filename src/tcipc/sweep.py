@@ -207,10 +207,11 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
               controller_fmu: bytes) -> list[dict[str, Any]]:
     """Runs every sample of the batch with every law in this process (a Dask task)."""
     cache = worker_cache()
+    key = source_key(plant_fmu, controller_fmu)
     rows = []
     for sample in samples:
         for law in laws:
-            plant, controller = cache.get(plant_fmu, controller_fmu)
+            plant, controller = cache.get(plant_fmu, controller_fmu, key)
             nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
@@ -225,7 +226,7 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
             except FMIError as exc:
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run
-                cache.drop(plant_fmu, controller_fmu)
+                cache.drop(plant_fmu, controller_fmu, key)
                 row.update({"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:500],
                             "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None,
                             "ultimate_bound": None})
