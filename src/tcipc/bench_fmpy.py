@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """The paper's closed loop through fmpy's FMU2Slave, against the same loop over a do-nothing FMU.
 
-Runs the loop of ``fmu/bench/src/closed_loop.rs`` (docs/model.md scenario, 10 s at h = 1e-4: 100,000
+Runs the loop of ``tools/bench/src/closed_loop.rs`` (docs/model.md scenario, 10 s at h = 1e-4: 100,000
 communication steps, Gauss-Seidel order, six calls per step)::
 
     plant.doStep(t_n, h); y = plant.getReal(theta1, dtheta1, theta2, dtheta2)
@@ -12,14 +11,14 @@ with fmpy's public ``FMU2Slave`` methods (``doStep``, ``getReal``, ``setReal``: 
 ctypes arrays and checks the status, as any fmpy user's loop does), over
 
 * the two FMUs of the project (``TcipcPlant``, ``FtsmcController``), and
-* two instances of ``NullFmu`` (``fmu/bench/null-fmu``: built with the same FMI layer, its step does
+* two instances of ``NullFmu`` (``tools/bench/null-fmu``: built with the same FMI layer, its step does
   nothing) called with exactly the same argument shapes (set 2 / get 4 on the "plant", set 4 /
   get 2 on the "controller"): the fmpy floor, i.e. what fmpy, ctypes and the layer's guard cost.
 
 The two loops alternate round by round (in one process), so that the ratio holds on a loaded
 machine. Prints medians, spreads and the per-round ratios; ``--json`` writes them.
 
-    .venv/bin/python scripts/bench_fmpy.py --plant dist/TcipcPlant.fmu \
+    tcipc-bench-fmpy --plant dist/TcipcPlant.fmu \
         --controller dist/FtsmcController.fmu --null target/bench/dist/NullFmu.fmu \
         [--steps 100000] [--rounds 3] [--json target/bench/fmpy.json]
 """
@@ -120,7 +119,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--plant", required=True)
     ap.add_argument("--controller", required=True)
-    ap.add_argument("--null", required=True, help="NullFmu.fmu (fmu/bench/null-fmu)")
+    ap.add_argument("--null", required=True, help="NullFmu.fmu (tools/bench/null-fmu)")
     ap.add_argument("--steps", type=int, default=100_000)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--json", type=Path)
