@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 from typing import Any, Sequence
 
+from . import compare as cmp
 from . import experiment as ex
 from . import report
 from . import sweep as sw
@@ -256,6 +257,11 @@ def experiment(argv: Sequence[str] | None = None) -> int:
                     help="run the pure-Python models of tcipc.reference_model instead of the FMUs "
                          "(a check of the master and of the pipeline; slow)")
     ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
+    ap.add_argument("--comparison", choices=(*cmp.GRIDS, "none"), default="reduced",
+                    help="grid of the comparison at equal effort (tcipc-compare --grid) after the study; "
+                         "full: the whole study")
+    ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="the comparison's Dask scheduler; default: a LocalCluster")
     args = ap.parse_args(argv)
     if args.reference_models:
         args.plant = args.controller = ex.PYTHON_MODELS
@@ -302,5 +308,13 @@ def experiment(argv: Sequence[str] | None = None) -> int:
         DOCS.mkdir(exist_ok=True)
         for f in files:
             shutil.copy2(f, DOCS / f.name)
+    if args.comparison != "none" and not args.reference_models and not args.no_study:
+        cargs = argparse.Namespace(grid=args.comparison, scheduler=args.scheduler, ship_code=False,
+                                   workers=args.jobs, plant=args.plant, controller=args.controller,
+                                   results=str(results), no_docs=args.no_docs)
+        status = cmp.compare(cargs, cmp.command_line("scripts/experiment", argv))
+        if status:
+            return status
+    runtime = time.perf_counter() - t_start
     print(f"experiment: done in {runtime:.0f} s; results in {results}", file=sys.stderr)
     return 0
