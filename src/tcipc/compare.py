@@ -43,7 +43,7 @@ from . import sweep as sw
 from .cache import source_key
 from .experiment import KAPPA2, ZETA2
 from .fmu import FMIError
-from .master import PAPER_X0, Scenario, run_scenario
+from .master import PAPER_X0, ClosedLoop, Result, Scenario, run_scenario
 from .metrics import fixed_time_reaching_bound
 from .paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
 
@@ -53,6 +53,8 @@ SEED = 20261218
 THETA_BOX = 0.6
 DTHETA_BOX = 1.0
 U_MAX = (25.0, 50.0, 100.0, 200.0)
+#: Parts 1-2 end a run as failed when an angle error passes this [rad] (the pendulum is over).
+FALLEN = 2 * math.pi
 #: A scale's settling time "levels off" when it grows by at most this much per decade over
 #: the last decade of scales.
 LEVEL_SLOPE = 0.05
@@ -99,18 +101,18 @@ class Grid:
 
 
 GRIDS: dict[str, Grid] = {
-    # scripts/experiment: at most 19 million closed-loop steps (Grid.steps)
+    # scripts/experiment: at most 13 million closed-loop steps (Grid.steps)
     "reduced": Grid(ftsmc_factors=(0.25, 0.5, 1.0, 2.0, 4.0), ftsmc_zetas=(5.0, 20.0),
                     csmc_lambdas=(1.5, 3.0, 6.0, 12.0, 24.0), csmc_zetas=(5.0, 20.0),
-                    n_random=50, stop=8.0, step=1e-3, u_max=U_MAX,
+                    n_random=30, stop=8.0, step=1e-3, u_max=U_MAX,
                     candidates=((1.4, 1.0),), scales=(0.1, 1.0, 10.0, 100.0, 1000.0),
                     ft_stop=4.0, ft_step=1e-5,
-                    note="reduced grid of scripts/experiment: 2 zetas, 5 gain factors and lambdas, "
-                         "2 part-3 candidates on 5 scales"),
-    # scripts/compare: at most 76 million closed-loop steps
-    "full": Grid(ftsmc_factors=(0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0), ftsmc_zetas=(2.0, 5.0, 20.0),
-                 csmc_lambdas=(1.0, 1.5, 3.0, 6.0, 12.0, 24.0, 48.0), csmc_zetas=(2.0, 5.0, 20.0),
-                 n_random=100, stop=8.0, step=1e-3, u_max=U_MAX,
+                    note="the reduced grid of scripts/experiment: 30 random states, 5 gain factors and "
+                         "lambdas, 2 part-3 candidates on 5 scales; scripts/compare runs the full one"),
+    # scripts/compare: at most 52 million closed-loop steps
+    "full": Grid(ftsmc_factors=(0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0), ftsmc_zetas=(5.0, 20.0),
+                 csmc_lambdas=(1.0, 1.5, 3.0, 6.0, 12.0, 24.0, 48.0), csmc_zetas=(5.0, 20.0),
+                 n_random=64, stop=8.0, step=1e-3, u_max=U_MAX,
                  candidates=((1.05, 1.0), (1.2, 1.0), (1.3, 1.0), (1.4, 1.0), (1.5, 1.0),
                              (1.4, 0.25), (1.4, 4.0)),
                  scales=(0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0),
@@ -202,6 +204,27 @@ def candidate_params(beta2: float, b_factor: float, defaults: dict[str, Any]) ->
     return differing(p, defaults)
 
 
+def run_until_fallen(plant, controller, sc: Scenario, fallen: float | None) -> Result:
+    """One run, ended as failed once an angle error exceeds ``fallen`` rad (checked every
+    0.25 s): a pendulum that far over is not caught again within the torque limits studied,
+    and the plant's own divergence check would take far longer to stop the run."""
+    if fallen is None:
+        return run_scenario(plant, controller, sc)
+    t_wall = time.perf_counter()
+    loop = ClosedLoop(plant, controller, sc)
+    loop.initialize()
+    cols = [loop.columns.index(n) for n in ("e1", "e2")]
+    chunk = max(1, int(round(0.25 / sc.step)))
+    while loop.ok and loop.n < loop.N:
+        loop.advance(loop.n + chunk)
+        worst = float(np.max(np.abs(loop.data[max(0, loop.n - chunk):loop.n + 1, cols])))
+        if loop.ok and worst > fallen:
+            loop.ok = False
+            loop.message = f"fallen: an angle error beyond {fallen:g} rad by t = {loop.data[loop.n, 0]:.6g} s"
+    loop.finish()
+    return loop.result(wall_time=time.perf_counter() - t_wall)
+
+
 def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu: bytes) -> list[dict[str, Any]]:
     """Runs each spec (``params``, ``x0``, ``stop``, ``step``) on this worker's FMU instances (a
     Dask task); returns the spec with the run's metrics."""
@@ -214,7 +237,7 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
                       controller_params=dict(spec["params"]))
         t_wall = time.perf_counter()
         try:
-            m = sw.run_metrics(run_scenario(plant, controller, sc), tail=0.5 * spec["stop"])
+            m = sw.run_metrics(run_until_fallen(plant, controller, sc, spec.get("fallen")), tail=0.5 * spec["stop"])
         except FMIError as exc:
             cache.drop(plant_fmu, controller_fmu, key)
             m = {"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:300],
@@ -403,7 +426,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
                 "x0": list(x0), "params": params, "stop": stop, "step": step, **extra}
 
     # part 1 and part 3 together (they are independent), then part 2 from part 1's rows
-    specs1 = [spec(1, s, 0.0, name, i, x0, grid.stop, grid.step)
+    specs1 = [spec(1, s, 0.0, name, i, x0, grid.stop, grid.step, fallen=FALLEN)
               for s in settings for name, xs in state_sets.items() for i, x0 in enumerate(xs)]
     candidates = [("paper FTSMC", 21 / 20, 1.0, {})]
     for b2, bf in grid.candidates:
@@ -439,7 +462,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
             paper = next(s for s in settings if s.paper and s.law == law)
             if best is None or by_setting[best["params"]] is not paper:
                 chosen.append((paper, u, "paper gains"))
-    specs2 = [spec(2, s, u, "random", i, x0, grid.stop, grid.step, selection=sel)
+    specs2 = [spec(2, s, u, "random", i, x0, grid.stop, grid.step, selection=sel, fallen=FALLEN)
               for s, u, sel in chosen for i, x0 in enumerate(rnd)]
     t2 = time.perf_counter()
     runs2 = run_specs(specs2, client, plant_bytes, ctrl_bytes, fmus, "part 2", progress, ship) if specs2 else []
@@ -695,6 +718,7 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
             w(f"| {r['u_max']:g} | {r['law']} | {r['selection']} | {r['setting']} | {r['settled_1e-3']}/{r['n_states']} | "
               f"{_f(r['settle_1e-3_worst'])} | {_f(r['settle_1e-3_median'])} | {_f(r['peak_abs_U'])} | {r['failed']} |")
     w("")
+    w(answer_saturation(out, grid))
     missing = [(u, law) for u in grid.u_max for law in LAWS
                if not any(r["u_max"] == u and r["law"] == law and r["selection"].startswith("best") for r in out["rows"])]
     if missing:
@@ -740,9 +764,26 @@ def answer_equal_torque(out: dict[str, Any]) -> str:
                        f"{eq['csmc_faster']} of {eq['n']} torques)")
         parts.append(f"State set `{name}`, peak torques {_f(eq['lo'])} .. {_f(eq['hi'])} N m: {verdict}; CSMC's "
                      f"worst settling time is {_f(eq['ratio_min'], 2)} .. {_f(eq['ratio_max'], 2)} times FTSMC's "
-                     f"(median {_f(eq['ratio_median'], 2)}), {_f(eq['diff_min'])} .. {_f(eq['diff_max'])} s longer "
-                     f"(median {_f(eq['diff_median'])} s).")
+                     f"(median {_f(eq['ratio_median'], 2)}), a difference CSMC - FTSMC of {_f(eq['diff_min'])} .. "
+                     f"{_f(eq['diff_max'])} s (median {_f(eq['diff_median'])} s).")
     return "**Answer.** " + " ".join(parts)
+
+
+def answer_saturation(out: dict[str, Any], grid: Grid) -> str:
+    def share(law, selection):
+        cells = []
+        for u in grid.u_max:
+            r = next((r for r in out["rows"] if r["u_max"] == u and r["law"] == law
+                      and r["selection"].startswith(selection)), None)
+            cells.append(f"{r['settled_1e-3']}/{r['n_states']}" if r else "none within")
+        return ", ".join(cells)
+
+    limits = "/".join(f"{u:g}" for u in grid.u_max)
+    return ("**Answer.** Random states that settle to 1e-3 rad at U_max = " + limits + " N m: with the paper's "
+            "gains, FTSMC " + share("FTSMC", "paper") + "; CSMC " + share("CSMC", "paper")
+            + "; with the best setting within the limit, FTSMC " + share("FTSMC", "best") + "; CSMC "
+            + share("CSMC", "best") + ". A failed run is one whose pendulum fell (an angle error beyond "
+            f"{FALLEN:.3g} rad, the run ends there) or whose plant left its divergence bound.\n")
 
 
 def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
