@@ -44,6 +44,9 @@ def test_fronts_at_equal_torque_over_the_common_range():
     assert eq["ftsmc_faster"] == 5 and eq["csmc_faster"] == 0
     assert eq["ratio_min"] == 2.0 and eq["ratio_max"] == 4.0
     assert compare.equal_torque({"FTSMC": [row(1.0, 1.0)], "CSMC": [row(5.0, 1.0)]}) is None  # no overlap
+    # on another column: the median fronts
+    med = {law: [{**r, "settle_1e-3_median": r["settle_1e-3_worst"] / 2} for r in f] for law, f in fronts.items()}
+    assert compare.equal_torque(med, n=5, y="settle_1e-3_median")["diff_max"] == 1.5
 
 
 def test_settling_statistics_count_a_state_that_never_settles():

@@ -110,7 +110,7 @@ GRIDS: dict[str, Grid] = {
                     note="the reduced grid of scripts/experiment: 30 random states, 5 gain factors and "
                          "lambdas, 2 part-3 candidates on 5 scales; scripts/compare runs the full one"),
     # scripts/compare: at most 52 million closed-loop steps
-    "full": Grid(ftsmc_factors=(0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0), ftsmc_zetas=(5.0, 20.0),
+    "full": Grid(ftsmc_factors=(0.0625, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0), ftsmc_zetas=(5.0, 20.0),
                  csmc_lambdas=(1.0, 1.5, 3.0, 6.0, 12.0, 24.0, 48.0), csmc_zetas=(5.0, 20.0),
                  n_random=64, stop=8.0, step=1e-3, u_max=U_MAX,
                  candidates=((1.05, 1.0), (1.2, 1.0), (1.3, 1.0), (1.4, 1.0), (1.5, 1.0),
@@ -326,9 +326,11 @@ def best_within(front: list[dict[str, Any]], peak: float, x: str = "peak_abs_U",
     return min(within) if within else None
 
 
-def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25) -> dict[str, Any] | None:
-    """The two laws' fronts at equal peak torque, at ``n`` log-spaced torques over the range both
-    fronts cover: at each, the best worst-case settling time of each law with a peak within it."""
+def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25,
+                 y: str = "settle_1e-3_worst") -> dict[str, Any] | None:
+    """The two laws' fronts (of ``y`` against peak torque) at equal peak torque, at ``n``
+    log-spaced torques over the range both fronts cover: at each, the best ``y`` of each law with
+    a peak within it."""
     if any(len(f) == 0 for f in fronts.values()):
         return None
     lo = max(f[0]["peak_abs_U"] for f in fronts.values())
@@ -338,7 +340,7 @@ def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25) -> dict[s
     grid = np.geomspace(lo, hi, n) if hi > lo else np.array([lo])
     pts = []
     for p in grid:
-        ft, cs = best_within(fronts["FTSMC"], p), best_within(fronts["CSMC"], p)
+        ft, cs = best_within(fronts["FTSMC"], p, y=y), best_within(fronts["CSMC"], p, y=y)
         pts.append({"peak": float(p), "FTSMC": ft, "CSMC": cs})
     ratio = [q["CSMC"] / q["FTSMC"] for q in pts]
     diff = [q["CSMC"] - q["FTSMC"] for q in pts]
@@ -482,12 +484,13 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
         return {"runs": len(runs), "steps": int(sum(r["steps"] for r in runs)),
                 "worker_s": float(sum(r["wall_s"] for r in runs))}
 
-    return {"rows": rows, "fronts": fronts, "runs1": runs1, "runs2": runs2, "ft_rows": ft_rows,
+    return {"rows": rows, "fronts": fronts, "runs1": runs1,
+            "gravity_torque": defaults["m"] * defaults["g"] * defaults["l"] * THETA_BOX, "runs2": runs2, "ft_rows": ft_rows,
             "ft_summary": fixed_time_summary(ft_rows), "states": state_sets,
             "equal_torque": {name: equal_torque(fronts[name]) for name in state_sets},
             "equal_torque_median": {name: equal_torque({law: pareto_front(
                 [r for r in rows if r["law"] == law and r["states"] == name and r["u_max"] == 0.0],
-                y="settle_1e-3_median") for law in LAWS}) for name in state_sets},
+                y="settle_1e-3_median") for law in LAWS}, y="settle_1e-3_median") for name in state_sets},
             "timing": {"parts 1+3 wall_s": t1 - t0, "part 2 wall_s": t3 - t2,
                        "part 1": part_stats(runs1), "part 2": part_stats(runs2), "part 3": part_stats(runs3),
                        "threads": max(1, sum(client.nthreads().values()))}}
@@ -719,6 +722,8 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
               f"{_f(r['settle_1e-3_worst'])} | {_f(r['settle_1e-3_median'])} | {_f(r['peak_abs_U'])} | {r['failed']} |")
     w("")
     w(answer_saturation(out, grid))
+    w(f"Both laws cancel eq. (1)'s dynamics, and its gravity term alone, m g l theta, needs "
+      f"{out['gravity_torque']:.1f} N m at theta = {THETA_BOX:g} rad (the controller's nominal m, g, l).\n")
     missing = [(u, law) for u in grid.u_max for law in LAWS
                if not any(r["u_max"] == u and r["law"] == law and r["selection"].startswith("best") for r in out["rows"])]
     if missing:
@@ -803,6 +808,16 @@ def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
                              f"{_f(s['peak_max'])} N m at worst)" for s in fixed) + ".")
     else:
         L.append("**Answer.** No candidate is fixed-time within this range by the criterion above.")
+    base = next((s for s in summ if s["candidate"] == "paper FTSMC"), None)
+    ranked = sorted((s for s in summ if s["slope_last_decade"] is not None and s is not base),
+                    key=lambda s: s["slope_last_decade"])
+    if base and base["slope_last_decade"] and ranked:
+        b = ranked[0]
+        L.append(f" The closest: {b['candidate']}, whose settling time grows by {_f(b['slope_last_decade'])} s "
+                 f"per decade over the last decade ({_f(b['slope_last_decade'] / base['slope_last_decade'], 2)} "
+                 f"of the paper FTSMC's {_f(base['slope_last_decade'])}), at most {_f(b['max_settle'])} s "
+                 f"over the scales, for a peak |U| of {_f(b['peak_x1'])} N m at x1 and {_f(b['peak_max'])} N m "
+                 "at the largest scale.")
     rest = [s for s in summ if not s["levels_off"]]
     if rest:
         L.append(" Not levelling off: " + "; ".join(
