@@ -88,20 +88,9 @@ class Grid:
     ft_step: float
     note: str = ""
 
-    def steps(self) -> dict[str, int]:
-        """Closed-loop steps per part (part 2 at most: a limit without a setting within it runs
-        fewer)."""
-        n1 = int(round(self.stop / self.step))
-        settings = (len(self.ftsmc_factors) * len(self.ftsmc_zetas)
-                    + len(self.csmc_lambdas) * len(self.csmc_zetas))
-        n3 = int(round(self.ft_stop / self.ft_step))
-        return {"part 1": settings * (1 + self.n_random) * n1,
-                "part 2": len(self.u_max) * len(LAWS) * 2 * self.n_random * n1,
-                "part 3": (1 + len(self.candidates)) * len(self.scales) * n3}
-
 
 GRIDS: dict[str, Grid] = {
-    # scripts/experiment: at most 13 million closed-loop steps (Grid.steps)
+    # scripts/experiment: at most 13 million closed-loop steps
     "reduced": Grid(ftsmc_factors=(0.25, 0.5, 1.0, 2.0, 4.0), ftsmc_zetas=(5.0, 20.0),
                     csmc_lambdas=(1.5, 3.0, 6.0, 12.0, 24.0), csmc_zetas=(5.0, 20.0),
                     n_random=30, stop=8.0, step=1e-3, u_max=U_MAX,
