@@ -27,10 +27,16 @@
 //!
 //! fmpy starts every connector at 0 and steps all components from the previous exchange
 //! (Jacobi order, docs/model.md "Co-simulation semantics"): the controller's first sample is zero.
+//!
+//! OMSimulator reads the master of a system from its own vendor annotation on the `ssd:System`
+//! and refuses a system without one; the SSD carries it ([`omsimulator_annotation`]), which
+//! SSP 1.0 allows (`ssc:Annotation` holds any content) and other tools ignore. The system's
+//! experiment, in the `DefaultExperiment` and in that annotation, is its first component's (the
+//! plant's: the paper's 10 s at h = 1e-3).
 
 use crate::{write_if_changed, zip, Entry, Error};
 use fmu::xml::{base_unit, escape, real};
-use fmu::{Causality, EnumType, Kind, Model, Variable};
+use fmu::{Causality, DefaultExperiment, EnumType, Kind, Model, Variable};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -46,6 +52,12 @@ const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 const GENERATION_TOOL: &str = "fmu-packager (tcipc workspace)";
+const NS_OMS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+/// OMSimulator's own default tolerances, written where the experiment declares none. It hands
+/// `relativeTolerance` to every FMU's `fmi2SetupExperiment`, and the plant only tightens its
+/// `rtol` (1e-10) with it: a looser value leaves the run as in fmpy, which passes none.
+pub const OMS_DEFAULT_TOLERANCE: f64 = 1e-4;
 
 /// One FMU of the system: its element name and its model's declaration.
 #[derive(Clone, Copy)]
@@ -58,14 +70,12 @@ pub struct Component {
     pub types: &'static [EnumType],
     pub author: &'static str,
     pub license: &'static str,
-    pub start_time: f64,
-    pub stop_time: f64,
+    pub experiment: DefaultExperiment,
 }
 
 impl Component {
     #[must_use]
     pub fn of<M: Model>(name: &'static str) -> Self {
-        let d = M::INFO.default_experiment;
         Self {
             name,
             id: M::INFO.model_identifier,
@@ -73,8 +83,7 @@ impl Component {
             types: M::INFO.types,
             author: M::INFO.author,
             license: M::INFO.license,
-            start_time: d.start_time,
-            stop_time: d.stop_time,
+            experiment: M::INFO.default_experiment,
         }
     }
 
@@ -336,6 +345,22 @@ fn connector_variables(system: &System) -> impl Iterator<Item = &'static Variabl
         }))
 }
 
+/// OMSimulator's annotation of the system, the last child of the `ssd:System` as SSP 1.0 orders
+/// them: its fixed-step master `oms-ma`, a Jacobi master like fmpy's, at the experiment's step.
+fn omsimulator_annotation(o: &mut String, experiment: &DefaultExperiment) {
+    let tolerance = real(experiment.tolerance.unwrap_or(OMS_DEFAULT_TOLERANCE));
+    o.push_str("    <ssd:Annotations>\n      <ssc:Annotation");
+    attr(o, "type", "org.openmodelica");
+    o.push_str(">\n        <oms:Annotations");
+    attr(o, "xmlns:oms", NS_OMS);
+    o.push_str(">\n          <oms:SimulationInformation>\n            <oms:FixedStepMaster");
+    attr(o, "description", "oms-ma");
+    attr(o, "stepSize", &real(experiment.step_size));
+    attr(o, "absoluteTolerance", &tolerance);
+    attr(o, "relativeTolerance", &tolerance);
+    o.push_str("/>\n          </oms:SimulationInformation>\n        </oms:Annotations>\n      </ssc:Annotation>\n    </ssd:Annotations>\n");
+}
+
 /// `SystemStructure.ssd` of `system`.
 pub fn system_structure(system: &System) -> Result<String, Error> {
     let first = system
@@ -410,7 +435,9 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
         attr(&mut o, "endConnector", k.end.connector);
         o.push_str("/>\n");
     }
-    o.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+    o.push_str("    </ssd:Connections>\n");
+    omsimulator_annotation(&mut o, &first.experiment);
+    o.push_str("  </ssd:System>\n");
 
     let enum_names: BTreeSet<&str> = connector_variables(system)
         .filter_map(|v| match v.kind {
@@ -448,8 +475,8 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
         .collect();
     units_xml(&mut o, "  ", "ssd", &units)?;
     o.push_str("  <ssd:DefaultExperiment");
-    attr(&mut o, "startTime", &real(first.start_time));
-    attr(&mut o, "stopTime", &real(first.stop_time));
+    attr(&mut o, "startTime", &real(first.experiment.start_time));
+    attr(&mut o, "stopTime", &real(first.experiment.stop_time));
     o.push_str("/>\n</ssd:SystemStructureDescription>\n");
     Ok(o)
 }

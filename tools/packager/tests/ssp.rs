@@ -7,7 +7,7 @@
 use fmu_packager::ssp;
 use fmu_packager::zip;
 
-use fmu::{Causality, Variable};
+use fmu::{Causality, DefaultExperiment, Model, Variable};
 use ssp::{closed_loop, connect, Component, End};
 
 /// docs/model.md "Plant" and "Controller" paper values (the plant's and the controller's nominal
@@ -149,6 +149,86 @@ fn connectors_carry_the_declared_types_and_units() {
     assert!(ssd.contains(&format!("source=\"{}\"", ssp::PARAMETER_SET_PATH)));
 }
 
+/// The text of the first `<tag .../>` in `xml`.
+fn element<'a>(xml: &'a str, tag: &str) -> &'a str {
+    let at = xml
+        .find(&format!("<{tag} "))
+        .unwrap_or_else(|| panic!("no {tag} in {xml}"));
+    let len = xml[at..].find("/>").unwrap();
+    &xml[at..at + len + 2]
+}
+
+#[test]
+fn the_experiment_is_the_plants_declared_one() {
+    let ssd = ssp::system_structure(&closed_loop().unwrap()).unwrap();
+    let e = tcipc_plant::Plant::INFO.default_experiment;
+    assert_eq!(
+        element(&ssd, "ssd:DefaultExperiment"),
+        format!(
+            "<ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\"/>",
+            e.start_time, e.stop_time
+        )
+    );
+    assert_eq!(
+        e.tolerance, None,
+        "the tolerance below is OMSimulator's default"
+    );
+    assert_eq!(
+        element(&ssd, "oms:FixedStepMaster"),
+        format!(
+            "<oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{}\" absoluteTolerance=\"0.0001\" relativeTolerance=\"0.0001\"/>",
+            e.step_size
+        )
+    );
+}
+
+#[test]
+fn omsimulators_annotation_is_the_systems_last_child() {
+    // OMSimulator matches the prefixed names literally: ssd:Annotations, ssc:Annotation,
+    // oms:Annotations, oms:SimulationInformation
+    let ssd = ssp::system_structure(&closed_loop().unwrap()).unwrap();
+    let annotation = concat!(
+        "    </ssd:Connections>\n",
+        "    <ssd:Annotations>\n",
+        "      <ssc:Annotation type=\"org.openmodelica\">\n",
+        "        <oms:Annotations xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\">\n",
+        "          <oms:SimulationInformation>\n",
+        "            <oms:FixedStepMaster ",
+    );
+    assert!(ssd.contains(annotation), "{ssd}");
+    let after = concat!(
+        "/>\n",
+        "          </oms:SimulationInformation>\n",
+        "        </oms:Annotations>\n",
+        "      </ssc:Annotation>\n",
+        "    </ssd:Annotations>\n",
+        "  </ssd:System>\n",
+    );
+    assert!(ssd.contains(after), "{ssd}");
+}
+
+#[test]
+fn a_declared_tolerance_and_step_reach_the_annotation() {
+    static OUT: [Variable; 1] = [Variable::real_output().unit("rad").named("theta1")];
+    let mut a = fake("a", &OUT);
+    a.experiment = DefaultExperiment {
+        start_time: 1.0,
+        stop_time: 3.0,
+        step_size: 0.25,
+        tolerance: Some(1e-6),
+    };
+    let system = connect(vec![a, fake("b", &ONE_INPUT)]).unwrap();
+    let ssd = ssp::system_structure(&system).unwrap();
+    assert_eq!(
+        element(&ssd, "oms:FixedStepMaster"),
+        "<oms:FixedStepMaster description=\"oms-ma\" stepSize=\"0.25\" absoluteTolerance=\"1e-6\" relativeTolerance=\"1e-6\"/>"
+    );
+    assert_eq!(
+        element(&ssd, "ssd:DefaultExperiment"),
+        "<ssd:DefaultExperiment startTime=\"1\" stopTime=\"3\"/>"
+    );
+}
+
 static WRONG_UNIT: [Variable; 1] = [Variable::real_output().unit("m").named("theta1")];
 static ONE_INPUT: [Variable; 1] = [Variable::real_input(0.0).unit("rad").named("theta1")];
 
@@ -160,8 +240,12 @@ fn fake(name: &'static str, variables: &'static [Variable]) -> Component {
         types: &[],
         author: "",
         license: "",
-        start_time: 0.0,
-        stop_time: 1.0,
+        experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+            tolerance: None,
+        },
     }
 }
 
