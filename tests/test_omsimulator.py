@@ -150,16 +150,18 @@ def omsimulator(mode: str, tmp: Path, **args) -> subprocess.CompletedProcess:
     proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), mode, str(out), json.dumps(args)],
                           cwd=tmp, env=env, capture_output=True, text=True, timeout=RUN_TIMEOUT)
     proc.result = dict(np.load(out)) if proc.returncode == 0 and out.is_file() else None
+    log = tmp / "omsimulator.log"
+    proc.log = log.read_text() if log.is_file() else ""
+    log.unlink(missing_ok=True)  # the next run in tmp starts its own
     return proc
 
 
 def omsimulator_result(mode: str, tmp: Path, **args) -> dict:
     proc = omsimulator(mode, tmp, **args)
     if proc.result is None:
-        log = tmp / "omsimulator.log"
         pytest.fail(f"OMSimulator ({mode}) exited with {proc.returncode}:\n{proc.stdout[-4000:]}\n"
-                    f"{proc.stderr[-4000:]}\n{log.read_text()[-4000:] if log.is_file() else ''}")
-    return proc.result
+                    f"{proc.stderr[-4000:]}\n{proc.log[-4000:]}")
+    return {**proc.result, "log": proc.log}
 
 
 def rewritten_ssp(ssp: Path, out: Path, edit) -> Path:
@@ -245,6 +247,10 @@ def _attribute(ssd: str, name: str) -> float:
 
 def test_omsimulator_reads_the_master_and_the_experiment_from_the_ssp(oms_ssp_run, ssd_text):
     r = oms_ssp_run
+    # loaded cleanly: OMSimulator logs no warning (it would for a DefaultExperiment without its
+    # annotation) and no error
+    assert "Logging completed properly" in r["log"], r["log"]
+    assert not re.search(r"\| (warning|error):", r["log"]), r["log"]
     assert r["system_type"] == OMS_SYSTEM_WC and r["solver"] == OMS_SOLVER_WC_MA
     assert r["step"] == _attribute(ssd_text, "stepSize") == STEP
     assert (r["start"], r["stop"]) == (0.0, STOP)
@@ -276,6 +282,7 @@ def test_without_the_annotation_omsimulator_refuses_the_ssp(available, ssp, tmp_
                          lambda t: re.sub(r"\s*<ssd:Annotations>.*?</ssd:Annotations>", "", t, flags=re.S))
     proc = omsimulator("ssp", tmp_path, ssp=str(bare))
     assert proc.result is None, "OMSimulator ran the SSP without its annotation"
+    assert "error:   [NewSystem] internal error" in proc.log, proc.log
 
 
 def test_the_ssp_in_omsimulator_and_in_fmpy_agree_once_the_start_is_forgotten(oms_ssp_run, fmpy_ssp_run):
@@ -284,7 +291,9 @@ def test_the_ssp_in_omsimulator_and_in_fmpy_agree_once_the_start_is_forgotten(om
     once the closed loop has forgotten the start. The bounds are those of the same comparison
     between the project's Jacobi master with its own start and simulate_ssp
     (tests/test_ssp.py): over the last 5 s, 1e-6 rad in the angles and 1e-4 rad/s in the
-    rates, which the sliding mode's chattering keeps a little of the phase difference in."""
+    rates, which the sliding mode's chattering keeps a little of the phase difference in.
+    Measured with OMSimulator 2.1.3: 2.8e-3 rad in theta1 over the whole run, 2.9e-8 rad and
+    1.2e-5 rad/s over the last 5 s, the figures of that comparison to their last digits."""
     rows = oms_ssp_run["rows"]
     assert rows.shape == fmpy_ssp_run.shape
     np.testing.assert_allclose(rows[:, 0], fmpy_ssp_run[:, 0], rtol=0, atol=1e-9)

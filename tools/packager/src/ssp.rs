@@ -345,20 +345,34 @@ fn connector_variables(system: &System) -> impl Iterator<Item = &'static Variabl
         }))
 }
 
-/// OMSimulator's annotation of the system, the last child of the `ssd:System` as SSP 1.0 orders
-/// them: its fixed-step master `oms-ma`, a Jacobi master like fmpy's, at the experiment's step.
-fn omsimulator_annotation(o: &mut String, experiment: &DefaultExperiment) {
-    let tolerance = real(experiment.tolerance.unwrap_or(OMS_DEFAULT_TOLERANCE));
-    o.push_str("    <ssd:Annotations>\n      <ssc:Annotation");
+/// OMSimulator's vendor annotation at `indent`: `ssd:Annotations` holding its `oms:Annotations`
+/// with the lines `inner` (or none). OMSimulator matches the prefixed names literally.
+fn omsimulator_annotation(o: &mut String, indent: &str, inner: &str) {
+    let _ = write!(o, "{indent}<ssd:Annotations>\n{indent}  <ssc:Annotation");
     attr(o, "type", "org.openmodelica");
-    o.push_str(">\n        <oms:Annotations");
+    let _ = write!(o, ">\n{indent}    <oms:Annotations");
     attr(o, "xmlns:oms", NS_OMS);
-    o.push_str(">\n          <oms:SimulationInformation>\n            <oms:FixedStepMaster");
-    attr(o, "description", "oms-ma");
-    attr(o, "stepSize", &real(experiment.step_size));
-    attr(o, "absoluteTolerance", &tolerance);
-    attr(o, "relativeTolerance", &tolerance);
-    o.push_str("/>\n          </oms:SimulationInformation>\n        </oms:Annotations>\n      </ssc:Annotation>\n    </ssd:Annotations>\n");
+    if inner.is_empty() {
+        o.push_str("/>\n");
+    } else {
+        let _ = write!(o, ">\n{inner}{indent}    </oms:Annotations>\n");
+    }
+    let _ = writeln!(o, "{indent}  </ssc:Annotation>\n{indent}</ssd:Annotations>");
+}
+
+/// The master OMSimulator runs the system with, the last child of the `ssd:System` as SSP 1.0
+/// orders them: its fixed-step master `oms-ma`, a Jacobi master like fmpy's, at the
+/// experiment's step.
+fn omsimulator_master(o: &mut String, experiment: &DefaultExperiment) {
+    let tolerance = real(experiment.tolerance.unwrap_or(OMS_DEFAULT_TOLERANCE));
+    let mut inner =
+        String::from("          <oms:SimulationInformation>\n            <oms:FixedStepMaster");
+    attr(&mut inner, "description", "oms-ma");
+    attr(&mut inner, "stepSize", &real(experiment.step_size));
+    attr(&mut inner, "absoluteTolerance", &tolerance);
+    attr(&mut inner, "relativeTolerance", &tolerance);
+    inner.push_str("/>\n          </oms:SimulationInformation>\n");
+    omsimulator_annotation(o, "    ", &inner);
 }
 
 /// `SystemStructure.ssd` of `system`.
@@ -436,7 +450,7 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
         o.push_str("/>\n");
     }
     o.push_str("    </ssd:Connections>\n");
-    omsimulator_annotation(&mut o, &first.experiment);
+    omsimulator_master(&mut o, &first.experiment);
     o.push_str("  </ssd:System>\n");
 
     let enum_names: BTreeSet<&str> = connector_variables(system)
@@ -477,7 +491,10 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
     o.push_str("  <ssd:DefaultExperiment");
     attr(&mut o, "startTime", &real(first.experiment.start_time));
     attr(&mut o, "stopTime", &real(first.experiment.stop_time));
-    o.push_str("/>\n</ssd:SystemStructureDescription>\n");
+    o.push_str(">\n");
+    // without its annotation here, OMSimulator warns of deprecated content
+    omsimulator_annotation(&mut o, "    ", "");
+    o.push_str("  </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n");
     Ok(o)
 }
 

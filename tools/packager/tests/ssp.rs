@@ -149,13 +149,13 @@ fn connectors_carry_the_declared_types_and_units() {
     assert!(ssd.contains(&format!("source=\"{}\"", ssp::PARAMETER_SET_PATH)));
 }
 
-/// The text of the first `<tag .../>` in `xml`.
+/// The first start tag `<tag ...>` (or `<tag .../>`) in `xml`.
 fn element<'a>(xml: &'a str, tag: &str) -> &'a str {
     let at = xml
         .find(&format!("<{tag} "))
         .unwrap_or_else(|| panic!("no {tag} in {xml}"));
-    let len = xml[at..].find("/>").unwrap();
-    &xml[at..at + len + 2]
+    let len = xml[at..].find('>').unwrap();
+    &xml[at..=at + len]
 }
 
 #[test]
@@ -165,7 +165,7 @@ fn the_experiment_is_the_plants_declared_one() {
     assert_eq!(
         element(&ssd, "ssd:DefaultExperiment"),
         format!(
-            "<ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\"/>",
+            "<ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\">",
             e.start_time, e.stop_time
         )
     );
@@ -183,7 +183,7 @@ fn the_experiment_is_the_plants_declared_one() {
 }
 
 #[test]
-fn omsimulators_annotation_is_the_systems_last_child() {
+fn omsimulators_annotations_end_the_system_and_the_experiment() {
     // OMSimulator matches the prefixed names literally: ssd:Annotations, ssc:Annotation,
     // oms:Annotations, oms:SimulationInformation
     let ssd = ssp::system_structure(&closed_loop().unwrap()).unwrap();
@@ -205,6 +205,17 @@ fn omsimulators_annotation_is_the_systems_last_child() {
         "  </ssd:System>\n",
     );
     assert!(ssd.contains(after), "{ssd}");
+    // and an empty one on the DefaultExperiment, which OMSimulator otherwise warns about
+    let experiment = concat!(
+        "    <ssd:Annotations>\n",
+        "      <ssc:Annotation type=\"org.openmodelica\">\n",
+        "        <oms:Annotations xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\"/>\n",
+        "      </ssc:Annotation>\n",
+        "    </ssd:Annotations>\n",
+        "  </ssd:DefaultExperiment>\n",
+        "</ssd:SystemStructureDescription>\n",
+    );
+    assert!(ssd.ends_with(experiment), "{ssd}");
 }
 
 #[test]
@@ -225,7 +236,7 @@ fn a_declared_tolerance_and_step_reach_the_annotation() {
     );
     assert_eq!(
         element(&ssd, "ssd:DefaultExperiment"),
-        "<ssd:DefaultExperiment startTime=\"1\" stopTime=\"3\"/>"
+        "<ssd:DefaultExperiment startTime=\"1\" stopTime=\"3\">"
     );
 }
 
