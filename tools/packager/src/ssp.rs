@@ -29,7 +29,7 @@
 //! (Jacobi order, docs/model.md "Co-simulation semantics"): the controller's first sample is zero.
 //!
 //! OMSimulator reads the master of a system from its own vendor annotation on the `ssd:System`
-//! and refuses a system without one; the SSD carries it ([`omsimulator_annotation`]), which
+//! and refuses a system without one; the SSD carries it (`omsimulator_master`), which
 //! SSP 1.0 allows (`ssc:Annotation` holds any content) and other tools ignore. The system's
 //! experiment, in the `DefaultExperiment` and in that annotation, is its first component's (the
 //! plant's: the paper's 10 s at h = 1e-3).
