@@ -41,6 +41,7 @@ pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Var
 
 pub mod docs;
 pub mod ffi;
+pub use ffi as fmi2;
 pub mod xml;
 
 pub mod c;

@@ -1,7 +1,7 @@
 //! Per call, for each FMU: `fmi2DoStep` at h = 1e-4 and 1e-3, one `fmi2GetReal` of all
 //! outputs, one `fmi2SetReal` of all inputs, each twice: on the model crate's Rust API
 //! (`Model::do_step` on `Values`, `Values::real`/`set_real`) and through the packaged shared
-//! library's C ABI (loaded with `libloading`; `bench::library_path`).
+//! library's C ABI (loaded by `fmu_host::Library`; `bench::library_path`).
 //!
 //!     scripts/bench                       (builds, packages, runs everything)
 //!     cargo bench -p bench --bench fmu_calls -- \
@@ -11,10 +11,10 @@
 //! (the plant's at 0, the controller's at the initial measurement), each chunk on a fresh,
 //! initialized instance that has taken one untimed step; only the steps are timed.
 
-use bench::cabi::{Functions, Slave};
 use bench::closed_loop::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use fmu::{InputDerivatives, Model, Step, Values};
+use fmu_host::{Functions, Instance, Library};
 use ftsmc_controller::Controller;
 use std::time::{Duration, Instant};
 use tcipc_plant::Plant;
@@ -69,11 +69,13 @@ fn fresh_model<M: Model>(case: &Case, h: f64, derivatives: &InputDerivatives) ->
 }
 
 /// An instance through initialization mode with `case`'s inputs, after one step of `h`.
-fn fresh_slave<'a>(f: &'a Functions, case: &Case, h: f64, guid: &str) -> Slave<'a> {
-    let slave = Slave::instantiate(f, "bench", guid, None).unwrap();
-    slave.setup(0.0, None).unwrap();
-    slave.try_set_real(case.inputs, &case.input_values).unwrap();
-    slave.exit_initialization_mode().unwrap();
+fn fresh_slave<'a>(f: &'a Functions, case: &Case, h: f64, guid: &str) -> Instance<'a> {
+    let mut slave = Instance::new(f, "bench", guid, None, false).unwrap();
+    slave.try_setup(0.0, None).unwrap();
+    slave
+        .try_set_reals(case.inputs, &case.input_values)
+        .unwrap();
+    slave.try_exit().unwrap();
     slave.try_do_step(0.0, h).unwrap();
     slave
 }
@@ -127,7 +129,8 @@ fn steps_c<M: Model>(f: &Functions, case: &Case, h: f64, iters: u64) -> Duration
 fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
     let name = M::INFO.model_identifier;
     let path = bench::library_path(case.library);
-    let f = Functions::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let library = Library::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let f = library.functions();
     let mut g = c.benchmark_group(name);
     for h in [1e-4, 1e-3] {
         g.bench_function(
@@ -139,14 +142,14 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         g.bench_function(
             BenchmarkId::new(format!("fmi2DoStep h={h:e}"), "c_abi"),
             |b| {
-                b.iter_custom(|iters| steps_c::<M>(&f, case, h, iters));
+                b.iter_custom(|iters| steps_c::<M>(f, case, h, iters));
             },
         );
     }
     let derivatives = InputDerivatives::new(M::variables().len());
     let (_, mut values) = fresh_model::<M>(case, 1e-4, &derivatives);
     let guid = fmu::xml::guid::<M>();
-    let slave = fresh_slave(&f, case, 1e-4, &guid);
+    let slave = fresh_slave(f, case, 1e-4, &guid);
     let mut out = vec![0.0; case.outputs.len()];
     let get = format!("fmi2GetReal {} outputs", case.outputs.len());
     let set = format!("fmi2SetReal {} inputs", case.inputs.len());
@@ -160,7 +163,7 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         });
     });
     g.bench_function(BenchmarkId::new(get.as_str(), "c_abi"), |b| {
-        b.iter(|| black_box(slave.get_real(black_box(case.outputs), black_box(&mut out))));
+        b.iter(|| black_box(slave.get_reals_into(black_box(case.outputs), black_box(&mut out))));
     });
     g.bench_function(BenchmarkId::new(set.as_str(), "rust"), |b| {
         b.iter(|| {
@@ -174,7 +177,9 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         });
     });
     g.bench_function(BenchmarkId::new(set.as_str(), "c_abi"), |b| {
-        b.iter(|| black_box(slave.set_real(black_box(case.inputs), black_box(&case.input_values))));
+        b.iter(|| {
+            black_box(slave.set_reals(black_box(case.inputs), black_box(&case.input_values)))
+        });
     });
     g.finish();
 }

@@ -18,8 +18,8 @@
 //! and the disturbances `d1, d2` stay at their start values (0), as in the paper.
 //! `scripts/bench_fmpy.py` runs the same loop through fmpy.
 
-use crate::cabi::{Functions, Slave};
 use fmu::{InputDerivatives, Model, Step, Values};
+use fmu_host::{Functions, Instance, Library};
 use ftsmc_controller::{vars::vr as cvr, Controller};
 use tcipc_plant::{vr as pvr, Plant};
 
@@ -194,10 +194,28 @@ impl Default for Direct {
     }
 }
 
+/// Where an FMU's C functions come from.
+pub enum Source {
+    /// Its shared library.
+    Loaded(Box<Library>),
+    /// The layer's generic functions, in process.
+    InProcess(&'static Functions),
+}
+
+impl Source {
+    #[must_use]
+    pub fn functions(&self) -> &Functions {
+        match self {
+            Self::Loaded(library) => library.functions(),
+            Self::InProcess(functions) => functions,
+        }
+    }
+}
+
 /// The two FMUs' C functions: each loaded from its shared library, or in process.
 pub struct Pair {
-    pub plant: Functions,
-    pub controller: Functions,
+    pub plant: Source,
+    pub controller: Source,
 }
 
 impl Pair {
@@ -207,8 +225,12 @@ impl Pair {
     /// When a library cannot be loaded.
     pub fn load() -> Result<Self, String> {
         Ok(Self {
-            plant: Functions::load(&crate::library_path("tcipc_plant_fmu"))?,
-            controller: Functions::load(&crate::library_path("ftsmc_controller_fmu"))?,
+            plant: Source::Loaded(Box::new(Library::load(&crate::library_path(
+                "tcipc_plant_fmu",
+            ))?)),
+            controller: Source::Loaded(Box::new(Library::load(&crate::library_path(
+                "ftsmc_controller_fmu",
+            ))?)),
         })
     }
 
@@ -216,16 +238,16 @@ impl Pair {
     #[must_use]
     pub fn in_process() -> Self {
         Self {
-            plant: Functions::in_process::<Plant>(),
-            controller: Functions::in_process::<Controller>(),
+            plant: Source::InProcess(Functions::in_process::<Plant>()),
+            controller: Source::InProcess(Functions::in_process::<Controller>()),
         }
     }
 }
 
 /// The paper's closed loop through the FMUs' C functions, as a Rust master runs it.
 pub struct Master<'a> {
-    pub plant: Slave<'a>,
-    pub controller: Slave<'a>,
+    pub plant: Instance<'a>,
+    pub controller: Instance<'a>,
     /// Communication steps taken.
     pub n: usize,
     y: [f64; 4],
@@ -239,23 +261,30 @@ impl<'a> Master<'a> {
     /// # Errors
     /// When an FMU refuses a call.
     pub fn new(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        let plant = Slave::instantiate(&pair.plant, "plant", &fmu::xml::guid::<Plant>(), None)?;
-        let controller = Slave::instantiate(
-            &pair.controller,
+        let mut plant = Instance::new(
+            pair.plant.functions(),
+            "plant",
+            &fmu::xml::guid::<Plant>(),
+            None,
+            false,
+        )?;
+        let mut controller = Instance::new(
+            pair.controller.functions(),
             "controller",
             &fmu::xml::guid::<Controller>(),
             None,
+            false,
         )?;
-        plant.setup(0.0, stop)?;
-        controller.setup(0.0, stop)?;
+        plant.try_setup(0.0, stop)?;
+        controller.try_setup(0.0, stop)?;
         let mut y = [0.0; 4];
         let mut u = [0.0; 2];
-        plant.try_get_real(&PLANT_MEASUREMENTS, &mut y)?;
-        controller.try_set_real(&CONTROLLER_MEASUREMENTS, &y)?;
-        controller.try_get_real(&CONTROLLER_U, &mut u)?;
-        plant.try_set_real(&PLANT_U, &u)?;
-        plant.exit_initialization_mode()?;
-        controller.exit_initialization_mode()?;
+        plant.try_get_reals_into(&PLANT_MEASUREMENTS, &mut y)?;
+        controller.try_set_reals(&CONTROLLER_MEASUREMENTS, &y)?;
+        controller.try_get_reals_into(&CONTROLLER_U, &mut u)?;
+        plant.try_set_reals(&PLANT_U, &u)?;
+        plant.try_exit()?;
+        controller.try_exit()?;
         Ok(Self {
             plant,
             controller,
@@ -275,11 +304,11 @@ impl<'a> Master<'a> {
         for _ in 0..steps {
             let t = self.n as f64 * h;
             let status = p.do_step(t, h)
-                | p.get_real(&PLANT_MEASUREMENTS, &mut self.y)
-                | c.set_real(&CONTROLLER_MEASUREMENTS, &self.y)
+                | p.get_reals_into(&PLANT_MEASUREMENTS, &mut self.y)
+                | c.set_reals(&CONTROLLER_MEASUREMENTS, &self.y)
                 | c.do_step(t, h)
-                | c.get_real(&CONTROLLER_U, &mut self.u)
-                | p.set_real(&PLANT_U, &self.u);
+                | c.get_reals_into(&CONTROLLER_U, &mut self.u)
+                | p.set_reals(&PLANT_U, &self.u);
             if status != fmu::c::fmi2Status_fmi2OK {
                 return Err(format!(
                     "a call of communication step {} (t = {t}) did not return fmi2OK",

@@ -1,7 +1,5 @@
 //! Benchmarks of the project's FMUs (the figures are in `docs/performance.md`).
 //!
-//! - [`cabi`]: an FMU's C functions, from a shared library loaded with `libloading` (as a
-//!   third-party master calls them) or in process from the layer's generic functions.
 //! - [`closed_loop`]: the paper's closed loop (docs/model.md scenario, Gauss-Seidel order) three
 //!   ways: the model crates' Rust API directly, the layer's generic C functions in process, and
 //!   the packaged shared libraries through their C ABI.
@@ -10,7 +8,8 @@
 //! the plant's work-precision data in `src/bin/work_precision.rs`, the allocation counts in
 //! `tests/allocations.rs`; `scripts/bench` runs them all.
 
-pub mod cabi;
+#![forbid(unsafe_code)]
+
 pub mod closed_loop;
 
 use std::path::PathBuf;

@@ -9,95 +9,50 @@
 //!
 //! `cargo test -p bench --test allocations -- --nocapture` prints the figures.
 
-use bench::cabi::{Functions, Slave};
 use bench::closed_loop::{
     Master, Pair, CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS,
 };
 use fmu::Model;
+use fmu_host::{Callbacks, Counting, Functions, Instance, Sink};
 use ftsmc_controller::Controller;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use tcipc_plant::Plant;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-    static LIVE_BYTES: Cell<i64> = const { Cell::new(0) };
-}
-
-fn count(bytes: i64, allocation: bool) {
-    // `try_with`: the allocator may run while the thread's locals are being destroyed.
-    let _ = ALLOCATIONS.try_with(|a| a.set(a.get() + u64::from(allocation)));
-    let _ = LIVE_BYTES.try_with(|l| l.set(l.get() + bytes));
-}
-
-fn size(layout: Layout) -> i64 {
-    i64::try_from(layout.size()).unwrap_or(i64::MAX)
-}
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count(size(layout), true);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count(size(layout), true);
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        count(-size(layout), false);
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count(
-            i64::try_from(new_size).unwrap_or(i64::MAX) - size(layout),
-            true,
-        );
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 fn allocations() -> u64 {
-    ALLOCATIONS.with(Cell::get)
+    Counting::allocations()
 }
 
 fn live_bytes() -> i64 {
-    LIVE_BYTES.with(Cell::get)
-}
-
-extern "C" {
-    /// `tests/support/logger.c`: counts its calls.
-    fn bench_logger(
-        env: *mut std::os::raw::c_void,
-        instance: *const std::os::raw::c_char,
-        status: std::os::raw::c_uint,
-        category: *const std::os::raw::c_char,
-        message: *const std::os::raw::c_char,
-        ...
-    );
-    fn bench_logger_calls() -> u64;
-}
-
-fn logger() -> fmu::c::fmi2CallbackLogger {
-    Some(bench_logger)
-}
-
-fn logger_calls() -> u64 {
-    // SAFETY: a plain C function without arguments.
-    // c_ulong is u64 on linux64, the only platform the FMUs are built for.
-    unsafe { bench_logger_calls() }
+    Counting::live_bytes()
 }
 
 /// Allocations made by `f`.
-fn allocations_in(mut f: impl FnMut()) -> u64 {
-    let before = allocations();
-    f();
-    allocations() - before
+fn allocations_in(f: impl FnOnce()) -> u64 {
+    Counting::allocations_in(f)
+}
+
+/// An instance of `M` with the host's logger into a counting sink, debug logging off. The sink
+/// is made by the caller, so that only the FMU's allocations fall between `fmi2Instantiate`'s
+/// counts.
+fn instantiate<'f>(
+    f: &'f Functions,
+    name: &std::ffi::CStr,
+    guid: &std::ffi::CStr,
+    sink: Box<Sink>,
+) -> Instance<'f> {
+    Instance::fmi2Instantiate(
+        f,
+        Some(name),
+        fmu::c::fmi2Type_fmi2CoSimulation,
+        Some(guid),
+        None,
+        Callbacks::Logger(sink),
+        fmu::c::fmi2False,
+        fmu::c::fmi2False,
+    )
+    .unwrap_or_else(|records| panic!("fmi2Instantiate: {records:?}"))
 }
 
 const CALLS: usize = 1000;
@@ -106,21 +61,22 @@ const CALLS: usize = 1000;
 fn check<M: Model>(inputs: &[u32], input_values: &[f64], outputs: &[u32]) {
     let name = M::INFO.model_identifier;
     let functions = Functions::in_process::<M>();
-    let guid = fmu::xml::guid::<M>(); // fills the layer's process-wide GUID cache first
-    let logs = logger_calls();
+    // fills the layer's process-wide GUID cache first
+    let guid = std::ffi::CString::new(fmu::xml::guid::<M>()).unwrap();
 
     // A first instance pays for what is allocated once per process, if anything; the
     // second is what every further instance costs.
-    let first = Slave::instantiate(&functions, "first", &guid, logger()).unwrap();
+    let first = instantiate(functions, c"first", &guid, Box::new(Sink::counting()));
+    let sink = Box::new(Sink::counting());
     let (live0, allocs0) = (live_bytes(), allocations());
-    let slave = Slave::instantiate(&functions, "second", &guid, logger()).unwrap();
+    let mut slave = instantiate(functions, c"second", &guid, sink);
     let bytes = live_bytes() - live0;
     let instantiate_allocs = allocations() - allocs0;
-    drop(first);
+    let first_logs = first.free().map(|s| s.count());
 
-    slave.setup(0.0, None).unwrap();
-    slave.try_set_real(inputs, input_values).unwrap();
-    slave.exit_initialization_mode().unwrap();
+    slave.try_setup(0.0, None).unwrap();
+    slave.try_set_reals(inputs, input_values).unwrap();
+    slave.try_exit().unwrap();
     let mut out = vec![0.0; outputs.len()];
     // The first step may allocate (lazily sized buffers would be fine there).
     let first_step = allocations_in(|| slave.try_do_step(0.0, 1e-4).unwrap());
@@ -142,16 +98,16 @@ fn check<M: Model>(inputs: &[u32], input_values: &[f64], outputs: &[u32]) {
     });
     let get = allocations_in(|| {
         for _ in 0..CALLS {
-            slave.try_get_real(outputs, &mut out).unwrap();
+            slave.try_get_reals_into(outputs, &mut out).unwrap();
         }
     });
     let set = allocations_in(|| {
         for _ in 0..CALLS {
-            slave.try_set_real(inputs, input_values).unwrap();
+            slave.try_set_reals(inputs, input_values).unwrap();
         }
     });
     let live_before_free = live_bytes();
-    drop(slave);
+    let sink = slave.free();
     let freed = live_before_free - live_bytes();
 
     println!(
@@ -178,7 +134,8 @@ fn check<M: Model>(inputs: &[u32], input_values: &[f64], outputs: &[u32]) {
         freed >= bytes,
         "{name}: fmi2FreeInstance freed {freed} of {bytes} bytes"
     );
-    assert_eq!(logger_calls(), logs, "{name}: logged with logging off");
+    let logs = (first_logs, sink.map(|s| s.count()));
+    assert_eq!(logs, (Some(0), Some(0)), "{name}: logged with logging off");
 }
 
 #[test]
@@ -198,9 +155,7 @@ fn the_closed_loop_does_not_allocate_after_the_first_step() {
     let pair = Pair::in_process();
     let mut master = Master::new(&pair, None).unwrap();
     master.run(1, 1e-4).unwrap();
-    let logs = logger_calls();
     let n = allocations_in(|| master.run(CALLS, 1e-4).unwrap());
     println!("paper closed loop: {n} allocations in {CALLS} communication steps (6 calls each)");
     assert_eq!(n, 0);
-    assert_eq!(logger_calls(), logs);
 }

@@ -1,0 +1,202 @@
+//! The table of an FMU's FMI 2.0 C functions, filled either in process from the layer's generic
+//! functions ([`Functions::in_process`]) or from a shared library ([`Library::load`], as a
+//! third-party master loads an FMU). Calls go straight through these pointers: no wrapper, no
+//! dispatch, nothing allocated.
+
+use fmu::c::*;
+use fmu::state::State;
+use fmu::Model;
+use std::marker::PhantomData;
+use std::os::raw::c_char;
+use std::path::Path;
+
+macro_rules! functions {
+    (
+        common { $( $common:ident ( $($ct:ty),* ) -> $cret:ty; )* }
+        generic { $( $name:ident ( $($t:ty),* ) $(-> $ret:ty)?; )* }
+    ) => {
+        /// Every function of the FMI 2.0 co-simulation interface, by its C name, with the
+        /// signature of the standard's headers (which the layer's `tests/abi.rs` proves its
+        /// functions have). Calling one is `unsafe`: the pointer rules of the standard apply.
+        ///
+        /// Not `Clone` and not constructible outside this crate: a table is either `'static`
+        /// (in process) or borrowed from the [`Library`] that keeps its code mapped, so that
+        /// the safe calls of [`Instance`](crate::Instance) only ever go through valid pointers.
+        #[allow(non_snake_case)]
+        #[non_exhaustive]
+        pub struct Functions {
+            $( pub $common: unsafe extern "C" fn($($ct),*) -> $cret, )*
+            $( pub $name: unsafe extern "C" fn($($t),*) $(-> $ret)?, )*
+            /// The state-machine state of an instance (`fmu::fmi2::instance_state`): only in
+            /// process, where the host knows the model.
+            pub instance_state: Option<unsafe fn(fmi2Component) -> Option<State>>,
+            /// Whether an instance's hot-path tag is current (`fmu::fmi2::tag_is_current`):
+            /// only in process.
+            pub tag_is_current: Option<unsafe fn(fmi2Component) -> Option<bool>>,
+        }
+
+        impl Functions {
+            const fn of<M: Model>() -> Self {
+                Self {
+                    $( $common: fmu::fmi2::$common, )*
+                    $( $name: fmu::fmi2::$name::<M>, )*
+                    instance_state: Some(fmu::fmi2::instance_state::<M>),
+                    tag_is_current: Some(fmu::fmi2::tag_is_current::<M>),
+                        }
+            }
+
+            /// Resolves every function by its FMI name.
+            ///
+            /// # Safety
+            /// `library` is an FMI 2.0 FMU: its symbols of these names have these signatures.
+            unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
+                // SAFETY: the caller's promise.
+                unsafe {
+                    Ok(Self {
+                        $( $common: *library.get(concat!(stringify!($common), "\0").as_bytes())?, )*
+                        $( $name: *library.get(concat!(stringify!($name), "\0").as_bytes())?, )*
+                        instance_state: None,
+                        tag_is_current: None,
+                                })
+                }
+            }
+        }
+    };
+}
+
+functions! {
+    common {
+        fmi2GetTypesPlatform() -> *const c_char;
+        fmi2GetVersion() -> *const c_char;
+    }
+    generic {
+        fmi2SetDebugLogging(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status;
+        fmi2Instantiate(
+            fmi2String,
+            fmi2Type,
+            fmi2String,
+            fmi2String,
+            *const fmi2CallbackFunctions,
+            fmi2Boolean,
+            fmi2Boolean
+        ) -> fmi2Component;
+        fmi2FreeInstance(fmi2Component);
+        fmi2SetupExperiment(
+            fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real
+        ) -> fmi2Status;
+        fmi2EnterInitializationMode(fmi2Component) -> fmi2Status;
+        fmi2ExitInitializationMode(fmi2Component) -> fmi2Status;
+        fmi2Terminate(fmi2Component) -> fmi2Status;
+        fmi2Reset(fmi2Component) -> fmi2Status;
+        fmi2GetReal(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
+        fmi2GetInteger(
+            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer
+        ) -> fmi2Status;
+        fmi2GetBoolean(
+            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean
+        ) -> fmi2Status;
+        fmi2GetString(
+            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String
+        ) -> fmi2Status;
+        fmi2SetReal(
+            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real
+        ) -> fmi2Status;
+        fmi2SetInteger(
+            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer
+        ) -> fmi2Status;
+        fmi2SetBoolean(
+            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean
+        ) -> fmi2Status;
+        fmi2SetString(
+            fmi2Component, *const fmi2ValueReference, usize, *const fmi2String
+        ) -> fmi2Status;
+        fmi2GetFMUstate(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+        fmi2SetFMUstate(fmi2Component, fmi2FMUstate) -> fmi2Status;
+        fmi2FreeFMUstate(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+        fmi2SerializedFMUstateSize(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status;
+        fmi2SerializeFMUstate(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
+        fmi2DeSerializeFMUstate(
+            fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate
+        ) -> fmi2Status;
+        fmi2GetDirectionalDerivative(
+            fmi2Component,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2Real,
+            *mut fmi2Real
+        ) -> fmi2Status;
+        fmi2SetRealInputDerivatives(
+            fmi2Component,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2Integer,
+            *const fmi2Real
+        ) -> fmi2Status;
+        fmi2GetRealOutputDerivatives(
+            fmi2Component,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2Integer,
+            *mut fmi2Real
+        ) -> fmi2Status;
+        fmi2DoStep(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
+        fmi2CancelStep(fmi2Component) -> fmi2Status;
+        fmi2GetStatus(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status;
+        fmi2GetRealStatus(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status;
+        fmi2GetIntegerStatus(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
+        fmi2GetBooleanStatus(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
+        fmi2GetStringStatus(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+    }
+}
+
+/// Holds the in-process table of `M` as a constant, so that a reference to it is `'static`.
+struct InProcess<M>(PhantomData<M>);
+
+impl<M: Model> InProcess<M> {
+    const FUNCTIONS: Functions = Functions::of::<M>();
+}
+
+impl Functions {
+    /// The layer's generic functions for `M`, in this process: a `'static` table (a constant,
+    /// nothing allocated).
+    #[must_use]
+    pub fn in_process<M: Model>() -> &'static Self {
+        &InProcess::<M>::FUNCTIONS
+    }
+}
+
+/// An FMU's shared library, loaded, and its functions.
+pub struct Library {
+    functions: Functions,
+    /// Keeps the code of `functions` mapped.
+    _library: libloading::Library,
+}
+
+impl Library {
+    /// Loads the shared library at `path` and resolves every FMI 2.0 function by its name.
+    ///
+    /// # Errors
+    /// When the library cannot be loaded or lacks a function.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        // SAFETY: loading runs the library's initializers (ours, Rust cdylibs, have none that
+        // matter); a library at this path is an FMU of this project, whose exports have the
+        // signatures of the FMI 2.0 headers.
+        unsafe {
+            let library = libloading::Library::new(path)
+                .map_err(|e| format!("{}: {e} (build it with scripts/package)", path.display()))?;
+            let functions =
+                Functions::resolve(&library).map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok(Self {
+                functions,
+                _library: library,
+            })
+        }
+    }
+
+    #[must_use]
+    pub fn functions(&self) -> &Functions {
+        &self.functions
+    }
+}

@@ -1,0 +1,945 @@
+//! One FMU instance behind a safe API: the convenient calls of a test or a master (statuses
+//! returned, values as slices), and every FMI function by its C name with the pointer arguments
+//! a misuse test needs, made safe as follows.
+//!
+//! # The safe misuse calls
+//! - An array is `Option<&[T]>` with its length `n` given apart: `None` passes NULL (with any
+//!   `n`), `Some(a)` needs `n <= a.len()` (checked: a panic otherwise), so the FMU is never given
+//!   a pointer to fewer elements than it is told.
+//! - An out-argument is `Option<&mut T>`: `None` passes NULL.
+//! - FMU states are kept by the instance and named by [`StateId`]: the FMU only ever sees NULL or
+//!   a live state of this very instance ([`StateArg`]).
+//! - [`Instance::null`] is an instance whose every call passes NULL as the `fmi2Component`.
+//!
+//! What is left to trust is the FMU: that it checks the NULLs the standard forbids, as the
+//! FMUs of this project do (the tests say so), and otherwise keeps to the standard.
+
+use crate::functions::Functions;
+use crate::logger::{Record, Sink, LOGGER};
+use fmu::c::*;
+use fmu::state::State;
+use fmu::Model;
+use std::ffi::{CStr, CString};
+use std::ptr::{null, null_mut};
+
+/// The callbacks given to `fmi2Instantiate`.
+pub enum Callbacks {
+    /// A NULL `functions` pointer.
+    Null,
+    /// No logger (and no memory functions: the FMUs declare
+    /// `canNotUseMemoryManagementFunctions`).
+    NoLogger,
+    /// The host's logger, into this sink (boxed: its address is the `componentEnvironment`).
+    Logger(Box<Sink>),
+}
+
+/// One of the FMU states an [`Instance`] keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct StateId(usize);
+
+/// The `fmi2FMUstate*` argument of a call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateArg {
+    /// The pointer itself is NULL.
+    Null,
+    /// A pointer to a NULL `fmi2FMUstate` (a new state, for the calls that make one).
+    New,
+    /// A pointer to this live state.
+    Live(StateId),
+}
+
+/// One instance, freed on drop (the FMU frees the FMU states still kept).
+pub struct Instance<'f> {
+    f: &'f Functions,
+    /// NULL only for [`Instance::null`].
+    c: fmi2Component,
+    sink: Option<Box<Sink>>,
+    /// The live FMU states; NULL where one was freed.
+    states: Vec<fmi2FMUstate>,
+}
+
+// SAFETY: an instance may be called from any thread, one call at a time (FMI 2.0.5 section
+// 2.1.5); `Instance` owns it and is not `Sync`. The sink is `Sync`, the table plain pointers.
+unsafe impl Send for Instance<'_> {}
+
+/// `Some(a)` as a pointer to its first element, after checking that it has `n` of them.
+fn array<T>(a: Option<&[T]>, n: usize, what: &str) -> *const T {
+    a.map_or(null(), |a| {
+        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
+        a.as_ptr()
+    })
+}
+
+fn array_mut<T>(a: Option<&mut [T]>, n: usize, what: &str) -> *mut T {
+    a.map_or(null_mut(), |a| {
+        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
+        a.as_mut_ptr()
+    })
+}
+
+fn out<T>(p: Option<&mut T>) -> *mut T {
+    p.map_or(null_mut(), std::ptr::from_mut)
+}
+
+fn strings(a: Option<&[Option<&CStr>]>) -> Option<Vec<fmi2String>> {
+    a.map(|a| a.iter().map(|s| s.map_or(null(), CStr::as_ptr)).collect())
+}
+
+/// A string the FMU returned, copied (NULL as `None`).
+fn text(p: fmi2String) -> Option<String> {
+    // SAFETY: the FMU returns NULL or a NUL-terminated string valid until its next call.
+    (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+}
+
+fn ok(status: fmi2Status, what: &str) -> Result<(), String> {
+    if status == fmi2Status_fmi2OK {
+        Ok(())
+    } else {
+        Err(format!("{what} returned status {status}"))
+    }
+}
+
+impl<'f> Instance<'f> {
+    /// `fmi2Instantiate(name, fmuType, guid, location, callbacks, visible, loggingOn)` with any
+    /// of them NULL; the instance, or what was logged when the FMU refused.
+    ///
+    /// # Errors
+    /// When `fmi2Instantiate` returns NULL: the records of the sink (if any).
+    #[allow(non_snake_case, clippy::too_many_arguments)]
+    pub fn fmi2Instantiate(
+        f: &'f Functions,
+        name: Option<&CStr>,
+        fmu_type: fmi2Type,
+        guid: Option<&CStr>,
+        location: Option<&CStr>,
+        callbacks: Callbacks,
+        visible: fmi2Boolean,
+        logging_on: fmi2Boolean,
+    ) -> Result<Self, Vec<Record>> {
+        let (functions, sink) = match callbacks {
+            Callbacks::Null => (None, None),
+            Callbacks::NoLogger => (Some(None), None),
+            Callbacks::Logger(sink) => (Some(Some(sink.env())), Some(sink)),
+        };
+        let functions = functions.map(|env| fmi2CallbackFunctions {
+            logger: if env.is_some() { LOGGER } else { None },
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: env.unwrap_or(null_mut()),
+        });
+        let str = |s: Option<&CStr>| s.map_or(null(), CStr::as_ptr);
+        // SAFETY: NULL or NUL-terminated strings, NULL or callbacks that outlive the call (the
+        // FMU copies them), whose environment is the boxed sink that the instance keeps.
+        let c = unsafe {
+            (f.fmi2Instantiate)(
+                str(name),
+                fmu_type,
+                str(guid),
+                str(location),
+                functions.as_ref().map_or(null(), std::ptr::from_ref),
+                visible,
+                logging_on,
+            )
+        };
+        if c.is_null() {
+            return Err(sink.map(|s| s.take()).unwrap_or_default());
+        }
+        Ok(Self {
+            f,
+            c,
+            sink,
+            states: Vec::new(),
+        })
+    }
+
+    /// A co-simulation instance (no resources, not visible) logging into `sink` (`None`: no
+    /// logger at all).
+    ///
+    /// # Errors
+    /// When the FMU refuses, with what it logged.
+    pub fn new(
+        f: &'f Functions,
+        name: &str,
+        guid: &str,
+        sink: Option<Box<Sink>>,
+        logging_on: bool,
+    ) -> Result<Self, String> {
+        let name = CString::new(name).map_err(|e| e.to_string())?;
+        let guid = CString::new(guid).map_err(|e| e.to_string())?;
+        Self::fmi2Instantiate(
+            f,
+            Some(&name),
+            fmi2Type_fmi2CoSimulation,
+            Some(&guid),
+            None,
+            sink.map_or(Callbacks::NoLogger, Callbacks::Logger),
+            fmi2False,
+            fmi2Boolean::from(logging_on),
+        )
+        .map_err(|records| {
+            format!(
+                "fmi2Instantiate returned NULL for {}: {records:?}",
+                name.to_string_lossy()
+            )
+        })
+    }
+
+    /// The instance whose every call passes NULL as the `fmi2Component`.
+    #[must_use]
+    pub fn null(f: &'f Functions) -> Self {
+        Self {
+            f,
+            c: null_mut(),
+            sink: None,
+            states: Vec::new(),
+        }
+    }
+
+    #[must_use]
+    pub fn functions(&self) -> &'f Functions {
+        self.f
+    }
+
+    /// The `fmi2Component` (NULL for [`Instance::null`]), for calls through [`Self::functions`].
+    #[must_use]
+    pub fn component(&self) -> fmi2Component {
+        self.c
+    }
+
+    /// The sink the logger writes to, if there is a logger.
+    #[must_use]
+    pub fn sink(&self) -> Option<&Sink> {
+        self.sink.as_deref()
+    }
+
+    /// `fmi2FreeInstance`, handing back the sink (to read after, or to count only the FMU's
+    /// bytes as freed).
+    #[must_use]
+    pub fn free(mut self) -> Option<Box<Sink>> {
+        let sink = self.sink.take();
+        drop(self);
+        sink
+    }
+
+    /// The messages received so far.
+    #[must_use]
+    pub fn records(&self) -> Vec<Record> {
+        self.sink.as_ref().map(|s| s.records()).unwrap_or_default()
+    }
+
+    /// Takes the messages received so far.
+    pub fn take_records(&self) -> Vec<Record> {
+        self.sink.as_ref().map(|s| s.take()).unwrap_or_default()
+    }
+
+    #[must_use]
+    pub fn messages(&self) -> Vec<String> {
+        self.records().into_iter().map(|r| r.message).collect()
+    }
+
+    pub fn clear_log(&self) {
+        let _ = self.take_records();
+    }
+
+    /// The last message of status error or fatal ("" if none).
+    #[must_use]
+    pub fn last_error(&self) -> String {
+        self.records()
+            .into_iter()
+            .rev()
+            .find(|r| r.status == fmi2Status_fmi2Error || r.status == fmi2Status_fmi2Fatal)
+            .map(|r| r.message)
+            .unwrap_or_default()
+    }
+
+    /// The state-machine state (in process only; `None` for a NULL instance).
+    #[must_use]
+    pub fn state(&self) -> Option<State> {
+        // SAFETY: `c` is NULL or a live instance of the table's model.
+        self.f.instance_state.and_then(|f| unsafe { f(self.c) })
+    }
+
+    /// Whether the hot-path tag is current (in process only; `None` for a NULL instance).
+    #[must_use]
+    pub fn tag_is_current(&self) -> Option<bool> {
+        // SAFETY: as in `state`.
+        self.f.tag_is_current.and_then(|f| unsafe { f(self.c) })
+    }
+
+    // ---- the calls of a master ------------------------------------------------------------
+
+    /// `fmi2SetupExperiment` without tolerance.
+    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {
+        self.fmi2SetupExperiment(
+            fmi2False,
+            0.0,
+            start,
+            fmi2Boolean::from(stop.is_some()),
+            stop.unwrap_or(0.0),
+        )
+    }
+
+    pub fn enter(&mut self) -> fmi2Status {
+        self.fmi2EnterInitializationMode()
+    }
+
+    pub fn exit(&mut self) -> fmi2Status {
+        self.fmi2ExitInitializationMode()
+    }
+
+    /// Setup (start 0, no stop time), enter and exit Initialization Mode.
+    ///
+    /// # Panics
+    /// Unless every call is OK.
+    pub fn initialize(&mut self) {
+        assert_eq!(
+            self.setup(0.0, None),
+            fmi2Status_fmi2OK,
+            "{}",
+            self.last_error()
+        );
+        assert_eq!(self.enter(), fmi2Status_fmi2OK, "{}", self.last_error());
+        assert_eq!(self.exit(), fmi2Status_fmi2OK, "{}", self.last_error());
+    }
+
+    /// `fmi2SetupExperiment` without tolerance, then `fmi2EnterInitializationMode`.
+    ///
+    /// # Errors
+    /// When either call is not OK.
+    pub fn try_setup(&mut self, start: f64, stop: Option<f64>) -> Result<(), String> {
+        ok(self.setup(start, stop), "fmi2SetupExperiment")?;
+        ok(self.enter(), "fmi2EnterInitializationMode")
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    ///
+    /// # Errors
+    /// When it is not OK.
+    pub fn try_exit(&mut self) -> Result<(), String> {
+        ok(self.exit(), "fmi2ExitInitializationMode")
+    }
+
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
+    #[inline]
+    pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: `c` is NULL or a live instance of this table.
+        unsafe { (self.f.fmi2DoStep)(self.c, t, h, fmi2True) }
+    }
+
+    /// [`Self::do_step`] that fails unless OK.
+    ///
+    /// # Errors
+    /// On a status other than `fmi2OK`.
+    pub fn try_do_step(&self, t: f64, h: f64) -> Result<(), String> {
+        ok(self.do_step(t, h), "fmi2DoStep")
+    }
+
+    pub fn terminate(&mut self) -> fmi2Status {
+        self.fmi2Terminate()
+    }
+
+    pub fn reset(&mut self) -> fmi2Status {
+        self.fmi2Reset()
+    }
+
+    /// `fmi2GetReal(vr, out)`; the lengths must agree.
+    #[inline]
+    pub fn get_reals_into(&self, vr: &[u32], out: &mut [f64]) -> fmi2Status {
+        assert_eq!(vr.len(), out.len());
+        // SAFETY: both arrays have `vr.len()` elements; `c` is NULL or live.
+        unsafe { (self.f.fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) }
+    }
+
+    /// [`Self::get_reals_into`] that fails unless OK.
+    ///
+    /// # Errors
+    /// On a status other than `fmi2OK`.
+    pub fn try_get_reals_into(&self, vr: &[u32], out: &mut [f64]) -> Result<(), String> {
+        ok(self.get_reals_into(vr, out), "fmi2GetReal")
+    }
+
+    /// `fmi2GetReal` of `vr`: the status and the values (NaN where not written).
+    pub fn get_reals(&self, vr: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vr.len()];
+        (self.get_reals_into(vr, &mut out), out)
+    }
+
+    /// The reals of `vr`.
+    ///
+    /// # Panics
+    /// Unless the call is OK.
+    #[must_use]
+    pub fn reals(&self, vr: &[u32]) -> Vec<f64> {
+        let (status, out) = self.get_reals(vr);
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2GetReal: {}",
+            self.last_error()
+        );
+        out
+    }
+
+    /// The real `vr`.
+    ///
+    /// # Panics
+    /// Unless the call is OK.
+    #[must_use]
+    pub fn get_real(&self, vr: u32) -> f64 {
+        self.reals(&[vr])[0]
+    }
+
+    /// `fmi2SetReal(vr, values)`; the lengths must agree.
+    #[inline]
+    pub fn set_reals(&self, vr: &[u32], values: &[f64]) -> fmi2Status {
+        assert_eq!(vr.len(), values.len());
+        // SAFETY: both arrays have `vr.len()` elements; `c` is NULL or live.
+        unsafe { (self.f.fmi2SetReal)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    /// [`Self::set_reals`] that fails unless OK.
+    ///
+    /// # Errors
+    /// On a status other than `fmi2OK`.
+    pub fn try_set_reals(&self, vr: &[u32], values: &[f64]) -> Result<(), String> {
+        ok(self.set_reals(vr, values), "fmi2SetReal")
+    }
+
+    pub fn set_real(&self, vr: u32, value: f64) -> fmi2Status {
+        self.set_reals(&[vr], &[value])
+    }
+
+    pub fn set_integers(&mut self, vr: &[u32], values: &[i32]) -> fmi2Status {
+        assert_eq!(vr.len(), values.len());
+        self.fmi2SetInteger(Some(vr), vr.len(), Some(values))
+    }
+
+    pub fn set_integer(&mut self, vr: u32, value: i32) -> fmi2Status {
+        self.set_integers(&[vr], &[value])
+    }
+
+    /// `fmi2GetInteger` of one variable: the status and the value (`i32::MIN` if not written).
+    pub fn get_integer(&mut self, vr: u32) -> (fmi2Status, i32) {
+        let mut v = [i32::MIN];
+        (self.fmi2GetInteger(Some(&[vr]), 1, Some(&mut v)), v[0])
+    }
+
+    pub fn set_boolean(&mut self, vr: u32, value: fmi2Boolean) -> fmi2Status {
+        self.fmi2SetBoolean(Some(&[vr]), 1, Some(&[value]))
+    }
+
+    /// `fmi2GetBoolean` of one variable: the status and the value (-7 if not written).
+    pub fn get_boolean(&mut self, vr: u32) -> (fmi2Status, fmi2Boolean) {
+        let mut v = [-7];
+        (self.fmi2GetBoolean(Some(&[vr]), 1, Some(&mut v)), v[0])
+    }
+
+    /// `fmi2SetDebugLogging(on, categories)` (NULL for no categories).
+    ///
+    /// # Panics
+    /// If a category contains a NUL.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).expect("category without NUL"))
+            .collect();
+        let names: Vec<Option<&CStr>> = owned.iter().map(|c| Some(c.as_c_str())).collect();
+        self.fmi2SetDebugLogging(
+            fmi2Boolean::from(on),
+            names.len(),
+            (!names.is_empty()).then_some(&names[..]),
+        )
+    }
+
+    /// `fmi2LastSuccessfulTime`.
+    ///
+    /// # Panics
+    /// Unless the call is OK.
+    pub fn last_successful_time(&mut self) -> f64 {
+        let mut t = f64::NAN;
+        let status = self.fmi2GetRealStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut t));
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2GetRealStatus: {}",
+            self.last_error()
+        );
+        t
+    }
+
+    /// A new FMU state.
+    ///
+    /// # Panics
+    /// Unless the call is OK and gives a state.
+    pub fn get_state(&mut self) -> StateId {
+        let (status, id) = self.fmi2GetFMUstate(StateArg::New);
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2GetFMUstate: {}",
+            self.last_error()
+        );
+        id.expect("fmi2GetFMUstate: OK without a state")
+    }
+
+    pub fn set_state(&mut self, id: StateId) -> fmi2Status {
+        self.fmi2SetFMUstate(Some(id))
+    }
+
+    /// Frees a state.
+    ///
+    /// # Panics
+    /// Unless the call is OK and clears the pointer.
+    pub fn free_state(&mut self, id: StateId) {
+        let (status, cleared) = self.fmi2FreeFMUstate(StateArg::Live(id));
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2FreeFMUstate: {}",
+            self.last_error()
+        );
+        assert!(cleared, "fmi2FreeFMUstate left the pointer set");
+    }
+
+    /// The serialized form of a state.
+    ///
+    /// # Panics
+    /// Unless both calls are OK.
+    pub fn serialize(&mut self, id: StateId) -> Vec<u8> {
+        let mut size = 0;
+        let status = self.fmi2SerializedFMUstateSize(Some(id), Some(&mut size));
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
+        let mut bytes = vec![0; size];
+        let status = self.fmi2SerializeFMUstate(Some(id), size, Some(&mut bytes));
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
+        bytes
+    }
+
+    /// Deserializes into a new state: the status and the state, if one was made.
+    pub fn deserialize(&mut self, bytes: &[u8]) -> (fmi2Status, Option<StateId>) {
+        self.fmi2DeSerializeFMUstate(Some(bytes), bytes.len(), StateArg::New)
+    }
+
+    // ---- FMU states -----------------------------------------------------------------------
+
+    fn live(&self, id: StateId) -> fmi2FMUstate {
+        let p = self.states.get(id.0).copied().unwrap_or(null_mut());
+        assert!(
+            !p.is_null(),
+            "{id:?} is not a live FMU state of this instance"
+        );
+        p
+    }
+
+    fn keep(&mut self, p: fmi2FMUstate) -> StateId {
+        if let Some(i) = self.states.iter().position(|q| q.is_null()) {
+            self.states[i] = p;
+            StateId(i)
+        } else {
+            self.states.push(p);
+            StateId(self.states.len() - 1)
+        }
+    }
+
+    /// Calls `f` with the `fmi2FMUstate*` of `arg`; then keeps what the FMU left there: the
+    /// state it names, if any (a `Live` state the FMU moved or cleared is no longer kept under
+    /// its old id).
+    fn with_state_arg(
+        &mut self,
+        arg: StateArg,
+        f: impl FnOnce(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
+    ) -> (fmi2Status, Option<StateId>) {
+        match arg {
+            StateArg::Null => (f(self.c, null_mut()), None),
+            StateArg::New => {
+                let mut p = null_mut();
+                let status = f(self.c, &mut p);
+                (status, (!p.is_null()).then(|| self.keep(p)))
+            }
+            StateArg::Live(id) => {
+                let before = self.live(id);
+                let mut p = before;
+                let status = f(self.c, &mut p);
+                if p == before {
+                    return (status, Some(id));
+                }
+                self.states[id.0] = null_mut();
+                (status, (!p.is_null()).then(|| self.keep(p)))
+            }
+        }
+    }
+}
+
+/// Every FMI function with this instance, by its C name (see the module documentation).
+#[allow(non_snake_case)]
+impl Instance<'_> {
+    pub fn fmi2SetDebugLogging(
+        &mut self,
+        on: fmi2Boolean,
+        n: usize,
+        categories: Option<&[Option<&CStr>]>,
+    ) -> fmi2Status {
+        let names = strings(categories);
+        let p = array(names.as_deref(), n, "categories");
+        // SAFETY: an array of `n` NULL or NUL-terminated strings, or NULL.
+        unsafe { (self.f.fmi2SetDebugLogging)(self.c, on, n, p) }
+    }
+
+    pub fn fmi2SetupExperiment(
+        &mut self,
+        tolerance_defined: fmi2Boolean,
+        tolerance: f64,
+        start: f64,
+        stop_defined: fmi2Boolean,
+        stop: f64,
+    ) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe {
+            (self.f.fmi2SetupExperiment)(
+                self.c,
+                tolerance_defined,
+                tolerance,
+                start,
+                stop_defined,
+                stop,
+            )
+        }
+    }
+
+    pub fn fmi2EnterInitializationMode(&mut self) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2EnterInitializationMode)(self.c) }
+    }
+
+    pub fn fmi2ExitInitializationMode(&mut self) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2ExitInitializationMode)(self.c) }
+    }
+
+    pub fn fmi2Terminate(&mut self) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2Terminate)(self.c) }
+    }
+
+    pub fn fmi2Reset(&mut self) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2Reset)(self.c) }
+    }
+
+    pub fn fmi2CancelStep(&mut self) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2CancelStep)(self.c) }
+    }
+
+    pub fn fmi2DoStep(&mut self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2DoStep)(self.c, t, h, no_prior) }
+    }
+
+    pub fn fmi2GetReal(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&mut [f64]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2GetReal)(self.c, vr, n, value) }
+    }
+
+    pub fn fmi2GetInteger(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&mut [i32]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2GetInteger)(self.c, vr, n, value) }
+    }
+
+    pub fn fmi2GetBoolean(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&mut [fmi2Boolean]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2GetBoolean)(self.c, vr, n, value) }
+    }
+
+    /// `fmi2GetString`; the strings are copied into `value` (`None` for NULL).
+    pub fn fmi2GetString(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&mut [Option<String>]>,
+    ) -> fmi2Status {
+        let vr = array(vr, n, "vr");
+        let mut raw: Option<Vec<fmi2String>> = value.as_ref().map(|v| vec![null(); v.len()]);
+        let p = array_mut(raw.as_deref_mut(), n, "value");
+        // SAFETY: NULL or arrays of `n` elements.
+        let status = unsafe { (self.f.fmi2GetString)(self.c, vr, n, p) };
+        if let (Some(value), Some(raw)) = (value, raw) {
+            for (v, p) in value.iter_mut().zip(raw) {
+                *v = text(p);
+            }
+        }
+        status
+    }
+
+    pub fn fmi2SetReal(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&[f64]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2SetReal)(self.c, vr, n, value) }
+    }
+
+    pub fn fmi2SetInteger(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&[i32]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2SetInteger)(self.c, vr, n, value) }
+    }
+
+    pub fn fmi2SetBoolean(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&[fmi2Boolean]>,
+    ) -> fmi2Status {
+        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2SetBoolean)(self.c, vr, n, value) }
+    }
+
+    pub fn fmi2SetString(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        value: Option<&[Option<&CStr>]>,
+    ) -> fmi2Status {
+        let values = strings(value);
+        let (vr, value) = (array(vr, n, "vr"), array(values.as_deref(), n, "value"));
+        // SAFETY: NULL or arrays of `n` elements (NULL or NUL-terminated strings).
+        unsafe { (self.f.fmi2SetString)(self.c, vr, n, value) }
+    }
+
+    /// `fmi2GetFMUstate`: the status and the state the pointer names afterwards.
+    pub fn fmi2GetFMUstate(&mut self, arg: StateArg) -> (fmi2Status, Option<StateId>) {
+        let f = self.f.fmi2GetFMUstate;
+        // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
+        self.with_state_arg(arg, |c, p| unsafe { f(c, p) })
+    }
+
+    /// `fmi2SetFMUstate` of NULL or a live state.
+    pub fn fmi2SetFMUstate(&mut self, state: Option<StateId>) -> fmi2Status {
+        let p = state.map_or(null_mut(), |id| self.live(id));
+        // SAFETY: NULL or a live state of this instance.
+        unsafe { (self.f.fmi2SetFMUstate)(self.c, p) }
+    }
+
+    /// `fmi2FreeFMUstate`: the status and whether the pointer is NULL afterwards (the state,
+    /// if it was one, then no longer kept).
+    pub fn fmi2FreeFMUstate(&mut self, arg: StateArg) -> (fmi2Status, bool) {
+        let f = self.f.fmi2FreeFMUstate;
+        // SAFETY: as in `fmi2GetFMUstate`.
+        let (status, left) = self.with_state_arg(arg, |c, p| unsafe { f(c, p) });
+        (status, left.is_none())
+    }
+
+    pub fn fmi2SerializedFMUstateSize(
+        &mut self,
+        state: Option<StateId>,
+        size: Option<&mut usize>,
+    ) -> fmi2Status {
+        let p = state.map_or(null_mut(), |id| self.live(id));
+        // SAFETY: NULL or a live state; NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2SerializedFMUstateSize)(self.c, p, out(size)) }
+    }
+
+    /// `fmi2SerializeFMUstate` into the first `n` bytes of `buffer` (NULL for `None`).
+    pub fn fmi2SerializeFMUstate(
+        &mut self,
+        state: Option<StateId>,
+        n: usize,
+        buffer: Option<&mut [u8]>,
+    ) -> fmi2Status {
+        let p = state.map_or(null_mut(), |id| self.live(id));
+        let buffer = array_mut(buffer, n, "serializedState").cast::<fmi2Byte>();
+        // SAFETY: NULL or a live state; NULL or `n` writable bytes.
+        unsafe { (self.f.fmi2SerializeFMUstate)(self.c, p, buffer, n) }
+    }
+
+    /// `fmi2DeSerializeFMUstate` of the first `n` bytes of `bytes` (NULL for `None`).
+    pub fn fmi2DeSerializeFMUstate(
+        &mut self,
+        bytes: Option<&[u8]>,
+        n: usize,
+        arg: StateArg,
+    ) -> (fmi2Status, Option<StateId>) {
+        let bytes = array(bytes, n, "serializedState").cast::<fmi2Byte>();
+        let f = self.f.fmi2DeSerializeFMUstate;
+        // SAFETY: NULL or `n` readable bytes; the state pointer as in `fmi2GetFMUstate`.
+        self.with_state_arg(arg, |c, p| unsafe { f(c, bytes, n, p) })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn fmi2GetDirectionalDerivative(
+        &mut self,
+        unknown: Option<&[u32]>,
+        n_unknown: usize,
+        known: Option<&[u32]>,
+        n_known: usize,
+        dv_known: Option<&[f64]>,
+        dv_unknown: Option<&mut [f64]>,
+    ) -> fmi2Status {
+        let (unknown, known) = (
+            array(unknown, n_unknown, "vUnknown_ref"),
+            array(known, n_known, "vKnown_ref"),
+        );
+        let dv_known = array(dv_known, n_known, "dvKnown");
+        let dv_unknown = array_mut(dv_unknown, n_unknown, "dvUnknown");
+        // SAFETY: NULL or arrays of their stated lengths.
+        unsafe {
+            (self.f.fmi2GetDirectionalDerivative)(
+                self.c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
+            )
+        }
+    }
+
+    pub fn fmi2SetRealInputDerivatives(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        order: Option<&[i32]>,
+        value: Option<&[f64]>,
+    ) -> fmi2Status {
+        let (vr, order, value) = (
+            array(vr, n, "vr"),
+            array(order, n, "order"),
+            array(value, n, "value"),
+        );
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2SetRealInputDerivatives)(self.c, vr, n, order, value) }
+    }
+
+    pub fn fmi2GetRealOutputDerivatives(
+        &mut self,
+        vr: Option<&[u32]>,
+        n: usize,
+        order: Option<&[i32]>,
+        value: Option<&mut [f64]>,
+    ) -> fmi2Status {
+        let (vr, order, value) = (
+            array(vr, n, "vr"),
+            array(order, n, "order"),
+            array_mut(value, n, "value"),
+        );
+        // SAFETY: NULL or arrays of `n` elements.
+        unsafe { (self.f.fmi2GetRealOutputDerivatives)(self.c, vr, n, order, value) }
+    }
+
+    pub fn fmi2GetStatus(
+        &mut self,
+        kind: fmi2StatusKind,
+        value: Option<&mut fmi2Status>,
+    ) -> fmi2Status {
+        // SAFETY: NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2GetStatus)(self.c, kind, out(value)) }
+    }
+
+    pub fn fmi2GetRealStatus(
+        &mut self,
+        kind: fmi2StatusKind,
+        value: Option<&mut f64>,
+    ) -> fmi2Status {
+        // SAFETY: NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2GetRealStatus)(self.c, kind, out(value)) }
+    }
+
+    pub fn fmi2GetIntegerStatus(
+        &mut self,
+        kind: fmi2StatusKind,
+        value: Option<&mut i32>,
+    ) -> fmi2Status {
+        // SAFETY: NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2GetIntegerStatus)(self.c, kind, out(value)) }
+    }
+
+    pub fn fmi2GetBooleanStatus(
+        &mut self,
+        kind: fmi2StatusKind,
+        value: Option<&mut fmi2Boolean>,
+    ) -> fmi2Status {
+        // SAFETY: NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2GetBooleanStatus)(self.c, kind, out(value)) }
+    }
+
+    /// `fmi2GetStringStatus`; the string is copied (`None` for NULL).
+    pub fn fmi2GetStringStatus(
+        &mut self,
+        kind: fmi2StatusKind,
+        value: Option<&mut Option<String>>,
+    ) -> fmi2Status {
+        let mut p: fmi2String = null();
+        let target = if value.is_some() {
+            &raw mut p
+        } else {
+            null_mut()
+        };
+        // SAFETY: NULL or a valid out-pointer.
+        let status = unsafe { (self.f.fmi2GetStringStatus)(self.c, kind, target) };
+        if let Some(v) = value {
+            *v = text(p);
+        }
+        status
+    }
+}
+
+impl Instance<'static> {
+    /// An in-process instance of `M` logging into `sink` (`None`: no logger).
+    ///
+    /// # Panics
+    /// When `fmi2Instantiate` refuses.
+    #[must_use]
+    pub fn with_sink<M: Model>(name: &str, sink: Option<Sink>, logging_on: bool) -> Self {
+        Self::new(
+            Functions::in_process::<M>(),
+            name,
+            &fmu::xml::guid::<M>(),
+            sink.map(Box::new),
+            logging_on,
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// An in-process instance of `M` with a recording logger and debug logging on.
+    #[must_use]
+    pub fn of<M: Model>(name: &str) -> Self {
+        Self::with_sink::<M>(name, Some(Sink::recording()), true)
+    }
+
+    /// An in-process instance of `M` without a logger.
+    #[must_use]
+    pub fn quiet<M: Model>() -> Self {
+        Self::with_sink::<M>("quiet", None, false)
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: `c` is NULL or a live instance, freed once.
+        unsafe { (self.f.fmi2FreeInstance)(self.c) }
+    }
+}
