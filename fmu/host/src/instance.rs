@@ -19,6 +19,7 @@ use crate::logger::{Record, Sink, LOGGER};
 use fmu::c::*;
 use fmu::state::State;
 use fmu::Model;
+use std::cell::RefCell;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 
@@ -55,7 +56,7 @@ pub struct Instance<'f> {
     c: fmi2Component,
     sink: Option<Box<Sink>>,
     /// The live FMU states; NULL where one was freed.
-    states: Vec<fmi2FMUstate>,
+    states: RefCell<Vec<fmi2FMUstate>>,
 }
 
 // SAFETY: an instance may be called from any thread, one call at a time (FMI 2.0.5 section
@@ -149,7 +150,7 @@ impl<'f> Instance<'f> {
             f,
             c,
             sink,
-            states: Vec::new(),
+            states: RefCell::default(),
         })
     }
 
@@ -192,7 +193,7 @@ impl<'f> Instance<'f> {
             f,
             c: null_mut(),
             sink: None,
-            states: Vec::new(),
+            states: RefCell::default(),
         }
     }
 
@@ -270,7 +271,7 @@ impl<'f> Instance<'f> {
     // ---- the calls of a master ------------------------------------------------------------
 
     /// `fmi2SetupExperiment` without tolerance.
-    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
         self.fmi2SetupExperiment(
             fmi2False,
             0.0,
@@ -280,11 +281,11 @@ impl<'f> Instance<'f> {
         )
     }
 
-    pub fn enter(&mut self) -> fmi2Status {
+    pub fn enter(&self) -> fmi2Status {
         self.fmi2EnterInitializationMode()
     }
 
-    pub fn exit(&mut self) -> fmi2Status {
+    pub fn exit(&self) -> fmi2Status {
         self.fmi2ExitInitializationMode()
     }
 
@@ -292,7 +293,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// Unless every call is OK.
-    pub fn initialize(&mut self) {
+    pub fn initialize(&self) {
         assert_eq!(
             self.setup(0.0, None),
             fmi2Status_fmi2OK,
@@ -307,7 +308,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Errors
     /// When either call is not OK.
-    pub fn try_setup(&mut self, start: f64, stop: Option<f64>) -> Result<(), String> {
+    pub fn try_setup(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
         ok(self.setup(start, stop), "fmi2SetupExperiment")?;
         ok(self.enter(), "fmi2EnterInitializationMode")
     }
@@ -316,7 +317,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Errors
     /// When it is not OK.
-    pub fn try_exit(&mut self) -> Result<(), String> {
+    pub fn try_exit(&self) -> Result<(), String> {
         ok(self.exit(), "fmi2ExitInitializationMode")
     }
 
@@ -335,11 +336,11 @@ impl<'f> Instance<'f> {
         ok(self.do_step(t, h), "fmi2DoStep")
     }
 
-    pub fn terminate(&mut self) -> fmi2Status {
+    pub fn terminate(&self) -> fmi2Status {
         self.fmi2Terminate()
     }
 
-    pub fn reset(&mut self) -> fmi2Status {
+    pub fn reset(&self) -> fmi2Status {
         self.fmi2Reset()
     }
 
@@ -410,27 +411,27 @@ impl<'f> Instance<'f> {
         self.set_reals(&[vr], &[value])
     }
 
-    pub fn set_integers(&mut self, vr: &[u32], values: &[i32]) -> fmi2Status {
+    pub fn set_integers(&self, vr: &[u32], values: &[i32]) -> fmi2Status {
         assert_eq!(vr.len(), values.len());
         self.fmi2SetInteger(Some(vr), vr.len(), Some(values))
     }
 
-    pub fn set_integer(&mut self, vr: u32, value: i32) -> fmi2Status {
+    pub fn set_integer(&self, vr: u32, value: i32) -> fmi2Status {
         self.set_integers(&[vr], &[value])
     }
 
     /// `fmi2GetInteger` of one variable: the status and the value (`i32::MIN` if not written).
-    pub fn get_integer(&mut self, vr: u32) -> (fmi2Status, i32) {
+    pub fn get_integer(&self, vr: u32) -> (fmi2Status, i32) {
         let mut v = [i32::MIN];
         (self.fmi2GetInteger(Some(&[vr]), 1, Some(&mut v)), v[0])
     }
 
-    pub fn set_boolean(&mut self, vr: u32, value: fmi2Boolean) -> fmi2Status {
+    pub fn set_boolean(&self, vr: u32, value: fmi2Boolean) -> fmi2Status {
         self.fmi2SetBoolean(Some(&[vr]), 1, Some(&[value]))
     }
 
     /// `fmi2GetBoolean` of one variable: the status and the value (-7 if not written).
-    pub fn get_boolean(&mut self, vr: u32) -> (fmi2Status, fmi2Boolean) {
+    pub fn get_boolean(&self, vr: u32) -> (fmi2Status, fmi2Boolean) {
         let mut v = [-7];
         (self.fmi2GetBoolean(Some(&[vr]), 1, Some(&mut v)), v[0])
     }
@@ -439,7 +440,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// If a category contains a NUL.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> fmi2Status {
+    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
         let owned: Vec<CString> = categories
             .iter()
             .map(|c| CString::new(*c).expect("category without NUL"))
@@ -456,7 +457,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// Unless the call is OK.
-    pub fn last_successful_time(&mut self) -> f64 {
+    pub fn last_successful_time(&self) -> f64 {
         let mut t = f64::NAN;
         let status = self.fmi2GetRealStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut t));
         assert_eq!(
@@ -472,7 +473,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// Unless the call is OK and gives a state.
-    pub fn get_state(&mut self) -> StateId {
+    pub fn get_state(&self) -> StateId {
         let (status, id) = self.fmi2GetFMUstate(StateArg::New);
         assert_eq!(
             status,
@@ -483,7 +484,7 @@ impl<'f> Instance<'f> {
         id.expect("fmi2GetFMUstate: OK without a state")
     }
 
-    pub fn set_state(&mut self, id: StateId) -> fmi2Status {
+    pub fn set_state(&self, id: StateId) -> fmi2Status {
         self.fmi2SetFMUstate(Some(id))
     }
 
@@ -491,7 +492,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// Unless the call is OK and clears the pointer.
-    pub fn free_state(&mut self, id: StateId) {
+    pub fn free_state(&self, id: StateId) {
         let (status, cleared) = self.fmi2FreeFMUstate(StateArg::Live(id));
         assert_eq!(
             status,
@@ -506,7 +507,7 @@ impl<'f> Instance<'f> {
     ///
     /// # Panics
     /// Unless both calls are OK.
-    pub fn serialize(&mut self, id: StateId) -> Vec<u8> {
+    pub fn serialize(&self, id: StateId) -> Vec<u8> {
         let mut size = 0;
         let status = self.fmi2SerializedFMUstateSize(Some(id), Some(&mut size));
         assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
@@ -517,14 +518,19 @@ impl<'f> Instance<'f> {
     }
 
     /// Deserializes into a new state: the status and the state, if one was made.
-    pub fn deserialize(&mut self, bytes: &[u8]) -> (fmi2Status, Option<StateId>) {
+    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, Option<StateId>) {
         self.fmi2DeSerializeFMUstate(Some(bytes), bytes.len(), StateArg::New)
     }
 
     // ---- FMU states -----------------------------------------------------------------------
 
     fn live(&self, id: StateId) -> fmi2FMUstate {
-        let p = self.states.get(id.0).copied().unwrap_or(null_mut());
+        let p = self
+            .states
+            .borrow()
+            .get(id.0)
+            .copied()
+            .unwrap_or(null_mut());
         assert!(
             !p.is_null(),
             "{id:?} is not a live FMU state of this instance"
@@ -532,13 +538,14 @@ impl<'f> Instance<'f> {
         p
     }
 
-    fn keep(&mut self, p: fmi2FMUstate) -> StateId {
-        if let Some(i) = self.states.iter().position(|q| q.is_null()) {
-            self.states[i] = p;
+    fn keep(&self, p: fmi2FMUstate) -> StateId {
+        let mut states = self.states.borrow_mut();
+        if let Some(i) = states.iter().position(|q| q.is_null()) {
+            states[i] = p;
             StateId(i)
         } else {
-            self.states.push(p);
-            StateId(self.states.len() - 1)
+            states.push(p);
+            StateId(states.len() - 1)
         }
     }
 
@@ -546,7 +553,7 @@ impl<'f> Instance<'f> {
     /// state it names, if any (a `Live` state the FMU moved or cleared is no longer kept under
     /// its old id).
     fn with_state_arg(
-        &mut self,
+        &self,
         arg: StateArg,
         f: impl FnOnce(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
     ) -> (fmi2Status, Option<StateId>) {
@@ -564,7 +571,7 @@ impl<'f> Instance<'f> {
                 if p == before {
                     return (status, Some(id));
                 }
-                self.states[id.0] = null_mut();
+                self.states.borrow_mut()[id.0] = null_mut();
                 (status, (!p.is_null()).then(|| self.keep(p)))
             }
         }
@@ -575,7 +582,7 @@ impl<'f> Instance<'f> {
 #[allow(non_snake_case)]
 impl Instance<'_> {
     pub fn fmi2SetDebugLogging(
-        &mut self,
+        &self,
         on: fmi2Boolean,
         n: usize,
         categories: Option<&[Option<&CStr>]>,
@@ -587,7 +594,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2SetupExperiment(
-        &mut self,
+        &self,
         tolerance_defined: fmi2Boolean,
         tolerance: f64,
         start: f64,
@@ -607,38 +614,38 @@ impl Instance<'_> {
         }
     }
 
-    pub fn fmi2EnterInitializationMode(&mut self) -> fmi2Status {
+    pub fn fmi2EnterInitializationMode(&self) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2EnterInitializationMode)(self.c) }
     }
 
-    pub fn fmi2ExitInitializationMode(&mut self) -> fmi2Status {
+    pub fn fmi2ExitInitializationMode(&self) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2ExitInitializationMode)(self.c) }
     }
 
-    pub fn fmi2Terminate(&mut self) -> fmi2Status {
+    pub fn fmi2Terminate(&self) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2Terminate)(self.c) }
     }
 
-    pub fn fmi2Reset(&mut self) -> fmi2Status {
+    pub fn fmi2Reset(&self) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2Reset)(self.c) }
     }
 
-    pub fn fmi2CancelStep(&mut self) -> fmi2Status {
+    pub fn fmi2CancelStep(&self) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2CancelStep)(self.c) }
     }
 
-    pub fn fmi2DoStep(&mut self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
+    pub fn fmi2DoStep(&self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2DoStep)(self.c, t, h, no_prior) }
     }
 
     pub fn fmi2GetReal(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&mut [f64]>,
@@ -649,7 +656,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2GetInteger(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&mut [i32]>,
@@ -660,7 +667,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2GetBoolean(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&mut [fmi2Boolean]>,
@@ -672,7 +679,7 @@ impl Instance<'_> {
 
     /// `fmi2GetString`; the strings are copied into `value` (`None` for NULL).
     pub fn fmi2GetString(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&mut [Option<String>]>,
@@ -690,19 +697,14 @@ impl Instance<'_> {
         status
     }
 
-    pub fn fmi2SetReal(
-        &mut self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&[f64]>,
-    ) -> fmi2Status {
+    pub fn fmi2SetReal(&self, vr: Option<&[u32]>, n: usize, value: Option<&[f64]>) -> fmi2Status {
         let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
         // SAFETY: NULL or arrays of `n` elements.
         unsafe { (self.f.fmi2SetReal)(self.c, vr, n, value) }
     }
 
     pub fn fmi2SetInteger(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&[i32]>,
@@ -713,7 +715,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2SetBoolean(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&[fmi2Boolean]>,
@@ -724,7 +726,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2SetString(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         value: Option<&[Option<&CStr>]>,
@@ -736,14 +738,14 @@ impl Instance<'_> {
     }
 
     /// `fmi2GetFMUstate`: the status and the state the pointer names afterwards.
-    pub fn fmi2GetFMUstate(&mut self, arg: StateArg) -> (fmi2Status, Option<StateId>) {
+    pub fn fmi2GetFMUstate(&self, arg: StateArg) -> (fmi2Status, Option<StateId>) {
         let f = self.f.fmi2GetFMUstate;
         // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
         self.with_state_arg(arg, |c, p| unsafe { f(c, p) })
     }
 
     /// `fmi2SetFMUstate` of NULL or a live state.
-    pub fn fmi2SetFMUstate(&mut self, state: Option<StateId>) -> fmi2Status {
+    pub fn fmi2SetFMUstate(&self, state: Option<StateId>) -> fmi2Status {
         let p = state.map_or(null_mut(), |id| self.live(id));
         // SAFETY: NULL or a live state of this instance.
         unsafe { (self.f.fmi2SetFMUstate)(self.c, p) }
@@ -751,7 +753,7 @@ impl Instance<'_> {
 
     /// `fmi2FreeFMUstate`: the status and whether the pointer is NULL afterwards (the state,
     /// if it was one, then no longer kept).
-    pub fn fmi2FreeFMUstate(&mut self, arg: StateArg) -> (fmi2Status, bool) {
+    pub fn fmi2FreeFMUstate(&self, arg: StateArg) -> (fmi2Status, bool) {
         let f = self.f.fmi2FreeFMUstate;
         // SAFETY: as in `fmi2GetFMUstate`.
         let (status, left) = self.with_state_arg(arg, |c, p| unsafe { f(c, p) });
@@ -759,7 +761,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2SerializedFMUstateSize(
-        &mut self,
+        &self,
         state: Option<StateId>,
         size: Option<&mut usize>,
     ) -> fmi2Status {
@@ -770,7 +772,7 @@ impl Instance<'_> {
 
     /// `fmi2SerializeFMUstate` into the first `n` bytes of `buffer` (NULL for `None`).
     pub fn fmi2SerializeFMUstate(
-        &mut self,
+        &self,
         state: Option<StateId>,
         n: usize,
         buffer: Option<&mut [u8]>,
@@ -783,7 +785,7 @@ impl Instance<'_> {
 
     /// `fmi2DeSerializeFMUstate` of the first `n` bytes of `bytes` (NULL for `None`).
     pub fn fmi2DeSerializeFMUstate(
-        &mut self,
+        &self,
         bytes: Option<&[u8]>,
         n: usize,
         arg: StateArg,
@@ -796,7 +798,7 @@ impl Instance<'_> {
 
     #[allow(clippy::too_many_arguments)]
     pub fn fmi2GetDirectionalDerivative(
-        &mut self,
+        &self,
         unknown: Option<&[u32]>,
         n_unknown: usize,
         known: Option<&[u32]>,
@@ -819,7 +821,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2SetRealInputDerivatives(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         order: Option<&[i32]>,
@@ -835,7 +837,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2GetRealOutputDerivatives(
-        &mut self,
+        &self,
         vr: Option<&[u32]>,
         n: usize,
         order: Option<&[i32]>,
@@ -851,7 +853,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2GetStatus(
-        &mut self,
+        &self,
         kind: fmi2StatusKind,
         value: Option<&mut fmi2Status>,
     ) -> fmi2Status {
@@ -859,17 +861,13 @@ impl Instance<'_> {
         unsafe { (self.f.fmi2GetStatus)(self.c, kind, out(value)) }
     }
 
-    pub fn fmi2GetRealStatus(
-        &mut self,
-        kind: fmi2StatusKind,
-        value: Option<&mut f64>,
-    ) -> fmi2Status {
+    pub fn fmi2GetRealStatus(&self, kind: fmi2StatusKind, value: Option<&mut f64>) -> fmi2Status {
         // SAFETY: NULL or a valid out-pointer.
         unsafe { (self.f.fmi2GetRealStatus)(self.c, kind, out(value)) }
     }
 
     pub fn fmi2GetIntegerStatus(
-        &mut self,
+        &self,
         kind: fmi2StatusKind,
         value: Option<&mut i32>,
     ) -> fmi2Status {
@@ -878,7 +876,7 @@ impl Instance<'_> {
     }
 
     pub fn fmi2GetBooleanStatus(
-        &mut self,
+        &self,
         kind: fmi2StatusKind,
         value: Option<&mut fmi2Boolean>,
     ) -> fmi2Status {
@@ -888,7 +886,7 @@ impl Instance<'_> {
 
     /// `fmi2GetStringStatus`; the string is copied (`None` for NULL).
     pub fn fmi2GetStringStatus(
-        &mut self,
+        &self,
         kind: fmi2StatusKind,
         value: Option<&mut Option<String>>,
     ) -> fmi2Status {

@@ -7,15 +7,17 @@
 //! - [`Instance`]: one instance behind a safe API, including the misuse calls (NULL pointers,
 //!   wrong lengths, NULL instances) made safe as its module documentation says.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`).
-//! - [`Counting`]: a counting global allocator.
+//! - [`Counting`]: a counting global allocator; [`thread_cpu_time`], to bound a call.
 //!
 //! This crate and the FMI layer are the only ones with `unsafe` code.
 
+mod clock;
 mod counting;
 mod functions;
 mod instance;
 mod logger;
 
+pub use clock::thread_cpu_time;
 pub use counting::Counting;
 pub use functions::{Functions, Library};
 pub use instance::{Callbacks, Instance, StateArg, StateId};

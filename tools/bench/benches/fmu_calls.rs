@@ -70,7 +70,7 @@ fn fresh_model<M: Model>(case: &Case, h: f64, derivatives: &InputDerivatives) ->
 
 /// An instance through initialization mode with `case`'s inputs, after one step of `h`.
 fn fresh_slave<'a>(f: &'a Functions, case: &Case, h: f64, guid: &str) -> Instance<'a> {
-    let mut slave = Instance::new(f, "bench", guid, None, false).unwrap();
+    let slave = Instance::new(f, "bench", guid, None, false).unwrap();
     slave.try_setup(0.0, None).unwrap();
     slave
         .try_set_reals(case.inputs, &case.input_values)

@@ -261,14 +261,14 @@ impl<'a> Master<'a> {
     /// # Errors
     /// When an FMU refuses a call.
     pub fn new(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        let mut plant = Instance::new(
+        let plant = Instance::new(
             pair.plant.functions(),
             "plant",
             &fmu::xml::guid::<Plant>(),
             None,
             false,
         )?;
-        let mut controller = Instance::new(
+        let controller = Instance::new(
             pair.controller.functions(),
             "controller",
             &fmu::xml::guid::<Controller>(),

@@ -69,7 +69,7 @@ fn check<M: Model>(inputs: &[u32], input_values: &[f64], outputs: &[u32]) {
     let first = instantiate(functions, c"first", &guid, Box::new(Sink::counting()));
     let sink = Box::new(Sink::counting());
     let (live0, allocs0) = (live_bytes(), allocations());
-    let mut slave = instantiate(functions, c"second", &guid, sink);
+    let slave = instantiate(functions, c"second", &guid, sink);
     let bytes = live_bytes() - live0;
     let instantiate_allocs = allocations() - allocs0;
     let first_logs = first.free().map(|s| s.count());

@@ -10,71 +10,14 @@
 //! `cargo run --release -p reliability --example soak -- PLANT.so PLANT.xml CONTROLLER.so
 //! CONTROLLER.xml [STEPS] [H]`
 
-use std::ffi::{c_void, CStr, CString};
-use std::os::raw::{c_char, c_int, c_uint};
+use fmu_host::{Instance, Library};
 use std::process::ExitCode;
-use std::ptr::{null, null_mut};
 use std::time::Instant;
 
-#[allow(non_camel_case_types)]
-type fmi2Component = *mut c_void;
-
-#[repr(C)]
-struct Callbacks {
-    logger: Option<unsafe extern "C" fn()>,
-    allocate: *const c_void,
-    free: *const c_void,
-    step_finished: *const c_void,
-    env: *mut c_void,
-}
-
-extern "C" {
-    fn dlopen(filename: *const c_char, flags: c_int) -> *mut c_void;
-    fn dlsym(handle: *mut c_void, symbol: *const c_char) -> *mut c_void;
-    fn dlerror() -> *const c_char;
-}
-const RTLD_NOW: c_int = 2;
-const RTLD_LOCAL: c_int = 0;
-
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_uint,
-    *const c_char,
-    *const c_char,
-    *const Callbacks,
-    c_int,
-    c_int,
-) -> fmi2Component;
-type Setup = unsafe extern "C" fn(fmi2Component, c_int, f64, f64, c_int, f64) -> c_uint;
-type Mode = unsafe extern "C" fn(fmi2Component) -> c_uint;
-type Reals = unsafe extern "C" fn(fmi2Component, *const c_uint, usize, *mut f64) -> c_uint;
-type SetReals = unsafe extern "C" fn(fmi2Component, *const c_uint, usize, *const f64) -> c_uint;
-type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, c_int) -> c_uint;
-type RealStatus = unsafe extern "C" fn(fmi2Component, c_uint, *mut f64) -> c_uint;
-type Free = unsafe extern "C" fn(fmi2Component);
-
-/// One FMU: its library's functions, its GUID and value references (from its XML).
+/// One FMU: its library, its model description's text (for the GUID and value references).
 struct Fmu {
-    c: fmi2Component,
-    set_real: SetReals,
-    get_real: Reals,
-    do_step: DoStep,
-    real_status: RealStatus,
-    terminate: Mode,
-    free: Free,
+    library: Library,
     xml: String,
-}
-
-fn symbol<T: Copy>(lib: *mut c_void, name: &str) -> Result<T, String> {
-    let cname = CString::new(name).map_err(|e| e.to_string())?;
-    // SAFETY: a live handle and a NUL-terminated name.
-    let p = unsafe { dlsym(lib, cname.as_ptr()) };
-    if p.is_null() {
-        return Err(format!("{name} not exported"));
-    }
-    assert_eq!(std::mem::size_of::<T>(), std::mem::size_of::<*mut c_void>());
-    // SAFETY: `T` is the function pointer type of the standard's signature of `name`.
-    Ok(unsafe { std::mem::transmute_copy::<*mut c_void, T>(&p) })
 }
 
 /// `attr="…"` of the first element that contains `key`.
@@ -85,96 +28,29 @@ fn attribute(element: &str, attr: &str) -> Option<String> {
 }
 
 impl Fmu {
-    fn load(so: &str, xml_path: &str, name: &str) -> Result<Self, String> {
+    fn load(so: &str, xml_path: &str) -> Result<Self, String> {
         let xml = std::fs::read_to_string(xml_path).map_err(|e| format!("{xml_path}: {e}"))?;
-        let guid = attribute(&xml, "guid").ok_or("no guid in the model description")?;
-        let path = CString::new(so).map_err(|e| e.to_string())?;
-        // SAFETY: a NUL-terminated path; the library is an FMU of this project.
-        let lib = unsafe { dlopen(path.as_ptr(), RTLD_NOW | RTLD_LOCAL) };
-        if lib.is_null() {
-            // SAFETY: dlerror returns a C string after a failed dlopen.
-            return Err(unsafe { CStr::from_ptr(dlerror()) }
-                .to_string_lossy()
-                .into());
-        }
-        let instantiate: Instantiate = symbol(lib, "fmi2Instantiate")?;
-        let setup: Setup = symbol(lib, "fmi2SetupExperiment")?;
-        let enter: Mode = symbol(lib, "fmi2EnterInitializationMode")?;
-        let exit: Mode = symbol(lib, "fmi2ExitInitializationMode")?;
-        let callbacks = Callbacks {
-            logger: None,
-            allocate: null(),
-            free: null(),
-            step_finished: null(),
-            env: null_mut(),
-        };
-        let cname = CString::new(name).map_err(|e| e.to_string())?;
-        let cguid = CString::new(guid).map_err(|e| e.to_string())?;
-        // SAFETY: valid strings and callbacks (copied by the FMU).
-        let c = unsafe { instantiate(cname.as_ptr(), 1, cguid.as_ptr(), null(), &callbacks, 0, 0) };
-        if c.is_null() {
-            return Err(format!(
-                "{so}: fmi2Instantiate failed (GUID of {xml_path}?)"
-            ));
-        }
-        // SAFETY: a live instance.
-        unsafe {
-            if setup(c, 0, 0.0, 0.0, 0, 0.0) != 0 || enter(c) != 0 || exit(c) != 0 {
-                return Err(format!("{so}: initialization failed"));
-            }
-        }
-        Ok(Self {
-            c,
-            set_real: symbol(lib, "fmi2SetReal")?,
-            get_real: symbol(lib, "fmi2GetReal")?,
-            do_step: symbol(lib, "fmi2DoStep")?,
-            real_status: symbol(lib, "fmi2GetRealStatus")?,
-            terminate: symbol(lib, "fmi2Terminate")?,
-            free: symbol(lib, "fmi2FreeInstance")?,
-            xml,
-        })
+        let library = Library::load(std::path::Path::new(so))?;
+        Ok(Self { library, xml })
+    }
+
+    /// An initialized instance (no logger).
+    fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+        let guid = attribute(&self.xml, "guid").ok_or("no guid in the model description")?;
+        let instance = Instance::new(self.library.functions(), name, &guid, None, false)?;
+        instance.try_setup(0.0, None)?;
+        instance.try_exit()?;
+        Ok(instance)
     }
 
     /// The value reference of variable `name`.
-    fn vr(&self, name: &str) -> Result<c_uint, String> {
+    fn vr(&self, name: &str) -> Result<u32, String> {
         let key = format!("<ScalarVariable name=\"{name}\"");
         let at = self.xml.find(&key).ok_or(format!("no variable {name}"))?;
         let element = &self.xml[at..at + self.xml[at..].find('>').unwrap_or(0)];
         attribute(element, "valueReference")
             .and_then(|v| v.parse().ok())
             .ok_or(format!("no valueReference for {name}"))
-    }
-
-    fn set(&self, vrs: &[c_uint], values: &[f64]) -> c_uint {
-        // SAFETY: arrays of their true length, a live instance.
-        unsafe { (self.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
-    }
-
-    fn get(&self, vrs: &[c_uint], out: &mut [f64]) -> c_uint {
-        // SAFETY: arrays of their true length, a live instance.
-        unsafe { (self.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
-    }
-
-    fn step(&self, tc: f64, h: f64) -> c_uint {
-        // SAFETY: a live instance.
-        unsafe { (self.do_step)(self.c, tc, h, 1) }
-    }
-
-    fn last_successful_time(&self) -> f64 {
-        let mut t = f64::NAN;
-        // SAFETY: a live instance, a valid out-pointer; 2 = fmi2LastSuccessfulTime.
-        unsafe { (self.real_status)(self.c, 2, &mut t) };
-        t
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: a live instance, freed once.
-        unsafe {
-            (self.terminate)(self.c);
-            (self.free)(self.c);
-        }
     }
 }
 
@@ -205,16 +81,21 @@ fn run(args: &[String]) -> Result<(), String> {
         Some(s) => s.parse().map_err(|e| format!("H: {e}"))?,
         None => 1e-3,
     };
-    let plant = Fmu::load(plant_so, plant_xml, "plant")?;
-    let ctl = Fmu::load(ctl_so, ctl_xml, "controller")?;
+    let plant_fmu = Fmu::load(plant_so, plant_xml)?;
+    let ctl_fmu = Fmu::load(ctl_so, ctl_xml)?;
     let states = ["theta1", "dtheta1", "theta2", "dtheta2"];
-    let plant_out: Vec<c_uint> = states
+    let plant_out: Vec<u32> = states
         .iter()
-        .map(|n| plant.vr(n))
+        .map(|n| plant_fmu.vr(n))
         .collect::<Result<_, _>>()?;
-    let ctl_in: Vec<c_uint> = states.iter().map(|n| ctl.vr(n)).collect::<Result<_, _>>()?;
-    let ctl_out = [ctl.vr("U1")?, ctl.vr("U2")?];
-    let plant_in = [plant.vr("U1")?, plant.vr("U2")?];
+    let ctl_in: Vec<u32> = states
+        .iter()
+        .map(|n| ctl_fmu.vr(n))
+        .collect::<Result<_, _>>()?;
+    let ctl_out = [ctl_fmu.vr("U1")?, ctl_fmu.vr("U2")?];
+    let plant_in = [plant_fmu.vr("U1")?, plant_fmu.vr("U2")?];
+    let mut plant = plant_fmu.instantiate("plant")?;
+    let mut ctl = ctl_fmu.instantiate("controller")?;
 
     let t0 = 0.0;
     let mut x = [0.0; 4];
@@ -225,29 +106,32 @@ fn run(args: &[String]) -> Result<(), String> {
     let chunk = (steps / 10).max(1);
     let mut rss = vec![(0, rss_bytes())];
     let clock = Instant::now();
-    if plant.get(&plant_out, &mut x) != 0 {
+    if plant.get_reals_into(&plant_out, &mut x) != 0 {
         return Err("fmi2GetReal of the plant's initial state failed".into());
     }
     for n in 0..steps {
         // Communication points from the step count, never summed.
         let tc = t0 + n as f64 * h;
         let expected_end = t0 + (n + 1) as f64 * h;
-        if ctl.set(&ctl_in, &x) != 0 || ctl.step(tc, h) != 0 || ctl.get(&ctl_out, &mut u) != 0 {
+        if ctl.set_reals(&ctl_in, &x) != 0
+            || ctl.do_step(tc, h) != 0
+            || ctl.get_reals_into(&ctl_out, &mut u) != 0
+        {
             return Err(format!("controller failed at step {n} (t = {tc})"));
         }
-        if plant.set(&plant_in, &u) != 0 {
+        if plant.set_reals(&plant_in, &u) != 0 {
             return Err(format!("plant refused U = {u:?} at step {n} (t = {tc})"));
         }
-        let status = plant.step(tc, h);
+        let status = plant.do_step(tc, h);
         if status != 0 {
             return Err(format!(
                 "plant fmi2DoStep answered {status} at step {n} (t = {tc})"
             ));
         }
-        if plant.get(&plant_out, &mut x) != 0 {
+        if plant.get_reals_into(&plant_out, &mut x) != 0 {
             return Err(format!("plant fmi2GetReal failed at step {n}"));
         }
-        for fmu in [&plant, &ctl] {
+        for fmu in [&mut plant, &mut ctl] {
             let t = fmu.last_successful_time();
             if t.to_bits() != (tc + h).to_bits() {
                 return Err(format!(
@@ -265,6 +149,8 @@ fn run(args: &[String]) -> Result<(), String> {
     }
     let wall = clock.elapsed();
     let end = plant.last_successful_time();
+    plant.terminate();
+    ctl.terminate();
     let exact = t0 + steps as f64 * h;
     println!("steps: {steps} of h = {h} (closed loop plant + controller, dlopen'ed)");
     println!(

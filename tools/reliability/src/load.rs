@@ -1,9 +1,9 @@
 //! Load and lifetime workloads, generic over the model: many instances at once, instances
 //! stepped from many threads, compared bit for bit with a sequential run.
 
-use crate::host::Host;
 use fmu::c::fmi2Status_fmi2OK;
 use fmu::{Causality, Kind, Model};
+use fmu_host::Instance;
 
 /// The value references of `M`'s Real inputs and of all its Reals.
 fn reals<M: Model>() -> (Vec<u32>, Vec<u32>) {
@@ -27,23 +27,23 @@ fn input(k: usize, i: usize, j: usize) -> f64 {
 
 /// Steps one initialized instance `steps` times by `h` with instance `k`'s inputs; every Real
 /// after the last step, as bits.
-pub fn trajectory<M: Model>(host: &mut Host<M>, k: usize, steps: usize, h: f64) -> Vec<u64> {
+pub fn trajectory<M: Model>(host: &mut Instance, k: usize, steps: usize, h: f64) -> Vec<u64> {
     let (inputs, all) = reals::<M>();
     for i in 0..steps {
         let u: Vec<f64> = (0..inputs.len()).map(|j| input(k, i, j)).collect();
-        assert_eq!(host.set_real(&inputs, &u), fmi2Status_fmi2OK);
+        assert_eq!(host.set_reals(&inputs, &u), fmi2Status_fmi2OK);
         assert_eq!(
             host.do_step(i as f64 * h, h),
             fmi2Status_fmi2OK,
             "instance {k}, step {i}"
         );
     }
-    host.get_real(&all).iter().map(|x| x.to_bits()).collect()
+    host.reals(&all).iter().map(|x| x.to_bits()).collect()
 }
 
 /// `n` instances alive at once, each initialized and stepped; their results.
 pub fn many_at_once<M: Model>(n: usize, steps: usize, h: f64) -> Vec<Vec<u64>> {
-    let mut hosts: Vec<Host<M>> = (0..n).map(|_| Host::quiet()).collect();
+    let mut hosts: Vec<Instance> = (0..n).map(|_| Instance::quiet::<M>()).collect();
     for host in &mut hosts {
         host.initialize();
     }
@@ -52,13 +52,13 @@ pub fn many_at_once<M: Model>(n: usize, steps: usize, h: f64) -> Vec<Vec<u64>> {
     for i in 0..steps {
         for (k, host) in hosts.iter_mut().enumerate() {
             let u: Vec<f64> = (0..inputs.len()).map(|j| input(k, i, j)).collect();
-            assert_eq!(host.set_real(&inputs, &u), fmi2Status_fmi2OK);
+            assert_eq!(host.set_reals(&inputs, &u), fmi2Status_fmi2OK);
             assert_eq!(host.do_step(i as f64 * h, h), fmi2Status_fmi2OK);
         }
     }
     hosts
         .iter_mut()
-        .map(|host| host.get_real(&all).iter().map(|x| x.to_bits()).collect())
+        .map(|host| host.reals(&all).iter().map(|x| x.to_bits()).collect())
         .collect()
 }
 
@@ -76,9 +76,9 @@ pub fn threaded<M: Model>(
                 scope.spawn(move || {
                     (0..per_thread)
                         .map(|j| {
-                            let mut host = Host::<M>::quiet();
+                            let mut host = Instance::quiet::<M>();
                             host.initialize();
-                            trajectory(&mut host, t * per_thread + j, steps, h)
+                            trajectory::<M>(&mut host, t * per_thread + j, steps, h)
                         })
                         .collect::<Vec<_>>()
                 })
@@ -96,9 +96,9 @@ pub fn threaded<M: Model>(
 pub fn sequential<M: Model>(n: usize, steps: usize, h: f64) -> Vec<Vec<u64>> {
     (0..n)
         .map(|k| {
-            let mut host = Host::<M>::quiet();
+            let mut host = Instance::quiet::<M>();
             host.initialize();
-            trajectory(&mut host, k, steps, h)
+            trajectory::<M>(&mut host, k, steps, h)
         })
         .collect()
 }

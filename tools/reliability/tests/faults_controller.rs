@@ -7,10 +7,10 @@
 
 use fmu::c::*;
 use fmu::state::State;
+use fmu_host::Instance;
+use fmu_host::Sink;
 use ftsmc_controller::vars::vr;
 use ftsmc_controller::Controller;
-use reliability::host::Host;
-use reliability::sink::Sink;
 
 const MEASUREMENTS: [u32; 4] = [vr::theta1, vr::dtheta1, vr::theta2, vr::dtheta2];
 const OUTPUTS: [u32; 8] = [
@@ -38,37 +38,34 @@ fn measurement(i: usize) -> [f64; 4] {
 }
 
 /// Steps `from..to` with clean measurements; the outputs (as bits) after each step.
-fn run(host: &mut Host<Controller>, from: usize, to: usize) -> Vec<Vec<u64>> {
+fn run(host: &mut Instance, from: usize, to: usize) -> Vec<Vec<u64>> {
     (from..to)
         .map(|i| {
             assert_eq!(
-                host.set_real(&MEASUREMENTS, &measurement(i)),
+                host.set_reals(&MEASUREMENTS, &measurement(i)),
                 fmi2Status_fmi2OK
             );
             assert_eq!(host.do_step(i as f64 * H, H), fmi2Status_fmi2OK);
-            host.get_real(&OUTPUTS)
-                .iter()
-                .map(|x| x.to_bits())
-                .collect()
+            host.reals(&OUTPUTS).iter().map(|x| x.to_bits()).collect()
         })
         .collect()
 }
 
 fn clean(n: usize) -> Vec<Vec<u64>> {
-    let mut host = Host::<Controller>::quiet();
+    let mut host = Instance::quiet::<Controller>();
     host.initialize();
     run(&mut host, 0, n)
 }
 
 /// Sets one bad measurement after `k` clean steps; checks the refusal and its message.
-fn refuse(host: &mut Host<Controller>, k: usize, bad: f64, which: usize) {
+fn refuse(host: &mut Instance, k: usize, bad: f64, which: usize) {
     let mut sample = measurement(k);
-    let before = host.get_real(&MEASUREMENTS);
+    let before = host.reals(&MEASUREMENTS);
     sample[which] = bad;
-    host.records();
-    assert_eq!(host.set_real(&MEASUREMENTS, &sample), fmi2Status_fmi2Error);
+    host.take_records();
+    assert_eq!(host.set_reals(&MEASUREMENTS, &sample), fmi2Status_fmi2Error);
     assert_eq!(host.state(), Some(State::Error));
-    let records = host.records();
+    let records = host.take_records();
     let name = ["theta1", "dtheta1", "theta2", "dtheta2"][which];
     assert!(
         records.iter().any(|r| r.status == fmi2Status_fmi2Error
@@ -80,7 +77,7 @@ fn refuse(host: &mut Host<Controller>, k: usize, bad: f64, which: usize) {
     );
     // Nothing of the refused call was stored (values are readable in the error state).
     assert_eq!(
-        host.get_real(&MEASUREMENTS)
+        host.reals(&MEASUREMENTS)
             .iter()
             .map(|x| x.to_bits())
             .collect::<Vec<_>>(),
@@ -101,21 +98,19 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
         (f64::NEG_INFINITY, 2),
         (-f64::NAN, 3),
     ] {
-        let mut host = Host::<Controller>::new("ctl", Some(Sink::recording()), false);
+        let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), false);
         host.initialize();
         let mut outputs = run(&mut host, 0, k);
         let saved = host.get_state();
         refuse(&mut host, k, bad, which);
-        // SAFETY: `saved` is a live state of this instance.
-        assert_eq!(unsafe { host.set_state(saved) }, fmi2Status_fmi2OK);
+        assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
         assert_eq!(host.state(), Some(State::StepComplete));
         outputs.extend(run(&mut host, k, n));
         assert_eq!(
             outputs, expected,
             "after restoring past {bad} in input {which}"
         );
-        // SAFETY: live, freed once.
-        unsafe { host.free_state(saved) };
+        host.free_state(saved);
     }
 }
 
@@ -123,7 +118,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
 fn non_finite_measurements_are_refused_and_reset_recovers_exactly() {
     let n = 200;
     let expected = clean(n);
-    let mut host = Host::<Controller>::new("ctl", Some(Sink::recording()), true);
+    let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), true);
     host.initialize();
     run(&mut host, 0, 50);
     refuse(&mut host, 50, f64::NAN, 0);
@@ -140,21 +135,21 @@ fn huge_finite_measurements_give_finite_outputs_or_a_refused_step() {
     // a restore still recovers exactly.
     let n = 100;
     let expected = clean(n);
-    let mut host = Host::<Controller>::new("ctl", Some(Sink::recording()), false);
+    let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), false);
     host.initialize();
     let mut outputs = run(&mut host, 0, 40);
     let saved = host.get_state();
     for x in [f64::MAX, -f64::MAX, 1e300, 1e10, 5e-324] {
-        let status = host.set_real(&MEASUREMENTS, &[x; 4]);
+        let status = host.set_reals(&MEASUREMENTS, &[x; 4]);
         assert_eq!(status, fmi2Status_fmi2OK);
-        host.records();
+        host.take_records();
         match host.do_step(40.0 * H, H) {
             fmi2Status_fmi2OK => {
-                let u = host.get_real(&OUTPUTS);
+                let u = host.reals(&OUTPUTS);
                 assert!(u.iter().all(|v| v.is_finite()), "{x}: {u:?}");
             }
             fmi2Status_fmi2Error => {
-                let records = host.records();
+                let records = host.take_records();
                 assert!(
                     records.iter().any(|r| r.message.starts_with("fmi2DoStep: ")
                         && r.message.contains("not finite")),
@@ -163,11 +158,9 @@ fn huge_finite_measurements_give_finite_outputs_or_a_refused_step() {
             }
             status => panic!("{x}: status {status}"),
         }
-        // SAFETY: live state of this instance.
-        assert_eq!(unsafe { host.set_state(saved) }, fmi2Status_fmi2OK);
+        assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
     }
     outputs.extend(run(&mut host, 40, n));
     assert_eq!(outputs, expected);
-    // SAFETY: live, freed once.
-    unsafe { host.free_state(saved) };
+    host.free_state(saved);
 }

@@ -4,8 +4,8 @@
 
 use fmu::c::*;
 use fmu::state::State;
-use reliability::host::Host;
-use reliability::sink::Sink;
+use fmu_host::Instance;
+use fmu_host::Sink;
 use tcipc_plant::{vr, Plant};
 
 const OUTPUTS: [u32; 7] = [
@@ -19,26 +19,23 @@ const OUTPUTS: [u32; 7] = [
 ];
 
 /// `n` clean steps of 1 ms from a freshly initialized instance: the outputs after each.
-fn clean_run(host: &mut Host<Plant>, n: usize) -> Vec<Vec<u64>> {
+fn clean_run(host: &mut Instance, n: usize) -> Vec<Vec<u64>> {
     host.initialize();
     let h = 1e-3;
     (0..n)
         .map(|i| {
             assert_eq!(host.do_step(i as f64 * h, h), fmi2Status_fmi2OK);
-            host.get_real(&OUTPUTS)
-                .iter()
-                .map(|x| x.to_bits())
-                .collect()
+            host.reals(&OUTPUTS).iter().map(|x| x.to_bits()).collect()
         })
         .collect()
 }
 
 #[test]
 fn huge_input_discards_with_last_good_time_and_reset_recovers() {
-    let mut reference = Host::<Plant>::quiet();
+    let mut reference = Instance::quiet::<Plant>();
     let expected = clean_run(&mut reference, 200);
 
-    let mut host = Host::<Plant>::new("plant", Some(Sink::recording()), true);
+    let mut host = Instance::with_sink::<Plant>("plant", Some(Sink::recording()), true);
     host.initialize();
     let h = 1e-3;
     for i in 0..10 {
@@ -46,18 +43,18 @@ fn huge_input_discards_with_last_good_time_and_reset_recovers() {
     }
     let t = 10.0 * h;
     assert_eq!(
-        host.set_real(&[vr::U1, vr::U2], &[1e12, -1e12]),
+        host.set_reals(&[vr::U1, vr::U2], &[1e12, -1e12]),
         fmi2Status_fmi2OK
     );
-    host.records();
+    host.take_records();
     let status = host.do_step(t, 1.0);
-    assert_eq!(status, fmi2Status_fmi2Discard, "{:?}", host.records());
+    assert_eq!(status, fmi2Status_fmi2Discard, "{:?}", host.take_records());
     assert_eq!(host.state(), Some(State::StepFailed));
     let last = host.last_successful_time();
     assert!((t..t + 1.0).contains(&last), "last successful time {last}");
-    let outputs = host.get_real(&OUTPUTS);
+    let outputs = host.reals(&OUTPUTS);
     assert!(outputs.iter().all(|x| x.is_finite()), "{outputs:?}");
-    let records = host.records();
+    let records = host.take_records();
     assert!(
         records.iter().any(|r| r.status == fmi2Status_fmi2Discard
             && r.category == "logStatusDiscard"

@@ -3,8 +3,8 @@
 //! results of a sequential run; creating and freeing instances does not grow memory.
 
 use fmu::Model;
+use fmu_host::Instance;
 use ftsmc_controller::Controller;
-use reliability::host::Host;
 use reliability::load::{many_at_once, rss_bytes, sequential, threaded, trajectory};
 use tcipc_plant::Plant;
 
@@ -15,11 +15,11 @@ fn a_thousand_instances_at_once<M: Model>() {
     let results = many_at_once::<M>(1000, steps, H);
     assert_eq!(results.len(), 1000);
     for k in [0, 1, 10, 499, 999] {
-        let mut lone = Host::<M>::quiet();
+        let mut lone = Instance::quiet::<M>();
         lone.initialize();
         assert_eq!(
             results[k],
-            trajectory(&mut lone, k, steps, H),
+            trajectory::<M>(&mut lone, k, steps, H),
             "instance {k}"
         );
     }

@@ -1,0 +1,124 @@
+//! The invariants checked after every call (see the module documentation of the harness): a
+//! panic here is a finding.
+
+// The C names of the statuses are matched on as constants.
+#![allow(non_upper_case_globals)]
+
+use super::ops::Slot;
+use fmu::c::*;
+use fmu::state::State;
+use fmu::LOG_CATEGORIES;
+use fmu_host::Record;
+use std::time::Duration;
+
+pub(super) fn status_ok(s: fmi2Status) -> bool {
+    s == fmi2Status_fmi2OK || s == fmi2Status_fmi2Warning
+}
+
+/// Bit patterns, so that NaN compares equal to itself.
+pub(super) fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// What one call of slot `s` (`None`: an empty slot, so a NULL instance) did: its status, the
+/// state before it, the CPU and wall-clock time it took.
+pub(super) struct Call<'a> {
+    pub s: usize,
+    pub name: &'a str,
+    pub status: fmi2Status,
+    pub before: Option<State>,
+    pub cpu: Duration,
+    pub elapsed: Duration,
+}
+
+/// The checks of one call.
+pub(super) fn check(call: &Call, limit: Option<Duration>, slot: Option<&mut Slot>) {
+    let Call {
+        s,
+        name,
+        status,
+        before,
+        cpu,
+        elapsed,
+    } = *call;
+    if let Some(limit) = limit {
+        assert!(cpu <= limit, "{name} took {cpu:?} of CPU (limit {limit:?})");
+    }
+    assert!(status <= fmi2Status_fmi2Fatal, "{name}: status {status}");
+    let Some(slot) = slot else {
+        assert_eq!(status, fmi2Status_fmi2Error, "{name} with a NULL instance");
+        return;
+    };
+    let before = before.unwrap_or(State::Fatal);
+    let after = slot.instance.state().expect("a live instance");
+    assert_eq!(
+        slot.instance.tag_is_current(),
+        Some(true),
+        "{name}: the hot paths' tag is stale"
+    );
+    if before == State::Fatal {
+        assert_eq!(status, fmi2Status_fmi2Fatal, "{name} in fatal");
+    }
+    match status {
+        fmi2Status_fmi2Error => assert!(
+            matches!(after, State::Error | State::Fatal),
+            "{name}: fmi2Error left state {after:?}"
+        ),
+        fmi2Status_fmi2Fatal => assert_eq!(after, State::Fatal, "{name}: fmi2Fatal"),
+        _ => {
+            if before == State::Error && name != "fmi2Reset" && name != "fmi2SetFMUstate" {
+                assert_eq!(after, State::Error, "{name} left the error state");
+            }
+        }
+    }
+    let records = slot.instance.take_records();
+    if name == "fmi2Reset" && status_ok(status) {
+        // Messages after the reset follow the settings of fmi2Instantiate again.
+        slot.logging_off &= !slot.initial_logging_on;
+    }
+    if super::trace() {
+        eprintln!(
+            "[{s}] {name} -> {status} ({before:?} -> {after:?}) in {elapsed:?} (CPU {cpu:?}) {records:?}"
+        );
+    }
+    check_records(slot, name, status, &records);
+    if name == "fmi2Reset" && status_ok(status) {
+        assert_eq!(after, State::Instantiated, "fmi2Reset");
+        slot.logging_off = !slot.initial_logging_on;
+    }
+}
+
+/// The checks on what one call logged.
+fn check_records(slot: &Slot, name: &str, status: fmi2Status, records: &[Record]) {
+    if !slot.logger {
+        assert!(records.is_empty(), "{name}: logged without a logger");
+        return;
+    }
+    for r in records {
+        assert_eq!(
+            r.instance, slot.name,
+            "{name}: logger got another instance name"
+        );
+        assert!(
+            LOG_CATEGORIES.iter().any(|(c, _)| *c == r.category),
+            "{name}: undeclared category {}",
+            r.category
+        );
+        assert!(!r.message.is_empty(), "{name}: empty message");
+        if slot.logging_off {
+            assert!(
+                r.status == fmi2Status_fmi2Error || r.status == fmi2Status_fmi2Fatal,
+                "{name}: debug message with logging off: {r:?}"
+            );
+        }
+    }
+    if status == fmi2Status_fmi2Error || status == fmi2Status_fmi2Fatal {
+        let prefix = format!("{name}: ");
+        assert!(
+            records.iter().any(|r| r.status == status
+                && r.message.starts_with(&prefix)
+                && r.message.len() > prefix.len()),
+            "{name} answered {status} without a message naming it: {records:?}"
+        );
+    }
+}
