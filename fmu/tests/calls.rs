@@ -5,7 +5,6 @@ mod common;
 use common::vr;
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
 use fmu::state::State;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
@@ -19,7 +18,7 @@ fn instantiate(
     cb: Option<&fmi2CallbackFunctions>,
 ) -> fmi2Component {
     unsafe {
-        ffi::fmi2Instantiate::<Osc>(
+        (Functions::in_process::<Osc>().fmi2Instantiate)(
             name.map_or(null(), |n| n.as_ptr()),
             fmu_type,
             guid.map_or(null(), |g| g.as_ptr()),
@@ -31,18 +30,15 @@ fn instantiate(
     }
 }
 
-fn messages(log: &Log) -> Vec<String> {
-    log.records
-        .lock()
-        .map(|r| r.iter().map(|x| x.message.clone()).collect())
-        .unwrap_or_default()
+fn messages(log: &Sink) -> Vec<String> {
+    log.records().into_iter().map(|r| r.message).collect()
 }
 
 #[test]
 fn instantiate_refuses_bad_arguments() {
     let name = CString::new("bad").unwrap();
     let good = guid::<Osc>();
-    let log = Log::default();
+    let log = Sink::recording();
     let cb = callbacks(&log);
 
     let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
@@ -83,7 +79,7 @@ fn instantiate_refuses_bad_arguments() {
     assert!(has(&messages(&log), "fmi2Instantiate: fmuGUID is NULL"));
 
     // Errors are reported although loggingOn is false, with the FMU's copy of the name.
-    let records = log.records.lock().unwrap().clone();
+    let records = log.records();
     assert!(records
         .iter()
         .all(|r| r.status == ERROR && r.category == "logStatusError"));
@@ -115,8 +111,11 @@ fn a_null_logger_means_no_logging() {
     );
     assert!(!c.is_null());
     // An error with nobody to tell: still the right status, no crash.
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
-    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+    assert_eq!(
+        unsafe { (Functions::in_process::<Osc>().fmi2DoStep)(c, 0.0, 0.1, 0) },
+        ERROR
+    );
+    unsafe { (Functions::in_process::<Osc>().fmi2FreeInstance)(c) };
     // A wrong GUID without a logger: NULL, no crash.
     let wrong = CString::new("x").unwrap();
     assert!(instantiate(
@@ -133,7 +132,7 @@ fn a_null_logger_means_no_logging() {
 fn a_panic_in_instantiate_is_reported() {
     let name = CString::new("panicky").unwrap();
     let good = guid::<Osc>();
-    let log = Log::default();
+    let log = Sink::recording();
     let cb = callbacks(&log);
     PANIC_IN_NEW.with(|p| p.set(true));
     let c = instantiate(
@@ -153,12 +152,12 @@ fn a_panic_in_instantiate_is_reported() {
 /// The logger receives the FMU's own copy of the instance name, not the caller's pointer.
 #[test]
 fn the_instance_name_is_copied() {
-    let log = Log::default();
+    let log = Sink::recording();
     let cb = callbacks(&log);
     let good = guid::<Osc>();
     let mut name = *b"original\0";
     let c = unsafe {
-        ffi::fmi2Instantiate::<Osc>(
+        (Functions::in_process::<Osc>().fmi2Instantiate)(
             name.as_ptr().cast(),
             fmi2Type_fmi2CoSimulation,
             good.as_ptr(),
@@ -170,22 +169,25 @@ fn the_instance_name_is_copied() {
     };
     assert!(!c.is_null());
     name.copy_from_slice(b"changed!\0");
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
-    let records = log.records.lock().unwrap().clone();
+    assert_eq!(
+        unsafe { (Functions::in_process::<Osc>().fmi2DoStep)(c, 0.0, 0.1, 0) },
+        ERROR
+    );
+    let records = log.records();
     assert!(!records.is_empty());
     assert!(
         records.iter().all(|r| r.instance == "original"),
         "{records:?}"
     );
-    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+    unsafe { (Functions::in_process::<Osc>().fmi2FreeInstance)(c) };
 }
 
 // ---- values ---------------------------------------------------------------------------------
 
 #[test]
 fn unknown_value_references_are_named() {
-    let f = Fmu::<Osc>::new("unknown");
-    f.init();
+    let f = Instance::of::<Osc>("unknown");
+    f.initialize();
     let (s, _) = f.get_reals(&[vr::x, 99]);
     assert_eq!(s, ERROR);
     assert!(
@@ -196,9 +198,9 @@ fn unknown_value_references_are_named() {
         "{:?}",
         f.messages()
     );
-    assert_eq!(f.state(), State::Error);
+    assert_eq!(f.state(), Some(State::Error));
 
-    let g = Fmu::<Osc>::new("unknown-set");
+    let g = Instance::of::<Osc>("unknown-set");
     assert_eq!(g.set_real(1000, 1.0), ERROR);
     assert!(has(
         &g.messages(),
@@ -208,27 +210,27 @@ fn unknown_value_references_are_named() {
 
 #[test]
 fn types_must_match() {
-    let f = Fmu::<Osc>::new("types");
-    f.init();
+    let f = Instance::of::<Osc>("types");
+    f.initialize();
     assert_eq!(f.get_integer(vr::x).0, ERROR);
     assert!(has(
         &f.messages(),
         "fmi2GetInteger: 'x' (value reference 1) is of type Real, expected Integer or Enumeration"
     ));
-    let g = Fmu::<Osc>::new("types2");
-    g.init();
+    let g = Instance::of::<Osc>("types2");
+    g.initialize();
     let mut out = [0.0];
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::substeps, 1, out.as_mut_ptr()) },
+        unsafe { (g.functions().fmi2GetReal)(g.component(), &vr::substeps, 1, out.as_mut_ptr()) },
         ERROR
     );
     assert!(has(&g.messages(), "is of type Integer, expected Real"));
     // No String variables: a string get of any variable is refused.
-    let h = Fmu::<Osc>::new("strings");
-    h.init();
+    let h = Instance::of::<Osc>("strings");
+    h.initialize();
     let mut text = [null()];
     assert_eq!(
-        unsafe { ffi::fmi2GetString::<Osc>(h.c, &vr::x, 1, text.as_mut_ptr()) },
+        unsafe { (h.functions().fmi2GetString)(h.component(), &vr::x, 1, text.as_mut_ptr()) },
         ERROR
     );
     assert!(has(
@@ -239,56 +241,56 @@ fn types_must_match() {
 
 #[test]
 fn null_arrays() {
-    let f = Fmu::<Osc>::new("null");
-    f.init();
+    let f = Instance::of::<Osc>("null");
+    f.initialize();
     // NULL with nvr = 0 is fine.
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+        unsafe { (f.functions().fmi2GetReal)(f.component(), null(), 0, null_mut()) },
         OK
     );
     assert_eq!(
-        unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+        unsafe { (f.functions().fmi2SetReal)(f.component(), null(), 0, null()) },
         OK
     );
     // NULL with nvr > 0 is refused.
     let mut out = [0.0];
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 1, out.as_mut_ptr()) },
+        unsafe { (f.functions().fmi2GetReal)(f.component(), null(), 1, out.as_mut_ptr()) },
         ERROR
     );
     assert!(has(
         &f.messages(),
         "fmi2GetReal: vr[] is NULL but its length is 1"
     ));
-    let g = Fmu::<Osc>::new("null2");
-    g.init();
+    let g = Instance::of::<Osc>("null2");
+    g.initialize();
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::x, 1, null_mut()) },
+        unsafe { (g.functions().fmi2GetReal)(g.component(), &vr::x, 1, null_mut()) },
         ERROR
     );
     assert!(has(
         &g.messages(),
         "fmi2GetReal: value[] is NULL but its length is 1"
     ));
-    let h = Fmu::<Osc>::new("null3");
+    let h = Instance::of::<Osc>("null3");
     assert_eq!(
-        unsafe { ffi::fmi2SetInteger::<Osc>(h.c, &vr::substeps, 1, null()) },
+        unsafe { (h.functions().fmi2SetInteger)(h.component(), &vr::substeps, 1, null()) },
         ERROR
     );
     assert!(has(&h.messages(), "fmi2SetInteger: value[] is NULL"));
-    let i = Fmu::<Osc>::new("null4");
+    let i = Instance::of::<Osc>("null4");
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(i.c, 1, 2, null()) },
+        unsafe { (i.functions().fmi2SetDebugLogging)(i.component(), 1, 2, null()) },
         ERROR
     );
     assert!(has(
         &i.messages(),
         "fmi2SetDebugLogging: categories is NULL but its length is 2"
     ));
-    let j = Fmu::<Osc>::new("null5");
+    let j = Instance::of::<Osc>("null5");
     let cats = [null()];
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(j.c, 1, 1, cats.as_ptr()) },
+        unsafe { (j.functions().fmi2SetDebugLogging)(j.component(), 1, 1, cats.as_ptr()) },
         ERROR
     );
     assert!(has(
@@ -300,8 +302,8 @@ fn null_arrays() {
 #[test]
 fn non_finite_reals_are_refused_and_not_stored() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        let f = Fmu::<Osc>::new("nan");
-        f.init();
+        let f = Instance::of::<Osc>("nan");
+        f.initialize();
         assert_eq!(f.set_real(vr::u, 2.0), OK);
         assert_eq!(f.set_reals(&[vr::k, vr::u], &[5.0, bad]), ERROR);
         assert!(
@@ -320,13 +322,13 @@ fn non_finite_reals_are_refused_and_not_stored() {
 
 #[test]
 fn min_and_max_are_enforced() {
-    let f = Fmu::<Osc>::new("range");
+    let f = Instance::of::<Osc>("range");
     assert_eq!(f.set_real(vr::k, -1.0), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2SetReal: cannot set 'k': expected a value in [0, inf] but was -1"
     ));
-    let g = Fmu::<Osc>::new("range2");
+    let g = Instance::of::<Osc>("range2");
     assert_eq!(g.set_integer(vr::substeps, 0), ERROR);
     assert!(has(
         &g.messages(),
@@ -336,7 +338,7 @@ fn min_and_max_are_enforced() {
 
 #[test]
 fn enumerations_must_be_items() {
-    let f = Fmu::<Osc>::new("enum");
+    let f = Instance::of::<Osc>("enum");
     assert_eq!(f.set_integer(vr::method, 2), OK);
     assert_eq!(f.set_integer(vr::method, 3), ERROR);
     assert!(has(
@@ -348,9 +350,9 @@ fn enumerations_must_be_items() {
 
 #[test]
 fn booleans_are_zero_or_one() {
-    let f = Fmu::<Osc>::new("bool");
+    let f = Instance::of::<Osc>("bool");
     assert_eq!(f.set_boolean(vr::hold, 7), OK);
-    f.init();
+    f.initialize();
     assert_eq!(f.get_boolean(vr::hold), (OK, fmi2True));
     assert_eq!(f.set_boolean(vr::hold, fmi2False), OK);
     assert_eq!(f.get_boolean(vr::hold), (OK, fmi2False));
@@ -361,7 +363,7 @@ fn booleans_are_zero_or_one() {
 /// function, the variable and the reason.
 #[test]
 fn who_may_be_set_when() {
-    let refuse = |f: &Fmu<Osc>, vr: u32, expected: &str| {
+    let refuse = |f: &Instance<'static>, vr: u32, expected: &str| {
         assert_eq!(f.set_real(vr, 0.5), ERROR, "{expected}");
         assert!(
             has(&f.messages(), expected),
@@ -370,7 +372,7 @@ fn who_may_be_set_when() {
         );
         assert_eq!(f.reset(), OK);
     };
-    let f = Fmu::<Osc>::new("settable");
+    let f = Instance::of::<Osc>("settable");
     // Never: outputs, calculated parameters, constants.
     refuse(&f, vr::x, "fmi2SetReal: cannot set 'x' (causality output)");
     refuse(
@@ -400,7 +402,7 @@ fn who_may_be_set_when() {
     ));
     assert_eq!(f.reset(), OK);
     // stepComplete: inputs and tunable parameters only.
-    f.init();
+    f.initialize();
     assert_eq!(f.set_real(vr::u, 0.5), OK);
     assert_eq!(f.set_real(vr::k, 0.5), OK);
     assert_eq!(f.set_real(vr::x0, 0.5), ERROR);
@@ -409,7 +411,7 @@ fn who_may_be_set_when() {
         "fmi2SetReal: cannot set 'x0' in state stepComplete (causality parameter, variability fixed: settable in instantiated, initializationMode)"
     ));
     assert_eq!(f.reset(), OK);
-    f.init();
+    f.initialize();
     assert_eq!(f.set_integer(vr::substeps, 5), ERROR);
     assert!(has(
         &f.messages(),
@@ -420,7 +422,7 @@ fn who_may_be_set_when() {
 /// In Initialization Mode a get after a set recomputes the initial unknowns.
 #[test]
 fn initialization_mode_recomputes_after_a_set() {
-    let f = Fmu::<Osc>::new("dirty");
+    let f = Instance::of::<Osc>("dirty");
     assert_eq!(f.set_real(vr::k, 9.0), OK);
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
@@ -436,7 +438,7 @@ fn initialization_mode_recomputes_after_a_set() {
 /// exitInitializationMode validates; a tunable set in stepComplete validates before the step.
 #[test]
 fn validation() {
-    let f = Fmu::<Osc>::new("validate");
+    let f = Instance::of::<Osc>("validate");
     assert_eq!(f.set_real(vr::d, -1.0), OK);
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
@@ -446,10 +448,10 @@ fn validation() {
         "fmi2ExitInitializationMode: d = -1: expected d >= 0"
     ));
 
-    let g = Fmu::<Osc>::new("validate2");
-    g.init();
+    let g = Instance::of::<Osc>("validate2");
+    g.initialize();
     assert_eq!(g.set_real(vr::d, -1.0), OK);
-    assert_eq!(g.step(0.0, 0.1), ERROR);
+    assert_eq!(g.do_step(0.0, 0.1), ERROR);
     assert!(has(&g.messages(), "fmi2DoStep: d = -1: expected d >= 0"));
 }
 
@@ -463,9 +465,9 @@ fn step_sizes_must_be_finite_and_positive() {
         (f64::NAN, "NaN"),
         (f64::INFINITY, "inf"),
     ] {
-        let f = Fmu::<Osc>::new("h");
-        f.init();
-        assert_eq!(f.step(0.0, h), ERROR);
+        let f = Instance::of::<Osc>("h");
+        f.initialize();
+        assert_eq!(f.do_step(0.0, h), ERROR);
         assert!(
             has(
                 &f.messages(),
@@ -476,45 +478,45 @@ fn step_sizes_must_be_finite_and_positive() {
         );
     }
     // A step too small to change the time is refused at once (never a loop for ever).
-    let f = Fmu::<Osc>::new("tiny");
+    let f = Instance::of::<Osc>("tiny");
     assert_eq!(f.setup(1e9, None), OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), OK);
-    assert_eq!(f.step(1e9, 1e-12), ERROR);
+    assert_eq!(f.do_step(1e9, 1e-12), ERROR);
     assert!(has(&f.messages(), "does not advance time"));
 }
 
 #[test]
 fn steps_start_where_the_last_ended() {
-    let f = Fmu::<Osc>::new("time");
+    let f = Instance::of::<Osc>("time");
     assert_eq!(f.setup(1.0, None), OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), OK);
     // Masters that add steps up (t += h) drift by ulps: accepted.
     let mut t = 1.0;
     for _ in 0..1000 {
-        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(t, 0.1), OK, "{}", f.last_error());
         t += 0.1;
     }
     // And masters that compute t0 + n h as well.
     let mut n = 1000.0;
     for _ in 0..1000 {
-        assert_eq!(f.step(1.0 + n * 0.1, 0.1), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(1.0 + n * 0.1, 0.1), OK, "{}", f.last_error());
         n += 1.0;
     }
     // A step that does not start at the current time is refused.
-    assert_eq!(f.step(500.0, 0.1), ERROR);
+    assert_eq!(f.do_step(500.0, 0.1), ERROR);
     assert_eq!(
         f.last_error(),
         "fmi2DoStep: expected currentCommunicationPoint = 201 but was 500"
     );
 
     // The first step starts at the start time.
-    let g = Fmu::<Osc>::new("first");
+    let g = Instance::of::<Osc>("first");
     assert_eq!(g.setup(2.0, None), OK);
     assert_eq!(g.enter(), OK);
     assert_eq!(g.exit(), OK);
-    assert_eq!(g.step(0.0, 0.1), ERROR);
+    assert_eq!(g.do_step(0.0, 0.1), ERROR);
     assert!(has(
         &g.messages(),
         "fmi2DoStep: expected currentCommunicationPoint = 2 but was 0"
@@ -523,17 +525,17 @@ fn steps_start_where_the_last_ended() {
 
 #[test]
 fn the_stop_time_is_not_passed() {
-    let f = Fmu::<Osc>::new("stop");
+    let f = Instance::of::<Osc>("stop");
     assert_eq!(f.setup(0.0, Some(1.0)), OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), OK);
     // Ten steps of 0.1 summed up end a few ulps past 1.0: still accepted.
     let mut t = 0.0;
     for _ in 0..10 {
-        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(t, 0.1), OK, "{}", f.last_error());
         t += 0.1;
     }
-    assert_eq!(f.step(t, 0.1), ERROR);
+    assert_eq!(f.do_step(t, 0.1), ERROR);
     assert!(
         has(&f.messages(), "past the stop time 1"),
         "{:?}",
@@ -541,21 +543,23 @@ fn the_stop_time_is_not_passed() {
     );
 
     // +inf means no stop time; NaN is refused.
-    let i = Fmu::<Osc>::new("stop-inf");
+    let i = Instance::of::<Osc>("stop-inf");
     assert_eq!(i.set_integer(vr::substeps, 1000), OK);
     assert_eq!(i.setup(0.0, Some(f64::INFINITY)), OK);
     assert_eq!(i.enter(), OK);
     assert_eq!(i.exit(), OK);
-    assert_eq!(i.step(0.0, 100.0), OK, "{}", i.last_error());
-    let n = Fmu::<Osc>::new("stop-nan");
+    assert_eq!(i.do_step(0.0, 100.0), OK, "{}", i.last_error());
+    let n = Instance::of::<Osc>("stop-nan");
     assert_eq!(n.setup(0.0, Some(f64::NAN)), ERROR);
     assert!(has(
         &n.messages(),
         "expected a stopTime >= startTime = 0 but was NaN"
     ));
 
-    let t = Fmu::<Osc>::new("tolerance");
-    let s = unsafe { ffi::fmi2SetupExperiment::<Osc>(t.c, fmi2True, 0.0, 0.0, fmi2False, 0.0) };
+    let t = Instance::of::<Osc>("tolerance");
+    let s = unsafe {
+        (t.functions().fmi2SetupExperiment)(t.component(), fmi2True, 0.0, 0.0, fmi2False, 0.0)
+    };
     assert_eq!(s, WARNING);
     let warning = t
         .records()
@@ -567,9 +571,9 @@ fn the_stop_time_is_not_passed() {
         warning.message,
         "fmi2SetupExperiment: expected a finite tolerance > 0 but was 0; ignored"
     );
-    assert_eq!(t.state(), State::Instantiated);
+    assert_eq!(t.state(), Some(State::Instantiated));
 
-    let g = Fmu::<Osc>::new("stop2");
+    let g = Instance::of::<Osc>("stop2");
     assert_eq!(g.setup(0.0, Some(-1.0)), ERROR);
     assert!(has(
         &g.messages(),
@@ -579,22 +583,27 @@ fn the_stop_time_is_not_passed() {
 
 #[test]
 fn a_discarded_step_keeps_the_last_successful_time() {
-    let f = Fmu::<Osc>::new("discard");
-    f.init();
-    assert_eq!(f.step(0.0, 0.5), OK);
+    let f = Instance::of::<Osc>("discard");
+    f.initialize();
+    assert_eq!(f.do_step(0.0, 0.5), OK);
     let terminated = || {
         let mut v = -1;
-        let status =
-            unsafe { ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v) };
+        let status = unsafe {
+            (f.functions().fmi2GetBooleanStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2Terminated,
+                &mut v,
+            )
+        };
         assert_eq!(status, OK);
         v
     };
     assert_eq!(terminated(), fmi2False);
     let x = f.get_real(vr::x);
     assert_eq!(f.set_real(vr::limit, 1e-9), OK);
-    assert_eq!(f.step(0.5, 0.5), DISCARD);
+    assert_eq!(f.do_step(0.5, 0.5), DISCARD);
     assert_eq!(terminated(), fmi2True);
-    assert_eq!(f.state(), State::StepFailed);
+    assert_eq!(f.state(), Some(State::StepFailed));
     let discard = f
         .records()
         .into_iter()
@@ -605,64 +614,68 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     let mut t = 0.0;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            (f.functions().fmi2GetRealStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut t,
+            )
         },
         OK
     );
     assert_eq!(t, 0.5);
     assert_eq!(f.get_real(vr::x), x);
-    assert_eq!(f.step(0.5, 0.5), ERROR);
+    assert_eq!(f.do_step(0.5, 0.5), ERROR);
 }
 
 #[test]
 fn reset_restores_the_fresh_instance() {
-    let f = Fmu::<Osc>::with_logging("reset", false);
+    let f = with_logging::<Osc>("reset", false);
     assert_eq!(f.set_real(vr::k, 9.0), OK);
-    f.init();
-    assert_eq!(f.step(0.0, 0.5), OK);
+    f.initialize();
+    assert_eq!(f.do_step(0.0, 0.5), OK);
     assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
     assert_eq!(f.reset(), OK);
-    assert_eq!(f.state(), State::Instantiated);
+    assert_eq!(f.state(), Some(State::Instantiated));
     f.clear_log();
-    f.init();
+    f.initialize();
     assert_eq!(f.get_real(vr::k), 4.0);
     assert_eq!(f.get_real(vr::x), 1.0);
     // The logging settings of fmi2Instantiate (off) are back: no event messages.
     assert!(f.records().is_empty(), "{:?}", f.records());
     // The experiment is forgotten: the first step starts at the default start time again.
-    assert_eq!(f.step(0.0, 0.5), OK);
+    assert_eq!(f.do_step(0.0, 0.5), OK);
 }
 
 #[test]
 fn a_panic_is_an_error_not_a_crash() {
-    let f = Fmu::<Osc>::new("panic");
-    f.init();
+    let f = Instance::of::<Osc>("panic");
+    f.initialize();
     assert_eq!(f.set_real(vr::u, PANIC_INPUT), OK);
-    assert_eq!(f.step(0.0, 0.1), ERROR);
+    assert_eq!(f.do_step(0.0, 0.1), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2DoStep: internal error (panic: do_step asked to panic)"
     ));
-    assert_eq!(f.state(), State::Error);
+    assert_eq!(f.state(), Some(State::Error));
     assert_eq!(f.reset(), OK);
-    f.init();
-    assert_eq!(f.step(0.0, 0.1), OK);
+    f.initialize();
+    assert_eq!(f.do_step(0.0, 0.1), OK);
 }
 
 // ---- derivatives ----------------------------------------------------------------------------
 
 /// Runs one step of 1 s from rest at x = 0 with input 0 and the given input derivatives.
-fn x_after_one_step(derivatives: &[(i32, f64)]) -> (Fmu<Osc>, f64) {
-    let f = Fmu::<Osc>::new("derivatives");
+fn x_after_one_step(derivatives: &[(i32, f64)]) -> (Instance<'static>, f64) {
+    let f = Instance::of::<Osc>("derivatives");
     assert_eq!(f.set_real(vr::x0, 0.0), OK);
-    f.init();
+    f.initialize();
     let vrs = vec![vr::u; derivatives.len()];
     let orders: Vec<i32> = derivatives.iter().map(|d| d.0).collect();
     let values: Vec<f64> = derivatives.iter().map(|d| d.1).collect();
     assert_eq!(
         unsafe {
-            ffi::fmi2SetRealInputDerivatives::<Osc>(
-                f.c,
+            (f.functions().fmi2SetRealInputDerivatives)(
+                f.component(),
                 vrs.as_ptr(),
                 vrs.len(),
                 orders.as_ptr(),
@@ -673,7 +686,7 @@ fn x_after_one_step(derivatives: &[(i32, f64)]) -> (Fmu<Osc>, f64) {
         "{}",
         f.last_error()
     );
-    assert_eq!(f.step(0.0, 1.0), OK);
+    assert_eq!(f.do_step(0.0, 1.0), OK);
     let x = f.get_real(vr::x);
     (f, x)
 }
@@ -687,15 +700,15 @@ fn input_derivatives_hold_for_one_step() {
     let (_, ramp2) = x_after_one_step(&[(1, 1.0), (2, 1.0)]);
     assert!(ramp2 > ramp);
     // Cleared after the step: the next step is the same as one with zero derivatives given.
-    let state = f.get_state();
-    assert_eq!(f.step(1.0, 1.0), OK);
+    let state = f.get_raw_state();
+    assert_eq!(f.do_step(1.0, 1.0), OK);
     let cleared = f.get_real(vr::x);
-    assert_eq!(f.set_state(state), OK);
+    assert_eq!(unsafe { f.set_raw_state(state) }, OK);
     let (vrs, orders, zeros) = ([vr::u, vr::u], [1, 2], [0.0, 0.0]);
     assert_eq!(
         unsafe {
-            ffi::fmi2SetRealInputDerivatives::<Osc>(
-                f.c,
+            (f.functions().fmi2SetRealInputDerivatives)(
+                f.component(),
                 vrs.as_ptr(),
                 2,
                 orders.as_ptr(),
@@ -704,35 +717,35 @@ fn input_derivatives_hold_for_one_step() {
         },
         OK
     );
-    assert_eq!(f.step(1.0, 1.0), OK);
+    assert_eq!(f.do_step(1.0, 1.0), OK);
     assert_eq!(f.get_real(vr::x).to_bits(), cleared.to_bits());
-    f.free_state(state);
+    unsafe { f.free_raw_state(state) };
 }
 
 #[test]
 fn input_derivatives_are_checked() {
-    let call = |f: &Fmu<Osc>, vr: u32, order: i32, value: f64| unsafe {
-        ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr, 1, &order, &value)
+    let call = |f: &Instance<'static>, vr: u32, order: i32, value: f64| unsafe {
+        (f.functions().fmi2SetRealInputDerivatives)(f.component(), &vr, 1, &order, &value)
     };
-    let f = Fmu::<Osc>::new("der");
+    let f = Instance::of::<Osc>("der");
     assert_eq!(call(&f, vr::x, 1, 1.0), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2SetRealInputDerivatives: 'x' is not an input (causality output)"
     ));
-    let f = Fmu::<Osc>::new("der2");
+    let f = Instance::of::<Osc>("der2");
     assert_eq!(call(&f, vr::u, 3, 1.0), ERROR);
     assert!(has(
         &f.messages(),
         "derivative of 'u': expected an order in 1..=2 but was 3"
     ));
-    let f = Fmu::<Osc>::new("der3");
+    let f = Instance::of::<Osc>("der3");
     assert_eq!(call(&f, vr::u, 1, f64::NAN), ERROR);
     assert!(has(
         &f.messages(),
         "derivative of 'u': expected a finite value but was NaN"
     ));
-    let f = Fmu::<Osc>::new("der4");
+    let f = Instance::of::<Osc>("der4");
     assert_eq!(call(&f, vr::hold, 1, 1.0), ERROR);
     assert!(has(
         &f.messages(),
@@ -742,17 +755,17 @@ fn input_derivatives_are_checked() {
 
 #[test]
 fn output_derivatives() {
-    let f = Fmu::<Osc>::new("outder");
-    f.init();
-    assert_eq!(f.step(0.0, 0.1), OK);
+    let f = Instance::of::<Osc>("outder");
+    f.initialize();
+    assert_eq!(f.do_step(0.0, 0.1), OK);
     let (v, a) = (f.get_real(vr::v), f.get_real(vr::a));
     let vrs = [vr::x, vr::x, vr::v];
     let orders = [1, 2, 1];
     let mut out = [0.0; 3];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealOutputDerivatives::<Osc>(
-                f.c,
+            (f.functions().fmi2GetRealOutputDerivatives)(
+                f.component(),
                 vrs.as_ptr(),
                 3,
                 orders.as_ptr(),
@@ -764,17 +777,21 @@ fn output_derivatives() {
     assert_eq!(out, [v, a, a]);
     let mut one = 0.0;
     assert_eq!(
-        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, &vr::x, 1, &3, &mut one) },
+        unsafe {
+            (f.functions().fmi2GetRealOutputDerivatives)(f.component(), &vr::x, 1, &3, &mut one)
+        },
         ERROR
     );
     assert!(has(
         &f.messages(),
         "fmi2GetRealOutputDerivatives: derivative of 'x': expected an order in 1..=2 but was 3"
     ));
-    let g = Fmu::<Osc>::new("outder2");
-    g.init();
+    let g = Instance::of::<Osc>("outder2");
+    g.initialize();
     assert_eq!(
-        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(g.c, &vr::u, 1, &1, &mut one) },
+        unsafe {
+            (g.functions().fmi2GetRealOutputDerivatives)(g.component(), &vr::u, 1, &1, &mut one)
+        },
         ERROR
     );
     assert!(has(&g.messages(), "'u' is not an output (causality input)"));
@@ -782,16 +799,16 @@ fn output_derivatives() {
 
 #[test]
 fn directional_derivatives() {
-    let f = Fmu::<Osc>::new("dir");
-    f.init();
+    let f = Instance::of::<Osc>("dir");
+    f.initialize();
     let unknowns = [vr::a, vr::x];
     let knowns = [vr::u, vr::k];
     let dv_known = [2.0, 0.5];
     let mut dv_unknown = [f64::NAN; 2];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Osc>(
-                f.c,
+            (f.functions().fmi2GetDirectionalDerivative)(
+                f.component(),
                 unknowns.as_ptr(),
                 2,
                 knowns.as_ptr(),
@@ -803,14 +820,14 @@ fn directional_derivatives() {
         ERROR,
         "x by k has no partial derivative in the test model"
     );
-    let g = Fmu::<Osc>::new("dir2");
-    g.init();
+    let g = Instance::of::<Osc>("dir2");
+    g.initialize();
     let x = g.get_real(vr::x);
     let mut out = [f64::NAN];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Osc>(
-                g.c,
+            (g.functions().fmi2GetDirectionalDerivative)(
+                g.component(),
                 &vr::a,
                 1,
                 knowns.as_ptr(),
@@ -826,23 +843,31 @@ fn directional_derivatives() {
 
 #[test]
 fn unsupported_capabilities_are_errors_with_reasons() {
-    let f = Fmu::<Bare>::new("bare");
-    f.init();
+    let f = Instance::of::<Bare>("bare");
+    f.initialize();
     let (vr, order, value) = (common::bare_vr::s, 1, 1.0);
     assert_eq!(
-        unsafe { ffi::fmi2SetRealInputDerivatives::<Bare>(f.c, &vr, 1, &order, &value) },
+        unsafe {
+            (f.functions().fmi2SetRealInputDerivatives)(f.component(), &vr, 1, &order, &value)
+        },
         ERROR
     );
     assert!(has(
         &f.messages(),
         "fmi2SetRealInputDerivatives: not supported by this model (canInterpolateInputs is false)"
     ));
-    let g = Fmu::<Bare>::new("bare2");
-    g.init();
+    let g = Instance::of::<Bare>("bare2");
+    g.initialize();
     let mut out = 0.0;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealOutputDerivatives::<Bare>(g.c, &common::bare_vr::y, 1, &order, &mut out)
+            (g.functions().fmi2GetRealOutputDerivatives)(
+                g.component(),
+                &common::bare_vr::y,
+                1,
+                &order,
+                &mut out,
+            )
         },
         ERROR
     );
@@ -850,12 +875,12 @@ fn unsupported_capabilities_are_errors_with_reasons() {
         &g.messages(),
         "not supported by this model (maxOutputDerivativeOrder is 0)"
     ));
-    let h = Fmu::<Bare>::new("bare3");
-    h.init();
+    let h = Instance::of::<Bare>("bare3");
+    h.initialize();
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Bare>(
-                h.c,
+            (h.functions().fmi2GetDirectionalDerivative)(
+                h.component(),
                 &common::bare_vr::y,
                 1,
                 &vr,
@@ -876,9 +901,9 @@ fn unsupported_capabilities_are_errors_with_reasons() {
 
 #[test]
 fn debug_logging_categories() {
-    let f = Fmu::<Osc>::with_logging("log", false);
+    let f = with_logging::<Osc>("log", false);
     // Off: no debug messages.
-    f.init();
+    f.initialize();
     assert!(f.records().is_empty(), "{:?}", f.records());
     // logEvents only.
     assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
@@ -896,14 +921,14 @@ fn debug_logging_categories() {
     assert_eq!(f.reset(), OK);
     assert_eq!(f.set_debug_logging(true, &[]), OK);
     f.clear_log();
-    f.init();
+    f.initialize();
     assert!(f.records().iter().any(|r| r.category == "logAll"));
     assert!(f.records().iter().any(|r| r.category == "logEvents"));
 }
 
 #[test]
 fn unknown_categories_are_refused() {
-    let f = Fmu::<Osc>::new("cat");
+    let f = Instance::of::<Osc>("cat");
     // A `%` in the text must reach the host as text, never as a format.
     assert_eq!(f.set_debug_logging(true, &["logEvents", "%s%n%s"]), ERROR);
     let records = f.records();
@@ -924,8 +949,8 @@ fn unknown_categories_are_refused() {
 
 #[test]
 fn errors_are_reported_with_logging_off() {
-    let f = Fmu::<Osc>::with_logging("off", false);
-    f.init();
+    let f = with_logging::<Osc>("off", false);
+    f.initialize();
     assert_eq!(f.set_debug_logging(false, &[]), OK);
     assert_eq!(f.set_real(vr::x, 1.0), ERROR);
     let records = f.records();
@@ -941,13 +966,13 @@ fn errors_are_reported_with_logging_off() {
 // ---- threads --------------------------------------------------------------------------------
 
 /// Runs `n` steps with input `u` and returns the trajectory of x.
-fn run(f: &Fmu<Osc>, n: usize, u: f64) -> Vec<f64> {
+fn run(f: &Instance<'static>, n: usize, u: f64) -> Vec<f64> {
     assert_eq!(f.set_real(vr::u, u), OK);
-    f.init();
+    f.initialize();
     let mut t = 0.0;
     let mut xs = Vec::with_capacity(n);
     for _ in 0..n {
-        assert_eq!(f.step(t, 0.01), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(t, 0.01), OK, "{}", f.last_error());
         t += 0.01;
         xs.push(f.get_real(vr::x));
     }
@@ -956,10 +981,10 @@ fn run(f: &Fmu<Osc>, n: usize, u: f64) -> Vec<f64> {
 
 #[test]
 fn two_instances_on_two_threads() {
-    let reference_a = run(&Fmu::<Osc>::new("ref-a"), 2000, 0.5);
-    let reference_b = run(&Fmu::<Osc>::new("ref-b"), 2000, -1.5);
-    let a = Fmu::<Osc>::new("a");
-    let b = Fmu::<Osc>::new("b");
+    let reference_a = run(&Instance::of::<Osc>("ref-a"), 2000, 0.5);
+    let reference_b = run(&Instance::of::<Osc>("ref-b"), 2000, -1.5);
+    let a = Instance::of::<Osc>("a");
+    let b = Instance::of::<Osc>("b");
     let ta = std::thread::spawn(move || run(&a, 2000, 0.5));
     let tb = std::thread::spawn(move || run(&b, 2000, -1.5));
     let (xa, xb) = (ta.join().expect("thread a"), tb.join().expect("thread b"));
@@ -971,27 +996,27 @@ fn two_instances_on_two_threads() {
 /// An instance created on one thread and stepped on another (some masters do).
 #[test]
 fn an_instance_moves_between_threads() {
-    let f = Fmu::<Osc>::new("moving");
-    f.init();
+    let f = Instance::of::<Osc>("moving");
+    f.initialize();
     let f = std::thread::spawn(move || {
-        assert_eq!(f.step(0.0, 0.1), OK);
+        assert_eq!(f.do_step(0.0, 0.1), OK);
         f
     })
     .join()
     .expect("thread");
-    assert_eq!(f.step(0.1, 0.1), OK);
+    assert_eq!(f.do_step(0.1, 0.1), OK);
     assert!(f.records().iter().all(|r| r.instance == "moving"));
 }
 
 /// Instances share nothing: logging settings and values of one do not touch the other.
 #[test]
 fn instances_are_independent() {
-    let a = Fmu::<Osc>::with_logging("a", false);
-    let b = Fmu::<Osc>::with_logging("b", false);
+    let a = with_logging::<Osc>("a", false);
+    let b = with_logging::<Osc>("b", false);
     assert_eq!(a.set_debug_logging(true, &["logEvents"]), OK);
     assert_eq!(a.set_real(vr::k, 9.0), OK);
-    a.init();
-    b.init();
+    a.initialize();
+    b.initialize();
     assert!(a.records().iter().any(|r| r.category == "logEvents"));
     assert!(b.records().is_empty(), "{:?}", b.records());
     assert_eq!(a.get_real(vr::omega), 3.0);

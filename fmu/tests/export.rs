@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{callbacks, guid, vr, Log, Osc, DISCARD, ERROR, OK};
+use common::{callbacks, guid, vr, Osc, Sink, DISCARD, ERROR, OK};
 use fmu::c::*;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -55,7 +55,7 @@ fn the_exported_symbols_forward_to_the_layer() {
             CStr::from_ptr(fmi2GetTypesPlatform()).to_bytes(),
             b"default"
         );
-        let log = Log::default();
+        let log = Sink::recording();
         let cb = callbacks(&log);
         let name = CString::new("exported").unwrap();
         let g = guid::<Osc>();
@@ -93,7 +93,7 @@ fn the_exported_symbols_forward_to_the_layer() {
         assert_eq!(fmi2Terminate(c), OK);
         assert_eq!(fmi2CancelStep(c), ERROR);
         fmi2FreeInstance(c);
-        let records = log.records.lock().unwrap().clone();
+        let records = log.records();
         assert_eq!(records.len(), 1, "{records:?}");
         assert!(records[0]
             .message

@@ -6,7 +6,6 @@ mod common;
 use common::vr;
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
 use fmu::state::State;
 use std::ptr::null_mut;
 
@@ -14,21 +13,29 @@ const OUTPUTS: [u32; 3] = [vr::x, vr::v, vr::a];
 
 /// Steps `n` times from `t` with a changing input and input derivatives; returns the bits of
 /// every output after every step.
-fn run_on(f: &Fmu<Osc>, t0: f64, n: usize) -> Vec<u64> {
+fn run_on(f: &Instance<'static>, t0: f64, n: usize) -> Vec<u64> {
     let mut bits = Vec::new();
     let mut t = t0;
     for i in 0..n {
         assert_eq!(f.set_real(vr::u, (t * 3.0).sin()), OK);
         let (order, value) = (1, (t * 3.0).cos() * 3.0);
         assert_eq!(
-            unsafe { ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr::u, 1, &order, &value) },
+            unsafe {
+                (f.functions().fmi2SetRealInputDerivatives)(
+                    f.component(),
+                    &vr::u,
+                    1,
+                    &order,
+                    &value,
+                )
+            },
             OK
         );
         if i == n / 2 {
             // A tunable parameter changes half-way.
             assert_eq!(f.set_real(vr::d, 0.3), OK);
         }
-        assert_eq!(f.step(t, 0.05), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(t, 0.05), OK, "{}", f.last_error());
         t += 0.05;
         let (s, values) = f.get_reals(&OUTPUTS);
         assert_eq!(s, OK);
@@ -37,10 +44,10 @@ fn run_on(f: &Fmu<Osc>, t0: f64, n: usize) -> Vec<u64> {
     bits
 }
 
-fn started() -> Fmu<Osc> {
-    let f = Fmu::<Osc>::new("state");
+fn started() -> Instance<'static> {
+    let f = Instance::of::<Osc>("state");
     assert_eq!(f.set_integer(vr::method, 2), OK);
-    f.init();
+    f.initialize();
     run_on(&f, 0.0, 7);
     f
 }
@@ -54,14 +61,14 @@ fn restoring_reproduces_the_run_bit_for_bit() {
     for _ in 0..7 {
         t += 0.05;
     }
-    let saved = f.get_state();
+    let saved = f.get_raw_state();
     let original = run_on(&f, t, 20);
-    assert_eq!(f.set_state(saved), OK);
+    assert_eq!(unsafe { f.set_raw_state(saved) }, OK);
     assert_eq!(run_on(&f, t, 20), original);
     // Again, after other steps moved the instance on.
-    assert_eq!(f.set_state(saved), OK);
+    assert_eq!(unsafe { f.set_raw_state(saved) }, OK);
     assert_eq!(run_on(&f, t, 20), original);
-    f.free_state(saved);
+    unsafe { f.free_raw_state(saved) };
 }
 
 #[test]
@@ -72,73 +79,79 @@ fn serialized_states_reproduce_the_run_in_another_instance() {
         t += 0.05;
     }
     assert!((t - T_SAVED).abs() < 1e-12);
-    let saved = f.get_state();
-    let blob = f.serialize(saved);
+    let saved = f.get_raw_state();
+    let blob = unsafe { f.serialize_raw(saved) };
     let original = run_on(&f, t, 20);
 
-    let g = Fmu::<Osc>::new("other");
-    let (s, restored) = g.deserialize(&blob);
+    let g = Instance::of::<Osc>("other");
+    let (s, restored) = g.deserialize_raw(&blob);
     assert_eq!(s, OK, "{}", g.last_error());
-    assert_eq!(g.set_state(restored), OK);
-    assert_eq!(g.state(), State::StepComplete);
+    assert_eq!(unsafe { g.set_raw_state(restored) }, OK);
+    assert_eq!(g.state(), Some(State::StepComplete));
     assert_eq!(run_on(&g, t, 20), original);
     // Serialization is deterministic.
-    assert_eq!(g.serialize(restored), blob);
-    g.free_state(restored);
-    f.free_state(saved);
+    assert_eq!(unsafe { g.serialize_raw(restored) }, blob);
+    unsafe { g.free_raw_state(restored) };
+    unsafe { f.free_raw_state(saved) };
 }
 
 /// `fmi2GetFMUstate` with a non-NULL `*FMUstate` overwrites that state; the free sets NULL.
 #[test]
 fn get_overwrites_an_existing_state() {
     let f = started();
-    let mut s = f.get_state();
+    let mut s = f.get_raw_state();
     let before = s;
     let t_before = f.get_real(vr::x);
-    assert_eq!(f.step(T_SAVED, 0.05), OK, "{}", f.last_error());
+    assert_eq!(f.do_step(T_SAVED, 0.05), OK, "{}", f.last_error());
     let x_after = f.get_real(vr::x);
-    assert_eq!(unsafe { ffi::fmi2GetFMUstate::<Osc>(f.c, &mut s) }, OK);
+    assert_eq!(
+        unsafe { (f.functions().fmi2GetFMUstate)(f.component(), &mut s) },
+        OK
+    );
     assert_eq!(s, before, "the same state object is reused");
-    assert_eq!(f.step(T_SAVED + 0.05, 0.05), OK, "{}", f.last_error());
-    assert_eq!(f.set_state(s), OK);
+    assert_eq!(f.do_step(T_SAVED + 0.05, 0.05), OK, "{}", f.last_error());
+    assert_eq!(unsafe { f.set_raw_state(s) }, OK);
     assert_eq!(f.get_real(vr::x), x_after);
     assert_ne!(f.get_real(vr::x), t_before);
     // Freeing NULL is fine; freeing sets NULL.
     let mut none: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut none) }, OK);
-    f.free_state(s);
+    assert_eq!(
+        unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut none) },
+        OK
+    );
+    unsafe { f.free_raw_state(s) };
 }
 
 /// The state machine state is part of an FMU state: restoring one taken in Initialization
 /// Mode goes back there.
 #[test]
 fn the_state_machine_state_is_restored() {
-    let f = Fmu::<Osc>::new("modes");
+    let f = Instance::of::<Osc>("modes");
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
-    let s = f.get_state();
+    let s = f.get_raw_state();
     assert_eq!(f.exit(), OK);
-    assert_eq!(f.set_state(s), OK);
-    assert_eq!(f.state(), State::InitializationMode);
-    f.free_state(s);
+    assert_eq!(unsafe { f.set_raw_state(s) }, OK);
+    assert_eq!(f.state(), Some(State::InitializationMode));
+    unsafe { f.free_raw_state(s) };
 }
 
 /// A state of another model, or a pointer to something else, is refused.
 #[test]
 fn foreign_state_pointers_are_refused() {
-    let f = Fmu::<Osc>::new("foreign");
-    f.init();
-    let b = Fmu::<Bare>::new("bare");
-    b.init();
-    let bare_state = b.get_state();
-    assert_eq!(f.set_state(bare_state), ERROR);
+    let f = Instance::of::<Osc>("foreign");
+    f.initialize();
+    let b = Instance::of::<Bare>("bare");
+    b.initialize();
+    let bare_state = b.get_raw_state();
+    assert_eq!(unsafe { f.set_raw_state(bare_state) }, ERROR);
     assert!(has(
         &f.messages(),
         "fmi2SetFMUstate: FMUstate was not made by this FMU's fmi2GetFMUstate"
     ));
-    b.free_state(bare_state);
-    let g = Fmu::<Osc>::new("null-state");
-    assert_eq!(g.set_state(null_mut()), ERROR);
+    unsafe { b.free_raw_state(bare_state) };
+    let g = Instance::of::<Osc>("null-state");
+    assert_eq!(unsafe { g.set_raw_state(null_mut()) }, ERROR);
     assert!(has(&g.messages(), "fmi2SetFMUstate: FMUstate is NULL"));
 }
 
@@ -147,13 +160,13 @@ fn foreign_state_pointers_are_refused() {
 #[test]
 fn truncated_corrupt_and_foreign_blobs_are_refused() {
     let f = started();
-    let saved = f.get_state();
-    let blob = f.serialize(saved);
-    f.free_state(saved);
-    let g = Fmu::<Osc>::new("checker");
+    let saved = f.get_raw_state();
+    let blob = unsafe { f.serialize_raw(saved) };
+    unsafe { f.free_raw_state(saved) };
+    let g = Instance::of::<Osc>("checker");
     let refuse = |bytes: &[u8], expected: &str| {
         g.clear_log();
-        let (s, state) = g.deserialize(bytes);
+        let (s, state) = g.deserialize_raw(bytes);
         assert_eq!(s, ERROR, "accepted a bad blob ({expected})");
         assert!(state.is_null());
         let message = g.last_error();
@@ -165,7 +178,7 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
             message.contains(expected),
             "expected {expected:?} in {message:?}"
         );
-        assert_eq!(g.state(), State::Error);
+        assert_eq!(g.state(), Some(State::Error));
         assert_eq!(g.reset(), OK);
     };
     // Every truncation.
@@ -216,9 +229,9 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
     refuse(&trailing, "truncated or corrupt");
     let mut padded = blob.clone();
     padded.extend_from_slice(&[0; 16]);
-    let (s, state) = g.deserialize(&padded);
+    let (s, state) = g.deserialize_raw(&padded);
     assert_eq!(s, OK, "{}", g.last_error());
-    g.free_state(state);
+    unsafe { g.free_raw_state(state) };
     // Random bytes.
     let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
     for len in [1, 7, 64, 300, 4096] {
@@ -237,29 +250,34 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
 #[test]
 fn serialize_checks_its_buffer() {
     let f = started();
-    let saved = f.get_state();
+    let saved = f.get_raw_state();
     let mut size = 0;
     assert_eq!(
-        unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, &mut size) },
+        unsafe { (f.functions().fmi2SerializedFMUstateSize)(f.component(), saved, &mut size) },
         OK
     );
     let mut small = vec![0u8; size - 1];
     assert_eq!(
         unsafe {
-            ffi::fmi2SerializeFMUstate::<Osc>(f.c, saved, small.as_mut_ptr().cast(), small.len())
+            (f.functions().fmi2SerializeFMUstate)(
+                f.component(),
+                saved,
+                small.as_mut_ptr().cast(),
+                small.len(),
+            )
         },
         ERROR
     );
     assert!(has(&f.messages(), &format!("fmi2SerializeFMUstate: expected a size >= {size} (fmi2SerializedFMUstateSize) but was {}", size - 1)));
     assert_eq!(f.reset(), OK);
     assert_eq!(
-        unsafe { ffi::fmi2SerializeFMUstate::<Osc>(f.c, saved, null_mut(), size) },
+        unsafe { (f.functions().fmi2SerializeFMUstate)(f.component(), saved, null_mut(), size) },
         ERROR
     );
     assert!(has(&f.messages(), "serializedState is NULL"));
     assert_eq!(f.reset(), OK);
     assert_eq!(
-        unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, null_mut()) },
+        unsafe { (f.functions().fmi2SerializedFMUstateSize)(f.component(), saved, null_mut()) },
         ERROR
     );
     assert!(has(
@@ -267,7 +285,7 @@ fn serialize_checks_its_buffer() {
         "fmi2SerializedFMUstateSize: size is NULL"
     ));
     assert_eq!(f.reset(), OK);
-    f.free_state(saved);
+    unsafe { f.free_raw_state(saved) };
 }
 
 /// Only the instance that made a state frees it (its fmi2FreeInstance would free it again
@@ -276,10 +294,13 @@ fn serialize_checks_its_buffer() {
 #[test]
 fn states_belong_to_the_instance_that_made_them() {
     let a = started();
-    let b = Fmu::<Osc>::new("other");
-    let s = a.get_state();
+    let b = Instance::of::<Osc>("other");
+    let s = a.get_raw_state();
     let mut p = s;
-    assert_eq!(unsafe { ffi::fmi2FreeFMUstate::<Osc>(b.c, &mut p) }, ERROR);
+    assert_eq!(
+        unsafe { (b.functions().fmi2FreeFMUstate)(b.component(), &mut p) },
+        ERROR
+    );
     assert!(
         b.last_error().contains("not made by this instance"),
         "{}",
@@ -287,6 +308,6 @@ fn states_belong_to_the_instance_that_made_them() {
     );
     assert_eq!(p, s);
     // `a` keeps one on purpose: dropping `a` calls fmi2FreeInstance.
-    let _kept = a.get_state();
-    a.free_state(s);
+    let _kept = a.get_raw_state();
+    unsafe { a.free_raw_state(s) };
 }

@@ -7,11 +7,10 @@ mod common;
 
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
 use fmu::state::State;
 use std::ptr::{null, null_mut};
 
-type Call = fn(&Fmu<Osc>, fmi2FMUstate, &[u8]) -> fmi2Status;
+type Call = fn(&Instance<'static>, fmi2FMUstate, &[u8]) -> fmi2Status;
 
 const INSTANTIATED: &str = "instantiated";
 const INIT: &str = "initializationMode";
@@ -22,31 +21,31 @@ const ERROR_STATE: &str = "error";
 
 /// The states reachable by this FMU (stepInProgress and stepCanceled never are: no call
 /// returns fmi2Pending) and how to reach them.
-fn reach(state: &str) -> Fmu<Osc> {
-    let f = Fmu::<Osc>::new(state);
+fn reach(state: &str) -> Instance<'static> {
+    let f = Instance::of::<Osc>(state);
     match state {
         INSTANTIATED => {}
         INIT => {
             assert_eq!(f.setup(0.0, None), OK);
             assert_eq!(f.enter(), OK);
         }
-        STEP_COMPLETE => f.init(),
+        STEP_COMPLETE => f.initialize(),
         STEP_FAILED => {
-            f.init();
+            f.initialize();
             assert_eq!(f.set_real(common::vr::limit, 0.0), OK);
-            assert_eq!(f.step(0.0, 0.1), DISCARD);
+            assert_eq!(f.do_step(0.0, 0.1), DISCARD);
         }
         TERMINATED => {
-            f.init();
+            f.initialize();
             assert_eq!(f.terminate(), OK);
         }
         ERROR_STATE => {
-            f.init();
-            assert_eq!(f.step(5.0, 0.1), ERROR);
+            f.initialize();
+            assert_eq!(f.do_step(5.0, 0.1), ERROR);
         }
         _ => panic!("unknown state {state}"),
     }
-    assert_eq!(f.state().name(), state);
+    assert_eq!(f.state().map(State::name), Some(state));
     f.clear_log();
     f
 }
@@ -67,7 +66,9 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
     vec![
         (
             "fmi2SetDebugLogging",
-            |f, _, _| unsafe { ffi::fmi2SetDebugLogging::<Osc>(f.c, fmi2True, 0, null()) },
+            |f, _, _| unsafe {
+                (f.functions().fmi2SetDebugLogging)(f.component(), fmi2True, 0, null())
+            },
             ALL_BUT_FATAL,
         ),
         (
@@ -89,62 +90,72 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         ("fmi2Reset", |f, _, _| f.reset(), ALL_BUT_FATAL),
         (
             "fmi2GetReal",
-            |f, _, _| unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe { (f.functions().fmi2GetReal)(f.component(), null(), 0, null_mut()) },
             GETTABLE,
         ),
         (
             "fmi2GetInteger",
-            |f, _, _| unsafe { ffi::fmi2GetInteger::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe {
+                (f.functions().fmi2GetInteger)(f.component(), null(), 0, null_mut())
+            },
             GETTABLE,
         ),
         (
             "fmi2GetBoolean",
-            |f, _, _| unsafe { ffi::fmi2GetBoolean::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe {
+                (f.functions().fmi2GetBoolean)(f.component(), null(), 0, null_mut())
+            },
             GETTABLE,
         ),
         (
             "fmi2GetString",
-            |f, _, _| unsafe { ffi::fmi2GetString::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe {
+                (f.functions().fmi2GetString)(f.component(), null(), 0, null_mut())
+            },
             GETTABLE,
         ),
         (
             "fmi2SetReal",
-            |f, _, _| unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { (f.functions().fmi2SetReal)(f.component(), null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetInteger",
-            |f, _, _| unsafe { ffi::fmi2SetInteger::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { (f.functions().fmi2SetInteger)(f.component(), null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetBoolean",
-            |f, _, _| unsafe { ffi::fmi2SetBoolean::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { (f.functions().fmi2SetBoolean)(f.component(), null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetString",
-            |f, _, _| unsafe { ffi::fmi2SetString::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { (f.functions().fmi2SetString)(f.component(), null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2GetFMUstate",
             |f, _, _| {
                 let mut s = null_mut();
-                let status = unsafe { ffi::fmi2GetFMUstate::<Osc>(f.c, &mut s) };
+                let status = unsafe { (f.functions().fmi2GetFMUstate)(f.component(), &mut s) };
                 if !s.is_null() {
-                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                    unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) };
                 }
                 status
             },
             ALL_BUT_FATAL,
         ),
-        ("fmi2SetFMUstate", |f, s, _| f.set_state(s), ALL_BUT_FATAL),
+        (
+            "fmi2SetFMUstate",
+            |f, s, _| unsafe { f.set_raw_state(s) },
+            ALL_BUT_FATAL,
+        ),
         (
             "fmi2FreeFMUstate",
             |f, _, _| {
                 let mut s = null_mut();
-                unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) }
+                unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) }
             },
             ALL_BUT_FATAL,
         ),
@@ -152,7 +163,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             "fmi2SerializedFMUstateSize",
             |f, s, _| {
                 let mut size = 0;
-                unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, s, &mut size) }
+                unsafe { (f.functions().fmi2SerializedFMUstateSize)(f.component(), s, &mut size) }
             },
             ALL_BUT_FATAL,
         ),
@@ -161,8 +172,8 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, s, blob| {
                 let mut buffer = vec![0u8; blob.len()];
                 unsafe {
-                    ffi::fmi2SerializeFMUstate::<Osc>(
-                        f.c,
+                    (f.functions().fmi2SerializeFMUstate)(
+                        f.component(),
                         s,
                         buffer.as_mut_ptr().cast(),
                         buffer.len(),
@@ -174,9 +185,9 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         (
             "fmi2DeSerializeFMUstate",
             |f, _, blob| {
-                let (status, mut s) = f.deserialize(blob);
+                let (status, mut s) = f.deserialize_raw(blob);
                 if !s.is_null() {
-                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                    unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) };
                 }
                 status
             },
@@ -185,8 +196,8 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         (
             "fmi2GetDirectionalDerivative",
             |f, _, _| unsafe {
-                ffi::fmi2GetDirectionalDerivative::<Osc>(
-                    f.c,
+                (f.functions().fmi2GetDirectionalDerivative)(
+                    f.component(),
                     null(),
                     0,
                     null(),
@@ -200,28 +211,50 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         (
             "fmi2SetRealInputDerivatives",
             |f, _, _| unsafe {
-                ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, null(), 0, null(), null())
+                (f.functions().fmi2SetRealInputDerivatives)(
+                    f.component(),
+                    null(),
+                    0,
+                    null(),
+                    null(),
+                )
             },
             SETTABLE,
         ),
         (
             "fmi2GetRealOutputDerivatives",
             |f, _, _| unsafe {
-                ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, null(), 0, null(), null_mut())
+                (f.functions().fmi2GetRealOutputDerivatives)(
+                    f.component(),
+                    null(),
+                    0,
+                    null(),
+                    null_mut(),
+                )
             },
             &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE],
         ),
-        ("fmi2DoStep", |f, _, _| f.step(0.0, 0.1), &[STEP_COMPLETE]),
+        (
+            "fmi2DoStep",
+            |f, _, _| f.do_step(0.0, 0.1),
+            &[STEP_COMPLETE],
+        ),
         (
             "fmi2CancelStep",
-            |f, _, _| unsafe { ffi::fmi2CancelStep::<Osc>(f.c) },
+            |f, _, _| unsafe { (f.functions().fmi2CancelStep)(f.component()) },
             &[],
         ),
         (
             "fmi2GetStatus",
             |f, _, _| {
                 let mut v = OK;
-                unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut v) }
+                unsafe {
+                    (f.functions().fmi2GetStatus)(
+                        f.component(),
+                        fmi2StatusKind_fmi2DoStepStatus,
+                        &mut v,
+                    )
+                }
             },
             STATUS,
         ),
@@ -230,8 +263,8 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0.0;
                 unsafe {
-                    ffi::fmi2GetRealStatus::<Osc>(
-                        f.c,
+                    (f.functions().fmi2GetRealStatus)(
+                        f.component(),
                         fmi2StatusKind_fmi2LastSuccessfulTime,
                         &mut v,
                     )
@@ -244,8 +277,8 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0;
                 unsafe {
-                    ffi::fmi2GetIntegerStatus::<Osc>(
-                        f.c,
+                    (f.functions().fmi2GetIntegerStatus)(
+                        f.component(),
                         fmi2StatusKind_fmi2LastSuccessfulTime,
                         &mut v,
                     )
@@ -258,7 +291,11 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0;
                 unsafe {
-                    ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
+                    (f.functions().fmi2GetBooleanStatus)(
+                        f.component(),
+                        fmi2StatusKind_fmi2Terminated,
+                        &mut v,
+                    )
                 }
             },
             STATUS,
@@ -268,7 +305,11 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = null();
                 unsafe {
-                    ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut v)
+                    (f.functions().fmi2GetStringStatus)(
+                        f.component(),
+                        fmi2StatusKind_fmi2PendingStatus,
+                        &mut v,
+                    )
                 }
             },
             STATUS,
@@ -277,11 +318,11 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
 }
 
 /// A valid FMU state (and its serialized form) from another instance of the same model.
-fn donor() -> (Fmu<Osc>, fmi2FMUstate, Vec<u8>) {
-    let d = Fmu::<Osc>::new("donor");
-    d.init();
-    let s = d.get_state();
-    let blob = d.serialize(s);
+fn donor() -> (Instance<'static>, fmi2FMUstate, Vec<u8>) {
+    let d = Instance::of::<Osc>("donor");
+    d.initialize();
+    let s = d.get_raw_state();
+    let blob = unsafe { d.serialize_raw(s) };
     (d, s, blob)
 }
 
@@ -303,11 +344,7 @@ fn every_function_in_every_state() {
             let f = reach(state);
             let status = call(&f, donor_state, &blob);
             // The hot paths' tag follows every call.
-            assert_eq!(
-                unsafe { ffi::tag_is_current::<Osc>(f.c) },
-                Some(true),
-                "{name} in {state}"
-            );
+            assert_eq!(f.tag_is_current(), Some(true), "{name} in {state}");
             let refusal = format!("{name}: not allowed in state {state}");
             let refused = has(&f.messages(), &refusal);
             if allowed.contains(&state) {
@@ -321,7 +358,7 @@ fn every_function_in_every_state() {
                     "{name} in {state}: expected {refusal:?} in {:?}",
                     f.messages()
                 );
-                assert_eq!(f.state(), State::Error, "{name} in {state}");
+                assert_eq!(f.state(), Some(State::Error), "{name} in {state}");
             }
             checked += 1;
         }
@@ -336,13 +373,13 @@ fn every_function_in_every_state() {
 fn fatal_allows_only_free() {
     let (_d, donor_state, blob) = donor();
     for (name, call, _) in table() {
-        let f = Fmu::<Osc>::new("fatal");
-        f.init();
+        let f = Instance::of::<Osc>("fatal");
+        f.initialize();
         PANIC_IN_NEW.with(|p| p.set(true));
         let status = f.reset();
         PANIC_IN_NEW.with(|p| p.set(false));
         assert_eq!(status, FATAL);
-        assert_eq!(f.state(), State::Fatal);
+        assert_eq!(f.state(), Some(State::Fatal));
         assert!(has(
             &f.messages(),
             "fmi2Reset: internal error (panic: Osc::new asked to panic)"
@@ -355,7 +392,7 @@ fn fatal_allows_only_free() {
             ),
             "{name}"
         );
-        assert_eq!(f.state(), State::Fatal);
+        assert_eq!(f.state(), Some(State::Fatal));
         // Dropping `f` frees it: allowed in fatal.
     }
 }
@@ -373,29 +410,29 @@ fn free_instance_in_every_state() {
         let f = reach(state);
         drop(f);
     }
-    unsafe { ffi::fmi2FreeInstance::<Osc>(null_mut()) };
+    unsafe { (Functions::in_process::<Osc>().fmi2FreeInstance)(null_mut()) };
 }
 
 /// The normal life cycle, with the state after each transition.
 #[test]
 fn life_cycle() {
-    let f = Fmu::<Osc>::new("life");
-    assert_eq!(f.state(), State::Instantiated);
+    let f = Instance::of::<Osc>("life");
+    assert_eq!(f.state(), Some(State::Instantiated));
     assert_eq!(f.setup(0.0, Some(1.0)), OK);
     assert_eq!(f.enter(), OK);
-    assert_eq!(f.state(), State::InitializationMode);
+    assert_eq!(f.state(), Some(State::InitializationMode));
     assert_eq!(f.exit(), OK);
-    assert_eq!(f.state(), State::StepComplete);
+    assert_eq!(f.state(), Some(State::StepComplete));
     let mut t = 0.0;
     for _ in 0..10 {
-        assert_eq!(f.step(t, 0.1), OK, "{}", f.last_error());
+        assert_eq!(f.do_step(t, 0.1), OK, "{}", f.last_error());
         t += 0.1;
     }
     assert_eq!(f.terminate(), OK);
-    assert_eq!(f.state(), State::Terminated);
+    assert_eq!(f.state(), Some(State::Terminated));
     assert_eq!(f.reset(), OK);
-    assert_eq!(f.state(), State::Instantiated);
-    f.init();
+    assert_eq!(f.state(), Some(State::Instantiated));
+    f.initialize();
 }
 
 /// A failed step: stepFailed, the slave asks to end at the last successful time, and the
@@ -406,7 +443,11 @@ fn discard_then_terminate() {
     let mut t = f64::NAN;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            (f.functions().fmi2GetRealStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut t,
+            )
         },
         OK
     );
@@ -414,35 +455,39 @@ fn discard_then_terminate() {
     let mut terminated = -1;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut terminated)
+            (f.functions().fmi2GetBooleanStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2Terminated,
+                &mut terminated,
+            )
         },
         OK
     );
     assert_eq!(terminated, fmi2True);
     assert_eq!(f.terminate(), OK);
-    assert_eq!(f.state(), State::Terminated);
+    assert_eq!(f.state(), Some(State::Terminated));
 }
 
 /// After an error, fmi2Terminate is refused; reset and restoring an FMU state recover.
 #[test]
 fn error_recovery() {
-    let f = Fmu::<Osc>::new("recover");
-    f.init();
-    let saved = f.get_state();
-    assert_eq!(f.step(1.0, 0.1), ERROR);
-    assert_eq!(f.state(), State::Error);
+    let f = Instance::of::<Osc>("recover");
+    f.initialize();
+    let saved = f.get_raw_state();
+    assert_eq!(f.do_step(1.0, 0.1), ERROR);
+    assert_eq!(f.state(), Some(State::Error));
     assert_eq!(f.terminate(), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2Terminate: not allowed in state error"
     ));
-    assert_eq!(f.set_state(saved), OK);
-    assert_eq!(f.state(), State::StepComplete);
-    assert_eq!(f.step(0.0, 0.1), OK);
-    assert_eq!(f.step(5.0, 0.1), ERROR);
+    assert_eq!(unsafe { f.set_raw_state(saved) }, OK);
+    assert_eq!(f.state(), Some(State::StepComplete));
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    assert_eq!(f.do_step(5.0, 0.1), ERROR);
     assert_eq!(f.reset(), OK);
-    assert_eq!(f.state(), State::Instantiated);
-    f.free_state(saved);
+    assert_eq!(f.state(), Some(State::Instantiated));
+    unsafe { f.free_raw_state(saved) };
 }
 
 /// Status queries answer as the standard says for an FMU that never returns fmi2Pending.
@@ -451,43 +496,67 @@ fn status_queries() {
     let f = reach(STEP_COMPLETE);
     let mut s = OK;
     assert_eq!(
-        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s) },
+        unsafe {
+            (f.functions().fmi2GetStatus)(f.component(), fmi2StatusKind_fmi2DoStepStatus, &mut s)
+        },
         DISCARD
     );
     assert_eq!(
-        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s) },
+        unsafe {
+            (f.functions().fmi2GetStatus)(f.component(), fmi2StatusKind_fmi2PendingStatus, &mut s)
+        },
         DISCARD
     );
     let mut text = null();
     assert_eq!(
         unsafe {
-            ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut text)
+            (f.functions().fmi2GetStringStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2PendingStatus,
+                &mut text,
+            )
         },
         DISCARD
     );
     let mut i = 0;
     assert_eq!(
-        unsafe { ffi::fmi2GetIntegerStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i) },
+        unsafe {
+            (f.functions().fmi2GetIntegerStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2DoStepStatus,
+                &mut i,
+            )
+        },
         DISCARD
     );
     let mut r = 0.0;
     assert_eq!(
-        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut r) },
+        unsafe {
+            (f.functions().fmi2GetRealStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2DoStepStatus,
+                &mut r,
+            )
+        },
         DISCARD
     );
     // A discard of a status query changes no state.
-    assert_eq!(f.state(), State::StepComplete);
-    assert_eq!(f.step(0.0, 0.25), OK);
+    assert_eq!(f.state(), Some(State::StepComplete));
+    assert_eq!(f.do_step(0.0, 0.25), OK);
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r)
+            (f.functions().fmi2GetRealStatus)(
+                f.component(),
+                fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut r,
+            )
         },
         OK
     );
     assert_eq!(r, 0.25);
     // Unknown kind, null value: errors.
     assert_eq!(
-        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, 99, &mut r) },
+        unsafe { (f.functions().fmi2GetRealStatus)(f.component(), 99, &mut r) },
         ERROR
     );
     assert!(has(
@@ -497,7 +566,11 @@ fn status_queries() {
     let g = reach(STEP_COMPLETE);
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut())
+            (g.functions().fmi2GetRealStatus)(
+                g.component(),
+                fmi2StatusKind_fmi2LastSuccessfulTime,
+                null_mut(),
+            )
         },
         ERROR
     );
@@ -507,20 +580,29 @@ fn status_queries() {
 #[test]
 fn null_instance_is_refused() {
     let c = null_mut();
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
-    assert_eq!(unsafe { ffi::fmi2Reset::<Osc>(c) }, ERROR);
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(c, null(), 0, null_mut()) },
+        unsafe { (Functions::in_process::<Osc>().fmi2DoStep)(c, 0.0, 0.1, 0) },
         ERROR
     );
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(c, 1, 0, null()) },
+        unsafe { (Functions::in_process::<Osc>().fmi2Reset)(c) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { (Functions::in_process::<Osc>().fmi2GetReal)(c, null(), 0, null_mut()) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { (Functions::in_process::<Osc>().fmi2SetDebugLogging)(c, 1, 0, null()) },
         ERROR
     );
     // A pointer to something that is not an instance is refused by its tag.
     let mut not_an_instance = [0u64; 64];
     let c = not_an_instance.as_mut_ptr().cast();
-    assert_eq!(unsafe { ffi::fmi2Terminate::<Osc>(c) }, ERROR);
+    assert_eq!(
+        unsafe { (Functions::in_process::<Osc>().fmi2Terminate)(c) },
+        ERROR
+    );
 }
 
 /// An instance of another model of this layer (another FMU in the same process, whose
@@ -528,29 +610,29 @@ fn null_instance_is_refused() {
 /// model: the hot paths and the guarded ones alike.
 #[test]
 fn another_models_instance_is_refused() {
-    let f = Fmu::<Osc>::new("osc");
-    let c = f.c;
+    let f = Instance::of::<Osc>("osc");
+    let c = f.component();
     let (vr, mut x) = ([0u32], [0.0]);
     unsafe {
-        assert_eq!(ffi::fmi2DoStep::<Bare>(c, 0.0, 0.1, 0), ERROR);
         assert_eq!(
-            ffi::fmi2GetReal::<Bare>(c, vr.as_ptr(), 1, x.as_mut_ptr()),
+            (Functions::in_process::<Bare>().fmi2DoStep)(c, 0.0, 0.1, 0),
             ERROR
         );
         assert_eq!(
-            ffi::fmi2SetReal::<Bare>(c, vr.as_ptr(), 1, x.as_ptr()),
+            (Functions::in_process::<Bare>().fmi2GetReal)(c, vr.as_ptr(), 1, x.as_mut_ptr()),
             ERROR
         );
-        assert_eq!(ffi::fmi2Terminate::<Bare>(c), ERROR);
+        assert_eq!(
+            (Functions::in_process::<Bare>().fmi2SetReal)(c, vr.as_ptr(), 1, x.as_ptr()),
+            ERROR
+        );
+        assert_eq!((Functions::in_process::<Bare>().fmi2Terminate)(c), ERROR);
         // Not freed by the other model's function: the instance still works.
-        ffi::fmi2FreeInstance::<Bare>(c);
-        assert_eq!(ffi::fmi2EnterInitializationMode::<Osc>(c), OK);
+        (Functions::in_process::<Bare>().fmi2FreeInstance)(c);
+        assert_eq!(
+            (Functions::in_process::<Osc>().fmi2EnterInitializationMode)(c),
+            OK
+        );
     }
-    assert!(f
-        .log
-        .records
-        .lock()
-        .unwrap()
-        .iter()
-        .all(|r| r.status != ERROR));
+    assert!(f.records().iter().all(|r| r.status != ERROR));
 }

@@ -292,7 +292,8 @@ impl<'f> Instance<'f> {
     /// Setup (start 0, no stop time), enter and exit Initialization Mode.
     ///
     /// # Panics
-    /// Unless every call is OK.
+    /// Unless every call is OK and (where the host knows the state) the instance is in
+    /// stepComplete.
     pub fn initialize(&self) {
         assert_eq!(
             self.setup(0.0, None),
@@ -302,6 +303,9 @@ impl<'f> Instance<'f> {
         );
         assert_eq!(self.enter(), fmi2Status_fmi2OK, "{}", self.last_error());
         assert_eq!(self.exit(), fmi2Status_fmi2OK, "{}", self.last_error());
+        if let Some(state) = self.state() {
+            assert_eq!(state, State::StepComplete);
+        }
     }
 
     /// `fmi2SetupExperiment` without tolerance, then `fmi2EnterInitializationMode`.
@@ -469,19 +473,13 @@ impl<'f> Instance<'f> {
         t
     }
 
-    /// A new FMU state.
+    /// A new FMU state, kept by this instance.
     ///
     /// # Panics
     /// Unless the call is OK and gives a state.
     pub fn get_state(&self) -> StateId {
-        let (status, id) = self.fmi2GetFMUstate(StateArg::New);
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2GetFMUstate: {}",
-            self.last_error()
-        );
-        id.expect("fmi2GetFMUstate: OK without a state")
+        let p = self.get_raw_state();
+        self.keep(p)
     }
 
     pub fn set_state(&self, id: StateId) -> fmi2Status {
@@ -494,12 +492,7 @@ impl<'f> Instance<'f> {
     /// Unless the call is OK and clears the pointer.
     pub fn free_state(&self, id: StateId) {
         let (status, cleared) = self.fmi2FreeFMUstate(StateArg::Live(id));
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2FreeFMUstate: {}",
-            self.last_error()
-        );
+        assert_eq!(status, fmi2Status_fmi2OK, "fmi2FreeFMUstate: {}", self.last_error());
         assert!(cleared, "fmi2FreeFMUstate left the pointer set");
     }
 
@@ -508,18 +501,87 @@ impl<'f> Instance<'f> {
     /// # Panics
     /// Unless both calls are OK.
     pub fn serialize(&self, id: StateId) -> Vec<u8> {
-        let mut size = 0;
-        let status = self.fmi2SerializedFMUstateSize(Some(id), Some(&mut size));
-        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
-        let mut bytes = vec![0; size];
-        let status = self.fmi2SerializeFMUstate(Some(id), size, Some(&mut bytes));
-        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
-        bytes
+        // SAFETY: a live state of this instance.
+        unsafe { self.serialize_raw(self.live(id)) }
     }
 
     /// Deserializes into a new state: the status and the state, if one was made.
     pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, Option<StateId>) {
         self.fmi2DeSerializeFMUstate(Some(bytes), bytes.len(), StateArg::New)
+    }
+
+    // ---- FMU states as raw pointers, for the misuse tests of the layer --------------------
+
+    /// A new FMU state that this instance does not keep: the caller frees it (or
+    /// `fmi2FreeInstance` does), and may hand it to any instance.
+    ///
+    /// # Panics
+    /// Unless the call is OK and gives a state.
+    #[must_use]
+    pub fn get_raw_state(&self) -> fmi2FMUstate {
+        let mut p = null_mut();
+        // SAFETY: a valid out-pointer to NULL.
+        let status = unsafe { (self.f.fmi2GetFMUstate)(self.c, &mut p) };
+        assert_eq!(status, fmi2Status_fmi2OK, "fmi2GetFMUstate: {}", self.last_error());
+        assert!(!p.is_null(), "fmi2GetFMUstate: OK without a state");
+        p
+    }
+
+    /// `fmi2SetFMUstate(s)`.
+    ///
+    /// # Safety
+    /// `s` is NULL or a state this FMU gave out and did not free (of this instance or another
+    /// one, of this model or another: which the FMU must tell apart).
+    pub unsafe fn set_raw_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: the caller's promise.
+        unsafe { (self.f.fmi2SetFMUstate)(self.c, s) }
+    }
+
+    /// Frees `s`.
+    ///
+    /// # Safety
+    /// As for [`Self::set_raw_state`].
+    ///
+    /// # Panics
+    /// Unless the call is OK and clears the pointer.
+    pub unsafe fn free_raw_state(&self, mut s: fmi2FMUstate) {
+        // SAFETY: the caller's promise.
+        let status = unsafe { (self.f.fmi2FreeFMUstate)(self.c, &mut s) };
+        assert_eq!(status, fmi2Status_fmi2OK, "fmi2FreeFMUstate: {}", self.last_error());
+        assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
+    }
+
+    /// The serialized form of `s`.
+    ///
+    /// # Safety
+    /// As for [`Self::set_raw_state`].
+    ///
+    /// # Panics
+    /// Unless both calls are OK.
+    pub unsafe fn serialize_raw(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0;
+        // SAFETY: the caller's promise; a valid out-pointer.
+        let status = unsafe { (self.f.fmi2SerializedFMUstateSize)(self.c, s, &mut size) };
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
+        let mut bytes = vec![0_u8; size];
+        // SAFETY: the caller's promise; `size` writable bytes.
+        let status = unsafe {
+            (self.f.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size)
+        };
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
+        bytes
+    }
+
+    /// Deserializes into a new state that this instance does not keep: the status and the
+    /// state (NULL on failure).
+    #[must_use]
+    pub fn deserialize_raw(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let mut p = null_mut();
+        // SAFETY: `bytes.len()` readable bytes, a valid out-pointer to NULL.
+        let status = unsafe {
+            (self.f.fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut p)
+        };
+        (status, p)
     }
 
     // ---- FMU states -----------------------------------------------------------------------

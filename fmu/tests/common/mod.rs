@@ -1,20 +1,16 @@
-//! A small test model (a damped oscillator) and a harness that calls the layer's generic C
-//! functions the way a host would, with a capturing logger.
+//! A small test model (a damped oscillator), a model without capabilities, and what the tests
+//! take from the host (`fmu_host`): instances of them through the layer's generic C functions,
+//! with a capturing logger.
 #![allow(dead_code)]
 
 use fmu::c::*;
-use fmu::ffi;
-use fmu::state::State;
 use fmu::{
     Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Kind, Model, ModelError,
     ModelInfo, Step, Values, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
-use std::ffi::{CStr, CString};
-use std::os::raw::{c_char, c_uint, c_void};
-use std::ptr::{null, null_mut};
-use std::sync::Mutex;
+use std::ffi::CString;
 
 /// A variable of any kind, for what the constructors of `Variable` do not cover.
 const fn var(kind: Kind, causality: Causality, variability: Variability) -> Variable {
@@ -256,69 +252,10 @@ impl Model for Bare {
     }
 }
 
-// ---- the capturing logger -------------------------------------------------------------------
+// ---- the host ------------------------------------------------------------------------------
 
-extern "C" {
-    /// `tests/support/logger.c`: formats like a host and calls [`fmu_test_record`].
-    pub fn fmu_test_logger(
-        env: fmi2ComponentEnvironment,
-        instance: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
-        ...
-    );
-}
-
-/// One logged message.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Record {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// The messages of one instance; its address is the instance's `componentEnvironment`.
-#[derive(Default)]
-pub struct Log {
-    pub records: Mutex<Vec<Record>>,
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".into()
-    } else {
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// Called by the C logger with the formatted message.
-#[no_mangle]
-pub extern "C" fn fmu_test_record(
-    env: *mut c_void,
-    instance: *const c_char,
-    status: c_uint,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: every test passes a live `Log` as componentEnvironment.
-    let log = unsafe { &*(env as *const Log) };
-    let record = Record {
-        instance: text(instance),
-        status,
-        category: text(category),
-        message: text(message),
-    };
-    if let Ok(mut records) = log.records.lock() {
-        records.push(record);
-    }
-}
-
-// ---- the harness ----------------------------------------------------------------------------
+#[allow(unused_imports)]
+pub use fmu_host::{Functions, Instance, Sink};
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
@@ -330,255 +267,20 @@ pub fn guid<M: Model>() -> CString {
     CString::new(fmu::xml::guid::<M>()).expect("GUID without NUL")
 }
 
-/// Callbacks with the capturing logger and `log` as environment.
-pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+/// Callbacks with the host's logger into `sink`, for calls of `fmi2Instantiate` by hand.
+pub fn callbacks(sink: &Sink) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        logger: Some(fmu_test_logger),
+        logger: fmu_host::LOGGER,
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
+        componentEnvironment: sink.env(),
     }
 }
 
-/// An instance of `M` and its log, freed on drop.
-pub struct Fmu<M: Model> {
-    pub c: fmi2Component,
-    pub log: Box<Log>,
-    _model: std::marker::PhantomData<M>,
-}
-
-// SAFETY: the instance is Send (the layer promises it; `instance_is_send` checks it) and the
-// log is a Mutex.
-unsafe impl<M: Model> Send for Fmu<M> {}
-
-impl<M: Model> Fmu<M> {
-    /// Instantiates with debug logging on.
-    pub fn new(name: &str) -> Self {
-        Self::with_logging(name, true)
-    }
-
-    pub fn with_logging(name: &str, logging_on: bool) -> Self {
-        let log = Box::<Log>::default();
-        let name = CString::new(name).expect("name");
-        let guid = guid::<M>();
-        let cb = callbacks(&log);
-        let c = unsafe {
-            ffi::fmi2Instantiate::<M>(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                null(),
-                &cb,
-                fmi2False,
-                i32::from(logging_on),
-            )
-        };
-        assert!(
-            !c.is_null(),
-            "instantiate failed: {:?}",
-            log.records.lock().map(|r| r.clone())
-        );
-        Self {
-            c,
-            log,
-            _model: std::marker::PhantomData,
-        }
-    }
-
-    pub fn state(&self) -> State {
-        unsafe { ffi::instance_state::<M>(self.c) }.expect("live instance")
-    }
-
-    pub fn records(&self) -> Vec<Record> {
-        self.log
-            .records
-            .lock()
-            .map(|r| r.clone())
-            .unwrap_or_default()
-    }
-
-    pub fn messages(&self) -> Vec<String> {
-        self.records().into_iter().map(|r| r.message).collect()
-    }
-
-    pub fn clear_log(&self) {
-        if let Ok(mut r) = self.log.records.lock() {
-            r.clear();
-        }
-    }
-
-    /// The last message of status error or fatal.
-    pub fn last_error(&self) -> String {
-        self.records()
-            .into_iter()
-            .rev()
-            .find(|r| r.status == ERROR || r.status == FATAL)
-            .map(|r| r.message)
-            .unwrap_or_default()
-    }
-
-    pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        unsafe {
-            ffi::fmi2SetupExperiment::<M>(
-                self.c,
-                fmi2False,
-                0.0,
-                start,
-                i32::from(stop.is_some()),
-                stop.unwrap_or(0.0),
-            )
-        }
-    }
-
-    pub fn enter(&self) -> fmi2Status {
-        unsafe { ffi::fmi2EnterInitializationMode::<M>(self.c) }
-    }
-
-    pub fn exit(&self) -> fmi2Status {
-        unsafe { ffi::fmi2ExitInitializationMode::<M>(self.c) }
-    }
-
-    /// Setup (start 0, no stop), enter and exit Initialization Mode.
-    pub fn init(&self) {
-        assert_eq!(self.setup(0.0, None), OK, "{}", self.last_error());
-        assert_eq!(self.enter(), OK, "{}", self.last_error());
-        assert_eq!(self.exit(), OK, "{}", self.last_error());
-        assert_eq!(self.state(), State::StepComplete);
-    }
-
-    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
-        unsafe { ffi::fmi2DoStep::<M>(self.c, t, h, fmi2True) }
-    }
-
-    pub fn terminate(&self) -> fmi2Status {
-        unsafe { ffi::fmi2Terminate::<M>(self.c) }
-    }
-
-    pub fn reset(&self) -> fmi2Status {
-        unsafe { ffi::fmi2Reset::<M>(self.c) }
-    }
-
-    pub fn get_reals(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
-        let mut out = vec![f64::NAN; vrs.len()];
-        let s = unsafe { ffi::fmi2GetReal::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
-        (s, out)
-    }
-
-    pub fn get_real(&self, vr: u32) -> f64 {
-        let (s, v) = self.get_reals(&[vr]);
-        assert_eq!(s, OK, "{}", self.last_error());
-        v[0]
-    }
-
-    pub fn set_reals(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { ffi::fmi2SetReal::<M>(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
-    }
-
-    pub fn set_real(&self, vr: u32, value: f64) -> fmi2Status {
-        self.set_reals(&[vr], &[value])
-    }
-
-    pub fn get_integer(&self, vr: u32) -> (fmi2Status, i32) {
-        let mut out = [i32::MIN];
-        let s = unsafe { ffi::fmi2GetInteger::<M>(self.c, &vr, 1, out.as_mut_ptr()) };
-        (s, out[0])
-    }
-
-    pub fn set_integer(&self, vr: u32, value: i32) -> fmi2Status {
-        unsafe { ffi::fmi2SetInteger::<M>(self.c, &vr, 1, &value) }
-    }
-
-    pub fn get_boolean(&self, vr: u32) -> (fmi2Status, fmi2Boolean) {
-        let mut out = [-7];
-        let s = unsafe { ffi::fmi2GetBoolean::<M>(self.c, &vr, 1, out.as_mut_ptr()) };
-        (s, out[0])
-    }
-
-    pub fn set_boolean(&self, vr: u32, value: fmi2Boolean) -> fmi2Status {
-        unsafe { ffi::fmi2SetBoolean::<M>(self.c, &vr, 1, &value) }
-    }
-
-    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
-        let owned: Vec<CString> = categories
-            .iter()
-            .map(|c| CString::new(*c).expect("category"))
-            .collect();
-        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
-        unsafe {
-            ffi::fmi2SetDebugLogging::<M>(
-                self.c,
-                i32::from(on),
-                pointers.len(),
-                if pointers.is_empty() {
-                    null()
-                } else {
-                    pointers.as_ptr()
-                },
-            )
-        }
-    }
-
-    /// A new FMU state (the caller frees it with [`free_state`](Self::free_state)).
-    pub fn get_state(&self) -> fmi2FMUstate {
-        let mut s: fmi2FMUstate = null_mut();
-        assert_eq!(
-            unsafe { ffi::fmi2GetFMUstate::<M>(self.c, &mut s) },
-            OK,
-            "{}",
-            self.last_error()
-        );
-        assert!(!s.is_null());
-        s
-    }
-
-    pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
-        unsafe { ffi::fmi2SetFMUstate::<M>(self.c, s) }
-    }
-
-    pub fn free_state(&self, mut s: fmi2FMUstate) {
-        assert_eq!(
-            unsafe { ffi::fmi2FreeFMUstate::<M>(self.c, &mut s) },
-            OK,
-            "{}",
-            self.last_error()
-        );
-        assert!(s.is_null());
-    }
-
-    pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
-        let mut size = 0usize;
-        assert_eq!(
-            unsafe { ffi::fmi2SerializedFMUstateSize::<M>(self.c, s, &mut size) },
-            OK,
-            "{}",
-            self.last_error()
-        );
-        let mut bytes = vec![0u8; size];
-        assert_eq!(
-            unsafe { ffi::fmi2SerializeFMUstate::<M>(self.c, s, bytes.as_mut_ptr().cast(), size) },
-            OK,
-            "{}",
-            self.last_error()
-        );
-        bytes
-    }
-
-    /// Deserializes into a new FMU state: the status and the state (NULL on failure).
-    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-        let mut s: fmi2FMUstate = null_mut();
-        let status = unsafe {
-            ffi::fmi2DeSerializeFMUstate::<M>(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
-        };
-        (status, s)
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        unsafe { ffi::fmi2FreeInstance::<M>(self.c) };
-    }
+/// An in-process instance of `M` with a recording logger, debug logging `on` or off.
+pub fn with_logging<M: Model>(name: &str, on: bool) -> Instance<'static> {
+    Instance::with_sink::<M>(name, Some(Sink::recording()), on)
 }
 
 /// Whether `messages` has one containing `needle`.
