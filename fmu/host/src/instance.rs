@@ -492,7 +492,12 @@ impl<'f> Instance<'f> {
     /// Unless the call is OK and clears the pointer.
     pub fn free_state(&self, id: StateId) {
         let (status, cleared) = self.fmi2FreeFMUstate(StateArg::Live(id));
-        assert_eq!(status, fmi2Status_fmi2OK, "fmi2FreeFMUstate: {}", self.last_error());
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2FreeFMUstate: {}",
+            self.last_error()
+        );
         assert!(cleared, "fmi2FreeFMUstate left the pointer set");
     }
 
@@ -522,7 +527,12 @@ impl<'f> Instance<'f> {
         let mut p = null_mut();
         // SAFETY: a valid out-pointer to NULL.
         let status = unsafe { (self.f.fmi2GetFMUstate)(self.c, &mut p) };
-        assert_eq!(status, fmi2Status_fmi2OK, "fmi2GetFMUstate: {}", self.last_error());
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2GetFMUstate: {}",
+            self.last_error()
+        );
         assert!(!p.is_null(), "fmi2GetFMUstate: OK without a state");
         p
     }
@@ -547,7 +557,12 @@ impl<'f> Instance<'f> {
     pub unsafe fn free_raw_state(&self, mut s: fmi2FMUstate) {
         // SAFETY: the caller's promise.
         let status = unsafe { (self.f.fmi2FreeFMUstate)(self.c, &mut s) };
-        assert_eq!(status, fmi2Status_fmi2OK, "fmi2FreeFMUstate: {}", self.last_error());
+        assert_eq!(
+            status,
+            fmi2Status_fmi2OK,
+            "fmi2FreeFMUstate: {}",
+            self.last_error()
+        );
         assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
     }
 
@@ -565,9 +580,8 @@ impl<'f> Instance<'f> {
         assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
         let mut bytes = vec![0_u8; size];
         // SAFETY: the caller's promise; `size` writable bytes.
-        let status = unsafe {
-            (self.f.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size)
-        };
+        let status =
+            unsafe { (self.f.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
         assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
         bytes
     }

@@ -13,6 +13,7 @@
 //!                                                     one is missing (or an import is no
 //!                                                     system DLL)
 //! ```
+#![forbid(unsafe_code)]
 
 use fmu_packager::{
     models, package_with_win64, ssp, stale_descriptions, win64, workspace_root, write_if_changed,
