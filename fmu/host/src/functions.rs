@@ -13,6 +13,9 @@ use std::path::Path;
 macro_rules! functions {
     (
         common { $( $common:ident ( $($ct:ty),* ) -> $cret:ty; )* }
+        plain { $( $plain:ident ),* }
+        values { $( $get:ident, $set:ident: $vt:ty; )* }
+        status { $( $status:ident: $st:ty; )* }
         generic { $( $name:ident ( $($t:ty),* ) $(-> $ret:ty)?; )* }
     ) => {
         /// Every function of the FMI 2.0 co-simulation interface, by its C name, with the
@@ -26,6 +29,16 @@ macro_rules! functions {
         #[non_exhaustive]
         pub struct Functions {
             $( pub $common: unsafe extern "C" fn($($ct),*) -> $cret, )*
+            $( pub $plain: unsafe extern "C" fn(fmi2Component) -> fmi2Status, )*
+            $(
+                pub $get: unsafe extern "C" fn(
+                    fmi2Component, *const fmi2ValueReference, usize, *mut $vt
+                ) -> fmi2Status,
+                pub $set: unsafe extern "C" fn(
+                    fmi2Component, *const fmi2ValueReference, usize, *const $vt
+                ) -> fmi2Status,
+            )*
+            $( pub $status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut $st) -> fmi2Status, )*
             $( pub $name: unsafe extern "C" fn($($t),*) $(-> $ret)?, )*
             /// The state-machine state of an instance (`fmu::fmi2::instance_state`): only in
             /// process, where the host knows the model.
@@ -39,10 +52,13 @@ macro_rules! functions {
             const fn of<M: Model>() -> Self {
                 Self {
                     $( $common: fmu::fmi2::$common, )*
+                    $( $plain: fmu::fmi2::$plain::<M>, )*
+                    $( $get: fmu::fmi2::$get::<M>, $set: fmu::fmi2::$set::<M>, )*
+                    $( $status: fmu::fmi2::$status::<M>, )*
                     $( $name: fmu::fmi2::$name::<M>, )*
                     instance_state: Some(fmu::fmi2::instance_state::<M>),
                     tag_is_current: Some(fmu::fmi2::tag_is_current::<M>),
-                        }
+                }
             }
 
             /// Resolves every function by its FMI name.
@@ -50,14 +66,22 @@ macro_rules! functions {
             /// # Safety
             /// `library` is an FMI 2.0 FMU: its symbols of these names have these signatures.
             unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
+                macro_rules! symbol {
+                    ($symbol:ident) => {
+                        *library.get(concat!(stringify!($symbol), "\0").as_bytes())?
+                    };
+                }
                 // SAFETY: the caller's promise.
                 unsafe {
                     Ok(Self {
-                        $( $common: *library.get(concat!(stringify!($common), "\0").as_bytes())?, )*
-                        $( $name: *library.get(concat!(stringify!($name), "\0").as_bytes())?, )*
+                        $( $common: symbol!($common), )*
+                        $( $plain: symbol!($plain), )*
+                        $( $get: symbol!($get), $set: symbol!($set), )*
+                        $( $status: symbol!($status), )*
+                        $( $name: symbol!($name), )*
                         instance_state: None,
                         tag_is_current: None,
-                                })
+                    })
                 }
             }
         }
@@ -68,6 +92,23 @@ functions! {
     common {
         fmi2GetTypesPlatform() -> *const c_char;
         fmi2GetVersion() -> *const c_char;
+    }
+    plain {
+        fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate, fmi2Reset,
+        fmi2CancelStep
+    }
+    values {
+        fmi2GetReal, fmi2SetReal: fmi2Real;
+        fmi2GetInteger, fmi2SetInteger: fmi2Integer;
+        fmi2GetBoolean, fmi2SetBoolean: fmi2Boolean;
+        fmi2GetString, fmi2SetString: fmi2String;
+    }
+    status {
+        fmi2GetStatus: fmi2Status;
+        fmi2GetRealStatus: fmi2Real;
+        fmi2GetIntegerStatus: fmi2Integer;
+        fmi2GetBooleanStatus: fmi2Boolean;
+        fmi2GetStringStatus: fmi2String;
     }
     generic {
         fmi2SetDebugLogging(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status;
@@ -83,32 +124,6 @@ functions! {
         fmi2FreeInstance(fmi2Component);
         fmi2SetupExperiment(
             fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real
-        ) -> fmi2Status;
-        fmi2EnterInitializationMode(fmi2Component) -> fmi2Status;
-        fmi2ExitInitializationMode(fmi2Component) -> fmi2Status;
-        fmi2Terminate(fmi2Component) -> fmi2Status;
-        fmi2Reset(fmi2Component) -> fmi2Status;
-        fmi2GetReal(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
-        fmi2GetInteger(
-            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer
-        ) -> fmi2Status;
-        fmi2GetBoolean(
-            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean
-        ) -> fmi2Status;
-        fmi2GetString(
-            fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String
-        ) -> fmi2Status;
-        fmi2SetReal(
-            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real
-        ) -> fmi2Status;
-        fmi2SetInteger(
-            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer
-        ) -> fmi2Status;
-        fmi2SetBoolean(
-            fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean
-        ) -> fmi2Status;
-        fmi2SetString(
-            fmi2Component, *const fmi2ValueReference, usize, *const fmi2String
         ) -> fmi2Status;
         fmi2GetFMUstate(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
         fmi2SetFMUstate(fmi2Component, fmi2FMUstate) -> fmi2Status;
@@ -142,12 +157,6 @@ functions! {
             *mut fmi2Real
         ) -> fmi2Status;
         fmi2DoStep(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
-        fmi2CancelStep(fmi2Component) -> fmi2Status;
-        fmi2GetStatus(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status;
-        fmi2GetRealStatus(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status;
-        fmi2GetIntegerStatus(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
-        fmi2GetBooleanStatus(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
-        fmi2GetStringStatus(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
     }
 }
 

@@ -129,15 +129,15 @@ impl<'f> Instance<'f> {
             stepFinished: None,
             componentEnvironment: env.unwrap_or(null_mut()),
         });
-        let str = |s: Option<&CStr>| s.map_or(null(), CStr::as_ptr);
+        let c_str = |s: Option<&CStr>| s.map_or(null(), CStr::as_ptr);
         // SAFETY: NULL or NUL-terminated strings, NULL or callbacks that outlive the call (the
         // FMU copies them), whose environment is the boxed sink that the instance keeps.
         let c = unsafe {
             (f.fmi2Instantiate)(
-                str(name),
+                c_str(name),
                 fmu_type,
-                str(guid),
-                str(location),
+                c_str(guid),
+                c_str(location),
                 functions.as_ref().map_or(null(), std::ptr::from_ref),
                 visible,
                 logging_on,
@@ -654,6 +654,61 @@ impl<'f> Instance<'f> {
     }
 }
 
+/// The calls with no pointer but the instance.
+macro_rules! plain {
+    ($($name:ident),*) => {$(
+        pub fn $name(&self) -> fmi2Status {
+            // SAFETY: no pointers but the instance.
+            unsafe { (self.f.$name)(self.c) }
+        }
+    )*};
+}
+
+/// `fmi2Get<Type>` and `fmi2Set<Type>` of the numeric types.
+macro_rules! values {
+    ($($get:ident, $set:ident: $t:ty;)*) => {$(
+        pub fn $get(&self, vr: Option<&[u32]>, n: usize, value: Option<&mut [$t]>) -> fmi2Status {
+            let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
+            // SAFETY: NULL or arrays of `n` elements.
+            unsafe { (self.f.$get)(self.c, vr, n, value) }
+        }
+
+        pub fn $set(&self, vr: Option<&[u32]>, n: usize, value: Option<&[$t]>) -> fmi2Status {
+            let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
+            // SAFETY: NULL or arrays of `n` elements.
+            unsafe { (self.f.$set)(self.c, vr, n, value) }
+        }
+    )*};
+}
+
+/// `fmi2SetRealInputDerivatives` and `fmi2GetRealOutputDerivatives`.
+macro_rules! derivatives {
+    ($($name:ident: $value:ty, $array:ident;)*) => {$(
+        pub fn $name(
+            &self,
+            vr: Option<&[u32]>,
+            n: usize,
+            order: Option<&[i32]>,
+            value: Option<$value>,
+        ) -> fmi2Status {
+            let (vr, order) = (array(vr, n, "vr"), array(order, n, "order"));
+            let value = $array(value, n, "value");
+            // SAFETY: NULL or arrays of `n` elements.
+            unsafe { (self.f.$name)(self.c, vr, n, order, value) }
+        }
+    )*};
+}
+
+/// `fmi2Get<Type>Status` of the types without a pointer to copy.
+macro_rules! status_queries {
+    ($($name:ident: $t:ty,)*) => {$(
+        pub fn $name(&self, kind: fmi2StatusKind, value: Option<&mut $t>) -> fmi2Status {
+            // SAFETY: NULL or a valid out-pointer.
+            unsafe { (self.f.$name)(self.c, kind, out(value)) }
+        }
+    )*};
+}
+
 /// Every FMI function with this instance, by its C name (see the module documentation).
 #[allow(non_snake_case)]
 impl Instance<'_> {
@@ -690,67 +745,23 @@ impl Instance<'_> {
         }
     }
 
-    pub fn fmi2EnterInitializationMode(&self) -> fmi2Status {
-        // SAFETY: no pointers but the instance.
-        unsafe { (self.f.fmi2EnterInitializationMode)(self.c) }
-    }
-
-    pub fn fmi2ExitInitializationMode(&self) -> fmi2Status {
-        // SAFETY: no pointers but the instance.
-        unsafe { (self.f.fmi2ExitInitializationMode)(self.c) }
-    }
-
-    pub fn fmi2Terminate(&self) -> fmi2Status {
-        // SAFETY: no pointers but the instance.
-        unsafe { (self.f.fmi2Terminate)(self.c) }
-    }
-
-    pub fn fmi2Reset(&self) -> fmi2Status {
-        // SAFETY: no pointers but the instance.
-        unsafe { (self.f.fmi2Reset)(self.c) }
-    }
-
-    pub fn fmi2CancelStep(&self) -> fmi2Status {
-        // SAFETY: no pointers but the instance.
-        unsafe { (self.f.fmi2CancelStep)(self.c) }
-    }
+    plain!(
+        fmi2EnterInitializationMode,
+        fmi2ExitInitializationMode,
+        fmi2Terminate,
+        fmi2Reset,
+        fmi2CancelStep
+    );
 
     pub fn fmi2DoStep(&self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2DoStep)(self.c, t, h, no_prior) }
     }
 
-    pub fn fmi2GetReal(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&mut [f64]>,
-    ) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2GetReal)(self.c, vr, n, value) }
-    }
-
-    pub fn fmi2GetInteger(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&mut [i32]>,
-    ) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2GetInteger)(self.c, vr, n, value) }
-    }
-
-    pub fn fmi2GetBoolean(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&mut [fmi2Boolean]>,
-    ) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2GetBoolean)(self.c, vr, n, value) }
+    values! {
+        fmi2GetReal, fmi2SetReal: f64;
+        fmi2GetInteger, fmi2SetInteger: i32;
+        fmi2GetBoolean, fmi2SetBoolean: fmi2Boolean;
     }
 
     /// `fmi2GetString`; the strings are copied into `value` (`None` for NULL).
@@ -771,34 +782,6 @@ impl Instance<'_> {
             }
         }
         status
-    }
-
-    pub fn fmi2SetReal(&self, vr: Option<&[u32]>, n: usize, value: Option<&[f64]>) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2SetReal)(self.c, vr, n, value) }
-    }
-
-    pub fn fmi2SetInteger(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&[i32]>,
-    ) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2SetInteger)(self.c, vr, n, value) }
-    }
-
-    pub fn fmi2SetBoolean(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        value: Option<&[fmi2Boolean]>,
-    ) -> fmi2Status {
-        let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2SetBoolean)(self.c, vr, n, value) }
     }
 
     pub fn fmi2SetString(
@@ -896,68 +879,16 @@ impl Instance<'_> {
         }
     }
 
-    pub fn fmi2SetRealInputDerivatives(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        order: Option<&[i32]>,
-        value: Option<&[f64]>,
-    ) -> fmi2Status {
-        let (vr, order, value) = (
-            array(vr, n, "vr"),
-            array(order, n, "order"),
-            array(value, n, "value"),
-        );
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2SetRealInputDerivatives)(self.c, vr, n, order, value) }
+    derivatives! {
+        fmi2SetRealInputDerivatives: &[f64], array;
+        fmi2GetRealOutputDerivatives: &mut [f64], array_mut;
     }
 
-    pub fn fmi2GetRealOutputDerivatives(
-        &self,
-        vr: Option<&[u32]>,
-        n: usize,
-        order: Option<&[i32]>,
-        value: Option<&mut [f64]>,
-    ) -> fmi2Status {
-        let (vr, order, value) = (
-            array(vr, n, "vr"),
-            array(order, n, "order"),
-            array_mut(value, n, "value"),
-        );
-        // SAFETY: NULL or arrays of `n` elements.
-        unsafe { (self.f.fmi2GetRealOutputDerivatives)(self.c, vr, n, order, value) }
-    }
-
-    pub fn fmi2GetStatus(
-        &self,
-        kind: fmi2StatusKind,
-        value: Option<&mut fmi2Status>,
-    ) -> fmi2Status {
-        // SAFETY: NULL or a valid out-pointer.
-        unsafe { (self.f.fmi2GetStatus)(self.c, kind, out(value)) }
-    }
-
-    pub fn fmi2GetRealStatus(&self, kind: fmi2StatusKind, value: Option<&mut f64>) -> fmi2Status {
-        // SAFETY: NULL or a valid out-pointer.
-        unsafe { (self.f.fmi2GetRealStatus)(self.c, kind, out(value)) }
-    }
-
-    pub fn fmi2GetIntegerStatus(
-        &self,
-        kind: fmi2StatusKind,
-        value: Option<&mut i32>,
-    ) -> fmi2Status {
-        // SAFETY: NULL or a valid out-pointer.
-        unsafe { (self.f.fmi2GetIntegerStatus)(self.c, kind, out(value)) }
-    }
-
-    pub fn fmi2GetBooleanStatus(
-        &self,
-        kind: fmi2StatusKind,
-        value: Option<&mut fmi2Boolean>,
-    ) -> fmi2Status {
-        // SAFETY: NULL or a valid out-pointer.
-        unsafe { (self.f.fmi2GetBooleanStatus)(self.c, kind, out(value)) }
+    status_queries! {
+        fmi2GetStatus: fmi2Status,
+        fmi2GetRealStatus: f64,
+        fmi2GetIntegerStatus: i32,
+        fmi2GetBooleanStatus: fmi2Boolean,
     }
 
     /// `fmi2GetStringStatus`; the string is copied (`None` for NULL).

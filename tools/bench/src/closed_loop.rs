@@ -261,19 +261,14 @@ impl<'a> Master<'a> {
     /// # Errors
     /// When an FMU refuses a call.
     pub fn new(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        let plant = Instance::new(
-            pair.plant.functions(),
-            "plant",
-            &fmu::xml::guid::<Plant>(),
-            None,
-            false,
-        )?;
-        let controller = Instance::new(
-            pair.controller.functions(),
+        let instance = |source: &'a Source, name: &str, guid: String| {
+            Instance::new(source.functions(), name, &guid, None, false)
+        };
+        let plant = instance(&pair.plant, "plant", fmu::xml::guid::<Plant>())?;
+        let controller = instance(
+            &pair.controller,
             "controller",
-            &fmu::xml::guid::<Controller>(),
-            None,
-            false,
+            fmu::xml::guid::<Controller>(),
         )?;
         plant.try_setup(0.0, stop)?;
         controller.try_setup(0.0, stop)?;

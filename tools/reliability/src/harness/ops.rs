@@ -46,6 +46,11 @@ pub(super) struct Host<'a> {
     reals: Vec<u32>,
 }
 
+/// `fmi2SetInteger` or `fmi2SetBoolean` of an instance.
+type SetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&[i32]>) -> fmi2Status;
+/// `fmi2GetInteger` or `fmi2GetBoolean` of an instance.
+type GetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&mut [i32]>) -> fmi2Status;
+
 /// `a` if it has at least `n` elements, else NULL: an array argument next to a NULL one, which
 /// the FMU must refuse before it reads this one.
 fn at_least<T>(a: &[T], n: usize) -> Option<&[T]> {
@@ -137,10 +142,15 @@ impl<'a> Host<'a> {
             }
             8 | 9 => self.set_real(s),
             10 => self.get_real(s),
-            11 => self.set_integer(s),
-            12 => self.get_integer(s),
-            13 => self.set_boolean(s),
-            14 => self.get_boolean(s),
+            11 => self.set_ints(s, "fmi2SetInteger", Bytes::i32, Instance::fmi2SetInteger),
+            12 => self.get_ints(s, "fmi2GetInteger", Instance::fmi2GetInteger),
+            13 => self.set_ints(
+                s,
+                "fmi2SetBoolean",
+                Bytes::fmi_bool,
+                Instance::fmi2SetBoolean,
+            ),
+            14 => self.get_ints(s, "fmi2GetBoolean", Instance::fmi2GetBoolean),
             15 => self.strings(s),
             16 | 17 => self.do_step(s),
             18 => self.steps(s),
@@ -335,39 +345,21 @@ impl<'a> Host<'a> {
         self.call(s, "fmi2GetReal", |i| i.fmi2GetReal(a.of(&vrs), n, out));
     }
 
-    fn set_integer(&mut self, s: usize) {
+    /// `fmi2SetInteger` or `fmi2SetBoolean` (both of C `int`s), the values read by `value`.
+    fn set_ints(&mut self, s: usize, name: &str, value: fn(&mut Bytes<'a>) -> i32, set: SetInts) {
         let (a, vrs) = self.vrs();
-        let values: Vec<i32> = vrs.iter().map(|_| self.input.i32()).collect();
+        let values: Vec<i32> = vrs.iter().map(|_| value(&mut self.input)).collect();
         let n = a.len();
-        self.call(s, "fmi2SetInteger", |i| {
-            i.fmi2SetInteger(a.of(&vrs), n, at_least(&values, n))
-        });
+        self.call(s, name, |i| set(i, a.of(&vrs), n, at_least(&values, n)));
     }
 
-    fn get_integer(&mut self, s: usize) {
+    /// `fmi2GetInteger` or `fmi2GetBoolean`.
+    fn get_ints(&mut self, s: usize, name: &str, get: GetInts) {
         let (a, vrs) = self.vrs();
         let mut out = vec![0; vrs.len()];
         let n = a.len();
-        self.call(s, "fmi2GetInteger", |i| {
-            i.fmi2GetInteger(a.of(&vrs), n, at_least_mut(&mut out, n))
-        });
-    }
-
-    fn set_boolean(&mut self, s: usize) {
-        let (a, vrs) = self.vrs();
-        let values: Vec<i32> = vrs.iter().map(|_| self.input.fmi_bool()).collect();
-        let n = a.len();
-        self.call(s, "fmi2SetBoolean", |i| {
-            i.fmi2SetBoolean(a.of(&vrs), n, at_least(&values, n))
-        });
-    }
-
-    fn get_boolean(&mut self, s: usize) {
-        let (a, vrs) = self.vrs();
-        let mut out = vec![0; vrs.len()];
-        let n = a.len();
-        self.call(s, "fmi2GetBoolean", |i| {
-            i.fmi2GetBoolean(a.of(&vrs), n, at_least_mut(&mut out, n))
+        self.call(s, name, |i| {
+            get(i, a.of(&vrs), n, at_least_mut(&mut out, n))
         });
     }
 
@@ -633,13 +625,7 @@ impl<'a> Host<'a> {
             again.iter().zip(&blob).all(|(a, b)| a == b),
             "serialize(deserialize(blob)) != blob"
         );
-        let mut cleared = false;
-        let status = self.call(s, "fmi2FreeFMUstate", |i| {
-            let (status, c) = i.fmi2FreeFMUstate(q.map_or(StateArg::New, StateArg::Live));
-            cleared = c;
-            status
-        });
-        assert!(status_ok(status) && cleared);
+        self.free_fresh(s, q);
         blob.truncate(size);
         self.keep_blob(blob);
     }
@@ -788,37 +774,20 @@ impl<'a> Host<'a> {
             _ => self.input.u32(),
         };
         let null_value = self.input.u8() % 8 == 0;
+        macro_rules! query {
+            ($host:ident, $name:ident, $start:expr) => {{
+                let mut v = $start;
+                $host.call(s, stringify!($name), |i| {
+                    i.$name(kind, (!null_value).then_some(&mut v))
+                });
+            }};
+        }
         match self.input.u8() % 5 {
-            0 => {
-                let mut v: fmi2Status = 0;
-                self.call(s, "fmi2GetStatus", |i| {
-                    i.fmi2GetStatus(kind, (!null_value).then_some(&mut v))
-                });
-            }
-            1 => {
-                let mut v = 0.0;
-                self.call(s, "fmi2GetRealStatus", |i| {
-                    i.fmi2GetRealStatus(kind, (!null_value).then_some(&mut v))
-                });
-            }
-            2 => {
-                let mut v = 0;
-                self.call(s, "fmi2GetIntegerStatus", |i| {
-                    i.fmi2GetIntegerStatus(kind, (!null_value).then_some(&mut v))
-                });
-            }
-            3 => {
-                let mut v = 0;
-                self.call(s, "fmi2GetBooleanStatus", |i| {
-                    i.fmi2GetBooleanStatus(kind, (!null_value).then_some(&mut v))
-                });
-            }
-            _ => {
-                let mut v = None;
-                self.call(s, "fmi2GetStringStatus", |i| {
-                    i.fmi2GetStringStatus(kind, (!null_value).then_some(&mut v))
-                });
-            }
+            0 => query!(self, fmi2GetStatus, fmi2Status_fmi2OK),
+            1 => query!(self, fmi2GetRealStatus, 0.0),
+            2 => query!(self, fmi2GetIntegerStatus, 0),
+            3 => query!(self, fmi2GetBooleanStatus, fmi2False),
+            _ => query!(self, fmi2GetStringStatus, None),
         }
     }
 
@@ -869,9 +838,14 @@ impl<'a> Host<'a> {
             first, second,
             "a step repeated from a restored state differs"
         );
+        self.free_fresh(s, p);
+    }
+
+    /// Frees a state just made (NULL if none was): the call must succeed and clear the pointer.
+    fn free_fresh(&mut self, s: usize, state: Option<StateId>) {
         let mut cleared = false;
         let status = self.call(s, "fmi2FreeFMUstate", |i| {
-            let (status, c) = i.fmi2FreeFMUstate(p.map_or(StateArg::New, StateArg::Live));
+            let (status, c) = i.fmi2FreeFMUstate(state.map_or(StateArg::New, StateArg::Live));
             cleared = c;
             status
         });
