@@ -611,18 +611,7 @@ fn a_discarded_step_keeps_the_last_successful_time() {
         .expect("a discard message");
     assert_eq!(discard.category, "logStatusDiscard");
     assert!(discard.message.starts_with("fmi2DoStep: |x| = "));
-    let mut t = 0.0;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetRealStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2LastSuccessfulTime,
-                &mut t,
-            )
-        },
-        OK
-    );
-    assert_eq!(t, 0.5);
+    assert_eq!(f.last_successful_time(), 0.5);
     assert_eq!(f.get_real(vr::x), x);
     assert_eq!(f.do_step(0.5, 0.5), ERROR);
 }

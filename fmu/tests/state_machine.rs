@@ -440,18 +440,7 @@ fn life_cycle() {
 #[test]
 fn discard_then_terminate() {
     let f = reach(STEP_FAILED);
-    let mut t = f64::NAN;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetRealStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2LastSuccessfulTime,
-                &mut t,
-            )
-        },
-        OK
-    );
-    assert_eq!(t, 0.0);
+    assert_eq!(f.last_successful_time(), 0.0);
     let mut terminated = -1;
     assert_eq!(
         unsafe {
@@ -543,17 +532,7 @@ fn status_queries() {
     // A discard of a status query changes no state.
     assert_eq!(f.state(), Some(State::StepComplete));
     assert_eq!(f.do_step(0.0, 0.25), OK);
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetRealStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2LastSuccessfulTime,
-                &mut r,
-            )
-        },
-        OK
-    );
-    assert_eq!(r, 0.25);
+    assert_eq!(f.last_successful_time(), 0.25);
     // Unknown kind, null value: errors.
     assert_eq!(
         unsafe { (f.functions().fmi2GetRealStatus)(f.component(), 99, &mut r) },

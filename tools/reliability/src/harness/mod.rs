@@ -4,8 +4,7 @@
 //! followed by the bytes of its arguments (instance slot, value references, values, step sizes,
 //! null pointers, FMU states, serialized blobs). It calls the generic functions of
 //! [`fmu::fmi2`] in-process through the safe misuse calls of [`fmu_host::Instance`], as a host
-//! would, within the host's obligations of FMI 2.0.5
-//! section 2.1: every pointer is NULL or valid (an array with its true length), instances and
+//! would, within the host's obligations of FMI 2.0.5 section 2.1: every pointer is NULL or valid (an array with its true length), instances and
 //! FMU states are only used while alive. Everything else is fair game: wrong states, unknown
 //! value references, NaN and infinities, subnormals, zero, negative and huge step sizes, NULL
 //! where the standard does not allow it, foreign, truncated and corrupted serialized states
@@ -32,11 +31,10 @@
 //! A panic caught inside the layer (reported to the host as `fmi2Error`) is also a finding:
 //! under libFuzzer the panic hook aborts; in [`run`] outside libFuzzer it fails at the end.
 
-// The C names of the statuses are matched on as constants.
 //!
-//! The modules: [`input`] decodes the bytes into arguments, [`ops`] makes the calls (one
-//! operation a time, the instances and their FMU states in slots), [`oracle`] checks the
-//! invariants after each call.
+//! The modules: `input` decodes the bytes into arguments, `ops` makes the calls (one operation
+//! at a time, the instances and their FMU states in slots), `oracle` checks the invariants after
+//! each call.
 
 mod input;
 mod ops;
