@@ -13,6 +13,7 @@
 //!                                                     one is missing (or an import is no
 //!                                                     system DLL)
 //! ```
+#![forbid(unsafe_code)]
 
 #![forbid(unsafe_code)]
 

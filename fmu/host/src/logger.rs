@@ -1,8 +1,8 @@
-//! What an instance logs, as the host sees it: the C logger `reliability_logger`
-//! (`src/logger.c`) formats the message and calls [`reliability_record`], which appends it to the
-//! [`Sink`] passed as `componentEnvironment`.
+//! What an instance logs, as the host sees it: the C logger `fmu_host_logger` (`src/logger.c`)
+//! formats the message and calls [`fmu_host_record`], which appends it to the [`Sink`] passed as
+//! the instance's `componentEnvironment`.
 
-use fmu::c::{fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use fmu::c::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_uint, c_void};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -10,7 +10,7 @@ use std::sync::Mutex;
 
 extern "C" {
     /// `src/logger.c`: the variadic `fmi2CallbackLogger`.
-    pub fn reliability_logger(
+    fn fmu_host_logger(
         env: fmi2ComponentEnvironment,
         instance: fmi2String,
         status: fmi2Status,
@@ -19,6 +19,10 @@ extern "C" {
         ...
     );
 }
+
+/// The host's logger, for `fmi2CallbackFunctions::logger`; its environment must be a live
+/// [`Sink`] (see [`Sink::env`]) or NULL.
+pub const LOGGER: fmi2CallbackLogger = Some(fmu_host_logger);
 
 /// One message, as the host received it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -34,11 +38,12 @@ pub struct Record {
 #[derive(Debug, Default)]
 pub struct Sink {
     pub keep: bool,
-    pub count: AtomicUsize,
-    pub records: Mutex<Vec<Record>>,
+    count: AtomicUsize,
+    records: Mutex<Vec<Record>>,
 }
 
 impl Sink {
+    /// Keeps every message.
     #[must_use]
     pub fn recording() -> Self {
         Self {
@@ -47,6 +52,7 @@ impl Sink {
         }
     }
 
+    /// Only counts the messages (nothing allocated per message).
     #[must_use]
     pub fn counting() -> Self {
         Self::default()
@@ -58,9 +64,16 @@ impl Sink {
         std::ptr::from_ref(self).cast_mut().cast::<c_void>()
     }
 
+    /// Messages received so far (kept or not).
     #[must_use]
     pub fn count(&self) -> usize {
         self.count.load(Ordering::Relaxed)
+    }
+
+    /// The records received so far.
+    #[must_use]
+    pub fn records(&self) -> Vec<Record> {
+        self.records.lock().map(|r| r.clone()).unwrap_or_default()
     }
 
     /// Takes the records received so far.
@@ -76,14 +89,17 @@ fn text(p: *const c_char) -> String {
     if p.is_null() {
         "<NULL>".into()
     } else {
-        // SAFETY: the FMU passes NUL-terminated strings (checked by the tests that read them).
+        // SAFETY: the FMU passes NUL-terminated strings (the tests that read them check it).
         unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
 
-/// Called by the C logger with the formatted message; `env` is a live [`Sink`] or NULL.
+/// Called by the C logger with the formatted message.
+///
+/// # Safety
+/// `env` is NULL or a live [`Sink`]; the strings are NULL or NUL-terminated.
 #[no_mangle]
-pub unsafe extern "C" fn reliability_record(
+pub unsafe extern "C" fn fmu_host_record(
     env: *mut c_void,
     instance: *const c_char,
     status: c_uint,
@@ -93,7 +109,7 @@ pub unsafe extern "C" fn reliability_record(
     if env.is_null() {
         return;
     }
-    // SAFETY: every user of this logger passes a live `Sink` as componentEnvironment.
+    // SAFETY: the caller's promise; every instance of this host passes its own sink.
     let sink = unsafe { &*(env as *const Sink) };
     sink.count.fetch_add(1, Ordering::Relaxed);
     if !sink.keep {
