@@ -188,13 +188,17 @@ def test_mapping_controls_a_plant_with_other_names(plant_fmu, controller_fmu, tm
 
 
 def test_cli_map_option(plant_fmu, tmp_path):
+    """--x0 goes through the mapped initial-state parameter (theta1_0 is phi1_start)."""
     renamed = _renamed_plant(plant_fmu, tmp_path / "Renamed.fmu", RENAMES)
     csv = tmp_path / "r.csv"
     maps = [a for k, v in RENAMES.items() for a in ("--map", f"plant.{k}={v}")]
     proc = subprocess.run([str(ROOT / "scripts" / "cosim"), "--plant", str(renamed), "--stop", "0.2", "--quiet",
-                           "--out", str(csv)] + maps, capture_output=True, text=True, timeout=120)
+                           "--x0", "0.25", "0", "-0.25", "0", "--out", str(csv)] + maps,
+                          capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    assert "theta1" in csv.read_text().splitlines()[0].split(",")
+    header = csv.read_text().splitlines()[0].split(",")
+    first = np.loadtxt(csv, delimiter=",", skiprows=1)[0]
+    assert [first[header.index(n)] for n in ("theta1", "dtheta1", "theta2", "dtheta2")] == [0.25, 0, -0.25, 0]
 
 
 @pytest.mark.parametrize("law", ["FTSMC", "CSMC"])

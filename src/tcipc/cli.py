@@ -49,7 +49,10 @@ def cosim_parser() -> argparse.ArgumentParser:
                     help="consistent: beta11=beta21=21/19, beta12=beta22=21/20 (the controller's "
                          "defaults); printed: the paper's print (swapped)")
     ap.add_argument("--x0", type=float, nargs=4, metavar=("THETA1", "DTHETA1", "THETA2", "DTHETA2"),
-                    default=list(PAPER_X0), help="initial plant state (default: the paper's)")
+                    default=None,
+                    help="initial plant state, set on the plant's parameters theta1_0, dtheta1_0, "
+                         "theta2_0, dtheta2_0 (--map plant.theta1_0=NAME for other names); default: "
+                         "the plant's own (for TcipcPlant the paper's, %s)" % " ".join(map(str, PAPER_X0)))
     ap.add_argument("--ref", choices=("zero", "sine"), default="zero",
                     help="references: zero, or yr_i = A_i sin(w_i t) with analytic derivatives")
     ap.add_argument("--ref-amp", type=float, nargs=2, default=[0.1, 0.1], metavar=("A1", "A2"),
@@ -74,7 +77,7 @@ def cosim_parser() -> argparse.ArgumentParser:
 def scenario_from_args(args, sets: dict[str, dict[str, str]]) -> Scenario:
     return Scenario(
         start=args.start, stop=args.stop, step=args.step, law=args.law, beta=args.beta,
-        x0=tuple(args.x0), reference=Reference(args.ref, tuple(args.ref_amp), tuple(args.ref_freq)),
+        x0=None if args.x0 is None else tuple(args.x0), reference=Reference(args.ref, tuple(args.ref_amp), tuple(args.ref_freq)),
         plant_params=sets["plant"], controller_params=sets["controller"], order=args.order,
         tolerance=args.tolerance)
 
@@ -183,6 +186,11 @@ def sweep(argv: Sequence[str] | None = None) -> int:
         if not Path(path).is_file():
             print(f"sweep: {path}: no such FMU (run scripts/package first?)", file=sys.stderr)
             return 2
+    try:
+        sw.check_plant(Path(args.plant))
+    except ValueError as exc:
+        print(f"sweep: {exc}", file=sys.stderr)
+        return 2
     ranges = sw.Ranges(args.theta, args.dtheta, args.mismatch, args.dist_max, tuple(args.dist_freq))
     samples = sw.make_samples(args.samples, args.seed, ranges)
 

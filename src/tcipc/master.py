@@ -207,6 +207,21 @@ class Result:
 # The master
 # --------------------------------------------------------------------------------------------
 
+def check_x0_parameters(plant: Slave):
+    """Raises a ``KeyError`` that says how to go on when the plant lacks a parameter of
+    :data:`PLANT_X0`, through which a scenario's ``x0`` is set."""
+    missing = [n for n in PLANT_X0 if not plant.has(n)]
+    if not missing:
+        return
+    shown = ", ".join(n if plant.resolve(n) == n else f"{n} (mapped to {plant.resolve(n)})" for n in missing)
+    maps = " ".join(f"--map plant.{n}=NAME" for n in missing)
+    known = ", ".join(sorted(plant.variables))
+    raise KeyError(
+        f"{plant.name}: no initial-state parameter {shown}, through which x0 is set; map them to "
+        f"the FMU's own parameters ({maps}), or leave x0 unset (no --x0; Scenario.x0 = None) to "
+        f"keep the FMU's own initial state; the FMU has: {known}")
+
+
 # Controller parameters read back after initialization (those the FMU has).
 _READBACK = ("law", "integral_start", "zeta", "kappa", "zeta2", "kappa2", "lambda", "phi",
              "beta11", "beta12", "beta21", "beta22")
@@ -248,6 +263,8 @@ class ClosedLoop:
             controller.var(n)
         for n in PLANT_INPUTS:
             plant.var(n)
+        if scenario.x0 is not None:
+            check_x0_parameters(plant)
 
         other_names = [plant.canonical(n) for n in others]
         self.columns = (["time"] + list(MEASUREMENTS) + list(REFERENCES) + other_names

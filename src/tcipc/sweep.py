@@ -24,6 +24,10 @@ Execution on ``dask.distributed``:
   samples are drawn up front from ``numpy.random.default_rng(seed)`` by sample index, so a
   seed gives the same rows whatever the number of workers, the batching and the lost workers.
 
+The plant is set and connected by this project's names (:data:`PLANT_VARIABLES`: the
+initial-state parameters ``theta1_0, ...``, ``m, M, l, k``, ``d1, d2``); a plant FMU without
+them is refused at once, naming what it lacks.
+
 Disturbances: :class:`DisturbedLoop` adds an ``fmi2SetReal`` of the plant's ``d1, d2`` to the
 master's step, before the plant's ``fmi2DoStep`` from ``t_n``, with ``d(t_n)`` held over the step.
 (fmpy's SSP master holds ``d(t_{n-1})`` instead: it hands a system input on with the connections
@@ -47,11 +51,14 @@ from distributed.diagnostics.plugin import WorkerPlugin
 
 from .cache import PROCESS, FmuCache, source_key
 from .fmu import FMIError
-from .master import PLANT_X0, ClosedLoop, Result, Scenario
+from .master import MEASUREMENTS, PLANT_INPUTS, PLANT_X0, ClosedLoop, Result, Scenario
 from .metrics import settle_time
 
 LAWS = ("FTSMC", "CSMC")
 MISMATCHED = ("m", "M", "l", "k")
+#: The plant's variables the sweep sets (the drawn initial state, the mismatched parameters,
+#: the disturbances) and connects, by these names: it has no name mapping.
+PLANT_VARIABLES = PLANT_X0 + MISMATCHED + ("d1", "d2") + MEASUREMENTS + PLANT_INPUTS
 
 #: Result columns, in CSV order. ``wall_s`` is the only one that may differ between runs of
 #: the same sweep.
@@ -275,6 +282,22 @@ def ship_code():
             cloudpickle.register_pickle_by_value(module)
 
 
+def check_plant(plant: Path):
+    """Raises a ``ValueError`` naming what is missing when the plant FMU lacks one of
+    :data:`PLANT_VARIABLES`, before any worker runs it."""
+    from fmpy import read_model_description
+
+    names = {v.name for v in read_model_description(str(plant)).modelVariables}
+    missing = [n for n in PLANT_VARIABLES if n not in names]
+    if missing:
+        raise ValueError(
+            f"{plant}: the sweep sets the plant's initial state ({', '.join(PLANT_X0)}), its "
+            f"{', '.join(MISMATCHED)} and its disturbance inputs d1, d2, and connects "
+            f"{', '.join(MEASUREMENTS + PLANT_INPUTS)}, by these names (it maps no names), but "
+            f"the FMU has no {', '.join(missing)}; scripts/cosim --map runs a plant with other "
+            "names, without --x0 from its own initial state")
+
+
 def batches(samples: list, size: int) -> list[list]:
     return [samples[i:i + size] for i in range(0, len(samples), size)]
 
@@ -292,7 +315,8 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
     """
     from dask.distributed import as_completed
 
-    Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid before submitting
+    Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid or plant before submitting
+    check_plant(plant)
     threads = max(1, sum(client.nthreads().values()))
     if batch_size is None:
         # several batches per thread: the last ones balance the load, and a lost worker loses
