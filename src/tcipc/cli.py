@@ -77,7 +77,8 @@ def cosim_parser() -> argparse.ArgumentParser:
 def scenario_from_args(args, sets: dict[str, dict[str, str]]) -> Scenario:
     return Scenario(
         start=args.start, stop=args.stop, step=args.step, law=args.law, beta=args.beta,
-        x0=None if args.x0 is None else tuple(args.x0), reference=Reference(args.ref, tuple(args.ref_amp), tuple(args.ref_freq)),
+        x0=None if args.x0 is None else tuple(args.x0),
+        reference=Reference(args.ref, tuple(args.ref_amp), tuple(args.ref_freq)),
         plant_params=sets["plant"], controller_params=sets["controller"], order=args.order,
         tolerance=args.tolerance)
 
