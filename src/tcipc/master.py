@@ -70,9 +70,9 @@ BETA_SETS: dict[str, dict[str, float]] = {
 }
 
 
-#: The calls of one communication step per exchange order (docs/model.md, "Co-simulation
-#: semantics"): Gauss-Seidel steps the controller on the plant's new outputs, Jacobi steps both
-#: from the previous exchange.
+#: The calls of one communication step per exchange order (docs/model.md,
+#: "Co-simulation semantics"): Gauss-Seidel steps the controller on the plant's new outputs,
+#: Jacobi steps both from the previous exchange.
 EXCHANGE_ORDERS: dict[str, tuple[str, ...]] = {
     "gauss-seidel": ("plant.doStep", "plant.outputs", "controller.inputs", "controller.doStep",
                      "controller.outputs", "plant.inputs"),
