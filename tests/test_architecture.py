@@ -11,12 +11,13 @@ deliberately. The rules:
 - an FMU crate depends on the layer and its one model;
 - ``unsafe`` is forbidden in every crate but the layer, the test host and the FMU crates (whose
   only code is ``fmu::export_fmu!``): each of their crate roots carries
-  ``#![forbid(unsafe_code)]``.
+  ``#![forbid(unsafe_code)]`` (or its manifest forbids it for every target in ``[lints.rust]``).
 """
 
 import json
 import re
 import subprocess
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -128,9 +129,15 @@ def test_layer_uses_sees_paths_and_groups():
         == {"Model", "Values", "fmi2"}
 
 
+def forbids_unsafe_code_in_every_target(package: dict) -> bool:
+    """Whether the manifest's ``[lints.rust]`` forbids ``unsafe_code`` for all its targets."""
+    manifest = tomllib.loads(Path(package["manifest_path"]).read_text())
+    return manifest.get("lints", {}).get("rust", {}).get("unsafe_code") == "forbid"
+
+
 def test_unsafe_code_is_forbidden_outside_the_layer_the_host_and_the_fmu_crates(packages):
     for name, package in packages.items():
-        if name in LAYER | HOST | set(FMUS):
+        if name in LAYER | HOST | set(FMUS) or forbids_unsafe_code_in_every_target(package):
             continue
         for target in package["targets"]:
             text = Path(target["src_path"]).read_text()

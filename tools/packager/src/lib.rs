@@ -3,7 +3,6 @@
 //!
 //! Deterministic means byte-identical on every run from the same sources: fixed entry order,
 //! timestamps (1980-01-01, the earliest a ZIP can carry), permissions and compression level.
-#![forbid(unsafe_code)]
 
 #![forbid(unsafe_code)]
 

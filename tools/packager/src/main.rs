@@ -15,8 +15,6 @@
 //! ```
 #![forbid(unsafe_code)]
 
-#![forbid(unsafe_code)]
-
 use fmu_packager::{
     models, package_with_win64, ssp, stale_descriptions, win64, workspace_root, write_if_changed,
 };
