@@ -3,9 +3,9 @@
 //!
 //! Both are deterministic (no dates), like the model description.
 
+use crate::description::{self as xml, escape};
 use crate::model::ModelInfo;
 use crate::var::{EnumType, Kind, Variable};
-use crate::xml;
 use crate::Model;
 use std::fmt::Write as _;
 
@@ -26,25 +26,9 @@ pub fn markdown_table<M: Model>() -> String {
     markdown_table_of(&M::INFO, M::variables())
 }
 
-/// `s` escaped for HTML text and attribute values.
-fn h(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 /// `s` as an HTML `id`: HTML5 ids cannot contain whitespace.
 fn html_id(s: &str) -> String {
-    h(&s.replace(char::is_whitespace, "_"))
+    escape(&s.replace(char::is_whitespace, "_"))
 }
 
 /// `s` as one Markdown table cell: pipes escaped, line breaks as spaces.
@@ -91,11 +75,7 @@ fn bound(v: &Variable, x: Option<f64>) -> String {
 }
 
 fn initial_shown(v: &Variable) -> &'static str {
-    if xml::allowed_initials(v.causality, v.variability).is_empty() {
-        ""
-    } else {
-        xml::effective_initial(v).map_or("", xml::initial_name)
-    }
+    xml::written_initial(v).map_or("", xml::initial_name)
 }
 
 /// The description, with the state a derivative belongs to (unless it already says so).
@@ -111,7 +91,7 @@ fn description_shown(v: &Variable) -> String {
 /// The HTML page of the model `info` with `variables` and `guid`.
 #[must_use]
 pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
-    let id = h(info.model_identifier);
+    let id = escape(info.model_identifier);
     let mut o = String::with_capacity(4096 + 400 * variables.len());
     o.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     let _ = writeln!(o, "<title>{id}: FMI 2.0 co-simulation FMU</title>");
@@ -124,7 +104,7 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
          </style>\n</head>\n<body>\n",
     );
     let _ = writeln!(o, "<h1>{id}</h1>");
-    let _ = writeln!(o, "<p>{}</p>", h(info.description));
+    let _ = writeln!(o, "<p>{}</p>", escape(info.description));
 
     o.push_str("<table>\n<tbody>\n");
     let caps = &info.capabilities;
@@ -153,7 +133,11 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
             "get, set and serialize; variable communication step size".to_owned(),
         ),
     ] {
-        let _ = writeln!(o, "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>", h(&v));
+        let _ = writeln!(
+            o,
+            "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>",
+            escape(&v)
+        );
     }
     o.push_str("</tbody>\n</table>\n");
 
@@ -171,7 +155,7 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
         let _ = writeln!(
             o,
             "<tr><th scope=\"row\">{k}</th><td class=\"num\">{}</td></tr>",
-            h(&v)
+            escape(&v)
         );
     }
     o.push_str("</tbody>\n</table>\n");
@@ -200,16 +184,16 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
              <td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td>\
              <td class=\"num\">{}</td><td>{}</td></tr>",
             html_id(v.name),
-            h(v.name),
+            escape(v.name),
             xml::causality_name(v.causality),
             xml::variability_name(v.variability),
             initial_shown(v),
-            h(&type_shown(v)),
-            h(&start_shown(v, info.types)),
-            h(v.unit.unwrap_or("")),
-            h(&bound(v, v.min)),
-            h(&bound(v, v.max)),
-            h(&description_shown(v)),
+            escape(&type_shown(v)),
+            escape(&start_shown(v, info.types)),
+            escape(v.unit.unwrap_or("")),
+            escape(&bound(v, v.min)),
+            escape(&bound(v, v.max)),
+            escape(&description_shown(v)),
         );
     }
     o.push_str("</tbody>\n</table>\n");
@@ -217,9 +201,14 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
     if !info.types.is_empty() {
         o.push_str("<h2>Enumeration types</h2>\n");
         for t in info.types {
-            let _ = writeln!(o, "<h3 id=\"type-{}\">{}</h3>", html_id(t.name), h(t.name));
+            let _ = writeln!(
+                o,
+                "<h3 id=\"type-{}\">{}</h3>",
+                html_id(t.name),
+                escape(t.name)
+            );
             if !t.description.is_empty() {
-                let _ = writeln!(o, "<p>{}</p>", h(t.description));
+                let _ = writeln!(o, "<p>{}</p>", escape(t.description));
             }
             o.push_str(
                 "<table>\n<thead>\n<tr><th scope=\"col\">Value</th><th scope=\"col\">Item</th>\
@@ -229,8 +218,8 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], guid: &str) -> String {
                 let _ = writeln!(
                     o,
                     "<tr><td class=\"num\">{value}</td><td><code>{}</code></td><td>{}</td></tr>",
-                    h(name),
-                    h(description)
+                    escape(name),
+                    escape(description)
                 );
             }
             o.push_str("</tbody>\n</table>\n");

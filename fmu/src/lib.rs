@@ -5,13 +5,15 @@
 //! every `unsafe` block, the FMI state machine, logging, FMU state and the model description.
 //!
 //! # Where things are
-//! - [`ffi`]: the generic C functions, the one guard every call goes through, `export_fmu!`.
-//! - [`state`]: the state table of FMI 2.0.5 section 4.2.4 and the "settable in state" rules.
-//! - [`instance`]: one instance in safe Rust (values, model, time, state machine).
+//! - [`fmi2`]: FMI 2.0 co-simulation: the table of the C functions (which gives the generic
+//!   functions and `export_fmu!`), the guard, the hot path, one module per group of functions,
+//!   the instance and the state machine; [`c`] (its C types), [`state`] and [`fmu_state`] are
+//!   re-exported here.
+//! - [`description`] (also [`xml`]): `modelDescription.xml` from a declaration, the checks of
+//!   the declaration, the rules of section 2.2.7, units, the GUID and the one XML writer.
+//! - [`docs`]: the HTML documentation and the README's variable tables.
 //! - [`logging`]: the host's logger, [`LOG_CATEGORIES`] and the logging policy.
-//! - [`fmu_state`]: FMU-state snapshots and their checked serialized form.
 //! - [`status`]: `Result<Res, Fail>` inside, `fmi2Status` only at the boundary.
-//! - [`c`]: the FMI 2.0 C types (the same as `fmi-sys`'s, proven by `tests/abi.rs`).
 //!
 //! # Policies
 //! - Every `fmi2Error` moves the instance to the error state, every `fmi2Fatal` to fatal
@@ -39,15 +41,13 @@ pub use model::{
 };
 pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Variable};
 
+pub mod description;
 pub mod docs;
-pub mod ffi;
-pub mod xml;
-
-pub mod c;
-pub mod fmu_state;
-pub mod instance;
+pub mod fmi2;
 pub mod logging;
-pub mod state;
 pub mod status;
+
+pub use description as xml;
+pub use fmi2::{c, fmu_state, state};
 
 pub use logging::LOG_CATEGORIES;

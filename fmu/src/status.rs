@@ -1,5 +1,5 @@
 //! Outcomes inside the layer. Function bodies return `Result<Res, Fail>` so that `?` works;
-//! only the boundary ([`crate::ffi`]) turns them into an `fmi2Status`.
+//! only the boundary ([`crate::fmi2`]) turns them into an `fmi2Status`.
 
 use crate::c::{
     fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal,

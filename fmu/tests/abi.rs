@@ -5,44 +5,44 @@ mod common;
 
 use common::Osc;
 use fmi_sys::fmi2 as sys;
-use fmu::ffi;
+use fmu::fmi2;
 use std::mem::{align_of, offset_of, size_of};
 
 #[test]
 fn generic_functions_have_the_standard_signatures() {
-    let _: sys::fmi2GetTypesPlatformTYPE = Some(ffi::fmi2GetTypesPlatform);
-    let _: sys::fmi2GetVersionTYPE = Some(ffi::fmi2GetVersion);
-    let _: sys::fmi2SetDebugLoggingTYPE = Some(ffi::fmi2SetDebugLogging::<Osc>);
-    let _: sys::fmi2FreeInstanceTYPE = Some(ffi::fmi2FreeInstance::<Osc>);
-    let _: sys::fmi2SetupExperimentTYPE = Some(ffi::fmi2SetupExperiment::<Osc>);
-    let _: sys::fmi2EnterInitializationModeTYPE = Some(ffi::fmi2EnterInitializationMode::<Osc>);
-    let _: sys::fmi2ExitInitializationModeTYPE = Some(ffi::fmi2ExitInitializationMode::<Osc>);
-    let _: sys::fmi2TerminateTYPE = Some(ffi::fmi2Terminate::<Osc>);
-    let _: sys::fmi2ResetTYPE = Some(ffi::fmi2Reset::<Osc>);
-    let _: sys::fmi2GetRealTYPE = Some(ffi::fmi2GetReal::<Osc>);
-    let _: sys::fmi2GetIntegerTYPE = Some(ffi::fmi2GetInteger::<Osc>);
-    let _: sys::fmi2GetBooleanTYPE = Some(ffi::fmi2GetBoolean::<Osc>);
-    let _: sys::fmi2GetStringTYPE = Some(ffi::fmi2GetString::<Osc>);
-    let _: sys::fmi2SetRealTYPE = Some(ffi::fmi2SetReal::<Osc>);
-    let _: sys::fmi2SetIntegerTYPE = Some(ffi::fmi2SetInteger::<Osc>);
-    let _: sys::fmi2SetBooleanTYPE = Some(ffi::fmi2SetBoolean::<Osc>);
-    let _: sys::fmi2SetStringTYPE = Some(ffi::fmi2SetString::<Osc>);
-    let _: sys::fmi2GetFMUstateTYPE = Some(ffi::fmi2GetFMUstate::<Osc>);
-    let _: sys::fmi2SetFMUstateTYPE = Some(ffi::fmi2SetFMUstate::<Osc>);
-    let _: sys::fmi2FreeFMUstateTYPE = Some(ffi::fmi2FreeFMUstate::<Osc>);
-    let _: sys::fmi2SerializedFMUstateSizeTYPE = Some(ffi::fmi2SerializedFMUstateSize::<Osc>);
-    let _: sys::fmi2SerializeFMUstateTYPE = Some(ffi::fmi2SerializeFMUstate::<Osc>);
-    let _: sys::fmi2DeSerializeFMUstateTYPE = Some(ffi::fmi2DeSerializeFMUstate::<Osc>);
-    let _: sys::fmi2GetDirectionalDerivativeTYPE = Some(ffi::fmi2GetDirectionalDerivative::<Osc>);
-    let _: sys::fmi2SetRealInputDerivativesTYPE = Some(ffi::fmi2SetRealInputDerivatives::<Osc>);
-    let _: sys::fmi2GetRealOutputDerivativesTYPE = Some(ffi::fmi2GetRealOutputDerivatives::<Osc>);
-    let _: sys::fmi2DoStepTYPE = Some(ffi::fmi2DoStep::<Osc>);
-    let _: sys::fmi2CancelStepTYPE = Some(ffi::fmi2CancelStep::<Osc>);
-    let _: sys::fmi2GetStatusTYPE = Some(ffi::fmi2GetStatus::<Osc>);
-    let _: sys::fmi2GetRealStatusTYPE = Some(ffi::fmi2GetRealStatus::<Osc>);
-    let _: sys::fmi2GetIntegerStatusTYPE = Some(ffi::fmi2GetIntegerStatus::<Osc>);
-    let _: sys::fmi2GetBooleanStatusTYPE = Some(ffi::fmi2GetBooleanStatus::<Osc>);
-    let _: sys::fmi2GetStringStatusTYPE = Some(ffi::fmi2GetStringStatus::<Osc>);
+    let _: sys::fmi2GetTypesPlatformTYPE = Some(fmi2::fmi2GetTypesPlatform);
+    let _: sys::fmi2GetVersionTYPE = Some(fmi2::fmi2GetVersion);
+    let _: sys::fmi2SetDebugLoggingTYPE = Some(fmi2::fmi2SetDebugLogging::<Osc>);
+    let _: sys::fmi2FreeInstanceTYPE = Some(fmi2::fmi2FreeInstance::<Osc>);
+    let _: sys::fmi2SetupExperimentTYPE = Some(fmi2::fmi2SetupExperiment::<Osc>);
+    let _: sys::fmi2EnterInitializationModeTYPE = Some(fmi2::fmi2EnterInitializationMode::<Osc>);
+    let _: sys::fmi2ExitInitializationModeTYPE = Some(fmi2::fmi2ExitInitializationMode::<Osc>);
+    let _: sys::fmi2TerminateTYPE = Some(fmi2::fmi2Terminate::<Osc>);
+    let _: sys::fmi2ResetTYPE = Some(fmi2::fmi2Reset::<Osc>);
+    let _: sys::fmi2GetRealTYPE = Some(fmi2::fmi2GetReal::<Osc>);
+    let _: sys::fmi2GetIntegerTYPE = Some(fmi2::fmi2GetInteger::<Osc>);
+    let _: sys::fmi2GetBooleanTYPE = Some(fmi2::fmi2GetBoolean::<Osc>);
+    let _: sys::fmi2GetStringTYPE = Some(fmi2::fmi2GetString::<Osc>);
+    let _: sys::fmi2SetRealTYPE = Some(fmi2::fmi2SetReal::<Osc>);
+    let _: sys::fmi2SetIntegerTYPE = Some(fmi2::fmi2SetInteger::<Osc>);
+    let _: sys::fmi2SetBooleanTYPE = Some(fmi2::fmi2SetBoolean::<Osc>);
+    let _: sys::fmi2SetStringTYPE = Some(fmi2::fmi2SetString::<Osc>);
+    let _: sys::fmi2GetFMUstateTYPE = Some(fmi2::fmi2GetFMUstate::<Osc>);
+    let _: sys::fmi2SetFMUstateTYPE = Some(fmi2::fmi2SetFMUstate::<Osc>);
+    let _: sys::fmi2FreeFMUstateTYPE = Some(fmi2::fmi2FreeFMUstate::<Osc>);
+    let _: sys::fmi2SerializedFMUstateSizeTYPE = Some(fmi2::fmi2SerializedFMUstateSize::<Osc>);
+    let _: sys::fmi2SerializeFMUstateTYPE = Some(fmi2::fmi2SerializeFMUstate::<Osc>);
+    let _: sys::fmi2DeSerializeFMUstateTYPE = Some(fmi2::fmi2DeSerializeFMUstate::<Osc>);
+    let _: sys::fmi2GetDirectionalDerivativeTYPE = Some(fmi2::fmi2GetDirectionalDerivative::<Osc>);
+    let _: sys::fmi2SetRealInputDerivativesTYPE = Some(fmi2::fmi2SetRealInputDerivatives::<Osc>);
+    let _: sys::fmi2GetRealOutputDerivativesTYPE = Some(fmi2::fmi2GetRealOutputDerivatives::<Osc>);
+    let _: sys::fmi2DoStepTYPE = Some(fmi2::fmi2DoStep::<Osc>);
+    let _: sys::fmi2CancelStepTYPE = Some(fmi2::fmi2CancelStep::<Osc>);
+    let _: sys::fmi2GetStatusTYPE = Some(fmi2::fmi2GetStatus::<Osc>);
+    let _: sys::fmi2GetRealStatusTYPE = Some(fmi2::fmi2GetRealStatus::<Osc>);
+    let _: sys::fmi2GetIntegerStatusTYPE = Some(fmi2::fmi2GetIntegerStatus::<Osc>);
+    let _: sys::fmi2GetBooleanStatusTYPE = Some(fmi2::fmi2GetBooleanStatus::<Osc>);
+    let _: sys::fmi2GetStringStatusTYPE = Some(fmi2::fmi2GetStringStatus::<Osc>);
 }
 
 /// `fmi2Instantiate` takes the layer's own `fmi2CallbackFunctions`: same fields, same types,
@@ -91,7 +91,7 @@ fn instantiate_matches_the_standard_signature() {
         *const Ours,
         sys::fmi2Boolean,
         sys::fmi2Boolean,
-    ) -> sys::fmi2Component = ffi::fmi2Instantiate::<Osc>;
+    ) -> sys::fmi2Component = fmi2::fmi2Instantiate::<Osc>;
     let _ = ours;
 }
 
@@ -127,16 +127,16 @@ fn constants_match_the_standard() {
     );
     assert_eq!(c::fmi2True as u32, sys::fmi2True);
     assert_eq!(c::fmi2False as u32, sys::fmi2False);
-    let version = unsafe { std::ffi::CStr::from_ptr(ffi::fmi2GetVersion()) };
+    let version = unsafe { std::ffi::CStr::from_ptr(fmi2::fmi2GetVersion()) };
     assert_eq!(version.to_bytes_with_nul(), sys::fmi2Version);
-    let platform = unsafe { std::ffi::CStr::from_ptr(ffi::fmi2GetTypesPlatform()) };
+    let platform = unsafe { std::ffi::CStr::from_ptr(fmi2::fmi2GetTypesPlatform()) };
     assert_eq!(platform.to_bytes_with_nul(), sys::fmi2TypesPlatform);
 }
 
 #[test]
 fn instance_is_send() {
     fn send<T: Send>() {}
-    send::<fmu::instance::Instance<Osc>>();
+    send::<fmu::fmi2::Instance<Osc>>();
 }
 
 #[test]

@@ -5,7 +5,7 @@ mod common;
 use common::vr;
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2;
 use fmu::state::State;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
@@ -19,7 +19,7 @@ fn instantiate(
     cb: Option<&fmi2CallbackFunctions>,
 ) -> fmi2Component {
     unsafe {
-        ffi::fmi2Instantiate::<Osc>(
+        fmi2::fmi2Instantiate::<Osc>(
             name.map_or(null(), |n| n.as_ptr()),
             fmu_type,
             guid.map_or(null(), |g| g.as_ptr()),
@@ -115,8 +115,8 @@ fn a_null_logger_means_no_logging() {
     );
     assert!(!c.is_null());
     // An error with nobody to tell: still the right status, no crash.
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
-    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+    assert_eq!(unsafe { fmi2::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    unsafe { fmi2::fmi2FreeInstance::<Osc>(c) };
     // A wrong GUID without a logger: NULL, no crash.
     let wrong = CString::new("x").unwrap();
     assert!(instantiate(
@@ -158,7 +158,7 @@ fn the_instance_name_is_copied() {
     let good = guid::<Osc>();
     let mut name = *b"original\0";
     let c = unsafe {
-        ffi::fmi2Instantiate::<Osc>(
+        fmi2::fmi2Instantiate::<Osc>(
             name.as_ptr().cast(),
             fmi2Type_fmi2CoSimulation,
             good.as_ptr(),
@@ -170,14 +170,14 @@ fn the_instance_name_is_copied() {
     };
     assert!(!c.is_null());
     name.copy_from_slice(b"changed!\0");
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    assert_eq!(unsafe { fmi2::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
     let records = log.records.lock().unwrap().clone();
     assert!(!records.is_empty());
     assert!(
         records.iter().all(|r| r.instance == "original"),
         "{records:?}"
     );
-    unsafe { ffi::fmi2FreeInstance::<Osc>(c) };
+    unsafe { fmi2::fmi2FreeInstance::<Osc>(c) };
 }
 
 // ---- values ---------------------------------------------------------------------------------
@@ -219,7 +219,7 @@ fn types_must_match() {
     g.init();
     let mut out = [0.0];
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::substeps, 1, out.as_mut_ptr()) },
+        unsafe { fmi2::fmi2GetReal::<Osc>(g.c, &vr::substeps, 1, out.as_mut_ptr()) },
         ERROR
     );
     assert!(has(&g.messages(), "is of type Integer, expected Real"));
@@ -228,7 +228,7 @@ fn types_must_match() {
     h.init();
     let mut text = [null()];
     assert_eq!(
-        unsafe { ffi::fmi2GetString::<Osc>(h.c, &vr::x, 1, text.as_mut_ptr()) },
+        unsafe { fmi2::fmi2GetString::<Osc>(h.c, &vr::x, 1, text.as_mut_ptr()) },
         ERROR
     );
     assert!(has(
@@ -243,17 +243,17 @@ fn null_arrays() {
     f.init();
     // NULL with nvr = 0 is fine.
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+        unsafe { fmi2::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
         OK
     );
     assert_eq!(
-        unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+        unsafe { fmi2::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
         OK
     );
     // NULL with nvr > 0 is refused.
     let mut out = [0.0];
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 1, out.as_mut_ptr()) },
+        unsafe { fmi2::fmi2GetReal::<Osc>(f.c, null(), 1, out.as_mut_ptr()) },
         ERROR
     );
     assert!(has(
@@ -263,7 +263,7 @@ fn null_arrays() {
     let g = Fmu::<Osc>::new("null2");
     g.init();
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(g.c, &vr::x, 1, null_mut()) },
+        unsafe { fmi2::fmi2GetReal::<Osc>(g.c, &vr::x, 1, null_mut()) },
         ERROR
     );
     assert!(has(
@@ -272,13 +272,13 @@ fn null_arrays() {
     ));
     let h = Fmu::<Osc>::new("null3");
     assert_eq!(
-        unsafe { ffi::fmi2SetInteger::<Osc>(h.c, &vr::substeps, 1, null()) },
+        unsafe { fmi2::fmi2SetInteger::<Osc>(h.c, &vr::substeps, 1, null()) },
         ERROR
     );
     assert!(has(&h.messages(), "fmi2SetInteger: value[] is NULL"));
     let i = Fmu::<Osc>::new("null4");
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(i.c, 1, 2, null()) },
+        unsafe { fmi2::fmi2SetDebugLogging::<Osc>(i.c, 1, 2, null()) },
         ERROR
     );
     assert!(has(
@@ -288,7 +288,7 @@ fn null_arrays() {
     let j = Fmu::<Osc>::new("null5");
     let cats = [null()];
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(j.c, 1, 1, cats.as_ptr()) },
+        unsafe { fmi2::fmi2SetDebugLogging::<Osc>(j.c, 1, 1, cats.as_ptr()) },
         ERROR
     );
     assert!(has(
@@ -555,7 +555,7 @@ fn the_stop_time_is_not_passed() {
     ));
 
     let t = Fmu::<Osc>::new("tolerance");
-    let s = unsafe { ffi::fmi2SetupExperiment::<Osc>(t.c, fmi2True, 0.0, 0.0, fmi2False, 0.0) };
+    let s = unsafe { fmi2::fmi2SetupExperiment::<Osc>(t.c, fmi2True, 0.0, 0.0, fmi2False, 0.0) };
     assert_eq!(s, WARNING);
     let warning = t
         .records()
@@ -584,8 +584,9 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     assert_eq!(f.step(0.0, 0.5), OK);
     let terminated = || {
         let mut v = -1;
-        let status =
-            unsafe { ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v) };
+        let status = unsafe {
+            fmi2::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
+        };
         assert_eq!(status, OK);
         v
     };
@@ -605,7 +606,7 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     let mut t = 0.0;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            fmi2::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
         },
         OK
     );
@@ -661,7 +662,7 @@ fn x_after_one_step(derivatives: &[(i32, f64)]) -> (Fmu<Osc>, f64) {
     let values: Vec<f64> = derivatives.iter().map(|d| d.1).collect();
     assert_eq!(
         unsafe {
-            ffi::fmi2SetRealInputDerivatives::<Osc>(
+            fmi2::fmi2SetRealInputDerivatives::<Osc>(
                 f.c,
                 vrs.as_ptr(),
                 vrs.len(),
@@ -694,7 +695,7 @@ fn input_derivatives_hold_for_one_step() {
     let (vrs, orders, zeros) = ([vr::u, vr::u], [1, 2], [0.0, 0.0]);
     assert_eq!(
         unsafe {
-            ffi::fmi2SetRealInputDerivatives::<Osc>(
+            fmi2::fmi2SetRealInputDerivatives::<Osc>(
                 f.c,
                 vrs.as_ptr(),
                 2,
@@ -712,7 +713,7 @@ fn input_derivatives_hold_for_one_step() {
 #[test]
 fn input_derivatives_are_checked() {
     let call = |f: &Fmu<Osc>, vr: u32, order: i32, value: f64| unsafe {
-        ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr, 1, &order, &value)
+        fmi2::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr, 1, &order, &value)
     };
     let f = Fmu::<Osc>::new("der");
     assert_eq!(call(&f, vr::x, 1, 1.0), ERROR);
@@ -751,7 +752,7 @@ fn output_derivatives() {
     let mut out = [0.0; 3];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealOutputDerivatives::<Osc>(
+            fmi2::fmi2GetRealOutputDerivatives::<Osc>(
                 f.c,
                 vrs.as_ptr(),
                 3,
@@ -764,7 +765,7 @@ fn output_derivatives() {
     assert_eq!(out, [v, a, a]);
     let mut one = 0.0;
     assert_eq!(
-        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, &vr::x, 1, &3, &mut one) },
+        unsafe { fmi2::fmi2GetRealOutputDerivatives::<Osc>(f.c, &vr::x, 1, &3, &mut one) },
         ERROR
     );
     assert!(has(
@@ -774,7 +775,7 @@ fn output_derivatives() {
     let g = Fmu::<Osc>::new("outder2");
     g.init();
     assert_eq!(
-        unsafe { ffi::fmi2GetRealOutputDerivatives::<Osc>(g.c, &vr::u, 1, &1, &mut one) },
+        unsafe { fmi2::fmi2GetRealOutputDerivatives::<Osc>(g.c, &vr::u, 1, &1, &mut one) },
         ERROR
     );
     assert!(has(&g.messages(), "'u' is not an output (causality input)"));
@@ -790,7 +791,7 @@ fn directional_derivatives() {
     let mut dv_unknown = [f64::NAN; 2];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Osc>(
+            fmi2::fmi2GetDirectionalDerivative::<Osc>(
                 f.c,
                 unknowns.as_ptr(),
                 2,
@@ -809,7 +810,7 @@ fn directional_derivatives() {
     let mut out = [f64::NAN];
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Osc>(
+            fmi2::fmi2GetDirectionalDerivative::<Osc>(
                 g.c,
                 &vr::a,
                 1,
@@ -830,7 +831,7 @@ fn unsupported_capabilities_are_errors_with_reasons() {
     f.init();
     let (vr, order, value) = (common::bare_vr::s, 1, 1.0);
     assert_eq!(
-        unsafe { ffi::fmi2SetRealInputDerivatives::<Bare>(f.c, &vr, 1, &order, &value) },
+        unsafe { fmi2::fmi2SetRealInputDerivatives::<Bare>(f.c, &vr, 1, &order, &value) },
         ERROR
     );
     assert!(has(
@@ -842,7 +843,13 @@ fn unsupported_capabilities_are_errors_with_reasons() {
     let mut out = 0.0;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealOutputDerivatives::<Bare>(g.c, &common::bare_vr::y, 1, &order, &mut out)
+            fmi2::fmi2GetRealOutputDerivatives::<Bare>(
+                g.c,
+                &common::bare_vr::y,
+                1,
+                &order,
+                &mut out,
+            )
         },
         ERROR
     );
@@ -854,7 +861,7 @@ fn unsupported_capabilities_are_errors_with_reasons() {
     h.init();
     assert_eq!(
         unsafe {
-            ffi::fmi2GetDirectionalDerivative::<Bare>(
+            fmi2::fmi2GetDirectionalDerivative::<Bare>(
                 h.c,
                 &common::bare_vr::y,
                 1,

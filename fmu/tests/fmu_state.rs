@@ -6,7 +6,7 @@ mod common;
 use common::vr;
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2;
 use fmu::state::State;
 use std::ptr::null_mut;
 
@@ -21,7 +21,7 @@ fn run_on(f: &Fmu<Osc>, t0: f64, n: usize) -> Vec<u64> {
         assert_eq!(f.set_real(vr::u, (t * 3.0).sin()), OK);
         let (order, value) = (1, (t * 3.0).cos() * 3.0);
         assert_eq!(
-            unsafe { ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr::u, 1, &order, &value) },
+            unsafe { fmi2::fmi2SetRealInputDerivatives::<Osc>(f.c, &vr::u, 1, &order, &value) },
             OK
         );
         if i == n / 2 {
@@ -97,7 +97,7 @@ fn get_overwrites_an_existing_state() {
     let t_before = f.get_real(vr::x);
     assert_eq!(f.step(T_SAVED, 0.05), OK, "{}", f.last_error());
     let x_after = f.get_real(vr::x);
-    assert_eq!(unsafe { ffi::fmi2GetFMUstate::<Osc>(f.c, &mut s) }, OK);
+    assert_eq!(unsafe { fmi2::fmi2GetFMUstate::<Osc>(f.c, &mut s) }, OK);
     assert_eq!(s, before, "the same state object is reused");
     assert_eq!(f.step(T_SAVED + 0.05, 0.05), OK, "{}", f.last_error());
     assert_eq!(f.set_state(s), OK);
@@ -105,7 +105,7 @@ fn get_overwrites_an_existing_state() {
     assert_ne!(f.get_real(vr::x), t_before);
     // Freeing NULL is fine; freeing sets NULL.
     let mut none: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut none) }, OK);
+    assert_eq!(unsafe { fmi2::fmi2FreeFMUstate::<Osc>(f.c, &mut none) }, OK);
     f.free_state(s);
 }
 
@@ -240,26 +240,26 @@ fn serialize_checks_its_buffer() {
     let saved = f.get_state();
     let mut size = 0;
     assert_eq!(
-        unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, &mut size) },
+        unsafe { fmi2::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, &mut size) },
         OK
     );
     let mut small = vec![0u8; size - 1];
     assert_eq!(
         unsafe {
-            ffi::fmi2SerializeFMUstate::<Osc>(f.c, saved, small.as_mut_ptr().cast(), small.len())
+            fmi2::fmi2SerializeFMUstate::<Osc>(f.c, saved, small.as_mut_ptr().cast(), small.len())
         },
         ERROR
     );
     assert!(has(&f.messages(), &format!("fmi2SerializeFMUstate: expected a size >= {size} (fmi2SerializedFMUstateSize) but was {}", size - 1)));
     assert_eq!(f.reset(), OK);
     assert_eq!(
-        unsafe { ffi::fmi2SerializeFMUstate::<Osc>(f.c, saved, null_mut(), size) },
+        unsafe { fmi2::fmi2SerializeFMUstate::<Osc>(f.c, saved, null_mut(), size) },
         ERROR
     );
     assert!(has(&f.messages(), "serializedState is NULL"));
     assert_eq!(f.reset(), OK);
     assert_eq!(
-        unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, null_mut()) },
+        unsafe { fmi2::fmi2SerializedFMUstateSize::<Osc>(f.c, saved, null_mut()) },
         ERROR
     );
     assert!(has(
@@ -279,7 +279,7 @@ fn states_belong_to_the_instance_that_made_them() {
     let b = Fmu::<Osc>::new("other");
     let s = a.get_state();
     let mut p = s;
-    assert_eq!(unsafe { ffi::fmi2FreeFMUstate::<Osc>(b.c, &mut p) }, ERROR);
+    assert_eq!(unsafe { fmi2::fmi2FreeFMUstate::<Osc>(b.c, &mut p) }, ERROR);
     assert!(
         b.last_error().contains("not made by this instance"),
         "{}",

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2;
 use fmu::state::State;
 use std::ptr::{null, null_mut};
 
@@ -67,7 +67,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
     vec![
         (
             "fmi2SetDebugLogging",
-            |f, _, _| unsafe { ffi::fmi2SetDebugLogging::<Osc>(f.c, fmi2True, 0, null()) },
+            |f, _, _| unsafe { fmi2::fmi2SetDebugLogging::<Osc>(f.c, fmi2True, 0, null()) },
             ALL_BUT_FATAL,
         ),
         (
@@ -89,51 +89,51 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         ("fmi2Reset", |f, _, _| f.reset(), ALL_BUT_FATAL),
         (
             "fmi2GetReal",
-            |f, _, _| unsafe { ffi::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe { fmi2::fmi2GetReal::<Osc>(f.c, null(), 0, null_mut()) },
             GETTABLE,
         ),
         (
             "fmi2GetInteger",
-            |f, _, _| unsafe { ffi::fmi2GetInteger::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe { fmi2::fmi2GetInteger::<Osc>(f.c, null(), 0, null_mut()) },
             GETTABLE,
         ),
         (
             "fmi2GetBoolean",
-            |f, _, _| unsafe { ffi::fmi2GetBoolean::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe { fmi2::fmi2GetBoolean::<Osc>(f.c, null(), 0, null_mut()) },
             GETTABLE,
         ),
         (
             "fmi2GetString",
-            |f, _, _| unsafe { ffi::fmi2GetString::<Osc>(f.c, null(), 0, null_mut()) },
+            |f, _, _| unsafe { fmi2::fmi2GetString::<Osc>(f.c, null(), 0, null_mut()) },
             GETTABLE,
         ),
         (
             "fmi2SetReal",
-            |f, _, _| unsafe { ffi::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { fmi2::fmi2SetReal::<Osc>(f.c, null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetInteger",
-            |f, _, _| unsafe { ffi::fmi2SetInteger::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { fmi2::fmi2SetInteger::<Osc>(f.c, null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetBoolean",
-            |f, _, _| unsafe { ffi::fmi2SetBoolean::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { fmi2::fmi2SetBoolean::<Osc>(f.c, null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2SetString",
-            |f, _, _| unsafe { ffi::fmi2SetString::<Osc>(f.c, null(), 0, null()) },
+            |f, _, _| unsafe { fmi2::fmi2SetString::<Osc>(f.c, null(), 0, null()) },
             SETTABLE,
         ),
         (
             "fmi2GetFMUstate",
             |f, _, _| {
                 let mut s = null_mut();
-                let status = unsafe { ffi::fmi2GetFMUstate::<Osc>(f.c, &mut s) };
+                let status = unsafe { fmi2::fmi2GetFMUstate::<Osc>(f.c, &mut s) };
                 if !s.is_null() {
-                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                    unsafe { fmi2::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
                 }
                 status
             },
@@ -144,7 +144,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             "fmi2FreeFMUstate",
             |f, _, _| {
                 let mut s = null_mut();
-                unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) }
+                unsafe { fmi2::fmi2FreeFMUstate::<Osc>(f.c, &mut s) }
             },
             ALL_BUT_FATAL,
         ),
@@ -152,7 +152,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             "fmi2SerializedFMUstateSize",
             |f, s, _| {
                 let mut size = 0;
-                unsafe { ffi::fmi2SerializedFMUstateSize::<Osc>(f.c, s, &mut size) }
+                unsafe { fmi2::fmi2SerializedFMUstateSize::<Osc>(f.c, s, &mut size) }
             },
             ALL_BUT_FATAL,
         ),
@@ -161,7 +161,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, s, blob| {
                 let mut buffer = vec![0u8; blob.len()];
                 unsafe {
-                    ffi::fmi2SerializeFMUstate::<Osc>(
+                    fmi2::fmi2SerializeFMUstate::<Osc>(
                         f.c,
                         s,
                         buffer.as_mut_ptr().cast(),
@@ -176,7 +176,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, blob| {
                 let (status, mut s) = f.deserialize(blob);
                 if !s.is_null() {
-                    unsafe { ffi::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
+                    unsafe { fmi2::fmi2FreeFMUstate::<Osc>(f.c, &mut s) };
                 }
                 status
             },
@@ -185,7 +185,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         (
             "fmi2GetDirectionalDerivative",
             |f, _, _| unsafe {
-                ffi::fmi2GetDirectionalDerivative::<Osc>(
+                fmi2::fmi2GetDirectionalDerivative::<Osc>(
                     f.c,
                     null(),
                     0,
@@ -200,28 +200,28 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
         (
             "fmi2SetRealInputDerivatives",
             |f, _, _| unsafe {
-                ffi::fmi2SetRealInputDerivatives::<Osc>(f.c, null(), 0, null(), null())
+                fmi2::fmi2SetRealInputDerivatives::<Osc>(f.c, null(), 0, null(), null())
             },
             SETTABLE,
         ),
         (
             "fmi2GetRealOutputDerivatives",
             |f, _, _| unsafe {
-                ffi::fmi2GetRealOutputDerivatives::<Osc>(f.c, null(), 0, null(), null_mut())
+                fmi2::fmi2GetRealOutputDerivatives::<Osc>(f.c, null(), 0, null(), null_mut())
             },
             &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE],
         ),
         ("fmi2DoStep", |f, _, _| f.step(0.0, 0.1), &[STEP_COMPLETE]),
         (
             "fmi2CancelStep",
-            |f, _, _| unsafe { ffi::fmi2CancelStep::<Osc>(f.c) },
+            |f, _, _| unsafe { fmi2::fmi2CancelStep::<Osc>(f.c) },
             &[],
         ),
         (
             "fmi2GetStatus",
             |f, _, _| {
                 let mut v = OK;
-                unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut v) }
+                unsafe { fmi2::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut v) }
             },
             STATUS,
         ),
@@ -230,7 +230,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0.0;
                 unsafe {
-                    ffi::fmi2GetRealStatus::<Osc>(
+                    fmi2::fmi2GetRealStatus::<Osc>(
                         f.c,
                         fmi2StatusKind_fmi2LastSuccessfulTime,
                         &mut v,
@@ -244,7 +244,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0;
                 unsafe {
-                    ffi::fmi2GetIntegerStatus::<Osc>(
+                    fmi2::fmi2GetIntegerStatus::<Osc>(
                         f.c,
                         fmi2StatusKind_fmi2LastSuccessfulTime,
                         &mut v,
@@ -258,7 +258,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = 0;
                 unsafe {
-                    ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
+                    fmi2::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut v)
                 }
             },
             STATUS,
@@ -268,7 +268,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f, _, _| {
                 let mut v = null();
                 unsafe {
-                    ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut v)
+                    fmi2::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut v)
                 }
             },
             STATUS,
@@ -304,7 +304,7 @@ fn every_function_in_every_state() {
             let status = call(&f, donor_state, &blob);
             // The hot paths' tag follows every call.
             assert_eq!(
-                unsafe { ffi::tag_is_current::<Osc>(f.c) },
+                unsafe { fmi2::tag_is_current::<Osc>(f.c) },
                 Some(true),
                 "{name} in {state}"
             );
@@ -373,7 +373,7 @@ fn free_instance_in_every_state() {
         let f = reach(state);
         drop(f);
     }
-    unsafe { ffi::fmi2FreeInstance::<Osc>(null_mut()) };
+    unsafe { fmi2::fmi2FreeInstance::<Osc>(null_mut()) };
 }
 
 /// The normal life cycle, with the state after each transition.
@@ -406,7 +406,7 @@ fn discard_then_terminate() {
     let mut t = f64::NAN;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            fmi2::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
         },
         OK
     );
@@ -414,7 +414,7 @@ fn discard_then_terminate() {
     let mut terminated = -1;
     assert_eq!(
         unsafe {
-            ffi::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut terminated)
+            fmi2::fmi2GetBooleanStatus::<Osc>(f.c, fmi2StatusKind_fmi2Terminated, &mut terminated)
         },
         OK
     );
@@ -451,28 +451,28 @@ fn status_queries() {
     let f = reach(STEP_COMPLETE);
     let mut s = OK;
     assert_eq!(
-        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s) },
+        unsafe { fmi2::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s) },
         DISCARD
     );
     assert_eq!(
-        unsafe { ffi::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s) },
+        unsafe { fmi2::fmi2GetStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s) },
         DISCARD
     );
     let mut text = null();
     assert_eq!(
         unsafe {
-            ffi::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut text)
+            fmi2::fmi2GetStringStatus::<Osc>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut text)
         },
         DISCARD
     );
     let mut i = 0;
     assert_eq!(
-        unsafe { ffi::fmi2GetIntegerStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i) },
+        unsafe { fmi2::fmi2GetIntegerStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i) },
         DISCARD
     );
     let mut r = 0.0;
     assert_eq!(
-        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut r) },
+        unsafe { fmi2::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut r) },
         DISCARD
     );
     // A discard of a status query changes no state.
@@ -480,14 +480,14 @@ fn status_queries() {
     assert_eq!(f.step(0.0, 0.25), OK);
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r)
+            fmi2::fmi2GetRealStatus::<Osc>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r)
         },
         OK
     );
     assert_eq!(r, 0.25);
     // Unknown kind, null value: errors.
     assert_eq!(
-        unsafe { ffi::fmi2GetRealStatus::<Osc>(f.c, 99, &mut r) },
+        unsafe { fmi2::fmi2GetRealStatus::<Osc>(f.c, 99, &mut r) },
         ERROR
     );
     assert!(has(
@@ -497,7 +497,7 @@ fn status_queries() {
     let g = reach(STEP_COMPLETE);
     assert_eq!(
         unsafe {
-            ffi::fmi2GetRealStatus::<Osc>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut())
+            fmi2::fmi2GetRealStatus::<Osc>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut())
         },
         ERROR
     );
@@ -507,20 +507,20 @@ fn status_queries() {
 #[test]
 fn null_instance_is_refused() {
     let c = null_mut();
-    assert_eq!(unsafe { ffi::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
-    assert_eq!(unsafe { ffi::fmi2Reset::<Osc>(c) }, ERROR);
+    assert_eq!(unsafe { fmi2::fmi2DoStep::<Osc>(c, 0.0, 0.1, 0) }, ERROR);
+    assert_eq!(unsafe { fmi2::fmi2Reset::<Osc>(c) }, ERROR);
     assert_eq!(
-        unsafe { ffi::fmi2GetReal::<Osc>(c, null(), 0, null_mut()) },
+        unsafe { fmi2::fmi2GetReal::<Osc>(c, null(), 0, null_mut()) },
         ERROR
     );
     assert_eq!(
-        unsafe { ffi::fmi2SetDebugLogging::<Osc>(c, 1, 0, null()) },
+        unsafe { fmi2::fmi2SetDebugLogging::<Osc>(c, 1, 0, null()) },
         ERROR
     );
     // A pointer to something that is not an instance is refused by its tag.
     let mut not_an_instance = [0u64; 64];
     let c = not_an_instance.as_mut_ptr().cast();
-    assert_eq!(unsafe { ffi::fmi2Terminate::<Osc>(c) }, ERROR);
+    assert_eq!(unsafe { fmi2::fmi2Terminate::<Osc>(c) }, ERROR);
 }
 
 /// An instance of another model of this layer (another FMU in the same process, whose
@@ -532,19 +532,19 @@ fn another_models_instance_is_refused() {
     let c = f.c;
     let (vr, mut x) = ([0u32], [0.0]);
     unsafe {
-        assert_eq!(ffi::fmi2DoStep::<Bare>(c, 0.0, 0.1, 0), ERROR);
+        assert_eq!(fmi2::fmi2DoStep::<Bare>(c, 0.0, 0.1, 0), ERROR);
         assert_eq!(
-            ffi::fmi2GetReal::<Bare>(c, vr.as_ptr(), 1, x.as_mut_ptr()),
+            fmi2::fmi2GetReal::<Bare>(c, vr.as_ptr(), 1, x.as_mut_ptr()),
             ERROR
         );
         assert_eq!(
-            ffi::fmi2SetReal::<Bare>(c, vr.as_ptr(), 1, x.as_ptr()),
+            fmi2::fmi2SetReal::<Bare>(c, vr.as_ptr(), 1, x.as_ptr()),
             ERROR
         );
-        assert_eq!(ffi::fmi2Terminate::<Bare>(c), ERROR);
+        assert_eq!(fmi2::fmi2Terminate::<Bare>(c), ERROR);
         // Not freed by the other model's function: the instance still works.
-        ffi::fmi2FreeInstance::<Bare>(c);
-        assert_eq!(ffi::fmi2EnterInitializationMode::<Osc>(c), OK);
+        fmi2::fmi2FreeInstance::<Bare>(c);
+        assert_eq!(fmi2::fmi2EnterInitializationMode::<Osc>(c), OK);
     }
     assert!(f
         .log

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2 as ffi;
 use fmu::state::State;
 use fmu::{
     Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Kind, Model, ModelError,

@@ -91,7 +91,7 @@ impl Functions {
     /// the exported functions forward to.
     #[must_use]
     pub fn in_process<M: Model>() -> Self {
-        use fmu::ffi;
+        use fmu::fmi2 as ffi;
         Self {
             _library: None,
             instantiate: ffi::fmi2Instantiate::<M>,

@@ -29,7 +29,7 @@
 //! (Jacobi order, docs/model.md "Co-simulation semantics"): the controller's first sample is zero.
 
 use crate::{write_if_changed, zip, Entry, Error};
-use fmu::xml::{base_unit, escape, real};
+use fmu::xml::{attr, base_unit, real};
 use fmu::{Causality, EnumType, Kind, Model, Variable};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -125,12 +125,12 @@ pub fn closed_loop() -> Result<System, Error> {
 /// The type of a variable as SSP names it, with its unit or enumeration type, for messages
 /// and comparisons.
 fn type_of(v: &Variable) -> (&'static str, Option<&'static str>) {
-    match v.kind {
-        Kind::Real { .. } => ("Real", v.unit),
-        Kind::Integer { .. } => ("Integer", None),
-        Kind::Boolean { .. } => ("Boolean", None),
-        Kind::Enumeration { type_name, .. } => ("Enumeration", Some(type_name)),
-    }
+    let detail = match v.kind {
+        Kind::Real { .. } => v.unit,
+        Kind::Enumeration { type_name, .. } => Some(type_name),
+        Kind::Integer { .. } | Kind::Boolean { .. } => None,
+    };
+    (fmu::xml::type_name(&v.kind), detail)
 }
 
 /// Connects every output to the inputs of the same name of the other components; the inputs
@@ -249,10 +249,6 @@ pub fn parameter_values(system: &System) -> Vec<Parameter> {
         .collect()
 }
 
-fn attr(out: &mut String, name: &str, value: &str) {
-    let _ = write!(out, " {name}=\"{}\"", escape(value));
-}
-
 /// `<ssc:Unit>` elements for `units` (each in the layer's table, or an error).
 fn units_xml(
     out: &mut String,
@@ -269,26 +265,7 @@ fn units_xml(
         let _ = write!(out, "{indent}  <ssc:Unit");
         attr(out, "name", name);
         let _ = write!(out, ">\n{indent}    <ssc:BaseUnit");
-        for (key, exponent) in [
-            ("kg", b.kg),
-            ("m", b.m),
-            ("s", b.s),
-            ("A", b.a),
-            ("K", b.k),
-            ("mol", b.mol),
-            ("cd", b.cd),
-            ("rad", b.rad),
-        ] {
-            if exponent != 0 {
-                attr(out, key, &exponent.to_string());
-            }
-        }
-        if b.factor != 1.0 {
-            attr(out, "factor", &real(b.factor));
-        }
-        if b.offset != 0.0 {
-            attr(out, "offset", &real(b.offset));
-        }
+        b.write_attributes(out);
         let _ = writeln!(out, "/>\n{indent}  </ssc:Unit>");
     }
     let _ = writeln!(out, "{indent}</{prefix}:Units>");

@@ -3,7 +3,7 @@
 //! [`run`] reads `data` as a program: each operation is one byte choosing an FMI function,
 //! followed by the bytes of its arguments (instance slot, value references, values, step sizes,
 //! null pointers, FMU states, serialized blobs). It calls the generic functions of
-//! [`fmu::ffi`] in-process, as a host would, within the host's obligations of FMI 2.0.5
+//! [`fmu::fmi2`] in-process, as a host would, within the host's obligations of FMI 2.0.5
 //! section 2.1: every pointer is NULL or valid (an array with its true length), instances and
 //! FMU states are only used while alive. Everything else is fair game: wrong states, unknown
 //! value references, NaN and infinities, subnormals, zero, negative and huge step sizes, NULL
@@ -17,7 +17,7 @@
 //!   call but `fmi2FreeInstance` answers `fmi2Fatal`; leaving error takes `fmi2Reset` or
 //!   `fmi2SetFMUstate`;
 //! - a call with a NULL instance answers `fmi2Error`;
-//! - the instance's tag says whether the hot paths may be taken ([`fmu::ffi::tag_is_current`]);
+//! - the instance's tag says whether the hot paths may be taken ([`fmu::fmi2::tag_is_current`]);
 //! - every `fmi2Error`/`fmi2Fatal` of an instance with a logger was logged, with status error or
 //!   fatal, as `"<function>: <reason>"`; every message names the instance's own name and a
 //!   declared category; with debug logging off only error and fatal messages arrive;
@@ -37,7 +37,7 @@
 use crate::sink::{Record, Sink};
 use crate::{callbacks, guid};
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2 as ffi;
 use fmu::fmu_state::fnv1a;
 use fmu::state::State;
 use fmu::{Kind, Model, LOG_CATEGORIES};

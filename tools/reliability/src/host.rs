@@ -1,10 +1,10 @@
 //! A minimal host for the reliability tests: one instance of model `M` driven through the
-//! generic C functions of [`fmu::ffi`], with a [`Sink`] as its logger.
+//! generic C functions of [`fmu::fmi2`], with a [`Sink`] as its logger.
 
 use crate::sink::{Record, Sink};
 use crate::{callbacks, guid};
 use fmu::c::*;
-use fmu::ffi;
+use fmu::fmi2 as ffi;
 use fmu::state::State;
 use fmu::Model;
 use std::ffi::CString;

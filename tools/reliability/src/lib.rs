@@ -2,7 +2,7 @@
 //!
 //! - [`harness`]: the FMI call-sequence interpreter that the `cargo fuzz` targets (`fuzz/`) and
 //!   the stable corpus replay (`tests/corpus.rs`) share: `run::<M>(bytes)` drives a model
-//!   through the generic C functions of [`fmu::ffi`] and checks invariants after every call.
+//!   through the generic C functions of [`fmu::fmi2`] and checks invariants after every call.
 //! - [`sink`]: a host-side logger (a small C variadic function, `src/logger.c`) that records
 //!   what an instance logs, or only counts it.
 //!

@@ -153,7 +153,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
         "NULL value array",
         Setup::Stepping,
         |h| unsafe {
-            fmu::ffi::fmi2GetReal::<Controller>(h.component(), [vr::U1].as_ptr(), 1, null_mut())
+            fmu::fmi2::fmi2GetReal::<Controller>(h.component(), [vr::U1].as_ptr(), 1, null_mut())
         },
         "fmi2GetReal",
         &["value[] is NULL but its length is 1"],
@@ -164,7 +164,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
         |h| unsafe {
             let mut p: fmi2FMUstate = null_mut();
             let blob = [7u8; 40];
-            fmu::ffi::fmi2DeSerializeFMUstate::<Controller>(
+            fmu::fmi2::fmi2DeSerializeFMUstate::<Controller>(
                 h.component(),
                 blob.as_ptr().cast(),
                 blob.len(),
@@ -177,7 +177,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
     (
         "NULL FMU state",
         Setup::Stepping,
-        |h| unsafe { fmu::ffi::fmi2SetFMUstate::<Controller>(h.component(), null_mut()) },
+        |h| unsafe { fmu::fmi2::fmi2SetFMUstate::<Controller>(h.component(), null_mut()) },
         "fmi2SetFMUstate",
         &["FMUstate is NULL"],
     ),
@@ -186,7 +186,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
         Setup::Instantiated,
         |h| unsafe {
             let names = [c"logNothing".as_ptr()];
-            fmu::ffi::fmi2SetDebugLogging::<Controller>(h.component(), 1, 1, names.as_ptr())
+            fmu::fmi2::fmi2SetDebugLogging::<Controller>(h.component(), 1, 1, names.as_ptr())
         },
         "fmi2SetDebugLogging",
         &["unknown log category 'logNothing'"],
@@ -196,7 +196,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
         Setup::Stepping,
         |h| unsafe {
             let mut v = 0.0;
-            fmu::ffi::fmi2GetRealStatus::<Controller>(h.component(), 9, &mut v)
+            fmu::fmi2::fmi2GetRealStatus::<Controller>(h.component(), 9, &mut v)
         },
         "fmi2GetRealStatus",
         &["unknown fmi2StatusKind 9"],
@@ -234,11 +234,11 @@ fn every_refused_call_is_logged_with_function_variable_and_reason() {
 #[test]
 fn a_null_instance_is_refused_without_a_crash() {
     // Nothing to log with: the status says it.
-    let status = unsafe { fmu::ffi::fmi2DoStep::<Controller>(null_mut(), 0.0, 1e-3, 1) };
+    let status = unsafe { fmu::fmi2::fmi2DoStep::<Controller>(null_mut(), 0.0, 1e-3, 1) };
     assert_eq!(status, fmi2Status_fmi2Error);
-    let status = unsafe { fmu::ffi::fmi2GetReal::<Controller>(null_mut(), null(), 0, null_mut()) };
+    let status = unsafe { fmu::fmi2::fmi2GetReal::<Controller>(null_mut(), null(), 0, null_mut()) };
     assert_eq!(status, fmi2Status_fmi2Error);
-    unsafe { fmu::ffi::fmi2FreeInstance::<Controller>(null_mut()) };
+    unsafe { fmu::fmi2::fmi2FreeInstance::<Controller>(null_mut()) };
 }
 
 // ---- logging off costs nothing --------------------------------------------------------------
@@ -258,7 +258,7 @@ fn workload(host: &mut Host<Controller>) -> usize {
         );
         assert_eq!(host.do_step(t, 1e-3), fmi2Status_fmi2OK);
         let status = unsafe {
-            fmu::ffi::fmi2GetReal::<Controller>(
+            fmu::fmi2::fmi2GetReal::<Controller>(
                 host.component(),
                 outputs.as_ptr(),
                 outputs.len(),

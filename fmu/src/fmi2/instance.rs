@@ -1,13 +1,15 @@
-//! One FMU instance: the values, the model, time and the state machine, in safe Rust. The C
-//! boundary ([`crate::ffi`]) has already checked the pointers and the call's state mask; the
-//! methods here check everything else (value references, types, causality, numbers).
+//! One FMU instance: the values, the model, time and the state machine, in safe Rust, and the
+//! standard's semantics of each call on it. The C functions have already checked the pointers
+//! and the call's state mask; the methods here check everything else (value references,
+//! types, causality, numbers).
 
+use super::hot;
+use super::state::{settable_in, state_names, State};
+use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
-use crate::state::{settable_in, state_names, Call, State};
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Kind, Variability, Variable};
-use crate::xml::{causality_name, variability_name};
 use serde::{Deserialize, Serialize};
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
@@ -61,72 +63,24 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// Tag at the start of every instance of `M`, checked on every call so that a stale or foreign
-/// pointer is refused rather than used (a cheap check, not a proof): "FMI2INST" mixed with the
-/// model identifier and version, so that an instance of another FMU of this layer in the same
-/// process (whose functions have the same names) is refused too, not taken for one of `M`.
-/// Bit 0 is clear: an instance whose calls may take the hot paths carries [`hot_tag`].
-#[must_use]
-pub const fn instance_tag<M: Model>() -> u64 {
-    (0x464d_4932_494e_5354 // "FMI2INST"
-        ^ crate::fmu_state::fnv1a(M::INFO.model_identifier.as_bytes())
-        ^ crate::fmu_state::fnv1a(M::INFO.version.as_bytes()).rotate_left(32))
-        & !1
-}
-
-/// The tag of an instance of `M` in stepComplete with no call trace to log and no tunable
-/// parameter to validate: then `fmi2DoStep`, `fmi2GetReal` and `fmi2SetReal` may take their
-/// hot paths, after one comparison of the tag. [`Instance::retag`] keeps it current.
-#[must_use]
-pub const fn hot_tag<M: Model>() -> u64 {
-    instance_tag::<M>() | 1
-}
-
-/// An FMU instance. `repr(C)` keeps `tag` first, where the boundary reads it.
+/// An FMU instance. `repr(C)` keeps `tag` first, where the C functions read it.
 #[repr(C)]
 pub struct Instance<M> {
-    /// [`instance_tag`] or [`hot_tag`] (see [`Instance::retag`]); 0 once freed.
-    pub tag: u64,
-    pub logger: Logger,
+    /// [`hot::instance_tag`] or [`hot::hot_tag`] (see [`Instance::retag`]); 0 once freed.
+    pub(crate) tag: u64,
+    pub(crate) logger: Logger,
     /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
-    pub initial_logging_on: bool,
+    pub(crate) initial_logging_on: bool,
     /// The model's GUID, computed once (it goes into every serialized FMU state).
-    pub guid: String,
-    pub sim: Snapshot<M>,
-    /// Per value reference, the values `fmi2SetReal` may store without further checks:
-    /// `[lo, hi]` for a Real input (its `min`/`max`, within the finite numbers, so that the
-    /// one range test also refuses NaN and infinities), an empty range for every other
-    /// variable; all the `lo` first, then all the `hi`, so that both are at a constant offset
-    /// from one index. Depends on the declaration only, so it is built once, in
-    /// [`Instance::new`].
-    real_input_bounds: Box<[f64]>,
+    pub(crate) guid: String,
+    pub(crate) sim: Snapshot<M>,
+    /// The ranges of the fast path of `fmi2SetReal` ([`hot::real_input_bounds`]).
+    pub(crate) real_input_bounds: Box<[f64]>,
     /// The addresses of the FMU states this instance handed out and that are not freed yet:
     /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
     /// functions allocated), so a host that forgets one, or an instance that went fatal (where
     /// `fmi2FreeFMUstate` is refused), leaks nothing.
-    pub fmu_states: Vec<usize>,
-}
-
-/// The `real_input_bounds` entries `(lo, hi)` of a variable.
-fn real_input_range(v: &Variable) -> (f64, f64) {
-    if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
-        (
-            v.min.unwrap_or(f64::MIN).max(f64::MIN),
-            v.max.unwrap_or(f64::MAX).min(f64::MAX),
-        )
-    } else {
-        (f64::INFINITY, f64::NEG_INFINITY)
-    }
-}
-
-/// The FMI type name of a variable's kind.
-const fn type_name(kind: &Kind) -> &'static str {
-    match kind {
-        Kind::Real { .. } => "Real",
-        Kind::Integer { .. } => "Integer",
-        Kind::Boolean { .. } => "Boolean",
-        Kind::Enumeration { .. } => "Enumeration",
-    }
+    pub(crate) fmu_states: Vec<usize>,
 }
 
 /// What a `fmi2Get*`/`fmi2Set*` function accepts.
@@ -230,26 +184,8 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
         .max(4.0 * f64::EPSILON * scale)
 }
 
-/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
-/// step at once: a cheap test that accepts only steps [`step_check`] accepts (unit test
-/// `fast_step_test_is_stricter`), so that anything it refuses can take the full checks.
-///
-/// `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that advances
-/// time (NaN fails both). The start may be a few ulps off the current point (`4 eps |tc|`, at
-/// most `time_tolerance`'s least value; masters that compute `n h` are that far from the
-/// FMU's `t + h`, and an exact test would be mispredicted from step to step); the end may not
-/// pass the stop time at all.
-#[inline]
-fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
-    let end = tc + h;
-    end > tc
-        && end <= f64::MAX
-        && (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs()
-        && stop.is_none_or(|stop| end <= stop)
-}
-
 /// The first check `fmi2DoStep(tc, h)` fails, if any.
-fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
+pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
     let fail = |m: String| Some(Fail::Error(m));
     if !(h.is_finite() && h > 0.0) {
         return fail(format!(
@@ -284,104 +220,33 @@ fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
 
 impl<M: Model> Instance<M> {
     #[must_use]
-    pub fn new(logger: Logger, guid: String) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
-            tag: instance_tag::<M>(),
+            tag: hot::instance_tag::<M>(),
             logger,
             initial_logging_on,
             guid,
             sim: Snapshot::fresh(),
-            real_input_bounds: {
-                let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
-                ranges
-                    .iter()
-                    .map(|r| r.0)
-                    .chain(ranges.iter().map(|r| r.1))
-                    .collect()
-            },
+            real_input_bounds: hot::real_input_bounds::<M>(),
             fmu_states: Vec::new(),
         }
     }
 
-    /// Sets the tag to [`hot_tag`] or [`instance_tag`], as the state, the logging settings
-    /// and the tunable parameters now are. The boundary calls it after every call that can
-    /// change them (every guarded call, a step that failed): the hot paths, which change none
-    /// of them, trust the tag.
-    pub fn retag(&mut self) {
-        self.tag = if self.takes_hot_paths() {
-            hot_tag::<M>()
-        } else {
-            instance_tag::<M>()
-        };
-    }
-
-    /// Whether calls may take the hot paths now (see [`hot_tag`]).
-    #[must_use]
-    pub fn takes_hot_paths(&self) -> bool {
-        self.sim.state == State::StepComplete
-            && !self.logger.settings.traces_calls()
-            && !self.sim.needs_validate
-    }
-
     /// Logs a debug message of `category` (built only if it is sent).
     #[inline]
-    pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
+    pub(crate) fn log(&self, category: Category, message: impl FnOnce() -> String) {
         self.logger.log(category, message);
-    }
-
-    /// Turns a failed call into its status: logs `"<function>: <message>"` and moves to the
-    /// error or fatal state (FMI 2.0.5 section 2.1.3). A discard changes no state here;
-    /// `fmi2DoStep` moves to stepFailed itself.
-    pub fn fail(&mut self, call: &Call, fail: &Fail) -> crate::c::fmi2Status {
-        let category = match fail {
-            Fail::Discard(_) => Category::StatusDiscard,
-            Fail::Error(_) => Category::StatusError,
-            Fail::Fatal(_) => Category::StatusFatal,
-        };
-        self.log(category, || format!("{}: {}", call.name, fail.message()));
-        match fail {
-            Fail::Discard(_) => {}
-            Fail::Error(_) => {
-                if self.sim.state != State::Fatal {
-                    self.sim.state = State::Error;
-                }
-            }
-            Fail::Fatal(_) => self.sim.state = State::Fatal,
-        }
-        fail.status()
-    }
-
-    /// Refuses `call` unless the table allows it in the current state.
-    #[inline]
-    pub fn check_state(&self, call: &Call) -> FmiResult<()> {
-        if call.allows(self.sim.state) {
-            Ok(())
-        } else {
-            Err(self.refusal(call))
-        }
-    }
-
-    /// Why `call` is refused in the current state (which the table does not allow it in).
-    // Off the hot path: every allowed call pays only the table lookup.
-    #[cold]
-    #[inline(never)]
-    pub fn refusal(&self, call: &Call) -> Fail {
-        let state = self.sim.state;
-        if state == State::Fatal {
-            return Fail::Fatal("not allowed in state fatal (only fmi2FreeInstance is)".into());
-        }
-        Fail::Error(format!(
-            "not allowed in state {} (expected one of: {})",
-            state.name(),
-            call.allowed_names()
-        ))
     }
 
     // ---- logging, experiment, mode changes ----------------------------------------------
 
     /// `fmi2SetDebugLogging` (FMI 2.0.5 section 2.1.5).
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&[u8]]) -> FmiResult {
+    pub(crate) fn set_debug_logging(
+        &mut self,
+        logging_on: bool,
+        categories: &[&[u8]],
+    ) -> FmiResult {
         self.logger
             .settings
             .set(logging_on, categories)
@@ -390,7 +255,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetupExperiment` (FMI 2.0.5 section 2.1.6).
-    pub fn setup_experiment(
+    pub(crate) fn setup_experiment(
         &mut self,
         tolerance: Option<f64>,
         start_time: f64,
@@ -438,7 +303,7 @@ impl<M: Model> Instance<M> {
         Ok(res)
     }
 
-    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+    pub(crate) fn enter_initialization_mode(&mut self) -> FmiResult {
         self.sim.state = State::InitializationMode;
         self.sim.dirty = true;
         self.log(Category::Events, || "entered initializationMode".into());
@@ -447,7 +312,7 @@ impl<M: Model> Instance<M> {
 
     /// Computes the initial unknowns once more and checks the parameters (FMI 2.0.5 section
     /// 4.2.4: on leaving Initialization Mode the slave is ready to step).
-    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+    pub(crate) fn exit_initialization_mode(&mut self) -> FmiResult {
         let sim = &mut self.sim;
         sim.model
             .initialize(&mut sim.values, sim.start_time)
@@ -460,7 +325,7 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    pub fn terminate(&mut self) -> FmiResult {
+    pub(crate) fn terminate(&mut self) -> FmiResult {
         self.sim.state = State::Terminated;
         self.log(Category::Events, || "terminated".into());
         Ok(Res::Ok)
@@ -469,7 +334,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Reset` (FMI 2.0.5 section 2.1.6): "the same state as if fmi2Instantiate would have
     /// been called": start values, a new model, no experiment, and the logging settings of
     /// `fmi2Instantiate` (a `fmi2SetDebugLogging` since then is undone too).
-    pub fn reset(&mut self) -> FmiResult {
+    pub(crate) fn reset(&mut self) -> FmiResult {
         self.sim = Snapshot::fresh();
         self.logger.settings = LogSettings::new(self.initial_logging_on);
         self.log(Category::Events, || "reset to instantiated".into());
@@ -501,63 +366,19 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    #[inline]
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+    /// Gets reals; in Initialization Mode after the initial unknowns are computed.
+    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
         }
-        let variables = M::variables();
         for (&vr, o) in vrs.iter().zip(out) {
-            match variables.get(vr as usize) {
-                // The hot path of every master's step: a declared Real.
-                Some(Variable {
-                    kind: Kind::Real { .. },
-                    ..
-                }) => *o = self.sim.values.real(vr),
-                // Anything else is refused, with the message `typed` gives.
-                _ => return Self::not_real(vr),
-            }
+            typed::<M>(vr, Access::Real)?;
+            *o = self.sim.values.real(vr);
         }
         Ok(Res::Ok)
     }
 
-    /// The hot path of `fmi2GetReal`, for an instance that [takes the hot
-    /// paths](Self::takes_hot_paths) (in stepComplete, so with no initial unknowns to compute
-    /// first): true if every value reference is a declared Real, with the values in `out`;
-    /// false (and `out` partly written) for [`get_real`](Self::get_real) to redo it with every
-    /// check and message. Cannot panic (it runs outside `catch_unwind`).
-    #[inline]
-    pub fn get_real_fast(&self, vrs: &[u32], out: &mut [f64]) -> bool {
-        let variables = M::variables();
-        // As long as the declaration (always, but the compiler does not know), so that one
-        // test per value covers both.
-        let Some(reals) = self.sim.values.reals().get(..variables.len()) else {
-            return false;
-        };
-        for (&vr, o) in vrs.iter().zip(out) {
-            match (variables.get(vr as usize), reals.get(vr as usize)) {
-                (
-                    Some(Variable {
-                        kind: Kind::Real { .. },
-                        ..
-                    }),
-                    Some(&x),
-                ) => *o = x,
-                _ => return false,
-            }
-        }
-        true
-    }
-
-    /// The refusal of `vr`, which is not a declared Real.
-    #[cold]
-    #[inline(never)]
-    fn not_real(vr: u32) -> FmiResult {
-        typed::<M>(vr, Access::Real)?;
-        error!("value reference {vr} is not a Real")
-    }
-
-    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+    pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
         }
@@ -568,7 +389,7 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> FmiResult {
+    pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
         }
@@ -580,7 +401,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The layer declares no String variables: every value reference is refused.
-    pub fn check_strings(vrs: &[u32]) -> FmiResult {
+    pub(crate) fn check_strings(vrs: &[u32]) -> FmiResult {
         for &vr in vrs {
             typed::<M>(vr, Access::String)?;
         }
@@ -623,55 +444,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets reals, all or none: every value is checked before any is stored.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        if self.set_real_fast(vrs, values) {
-            return Ok(Res::Ok);
-        }
-        self.set_real_checked(vrs, values)
-    }
-
-    /// The hot path of `fmi2SetReal`: true if every value is for a Real input and within its
-    /// range (finite, and within `min`/`max`: one range test per value, `real_input_bounds`),
-    /// with the values stored; false, with nothing stored, for
-    /// [`set_real`](Self::set_real)'s checks and messages. Cannot panic (it runs outside
-    /// `catch_unwind`).
-    ///
-    /// Only called in a state where inputs are settable (FMI 2.0.5 section 4.2.4:
-    /// instantiated, initializationMode, stepComplete, which are exactly the states the state
-    /// table allows `fmi2SetReal` in, checked before this is called). Then the checks of
-    /// `set_real_checked` cannot fail and the bookkeeping of `after_set` reduces to `dirty`
-    /// (inputs are never tunable parameters).
-    #[inline]
-    pub fn set_real_fast(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        let n = M::variables().len();
-        // All three as long as the declaration (always, but the compiler does not know), so
-        // that one test per value proves every index in bounds.
-        let (Some((lo, hi)), Some(reals)) = (
-            self.real_input_bounds.get(..2 * n).map(|b| b.split_at(n)),
-            self.sim.values.reals_mut().get_mut(..n),
-        ) else {
-            return false;
-        };
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let vr = vr as usize;
-            if !(vr < n && x >= lo[vr] && x <= hi[vr]) {
-                return false;
-            }
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            // SAFETY: `vr < n = reals.len()`, tested in the loop above.
-            unsafe { *reals.get_unchecked_mut(vr as usize) = x };
-        }
-        if self.sim.state != State::StepComplete {
-            self.sim.dirty = true;
-        }
-        true
-    }
-
-    /// [`set_real`](Self::set_real) with every check and message.
-    #[cold]
-    #[inline(never)]
-    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {
@@ -690,7 +463,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets integers and enumerations, all or none.
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+    pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Integer)?;
             if let Kind::Enumeration { type_name, .. } = v.kind {
@@ -722,7 +495,7 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult {
+    pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult {
         for &vr in vrs {
             self.settable(vr, Access::Boolean)?;
         }
@@ -737,7 +510,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
     /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
-    pub fn set_input_derivatives(
+    pub(crate) fn set_input_derivatives(
         &mut self,
         vrs: &[u32],
         orders: &[i32],
@@ -778,7 +551,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only, orders 1 to
     /// `maxOutputDerivativeOrder`.
-    pub fn get_output_derivatives(
+    pub(crate) fn get_output_derivatives(
         &mut self,
         vrs: &[u32],
         orders: &[i32],
@@ -814,7 +587,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetDirectionalDerivative` (FMI 2.0.5 section 2.1.9):
     /// `dvUnknown_i = sum_j (d unknown_i / d known_j) dvKnown_j`.
-    pub fn get_directional_derivative(
+    pub(crate) fn get_directional_derivative(
         &mut self,
         unknowns: &[u32],
         knowns: &[u32],
@@ -852,41 +625,29 @@ impl<M: Model> Instance<M> {
     /// The step must be finite, positive and large enough to advance time; it must start at
     /// the current communication point (the start time first, then the end of the previous
     /// step), compared with a relative tolerance; with a defined stop time it may not end
-    /// past it. The new time is `current_communication_point + h`.
-    pub fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
+    /// past it. A tunable parameter set since the last step is validated first. The new time
+    /// is `current_communication_point + h`.
+    pub(crate) fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
         if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
             return Err(fail);
         }
-        self.advance(tc, h)
-    }
-
-    /// Whether `do_step(tc, h)` would pass its argument checks, by a cheaper and stricter test
-    /// (no side effects, cannot panic): with [`takes_hot_paths`](Self::takes_hot_paths), true
-    /// means [`step_model`](Self::step_model) and [`stepped`](Self::stepped) may be called at
-    /// once.
-    #[inline]
-    #[must_use]
-    pub fn steps_at_once(&self, tc: f64, h: f64) -> bool {
-        steps_at_once(tc, h, self.sim.time, self.sim.stop_time)
-    }
-
-    /// [`do_step`](Self::do_step) after its argument checks passed.
-    #[inline]
-    pub fn advance(&mut self, tc: f64, h: f64) -> FmiResult {
         if self.sim.needs_validate {
             Self::validate(&mut self.sim)?;
         }
-        let result = self.step_model(tc, h);
-        self.stepped(tc + h, result)
+        match self.step_model(tc, h) {
+            Ok(()) => {
+                self.step_completed(tc + h);
+                Ok(Res::Ok)
+            }
+            Err(e) => Err(self.step_failed(e)),
+        }
     }
 
-    /// The model's step from `tc` over `h`, nothing else: with [`stepped`](Self::stepped)
-    /// after it, [`advance`](Self::advance) when no tunable parameter changed
-    /// ([`steps_at_once`](Self::steps_at_once)), so that `fmi2DoStep` needs `catch_unwind`
-    /// around the model's code only.
+    /// The model's step from `tc` over `h`, nothing else, so that `fmi2DoStep` needs
+    /// `catch_unwind` around the model's code only.
     #[inline]
-    pub fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
+    pub(crate) fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
         let step = Step {
             time: tc,
@@ -896,20 +657,14 @@ impl<M: Model> Instance<M> {
         sim.model.do_step(&mut sim.values, &step)
     }
 
-    /// The bookkeeping after the model's step to `end` (cannot panic).
+    /// The bookkeeping after the model completed its step to `end` (cannot panic).
     #[inline]
-    pub fn stepped(&mut self, end: f64, result: Result<(), ModelError>) -> FmiResult {
+    pub(crate) fn step_completed(&mut self, end: f64) {
         let sim = &mut self.sim;
         // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
-        match result {
-            Ok(()) => {
-                sim.time = end;
-                sim.last_successful_time = end;
-                Ok(Res::Ok)
-            }
-            Err(e) => Err(Self::step_failed(sim, e)),
-        }
+        sim.time = end;
+        sim.last_successful_time = end;
     }
 
     #[cold]
@@ -920,10 +675,13 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// A step the model did not complete.
+    /// The bookkeeping after a step the model did not complete: a discard moves to stepFailed
+    /// at the model's last successful time.
     #[cold]
     #[inline(never)]
-    fn step_failed(sim: &mut Snapshot<M>, e: ModelError) -> Fail {
+    pub(crate) fn step_failed(&mut self, e: ModelError) -> Fail {
+        let sim = &mut self.sim;
+        sim.input_derivatives.clear();
         match e {
             ModelError::Discard {
                 message,
@@ -935,146 +693,6 @@ impl<M: Model> Instance<M> {
                 Fail::Discard(message)
             }
             e @ ModelError::Error(_) => e.into(),
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The fast test of `do_step` accepts only steps the full checks accept, and accepts the
-    /// steps masters make.
-    #[test]
-    fn fast_step_test_is_stricter() {
-        let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
-        let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
-        times.extend([
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-        ]);
-        let steps = [
-            1e-4,
-            1e-3,
-            0.5,
-            1.0,
-            1e-300,
-            5e-324,
-            0.0,
-            -1e-4,
-            f64::NAN,
-            f64::INFINITY,
-            f64::MAX,
-        ];
-        let (mut checked, mut accepted, mut near) = (0, 0, 0);
-        for &time in &times {
-            let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
-            for n in [
-                -100_000,
-                -9,
-                -5,
-                -4,
-                -3,
-                -1,
-                1,
-                2,
-                3,
-                4,
-                5,
-                9,
-                100_000,
-                1 << 40,
-            ] {
-                starts.push(ulps(time, n));
-            }
-            for &h in &steps {
-                starts.extend([time + 0.009 * h, time - 0.011 * h, time + 1e-9 * time]);
-                for &tc in &starts {
-                    let mut stops = vec![None, Some(tc), Some(tc + h), Some(time)];
-                    for n in [-9, -3, -1, 1, 3] {
-                        stops.push(Some(ulps(tc + h, n)));
-                    }
-                    stops.extend([Some(tc + 0.995 * h), Some(tc + 0.98 * h), Some(f64::MAX)]);
-                    for &stop in &stops {
-                        let valid = steps_at_once(tc, h, time, stop);
-                        let refused = step_check(tc, h, time, stop);
-                        assert!(
-                            !valid || refused.is_none(),
-                            "tc {tc}, h {h}, time {time}, stop {stop:?}: {refused:?}"
-                        );
-                        checked += 1;
-                        accepted += usize::from(valid);
-                        near += usize::from(valid && tc != time);
-                    }
-                }
-            }
-        }
-        assert!(
-            checked > 10_000 && accepted > 1_000 && near > 500,
-            "{checked} {accepted} {near}"
-        );
-        // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
-        // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
-        // last step that ends a few ulps past the stop time takes the full checks.
-        for h in [1e-4, 1e-3, 0.1, 1.0 / 3.0] {
-            let n_steps = 100_000;
-            let stop = Some(f64::from(n_steps) * h);
-            let (mut fmu_time, mut t) = (0.0, 0.0);
-            for n in 0..n_steps {
-                let tc = f64::from(n) * h;
-                for (tc, time, how) in [(tc, fmu_time, "n h"), (t, t, "t += h")] {
-                    let last = n == n_steps - 1;
-                    assert!(
-                        steps_at_once(tc, h, time, stop)
-                            || last && step_check(tc, h, time, stop).is_none(),
-                        "{how}: n {n}, h {h}"
-                    );
-                }
-                fmu_time = tc + h;
-                t += h;
-            }
-        }
-    }
-
-    /// The range test of `set_real`'s fast path: finite values in `[min, max]` of Real inputs
-    /// only.
-    #[test]
-    fn real_input_ranges() {
-        let input = Variable::real_input(0.0);
-        let bounded = Variable {
-            min: Some(-1.0),
-            max: Some(2.0),
-            ..input
-        };
-        let wide = Variable {
-            min: Some(f64::NEG_INFINITY),
-            max: Some(f64::INFINITY),
-            ..input
-        };
-        let output = Variable {
-            causality: Causality::Output,
-            ..input
-        };
-        let accepts = |v: &Variable, x: f64| {
-            let (lo, hi) = real_input_range(v);
-            x >= lo && x <= hi
-        };
-        for v in [&input, &bounded, &wide] {
-            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                assert!(!accepts(v, x), "{x}");
-            }
-            assert!(accepts(v, 0.0));
-        }
-        for x in [f64::MAX, f64::MIN, 1e300] {
-            assert!(accepts(&input, x) && accepts(&wide, x) && !accepts(&bounded, x));
-        }
-        assert!(accepts(&bounded, -1.0) && accepts(&bounded, 2.0));
-        assert!(!accepts(&bounded, -1.0 - 1e-15) && !accepts(&bounded, 2.0 + 1e-15));
-        for x in [0.0, 1.0, f64::NAN] {
-            assert!(!accepts(&output, x));
         }
     }
 }

@@ -2,6 +2,7 @@
 //! Sequence from Master to Slave") as a table: each function has a bit mask of the states it may
 //! be called in, checked once, at the top of every exported function.
 
+use crate::description::effective_initial;
 use crate::var::{Causality, Initial, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -152,20 +153,6 @@ pub const GET_REAL_STATUS: Call = Call::new("fmi2GetRealStatus", STATUS);
 pub const GET_INTEGER_STATUS: Call = Call::new("fmi2GetIntegerStatus", STATUS);
 pub const GET_BOOLEAN_STATUS: Call = Call::new("fmi2GetBooleanStatus", STATUS);
 pub const GET_STRING_STATUS: Call = Call::new("fmi2GetStringStatus", STATUS);
-
-/// The `initial` a variable has when the declaration leaves it out (FMI 2.0.5 section 2.2.7,
-/// the table of defaults per causality and variability).
-#[must_use]
-pub const fn effective_initial(v: &Variable) -> Option<Initial> {
-    if let Some(i) = v.initial {
-        return Some(i);
-    }
-    match (v.causality, v.variability) {
-        (Causality::Input | Causality::Independent, _) => None,
-        (Causality::Parameter, _) | (_, Variability::Constant) => Some(Initial::Exact),
-        _ => Some(Initial::Calculated),
-    }
-}
 
 /// The states in which `fmi2Set*` may set `v`, or why it never may.
 ///

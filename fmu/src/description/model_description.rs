@@ -1,0 +1,223 @@
+//! `modelDescription.xml` (FMI 2.0.5 sections 2.2 and 4.3) of a checked declaration.
+
+use super::check::DeclarationError;
+use super::guid::guid_of_text;
+use super::rules::{
+    causality_name, initial_name, start_text, type_name, variability_name, written_initial,
+};
+use super::structure::Structure;
+use super::units::base_unit;
+use super::writer::{attr, attr_opt, real};
+use super::GENERATION_TOOL;
+use crate::logging::LOG_CATEGORIES;
+use crate::model::ModelInfo;
+use crate::var::{Kind, Variable};
+use crate::Model;
+use std::fmt::Write as _;
+
+/// The `modelDescription.xml` of `M`.
+///
+/// # Panics
+/// If the declaration breaks a rule of the standard (see [`describe`]); this runs when the XML
+/// is written or packaged, so a broken declaration never ships.
+#[must_use]
+pub fn model_description<M: Model>() -> String {
+    try_model_description::<M>().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The `modelDescription.xml` of `M`, or every problem of its declaration.
+pub fn try_model_description<M: Model>() -> Result<String, DeclarationError> {
+    describe(&M::INFO, M::variables())
+}
+
+/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order).
+pub fn describe(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    let structure = Structure::check(info, variables)?;
+    let guid = guid_of_text(&render(&structure, ""));
+    Ok(render(&structure, &guid))
+}
+
+fn indices(list: &[usize]) -> String {
+    let v: Vec<String> = list.iter().map(usize::to_string).collect();
+    v.join(" ")
+}
+
+pub(super) fn render(s: &Structure, guid: &str) -> String {
+    let info = s.info;
+    let caps = &info.capabilities;
+    let mut o = String::with_capacity(4096 + 512 * s.variables.len());
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str(
+        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
+         command; edit the declaration, not this file. -->\n",
+    );
+    o.push_str("<fmiModelDescription");
+    for (name, value) in [
+        ("fmiVersion", "2.0"),
+        ("modelName", info.model_identifier),
+        ("guid", guid),
+    ] {
+        o.push_str("\n ");
+        attr(&mut o, name, value);
+    }
+    for (name, value) in [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("license", info.license),
+    ] {
+        if !value.is_empty() {
+            o.push_str("\n ");
+            attr(&mut o, name, value);
+        }
+    }
+    for (name, value) in [
+        ("generationTool", GENERATION_TOOL),
+        ("variableNamingConvention", "flat"),
+        ("numberOfEventIndicators", "0"),
+    ] {
+        o.push_str("\n ");
+        attr(&mut o, name, value);
+    }
+    o.push_str(">\n");
+
+    o.push_str("  <CoSimulation");
+    let flag = |b: bool| if b { "true" } else { "false" };
+    let order = caps.max_output_derivative_order.to_string();
+    for (name, value) in [
+        ("modelIdentifier", info.model_identifier),
+        ("needsExecutionTool", "false"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("canInterpolateInputs", flag(caps.can_interpolate_inputs)),
+        ("maxOutputDerivativeOrder", &order),
+        ("canRunAsynchronuously", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        ("canGetAndSetFMUstate", "true"),
+        ("canSerializeFMUstate", "true"),
+        (
+            "providesDirectionalDerivative",
+            flag(caps.provides_directional_derivative),
+        ),
+    ] {
+        o.push_str("\n   ");
+        attr(&mut o, name, value);
+    }
+    o.push_str("/>\n");
+
+    if !s.units.is_empty() {
+        o.push_str("  <UnitDefinitions>\n");
+        for &name in &s.units {
+            let Some(b) = base_unit(name) else { continue };
+            o.push_str("    <Unit");
+            attr(&mut o, "name", name);
+            o.push_str(">\n      <BaseUnit");
+            b.write_attributes(&mut o);
+            o.push_str("/>\n    </Unit>\n");
+        }
+        o.push_str("  </UnitDefinitions>\n");
+    }
+
+    if !info.types.is_empty() {
+        o.push_str("  <TypeDefinitions>\n");
+        for t in info.types {
+            o.push_str("    <SimpleType");
+            attr(&mut o, "name", t.name);
+            attr_opt(&mut o, "description", t.description);
+            o.push_str(">\n      <Enumeration>\n");
+            for (name, value, description) in t.items {
+                o.push_str("        <Item");
+                attr(&mut o, "name", name);
+                attr(&mut o, "value", &value.to_string());
+                attr_opt(&mut o, "description", description);
+                o.push_str("/>\n");
+            }
+            o.push_str("      </Enumeration>\n    </SimpleType>\n");
+        }
+        o.push_str("  </TypeDefinitions>\n");
+    }
+
+    o.push_str("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        o.push_str("    <Category");
+        attr(&mut o, "name", name);
+        attr_opt(&mut o, "description", description);
+        o.push_str("/>\n");
+    }
+    o.push_str("  </LogCategories>\n");
+
+    let e = &info.default_experiment;
+    o.push_str("  <DefaultExperiment");
+    attr(&mut o, "startTime", &real(e.start_time));
+    attr(&mut o, "stopTime", &real(e.stop_time));
+    if let Some(t) = e.tolerance {
+        attr(&mut o, "tolerance", &real(t));
+    }
+    attr(&mut o, "stepSize", &real(e.step_size));
+    o.push_str("/>\n");
+
+    o.push_str("  <ModelVariables>\n");
+    for (i, v) in s.variables.iter().enumerate() {
+        let _ = writeln!(o, "    <!-- {} -->", i + 1);
+        o.push_str("    <ScalarVariable");
+        attr(&mut o, "name", v.name);
+        attr(&mut o, "valueReference", &i.to_string());
+        attr_opt(&mut o, "description", v.description);
+        attr(&mut o, "causality", causality_name(v.causality));
+        attr(&mut o, "variability", variability_name(v.variability));
+        if let Some(init) = written_initial(v) {
+            attr(&mut o, "initial", initial_name(init));
+        }
+        o.push_str(">\n      <");
+        o.push_str(type_name(&v.kind));
+        if let Kind::Enumeration { type_name, .. } = v.kind {
+            attr(&mut o, "declaredType", type_name);
+        }
+        if let Some(u) = v.unit {
+            attr(&mut o, "unit", u);
+        }
+        let bound = |x: f64| match v.kind {
+            Kind::Real { .. } => real(x),
+            // Checked to be integral and in range.
+            _ => format!("{}", x as i32),
+        };
+        if let Some(m) = v.min {
+            attr(&mut o, "min", &bound(m));
+        }
+        if let Some(m) = v.max {
+            attr(&mut o, "max", &bound(m));
+        }
+        if let Some(st) = start_text(&v.kind) {
+            attr(&mut o, "start", &st);
+        }
+        if let Some(d) = s.derivative[i] {
+            attr(&mut o, "derivative", &d.to_string());
+        }
+        o.push_str("/>\n    </ScalarVariable>\n");
+    }
+    o.push_str("  </ModelVariables>\n");
+
+    o.push_str("  <ModelStructure>\n");
+    for (element, list) in [
+        ("Outputs", &s.outputs),
+        ("Derivatives", &s.derivatives),
+        ("InitialUnknowns", &s.initial_unknowns),
+    ] {
+        if list.is_empty() {
+            continue; // the schema wants at least one Unknown in each element present
+        }
+        let _ = writeln!(o, "    <{element}>");
+        for u in list {
+            o.push_str("      <Unknown");
+            attr(&mut o, "index", &u.index.to_string());
+            if let Some(d) = &u.dependencies {
+                attr(&mut o, "dependencies", &indices(d));
+            }
+            o.push_str("/>\n");
+        }
+        let _ = writeln!(o, "    </{element}>");
+    }
+    o.push_str("  </ModelStructure>\n");
+    o.push_str("</fmiModelDescription>\n");
+    o
+}

@@ -1,0 +1,142 @@
+//! The rules of FMI 2.0.5 section 2.2.7 (causality, variability and initial) and the
+//! standard's names of a declaration's enumerations, in one place: the model description, its
+//! checks, the instance's messages and the documentation all use these.
+
+use super::writer::real;
+use crate::var::{Causality, Initial, Kind, Variability, Variable};
+
+/// The `initial` the standard assumes when none is given (FMI 2.0.5 section 2.2.7, table 1),
+/// or `None` where `initial` is not allowed (inputs, the independent variable) or the
+/// combination itself is not.
+#[must_use]
+pub const fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
+    use Causality as C;
+    use Variability as V;
+    match (causality, variability) {
+        (C::Output | C::Local, V::Constant) | (C::Parameter, V::Fixed | V::Tunable) => {
+            Some(Initial::Exact)
+        }
+        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable)
+        | (C::Output | C::Local, V::Discrete | V::Continuous) => Some(Initial::Calculated),
+        _ => None,
+    }
+}
+
+/// Whether FMI 2.0.5 section 2.2.7 allows `causality` with `variability`.
+#[must_use]
+pub const fn combination_allowed(causality: Causality, variability: Variability) -> bool {
+    use Causality as C;
+    use Variability as V;
+    matches!(
+        (causality, variability),
+        (C::Output | C::Local, V::Constant)
+            | (
+                C::Parameter | C::CalculatedParameter | C::Local,
+                V::Fixed | V::Tunable
+            )
+            | (C::Input | C::Output | C::Local, V::Discrete | V::Continuous)
+            | (C::Independent, V::Continuous)
+    )
+}
+
+/// The `initial` values section 2.2.7 allows for a valid combination (the default first).
+#[must_use]
+pub const fn allowed_initials(
+    causality: Causality,
+    variability: Variability,
+) -> &'static [Initial] {
+    use Causality as C;
+    use Initial as I;
+    use Variability as V;
+    match (causality, variability) {
+        (C::Output | C::Local, V::Constant) | (C::Parameter, V::Fixed | V::Tunable) => &[I::Exact],
+        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable) => &[I::Calculated, I::Approx],
+        (C::Output | C::Local, V::Discrete | V::Continuous) => {
+            &[I::Calculated, I::Exact, I::Approx]
+        }
+        _ => &[],
+    }
+}
+
+/// The `initial` that holds for `v`: the declared one, else the standard's default.
+#[must_use]
+pub fn effective_initial(v: &Variable) -> Option<Initial> {
+    v.initial.or(default_initial(v.causality, v.variability))
+}
+
+/// The `initial` attribute the model description writes for `v`: the effective one, where
+/// section 2.2.7 allows an `initial` at all.
+#[must_use]
+pub fn written_initial(v: &Variable) -> Option<Initial> {
+    if allowed_initials(v.causality, v.variability).is_empty() {
+        None
+    } else {
+        effective_initial(v)
+    }
+}
+
+/// The FMI name of a causality.
+#[must_use]
+pub const fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+/// The FMI name of a variability.
+#[must_use]
+pub const fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// The FMI name of an initial.
+#[must_use]
+pub const fn initial_name(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The element name of a variable's type.
+#[must_use]
+pub const fn type_name(k: &Kind) -> &'static str {
+    match k {
+        Kind::Real { .. } => "Real",
+        Kind::Integer { .. } => "Integer",
+        Kind::Boolean { .. } => "Boolean",
+        Kind::Enumeration { .. } => "Enumeration",
+    }
+}
+
+/// Whether `k` has a start value.
+#[must_use]
+pub const fn has_start(k: &Kind) -> bool {
+    match *k {
+        Kind::Real { start } => start.is_some(),
+        Kind::Integer { start } | Kind::Enumeration { start, .. } => start.is_some(),
+        Kind::Boolean { start } => start.is_some(),
+    }
+}
+
+/// The start value of `k` as the XML writes it.
+#[must_use]
+pub fn start_text(k: &Kind) -> Option<String> {
+    match *k {
+        Kind::Real { start } => start.map(real),
+        Kind::Integer { start } | Kind::Enumeration { start, .. } => start.map(|s| s.to_string()),
+        Kind::Boolean { start } => start.map(|s| s.to_string()),
+    }
+}

@@ -1,0 +1,60 @@
+//! The one XML writer: escaping, attributes and numbers, for the model description, the HTML
+//! documentation ([`crate::docs`]) and the packager's SSP files.
+
+use std::fmt::Write as _;
+
+/// A real as `xs:double` in its shortest form that parses back to the same bits: Rust's
+/// shortest round-trip digits, in plain notation for moderate magnitudes and in exponent
+/// notation otherwise (so 1e-9 is not written with nine zeros).
+#[must_use]
+pub fn real(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "INF" } else { "-INF" }.into()
+    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// `s` escaped for an XML (or HTML) attribute value or text: markup characters as entities, and the
+/// whitespace characters an attribute would otherwise normalize to spaces as references.
+#[must_use]
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            '\t' => out.push_str("&#9;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The first character of `s` that XML 1.0 cannot carry at all, even escaped.
+pub(super) fn illegal_xml_char(s: &str) -> Option<char> {
+    s.chars().find(|&c| {
+        (c < '\u{20}' && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{fffe}' | '\u{ffff}')
+    })
+}
+
+/// ` name="value"`, with `value` escaped.
+pub fn attr(out: &mut String, name: &str, value: &str) {
+    let _ = write!(out, " {name}=\"{}\"", escape(value));
+}
+
+/// [`attr`], unless `value` is empty (an optional attribute left out).
+pub fn attr_opt(out: &mut String, name: &str, value: &str) {
+    if !value.is_empty() {
+        attr(out, name, value);
+    }
+}

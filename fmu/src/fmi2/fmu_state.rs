@@ -1,0 +1,327 @@
+//! FMU states (FMI 2.0.5 section 2.1.8): snapshots of an instance, their serialized form, and
+//! the six C functions of them.
+//!
+//! A serialized FMU state is a bincode `Header` followed by the bincode payload (a
+//! [`Snapshot`]). The header carries a magic, the format version, the model's GUID, the
+//! payload's length and a checksum of it, so that a truncated, corrupt or foreign blob is
+//! refused with a message before the payload is decoded. Decoding is bounded by the blob's own
+//! size, so a corrupt length prefix cannot make it allocate more than that. Zero bytes after
+//! the payload are accepted (a host may pass a larger, zero-padded buffer); others are not.
+
+use super::c::*;
+use super::guard::{guard, out, slice, slice_mut};
+use super::instance::Snapshot;
+use super::state;
+use crate::logging::Category;
+use crate::model::Model;
+use crate::status::{error, FmiResult, Res};
+use bincode::Options;
+use serde::{Deserialize, Serialize};
+
+/// The first bytes of every serialized FMU state of this layer.
+pub const MAGIC: [u8; 8] = *b"FMI2STAT";
+/// Changes whenever the layout of `Header` or [`Snapshot`] changes.
+pub const FORMAT_VERSION: u32 = 2;
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    magic: [u8; 8],
+    version: u32,
+    guid: String,
+    payload_len: u64,
+    checksum: u64,
+}
+
+/// A boxed FMU state as handed to the host (`fmi2FMUstate`). `repr(C)` keeps `tag` first,
+/// where [`fmu_state_mut`] checks it before using the pointer.
+#[repr(C)]
+pub struct FmuState<M> {
+    pub tag: u64,
+    pub snapshot: Snapshot<M>,
+}
+
+/// FNV-1a, 64 bit: a checksum, and the tag that tells FMU states of different models apart.
+#[must_use]
+pub const fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+        i += 1;
+    }
+    h
+}
+
+/// The tag of the FMU states of the model with this GUID.
+#[must_use]
+pub fn state_tag(guid: &str) -> u64 {
+    fnv1a(guid.as_bytes()) ^ 0x4d55_5354_4154_4531 // "MUSTATE1"
+}
+
+fn options(limit: u64) -> impl Options {
+    bincode::DefaultOptions::new()
+        .with_fixint_encoding()
+        .with_little_endian()
+        .with_limit(limit)
+}
+
+/// The serialized form of `snapshot`.
+pub fn serialize<M: Model>(snapshot: &Snapshot<M>, guid: &str) -> FmiResult<Vec<u8>> {
+    let payload = match options(u64::MAX).allow_trailing_bytes().serialize(snapshot) {
+        Ok(p) => p,
+        Err(e) => return error!("cannot serialize the FMU state: {e}"),
+    };
+    let header = Header {
+        magic: MAGIC,
+        version: FORMAT_VERSION,
+        guid: guid.to_owned(),
+        payload_len: payload.len() as u64,
+        checksum: fnv1a(&payload),
+    };
+    let mut out = match options(u64::MAX).allow_trailing_bytes().serialize(&header) {
+        Ok(h) => h,
+        Err(e) => return error!("cannot serialize the FMU state header: {e}"),
+    };
+    out.extend_from_slice(&payload);
+    Ok(out)
+}
+
+/// The snapshot in `blob`, checked against this model's GUID and declaration.
+pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> {
+    let limit = blob.len() as u64;
+    let mut rest = blob;
+    let header: Header = match options(limit)
+        .allow_trailing_bytes()
+        .deserialize_from(&mut rest)
+    {
+        Ok(h) => h,
+        Err(e) => {
+            return error!(
+                "not a serialized FMU state of this FMU ({} bytes; header unreadable: {e})",
+                blob.len()
+            )
+        }
+    };
+    if header.magic != MAGIC {
+        return error!("not a serialized FMU state of this FMU (wrong magic)");
+    }
+    if header.version != FORMAT_VERSION {
+        return error!(
+            "expected FMU state format version {FORMAT_VERSION} but was {}",
+            header.version
+        );
+    }
+    if header.guid != guid {
+        return error!(
+            "expected an FMU state of GUID {guid} but was one of GUID {}",
+            header.guid
+        );
+    }
+    // A buffer larger than the state (as `fmi2SerializeFMUstate` fills it, zero-padded) is
+    // fine; anything else after the payload is not.
+    let payload_len = usize::try_from(header.payload_len).unwrap_or(usize::MAX);
+    if payload_len > rest.len() || rest[payload_len..].iter().any(|&b| b != 0) {
+        return error!(
+            "expected {} bytes of FMU state after the header but got {} (truncated or corrupt)",
+            header.payload_len,
+            rest.len()
+        );
+    }
+    let rest = &rest[..payload_len];
+    if fnv1a(rest) != header.checksum {
+        return error!("the serialized FMU state is corrupt (checksum mismatch)");
+    }
+    let snapshot: Snapshot<M> = match options(header.payload_len).deserialize(rest) {
+        Ok(s) => s,
+        Err(e) => return error!("the serialized FMU state is corrupt: {e}"),
+    };
+    if !snapshot.fits_declaration() {
+        return error!("the serialized FMU state does not fit this model's variables");
+    }
+    Ok(snapshot)
+}
+
+/// The FMU state behind `p`, if it is tagged as one of this model's.
+unsafe fn fmu_state_mut<'a, M: Model>(p: fmi2FMUstate, tag: u64) -> FmiResult<&'a mut FmuState<M>> {
+    if p.is_null() {
+        return error!("FMUstate is NULL");
+    }
+    if (p as usize) % std::mem::align_of::<FmuState<M>>() != 0
+        // SAFETY: non-null and aligned; the host promises a state this FMU made. The tag is
+        // the first field (`repr(C)`).
+        || unsafe { *(p as *const u64) } != tag
+    {
+        return error!(
+            "FMUstate was not made by this FMU's fmi2GetFMUstate or fmi2DeSerializeFMUstate, or was freed"
+        );
+    }
+    // SAFETY: tagged as a live `FmuState<M>` of this model.
+    Ok(unsafe { &mut *(p as *mut FmuState<M>) })
+}
+
+fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> fmi2FMUstate {
+    Box::into_raw(Box::new(FmuState { tag, snapshot })).cast::<std::os::raw::c_void>()
+}
+
+/// Frees the FMU states at `addresses` (those an instance handed out and that are not freed
+/// yet: `fmi2FreeInstance` frees them, FMI 2.0.5 section 2.1.5).
+///
+/// # Safety
+/// Each address was registered by `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` from
+/// `Box::into_raw`, and removed from the list when `fmi2FreeFMUstate` freed it.
+pub(super) unsafe fn free_all<M: Model>(addresses: &[usize]) {
+    for &address in addresses {
+        let p = address as *mut FmuState<M>;
+        // SAFETY: see the function's contract.
+        unsafe {
+            (*p).tag = 0;
+            drop(Box::from_raw(p));
+        }
+    }
+}
+
+/// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites the one there.
+pub(super) unsafe fn get_fmu_state<M: Model>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::GET_FMU_STATE, |inst| {
+            let slot = out(fmu_state, "FMUstate")?;
+            let tag = state_tag(&inst.guid);
+            if slot.is_null() {
+                *slot = boxed_state(tag, inst.sim.clone());
+                inst.fmu_states.push(*slot as usize);
+            } else {
+                fmu_state_mut::<M>(*slot, tag)?.snapshot = inst.sim.clone();
+            }
+            inst.log(Category::Events, || "FMU state stored".into());
+            Ok(Res::Ok)
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state was taken
+/// (values, model, time, state-machine state, input derivatives, last successful time).
+pub(super) unsafe fn set_fmu_state<M: Model>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::SET_FMU_STATE, |inst| {
+            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
+            inst.sim = stored.snapshot.clone();
+            inst.log(Category::Events, || {
+                format!(
+                    "FMU state restored (state {}, time {})",
+                    inst.sim.state.name(),
+                    inst.sim.time
+                )
+            });
+            Ok(Res::Ok)
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL `*FMUstate` is fine.
+pub(super) unsafe fn free_fmu_state<M: Model>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::FREE_FMU_STATE, |inst| {
+            let slot = out(fmu_state, "FMUstate")?;
+            if slot.is_null() {
+                return Ok(Res::Ok);
+            }
+            // Only the instance that made a state frees it: its fmi2FreeInstance would free it
+            // again otherwise.
+            let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
+                return error!("the FMUstate was not made by this instance (or is already freed)");
+            };
+            let stored = fmu_state_mut::<M>(*slot, state_tag(&inst.guid))?;
+            stored.tag = 0;
+            // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
+            drop(Box::from_raw((*slot).cast::<FmuState<M>>()));
+            inst.fmu_states.swap_remove(i);
+            *slot = std::ptr::null_mut();
+            Ok(Res::Ok)
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`: the size of [`serialize`]'s form of the state.
+pub(super) unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, |inst| {
+            let size = out(size, "size")?;
+            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
+            *size = serialize(&stored.snapshot, &inst.guid)?.len();
+            Ok(Res::Ok)
+        })
+    }
+}
+
+/// Writes the serialized state to `serializedState[0..size]`; `size` must be at least what
+/// `fmi2SerializedFMUstateSize` answered (bytes past it are zeroed).
+pub(super) unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    serialized_state: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::SERIALIZE_FMU_STATE, |inst| {
+            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
+            let bytes = serialize(&stored.snapshot, &inst.guid)?;
+            if size < bytes.len() {
+                return error!(
+                    "expected a size >= {} (fmi2SerializedFMUstateSize) but was {size}",
+                    bytes.len()
+                );
+            }
+            let buffer = slice_mut(serialized_state.cast::<u8>(), size, "serializedState")?;
+            let (head, tail) = buffer.split_at_mut(bytes.len());
+            head.copy_from_slice(&bytes);
+            tail.fill(0);
+            Ok(Res::Ok)
+        })
+    }
+}
+
+/// Reads a serialized state into `*FMUstate` (a new one if NULL, else overwritten). A
+/// truncated, corrupt or foreign blob is `fmi2Error` and leaves `*FMUstate` unchanged.
+pub(super) unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    serialized_state: *const fmi2Byte,
+    size: usize,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, &state::DESERIALIZE_FMU_STATE, |inst| {
+            let slot = out(fmu_state, "FMUstate")?;
+            let bytes = slice(serialized_state.cast::<u8>(), size, "serializedState")?;
+            let tag = state_tag(&inst.guid);
+            // Check an existing target before decoding, so that nothing changes on error.
+            let target = if slot.is_null() {
+                None
+            } else {
+                Some(fmu_state_mut::<M>(*slot, tag)?)
+            };
+            let snapshot = deserialize::<M>(bytes, &inst.guid)?;
+            match target {
+                Some(existing) => existing.snapshot = snapshot,
+                None => {
+                    *slot = boxed_state(tag, snapshot);
+                    inst.fmu_states.push(*slot as usize);
+                }
+            }
+            Ok(Res::Ok)
+        })
+    }
+}
