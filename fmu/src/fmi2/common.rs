@@ -1,15 +1,14 @@
-//! The functions of every FMI 2.0 interface type (FMI 2.0.5 section 2.1): versions, logging,
-//! instantiation, the experiment, initialization, termination and reset.
+//! Functions of every FMI 2.0 interface type (FMI 2.0.5 section 2.1) that are more than a call
+//! in the table: versions, debug logging, instantiation and freeing.
 
 use super::c::*;
 use super::fmu_state;
-use super::guard::{guard, panic_message, slice};
+use super::guard::panic_message;
 use super::hot;
 use super::instance::Instance;
-use super::state;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
-use crate::status::error;
+use crate::status::{error, FmiResult};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -24,28 +23,21 @@ pub(super) fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every category; an
-/// unknown category is `fmi2Error` and changes nothing.
+/// `fmi2SetDebugLogging` with its `categories` (section 2.1.5).
 pub(super) unsafe fn set_debug_logging<M: Model>(
-    c: fmi2Component,
+    inst: &mut Instance<M>,
     logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::SET_DEBUG_LOGGING, |inst| {
-            let pointers = slice(categories, n_categories, "categories")?;
-            let mut names = Vec::with_capacity(pointers.len());
-            for (i, &p) in pointers.iter().enumerate() {
-                if p.is_null() {
-                    return error!("categories[{i}] is NULL");
-                }
-                // SAFETY: non-null, NUL-terminated by the host; copied before returning.
-                names.push(CStr::from_ptr(p).to_bytes());
-            }
-            inst.set_debug_logging(logging_on != fmi2False, &names)
-        })
+    categories: &[fmi2String],
+) -> FmiResult {
+    let mut names = Vec::with_capacity(categories.len());
+    for (i, &p) in categories.iter().enumerate() {
+        if p.is_null() {
+            return error!("categories[{i}] is NULL");
+        }
+        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
     }
+    inst.set_debug_logging(logging_on != fmi2False, &names)
 }
 
 /// Logs a refusal of `fmi2Instantiate`, if there is a logger.
@@ -153,50 +145,4 @@ pub(super) unsafe fn free_instance<M: Model>(c: fmi2Component) {
             drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
         }
     });
-}
-
-/// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop time optional.
-pub(super) unsafe fn setup_experiment<M: Model>(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::SETUP_EXPERIMENT, |inst| {
-            inst.setup_experiment(
-                (tolerance_defined != fmi2False).then_some(tolerance),
-                start_time,
-                (stop_time_defined != fmi2False).then_some(stop_time),
-            )
-        })
-    }
-}
-
-pub(super) unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::ENTER_INITIALIZATION_MODE, |inst| {
-            inst.enter_initialization_mode()
-        })
-    }
-}
-
-pub(super) unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::EXIT_INITIALIZATION_MODE, |inst| {
-            inst.exit_initialization_mode()
-        })
-    }
-}
-
-/// `fmi2Terminate`: allowed in stepComplete and stepFailed only, so refused after an error.
-pub(super) unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, &state::TERMINATE, |inst| inst.terminate()) }
-}
-
-/// `fmi2Reset`: back to freshly instantiated (see [`Instance::reset`]).
-pub(super) unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, &state::RESET, |inst| inst.reset()) }
 }

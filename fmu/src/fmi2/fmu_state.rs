@@ -9,9 +9,8 @@
 //! the payload are accepted (a host may pass a larger, zero-padded buffer); others are not.
 
 use super::c::*;
-use super::guard::{guard, out, slice, slice_mut};
-use super::instance::Snapshot;
-use super::state;
+use super::guard::slice_mut;
+use super::instance::{Instance, Snapshot};
 use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, FmiResult, Res};
@@ -181,147 +180,105 @@ pub(super) unsafe fn free_all<M: Model>(addresses: &[usize]) {
     }
 }
 
-/// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites the one there.
-pub(super) unsafe fn get_fmu_state<M: Model>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::GET_FMU_STATE, |inst| {
-            let slot = out(fmu_state, "FMUstate")?;
-            let tag = state_tag(&inst.guid);
-            if slot.is_null() {
-                *slot = boxed_state(tag, inst.sim.clone());
-                inst.fmu_states.push(*slot as usize);
-            } else {
-                fmu_state_mut::<M>(*slot, tag)?.snapshot = inst.sim.clone();
-            }
-            inst.log(Category::Events, || "FMU state stored".into());
-            Ok(Res::Ok)
-        })
+/// `fmi2GetFMUstate` into `slot`.
+pub(super) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+    let tag = state_tag(&inst.guid);
+    if slot.is_null() {
+        *slot = boxed_state(tag, inst.sim.clone());
+        inst.fmu_states.push(*slot as usize);
+    } else {
+        unsafe { fmu_state_mut::<M>(*slot, tag) }?.snapshot = inst.sim.clone();
     }
+    inst.log(Category::Events, || "FMU state stored".into());
+    Ok(Res::Ok)
 }
 
-/// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state was taken
-/// (values, model, time, state-machine state, input derivatives, last successful time).
-pub(super) unsafe fn set_fmu_state<M: Model>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::SET_FMU_STATE, |inst| {
-            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
-            inst.sim = stored.snapshot.clone();
-            inst.log(Category::Events, || {
-                format!(
-                    "FMU state restored (state {}, time {})",
-                    inst.sim.state.name(),
-                    inst.sim.time
-                )
-            });
-            Ok(Res::Ok)
-        })
-    }
+/// `fmi2SetFMUstate` from `p`.
+pub(super) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> FmiResult {
+    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid)) }?;
+    inst.sim = stored.snapshot.clone();
+    inst.log(Category::Events, || {
+        format!(
+            "FMU state restored (state {}, time {})",
+            inst.sim.state.name(),
+            inst.sim.time
+        )
+    });
+    Ok(Res::Ok)
 }
 
-/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL `*FMUstate` is fine.
-pub(super) unsafe fn free_fmu_state<M: Model>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::FREE_FMU_STATE, |inst| {
-            let slot = out(fmu_state, "FMUstate")?;
-            if slot.is_null() {
-                return Ok(Res::Ok);
-            }
-            // Only the instance that made a state frees it: its fmi2FreeInstance would free it
-            // again otherwise.
-            let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
-                return error!("the FMUstate was not made by this instance (or is already freed)");
-            };
-            let stored = fmu_state_mut::<M>(*slot, state_tag(&inst.guid))?;
-            stored.tag = 0;
-            // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
-            drop(Box::from_raw((*slot).cast::<FmuState<M>>()));
-            inst.fmu_states.swap_remove(i);
-            *slot = std::ptr::null_mut();
-            Ok(Res::Ok)
-        })
+/// `fmi2FreeFMUstate` of `slot`.
+pub(super) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+    if slot.is_null() {
+        return Ok(Res::Ok);
     }
+    // Only the instance that made a state frees it: its fmi2FreeInstance would free it again
+    // otherwise.
+    let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
+        return error!("the FMUstate was not made by this instance (or is already freed)");
+    };
+    let stored = unsafe { fmu_state_mut::<M>(*slot, state_tag(&inst.guid)) }?;
+    stored.tag = 0;
+    // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
+    drop(unsafe { Box::from_raw((*slot).cast::<FmuState<M>>()) });
+    inst.fmu_states.swap_remove(i);
+    *slot = std::ptr::null_mut();
+    Ok(Res::Ok)
 }
 
-/// `fmi2SerializedFMUstateSize`: the size of [`serialize`]'s form of the state.
-pub(super) unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, |inst| {
-            let size = out(size, "size")?;
-            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
-            *size = serialize(&stored.snapshot, &inst.guid)?.len();
-            Ok(Res::Ok)
-        })
-    }
+/// `fmi2SerializedFMUstateSize` of `p` into `size`: the length of [`serialize`]'s form.
+pub(super) unsafe fn size<M: Model>(
+    inst: &mut Instance<M>,
+    size: &mut usize,
+    p: fmi2FMUstate,
+) -> FmiResult {
+    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid)) }?;
+    *size = serialize(&stored.snapshot, &inst.guid)?.len();
+    Ok(Res::Ok)
 }
 
-/// Writes the serialized state to `serializedState[0..size]`; `size` must be at least what
-/// `fmi2SerializedFMUstateSize` answered (bytes past it are zeroed).
-pub(super) unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    serialized_state: *mut fmi2Byte,
+/// `fmi2SerializeFMUstate` of `p` into `buffer[0..size]`.
+pub(super) unsafe fn serialize_to<M: Model>(
+    inst: &mut Instance<M>,
+    p: fmi2FMUstate,
+    buffer: *mut u8,
     size: usize,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::SERIALIZE_FMU_STATE, |inst| {
-            let stored = fmu_state_mut::<M>(fmu_state, state_tag(&inst.guid))?;
-            let bytes = serialize(&stored.snapshot, &inst.guid)?;
-            if size < bytes.len() {
-                return error!(
-                    "expected a size >= {} (fmi2SerializedFMUstateSize) but was {size}",
-                    bytes.len()
-                );
-            }
-            let buffer = slice_mut(serialized_state.cast::<u8>(), size, "serializedState")?;
-            let (head, tail) = buffer.split_at_mut(bytes.len());
-            head.copy_from_slice(&bytes);
-            tail.fill(0);
-            Ok(Res::Ok)
-        })
+) -> FmiResult {
+    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid)) }?;
+    let bytes = serialize(&stored.snapshot, &inst.guid)?;
+    if size < bytes.len() {
+        return error!(
+            "expected a size >= {} (fmi2SerializedFMUstateSize) but was {size}",
+            bytes.len()
+        );
     }
+    let buffer = unsafe { slice_mut(buffer, size, "serializedState") }?;
+    let (head, tail) = buffer.split_at_mut(bytes.len());
+    head.copy_from_slice(&bytes);
+    tail.fill(0);
+    Ok(Res::Ok)
 }
 
-/// Reads a serialized state into `*FMUstate` (a new one if NULL, else overwritten). A
-/// truncated, corrupt or foreign blob is `fmi2Error` and leaves `*FMUstate` unchanged.
-pub(super) unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    serialized_state: *const fmi2Byte,
-    size: usize,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        guard::<M>(c, &state::DESERIALIZE_FMU_STATE, |inst| {
-            let slot = out(fmu_state, "FMUstate")?;
-            let bytes = slice(serialized_state.cast::<u8>(), size, "serializedState")?;
-            let tag = state_tag(&inst.guid);
-            // Check an existing target before decoding, so that nothing changes on error.
-            let target = if slot.is_null() {
-                None
-            } else {
-                Some(fmu_state_mut::<M>(*slot, tag)?)
-            };
-            let snapshot = deserialize::<M>(bytes, &inst.guid)?;
-            match target {
-                Some(existing) => existing.snapshot = snapshot,
-                None => {
-                    *slot = boxed_state(tag, snapshot);
-                    inst.fmu_states.push(*slot as usize);
-                }
-            }
-            Ok(Res::Ok)
-        })
+/// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
+pub(super) unsafe fn deserialize_to<M: Model>(
+    inst: &mut Instance<M>,
+    slot: &mut fmi2FMUstate,
+    bytes: &[u8],
+) -> FmiResult {
+    let tag = state_tag(&inst.guid);
+    // Check an existing target before decoding, so that nothing changes on error.
+    let target = if slot.is_null() {
+        None
+    } else {
+        Some(unsafe { fmu_state_mut::<M>(*slot, tag) }?)
+    };
+    let snapshot = deserialize::<M>(bytes, &inst.guid)?;
+    match target {
+        Some(existing) => existing.snapshot = snapshot,
+        None => {
+            *slot = boxed_state(tag, snapshot);
+            inst.fmu_states.push(*slot as usize);
+        }
     }
+    Ok(Res::Ok)
 }

@@ -41,8 +41,9 @@ pub(super) unsafe fn guard<M: Model>(
             Ok(res) => res.status(),
             Err(fail) => failed(inst, call, fail),
         };
-        if inst.logger.settings.traces_calls() {
-            traced(inst, call, body)
+        if inst.logger.settings.traces_calls() && trace_panicked(inst, call) {
+            // Nothing is left to report it with but the status.
+            fmi2Status_fmi2Fatal
         } else {
             run(inst, call, body)
         }
@@ -63,20 +64,6 @@ fn run<M: Model>(
         Ok(status) => status,
         Err(payload) => panicked(inst, call, payload),
     }
-}
-
-/// [`run`] after the `logAll` trace of the call.
-#[cold]
-#[inline(never)]
-fn traced<M: Model>(
-    inst: &mut Instance<M>,
-    call: &Call,
-    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
-) -> fmi2Status {
-    if let Some(status) = trace(inst, call) {
-        return status;
-    }
-    run(inst, call, body)
 }
 
 /// A call the state table refuses.
@@ -102,15 +89,14 @@ fn refusal(state: State, call: &Call) -> Fail {
     ))
 }
 
-/// The `logAll` trace of a call; `Some(fmi2Fatal)` if logging it panicked.
+/// The `logAll` trace of a call; true if logging it panicked.
 #[cold]
 #[inline(never)]
-fn trace<M: Model>(inst: &Instance<M>, call: &Call) -> Option<fmi2Status> {
+fn trace_panicked<M: Model>(inst: &Instance<M>, call: &Call) -> bool {
     catch_unwind(AssertUnwindSafe(|| {
         inst.log(Category::All, || format!("{} called", call.name));
     }))
-    .err()
-    .map(|_| fmi2Status_fmi2Fatal)
+    .is_err()
 }
 
 /// A body that returned a failure.

@@ -4,9 +4,9 @@
 //! Each of the three first tests, after one comparison of the instance's tag
 //! ([`hot_tag`]), whether its arguments are ones the full checks would accept, by a cheaper and
 //! stricter test; then it does its work in code that cannot panic (`fmi2DoStep`: only the
-//! model's step under `catch_unwind`). Anything the test refuses goes the guarded way of
-//! `values` or `cosim`, with every check and message. The tests at the end prove that the fast
-//! tests accept nothing that the full checks refuse.
+//! model's step under `catch_unwind`). Anything the test refuses takes the guarded call that
+//! the table (`export`) makes of the function, with every check and message. The tests at the
+//! end prove that the fast tests accept nothing that the full checks refuse.
 //!
 //! The tag is also what every other call checks a pointer with ([`instance`]).
 
@@ -14,7 +14,6 @@ use super::c::*;
 use super::guard::{failed, max_len, panicked};
 use super::instance::Instance;
 use super::state::{self, State};
-use super::{cosim, values};
 use crate::model::Model;
 use crate::var::{Causality, Kind, Variable};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -105,30 +104,23 @@ unsafe fn tagged<'a, M: Model>(
 
 // ---- fmi2DoStep -----------------------------------------------------------------------------
 
-/// `fmi2DoStep` (FMI 2.0.5 section 4.2.2; the rules: [`Instance::do_step`]).
-/// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies, nothing is saved
-/// by knowing it). `fmi2Discard` moves to stepFailed; the step never returns `fmi2Pending`.
-///
-/// The way of a step: [`steps_at_once`] (comparisons, no side effects, no panic), then
-/// [`step_at_once`]: [`Instance::step_model`] under `catch_unwind`, then
-/// [`Instance::step_completed`]. Anything refused on the way takes `cosim::do_step_guarded`
-/// (the guard, then [`Instance::do_step`]).
+/// The fast path of `fmi2DoStep` (FMI 2.0.5 section 4.2.2; the rules: [`Instance::do_step`]):
+/// [`steps_at_once`] (comparisons, no side effects, no panic), then [`step_at_once`]:
+/// [`Instance::step_model`] under `catch_unwind`, then [`Instance::step_completed`]. Anything
+/// refused on the way is `guarded` (the guard, then [`Instance::do_step`]).
+/// `noSetFMUStatePriorToCurrentPoint` is ignored.
 #[inline(always)]
 pub(super) unsafe fn do_step<M: Model>(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    (c, tc, h, _): (fmi2Component, fmi2Real, fmi2Real, fmi2Boolean),
+    guarded: impl FnOnce() -> fmi2Status,
 ) -> fmi2Status {
-    let _ = no_set_fmu_state_prior_to_current_point;
-    let (tc, h) = (current_communication_point, communication_step_size);
     // SAFETY: see the module's pointer rules.
     if let Some(inst) = unsafe { hot::<M>(c) } {
         if steps_at_once(tc, h, inst.sim.time, inst.sim.stop_time) {
             return step_at_once(inst, tc, h);
         }
     }
-    unsafe { cosim::do_step_guarded::<M>(c, tc, h) }
+    guarded()
 }
 
 /// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
@@ -175,85 +167,35 @@ extern "C" fn step_at_once<M: Model>(inst: &mut Instance<M>, tc: f64, h: f64) ->
 
 // ---- fmi2GetReal, fmi2SetReal ---------------------------------------------------------------
 
-/// `fmi2GetReal` (FMI 2.0.5 section 2.1.7; the rules: [`Instance::get_real`]).
-#[inline(always)]
-pub(super) unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: the module's pointer rules: `value` has `nvr` writable elements that do not
-    // alias `vr`.
-    unsafe {
-        hot_or_guarded::<M, _>(
-            c,
-            vr,
-            nvr,
-            value,
-            |inst, vrs| inst.get_real_fast(vrs, std::slice::from_raw_parts_mut(value, nvr)),
-            || values::get_real_guarded::<M>(c, vr, nvr, value),
-        )
-    }
-}
-
-/// `fmi2SetReal` (FMI 2.0.5 section 2.1.7; the rules: [`Instance::set_real`]): all or none.
-#[inline(always)]
-pub(super) unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: the module's pointer rules: `value` has `nvr` elements.
-    unsafe {
-        hot_or_guarded::<M, _>(
-            c,
-            vr,
-            nvr,
-            value,
-            |inst, vrs| inst.set_real_fast(vrs, std::slice::from_raw_parts(value, nvr)),
-            || values::set_real_guarded::<M>(c, vr, nvr, value),
-        )
-    }
-}
-
-/// The hot path of `fmi2GetReal` and `fmi2SetReal`, before and without `catch_unwind` since
+/// The fast path of `fmi2GetReal` and `fmi2SetReal` (FMI 2.0.5 section 2.1.7; the rules:
+/// [`Instance::get_real`], [`Instance::set_real`]), before and without `catch_unwind` since
 /// nothing in it can panic: a [`hot`] instance (stepComplete, so no initial unknowns to compute
-/// first), plain arrays, and `fast` true for the value references; anything else is `guarded`,
-/// the call with every check and message (an `extern "C"` function, so that this is a tail
-/// call).
+/// first), a `vr` array that can be taken as it is (non-null, of a possible length; anything
+/// else, such as NULL arrays of length 0, is for the full checks and their messages), and
+/// `fast` true for the value references and `value` ([`Instance::get_real_fast`],
+/// [`Instance::set_real_fast`]); anything else is `guarded`, the call with every check and
+/// message (a call of an `extern "C"` function, so that this is a tail call).
 ///
 /// # Safety
-/// The module's pointer rules; `fast` may take `value[0..nvr]` as a slice (non-null, of a
-/// possible length when it runs).
+/// The module's pointer rules: `vr` and `value` have `nvr` elements, `value` writable for
+/// `fmi2GetReal` and not aliasing `vr`.
 #[inline(always)]
-unsafe fn hot_or_guarded<M: Model, V>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const V,
-    fast: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference]) -> bool,
+pub(super) unsafe fn real<M: Model, V>(
+    (c, vr, nvr, value): (fmi2Component, *const fmi2ValueReference, usize, V),
+    fast: unsafe fn(&mut Instance<M>, &[fmi2ValueReference], V) -> bool,
     guarded: impl FnOnce() -> fmi2Status,
 ) -> fmi2Status {
     // SAFETY: see the module's pointer rules; `vr` is non-null, of a possible length, and the
     // host promises `nvr` valid elements.
     if let Some(inst) = unsafe { hot::<M>(c) } {
-        if plain_arrays(vr, nvr, value)
-            && fast(inst, unsafe { std::slice::from_raw_parts(vr, nvr) })
+        if nvr <= max_len::<fmi2ValueReference, fmi2Real>()
+            && !vr.is_null()
+            && unsafe { fast(inst, std::slice::from_raw_parts(vr, nvr), value) }
         {
             return fmi2Status_fmi2OK;
         }
     }
     guarded()
-}
-
-/// Whether `fmi2GetReal`'s or `fmi2SetReal`'s arrays `vr[0..n]` and `value[0..n]` can be
-/// taken as they are: non-null and of a possible length (anything else, such as NULL arrays
-/// of length 0, is for the full checks and their messages).
-#[inline(always)]
-fn plain_arrays<V>(vr: *const fmi2ValueReference, n: usize, value: *const V) -> bool {
-    n <= max_len::<fmi2ValueReference, V>() && !vr.is_null() && !value.is_null()
 }
 
 /// Per value reference, the values `fmi2SetReal` may store without further checks: `[lo, hi]`
@@ -285,11 +227,19 @@ fn real_input_range(v: &Variable) -> (f64, f64) {
 impl<M: Model> Instance<M> {
     /// The hot path of `fmi2GetReal`, for a [`hot`] instance (in stepComplete, so with no
     /// initial unknowns to compute first): true if every value reference is a declared Real,
-    /// with the values in `out`; false (and `out` partly written) for
+    /// with the values in `out[0..vrs.len()]`; false (and `out` partly written) for
     /// [`get_real`](Self::get_real) to redo it with every check and message. Cannot panic (it
     /// runs outside `catch_unwind`).
+    ///
+    /// # Safety
+    /// `out` is NULL or has `vrs.len()` writable elements that do not alias `vrs`.
     #[inline]
-    fn get_real_fast(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+    pub(super) unsafe fn get_real_fast(&mut self, vrs: &[u32], out: *mut f64) -> bool {
+        if out.is_null() {
+            return false;
+        }
+        // SAFETY: non-null; see the function's contract.
+        let out = unsafe { std::slice::from_raw_parts_mut(out, vrs.len()) };
         let variables = M::variables();
         // As long as the declaration (always, but the compiler does not know), so that one
         // test per value covers both.
@@ -319,8 +269,16 @@ impl<M: Model> Instance<M> {
     /// Only called in stepComplete, where inputs are settable (FMI 2.0.5 section 4.2.4). Then
     /// the checks of `set_real` cannot fail, and its bookkeeping has nothing to do (inputs are
     /// never tunable parameters).
+    ///
+    /// # Safety
+    /// `values` is NULL or has `vrs.len()` elements.
     #[inline]
-    fn set_real_fast(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+    pub(super) unsafe fn set_real_fast(&mut self, vrs: &[u32], values: *const f64) -> bool {
+        if values.is_null() {
+            return false;
+        }
+        // SAFETY: non-null; see the function's contract.
+        let values = unsafe { std::slice::from_raw_parts(values, vrs.len()) };
         let n = M::variables().len();
         // All three as long as the declaration (always, but the compiler does not know), so
         // that one test per value proves every index in bounds.

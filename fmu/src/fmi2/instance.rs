@@ -366,38 +366,35 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Gets reals; in Initialization Mode after the initial unknowns are computed.
-    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+    /// Gets the values of `vrs`, each checked to be of a type `access` handles; in
+    /// Initialization Mode after the initial unknowns are computed.
+    fn get<T>(
+        &mut self,
+        (vrs, out): (&[u32], &mut [T]),
+        access: Access,
+        read: impl Fn(&Values, u32) -> T,
+    ) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
         }
         for (&vr, o) in vrs.iter().zip(out) {
-            typed::<M>(vr, Access::Real)?;
-            *o = self.sim.values.real(vr);
+            typed::<M>(vr, access)?;
+            *o = read(&self.sim.values, vr);
         }
         Ok(Res::Ok)
     }
 
+    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        self.get((vrs, out), Access::Real, Values::real)
+    }
+
+    /// Integers and enumerations.
     pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
-        if !vrs.is_empty() {
-            self.refresh()?;
-        }
-        for (&vr, o) in vrs.iter().zip(out) {
-            typed::<M>(vr, Access::Integer)?;
-            *o = self.sim.values.integer(vr);
-        }
-        Ok(Res::Ok)
+        self.get((vrs, out), Access::Integer, Values::integer)
     }
 
     pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> FmiResult {
-        if !vrs.is_empty() {
-            self.refresh()?;
-        }
-        for (&vr, o) in vrs.iter().zip(out) {
-            typed::<M>(vr, Access::Boolean)?;
-            *o = self.sim.values.boolean(vr);
-        }
-        Ok(Res::Ok)
+        self.get((vrs, out), Access::Boolean, Values::boolean)
     }
 
     /// The layer declares no String variables: every value reference is refused.

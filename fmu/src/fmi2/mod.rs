@@ -1,20 +1,19 @@
 //! FMI 2.0 co-simulation (FMI 2.0.5 chapters 2 and 4): the C functions and the instance behind
 //! them.
 //!
-//! Every C function is declared once, in the table of `export` (name, C signature, the Rust
-//! function that implements it). The table gives both the generic functions here
-//! (`fmu::fmi2::fmi2DoStep::<M>`, with exactly the C signature of `fmi2Functions.h`, which
-//! Rust tests call directly) and the `#[no_mangle]` exports of
-//! [`export_fmu!`](crate::export_fmu).
+//! Every C function is declared once, in the table of `export`: its C name and signature, the
+//! state-table entry it is guarded with, and its body (a call into the modules below). The
+//! table gives both the generic functions here (`fmu::fmi2::fmi2DoStep::<M>`, with exactly the
+//! C signature of `fmi2Functions.h`, which Rust tests call directly) and the `#[no_mangle]`
+//! exports of [`export_fmu!`](crate::export_fmu).
 //!
 //! The implementations, by concern:
 //! - `guard`: the one guard every call goes through (pointer, state table, `catch_unwind`,
 //!   status and log line), and the pointer helpers;
 //! - `hot`: the instance tag and the fast paths of `fmi2DoStep`, `fmi2GetReal` and
 //!   `fmi2SetReal`, with the tests that they accept only what the full checks accept;
-//! - `common` (section 2.1: instantiation, experiment, mode changes), `values` (section
-//!   2.1.7), [`fmu_state`] (section 2.1.8), `derivatives` (sections 2.1.9 and 4.2.1) and
-//!   `cosim` (sections 4.2.2 and 4.2.3: stepping and status);
+//! - `common` (section 2.1: versions, logging, instantiation), `values` (section 2.1.7: C
+//!   Booleans, Strings), [`fmu_state`] (section 2.1.8) and `cosim` (section 4.2.3: status);
 //! - [`instance`]: the standard's semantics of each call on one instance, in safe Rust;
 //! - [`state`]: the state machine of section 4.2.4 as a table.
 //!
@@ -40,7 +39,6 @@ pub mod state;
 
 mod common;
 mod cosim;
-mod derivatives;
 mod export;
 mod guard;
 mod hot;
@@ -49,27 +47,63 @@ mod values;
 pub use instance::Instance;
 
 use crate::model::Model;
+use crate::status::error;
 use c::*;
+use guard::{guard, out, slice, slice_mut};
 use state::State;
 
-/// The generic functions of the table: each forwards to its implementation.
+/// The generic functions of the table.
 macro_rules! generic_functions {
+    // A function with a fast path: `$fast` gets the C arguments and the guarded call.
+    (@fast $(#[$meta:meta])* $name:ident [$call:ident] ( $c:ident : $ct:ty $(, $arg:ident : $t:ty)* ) -> $ret:ty = |$inst:pat_param| $body:expr, |$args:ident, $guarded:ident| $fast:expr) => {
+        $(#[$meta])*
+        pub unsafe extern "C" fn $name<M: Model>( $c : $ct $(, $arg : $t)* ) -> $ret {
+            /// The call with every check and message.
+            // `extern "C"` (cannot unwind: the guard catches every panic), so that the fast
+            // path's call of it can be a tail call.
+            #[cold]
+            #[inline(never)]
+            #[allow(unused_variables)] // `fmi2DoStep`'s `noSetFMUStatePriorToCurrentPoint`.
+            unsafe extern "C" fn guarded<M: Model>( $c : $ct $(, $arg : $t)* ) -> $ret {
+                unsafe { guard::<M>($c, &state::$call, |$inst: &mut Instance<M>| $body) }
+            }
+            let $args = ($c $(, $arg)*);
+            let $guarded = || unsafe { guarded::<M>($c $(, $arg)*) };
+            unsafe { $fast }
+        }
+    };
     (
         []
-        plain { $( $name:ident = $m:ident :: $f:ident () -> $ret:ty; )* }
-        generic { $( $gname:ident = $gm:ident :: $gf:ident ( $($arg:ident : $t:ty),* ) -> $gret:ty; )* }
+        plain { $( $name:ident () -> $ret:ty = $m:ident :: $f:ident; )* }
+        raw { $( $rname:ident ( $($rarg:ident : $rt:ty),* ) -> $rret:ty = $rm:ident :: $rf:ident; )* }
+        fast { $( $(#[$fmeta:meta])* $fname:ident [$fcall:ident] ( $($fargs:tt)* ) -> $fret:ty = |$finst:pat_param| $fbody:expr, $fm:ident :: $ff:ident ($fast:path); )* }
+        step { $( $(#[$smeta:meta])* $sname:ident [$scall:ident] ( $($sargs:tt)* ) -> $sret:ty = |$sinst:pat_param| $sbody:expr, $sm:ident :: $sf:ident; )* }
+        guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident] ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
     ) => {
         $(
-            #[doc = concat!("`", stringify!($name), "`, implemented by `", stringify!($m), "::", stringify!($f), "`.")]
+            #[doc = concat!("`", stringify!($name), "`: see `", stringify!($m), "::", stringify!($f), "`.")]
             pub unsafe extern "C" fn $name() -> $ret {
                 $m::$f()
             }
         )*
         $(
-            #[doc = concat!("`", stringify!($gname), "`, implemented by `", stringify!($gm), "::", stringify!($gf), "`.")]
+            #[doc = concat!("`", stringify!($rname), "`: see `", stringify!($rm), "::", stringify!($rf), "`.")]
             #[allow(clippy::too_many_arguments)]
-            pub unsafe extern "C" fn $gname<M: Model>( $($arg : $t),* ) -> $gret {
-                unsafe { $gm::$gf::<M>( $($arg),* ) }
+            pub unsafe extern "C" fn $rname<M: Model>( $($rarg : $rt),* ) -> $rret {
+                unsafe { $rm::$rf::<M>( $($rarg),* ) }
+            }
+        )*
+        $(
+            generic_functions! { @fast $(#[$fmeta])* $fname [$fcall] ( $($fargs)* ) -> $fret = |$finst| $fbody, |args, guarded| $fm::$ff(args, $fast, guarded) }
+        )*
+        $(
+            generic_functions! { @fast $(#[$smeta])* $sname [$scall] ( $($sargs)* ) -> $sret = |$sinst| $sbody, |args, guarded| $sm::$sf::<M>(args, guarded) }
+        )*
+        $(
+            $(#[$meta])*
+            #[allow(clippy::too_many_arguments)]
+            pub unsafe extern "C" fn $gname<M: Model>( $c : $ct $(, $garg : $gt)* ) -> $gret {
+                unsafe { guard::<M>($c, &state::$call, |$inst: &mut Instance<M>| $body) }
             }
         )*
     };
