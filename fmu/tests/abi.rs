@@ -136,7 +136,7 @@ fn constants_match_the_standard() {
 #[test]
 fn instance_is_send() {
     fn send<T: Send>() {}
-    send::<fmu::instance::Instance<Osc>>();
+    send::<fmu::fmi2::Instance<Osc>>();
 }
 
 #[test]
