@@ -13,7 +13,6 @@
 //!                                                     one is missing (or an import is no
 //!                                                     system DLL)
 //! ```
-
 #![forbid(unsafe_code)]
 
 use fmu_packager::{
