@@ -1,15 +1,19 @@
-"""Shared fixtures of the fmpy-driven tests: the packaged FMUs in dist/ (scripts/package)."""
+"""Shared fixtures of the fmpy-driven tests: the packaged FMUs and SSP in dist/ (scripts/package;
+$TCIPC_DIST names another folder), and slaves of the two FMUs."""
 
+import os
 from pathlib import Path
 
 import pytest
 
+from tcipc.fmu import Slave
+
 ROOT = Path(__file__).resolve().parents[1]
-DIST = ROOT / "dist"
+DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))
 
 
-def _fmu(name: str) -> Path:
-    path = DIST / f"{name}.fmu"
+def _packaged(name: str) -> Path:
+    path = DIST / name
     if not path.is_file():
         pytest.fail(f"{path} is missing: run scripts/package first")
     return path
@@ -17,9 +21,24 @@ def _fmu(name: str) -> Path:
 
 @pytest.fixture(scope="session")
 def plant_fmu() -> Path:
-    return _fmu("TcipcPlant")
+    return _packaged("TcipcPlant.fmu")
 
 
 @pytest.fixture(scope="session")
 def controller_fmu() -> Path:
-    return _fmu("FtsmcController")
+    return _packaged("FtsmcController.fmu")
+
+
+@pytest.fixture(scope="session")
+def ssp() -> Path:
+    return _packaged("TcipcClosedLoop.ssp")
+
+
+@pytest.fixture(scope="module")
+def slaves(plant_fmu, controller_fmu):
+    """A plant and a controller slave, shared by the tests of a module."""
+    plant = Slave(plant_fmu, "plant")
+    ctrl = Slave(controller_fmu, "controller")
+    yield plant, ctrl
+    plant.close()
+    ctrl.close()

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from tcipc import master
-from tcipc.fmu import Slave
 from tcipc.master import Reference, Scenario, run_scenario
 from tcipc.metrics import compute_metrics, fixed_time_reaching_bound, reaching_bound, settle_time
 
@@ -25,15 +24,6 @@ VARIANTS = {
     "FTSMC+fixed-time reaching": dict(law="FTSMC", controller_params={"zeta2": 10.0, "kappa2": 1.5}),
     "FTSMC+start on manifold": dict(law="FTSMC", controller_params={"integral_start": "on_manifold"}),
 }
-
-
-@pytest.fixture(scope="module")
-def slaves(plant_fmu, controller_fmu):
-    plant = Slave(plant_fmu, "plant")
-    ctrl = Slave(controller_fmu, "controller")
-    yield plant, ctrl
-    plant.close()
-    ctrl.close()
 
 
 @pytest.fixture(scope="module")

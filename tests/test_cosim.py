@@ -19,15 +19,6 @@ from tcipc.master import PAPER_X0, ClosedLoop, Scenario, run_scenario
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture(scope="module")
-def slaves(plant_fmu, controller_fmu):
-    plant = Slave(plant_fmu, "plant")
-    ctrl = Slave(controller_fmu, "controller")
-    yield plant, ctrl
-    plant.close()
-    ctrl.close()
-
-
 def test_time_grid_is_t0_plus_n_h(slaves):
     """Communication points are t0 + n*h (a product, never a running sum)."""
     plant, ctrl = slaves

@@ -32,7 +32,6 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DIST = ROOT / "dist"
-SSP_PATH = DIST / "TcipcClosedLoop.ssp"
 SYSTEM = "TcipcClosedLoop"  # the SSD's and its ssd:System's name (tools/packager/src/ssp.rs)
 MEASUREMENTS = ("theta1", "dtheta1", "theta2", "dtheta2")
 TORQUES = ("U1", "U2")
@@ -186,13 +185,6 @@ def available():
     reason = _omsimulator_missing()
     if reason is not None:
         pytest.skip(reason)
-
-
-@pytest.fixture(scope="module")
-def ssp() -> Path:
-    if not SSP_PATH.is_file():
-        pytest.fail(f"{SSP_PATH} is missing: run scripts/package first")
-    return SSP_PATH
 
 
 @pytest.fixture(scope="module")

@@ -264,13 +264,17 @@ def test_input_derivatives_are_followed(slave, vr):
             assert err > 1e-3  # holding the inputs is measurably different: the test has teeth
 
 
+def _step_from_zero(fmu, vr, u, t):
+    """One step of `fmu` from 0 to `t` at the inputs `u`; the state it ends in."""
+    fmu.setReal([vr[v] for v in INPUTS], list(u))
+    fmu.doStep(0.0, t)
+    return np.array(fmu.getReal([vr[s] for s in STATES]))
+
+
 def test_output_derivatives(slave, vr):
     fmu = slave()
-    u = (3.0, -2.0, 0.1, 0.4)
-    fmu.setReal([vr[v] for v in INPUTS], list(u))
-    t = 0.2
-    fmu.doStep(0.0, t)
-    x = fmu.getReal([vr[s] for s in STATES])
+    u, t = (3.0, -2.0, 0.1, 0.4), 0.2
+    x = _step_from_zero(fmu, vr, u, t)
     d = fmu.getRealOutputDerivatives([vr[o] for o in OUTPUTS], [1] * len(OUTPUTS))
     f = rhs(t, x, u)
     np.testing.assert_allclose(d[:4], f, rtol=1e-12, atol=1e-12)
@@ -280,11 +284,8 @@ def test_output_derivatives(slave, vr):
 
 def test_directional_derivatives_are_the_jacobian(slave, vr):
     fmu = slave()
-    u = (3.0, -2.0, 0.1, 0.4)
-    fmu.setReal([vr[v] for v in INPUTS], list(u))
-    t = 0.3
-    fmu.doStep(0.0, t)
-    x = np.array(fmu.getReal([vr[s] for s in STATES]))
+    u, t = (3.0, -2.0, 0.1, 0.4), 0.3
+    x = _step_from_zero(fmu, vr, u, t)
     knowns = STATES + INPUTS
     eps = 1e-6
     for j, known in enumerate(knowns):

@@ -34,19 +34,11 @@ from tcipc.master import ClosedLoop, Scenario
 ROOT = Path(__file__).resolve().parents[1]
 
 DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))
-SSP = DIST / "TcipcClosedLoop.ssp"
 MEASUREMENTS = ("theta1", "dtheta1", "theta2", "dtheta2")
 #: Measured: our Jacobi master with fmpy's start and simulate_ssp differ by < 2e-15 in the
 #: states and < 5e-12 N.m in U (|U| up to 190 N.m) over the paper's 10 s at h = 1e-3.
 TOL_STATE = 1e-12
 TOL_U = 1e-9
-
-
-@pytest.fixture(scope="module")
-def ssp() -> Path:
-    if not SSP.is_file():
-        pytest.fail(f"{SSP} is missing: run scripts/package first")
-    return SSP
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from tcipc import sweep
-from tcipc.fmu import Slave
 from tcipc.master import Scenario, run_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,15 +51,6 @@ def test_samples_follow_the_seed_and_stay_in_their_ranges():
 # --------------------------------------------------------------------------------------------
 # One run
 # --------------------------------------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def slaves(plant_fmu, controller_fmu):
-    plant = Slave(plant_fmu, "plant")
-    ctrl = Slave(controller_fmu, "controller")
-    yield plant, ctrl
-    plant.close()
-    ctrl.close()
-
 
 def test_without_disturbance_the_disturbed_master_is_the_master(slaves):
     plant, ctrl = slaves

@@ -132,43 +132,31 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
           f"{_fmt(s['all']['min'])} | {_fmt(s['all']['max'])} | {s['all']['not_settled']} | "
           f"{_fmt(s['max_peak_U'])} | {_fmt(s['max_reach'])} |")
     w("")
+
+    def at_scale(variant, scale):
+        return next(r for r in table if r["variant"] == variant and r["init"] == f"scale {scale:g}")
+
+    def by_scale(cell, extra_row=None):
+        """A table of `cell(run)` per variant and scale, and an optional last row."""
+        w("| variant | " + " | ".join(f"x{s:g}" for s in SCALES) + " |")
+        w("|---|" + "---|" * len(SCALES))
+        for v in VARIANTS:
+            w(f"| {v} | " + " | ".join(cell(at_scale(v, s)) for s in SCALES) + " |")
+        if extra_row is not None:
+            w(extra_row)
+        w("")
+
     w("Settling time to 1e-3 rad [s] over the scales of the paper's initial state:\n")
-    w("| variant | " + " | ".join(f"x{s:g}" for s in SCALES) + " |")
-    w("|---|" + "---|" * len(SCALES))
-    for v in VARIANTS:
-        vals = []
-        for s in SCALES:
-            r = next(r for r in table if r["variant"] == v and r["init"] == f"scale {s:g}")
-            vals.append(_fmt(r["settle_1e-3"]) if r["ok"] else "failed")
-        w(f"| {v} | " + " | ".join(vals) + " |")
-    w("")
+    by_scale(lambda r: _fmt(r["settle_1e-3"]) if r["ok"] else "failed")
     w("Peak |U| [N m] over the scales:\n")
-    w("| variant | " + " | ".join(f"x{s:g}" for s in SCALES) + " |")
-    w("|---|" + "---|" * len(SCALES))
-    for v in VARIANTS:
-        vals = []
-        for s in SCALES:
-            r = next(r for r in table if r["variant"] == v and r["init"] == f"scale {s:g}")
-            vals.append(_fmt(r["peak_abs_U"]))
-        w(f"| {v} | " + " | ".join(vals) + " |")
     ratios = []
-    for sc_ in SCALES:
-        a = next(r for r in table if r["variant"] == "FTSMC" and r["init"] == f"scale {sc_:g}")["peak_abs_U"]
-        b = next(r for r in table if r["variant"] == "CSMC" and r["init"] == f"scale {sc_:g}")["peak_abs_U"]
+    for s in SCALES:
+        a, b = (at_scale(v, s)["peak_abs_U"] for v in ("FTSMC", "CSMC"))
         ratios.append(_fmt(a / b, 2) if a and b else "—")
-    w("| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
-    w("")
+    by_scale(lambda r: _fmt(r["peak_abs_U"]), "| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
     w(f"Reaching (first |S| < 1e-3) against the bounds [s] over the scales (bound: V0 form for FTSMC; "
       f"with zeta2 = {ZETA2:g} the min of it and the V0-free bound):\n")
-    w("| variant | " + " | ".join(f"x{s:g}" for s in SCALES) + " |")
-    w("|---|" + "---|" * len(SCALES))
-    for v in VARIANTS:
-        vals = []
-        for s in SCALES:
-            r = next(r for r in table if r["variant"] == v and r["init"] == f"scale {s:g}")
-            vals.append(f"{_fmt(r['reach_S_1e-3'])} / {_fmt(r['T_reach_bound'])}")
-        w(f"| {v} | " + " | ".join(vals) + " |")
-    w("")
+    by_scale(lambda r: f"{_fmt(r['reach_S_1e-3'])} / {_fmt(r['T_reach_bound'])}")
     viol = [r for r in table if r["reach_S_1e-3"] is not None and r["T_reach_bound"] is not None
             and r["reach_S_1e-3"] > r["T_reach_bound"] + 1e-12]
     w(f"Runs whose S needed longer than the bound to reach |S| < 1e-3: {len(viol)}"
