@@ -1,10 +1,10 @@
 //! The generated documentation of a test model: every variable listed with its attributes,
 //! escaping, well-formed HTML, determinism, and the Markdown table.
 
-use fmu::{
-    docs, xml, Capabilities, DefaultExperiment, EnumType, Initial, Model, ModelError, ModelInfo,
-    Step, Values, Variable,
-};
+#[macro_use]
+mod common;
+
+use fmu::{docs, xml, Capabilities, DefaultExperiment, EnumType, Initial, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
 const INFO: ModelInfo = ModelInfo {
@@ -46,21 +46,7 @@ fmu::variables! {
 #[derive(Clone, Serialize, Deserialize)]
 struct DocModel;
 
-impl Model for DocModel {
-    const INFO: ModelInfo = INFO;
-    fn variables() -> &'static [Variable] {
-        &vr::VARIABLES
-    }
-    fn new() -> Self {
-        Self
-    }
-    fn initialize(&mut self, _: &mut Values, _: f64) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: &mut Values, _: &Step) -> Result<(), ModelError> {
-        Ok(())
-    }
-}
+declaration_only!(DocModel, INFO, vr);
 
 /// Every non-void element is closed in order (a check of well-formedness, not of HTML5 rules).
 fn assert_balanced(html: &str) {

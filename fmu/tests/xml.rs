@@ -1,6 +1,9 @@
 //! `modelDescription.xml` generation on a small test model: structure, indices, the
 //! `ModelStructure` rules, escaping, number formatting, the GUID, and every validation failure.
 
+#[macro_use]
+mod common;
+
 use fmu::xml::{self, DeclarationError, Unknown};
 use fmu::{
     Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Initial, Kind, Model,
@@ -79,21 +82,7 @@ fmu::variables! {
 #[derive(Clone, Serialize, Deserialize)]
 struct TestModel;
 
-impl Model for TestModel {
-    const INFO: ModelInfo = INFO;
-    fn variables() -> &'static [Variable] {
-        &vr::VARIABLES
-    }
-    fn new() -> Self {
-        Self
-    }
-    fn initialize(&mut self, _: &mut Values, _: f64) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: &mut Values, _: &Step) -> Result<(), ModelError> {
-        Ok(())
-    }
-}
+declaration_only!(TestModel, INFO, vr);
 
 fn describe(vars: &[Variable]) -> Result<String, DeclarationError> {
     xml::describe(&INFO, vars)

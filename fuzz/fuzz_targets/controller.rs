@@ -3,9 +3,9 @@
 #![no_main]
 #![forbid(unsafe_code)]
 
+use reliability::harness::run_with_limit;
+use std::time::Duration;
+
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    reliability::harness::run_with_limit::<ftsmc_controller::Controller>(
-        data,
-        Some(std::time::Duration::from_secs(5)),
-    );
+    run_with_limit::<ftsmc_controller::Controller>(data, Some(Duration::from_secs(5)));
 });

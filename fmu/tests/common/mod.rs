@@ -5,8 +5,8 @@
 
 use fmu::c::*;
 use fmu::{
-    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Kind, Model, ModelError,
-    ModelInfo, Step, Values, Variability, Variable,
+    Capabilities, Causality, DefaultExperiment, EnumType, Kind, Model, ModelError, ModelInfo, Step,
+    Values, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
@@ -15,18 +15,11 @@ use std::ffi::CString;
 /// A variable of any kind, for what the constructors of `Variable` do not cover.
 const fn var(kind: Kind, causality: Causality, variability: Variability) -> Variable {
     Variable {
-        name: "",
-        description: "",
+        kind,
         causality,
         variability,
         initial: None,
-        kind,
-        unit: None,
-        min: None,
-        max: None,
-        output_dependencies: Dependencies::All,
-        initial_dependencies: Dependencies::All,
-        derivative_of: None,
+        ..Variable::real_output()
     }
 }
 
@@ -220,14 +213,9 @@ impl Model for Bare {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "Bare",
         description: "No capabilities",
-        author: "tests",
-        version: "1",
-        license: "MIT",
         default_experiment: DefaultExperiment {
-            start_time: 0.0,
             stop_time: 1.0,
-            step_size: 0.1,
-            tolerance: None,
+            ..Osc::INFO.default_experiment
         },
         types: &[],
         capabilities: Capabilities {
@@ -235,6 +223,7 @@ impl Model for Bare {
             max_output_derivative_order: 0,
             provides_directional_derivative: false,
         },
+        ..Osc::INFO
     };
     fn variables() -> &'static [Variable] {
         &bare_vr::VARIABLES
@@ -250,6 +239,33 @@ impl Model for Bare {
         values.set_real(bare_vr::y, values.real(bare_vr::s));
         Ok(())
     }
+}
+
+/// `impl Model for $model` of a model that only declares `$info` and `$vr::VARIABLES` (its
+/// initialization and step do nothing), for what the layer derives from a declaration.
+#[allow(unused_macros)]
+macro_rules! declaration_only {
+    ($model:ident, $info:expr, $vr:ident) => {
+        impl fmu::Model for $model {
+            const INFO: fmu::ModelInfo = $info;
+            fn variables() -> &'static [fmu::Variable] {
+                &$vr::VARIABLES
+            }
+            fn new() -> Self {
+                Self
+            }
+            fn initialize(&mut self, _: &mut fmu::Values, _: f64) -> Result<(), fmu::ModelError> {
+                Ok(())
+            }
+            fn do_step(
+                &mut self,
+                _: &mut fmu::Values,
+                _: &fmu::Step,
+            ) -> Result<(), fmu::ModelError> {
+                Ok(())
+            }
+        }
+    };
 }
 
 // ---- the host ------------------------------------------------------------------------------

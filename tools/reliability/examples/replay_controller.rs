@@ -2,11 +2,8 @@
 //! time or trace a reproducer: `RELIABILITY_TRACE=1 cargo run --release -p reliability
 //! --example replay_controller -- FILE...` (each FMI call, its status, time and log lines on stderr).
 
+mod common;
+
 fn main() {
-    for path in std::env::args().skip(1) {
-        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        let clock = std::time::Instant::now();
-        reliability::harness::run::<ftsmc_controller::Controller>(&data);
-        println!("{path}: OK in {:?}", clock.elapsed());
-    }
+    common::replay::<ftsmc_controller::Controller>();
 }

@@ -8,64 +8,44 @@
 
 #![forbid(unsafe_code)]
 
-use fmu::{Capabilities, DefaultExperiment, Model, ModelError, ModelInfo, Step, Values, Variable};
+use fmu::{Model, ModelError, ModelInfo, Step, Values, Variable};
 use serde::{Deserialize, Serialize};
 
-fmu::variables! {
-    /// Value references of the do-nothing FMU.
-    pub mod vr {
-        u0 = Variable::real_input(0.0).describe("Input 0 (unused)"),
-        u1 = Variable::real_input(0.0).describe("Input 1 (unused)"),
-        u2 = Variable::real_input(0.0).describe("Input 2 (unused)"),
-        u3 = Variable::real_input(0.0).describe("Input 3 (unused)"),
-        u4 = Variable::real_input(0.0).describe("Input 4 (unused)"),
-        u5 = Variable::real_input(0.0).describe("Input 5 (unused)"),
-        u6 = Variable::real_input(0.0).describe("Input 6 (unused)"),
-        u7 = Variable::real_input(0.0).describe("Input 7 (unused)"),
-        u8 = Variable::real_input(0.0).describe("Input 8 (unused)"),
-        u9 = Variable::real_input(0.0).describe("Input 9 (unused)"),
-        y0 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 0 (always 0)").output_depends_on(&[]),
-        y1 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 1 (always 0)").output_depends_on(&[]),
-        y2 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 2 (always 0)").output_depends_on(&[]),
-        y3 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 3 (always 0)").output_depends_on(&[]),
-        y4 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 4 (always 0)").output_depends_on(&[]),
-        y5 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 5 (always 0)").output_depends_on(&[]),
-        y6 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 6 (always 0)").output_depends_on(&[]),
-        y7 = Variable::real_output().initial(fmu::Initial::Exact).start(0.0)
-            .describe("Output 7 (always 0)").output_depends_on(&[]),
-    }
+/// `fmu::variables!` of the unused real inputs `u<i>` and the outputs `y<i>` that stay 0.
+macro_rules! null_variables {
+    ($($u:ident = $i:literal),*; $($y:ident = $j:literal),*) => {
+        fmu::variables! {
+            /// Value references of the do-nothing FMU.
+            pub mod vr {
+                $($u = Variable::real_input(0.0).describe(concat!("Input ", $i, " (unused)")),)*
+                $($y = Variable::real_output()
+                    .initial(fmu::Initial::Exact)
+                    .start(0.0)
+                    .describe(concat!("Output ", $j, " (always 0)"))
+                    .output_depends_on(&[]),)*
+            }
+        }
+    };
 }
+
+null_variables!(
+    u0 = 0, u1 = 1, u2 = 2, u3 = 3, u4 = 4, u5 = 5, u6 = 6, u7 = 7, u8 = 8, u9 = 9;
+    y0 = 0, y1 = 1, y2 = 2, y3 = 3, y4 = 4, y5 = 5, y6 = 6, y7 = 7
+);
 
 /// The do-nothing model: no state, every call succeeds at once.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct NullModel;
 
 impl Model for NullModel {
+    /// The controller's default experiment (its sampling step), license and capabilities (none).
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "NullFmu",
         description: "Does nothing: the floor of the project's fmpy benchmark",
         author: "tcipc contributors",
         version: env!("CARGO_PKG_VERSION"),
-        license: "MIT OR Apache-2.0",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 10.0,
-            step_size: 1e-4,
-            tolerance: None,
-        },
         types: &[],
-        capabilities: Capabilities {
-            can_interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            provides_directional_derivative: false,
-        },
+        ..ftsmc_controller::Controller::INFO
     };
 
     fn variables() -> &'static [Variable] {
