@@ -44,77 +44,26 @@ pub const START_ZERO: i32 = 1;
 /// `integral_start = on_manifold`.
 pub const START_ON_MANIFOLD: i32 = 2;
 
-/// The knowns `U1` depends on in Initialization Mode: its own measurements, references and
-/// gains, `theta2` (through the coupling of `Xi_1`), and the parameters of both laws.
-const U1_DEPENDS: &[&str] = &[
-    "theta1",
-    "dtheta1",
-    "theta2",
-    "yr1",
-    "dyr1",
-    "ddyr1",
-    "law",
-    "B11",
-    "B12",
-    "C11",
-    "C12",
-    "alpha11",
-    "alpha12",
-    "beta11",
-    "beta12",
-    "zeta",
-    "kappa",
-    "lambda",
-    "phi",
-    "zeta2",
-    "kappa2",
-    "integral_start",
-    "U_max",
-    "g",
-    "M",
-    "m",
-    "l",
-    "k",
-    "omega",
-    "omega1",
-    "omega2",
-    "F",
-];
-/// The knowns `U2` depends on in Initialization Mode (`theta1` through `Xi_2`'s coupling).
-const U2_DEPENDS: &[&str] = &[
-    "theta1",
-    "theta2",
-    "dtheta2",
-    "yr2",
-    "dyr2",
-    "ddyr2",
-    "law",
-    "B21",
-    "B22",
-    "C21",
-    "C22",
-    "alpha21",
-    "alpha22",
-    "beta21",
-    "beta22",
-    "zeta",
-    "kappa",
-    "lambda",
-    "phi",
-    "zeta2",
-    "kappa2",
-    "integral_start",
-    "U_max",
-    "g",
-    "M",
-    "m",
-    "l",
-    "k",
-    "omega",
-    "omega1",
-    "omega2",
-    "F",
-];
+/// The knowns `U<i>` depends on in Initialization Mode: `own` (its measurements, the other
+/// pendulum's angle through the coupling of `Xi_i`, and its references), the law, the FTSMC
+/// gains of its pendulum `gains`, and the parameters both pendulums share.
+macro_rules! u_depends {
+    ([$($own:literal),*], [$($gain:literal),*]) => {
+        &[
+            $($own,)* "law", $($gain,)* "zeta", "kappa", "lambda", "phi", "zeta2", "kappa2",
+            "integral_start", "U_max", "g", "M", "m", "l", "k", "omega", "omega1", "omega2", "F",
+        ]
+    };
+}
+
+const U1_DEPENDS: &[&str] = u_depends!(
+    ["theta1", "dtheta1", "theta2", "yr1", "dyr1", "ddyr1"],
+    ["B11", "B12", "C11", "C12", "alpha11", "alpha12", "beta11", "beta12"]
+);
+const U2_DEPENDS: &[&str] = u_depends!(
+    ["theta1", "theta2", "dtheta2", "yr2", "dyr2", "ddyr2"],
+    ["B21", "B22", "C21", "C22", "alpha21", "alpha22", "beta21", "beta22"]
+);
 
 const fn gain(start: f64, unit: &'static str, description: &'static str) -> Variable {
     Variable::real_parameter(start)

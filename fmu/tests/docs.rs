@@ -46,7 +46,7 @@ fmu::variables! {
 #[derive(Clone, Serialize, Deserialize)]
 struct DocModel;
 
-declaration_only!(DocModel, INFO, vr);
+declaration_only!(DocModel, INFO, &vr::VARIABLES);
 
 /// Every non-void element is closed in order (a check of well-formedness, not of HTML5 rules).
 fn assert_balanced(html: &str) {

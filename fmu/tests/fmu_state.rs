@@ -54,13 +54,15 @@ fn started() -> Instance<'static> {
 
 const T_SAVED: f64 = 7.0 * 0.05;
 
+/// The time after the steps of `started`, summed step by step as `run_on` sums it.
+fn summed_start_time() -> f64 {
+    (0..7).fold(0.0, |t, _| t + 0.05)
+}
+
 #[test]
 fn restoring_reproduces_the_run_bit_for_bit() {
     let f = started();
-    let mut t = 0.0;
-    for _ in 0..7 {
-        t += 0.05;
-    }
+    let t = summed_start_time();
     let saved = f.get_raw_state();
     let original = run_on(&f, t, 20);
     assert_eq!(unsafe { f.set_raw_state(saved) }, OK);
@@ -74,10 +76,7 @@ fn restoring_reproduces_the_run_bit_for_bit() {
 #[test]
 fn serialized_states_reproduce_the_run_in_another_instance() {
     let f = started();
-    let mut t = 0.0;
-    for _ in 0..7 {
-        t += 0.05;
-    }
+    let t = summed_start_time();
     assert!((t - T_SAVED).abs() < 1e-12);
     let saved = f.get_raw_state();
     let blob = unsafe { f.serialize_raw(saved) };

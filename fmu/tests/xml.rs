@@ -6,8 +6,8 @@ mod common;
 
 use fmu::xml::{self, DeclarationError, Unknown};
 use fmu::{
-    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Initial, Kind, Model,
-    ModelError, ModelInfo, Step, Values, Variability, Variable,
+    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Initial, Kind, ModelInfo,
+    Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -82,7 +82,7 @@ fmu::variables! {
 #[derive(Clone, Serialize, Deserialize)]
 struct TestModel;
 
-declaration_only!(TestModel, INFO, vr);
+declaration_only!(TestModel, INFO, &vr::VARIABLES);
 
 fn describe(vars: &[Variable]) -> Result<String, DeclarationError> {
     xml::describe(&INFO, vars)
@@ -618,20 +618,6 @@ fn model_description_panics_on_an_invalid_declaration() {
     #[derive(Clone, Serialize, Deserialize)]
     struct Broken;
     static BROKEN: [Variable; 1] = [Variable::real_input(0.0).initial(Initial::Exact).named("u")];
-    impl Model for Broken {
-        const INFO: ModelInfo = INFO;
-        fn variables() -> &'static [Variable] {
-            &BROKEN
-        }
-        fn new() -> Self {
-            Self
-        }
-        fn initialize(&mut self, _: &mut Values, _: f64) -> Result<(), ModelError> {
-            Ok(())
-        }
-        fn do_step(&mut self, _: &mut Values, _: &Step) -> Result<(), ModelError> {
-            Ok(())
-        }
-    }
+    declaration_only!(Broken, INFO, &BROKEN);
     let _ = xml::model_description::<Broken>();
 }

@@ -241,15 +241,15 @@ impl Model for Bare {
     }
 }
 
-/// `impl Model for $model` of a model that only declares `$info` and `$vr::VARIABLES` (its
+/// `impl Model for $model` of a model that only declares `$info` and `$variables` (its
 /// initialization and step do nothing), for what the layer derives from a declaration.
 #[allow(unused_macros)]
 macro_rules! declaration_only {
-    ($model:ident, $info:expr, $vr:ident) => {
+    ($model:ident, $info:expr, $variables:expr) => {
         impl fmu::Model for $model {
             const INFO: fmu::ModelInfo = $info;
             fn variables() -> &'static [fmu::Variable] {
-                &$vr::VARIABLES
+                $variables
             }
             fn new() -> Self {
                 Self

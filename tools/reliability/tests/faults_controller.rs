@@ -51,6 +51,15 @@ fn run(host: &mut Instance, from: usize, to: usize) -> Vec<Vec<u64>> {
         .collect()
 }
 
+/// A controller logging into a recording sink (debug logging `on` or off), initialized and
+/// stepped `k` clean steps; its outputs after them.
+fn started(k: usize, on: bool) -> (Instance<'static>, Vec<Vec<u64>>) {
+    let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), on);
+    host.initialize();
+    let outputs = run(&mut host, 0, k);
+    (host, outputs)
+}
+
 fn clean(n: usize) -> Vec<Vec<u64>> {
     let mut host = Instance::quiet::<Controller>();
     host.initialize();
@@ -98,9 +107,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
         (f64::NEG_INFINITY, 2),
         (-f64::NAN, 3),
     ] {
-        let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), false);
-        host.initialize();
-        let mut outputs = run(&mut host, 0, k);
+        let (mut host, mut outputs) = started(k, false);
         let saved = host.get_state();
         refuse(&mut host, k, bad, which);
         assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
@@ -118,9 +125,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
 fn non_finite_measurements_are_refused_and_reset_recovers_exactly() {
     let n = 200;
     let expected = clean(n);
-    let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), true);
-    host.initialize();
-    run(&mut host, 0, 50);
+    let (mut host, _) = started(50, true);
     refuse(&mut host, 50, f64::NAN, 0);
     assert_eq!(host.reset(), fmi2Status_fmi2OK);
     assert_eq!(host.state(), Some(State::Instantiated));
@@ -135,9 +140,7 @@ fn huge_finite_measurements_give_finite_outputs_or_a_refused_step() {
     // a restore still recovers exactly.
     let n = 100;
     let expected = clean(n);
-    let mut host = Instance::with_sink::<Controller>("ctl", Some(Sink::recording()), false);
-    host.initialize();
-    let mut outputs = run(&mut host, 0, 40);
+    let (mut host, mut outputs) = started(40, false);
     let saved = host.get_state();
     for x in [f64::MAX, -f64::MAX, 1e300, 1e10, 5e-324] {
         let status = host.set_reals(&MEASUREMENTS, &[x; 4]);
