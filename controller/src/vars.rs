@@ -46,24 +46,27 @@ pub const START_ON_MANIFOLD: i32 = 2;
 
 /// The knowns `U<i>` depends on in Initialization Mode: `own` (its measurements, the other
 /// pendulum's angle through the coupling of `Xi_i`, and its references), the law, the FTSMC
-/// gains of its pendulum `gains`, and the parameters both pendulums share.
+/// gains of its pendulum, and the parameters both pendulums share.
 macro_rules! u_depends {
-    ([$($own:literal),*], [$($gain:literal),*]) => {
-        &[
+    ($($name:ident: [$($own:literal),*] [$($gain:literal),*];)*) => {$(
+        const $name: &[&str] = &[
             $($own,)* "law", $($gain,)* "zeta", "kappa", "lambda", "phi", "zeta2", "kappa2",
             "integral_start", "U_max", "g", "M", "m", "l", "k", "omega", "omega1", "omega2", "F",
-        ]
-    };
+        ];
+    )*};
 }
 
-const U1_DEPENDS: &[&str] = u_depends!(
-    ["theta1", "dtheta1", "theta2", "yr1", "dyr1", "ddyr1"],
-    ["B11", "B12", "C11", "C12", "alpha11", "alpha12", "beta11", "beta12"]
-);
-const U2_DEPENDS: &[&str] = u_depends!(
-    ["theta1", "theta2", "dtheta2", "yr2", "dyr2", "ddyr2"],
-    ["B21", "B22", "C21", "C22", "alpha21", "alpha22", "beta21", "beta22"]
-);
+u_depends! {
+    U1_DEPENDS: ["theta1", "dtheta1", "theta2", "yr1", "dyr1", "ddyr1"]
+        ["B11", "B12", "C11", "C12", "alpha11", "alpha12", "beta11", "beta12"];
+    U2_DEPENDS: ["theta1", "theta2", "dtheta2", "yr2", "dyr2", "ddyr2"]
+        ["B21", "B22", "C21", "C22", "alpha21", "alpha22", "beta21", "beta22"];
+}
+
+/// A measurement or reference input (0 until set).
+const fn input(unit: &'static str, description: &'static str) -> Variable {
+    Variable::real_input(0.0).unit(unit).describe(description)
+}
 
 const fn gain(start: f64, unit: &'static str, description: &'static str) -> Variable {
     Variable::real_parameter(start)
@@ -104,28 +107,16 @@ const fn output(unit: &'static str, description: &'static str) -> Variable {
 fmu::variables! {
     /// Value references of the controller (position in this list).
     pub mod vr {
-        theta1 = Variable::real_input(0.0).unit("rad").describe("Measured angle of pendulum 1"),
-        dtheta1 = Variable::real_input(0.0)
-            .unit("rad/s")
-            .describe("Measured angular velocity of pendulum 1"),
-        theta2 = Variable::real_input(0.0).unit("rad").describe("Measured angle of pendulum 2"),
-        dtheta2 = Variable::real_input(0.0)
-            .unit("rad/s")
-            .describe("Measured angular velocity of pendulum 2"),
-        yr1 = Variable::real_input(0.0).unit("rad").describe("Reference angle of pendulum 1"),
-        dyr1 = Variable::real_input(0.0)
-            .unit("rad/s")
-            .describe("Reference angular velocity of pendulum 1"),
-        ddyr1 = Variable::real_input(0.0)
-            .unit("rad/s2")
-            .describe("Reference angular acceleration of pendulum 1"),
-        yr2 = Variable::real_input(0.0).unit("rad").describe("Reference angle of pendulum 2"),
-        dyr2 = Variable::real_input(0.0)
-            .unit("rad/s")
-            .describe("Reference angular velocity of pendulum 2"),
-        ddyr2 = Variable::real_input(0.0)
-            .unit("rad/s2")
-            .describe("Reference angular acceleration of pendulum 2"),
+        theta1 = input("rad", "Measured angle of pendulum 1"),
+        dtheta1 = input("rad/s", "Measured angular velocity of pendulum 1"),
+        theta2 = input("rad", "Measured angle of pendulum 2"),
+        dtheta2 = input("rad/s", "Measured angular velocity of pendulum 2"),
+        yr1 = input("rad", "Reference angle of pendulum 1"),
+        dyr1 = input("rad/s", "Reference angular velocity of pendulum 1"),
+        ddyr1 = input("rad/s2", "Reference angular acceleration of pendulum 1"),
+        yr2 = input("rad", "Reference angle of pendulum 2"),
+        dyr2 = input("rad/s", "Reference angular velocity of pendulum 2"),
+        ddyr2 = input("rad/s2", "Reference angular acceleration of pendulum 2"),
 
         U1 = output("N.m", "Control torque on pendulum 1, held until the next step")
             .initial_depends_on(U1_DEPENDS),
