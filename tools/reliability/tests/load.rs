@@ -4,9 +4,7 @@
 
 use fmu::Model;
 use fmu_host::Instance;
-use ftsmc_controller::Controller;
 use reliability::load::{many_at_once, rss_bytes, sequential, threaded, trajectory};
-use tcipc_plant::Plant;
 
 const H: f64 = 1e-3;
 
@@ -52,32 +50,26 @@ fn instances_come_and_go_without_growth<M: Model>() {
     );
 }
 
-#[test]
-fn plant_a_thousand_instances_at_once() {
-    a_thousand_instances_at_once::<Plant>();
+/// The checks above as tests of each model, in a module named after it.
+macro_rules! tests_of {
+    ($($module:ident: $model:ty),*) => {$(
+        mod $module {
+            #[test]
+            fn a_thousand_instances_at_once() {
+                super::a_thousand_instances_at_once::<$model>();
+            }
+
+            #[test]
+            fn eight_threads_step_like_one() {
+                super::eight_threads_step_like_one::<$model>();
+            }
+
+            #[test]
+            fn instances_come_and_go_without_growth() {
+                super::instances_come_and_go_without_growth::<$model>();
+            }
+        }
+    )*};
 }
 
-#[test]
-fn controller_a_thousand_instances_at_once() {
-    a_thousand_instances_at_once::<Controller>();
-}
-
-#[test]
-fn plant_eight_threads_step_like_one() {
-    eight_threads_step_like_one::<Plant>();
-}
-
-#[test]
-fn controller_eight_threads_step_like_one() {
-    eight_threads_step_like_one::<Controller>();
-}
-
-#[test]
-fn plant_instances_come_and_go_without_growth() {
-    instances_come_and_go_without_growth::<Plant>();
-}
-
-#[test]
-fn controller_instances_come_and_go_without_growth() {
-    instances_come_and_go_without_growth::<Controller>();
-}
+tests_of!(plant: tcipc_plant::Plant, controller: ftsmc_controller::Controller);
