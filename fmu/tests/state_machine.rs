@@ -8,6 +8,7 @@ mod common;
 use common::*;
 use fmu::c::*;
 use fmu::state::State;
+use fmu_host::StateArg;
 use std::ptr::{null, null_mut};
 
 type Call = fn(&Instance<'static>, fmi2FMUstate, &[u8]) -> fmi2Status;
@@ -18,6 +19,15 @@ const STEP_COMPLETE: &str = "stepComplete";
 const STEP_FAILED: &str = "stepFailed";
 const TERMINATED: &str = "terminated";
 const ERROR_STATE: &str = "error";
+/// Every state but fatal.
+const STATES: [&str; 6] = [
+    INSTANTIATED,
+    INIT,
+    STEP_COMPLETE,
+    STEP_FAILED,
+    TERMINATED,
+    ERROR_STATE,
+];
 
 /// The states reachable by this FMU (stepInProgress and stepCanceled never are: no call
 /// returns fmi2Pending) and how to reach them.
@@ -51,115 +61,77 @@ fn reach(state: &str) -> Instance<'static> {
 }
 
 /// `(function, call with benign arguments, states where the standard allows it)`.
-fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
-    const ALL_BUT_FATAL: &[&str] = &[
-        INSTANTIATED,
-        INIT,
-        STEP_COMPLETE,
-        STEP_FAILED,
-        TERMINATED,
-        ERROR_STATE,
-    ];
+type Row = (&'static str, Call, &'static [&'static str]);
+
+/// The status of a host call (some also return what the FMU left in a state pointer).
+trait Status {
+    fn status(self) -> fmi2Status;
+}
+
+impl Status for fmi2Status {
+    fn status(self) -> fmi2Status {
+        self
+    }
+}
+
+impl<T> Status for (fmi2Status, T) {
+    fn status(self) -> fmi2Status {
+        self.0
+    }
+}
+
+fn row(name: &'static str, call: Call, allowed: &'static [&'static str]) -> Row {
+    (name, call, allowed)
+}
+
+/// Rows `allowed => function, ... (arguments);`: each function is the host's safe call of that
+/// C name, with these arguments.
+macro_rules! by_name {
+    ($($allowed:expr => $($name:ident),+ ($($arg:expr),*);)*) => {{
+        let mut rows = Vec::new();
+        $(by_name!(@row rows, $allowed, ($($arg),*), $($name),+);)*
+        rows
+    }};
+    (@row $rows:ident, $allowed:expr, $args:tt, $($name:ident),+) => {
+        $rows.extend([$(row(stringify!($name), |f, _, _| f.$name $args.status(), $allowed)),+]);
+    };
+}
+
+fn table() -> Vec<Row> {
+    const ALL_BUT_FATAL: &[&str] = &STATES;
     const GETTABLE: &[&str] = &[INIT, STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE];
     const SETTABLE: &[&str] = &[INSTANTIATED, INIT, STEP_COMPLETE];
     const STATUS: &[&str] = &[STEP_COMPLETE, STEP_FAILED, TERMINATED];
-    vec![
-        (
-            "fmi2SetDebugLogging",
-            |f, _, _| unsafe {
-                (f.functions().fmi2SetDebugLogging)(f.component(), fmi2True, 0, null())
-            },
-            ALL_BUT_FATAL,
-        ),
-        (
-            "fmi2SetupExperiment",
-            |f, _, _| f.setup(0.0, Some(10.0)),
-            &[INSTANTIATED],
-        ),
-        (
-            "fmi2EnterInitializationMode",
-            |f, _, _| f.enter(),
-            &[INSTANTIATED],
-        ),
-        ("fmi2ExitInitializationMode", |f, _, _| f.exit(), &[INIT]),
-        (
-            "fmi2Terminate",
-            |f, _, _| f.terminate(),
-            &[STEP_COMPLETE, STEP_FAILED],
-        ),
-        ("fmi2Reset", |f, _, _| f.reset(), ALL_BUT_FATAL),
-        (
-            "fmi2GetReal",
-            |f, _, _| unsafe { (f.functions().fmi2GetReal)(f.component(), null(), 0, null_mut()) },
-            GETTABLE,
-        ),
-        (
-            "fmi2GetInteger",
-            |f, _, _| unsafe {
-                (f.functions().fmi2GetInteger)(f.component(), null(), 0, null_mut())
-            },
-            GETTABLE,
-        ),
-        (
-            "fmi2GetBoolean",
-            |f, _, _| unsafe {
-                (f.functions().fmi2GetBoolean)(f.component(), null(), 0, null_mut())
-            },
-            GETTABLE,
-        ),
-        (
-            "fmi2GetString",
-            |f, _, _| unsafe {
-                (f.functions().fmi2GetString)(f.component(), null(), 0, null_mut())
-            },
-            GETTABLE,
-        ),
-        (
-            "fmi2SetReal",
-            |f, _, _| unsafe { (f.functions().fmi2SetReal)(f.component(), null(), 0, null()) },
-            SETTABLE,
-        ),
-        (
-            "fmi2SetInteger",
-            |f, _, _| unsafe { (f.functions().fmi2SetInteger)(f.component(), null(), 0, null()) },
-            SETTABLE,
-        ),
-        (
-            "fmi2SetBoolean",
-            |f, _, _| unsafe { (f.functions().fmi2SetBoolean)(f.component(), null(), 0, null()) },
-            SETTABLE,
-        ),
-        (
-            "fmi2SetString",
-            |f, _, _| unsafe { (f.functions().fmi2SetString)(f.component(), null(), 0, null()) },
-            SETTABLE,
-        ),
-        (
-            "fmi2GetFMUstate",
-            |f, _, _| {
-                let mut s = null_mut();
-                let status = unsafe { (f.functions().fmi2GetFMUstate)(f.component(), &mut s) };
-                if !s.is_null() {
-                    unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) };
-                }
-                status
-            },
-            ALL_BUT_FATAL,
-        ),
-        (
+    let mut rows = by_name! {
+        ALL_BUT_FATAL => fmi2SetDebugLogging(fmi2True, 0, None);
+        &[INSTANTIATED] => fmi2SetupExperiment(fmi2False, 0.0, 0.0, fmi2True, 10.0);
+        &[INSTANTIATED] => fmi2EnterInitializationMode();
+        &[INIT] => fmi2ExitInitializationMode();
+        &[STEP_COMPLETE, STEP_FAILED] => fmi2Terminate();
+        ALL_BUT_FATAL => fmi2Reset();
+        GETTABLE => fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2GetString(None, 0, None);
+        SETTABLE => fmi2SetReal, fmi2SetInteger, fmi2SetBoolean, fmi2SetString(None, 0, None);
+        ALL_BUT_FATAL => fmi2GetFMUstate, fmi2FreeFMUstate(StateArg::New);
+        GETTABLE => fmi2GetDirectionalDerivative(None, 0, None, 0, None, None);
+        SETTABLE => fmi2SetRealInputDerivatives(None, 0, None, None);
+        &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE] =>
+            fmi2GetRealOutputDerivatives(None, 0, None, None);
+        &[STEP_COMPLETE] => fmi2DoStep(0.0, 0.1, fmi2True);
+        &[] => fmi2CancelStep();
+        STATUS => fmi2GetStatus(fmi2StatusKind_fmi2DoStepStatus, Some(&mut 0));
+        STATUS => fmi2GetRealStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut 0.0));
+        STATUS => fmi2GetIntegerStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut 0));
+        STATUS => fmi2GetBooleanStatus(fmi2StatusKind_fmi2Terminated, Some(&mut 0));
+        STATUS => fmi2GetStringStatus(fmi2StatusKind_fmi2PendingStatus, Some(&mut None));
+    };
+    // The calls with another instance's state, which the host's safe calls cannot take.
+    rows.extend([
+        row(
             "fmi2SetFMUstate",
             |f, s, _| unsafe { f.set_raw_state(s) },
             ALL_BUT_FATAL,
         ),
-        (
-            "fmi2FreeFMUstate",
-            |f, _, _| {
-                let mut s = null_mut();
-                unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) }
-            },
-            ALL_BUT_FATAL,
-        ),
-        (
+        row(
             "fmi2SerializedFMUstateSize",
             |f, s, _| {
                 let mut size = 0;
@@ -167,7 +139,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             },
             ALL_BUT_FATAL,
         ),
-        (
+        row(
             "fmi2SerializeFMUstate",
             |f, s, blob| {
                 let mut buffer = vec![0u8; blob.len()];
@@ -182,139 +154,16 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             },
             ALL_BUT_FATAL,
         ),
-        (
+        row(
             "fmi2DeSerializeFMUstate",
             |f, _, blob| {
-                let (status, mut s) = f.deserialize_raw(blob);
-                if !s.is_null() {
-                    unsafe { (f.functions().fmi2FreeFMUstate)(f.component(), &mut s) };
-                }
-                status
+                f.fmi2DeSerializeFMUstate(Some(blob), blob.len(), StateArg::New)
+                    .0
             },
             ALL_BUT_FATAL,
         ),
-        (
-            "fmi2GetDirectionalDerivative",
-            |f, _, _| unsafe {
-                (f.functions().fmi2GetDirectionalDerivative)(
-                    f.component(),
-                    null(),
-                    0,
-                    null(),
-                    0,
-                    null(),
-                    null_mut(),
-                )
-            },
-            GETTABLE,
-        ),
-        (
-            "fmi2SetRealInputDerivatives",
-            |f, _, _| unsafe {
-                (f.functions().fmi2SetRealInputDerivatives)(
-                    f.component(),
-                    null(),
-                    0,
-                    null(),
-                    null(),
-                )
-            },
-            SETTABLE,
-        ),
-        (
-            "fmi2GetRealOutputDerivatives",
-            |f, _, _| unsafe {
-                (f.functions().fmi2GetRealOutputDerivatives)(
-                    f.component(),
-                    null(),
-                    0,
-                    null(),
-                    null_mut(),
-                )
-            },
-            &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE],
-        ),
-        (
-            "fmi2DoStep",
-            |f, _, _| f.do_step(0.0, 0.1),
-            &[STEP_COMPLETE],
-        ),
-        (
-            "fmi2CancelStep",
-            |f, _, _| unsafe { (f.functions().fmi2CancelStep)(f.component()) },
-            &[],
-        ),
-        (
-            "fmi2GetStatus",
-            |f, _, _| {
-                let mut v = OK;
-                unsafe {
-                    (f.functions().fmi2GetStatus)(
-                        f.component(),
-                        fmi2StatusKind_fmi2DoStepStatus,
-                        &mut v,
-                    )
-                }
-            },
-            STATUS,
-        ),
-        (
-            "fmi2GetRealStatus",
-            |f, _, _| {
-                let mut v = 0.0;
-                unsafe {
-                    (f.functions().fmi2GetRealStatus)(
-                        f.component(),
-                        fmi2StatusKind_fmi2LastSuccessfulTime,
-                        &mut v,
-                    )
-                }
-            },
-            STATUS,
-        ),
-        (
-            "fmi2GetIntegerStatus",
-            |f, _, _| {
-                let mut v = 0;
-                unsafe {
-                    (f.functions().fmi2GetIntegerStatus)(
-                        f.component(),
-                        fmi2StatusKind_fmi2LastSuccessfulTime,
-                        &mut v,
-                    )
-                }
-            },
-            STATUS,
-        ),
-        (
-            "fmi2GetBooleanStatus",
-            |f, _, _| {
-                let mut v = 0;
-                unsafe {
-                    (f.functions().fmi2GetBooleanStatus)(
-                        f.component(),
-                        fmi2StatusKind_fmi2Terminated,
-                        &mut v,
-                    )
-                }
-            },
-            STATUS,
-        ),
-        (
-            "fmi2GetStringStatus",
-            |f, _, _| {
-                let mut v = null();
-                unsafe {
-                    (f.functions().fmi2GetStringStatus)(
-                        f.component(),
-                        fmi2StatusKind_fmi2PendingStatus,
-                        &mut v,
-                    )
-                }
-            },
-            STATUS,
-        ),
-    ]
+    ]);
+    rows
 }
 
 /// A valid FMU state (and its serialized form) from another instance of the same model.
@@ -329,18 +178,10 @@ fn donor() -> (Instance<'static>, fmi2FMUstate, Vec<u8>) {
 #[test]
 fn every_function_in_every_state() {
     let (_d, donor_state, blob) = donor();
-    let states = [
-        INSTANTIATED,
-        INIT,
-        STEP_COMPLETE,
-        STEP_FAILED,
-        TERMINATED,
-        ERROR_STATE,
-    ];
     let mut checked = 0;
     let functions = table().len();
     for (name, call, allowed) in table() {
-        for state in states {
+        for state in STATES {
             let f = reach(state);
             let status = call(&f, donor_state, &blob);
             // The hot paths' tag follows every call.
@@ -363,7 +204,7 @@ fn every_function_in_every_state() {
             checked += 1;
         }
     }
-    assert_eq!(checked, functions * states.len());
+    assert_eq!(checked, functions * STATES.len());
     // Every FMI 2.0 co-simulation function but the instance-less three and fmi2FreeInstance.
     assert_eq!(functions, 34 - 4);
 }
@@ -399,14 +240,7 @@ fn fatal_allows_only_free() {
 
 #[test]
 fn free_instance_in_every_state() {
-    for state in [
-        INSTANTIATED,
-        INIT,
-        STEP_COMPLETE,
-        STEP_FAILED,
-        TERMINATED,
-        ERROR_STATE,
-    ] {
+    for state in STATES {
         let f = reach(state);
         drop(f);
     }
@@ -442,16 +276,8 @@ fn discard_then_terminate() {
     let f = reach(STEP_FAILED);
     assert_eq!(f.last_successful_time(), 0.0);
     let mut terminated = -1;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetBooleanStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2Terminated,
-                &mut terminated,
-            )
-        },
-        OK
-    );
+    let kind = fmi2StatusKind_fmi2Terminated;
+    assert_eq!(f.fmi2GetBooleanStatus(kind, Some(&mut terminated)), OK);
     assert_eq!(terminated, fmi2True);
     assert_eq!(f.terminate(), OK);
     assert_eq!(f.state(), Some(State::Terminated));
@@ -483,76 +309,31 @@ fn error_recovery() {
 #[test]
 fn status_queries() {
     let f = reach(STEP_COMPLETE);
-    let mut s = OK;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetStatus)(f.component(), fmi2StatusKind_fmi2DoStepStatus, &mut s)
-        },
-        DISCARD
-    );
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetStatus)(f.component(), fmi2StatusKind_fmi2PendingStatus, &mut s)
-        },
-        DISCARD
-    );
-    let mut text = null();
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetStringStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2PendingStatus,
-                &mut text,
-            )
-        },
-        DISCARD
-    );
-    let mut i = 0;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetIntegerStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2DoStepStatus,
-                &mut i,
-            )
-        },
-        DISCARD
-    );
-    let mut r = 0.0;
-    assert_eq!(
-        unsafe {
-            (f.functions().fmi2GetRealStatus)(
-                f.component(),
-                fmi2StatusKind_fmi2DoStepStatus,
-                &mut r,
-            )
-        },
-        DISCARD
-    );
+    let (mut s, mut text, mut i, mut r) = (OK, None, 0, 0.0);
+    for kind in [
+        fmi2StatusKind_fmi2DoStepStatus,
+        fmi2StatusKind_fmi2PendingStatus,
+    ] {
+        assert_eq!(f.fmi2GetStatus(kind, Some(&mut s)), DISCARD);
+    }
+    let pending = fmi2StatusKind_fmi2PendingStatus;
+    assert_eq!(f.fmi2GetStringStatus(pending, Some(&mut text)), DISCARD);
+    let do_step = fmi2StatusKind_fmi2DoStepStatus;
+    assert_eq!(f.fmi2GetIntegerStatus(do_step, Some(&mut i)), DISCARD);
+    assert_eq!(f.fmi2GetRealStatus(do_step, Some(&mut r)), DISCARD);
     // A discard of a status query changes no state.
     assert_eq!(f.state(), Some(State::StepComplete));
     assert_eq!(f.do_step(0.0, 0.25), OK);
     assert_eq!(f.last_successful_time(), 0.25);
     // Unknown kind, null value: errors.
-    assert_eq!(
-        unsafe { (f.functions().fmi2GetRealStatus)(f.component(), 99, &mut r) },
-        ERROR
-    );
+    assert_eq!(f.fmi2GetRealStatus(99, Some(&mut r)), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2GetRealStatus: unknown fmi2StatusKind 99"
     ));
     let g = reach(STEP_COMPLETE);
-    assert_eq!(
-        unsafe {
-            (g.functions().fmi2GetRealStatus)(
-                g.component(),
-                fmi2StatusKind_fmi2LastSuccessfulTime,
-                null_mut(),
-            )
-        },
-        ERROR
-    );
+    let last = fmi2StatusKind_fmi2LastSuccessfulTime;
+    assert_eq!(g.fmi2GetRealStatus(last, None), ERROR);
     assert!(has(&g.messages(), "fmi2GetRealStatus: value is NULL"));
 }
 
