@@ -57,53 +57,43 @@ const fn any(
     }
 }
 
-/// A parameter `>= 0`.
-const fn non_negative(
-    name: &'static str,
-    start: f64,
-    unit: &'static str,
-    description: &'static str,
-) -> Declared {
-    Declared {
-        min: Some(0.0),
-        ..any(name, start, unit, description)
+/// A frequency of the forcing of eq. (1), without bound.
+const fn frequency(name: &'static str, start: f64, description: &'static str) -> Declared {
+    any(name, start, "rad/s", description)
+}
+
+impl Declared {
+    /// This parameter, `>= 0`.
+    const fn non_negative(self) -> Self {
+        Self {
+            min: Some(0.0),
+            ..self
+        }
+    }
+
+    /// This parameter, `> 0`: a mass or length, which eq. (1) divides by.
+    const fn positive(self) -> Self {
+        Self {
+            min_excluded: true,
+            ..self.non_negative()
+        }
     }
 }
 
-/// A parameter `> 0`: a mass or length, which eq. (1) divides by.
-const fn positive(
-    name: &'static str,
-    start: f64,
-    unit: &'static str,
-    description: &'static str,
-) -> Declared {
-    Declared {
-        min_excluded: true,
-        ..non_negative(name, start, unit, description)
-    }
-}
-
-pub const G: Declared = non_negative("g", 9.8, "m/s2", "Gravitational acceleration g");
-pub const BIG_M: Declared = positive("M", 10.0, "kg", "Cart mass M");
-pub const M: Declared = positive("m", 10.0, "kg", "Pendulum mass m");
-pub const L: Declared = positive("l", 1.0, "m", "Pendulum length l");
-pub const K: Declared = non_negative("k", 1.0, "N/m", "Spring constant k of the coupling");
-pub const OMEGA: Declared = any(
-    "omega",
-    5.0,
-    "rad/s",
-    "Frequency omega of xi = sin(omega t)",
-);
-pub const OMEGA1: Declared = any(
+pub const G: Declared = any("g", 9.8, "m/s2", "Gravitational acceleration g").non_negative();
+pub const BIG_M: Declared = any("M", 10.0, "kg", "Cart mass M").positive();
+pub const M: Declared = any("m", 10.0, "kg", "Pendulum mass m").positive();
+pub const L: Declared = any("l", 1.0, "m", "Pendulum length l").positive();
+pub const K: Declared = any("k", 1.0, "N/m", "Spring constant k of the coupling").non_negative();
+pub const OMEGA: Declared = frequency("omega", 5.0, "Frequency omega of xi = sin(omega t)");
+pub const OMEGA1: Declared = frequency(
     "omega1",
     2.0,
-    "rad/s",
     "Frequency omega1 of cart 1, xt1 = sin(omega1 t)",
 );
-pub const OMEGA2: Declared = any(
+pub const OMEGA2: Declared = frequency(
     "omega2",
     2.0,
-    "rad/s",
     "Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F",
 );
 pub const F: Declared = any("F", 1.0, "m", "Offset F of cart 2");
