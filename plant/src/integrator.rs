@@ -533,6 +533,21 @@ mod tests {
     }
 
     /// Fixed steps of one pair: the error after `n` steps over [0, 2].
+    /// One step of `pair`.
+    fn trial<S: Stages<2>>(
+        pair: Pair,
+        sys: &mut S,
+        t: f64,
+        x: &[f64; 2],
+        k: &[f64; 2],
+        h: f64,
+    ) -> Trial<2> {
+        match pair {
+            Pair::Dopri5 => dopri5_step(sys, t, x, k, h),
+            Pair::Rk43 => rk43_step(sys, t, x, k, h),
+        }
+    }
+
     fn fixed_step_error(pair: Pair, n: usize) -> f64 {
         let mut sys = Closure::new(forced_oscillator);
         let h = 2.0 / n as f64;
@@ -540,10 +555,7 @@ mod tests {
         let mut k = forced_oscillator(0.0, &x);
         for i in 0..n {
             let t = i as f64 * h;
-            let tr = match pair {
-                Pair::Dopri5 => dopri5_step(&mut sys, t, &x, &k, h),
-                Pair::Rk43 => rk43_step(&mut sys, t, &x, &k, h),
-            };
+            let tr = trial(pair, &mut sys, t, &x, &k, h);
             x = tr.x;
             k = tr.f;
         }
@@ -551,24 +563,20 @@ mod tests {
         (x[0] - e[0]).abs().max((x[1] - e[1]).abs())
     }
 
+    /// Halving the fixed step divides the error by about 2^`q`.
+    fn assert_fixed_step_order(pair: Pair, q: f64) {
+        let order = (fixed_step_error(pair, 20) / fixed_step_error(pair, 40)).log2();
+        assert!((order - q).abs() < 0.3, "observed order {order}");
+    }
+
     #[test]
     fn dopri5_is_fifth_order() {
-        let (e1, e2) = (
-            fixed_step_error(Pair::Dopri5, 20),
-            fixed_step_error(Pair::Dopri5, 40),
-        );
-        let order = (e1 / e2).log2();
-        assert!((order - 5.0).abs() < 0.3, "observed order {order}");
+        assert_fixed_step_order(Pair::Dopri5, 5.0);
     }
 
     #[test]
     fn rk43_is_fourth_order() {
-        let (e1, e2) = (
-            fixed_step_error(Pair::Rk43, 20),
-            fixed_step_error(Pair::Rk43, 40),
-        );
-        let order = (e1 / e2).log2();
-        assert!((order - 4.0).abs() < 0.3, "observed order {order}");
+        assert_fixed_step_order(Pair::Rk43, 4.0);
     }
 
     /// The embedded estimates are of the order they claim: DOPRI5's local estimate scales
@@ -580,10 +588,7 @@ mod tests {
                 let mut sys = Closure::new(forced_oscillator);
                 let x = [0.3, -0.7];
                 let k = forced_oscillator(0.1, &x);
-                let tr = match pair {
-                    Pair::Dopri5 => dopri5_step(&mut sys, 0.1, &x, &k, h),
-                    Pair::Rk43 => rk43_step(&mut sys, 0.1, &x, &k, h),
-                };
+                let tr = trial(pair, &mut sys, 0.1, &x, &k, h);
                 tr.err[0].abs().max(tr.err[1].abs())
             };
             let order = (est(0.02) / est(0.01)).log2();
