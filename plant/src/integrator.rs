@@ -673,21 +673,31 @@ mod tests {
         );
     }
 
-    #[test]
-    fn divergence_stops_at_the_last_good_point() {
-        // x' = x^2, x(0) = 1: blows up at t = 1.
-        let mut sys = Closure::new(|_t: f64, x: &[f64; 1]| [x[0] * x[0]]);
-        let mut integ = Integrator::new(Policy::Auto);
+    /// `x' = f(t, x)` in one component from `x(0) = x0` to `t_end` (policy Auto, tolerances
+    /// 1e-8, bound 1e6): the result and the point it stopped at.
+    fn advance_one(
+        f: impl Fn(f64, &[f64; 1]) -> [f64; 1],
+        x0: f64,
+        t_end: f64,
+    ) -> (Result<(), Failure>, Point<1>) {
+        let mut p = Point {
+            t: 0.0,
+            x: [x0],
+            f: f(0.0, &[x0]),
+        };
+        let mut sys = Closure::new(f);
         let tol = Tolerances {
             rtol: 1e-8,
             atol: 1e-8,
         };
-        let mut p = Point {
-            t: 0.0,
-            x: [1.0],
-            f: [1.0],
-        };
-        let res = integ.advance(&mut sys, &mut p, 2.0, &tol, 1e6);
+        let res = Integrator::new(Policy::Auto).advance(&mut sys, &mut p, t_end, &tol, 1e6);
+        (res, p)
+    }
+
+    #[test]
+    fn divergence_stops_at_the_last_good_point() {
+        // x' = x^2, x(0) = 1: blows up at t = 1.
+        let (res, p) = advance_one(|_t, x| [x[0] * x[0]], 1.0, 2.0);
         let (t, x, k) = (p.t, p.x, p.f);
         match res {
             Err(Failure::Diverged {
@@ -710,18 +720,7 @@ mod tests {
 
     #[test]
     fn non_finite_right_hand_side_underflows_the_step() {
-        let mut sys = Closure::new(|t: f64, _x: &[f64; 1]| [if t > 0.5 { f64::NAN } else { 1.0 }]);
-        let mut integ = Integrator::new(Policy::Auto);
-        let tol = Tolerances {
-            rtol: 1e-8,
-            atol: 1e-8,
-        };
-        let mut p = Point {
-            t: 0.0,
-            x: [0.0],
-            f: [1.0],
-        };
-        let res = integ.advance(&mut sys, &mut p, 1.0, &tol, 1e6);
+        let (res, p) = advance_one(|t, _x| [if t > 0.5 { f64::NAN } else { 1.0 }], 0.0, 1.0);
         let (t, x) = (p.t, p.x);
         match res {
             Err(Failure::StepSizeUnderflow { time, .. }) => {
