@@ -115,16 +115,22 @@ pub const REQUIRED_SYMBOLS: &[&str] = &[
 /// An error of the packager, with what it concerns.
 pub type Error = String;
 
-fn read_u16(b: &[u8], at: usize) -> Result<u16, Error> {
-    b.get(at..at + 2)
-        .map(|s| u16::from_le_bytes([s[0], s[1]]))
-        .ok_or_else(|| format!("ELF truncated at byte {at}"))
+/// The `N` bytes of the binary `b` at `at`, or an error saying that the `format` (ELF, PE) is
+/// truncated there.
+fn bytes_at<const N: usize>(b: &[u8], at: usize, format: &str) -> Result<[u8; N], Error> {
+    b.get(at..at + N)
+        .and_then(|s| s.try_into().ok())
+        .ok_or_else(|| format!("{format} truncated at byte {at}"))
 }
 
-fn read_u32(b: &[u8], at: usize) -> Result<u32, Error> {
-    b.get(at..at + 4)
-        .map(|s| u32::from_le_bytes([s[0], s[1], s[2], s[3]]))
-        .ok_or_else(|| format!("ELF truncated at byte {at}"))
+/// The little-endian `u16` of the binary `b` at `at`.
+pub(crate) fn u16_at(b: &[u8], at: usize, format: &str) -> Result<u16, Error> {
+    bytes_at(b, at, format).map(u16::from_le_bytes)
+}
+
+/// The little-endian `u32` of the binary `b` at `at`.
+pub(crate) fn u32_at(b: &[u8], at: usize, format: &str) -> Result<u32, Error> {
+    bytes_at(b, at, format).map(u32::from_le_bytes)
 }
 
 fn read_u64(b: &[u8], at: usize) -> Result<u64, Error> {
@@ -153,15 +159,15 @@ pub fn exported_functions(elf: &[u8]) -> Result<Vec<String>, Error> {
         return Err("expected a 64-bit little-endian ELF (linux64)".into());
     }
     let shoff = usize_of(read_u64(elf, 0x28)?)?;
-    let shentsize = usize::from(read_u16(elf, 0x3a)?);
-    let shnum = usize::from(read_u16(elf, 0x3c)?);
+    let shentsize = usize::from(u16_at(elf, 0x3a, "ELF")?);
+    let shnum = usize::from(u16_at(elf, 0x3c, "ELF")?);
     let section = |i: usize| -> Result<(u32, usize, usize, u32, usize), Error> {
         let at = shoff + i * shentsize;
         Ok((
-            read_u32(elf, at + 4)?,
+            u32_at(elf, at + 4, "ELF")?,
             usize_of(read_u64(elf, at + 0x18)?)?,
             usize_of(read_u64(elf, at + 0x20)?)?,
-            read_u32(elf, at + 0x28)?,
+            u32_at(elf, at + 0x28, "ELF")?,
             usize_of(read_u64(elf, at + 0x38)?)?,
         ))
     };
@@ -177,10 +183,10 @@ pub fn exported_functions(elf: &[u8]) -> Result<Vec<String>, Error> {
             .ok_or("ELF string table out of range")?;
         let entsize = if entsize == 0 { 24 } else { entsize };
         for s in (offset..offset + size).step_by(entsize) {
-            let name = read_u32(elf, s)? as usize;
+            let name = u32_at(elf, s, "ELF")? as usize;
             let info = *elf.get(s + 4).ok_or("ELF symbol out of range")?;
             let other = *elf.get(s + 5).ok_or("ELF symbol out of range")?;
-            let shndx = read_u16(elf, s + 6)?;
+            let shndx = u16_at(elf, s + 6, "ELF")?;
             let (binding, kind, visibility) = (info >> 4, info & 0xf, other & 0x3);
             let exported = matches!(binding, 1 | 2) && kind == 2 && matches!(visibility, 0 | 3);
             if !exported || shndx == 0 {
@@ -195,14 +201,18 @@ pub fn exported_functions(elf: &[u8]) -> Result<Vec<String>, Error> {
     Ok(names)
 }
 
-/// Checks that `elf` exports every [`REQUIRED_SYMBOLS`] function; the error names the missing.
-pub fn check_exports(elf: &[u8]) -> Result<(), Error> {
-    let exported = exported_functions(elf)?;
-    let missing: Vec<&str> = REQUIRED_SYMBOLS
+/// The [`REQUIRED_SYMBOLS`] not in `exported` (which is sorted).
+pub(crate) fn missing_symbols(exported: &[String]) -> Vec<&'static str> {
+    REQUIRED_SYMBOLS
         .iter()
         .copied()
         .filter(|s| exported.binary_search_by(|e| e.as_str().cmp(s)).is_err())
-        .collect();
+        .collect()
+}
+
+/// Checks that `elf` exports every [`REQUIRED_SYMBOLS`] function; the error names the missing.
+pub fn check_exports(elf: &[u8]) -> Result<(), Error> {
+    let missing = missing_symbols(&exported_functions(elf)?);
     if missing.is_empty() {
         Ok(())
     } else {

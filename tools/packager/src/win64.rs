@@ -7,7 +7,7 @@
 //! `scripts/package` builds the DLLs when the Rust target and `x86_64-w64-mingw32-gcc` are there
 //! and passes `--win64`; otherwise it says so and the FMUs carry linux64 only.
 
-use crate::{Entry, Error, Fmu, REQUIRED_SYMBOLS};
+use crate::{Entry, Error, Fmu};
 use std::path::{Path, PathBuf};
 
 /// The Rust target of the Windows binaries.
@@ -51,15 +51,11 @@ pub fn entry(model: &Fmu, dll: Vec<u8>) -> Entry {
 }
 
 fn u16_at(b: &[u8], at: usize) -> Result<u16, Error> {
-    b.get(at..at + 2)
-        .map(|s| u16::from_le_bytes([s[0], s[1]]))
-        .ok_or_else(|| format!("PE truncated at byte {at}"))
+    crate::u16_at(b, at, "PE")
 }
 
 fn u32_at(b: &[u8], at: usize) -> Result<usize, Error> {
-    b.get(at..at + 4)
-        .map(|s| u32::from_le_bytes([s[0], s[1], s[2], s[3]]) as usize)
-        .ok_or_else(|| format!("PE truncated at byte {at}"))
+    crate::u32_at(b, at, "PE").map(|x| x as usize)
 }
 
 /// A section: virtual address, virtual size, file offset, raw size, characteristics.
@@ -222,12 +218,7 @@ pub fn is_system_dll(name: &str) -> bool {
 /// Checks a DLL for an FMU: every FMI 2.0 function exported, only system DLLs imported. The
 /// error names what is missing or foreign.
 pub fn check(dll: &[u8]) -> Result<(), Error> {
-    let exported = exported_functions(dll)?;
-    let missing: Vec<&str> = REQUIRED_SYMBOLS
-        .iter()
-        .copied()
-        .filter(|s| exported.binary_search_by(|e| e.as_str().cmp(s)).is_err())
-        .collect();
+    let missing = crate::missing_symbols(&exported_functions(dll)?);
     let foreign: Vec<String> = imported_dlls(dll)?
         .into_iter()
         .filter(|d| !is_system_dll(d))
