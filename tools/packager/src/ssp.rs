@@ -352,24 +352,33 @@ fn omsimulator_master(o: &mut String, experiment: &DefaultExperiment) {
     omsimulator_annotation(o, "    ", &inner);
 }
 
+/// The start of an SSP document: the XML declaration, where it comes from, and the open root
+/// element `root` with its namespaces (`xmlns:<prefix>`), SSP version, name and description.
+fn document(root: &str, namespaces: &[(&str, &str)], name: &str, description: &str) -> String {
+    let mut o = String::new();
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (tools/packager/src/ssp.rs). -->\n");
+    o.push('<');
+    o.push_str(root);
+    for (prefix, uri) in namespaces {
+        attr(&mut o, &format!("xmlns:{prefix}"), uri);
+    }
+    attr(&mut o, "version", "1.0");
+    attr(&mut o, "name", name);
+    attr(&mut o, "description", description);
+    o
+}
+
 /// `SystemStructure.ssd` of `system`.
 pub fn system_structure(system: &System) -> Result<String, Error> {
     let first = system
         .components
         .first()
         .ok_or("a system needs a component")?;
-    let mut o = String::new();
-    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (tools/packager/src/ssp.rs). -->\n");
-    o.push_str("<ssd:SystemStructureDescription");
-    attr(&mut o, "xmlns:ssc", NS_SSC);
-    attr(&mut o, "xmlns:ssd", NS_SSD);
-    attr(&mut o, "xmlns:ssv", NS_SSV);
-    attr(&mut o, "version", "1.0");
-    attr(&mut o, "name", NAME);
-    attr(
-        &mut o,
-        "description",
+    let mut o = document(
+        "ssd:SystemStructureDescription",
+        &[("ssc", NS_SSC), ("ssd", NS_SSD), ("ssv", NS_SSV)],
+        NAME,
         "Two connected inverted pendulums on carts under FTSMC/CSMC control, in closed loop",
     );
     attr(&mut o, "author", first.author);
@@ -478,17 +487,10 @@ pub fn system_structure(system: &System) -> Result<String, Error> {
 /// `resources/PaperScenario.ssv`: every real parameter of every component at its declared
 /// start value, named `<component>.<variable>`.
 pub fn parameter_set(system: &System) -> Result<String, Error> {
-    let mut o = String::new();
-    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str("<!-- Generated from the models' variables! declarations by fmu-packager (tools/packager/src/ssp.rs). -->\n");
-    o.push_str("<ssv:ParameterSet");
-    attr(&mut o, "xmlns:ssc", NS_SSC);
-    attr(&mut o, "xmlns:ssv", NS_SSV);
-    attr(&mut o, "version", "1.0");
-    attr(&mut o, "name", PARAMETER_SET);
-    attr(
-        &mut o,
-        "description",
+    let mut o = document(
+        "ssv:ParameterSet",
+        &[("ssc", NS_SSC), ("ssv", NS_SSV)],
+        PARAMETER_SET,
         "The paper's scenario: plant values, initial state [0.3, -0.3, -0.5, 0.5], controller gains",
     );
     attr(&mut o, "generationTool", GENERATION_TOOL);
