@@ -402,6 +402,15 @@ mod tests {
         values.set_real(vr::dtheta2, x[3]);
     }
 
+    /// A controller initialized at the paper's initial state after `setup` of its values.
+    fn initialized(setup: impl FnOnce(&mut Values)) -> (Controller, Values) {
+        let (mut model, mut values) = fresh();
+        setup(&mut values);
+        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
+        model.initialize(&mut values, 0.0).unwrap();
+        (model, values)
+    }
+
     /// `[Xi_1, Xi_2]` with the nominal parameters of `values`, at state `x` and time `t`.
     fn xi_of(values: &Values, x: [f64; 4], t: f64) -> [f64; 2] {
         let co = Coefficients::new(&nominal(values));
@@ -445,11 +454,10 @@ mod tests {
 
     #[test]
     fn on_manifold_starts_with_zero_surface() {
-        let (mut model, mut values) = fresh();
-        values.set_integer(vr::integral_start, START_ON_MANIFOLD);
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        values.set_real(vr::dyr2, 0.25);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (model, values) = initialized(|values| {
+            values.set_integer(vr::integral_start, START_ON_MANIFOLD);
+            values.set_real(vr::dyr2, 0.25);
+        });
         assert_eq!(values.real(vr::S1), 0.0);
         assert_eq!(values.real(vr::S2), 0.0);
         assert_eq!(model.integral(), [0.3, -0.25]);
@@ -457,9 +465,7 @@ mod tests {
 
     #[test]
     fn steps_integrate_by_the_trapezoid_rule() {
-        let (mut model, mut values) = fresh();
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (mut model, mut values) = initialized(|_| {});
         let phi0 = Controller::phi(&values, &Sample::read(&values));
         set_state(&mut values, [0.29, -0.2, -0.45, 0.4]);
         step(&mut model, &mut values, 0.0, 0.01).unwrap();
@@ -475,10 +481,7 @@ mod tests {
 
     #[test]
     fn csmc_law_and_outputs() {
-        let (mut model, mut values) = fresh();
-        values.set_integer(vr::law, LAW_CSMC);
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (mut model, mut values) = initialized(|values| values.set_integer(vr::law, LAW_CSMC));
         // s1 = -0.3 + 3 * 0.3 = 0.6, far outside the layer.
         assert!(close(values.real(vr::S1), 0.6));
         let xi = xi_of(&values, [0.3, -0.3, -0.5, 0.5], 0.0);
@@ -489,18 +492,13 @@ mod tests {
 
     #[test]
     fn saturation_clamps_u() {
-        let (mut model, mut values) = fresh();
-        values.set_real(vr::U_max, 10.0);
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (_, values) = initialized(|values| values.set_real(vr::U_max, 10.0));
         assert_eq!(values.real(vr::U1).abs(), 10.0);
     }
 
     #[test]
     fn non_finite_sample_is_refused_and_state_kept() {
-        let (mut model, mut values) = fresh();
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (mut model, mut values) = initialized(|_| {});
         let before = (model.clone(), values.clone());
         // Finite input whose powers overflow.
         set_state(&mut values, [1e300, -0.3, -0.5, 0.5]);
@@ -512,9 +510,7 @@ mod tests {
 
     #[test]
     fn reset_is_a_fresh_model() {
-        let (mut model, mut values) = fresh();
-        set_state(&mut values, [0.3, -0.3, -0.5, 0.5]);
-        model.initialize(&mut values, 0.0).unwrap();
+        let (mut model, mut values) = initialized(|_| {});
         step(&mut model, &mut values, 0.0, 0.01).unwrap();
         assert_ne!(model, Controller::new());
         assert_eq!(Controller::new().integral(), [0.0; 2]);
