@@ -533,6 +533,21 @@ mod tests {
     }
 
     /// Fixed steps of one pair: the error after `n` steps over [0, 2].
+    /// One step of `pair`.
+    fn trial<S: Stages<2>>(
+        pair: Pair,
+        sys: &mut S,
+        t: f64,
+        x: &[f64; 2],
+        k: &[f64; 2],
+        h: f64,
+    ) -> Trial<2> {
+        match pair {
+            Pair::Dopri5 => dopri5_step(sys, t, x, k, h),
+            Pair::Rk43 => rk43_step(sys, t, x, k, h),
+        }
+    }
+
     fn fixed_step_error(pair: Pair, n: usize) -> f64 {
         let mut sys = Closure::new(forced_oscillator);
         let h = 2.0 / n as f64;
@@ -540,10 +555,7 @@ mod tests {
         let mut k = forced_oscillator(0.0, &x);
         for i in 0..n {
             let t = i as f64 * h;
-            let tr = match pair {
-                Pair::Dopri5 => dopri5_step(&mut sys, t, &x, &k, h),
-                Pair::Rk43 => rk43_step(&mut sys, t, &x, &k, h),
-            };
+            let tr = trial(pair, &mut sys, t, &x, &k, h);
             x = tr.x;
             k = tr.f;
         }
@@ -551,24 +563,20 @@ mod tests {
         (x[0] - e[0]).abs().max((x[1] - e[1]).abs())
     }
 
+    /// Halving the fixed step divides the error by about 2^`q`.
+    fn assert_fixed_step_order(pair: Pair, q: f64) {
+        let order = (fixed_step_error(pair, 20) / fixed_step_error(pair, 40)).log2();
+        assert!((order - q).abs() < 0.3, "observed order {order}");
+    }
+
     #[test]
     fn dopri5_is_fifth_order() {
-        let (e1, e2) = (
-            fixed_step_error(Pair::Dopri5, 20),
-            fixed_step_error(Pair::Dopri5, 40),
-        );
-        let order = (e1 / e2).log2();
-        assert!((order - 5.0).abs() < 0.3, "observed order {order}");
+        assert_fixed_step_order(Pair::Dopri5, 5.0);
     }
 
     #[test]
     fn rk43_is_fourth_order() {
-        let (e1, e2) = (
-            fixed_step_error(Pair::Rk43, 20),
-            fixed_step_error(Pair::Rk43, 40),
-        );
-        let order = (e1 / e2).log2();
-        assert!((order - 4.0).abs() < 0.3, "observed order {order}");
+        assert_fixed_step_order(Pair::Rk43, 4.0);
     }
 
     /// The embedded estimates are of the order they claim: DOPRI5's local estimate scales
@@ -580,10 +588,7 @@ mod tests {
                 let mut sys = Closure::new(forced_oscillator);
                 let x = [0.3, -0.7];
                 let k = forced_oscillator(0.1, &x);
-                let tr = match pair {
-                    Pair::Dopri5 => dopri5_step(&mut sys, 0.1, &x, &k, h),
-                    Pair::Rk43 => rk43_step(&mut sys, 0.1, &x, &k, h),
-                };
+                let tr = trial(pair, &mut sys, 0.1, &x, &k, h);
                 tr.err[0].abs().max(tr.err[1].abs())
             };
             let order = (est(0.02) / est(0.01)).log2();
@@ -668,21 +673,31 @@ mod tests {
         );
     }
 
-    #[test]
-    fn divergence_stops_at_the_last_good_point() {
-        // x' = x^2, x(0) = 1: blows up at t = 1.
-        let mut sys = Closure::new(|_t: f64, x: &[f64; 1]| [x[0] * x[0]]);
-        let mut integ = Integrator::new(Policy::Auto);
+    /// `x' = f(t, x)` in one component from `x(0) = x0` to `t_end` (policy Auto, tolerances
+    /// 1e-8, bound 1e6): the result and the point it stopped at.
+    fn advance_one(
+        f: impl Fn(f64, &[f64; 1]) -> [f64; 1],
+        x0: f64,
+        t_end: f64,
+    ) -> (Result<(), Failure>, Point<1>) {
+        let mut p = Point {
+            t: 0.0,
+            x: [x0],
+            f: f(0.0, &[x0]),
+        };
+        let mut sys = Closure::new(f);
         let tol = Tolerances {
             rtol: 1e-8,
             atol: 1e-8,
         };
-        let mut p = Point {
-            t: 0.0,
-            x: [1.0],
-            f: [1.0],
-        };
-        let res = integ.advance(&mut sys, &mut p, 2.0, &tol, 1e6);
+        let res = Integrator::new(Policy::Auto).advance(&mut sys, &mut p, t_end, &tol, 1e6);
+        (res, p)
+    }
+
+    #[test]
+    fn divergence_stops_at_the_last_good_point() {
+        // x' = x^2, x(0) = 1: blows up at t = 1.
+        let (res, p) = advance_one(|_t, x| [x[0] * x[0]], 1.0, 2.0);
         let (t, x, k) = (p.t, p.x, p.f);
         match res {
             Err(Failure::Diverged {
@@ -705,18 +720,7 @@ mod tests {
 
     #[test]
     fn non_finite_right_hand_side_underflows_the_step() {
-        let mut sys = Closure::new(|t: f64, _x: &[f64; 1]| [if t > 0.5 { f64::NAN } else { 1.0 }]);
-        let mut integ = Integrator::new(Policy::Auto);
-        let tol = Tolerances {
-            rtol: 1e-8,
-            atol: 1e-8,
-        };
-        let mut p = Point {
-            t: 0.0,
-            x: [0.0],
-            f: [1.0],
-        };
-        let res = integ.advance(&mut sys, &mut p, 1.0, &tol, 1e6);
+        let (res, p) = advance_one(|t, _x| [if t > 0.5 { f64::NAN } else { 1.0 }], 0.0, 1.0);
         let (t, x) = (p.t, p.x);
         match res {
             Err(Failure::StepSizeUnderflow { time, .. }) => {
