@@ -571,12 +571,12 @@ mod tests {
     #[test]
     fn nominal_parameters_are_declared_as_the_plant_declares_them() {
         for (&r, p) in NOMINAL.iter().zip(&parameters::ALL) {
-            let var = &vr::VARIABLES[r as usize];
-            assert_eq!(var.name, p.name);
-            assert_eq!(var.real_start(), Some(p.start), "{}", p.name);
-            assert_eq!(var.unit, Some(p.unit), "{}", p.name);
-            assert_eq!(var.min, p.min, "{}", p.name);
-            assert_eq!(var.description, p.description, "{}", p.name);
+            let v = &vr::VARIABLES[r as usize];
+            let declared = (v.name, v.real_start(), v.unit, v.min, v.description);
+            assert_eq!(
+                declared,
+                (p.name, Some(p.start), Some(p.unit), p.min, p.description)
+            );
         }
     }
 

@@ -201,42 +201,39 @@ fn unknown_value_references_are_named() {
     assert_eq!(f.state(), Some(State::Error));
 
     let g = Instance::of::<Osc>("unknown-set");
-    assert_eq!(g.set_real(1000, 1.0), ERROR);
-    assert!(has(
-        &g.messages(),
-        "fmi2SetReal: unknown value reference 1000"
-    ));
+    refused(
+        &g,
+        g.set_real(1000, 1.0),
+        "fmi2SetReal: unknown value reference 1000",
+    );
 }
 
 #[test]
 fn types_must_match() {
     let f = Instance::of::<Osc>("types");
     f.initialize();
-    assert_eq!(f.get_integer(vr::x).0, ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2GetInteger: 'x' (value reference 1) is of type Real, expected Integer or Enumeration"
-    ));
+    refused(
+        &f,
+        f.get_integer(vr::x).0,
+        "fmi2GetInteger: 'x' (value reference 1) is of type Real, expected Integer or Enumeration",
+    );
     let g = Instance::of::<Osc>("types2");
     g.initialize();
     let mut out = [0.0];
-    assert_eq!(
+    refused(
+        &g,
         unsafe { (g.functions().fmi2GetReal)(g.component(), &vr::substeps, 1, out.as_mut_ptr()) },
-        ERROR
+        "is of type Integer, expected Real",
     );
-    assert!(has(&g.messages(), "is of type Integer, expected Real"));
     // No String variables: a string get of any variable is refused.
     let h = Instance::of::<Osc>("strings");
     h.initialize();
     let mut text = [null()];
-    assert_eq!(
+    refused(
+        &h,
         unsafe { (h.functions().fmi2GetString)(h.component(), &vr::x, 1, text.as_mut_ptr()) },
-        ERROR
+        "fmi2GetString: 'x' (value reference 1) is of type Real, expected String",
     );
-    assert!(has(
-        &h.messages(),
-        "fmi2GetString: 'x' (value reference 1) is of type Real, expected String"
-    ));
 }
 
 #[test]
@@ -254,49 +251,37 @@ fn null_arrays() {
     );
     // NULL with nvr > 0 is refused.
     let mut out = [0.0];
-    assert_eq!(
+    refused(
+        &f,
         unsafe { (f.functions().fmi2GetReal)(f.component(), null(), 1, out.as_mut_ptr()) },
-        ERROR
+        "fmi2GetReal: vr[] is NULL but its length is 1",
     );
-    assert!(has(
-        &f.messages(),
-        "fmi2GetReal: vr[] is NULL but its length is 1"
-    ));
     let g = Instance::of::<Osc>("null2");
     g.initialize();
-    assert_eq!(
+    refused(
+        &g,
         unsafe { (g.functions().fmi2GetReal)(g.component(), &vr::x, 1, null_mut()) },
-        ERROR
+        "fmi2GetReal: value[] is NULL but its length is 1",
     );
-    assert!(has(
-        &g.messages(),
-        "fmi2GetReal: value[] is NULL but its length is 1"
-    ));
     let h = Instance::of::<Osc>("null3");
-    assert_eq!(
+    refused(
+        &h,
         unsafe { (h.functions().fmi2SetInteger)(h.component(), &vr::substeps, 1, null()) },
-        ERROR
+        "fmi2SetInteger: value[] is NULL",
     );
-    assert!(has(&h.messages(), "fmi2SetInteger: value[] is NULL"));
     let i = Instance::of::<Osc>("null4");
-    assert_eq!(
+    refused(
+        &i,
         unsafe { (i.functions().fmi2SetDebugLogging)(i.component(), 1, 2, null()) },
-        ERROR
+        "fmi2SetDebugLogging: categories is NULL but its length is 2",
     );
-    assert!(has(
-        &i.messages(),
-        "fmi2SetDebugLogging: categories is NULL but its length is 2"
-    ));
     let j = Instance::of::<Osc>("null5");
     let cats = [null()];
-    assert_eq!(
+    refused(
+        &j,
         unsafe { (j.functions().fmi2SetDebugLogging)(j.component(), 1, 1, cats.as_ptr()) },
-        ERROR
+        "fmi2SetDebugLogging: categories[0] is NULL",
     );
-    assert!(has(
-        &j.messages(),
-        "fmi2SetDebugLogging: categories[0] is NULL"
-    ));
 }
 
 #[test]
@@ -323,28 +308,28 @@ fn non_finite_reals_are_refused_and_not_stored() {
 #[test]
 fn min_and_max_are_enforced() {
     let f = Instance::of::<Osc>("range");
-    assert_eq!(f.set_real(vr::k, -1.0), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetReal: cannot set 'k': expected a value in [0, inf] but was -1"
-    ));
+    refused(
+        &f,
+        f.set_real(vr::k, -1.0),
+        "fmi2SetReal: cannot set 'k': expected a value in [0, inf] but was -1",
+    );
     let g = Instance::of::<Osc>("range2");
-    assert_eq!(g.set_integer(vr::substeps, 0), ERROR);
-    assert!(has(
-        &g.messages(),
-        "fmi2SetInteger: cannot set 'substeps': expected a value in [1, 1000] but was 0"
-    ));
+    refused(
+        &g,
+        g.set_integer(vr::substeps, 0),
+        "fmi2SetInteger: cannot set 'substeps': expected a value in [1, 1000] but was 0",
+    );
 }
 
 #[test]
 fn enumerations_must_be_items() {
     let f = Instance::of::<Osc>("enum");
     assert_eq!(f.set_integer(vr::method, 2), OK);
-    assert_eq!(f.set_integer(vr::method, 3), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetInteger: cannot set 'method': expected one of 1 (euler), 2 (midpoint) but was 3"
-    ));
+    refused(
+        &f,
+        f.set_integer(vr::method, 3),
+        "fmi2SetInteger: cannot set 'method': expected one of 1 (euler), 2 (midpoint) but was 3",
+    );
     assert_eq!(f.get_integer(vr::method), (OK, 2));
 }
 
@@ -395,28 +380,24 @@ fn who_may_be_set_when() {
     for vr in [vr::u, vr::x0, vr::k] {
         assert_eq!(f.set_real(vr, 0.5), OK);
     }
-    assert_eq!(f.set_real(vr::guess, 0.5), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetReal: cannot set 'guess' in state initializationMode"
-    ));
+    refused(
+        &f,
+        f.set_real(vr::guess, 0.5),
+        "fmi2SetReal: cannot set 'guess' in state initializationMode",
+    );
     assert_eq!(f.reset(), OK);
     // stepComplete: inputs and tunable parameters only.
     f.initialize();
     assert_eq!(f.set_real(vr::u, 0.5), OK);
     assert_eq!(f.set_real(vr::k, 0.5), OK);
-    assert_eq!(f.set_real(vr::x0, 0.5), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetReal: cannot set 'x0' in state stepComplete (causality parameter, variability fixed: settable in instantiated, initializationMode)"
-    ));
+    refused(&f, f.set_real(vr::x0, 0.5), "fmi2SetReal: cannot set 'x0' in state stepComplete (causality parameter, variability fixed: settable in instantiated, initializationMode)");
     assert_eq!(f.reset(), OK);
     f.initialize();
-    assert_eq!(f.set_integer(vr::substeps, 5), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetInteger: cannot set 'substeps' in state stepComplete"
-    ));
+    refused(
+        &f,
+        f.set_integer(vr::substeps, 5),
+        "fmi2SetInteger: cannot set 'substeps' in state stepComplete",
+    );
 }
 
 /// In Initialization Mode a get after a set recomputes the initial unknowns.
@@ -442,17 +423,20 @@ fn validation() {
     assert_eq!(f.set_real(vr::d, -1.0), OK);
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
-    assert_eq!(f.exit(), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2ExitInitializationMode: d = -1: expected d >= 0"
-    ));
+    refused(
+        &f,
+        f.exit(),
+        "fmi2ExitInitializationMode: d = -1: expected d >= 0",
+    );
 
     let g = Instance::of::<Osc>("validate2");
     g.initialize();
     assert_eq!(g.set_real(vr::d, -1.0), OK);
-    assert_eq!(g.do_step(0.0, 0.1), ERROR);
-    assert!(has(&g.messages(), "fmi2DoStep: d = -1: expected d >= 0"));
+    refused(
+        &g,
+        g.do_step(0.0, 0.1),
+        "fmi2DoStep: d = -1: expected d >= 0",
+    );
 }
 
 // ---- stepping -------------------------------------------------------------------------------
@@ -482,8 +466,7 @@ fn step_sizes_must_be_finite_and_positive() {
     assert_eq!(f.setup(1e9, None), OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), OK);
-    assert_eq!(f.do_step(1e9, 1e-12), ERROR);
-    assert!(has(&f.messages(), "does not advance time"));
+    refused(&f, f.do_step(1e9, 1e-12), "does not advance time");
 }
 
 #[test]
@@ -516,11 +499,11 @@ fn steps_start_where_the_last_ended() {
     assert_eq!(g.setup(2.0, None), OK);
     assert_eq!(g.enter(), OK);
     assert_eq!(g.exit(), OK);
-    assert_eq!(g.do_step(0.0, 0.1), ERROR);
-    assert!(has(
-        &g.messages(),
-        "fmi2DoStep: expected currentCommunicationPoint = 2 but was 0"
-    ));
+    refused(
+        &g,
+        g.do_step(0.0, 0.1),
+        "fmi2DoStep: expected currentCommunicationPoint = 2 but was 0",
+    );
 }
 
 #[test]
@@ -550,11 +533,11 @@ fn the_stop_time_is_not_passed() {
     assert_eq!(i.exit(), OK);
     assert_eq!(i.do_step(0.0, 100.0), OK, "{}", i.last_error());
     let n = Instance::of::<Osc>("stop-nan");
-    assert_eq!(n.setup(0.0, Some(f64::NAN)), ERROR);
-    assert!(has(
-        &n.messages(),
-        "expected a stopTime >= startTime = 0 but was NaN"
-    ));
+    refused(
+        &n,
+        n.setup(0.0, Some(f64::NAN)),
+        "expected a stopTime >= startTime = 0 but was NaN",
+    );
 
     let t = Instance::of::<Osc>("tolerance");
     let s = unsafe {
@@ -574,11 +557,11 @@ fn the_stop_time_is_not_passed() {
     assert_eq!(t.state(), Some(State::Instantiated));
 
     let g = Instance::of::<Osc>("stop2");
-    assert_eq!(g.setup(0.0, Some(-1.0)), ERROR);
-    assert!(has(
-        &g.messages(),
-        "fmi2SetupExperiment: expected a stopTime >= startTime = 0 but was -1"
-    ));
+    refused(
+        &g,
+        g.setup(0.0, Some(-1.0)),
+        "fmi2SetupExperiment: expected a stopTime >= startTime = 0 but was -1",
+    );
 }
 
 #[test]
@@ -640,11 +623,11 @@ fn a_panic_is_an_error_not_a_crash() {
     let f = Instance::of::<Osc>("panic");
     f.initialize();
     assert_eq!(f.set_real(vr::u, PANIC_INPUT), OK);
-    assert_eq!(f.do_step(0.0, 0.1), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2DoStep: internal error (panic: do_step asked to panic)"
-    ));
+    refused(
+        &f,
+        f.do_step(0.0, 0.1),
+        "fmi2DoStep: internal error (panic: do_step asked to panic)",
+    );
     assert_eq!(f.state(), Some(State::Error));
     assert_eq!(f.reset(), OK);
     f.initialize();
@@ -717,29 +700,29 @@ fn input_derivatives_are_checked() {
         (f.functions().fmi2SetRealInputDerivatives)(f.component(), &vr, 1, &order, &value)
     };
     let f = Instance::of::<Osc>("der");
-    assert_eq!(call(&f, vr::x, 1, 1.0), ERROR);
-    assert!(has(
-        &f.messages(),
-        "fmi2SetRealInputDerivatives: 'x' is not an input (causality output)"
-    ));
+    refused(
+        &f,
+        call(&f, vr::x, 1, 1.0),
+        "fmi2SetRealInputDerivatives: 'x' is not an input (causality output)",
+    );
     let f = Instance::of::<Osc>("der2");
-    assert_eq!(call(&f, vr::u, 3, 1.0), ERROR);
-    assert!(has(
-        &f.messages(),
-        "derivative of 'u': expected an order in 1..=2 but was 3"
-    ));
+    refused(
+        &f,
+        call(&f, vr::u, 3, 1.0),
+        "derivative of 'u': expected an order in 1..=2 but was 3",
+    );
     let f = Instance::of::<Osc>("der3");
-    assert_eq!(call(&f, vr::u, 1, f64::NAN), ERROR);
-    assert!(has(
-        &f.messages(),
-        "derivative of 'u': expected a finite value but was NaN"
-    ));
+    refused(
+        &f,
+        call(&f, vr::u, 1, f64::NAN),
+        "derivative of 'u': expected a finite value but was NaN",
+    );
     let f = Instance::of::<Osc>("der4");
-    assert_eq!(call(&f, vr::hold, 1, 1.0), ERROR);
-    assert!(has(
-        &f.messages(),
-        "'hold' (value reference 13) is of type Boolean, expected Real"
-    ));
+    refused(
+        &f,
+        call(&f, vr::hold, 1, 1.0),
+        "'hold' (value reference 13) is of type Boolean, expected Real",
+    );
 }
 
 #[test]
@@ -765,25 +748,22 @@ fn output_derivatives() {
     );
     assert_eq!(out, [v, a, a]);
     let mut one = 0.0;
-    assert_eq!(
+    refused(
+        &f,
         unsafe {
             (f.functions().fmi2GetRealOutputDerivatives)(f.component(), &vr::x, 1, &3, &mut one)
         },
-        ERROR
+        "fmi2GetRealOutputDerivatives: derivative of 'x': expected an order in 1..=2 but was 3",
     );
-    assert!(has(
-        &f.messages(),
-        "fmi2GetRealOutputDerivatives: derivative of 'x': expected an order in 1..=2 but was 3"
-    ));
     let g = Instance::of::<Osc>("outder2");
     g.initialize();
-    assert_eq!(
+    refused(
+        &g,
         unsafe {
             (g.functions().fmi2GetRealOutputDerivatives)(g.component(), &vr::u, 1, &1, &mut one)
         },
-        ERROR
+        "'u' is not an output (causality input)",
     );
-    assert!(has(&g.messages(), "'u' is not an output (causality input)"));
 }
 
 #[test]
@@ -835,20 +815,18 @@ fn unsupported_capabilities_are_errors_with_reasons() {
     let f = Instance::of::<Bare>("bare");
     f.initialize();
     let (vr, order, value) = (common::bare_vr::s, 1, 1.0);
-    assert_eq!(
+    refused(
+        &f,
         unsafe {
             (f.functions().fmi2SetRealInputDerivatives)(f.component(), &vr, 1, &order, &value)
         },
-        ERROR
+        "fmi2SetRealInputDerivatives: not supported by this model (canInterpolateInputs is false)",
     );
-    assert!(has(
-        &f.messages(),
-        "fmi2SetRealInputDerivatives: not supported by this model (canInterpolateInputs is false)"
-    ));
     let g = Instance::of::<Bare>("bare2");
     g.initialize();
     let mut out = 0.0;
-    assert_eq!(
+    refused(
+        &g,
         unsafe {
             (g.functions().fmi2GetRealOutputDerivatives)(
                 g.component(),
@@ -858,15 +836,12 @@ fn unsupported_capabilities_are_errors_with_reasons() {
                 &mut out,
             )
         },
-        ERROR
+        "not supported by this model (maxOutputDerivativeOrder is 0)",
     );
-    assert!(has(
-        &g.messages(),
-        "not supported by this model (maxOutputDerivativeOrder is 0)"
-    ));
     let h = Instance::of::<Bare>("bare3");
     h.initialize();
-    assert_eq!(
+    refused(
+        &h,
         unsafe {
             (h.functions().fmi2GetDirectionalDerivative)(
                 h.component(),
@@ -878,12 +853,8 @@ fn unsupported_capabilities_are_errors_with_reasons() {
                 &mut out,
             )
         },
-        ERROR
+        "not supported by this model (providesDirectionalDerivative is false)",
     );
-    assert!(has(
-        &h.messages(),
-        "not supported by this model (providesDirectionalDerivative is false)"
-    ));
 }
 
 // ---- logging --------------------------------------------------------------------------------

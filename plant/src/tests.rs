@@ -298,12 +298,12 @@ fn invalid_parameters_are_rejected_with_their_name() {
 #[test]
 fn physical_parameters_are_declared_as_the_dynamics_crate_has_them() {
     for (&v, p) in PHYSICAL.iter().zip(&parameters::ALL) {
-        let var = &vr::VARIABLES[v as usize];
-        assert_eq!(var.name, p.name);
-        assert_eq!(var.real_start(), Some(p.start), "{}", p.name);
-        assert_eq!(var.unit, Some(p.unit), "{}", p.name);
-        assert_eq!(var.min, p.min, "{}", p.name);
-        assert_eq!(var.description, p.description, "{}", p.name);
+        let v = &vr::VARIABLES[v as usize];
+        let declared = (v.name, v.real_start(), v.unit, v.min, v.description);
+        assert_eq!(
+            declared,
+            (p.name, Some(p.start), Some(p.unit), p.min, p.description)
+        );
     }
 }
 

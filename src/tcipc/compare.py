@@ -239,8 +239,6 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
 def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_bytes: bytes, fmus, label: str,
               progress: bool, ship: bool) -> list[dict[str, Any]]:
     """The specs on the Dask client, in batches; results in the order of ``specs``."""
-    from dask.distributed import as_completed
-
     threads = max(1, sum(client.nthreads().values()))
     indexed = [{**s, "index": i} for i, s in enumerate(specs)]
     # the longest runs first, so that the last batches are short ones
@@ -248,21 +246,7 @@ def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_byte
     size = max(1, math.ceil(len(indexed) / (6 * threads)))
     task = sw.shipped(run_batch) if ship else run_batch
     futures = [client.submit(task, b, fmus[0], fmus[1], pure=False) for b in sw.batches(indexed, size)]
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(specs), unit="run", desc=label, file=sys.stderr, smoothing=0.1)
-    got: list[dict[str, Any]] = []
-    try:
-        for future in as_completed(futures):
-            rows = future.result()
-            got.extend(rows)
-            if bar is not None:
-                bar.update(len(rows))
-    finally:
-        if bar is not None:
-            bar.close()
+    got = sw.gather(futures, len(specs), progress, desc=label)
     got.sort(key=lambda r: r["index"])
     if [r["index"] for r in got] != list(range(len(specs))):
         raise RuntimeError(f"expected {len(specs)} runs but got {len(got)}")

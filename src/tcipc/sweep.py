@@ -298,6 +298,29 @@ def check_plant(plant: Path):
             "names, without --x0 from its own initial state")
 
 
+def gather(futures, total: int, progress: bool, desc: str | None = None) -> list[dict[str, Any]]:
+    """The rows of every batch future, in the order they complete (a progress bar of ``total``
+    runs on stderr if ``progress``); the caller sorts and checks them."""
+    from dask.distributed import as_completed
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, unit="run", desc=desc, file=sys.stderr, smoothing=0.1)
+    rows: list[dict[str, Any]] = []
+    try:
+        for future in as_completed(futures):
+            got = future.result()
+            rows.extend(got)
+            if bar is not None:
+                bar.update(len(got))
+    finally:
+        if bar is not None:
+            bar.close()
+    return rows
+
+
 def batches(samples: list, size: int) -> list[list]:
     return [samples[i:i + size] for i in range(0, len(samples), size)]
 
@@ -313,8 +336,6 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
     Workers may die and others join while it runs: the scheduler runs a lost worker's batches
     again elsewhere, and the rows are checked to be exactly one per sample and law.
     """
-    from dask.distributed import as_completed
-
     Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid or plant before submitting
     check_plant(plant)
     threads = max(1, sum(client.nthreads().values()))
@@ -337,21 +358,7 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
                       fmus[0], fmus[1], pure=False)
         for batch in batches(samples, batch_size)
     ]
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(samples) * len(laws), unit="run", file=sys.stderr, smoothing=0.1)
-    rows: list[dict[str, Any]] = []
-    try:
-        for future in as_completed(futures):
-            got = future.result()
-            rows.extend(got)
-            if bar is not None:
-                bar.update(len(got))
-    finally:
-        if bar is not None:
-            bar.close()
+    rows = gather(futures, len(samples) * len(laws), progress)
     order_of = {law: i for i, law in enumerate(laws)}
     rows.sort(key=lambda r: (r["sample"], order_of[r["law"]]))
     expected = [(s["sample"], law) for s in sorted(samples, key=lambda s: s["sample"]) for law in laws]

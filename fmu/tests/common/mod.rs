@@ -303,3 +303,14 @@ pub fn with_logging<M: Model>(name: &str, on: bool) -> Instance<'static> {
 pub fn has(messages: &[String], needle: &str) -> bool {
     messages.iter().any(|m| m.contains(needle))
 }
+
+/// `status` is `fmi2Error` and `instance` logged a message containing `message`.
+#[track_caller]
+pub fn refused(instance: &Instance, status: fmi2Status, message: &str) {
+    assert_eq!(status, fmi2Status_fmi2Error, "{message}");
+    assert!(
+        has(&instance.messages(), message),
+        "{:?}",
+        instance.messages()
+    );
+}
