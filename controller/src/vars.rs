@@ -86,12 +86,10 @@ const fn exponent(start: f64, description: &'static str) -> Variable {
 /// A nominal plant parameter, declared as the plant declares its actual one (fixed: the law's
 /// structure is designed around them).
 const fn nominal(p: &Declared) -> Variable {
-    let v = Variable::real_parameter(p.start)
-        .unit(p.unit)
-        .describe(p.description);
-    match p.min {
-        Some(min) => v.min(min),
-        None => v,
+    let v = Variable::real_parameter(p.start);
+    Variable {
+        min: p.min,
+        ..v.unit(p.unit).describe(p.description)
     }
 }
 

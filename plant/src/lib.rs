@@ -25,12 +25,10 @@ pub const STATE_BOUND: f64 = 1e6;
 
 /// A physical parameter of eq. (1), declared as [`tcipc_dynamics::parameters`] has it.
 const fn physical(p: &parameters::Declared) -> Variable {
-    let v = Variable::real_parameter(p.start)
-        .unit(p.unit)
-        .describe(p.description);
-    match p.min {
-        Some(min) => v.min(min),
-        None => v,
+    let v = Variable::real_parameter(p.start);
+    Variable {
+        min: p.min,
+        ..v.unit(p.unit).describe(p.description)
     }
 }
 
