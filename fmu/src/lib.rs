@@ -44,6 +44,7 @@ pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Var
 pub mod description;
 pub mod docs;
 pub mod fmi2;
+pub mod fmi3;
 pub mod logging;
 pub mod status;
 

@@ -146,10 +146,17 @@ impl LogSettings {
 /// The host's logger, with the instance's own name.
 #[derive(Clone, Debug)]
 pub struct Logger {
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     pub settings: LogSettings,
+}
+
+/// The host's logger, of the FMI version the instance was made by.
+#[derive(Clone, Copy, Debug)]
+enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(crate::fmi3::c::fmi3LogMessageCallback),
 }
 
 // SAFETY: the environment pointer is the host's opaque value, only ever handed back to the
@@ -166,7 +173,23 @@ impl Logger {
         logging_on: bool,
     ) -> Self {
         Self {
-            callback,
+            callback: Callback::Fmi2(callback),
+            environment,
+            instance_name,
+            settings: LogSettings::new(logging_on),
+        }
+    }
+
+    /// A logger for an FMI 3.0 instance: `logMessage` has no instance name and no format.
+    #[must_use]
+    pub fn new_fmi3(
+        callback: crate::fmi3::c::fmi3LogMessageCallback,
+        environment: crate::fmi3::c::fmi3InstanceEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Self {
+            callback: Callback::Fmi3(callback),
             environment,
             instance_name,
             settings: LogSettings::new(logging_on),
@@ -182,9 +205,9 @@ impl Logger {
     /// otherwise.
     #[inline]
     pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
-        let Some(callback) = self.callback else {
+        if matches!(self.callback, Callback::Fmi2(None) | Callback::Fmi3(None)) {
             return;
-        };
+        }
         if !self.settings.sends(category) {
             return;
         }
@@ -195,14 +218,25 @@ impl Logger {
             Category::StatusFatal => fmi2Status_fmi2Fatal,
             Category::Events | Category::All => fmi2Status_fmi2OK,
         };
-        send(
-            callback,
-            self.environment,
-            &self.instance_name,
-            status,
-            category,
-            message(),
-        );
+        // The status numbers of both versions are the same (FMI 3.0 has no fmi2Pending).
+        match self.callback {
+            Callback::Fmi2(Some(callback)) => send(
+                callback,
+                self.environment,
+                &self.instance_name,
+                status,
+                category,
+                message(),
+            ),
+            Callback::Fmi3(Some(callback)) => send_fmi3(
+                callback,
+                self.environment,
+                status,
+                category,
+                message(),
+            ),
+            Callback::Fmi2(None) | Callback::Fmi3(None) => {}
+        }
     }
 }
 
@@ -233,6 +267,31 @@ fn send(
             status,
             category.c_name().as_ptr(),
             c"%s".as_ptr(),
+            message.as_ptr(),
+        );
+    }
+}
+
+/// Calls an FMI 3.0 host's `logMessage` with `message`.
+fn send_fmi3(
+    callback: unsafe extern "C" fn(
+        crate::fmi3::c::fmi3InstanceEnvironment,
+        crate::fmi3::c::fmi3Status,
+        crate::fmi3::c::fmi3String,
+        crate::fmi3::c::fmi3String,
+    ),
+    environment: fmi2ComponentEnvironment,
+    status: fmi2Status,
+    category: Category,
+    message: String,
+) {
+    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    // SAFETY: both strings are valid, NUL-terminated and outlive the call.
+    unsafe {
+        callback(
+            environment,
+            status,
+            category.c_name().as_ptr(),
             message.as_ptr(),
         );
     }

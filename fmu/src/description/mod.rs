@@ -20,6 +20,7 @@
 //! files use too). Everything is re-exported here.
 
 mod check;
+mod fmi3;
 mod guid;
 mod model_description;
 mod rules;
@@ -28,6 +29,7 @@ mod units;
 mod writer;
 
 pub use check::DeclarationError;
+pub use fmi3::{describe_fmi3, instantiation_token, model_description_fmi3, GENERATION_TOOL_FMI3};
 pub use guid::{describe_guid, guid};
 pub use model_description::{describe, model_description, try_model_description};
 pub use rules::{

@@ -169,7 +169,7 @@ fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> fmi2FMUstate {
 /// # Safety
 /// Each address was registered by `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` from
 /// `Box::into_raw`, and removed from the list when `fmi2FreeFMUstate` freed it.
-pub(super) unsafe fn free_all<M: Model>(addresses: &[usize]) {
+pub(crate) unsafe fn free_all<M: Model>(addresses: &[usize]) {
     for &address in addresses {
         let p = address as *mut FmuState<M>;
         // SAFETY: see the function's contract.
@@ -181,7 +181,7 @@ pub(super) unsafe fn free_all<M: Model>(addresses: &[usize]) {
 }
 
 /// `fmi2GetFMUstate` into `slot`.
-pub(super) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+pub(crate) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
     let tag = state_tag(&inst.guid);
     if slot.is_null() {
         *slot = boxed_state(tag, inst.sim.clone());
@@ -194,7 +194,7 @@ pub(super) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUsta
 }
 
 /// `fmi2SetFMUstate` from `p`.
-pub(super) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> FmiResult {
+pub(crate) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> FmiResult {
     let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid)) }?;
     inst.sim = stored.snapshot.clone();
     inst.log(Category::Events, || {
@@ -208,7 +208,7 @@ pub(super) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> F
 }
 
 /// `fmi2FreeFMUstate` of `slot`.
-pub(super) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+pub(crate) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
     if slot.is_null() {
         return Ok(Res::Ok);
     }
@@ -227,7 +227,7 @@ pub(super) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUst
 }
 
 /// `fmi2SerializedFMUstateSize` of `p` into `size`: the length of [`serialize`]'s form.
-pub(super) unsafe fn size<M: Model>(
+pub(crate) unsafe fn size<M: Model>(
     inst: &mut Instance<M>,
     size: &mut usize,
     p: fmi2FMUstate,
@@ -238,7 +238,7 @@ pub(super) unsafe fn size<M: Model>(
 }
 
 /// `fmi2SerializeFMUstate` of `p` into `buffer[0..size]`.
-pub(super) unsafe fn serialize_to<M: Model>(
+pub(crate) unsafe fn serialize_to<M: Model>(
     inst: &mut Instance<M>,
     p: fmi2FMUstate,
     buffer: *mut u8,
@@ -260,7 +260,7 @@ pub(super) unsafe fn serialize_to<M: Model>(
 }
 
 /// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
-pub(super) unsafe fn deserialize_to<M: Model>(
+pub(crate) unsafe fn deserialize_to<M: Model>(
     inst: &mut Instance<M>,
     slot: &mut fmi2FMUstate,
     bytes: &[u8],

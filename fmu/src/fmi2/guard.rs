@@ -150,7 +150,7 @@ fn report<M: Model>(inst: &mut Instance<M>, call: &Call, fail: &Fail) -> fmi2Sta
 }
 
 /// The text of a panic's payload.
-pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = payload.downcast_ref::<String>() {
@@ -161,14 +161,14 @@ pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// The longest array of `T` and `V` elements that fits in memory.
-pub(super) const fn max_len<T, V>() -> usize {
+pub(crate) const fn max_len<T, V>() -> usize {
     let (t, v) = (std::mem::size_of::<T>(), std::mem::size_of::<V>());
     let size = if t > v { t } else { v };
     isize::MAX as usize / if size == 0 { 1 } else { size }
 }
 
 /// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise.
-pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -183,7 +183,7 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiRes
 }
 
 /// The writable array `ptr[0..n]`, with the rules of [`slice`].
-pub(super) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
     // The checks of `slice`, whose empty slice is not the writable one.
     if n == 0 {
         return Ok(&mut []);
@@ -194,7 +194,7 @@ pub(super) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiR
 }
 
 /// The value behind an out-pointer, refused when NULL.
-pub(super) unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> FmiResult<&'a mut T> {
+pub(crate) unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> FmiResult<&'a mut T> {
     // SAFETY: the host promises a valid pointer when it is non-null.
     match unsafe { ptr.as_mut() } {
         Some(r) => Ok(r),

@@ -40,11 +40,12 @@ pub mod state;
 mod common;
 mod cosim;
 mod export;
-mod guard;
+pub(crate) mod guard;
 mod hot;
 mod values;
 
 pub use instance::Instance;
+pub(crate) use hot::instance_tag;
 
 use crate::model::Model;
 use crate::status::error;

@@ -1,0 +1,243 @@
+//! The FMI 3.0 `modelDescription.xml` (FMI 3.0.2 chapter 2.4, section 4.3) of the same checked
+//! declaration as the FMI 2.0 one: the same variables, units, enumerations and
+//! `ModelStructure`, in FMI 3.0's elements, plus the independent variable `time` that FMI 3.0
+//! requires (value reference [`crate::fmi3::time_vr`]). Dependencies and `derivative` name
+//! value references (FMI 2.0: indices). Byte-deterministic, like the FMI 2.0 one.
+
+use super::check::DeclarationError;
+use super::guid::guid_of_text;
+use super::rules::{causality_name, initial_name, start_text, variability_name, written_initial};
+use super::structure::{Structure, Unknown};
+use super::units::base_unit;
+use super::writer::{attr, attr_opt, real};
+use crate::logging::LOG_CATEGORIES;
+use crate::model::ModelInfo;
+use crate::var::{Kind, Variable};
+use crate::Model;
+
+
+/// The `generationTool` attribute of FMI 3.0 descriptions (no version, as for FMI 2.0).
+pub const GENERATION_TOOL_FMI3: &str = "fmu (the FMI layer of this workspace, FMI 3.0)";
+
+/// The FMI 3.0 `modelDescription.xml` of `M`.
+///
+/// # Panics
+/// If the declaration breaks a rule of the standard (as [`super::model_description`]).
+#[must_use]
+pub fn model_description_fmi3<M: Model>() -> String {
+    describe_fmi3(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The FMI 3.0 description of `info` with `variables`.
+pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    let s = Structure::check(info, variables)?;
+    let token = guid_of_text(&render(&s, ""));
+    Ok(render(&s, &token))
+}
+
+/// The `instantiationToken` of `M`: the hash of its whole FMI 3.0 description, as the GUID
+/// is of the FMI 2.0 one (so the two differ, and an FMU state of one version is refused by
+/// the other).
+///
+/// # Panics
+/// If the declaration is invalid (packaging refuses such a model first).
+#[must_use]
+pub fn instantiation_token<M: Model>() -> String {
+    let s = Structure::check(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"));
+    guid_of_text(&render(&s, ""))
+}
+
+fn value_references(list: &[usize]) -> String {
+    let v: Vec<String> = list.iter().map(|i| (i - 1).to_string()).collect();
+    v.join(" ")
+}
+
+fn fmi3_type(kind: &Kind) -> &'static str {
+    match kind {
+        Kind::Real { .. } => "Float64",
+        Kind::Integer { .. } => "Int32",
+        Kind::Boolean { .. } => "Boolean",
+        Kind::Enumeration { .. } => "Enumeration",
+    }
+}
+
+fn render(s: &Structure, token: &str) -> String {
+    let info = s.info;
+    let caps = &info.capabilities;
+    let flag = |b: bool| if b { "true" } else { "false" };
+    let mut o = String::with_capacity(4096 + 512 * s.variables.len());
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str(
+        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
+         command; edit the declaration, not this file. -->\n",
+    );
+    o.push_str("<fmiModelDescription");
+    for (name, value) in [
+        ("fmiVersion", "3.0"),
+        ("modelName", info.model_identifier),
+        ("instantiationToken", token),
+    ] {
+        o.push_str("\n  ");
+        attr(&mut o, name, value);
+    }
+    for (name, value) in [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("license", info.license),
+    ] {
+        if !value.is_empty() {
+            o.push_str("\n  ");
+            attr(&mut o, name, value);
+        }
+    }
+    for (name, value) in [
+        ("generationTool", GENERATION_TOOL_FMI3),
+        ("variableNamingConvention", "flat"),
+    ] {
+        o.push_str("\n  ");
+        attr(&mut o, name, value);
+    }
+    o.push_str(">\n");
+
+    o.push_str("  <CoSimulation");
+    let order = caps.max_output_derivative_order.to_string();
+    let derivatives = flag(caps.provides_directional_derivative);
+    for (name, value) in [
+        ("modelIdentifier", info.model_identifier),
+        ("needsExecutionTool", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canGetAndSetFMUState", "true"),
+        ("canSerializeFMUState", "true"),
+        ("providesDirectionalDerivatives", derivatives),
+        ("providesAdjointDerivatives", derivatives),
+        ("providesPerElementDependencies", "false"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("maxOutputDerivativeOrder", &order),
+        ("providesIntermediateUpdate", "false"),
+        ("mightReturnEarlyFromDoStep", "false"),
+        ("canReturnEarlyAfterIntermediateUpdate", "false"),
+        ("providesEvaluateDiscreteStates", "false"),
+        ("hasEventMode", "false"),
+    ] {
+        o.push_str("\n    ");
+        attr(&mut o, name, value);
+    }
+    o.push_str("/>\n");
+
+    if !s.units.is_empty() {
+        o.push_str("  <UnitDefinitions>\n");
+        for &name in &s.units {
+            let Some(b) = base_unit(name) else { continue };
+            o.push_str("    <Unit");
+            attr(&mut o, "name", name);
+            o.push_str(">\n      <BaseUnit");
+            b.write_attributes(&mut o);
+            o.push_str("/>\n    </Unit>\n");
+        }
+        o.push_str("  </UnitDefinitions>\n");
+    }
+
+    if !info.types.is_empty() {
+        o.push_str("  <TypeDefinitions>\n");
+        for t in info.types {
+            o.push_str("    <EnumerationType");
+            attr(&mut o, "name", t.name);
+            attr_opt(&mut o, "description", t.description);
+            o.push_str(">\n");
+            for (name, value, description) in t.items {
+                o.push_str("      <Item");
+                attr(&mut o, "name", name);
+                attr(&mut o, "value", &value.to_string());
+                attr_opt(&mut o, "description", description);
+                o.push_str("/>\n");
+            }
+            o.push_str("    </EnumerationType>\n");
+        }
+        o.push_str("  </TypeDefinitions>\n");
+    }
+
+    o.push_str("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        o.push_str("    <Category");
+        attr(&mut o, "name", name);
+        attr_opt(&mut o, "description", description);
+        o.push_str("/>\n");
+    }
+    o.push_str("  </LogCategories>\n");
+
+    let e = &info.default_experiment;
+    o.push_str("  <DefaultExperiment");
+    attr(&mut o, "startTime", &real(e.start_time));
+    attr(&mut o, "stopTime", &real(e.stop_time));
+    if let Some(t) = e.tolerance {
+        attr(&mut o, "tolerance", &real(t));
+    }
+    attr(&mut o, "stepSize", &real(e.step_size));
+    o.push_str("/>\n");
+
+    o.push_str("  <ModelVariables>\n");
+    for (i, v) in s.variables.iter().enumerate() {
+        o.push_str("    <");
+        o.push_str(fmi3_type(&v.kind));
+        attr(&mut o, "name", v.name);
+        attr(&mut o, "valueReference", &i.to_string());
+        attr_opt(&mut o, "description", v.description);
+        attr(&mut o, "causality", causality_name(v.causality));
+        attr(&mut o, "variability", variability_name(v.variability));
+        if let Some(init) = written_initial(v) {
+            attr(&mut o, "initial", initial_name(init));
+        }
+        if let Kind::Enumeration { type_name, .. } = v.kind {
+            attr(&mut o, "declaredType", type_name);
+        }
+        if let Some(u) = v.unit {
+            attr(&mut o, "unit", u);
+        }
+        let bound = |x: f64| match v.kind {
+            Kind::Real { .. } => real(x),
+            // Checked to be integral and in range.
+            _ => format!("{}", x as i32),
+        };
+        if let Some(m) = v.min {
+            attr(&mut o, "min", &bound(m));
+        }
+        if let Some(m) = v.max {
+            attr(&mut o, "max", &bound(m));
+        }
+        if let Some(st) = start_text(&v.kind) {
+            attr(&mut o, "start", &st);
+        }
+        if let Some(d) = s.derivative[i] {
+            attr(&mut o, "derivative", &(d - 1).to_string());
+        }
+        o.push_str("/>\n");
+    }
+    o.push_str("    <Float64");
+    attr(&mut o, "name", "time");
+    attr(&mut o, "valueReference", &s.variables.len().to_string());
+    attr(&mut o, "description", "Simulation time");
+    attr(&mut o, "causality", "independent");
+    attr(&mut o, "variability", "continuous");
+    o.push_str("/>\n");
+    o.push_str("  </ModelVariables>\n");
+
+    o.push_str("  <ModelStructure>\n");
+    let unknowns = |o: &mut String, element: &str, list: &[Unknown]| {
+        for u in list {
+            o.push_str("    <");
+            o.push_str(element);
+            attr(o, "valueReference", &(u.index - 1).to_string());
+            if let Some(d) = &u.dependencies {
+                attr(o, "dependencies", &value_references(d));
+            }
+            o.push_str("/>\n");
+        }
+    };
+    unknowns(&mut o, "Output", &s.outputs);
+    unknowns(&mut o, "ContinuousStateDerivative", &s.derivatives);
+    unknowns(&mut o, "InitialUnknown", &s.initial_unknowns);
+    o.push_str("  </ModelStructure>\n");
+    o.push_str("</fmiModelDescription>\n");
+    o
+}

@@ -1,0 +1,550 @@
+//! The bodies of the FMI 3.0 functions beyond a call of the shared instance.
+
+use super::c::*;
+use super::{instance, instance_tag, time_vr, Instance3};
+use crate::fmi2::guard::{panic_message, slice, slice_mut};
+use crate::fmi2::Instance;
+use crate::logging::{Category, Logger};
+use crate::model::Model;
+use crate::status::{error, Fail, FmiResult, Res};
+use crate::var::{Kind, Variable};
+use std::ffi::CStr;
+use std::os::raw::{c_char, c_void};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// `fmi3GetVersion`: `"3.0"`, static.
+pub(super) fn get_version() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// A body the state table never runs (its mask is empty: the refusal names the reason).
+pub(super) fn unreachable() -> FmiResult {
+    error!("not offered by this FMU")
+}
+
+/// The array `ptr[0..n]` of an array function, whose `nValues` must be `n` (every variable
+/// is a scalar).
+pub(super) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> FmiResult<&'a [T]> {
+    check_n_values(n, n_values)?;
+    unsafe { slice(ptr, n, "values[]") }
+}
+
+pub(super) unsafe fn values_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    n_values: usize,
+) -> FmiResult<&'a mut [T]> {
+    check_n_values(n, n_values)?;
+    unsafe { slice_mut(ptr, n, "values[]") }
+}
+
+fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
+    if n != n_values {
+        return error!(
+            "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
+        );
+    }
+    Ok(())
+}
+
+/// The variable of `vr`, `None` for `time`, or an error naming the number.
+fn variable<M: Model>(vr: u32) -> FmiResult<Option<&'static Variable>> {
+    if vr == time_vr::<M>() {
+        return Ok(None);
+    }
+    match M::variables().get(vr as usize) {
+        Some(v) => Ok(Some(v)),
+        None => error!(
+            "unknown value reference {vr} (expected 0 to {})",
+            time_vr::<M>()
+        ),
+    }
+}
+
+/// FMI 3.0's name of a variable's type.
+fn type_name(v: Option<&Variable>) -> &'static str {
+    match v.map(|v| v.kind) {
+        None | Some(Kind::Real { .. }) => "Float64",
+        Some(Kind::Integer { .. }) => "Int32",
+        Some(Kind::Boolean { .. }) => "Boolean",
+        Some(Kind::Enumeration { .. }) => "Enumeration (Int64)",
+    }
+}
+
+/// Checks that every variable of `vrs` is of FMI 3.0 type `wanted`.
+fn typed<M: Model>(vrs: &[u32], wanted: &str) -> FmiResult<()> {
+    for &vr in vrs {
+        let v = variable::<M>(vr)?;
+        let name = type_name(v);
+        if name != wanted && !(wanted == "Int64" && name == "Enumeration (Int64)") {
+            return error!(
+                "'{}' (value reference {vr}) is of type {name}, expected {wanted}",
+                v.map_or("time", |v| v.name)
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The get and set functions of types the models never declare: every value reference is
+/// refused, naming its type.
+pub(super) fn no_variables<M: Model>(vrs: &[u32], n_values: usize, wanted: &str) -> FmiResult {
+    check_n_values(vrs.len(), n_values)?;
+    typed::<M>(vrs, wanted)?;
+    Ok(Res::Ok)
+}
+
+/// Logs a refusal of an instantiation, if there is a logger; NULL.
+fn refuse(logger: &Logger, function: &str, message: &str) -> fmi3Instance {
+    logger.log(Category::StatusError, || format!("{function}: {message}"));
+    std::ptr::null_mut()
+}
+
+/// The logger of a new instance.
+unsafe fn logger(
+    instance_name: fmi3String,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    logging_on: bool,
+) -> (Logger, bool) {
+    let name = (!instance_name.is_null())
+        // SAFETY: non-null, NUL-terminated by the host; copied here.
+        .then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
+    let named = name.is_some();
+    let logger = Logger::new_fmi3(
+        log_message,
+        instance_environment,
+        name.unwrap_or_else(|| c"(null)".to_owned()),
+        logging_on,
+    );
+    (logger, named)
+}
+
+/// `fmi3InstantiateModelExchange`: NULL, after logging why (Co-Simulation only).
+pub(super) unsafe fn instantiate_model_exchange<M: Model>(
+    instance_name: fmi3String,
+    _instantiation_token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    catch_unwind(|| {
+        let (logger, _) =
+            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        refuse(
+            &logger,
+            "fmi3InstantiateModelExchange",
+            "this FMI 3.0 FMU offers Co-Simulation only (see the model description)",
+        )
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateScheduledExecution`: NULL, after logging why.
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn instantiate_scheduled_execution<M: Model>(
+    instance_name: fmi3String,
+    _instantiation_token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _clock_update: fmi3ClockUpdateCallback,
+    _lock_preemption: fmi3LockPreemptionCallback,
+    _unlock_preemption: fmi3UnlockPreemptionCallback,
+) -> fmi3Instance {
+    catch_unwind(|| {
+        let (logger, _) =
+            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        refuse(
+            &logger,
+            "fmi3InstantiateScheduledExecution",
+            "this FMU does not offer Scheduled Execution",
+        )
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateCoSimulation` (section 4.2.1): NULL, after logging why, unless the
+/// instance name is given, the token is this model's, `eventModeUsed` is false (the FMU has
+/// no Event Mode) and no intermediate variables are required (it has none). The logger may
+/// be NULL. `visible`, `earlyReturnAllowed` (the FMU never returns early) and
+/// `intermediateUpdate` (it has no intermediate updates) have no effect; `resourcePath` is
+/// not needed.
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn instantiate_co_simulation<M: Model>(
+    instance_name: fmi3String,
+    instantiation_token: fmi3String,
+    _resource_path: fmi3String,
+    visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    early_return_allowed: fmi3Boolean,
+    _required_intermediate_variables: *const fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    const NAME: &str = "fmi3InstantiateCoSimulation";
+    catch_unwind(|| {
+        let (logger, named) =
+            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        let created = catch_unwind(AssertUnwindSafe(|| {
+            if !named {
+                return refuse(&logger, NAME, "instanceName is NULL");
+            }
+            if instantiation_token.is_null() {
+                return refuse(&logger, NAME, "instantiationToken is NULL");
+            }
+            if event_mode_used {
+                return refuse(
+                    &logger,
+                    NAME,
+                    "eventModeUsed is true but the FMU has no Event Mode (hasEventMode=\"false\")",
+                );
+            }
+            if n_required_intermediate_variables != 0 {
+                return refuse(
+                    &logger,
+                    NAME,
+                    &format!("{n_required_intermediate_variables} required intermediate variables given, but the FMU has none (no variable has intermediateUpdate=\"true\")"),
+                );
+            }
+            let token = crate::description::instantiation_token::<M>();
+            // SAFETY: non-null, NUL-terminated by the host.
+            let given = unsafe { CStr::from_ptr(instantiation_token) };
+            if given.to_bytes() != token.as_bytes() {
+                return refuse(
+                    &logger,
+                    NAME,
+                    &format!(
+                        "expected instantiationToken {token} but was {} (the modelDescription.xml does not belong to this binary)",
+                        given.to_string_lossy()
+                    ),
+                );
+            }
+            let inst = Instance::<M>::new(logger.clone(), token);
+            inst.log(Category::Events, || {
+                format!(
+                    "instantiated {} for Co-Simulation (visible = {visible}, loggingOn = {logging_on}, earlyReturnAllowed = {early_return_allowed})",
+                    M::INFO.model_identifier,
+                )
+            });
+            let wrapper = Instance3 {
+                tag: instance_tag::<M>(),
+                inner: inst,
+            };
+            Box::into_raw(Box::new(wrapper)).cast::<c_void>()
+        }));
+        created.unwrap_or_else(|payload| {
+            refuse(
+                &logger,
+                NAME,
+                &format!("internal error (panic: {})", panic_message(&*payload)),
+            )
+        })
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3FreeInstance`: every state, fatal included; NULL is ignored. Frees the FMU states the
+/// host did not free.
+pub(super) unsafe fn free_instance<M: Model>(c: fmi3Instance) {
+    let _ = catch_unwind(|| {
+        // SAFETY: see the module's pointer rules.
+        if let Some(wrapper) = unsafe { instance::<M>(c) } {
+            wrapper.inner.log(Category::Events, || "freed".into());
+            wrapper.tag = 0;
+            // SAFETY: the FMU states this instance made and that are not freed.
+            unsafe { crate::fmi2::fmu_state::free_all::<M>(&wrapper.inner.fmu_states) };
+            // SAFETY: `c` came from `Box::into_raw` in fmi3InstantiateCoSimulation.
+            drop(unsafe { Box::from_raw(c.cast::<Instance3<M>>()) });
+        }
+    });
+}
+
+/// `fmi3SetDebugLogging` with its categories.
+pub(super) unsafe fn set_debug_logging<M: Model>(
+    inst: &mut Instance<M>,
+    logging_on: bool,
+    categories: &[fmi3String],
+) -> FmiResult {
+    let mut names = Vec::with_capacity(categories.len());
+    for (i, &p) in categories.iter().enumerate() {
+        if p.is_null() {
+            return error!("categories[{i}] is NULL");
+        }
+        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
+    }
+    inst.set_debug_logging(logging_on, &names)
+}
+
+/// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then Initialization
+/// Mode. A tolerance that is not finite and positive is ignored with a warning, as for FMI 2.0.
+pub(super) fn enter_initialization_mode<M: Model>(
+    inst: &mut Instance<M>,
+    tolerance: Option<f64>,
+    start_time: f64,
+    stop_time: Option<f64>,
+) -> FmiResult {
+    let mut res = Res::Ok;
+    let tolerance = match tolerance {
+        Some(tol) if !(tol.is_finite() && tol > 0.0) => {
+            inst.log(Category::StatusWarning, || {
+                format!("fmi3EnterInitializationMode: expected a finite tolerance > 0 but was {tol}; ignored")
+            });
+            res = Res::Warning;
+            None
+        }
+        t => t,
+    };
+    inst.setup_experiment(tolerance, start_time, stop_time)?;
+    inst.enter_initialization_mode()?;
+    Ok(res)
+}
+
+/// `fmi3GetFloat64`: the Float64 variables, and `time` (the current time).
+pub(super) fn get_float64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [f64],
+) -> FmiResult {
+    typed::<M>(vrs, "Float64")?;
+    let time = time_vr::<M>();
+    if !vrs.contains(&time) {
+        return inst.get_real(vrs, out);
+    }
+    for (i, &vr) in vrs.iter().enumerate() {
+        if vr == time {
+            out[i] = inst.sim.time;
+        } else {
+            inst.get_real(&vrs[i..=i], &mut out[i..=i])?;
+        }
+    }
+    Ok(Res::Ok)
+}
+
+pub(super) fn set_float64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[f64],
+) -> FmiResult {
+    typed::<M>(vrs, "Float64")?;
+    if vrs.contains(&time_vr::<M>()) {
+        return error!("cannot set 'time' (causality independent)");
+    }
+    inst.set_real(vrs, values)
+}
+
+pub(super) fn get_int32<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+    typed::<M>(vrs, "Int32")?;
+    inst.get_integer(vrs, out)
+}
+
+pub(super) fn set_int32<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[i32]) -> FmiResult {
+    typed::<M>(vrs, "Int32")?;
+    inst.set_integer(vrs, values)
+}
+
+pub(super) fn get_int64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i64]) -> FmiResult {
+    typed::<M>(vrs, "Int64")?;
+    let mut ints = vec![0; vrs.len()];
+    let res = inst.get_integer(vrs, &mut ints)?;
+    for (o, x) in out.iter_mut().zip(ints) {
+        *o = i64::from(x);
+    }
+    Ok(res)
+}
+
+/// Enumeration values, all or none: one outside `i32` is no item of any type.
+pub(super) fn set_int64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[i64]) -> FmiResult {
+    typed::<M>(vrs, "Int64")?;
+    let mut ints = Vec::with_capacity(values.len());
+    for (&vr, &x) in vrs.iter().zip(values) {
+        match i32::try_from(x) {
+            Ok(x) => ints.push(x),
+            Err(_) => {
+                let name = variable::<M>(vr)?.map_or("time", |v| v.name);
+                return error!("cannot set '{name}': {x} is no item of its enumeration");
+            }
+        }
+    }
+    inst.set_integer(vrs, &ints)
+}
+
+pub(super) fn get_boolean<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [bool],
+) -> FmiResult {
+    typed::<M>(vrs, "Boolean")?;
+    inst.get_boolean(vrs, out)
+}
+
+pub(super) fn set_boolean<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[bool],
+) -> FmiResult {
+    typed::<M>(vrs, "Boolean")?;
+    inst.set_boolean(vrs, values)
+}
+
+/// `fmi3GetDirectionalDerivative`: `sensitivity = J seed`, as `fmi2GetDirectionalDerivative`.
+pub(super) fn directional<M: Model>(
+    inst: &mut Instance<M>,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    sensitivity: &mut [f64],
+) -> FmiResult {
+    typed::<M>(unknowns, "Float64")?;
+    typed::<M>(knowns, "Float64")?;
+    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
+        return error!("no partial derivatives of or with respect to 'time'");
+    }
+    inst.get_directional_derivative(unknowns, knowns, seed, sensitivity)
+}
+
+/// `fmi3GetAdjointDerivative`: `sensitivity_j = sum_i seed_i d unknown_i / d known_j`, from
+/// the same partial derivatives.
+pub(super) fn adjoint<M: Model>(
+    inst: &mut Instance<M>,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    sensitivity: &mut [f64],
+) -> FmiResult {
+    typed::<M>(unknowns, "Float64")?;
+    typed::<M>(knowns, "Float64")?;
+    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
+        return error!("no partial derivatives of or with respect to 'time'");
+    }
+    let mut sums = vec![0.0; knowns.len()];
+    for (&u, &s) in unknowns.iter().zip(seed) {
+        // Row `u` of the Jacobian: its directional derivatives along each known.
+        for (j, &k) in knowns.iter().enumerate() {
+            let mut partial = [0.0];
+            inst.get_directional_derivative(&[u], &[k], &[1.0], &mut partial)?;
+            sums[j] += s * partial[0];
+        }
+    }
+    if knowns.is_empty() || unknowns.is_empty() {
+        // Nothing to compute, but the capability is still checked.
+        inst.get_directional_derivative(&[], &[], &[], &mut [])?;
+    }
+    sensitivity.copy_from_slice(&sums);
+    Ok(Res::Ok)
+}
+
+/// The unknowns of the model description for the current state, with their dependencies
+/// (value references), `None` where an unknown depends on every known.
+fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>>)>> {
+    let s = match crate::description::model_structure::<M>() {
+        Ok(s) => s,
+        Err(e) => return error!("{e}"),
+    };
+    let initial = matches!(
+        inst.sim.state,
+        crate::fmi2::state::State::Instantiated | crate::fmi2::state::State::InitializationMode
+    );
+    let lists = if initial {
+        vec![s.initial_unknowns]
+    } else {
+        vec![s.outputs, s.derivatives]
+    };
+    let to_vr = |index: usize| u32::try_from(index - 1).unwrap_or(u32::MAX);
+    Ok(lists
+        .into_iter()
+        .flatten()
+        .map(|u| {
+            (
+                to_vr(u.index),
+                u.dependencies.map(|d| d.into_iter().map(to_vr).collect()),
+            )
+        })
+        .collect())
+}
+
+/// The dependencies of `vr` in the current state.
+fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
+    variable::<M>(vr)?;
+    match unknowns(inst)?.into_iter().find(|(u, _)| *u == vr) {
+        Some((_, Some(d))) => Ok(d),
+        Some((_, None)) => {
+            let name = variable::<M>(vr)?.map_or("time", |v| v.name);
+            error!("'{name}' depends on every known (its ModelStructure entry has no dependencies attribute)")
+        }
+        None => {
+            let name = variable::<M>(vr)?.map_or("time", |v| v.name);
+            error!("'{name}' (value reference {vr}) is no unknown of the model structure in this state")
+        }
+    }
+}
+
+pub(super) fn number_of_dependencies<M: Model>(
+    inst: &mut Instance<M>,
+    vr: u32,
+    n: &mut usize,
+) -> FmiResult {
+    *n = dependencies_of(inst, vr)?.len();
+    Ok(Res::Ok)
+}
+
+/// `fmi3GetVariableDependencies`: `nDependencies` must be what
+/// `fmi3GetNumberOfVariableDependencies` answered; every element index is 0 (scalars) and
+/// every kind `fmi3Dependent` (the model description gives no `dependenciesKind`).
+pub(super) fn dependencies<M: Model>(
+    inst: &mut Instance<M>,
+    dependent: u32,
+    (element_of_dependent, independents, element_of_independents, kinds): (
+        &mut [usize],
+        &mut [u32],
+        &mut [usize],
+        &mut [fmi3DependencyKind],
+    ),
+) -> FmiResult {
+    let d = dependencies_of(inst, dependent)?;
+    if d.len() != independents.len() {
+        return error!(
+            "expected nDependencies = {} (fmi3GetNumberOfVariableDependencies) but was {}",
+            d.len(),
+            independents.len()
+        );
+    }
+    for (i, vr) in d.into_iter().enumerate() {
+        element_of_dependent[i] = 0;
+        independents[i] = vr;
+        element_of_independents[i] = 0;
+        kinds[i] = fmi3DependencyKind_fmi3Dependent;
+    }
+    Ok(Res::Ok)
+}
+
+/// `fmi3DoStep`: the shared step, then its out-arguments. A discard leaves the instance in
+/// Step Mode after a discarded step, with `terminateSimulation` true: a model discards only
+/// when it cannot go on from `lastSuccessfulTime`.
+pub(super) fn do_step<M: Model>(
+    inst: &mut Instance<M>,
+    tc: f64,
+    h: f64,
+    (event_handling_needed, terminate_simulation, early_return, last_successful_time): (
+        &mut bool,
+        &mut bool,
+        &mut bool,
+        &mut f64,
+    ),
+) -> FmiResult {
+    let outcome = inst.do_step(tc, h);
+    *event_handling_needed = false;
+    *early_return = false;
+    *terminate_simulation = matches!(outcome, Err(Fail::Discard(_)));
+    *last_successful_time = inst.sim.last_successful_time;
+    outcome
+}
+

@@ -1,0 +1,185 @@
+//! FMI 3.0 Co-Simulation (FMI 3.0.2 chapters 2 and 4): the C functions, beside the FMI 2.0
+//! ones, on the same instance and the same model.
+//!
+//! Every FMI 3.0 function exists (section 2.3 lists them); the table of [`export`] declares each
+//! once with its C signature, its state-table entry ([`state`]) and its body. The semantics of
+//! values, steps, derivatives and FMU states are the shared instance's
+//! ([`crate::fmi2::Instance`]), so both versions of an FMU compute the same numbers; this
+//! module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the array
+//! functions, the types (Float64, Int32 for integers, Int64 for enumerations, C `bool`), the
+//! out-arguments of `fmi3DoStep`, the independent variable `time` (value reference
+//! [`time_vr`]), the adjoint derivatives and the variable dependencies. A function of a state
+//! this FMU never enters (Event Mode, clocks, Configuration Mode, Model Exchange, Scheduled
+//! Execution) is refused with its reason: `fmi3Error` (`fmi3Fatal` in the fatal state).
+//!
+//! An FMI 3.0 instance is tagged apart from an FMI 2.0 one, so that a library exporting both
+//! refuses an instance of one version passed to the other's functions.
+//!
+//! The pointer rules are those of [`crate::fmi2`], with `fmi3Instance` for `fmi2Component`.
+#![allow(non_snake_case, clippy::missing_safety_doc)]
+
+pub mod c;
+pub mod state;
+
+mod export;
+mod imp;
+
+use crate::fmi2::guard::{out, panic_message, slice, slice_mut};
+use crate::fmi2::Instance;
+use crate::logging::Category;
+use crate::model::Model;
+use crate::status::{Fail, FmiResult};
+use c::*;
+use state::{Call, State};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// An FMI 3.0 instance: its own tag, then the shared instance. `repr(C)` keeps `tag` first.
+#[repr(C)]
+pub struct Instance3<M> {
+    tag: u64,
+    pub(crate) inner: Instance<M>,
+}
+
+/// The tag of an FMI 3.0 instance of `M`: the FMI 2.0 instance tag with "FMI3" mixed into its
+/// high half, so that neither version's check accepts the other's instances.
+#[must_use]
+pub const fn instance_tag<M: Model>() -> u64 {
+    crate::fmi2::instance_tag::<M>() ^ 0x464d_4933_0000_0000 // "FMI3"
+}
+
+/// The value reference of `time`, the independent variable every FMI 3.0 model description
+/// declares (section 2.4.7.4: exactly one variable is independent): the one after the
+/// model's variables.
+#[must_use]
+pub fn time_vr<M: Model>() -> u32 {
+    u32::try_from(M::variables().len()).unwrap_or(u32::MAX)
+}
+
+/// The instance behind `c`, if `c` is non-null, aligned and tagged as an FMI 3.0 instance of
+/// `M`.
+unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance3<M>> {
+    if c.is_null() || (c as usize) % std::mem::align_of::<Instance3<M>>() != 0 {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the host promises a pointer this FMU's instantiation
+    // returned. The tag is the first field, read before anything else is trusted.
+    if unsafe { *(c as *const u64) } != instance_tag::<M>() {
+        return None;
+    }
+    Some(unsafe { &mut *(c as *mut Instance3<M>) })
+}
+
+/// The state an FMI 3.0 instance is in, for tests; `None` for a null or foreign `c`.
+///
+/// # Safety
+/// `c` is NULL or a live FMI 3.0 instance of this FMU.
+pub unsafe fn instance_state<M: Model>(c: fmi3Instance) -> Option<State> {
+    unsafe { instance::<M>(c) }.map(|inst| inst.inner.sim.state)
+}
+
+/// Runs `body` on a checked instance and turns the outcome into an `fmi3Status`, as the FMI
+/// 2.0 guard does: the pointer, the state table, `catch_unwind`, the log line.
+unsafe fn guard<M: Model>(
+    c: fmi3Instance,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi3Status {
+    // SAFETY: see the module's pointer rules.
+    let Some(wrapper) = (unsafe { instance::<M>(c) }) else {
+        return fmi3Status_fmi3Error;
+    };
+    let inst = &mut wrapper.inner;
+    if !call.allows(inst.sim.state) {
+        return catch_unwind(AssertUnwindSafe(|| {
+            let fail = refusal(inst.sim.state, call);
+            report(inst, call, &fail)
+        }))
+        .unwrap_or(fmi3Status_fmi3Fatal);
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        inst.log(Category::All, || format!("{} called", call.name));
+        body(&mut *inst)
+    }));
+    catch_unwind(AssertUnwindSafe(|| match outcome {
+        Ok(Ok(res)) => res.status(),
+        Ok(Err(fail)) => report(inst, call, &fail),
+        Err(payload) => {
+            let message = format!("internal error (panic: {})", panic_message(&*payload));
+            let fail = if *call == state::RESET || *call == state::SET_FMU_STATE {
+                Fail::Fatal(message)
+            } else {
+                Fail::Error(message)
+            };
+            report(inst, call, &fail)
+        }
+    }))
+    .unwrap_or(fmi3Status_fmi3Fatal)
+}
+
+/// Why `call` is refused in `state`.
+fn refusal(state: State, call: &Call) -> Fail {
+    if state == State::Fatal {
+        return Fail::Fatal("not allowed in state fatal (only fmi3FreeInstance is)".into());
+    }
+    match call.absent {
+        Some(why) => Fail::Error(format!("not offered: {why}")),
+        None => Fail::Error(format!(
+            "not allowed in state {} (expected one of: {})",
+            state::name(state),
+            call.allowed_names()
+        )),
+    }
+}
+
+/// Logs `"<function>: <message>"` and moves to the error or fatal state (section 2.2.3); a
+/// discard changes no state here (`fmi3DoStep` moved already).
+fn report<M: Model>(inst: &mut Instance<M>, call: &Call, fail: &Fail) -> fmi3Status {
+    let category = match fail {
+        Fail::Discard(_) => Category::StatusDiscard,
+        Fail::Error(_) => Category::StatusError,
+        Fail::Fatal(_) => Category::StatusFatal,
+    };
+    inst.log(category, || format!("{}: {}", call.name, fail.message()));
+    match fail {
+        Fail::Discard(_) => {}
+        Fail::Error(_) => {
+            if inst.sim.state != State::Fatal {
+                inst.sim.state = State::Error;
+            }
+        }
+        Fail::Fatal(_) => inst.sim.state = State::Fatal,
+    }
+    fail.status()
+}
+
+/// The generic functions of the table.
+macro_rules! generic_functions {
+    (
+        []
+        plain { $( $name:ident () -> $ret:ty = $f:path; )* }
+        raw { $( $rname:ident ( $($rarg:ident : $rt:ty),* ) -> $rret:ty = $rf:ident; )* }
+        guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident] ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
+    ) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`.")]
+            pub unsafe extern "C" fn $name() -> $ret {
+                $f()
+            }
+        )*
+        $(
+            #[doc = concat!("`", stringify!($rname), "`: see `imp::", stringify!($rf), "`.")]
+            #[allow(clippy::too_many_arguments)]
+            pub unsafe extern "C" fn $rname<M: Model>( $($rarg : $rt),* ) -> $rret {
+                unsafe { imp::$rf::<M>( $($rarg),* ) }
+            }
+        )*
+        $(
+            $(#[$meta])*
+            #[allow(clippy::too_many_arguments, unused_variables)]
+            pub unsafe extern "C" fn $gname<M: Model>( $c : $ct $(, $garg : $gt)* ) -> $gret {
+                unsafe { guard::<M>($c, &state::$call, |$inst: &mut Instance<M>| $body) }
+            }
+        )*
+    };
+}
+crate::__fmi3_functions!(generic_functions;);
