@@ -228,13 +228,9 @@ impl Logger {
                 category,
                 message(),
             ),
-            Callback::Fmi3(Some(callback)) => send_fmi3(
-                callback,
-                self.environment,
-                status,
-                category,
-                message(),
-            ),
+            Callback::Fmi3(Some(callback)) => {
+                send_fmi3(callback, self.environment, status, category, message())
+            }
             Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
     }

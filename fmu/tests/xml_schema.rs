@@ -97,3 +97,50 @@ fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The FMI 3.0 description of the same test model validates against the FMI 3.0 schema and
+/// passes fmpy's checks (its instantiation token, the independent `time`, value-reference
+/// dependencies).
+#[test]
+fn generated_fmi3_xml_validates_against_the_fmi3_schema_and_fmpy() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let python = root.join(".venv/bin/python");
+    let schema =
+        root.join(".venv/lib/python3.11/site-packages/fmpy/schema/fmi3/fmi3ModelDescription.xsd");
+    if !python.is_file() || !schema.is_file() {
+        eprintln!(
+            "skipped: no venv with fmpy at {} (run scripts/setup)",
+            python.display()
+        );
+        return;
+    }
+    let text = xml::describe_fmi3(&INFO, &vr::VARIABLES).unwrap();
+    assert!(text.contains("instantiationToken=\"{"), "{text}");
+    assert!(text.contains("causality=\"independent\""), "{text}");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let file = dir.join("SchemaModel3.xml");
+    std::fs::write(&file, text).unwrap();
+    let out = Command::new(python)
+        .arg("-c")
+        .arg(
+            "import sys; from lxml import etree; \
+             s = etree.XMLSchema(etree.parse(sys.argv[1])); d = etree.parse(sys.argv[2]); \
+             ok = s.validate(d); print(s.error_log); \
+             from fmpy import read_model_description as r; \
+             m = r(sys.argv[2], validate=True, validate_variable_names=True, \
+               validate_model_structure=True); \
+             assert m.fmiVersion == '3.0', m.fmiVersion; \
+             sys.exit(0 if ok else 1)",
+        )
+        .arg(&schema)
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{} does not validate:\n{}{}",
+        file.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -15,7 +15,6 @@ use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
 use crate::Model;
 
-
 /// The `generationTool` attribute of FMI 3.0 descriptions (no version, as for FMI 2.0).
 pub const GENERATION_TOOL_FMI3: &str = "fmu (the FMI layer of this workspace, FMI 3.0)";
 

@@ -44,8 +44,8 @@ pub(crate) mod guard;
 mod hot;
 mod values;
 
-pub use instance::Instance;
 pub(crate) use hot::instance_tag;
+pub use instance::Instance;
 
 use crate::model::Model;
 use crate::status::error;

@@ -70,4 +70,3 @@ pub type fmi3IntermediateUpdateCallback = Option<
 >;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
-

@@ -139,7 +139,7 @@ macro_rules! export_fmu3 {
         const _: () = {
             #[allow(unused_imports)]
             use $crate::fmi3::c::*;
-            $crate::__fmi3_functions!($crate::__fmi3_exports; $model);
+    $crate::__fmi3_functions!($crate::__fmi3_exports; $model);
         };
     };
 }

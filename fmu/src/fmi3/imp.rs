@@ -341,17 +341,29 @@ pub(super) fn set_float64<M: Model>(
     inst.set_real(vrs, values)
 }
 
-pub(super) fn get_int32<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+pub(super) fn get_int32<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [i32],
+) -> FmiResult {
     typed::<M>(vrs, "Int32")?;
     inst.get_integer(vrs, out)
 }
 
-pub(super) fn set_int32<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[i32]) -> FmiResult {
+pub(super) fn set_int32<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[i32],
+) -> FmiResult {
     typed::<M>(vrs, "Int32")?;
     inst.set_integer(vrs, values)
 }
 
-pub(super) fn get_int64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [i64]) -> FmiResult {
+pub(super) fn get_int64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [i64],
+) -> FmiResult {
     typed::<M>(vrs, "Int64")?;
     let mut ints = vec![0; vrs.len()];
     let res = inst.get_integer(vrs, &mut ints)?;
@@ -362,7 +374,11 @@ pub(super) fn get_int64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut
 }
 
 /// Enumeration values, all or none: one outside `i32` is no item of any type.
-pub(super) fn set_int64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[i64]) -> FmiResult {
+pub(super) fn set_int64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[i64],
+) -> FmiResult {
     typed::<M>(vrs, "Int64")?;
     let mut ints = Vec::with_capacity(values.len());
     for (&vr, &x) in vrs.iter().zip(values) {
@@ -405,7 +421,11 @@ pub(super) fn directional<M: Model>(
 ) -> FmiResult {
     typed::<M>(unknowns, "Float64")?;
     typed::<M>(knowns, "Float64")?;
-    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
+    if unknowns
+        .iter()
+        .chain(knowns)
+        .any(|&vr| vr == time_vr::<M>())
+    {
         return error!("no partial derivatives of or with respect to 'time'");
     }
     inst.get_directional_derivative(unknowns, knowns, seed, sensitivity)
@@ -422,7 +442,11 @@ pub(super) fn adjoint<M: Model>(
 ) -> FmiResult {
     typed::<M>(unknowns, "Float64")?;
     typed::<M>(knowns, "Float64")?;
-    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
+    if unknowns
+        .iter()
+        .chain(knowns)
+        .any(|&vr| vr == time_vr::<M>())
+    {
         return error!("no partial derivatives of or with respect to 'time'");
     }
     let mut sums = vec![0.0; knowns.len()];
@@ -547,4 +571,3 @@ pub(super) fn do_step<M: Model>(
     *last_successful_time = inst.sim.last_successful_time;
     outcome
 }
-

@@ -26,6 +26,8 @@ pub struct Fmu {
     /// The `[lib] name` of the model's FMU crate (`fmus/`): cargo writes `lib<lib>.so`.
     pub lib: &'static str,
     pub model_description: fn() -> Result<String, DeclarationError>,
+    /// The FMI 3.0 `modelDescription.xml`, from the same declaration.
+    pub model_description_fmi3: fn() -> Result<String, DeclarationError>,
     pub html: fn() -> String,
     pub markdown: fn() -> String,
 }
@@ -37,6 +39,7 @@ impl Fmu {
             crate_dir,
             lib,
             model_description: fmu::xml::try_model_description::<M>,
+            model_description_fmi3: || fmu::xml::describe_fmi3(&M::INFO, M::variables()),
             html: fmu::docs::html::<M>,
             markdown: fmu::docs::markdown_table::<M>,
         }
@@ -46,6 +49,14 @@ impl Fmu {
     #[must_use]
     pub fn committed_xml(&self, root: &Path) -> PathBuf {
         root.join("modelDescription")
+            .join(format!("{}.xml", self.id))
+    }
+
+    /// `modelDescription/fmi3/<id>.xml` under `root`: the FMI 3.0 description.
+    #[must_use]
+    pub fn committed_xml_fmi3(&self, root: &Path) -> PathBuf {
+        root.join("modelDescription")
+            .join("fmi3")
             .join(format!("{}.xml", self.id))
     }
 
@@ -336,6 +347,68 @@ pub fn stale_descriptions(root: &Path) -> Result<Vec<PathBuf>, Error> {
         if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
             stale.push(path);
         }
+        let xml = (m.model_description_fmi3)().map_err(|e| e.to_string())?;
+        let path = m.committed_xml_fmi3(root);
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+            stale.push(path);
+        }
     }
     Ok(stale)
+}
+
+/// The FMI 3.0 functions an FMU binary must export for Co-Simulation (a sample that
+/// `fmu::export_fmu3!` gives; the Rust tests check the whole list).
+pub const REQUIRED_SYMBOLS_FMI3: &[&str] = &[
+    "fmi3DoStep",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3FreeInstance",
+    "fmi3GetFloat64",
+    "fmi3GetVersion",
+    "fmi3InstantiateCoSimulation",
+    "fmi3SetFloat64",
+    "fmi3Terminate",
+];
+
+/// Packages `model` as an FMI 3.0 FMU, `out/fmi3/<id>.fmu`: the FMI 3.0 description, the same
+/// library under `binaries/x86_64-linux/` (and the DLL under `binaries/x86_64-windows/`: FMI
+/// 3.0's platform tuples), the same documentation.
+pub fn package_fmi3(
+    model: &Fmu,
+    root: &Path,
+    lib_path: &Path,
+    win64: Option<&Path>,
+    out: &Path,
+) -> Result<PathBuf, Error> {
+    let library = std::fs::read(lib_path).map_err(|e| format!("{}: {e}", lib_path.display()))?;
+    let exported = exported_functions(&library)?;
+    let missing: Vec<&str> = REQUIRED_SYMBOLS_FMI3
+        .iter()
+        .copied()
+        .filter(|s| exported.binary_search_by(|e| e.as_str().cmp(s)).is_err())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{}: does not export {} (is fmu::export_fmu3! called in its FMU crate's root?)",
+            lib_path.display(),
+            missing.join(", ")
+        ));
+    }
+    let mut entries = entries(model, root, &library)?;
+    let xml = (model.model_description_fmi3)().map_err(|e| e.to_string())?;
+    entries[0].bytes = xml.into_bytes();
+    entries[1].path = format!("binaries/x86_64-linux/{}.so", model.id);
+    if let Some(dll_path) = win64 {
+        let dll = std::fs::read(dll_path).map_err(|e| format!("{}: {e}", dll_path.display()))?;
+        win64::check(&dll).map_err(|e| format!("{}: {e}", dll_path.display()))?;
+        let mut entry = win64::entry(model, dll);
+        entry.path = format!("binaries/x86_64-windows/{}.dll", model.id);
+        entries.insert(2, entry);
+    }
+    let archive = zip(&entries)?;
+    let dir = out.join("fmi3");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let path = dir.join(format!("{}.fmu", model.id));
+    write_if_changed(&path, &archive)?;
+    Ok(path)
 }

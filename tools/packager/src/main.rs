@@ -16,7 +16,8 @@
 #![forbid(unsafe_code)]
 
 use fmu_packager::{
-    models, package_with_win64, ssp, stale_descriptions, win64, workspace_root, write_if_changed,
+    models, package_fmi3, package_with_win64, ssp, stale_descriptions, win64, workspace_root,
+    write_if_changed,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -64,13 +65,18 @@ fn run(args: &[String]) -> Result<(), String> {
         "write" => {
             for m in models() {
                 let xml = (m.model_description)().map_err(|e| e.to_string())?;
-                let path = m.committed_xml(&root);
-                let changed = write_if_changed(&path, xml.as_bytes())?;
-                print(&format!(
-                    "{}{}\n",
-                    path.display(),
-                    if changed { "" } else { " (unchanged)" }
-                ))?;
+                let fmi3 = (m.model_description_fmi3)().map_err(|e| e.to_string())?;
+                for (path, xml) in [
+                    (m.committed_xml(&root), xml),
+                    (m.committed_xml_fmi3(&root), fmi3),
+                ] {
+                    let changed = write_if_changed(&path, xml.as_bytes())?;
+                    print(&format!(
+                        "{}{}\n",
+                        path.display(),
+                        if changed { "" } else { " (unchanged)" }
+                    ))?;
+                }
             }
         }
         "check" => {
@@ -90,6 +96,10 @@ fn run(args: &[String]) -> Result<(), String> {
                 print(&format!(
                     "{}\n",
                     package_with_win64(&m, &root, &library, dll.as_deref(), &out)?.display()
+                ))?;
+                print(&format!(
+                    "{}\n",
+                    package_fmi3(&m, &root, &library, dll.as_deref(), &out)?.display()
                 ))?;
             }
             // The closed loop as an SSP system, packing the FMUs just written.
