@@ -1,0 +1,69 @@
+"""The FMI 3.0 FMUs (dist/fmi3/, scripts/package): fmpy validates and simulates both, and the
+closed loop through fmpy's FMU3Slave equals the FMI 2.0 one bit for bit, as do the mixed
+loops (an FMI 3.0 controller on an FMI 2.0 plant, and the reverse)."""
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from conftest import DIST
+
+FMI3 = {"plant": DIST / "fmi3" / "TcipcPlant.fmu", "controller": DIST / "fmi3" / "FtsmcController.fmu"}
+FMI2 = {"plant": DIST / "TcipcPlant.fmu", "controller": DIST / "FtsmcController.fmu"}
+
+
+@pytest.mark.parametrize("which", ["plant", "controller"])
+def test_fmpy_validates_and_simulates_fmi3(which):
+    path = FMI3[which]
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(path)
+    assert md.fmiVersion == "3.0" and md.coSimulation is not None and md.modelExchange is None
+    result = simulate_fmu(path, stop_time=0.2)
+    assert len(result) > 1 and np.all(np.isfinite(result[result.dtype.names[1]]))
+
+
+def _slave(path, version):
+    md = read_model_description(path)
+    cls = FMU3Slave if version == 3 else FMU2Slave
+    s = cls(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier)
+    s.instantiate()
+    if version == 2:
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+    else:
+        s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    get, put = (s.getReal, s.setReal) if version == 2 else (s.getFloat64, s.setFloat64)
+    return s, vr, get, put
+
+
+def _loop(plant_version, controller_version, steps=1000, h=1e-4):
+    paths = {2: FMI2, 3: FMI3}
+    p, pvr, pget, pset = _slave(paths[plant_version]["plant"], plant_version)
+    c, cvr, cget, cset = _slave(paths[controller_version]["controller"], controller_version)
+    measured = ["theta1", "dtheta1", "theta2", "dtheta2"]
+    rows = []
+    for k in range(steps):
+        t = k * h
+        y = pget([pvr[n] for n in measured])
+        cset([cvr[n] for n in measured], y)
+        c.doStep(t, h)
+        u = cget([cvr["U1"], cvr["U2"]])
+        pset([pvr["U1"], pvr["U2"]], u)
+        p.doStep(t, h)
+        rows.append(list(y) + list(u))
+    for s in (p, c):
+        s.terminate()
+        s.freeInstance()
+    return np.array(rows)
+
+
+def test_fmi3_closed_loop_equals_fmi2_bit_for_bit():
+    reference = _loop(2, 2)
+    assert np.any(reference != 0.0)
+    for versions in [(3, 3), (2, 3), (3, 2)]:
+        assert np.array_equal(_loop(*versions), reference), versions
