@@ -78,12 +78,12 @@ macro_rules! __fmi3_functions {
 
                 /// FMU states (section 2.3.6): as for FMI 2.0, tagged with the instantiation
                 /// token, so that a state of one version is refused by the other.
-                fmi3GetFMUState [GET_FMU_STATE] (instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| crate::fmi2::fmu_state::get(inst, out(fmu_state, "FMUState")?);
-                fmi3SetFMUState [SET_FMU_STATE] (instance: fmi3Instance, fmu_state: fmi3FMUState) -> fmi3Status = |inst| crate::fmi2::fmu_state::set(inst, fmu_state);
-                fmi3FreeFMUState [FREE_FMU_STATE] (instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| crate::fmi2::fmu_state::free(inst, out(fmu_state, "FMUState")?);
-                fmi3SerializedFMUStateSize [SERIALIZED_FMU_STATE_SIZE] (instance: fmi3Instance, fmu_state: fmi3FMUState, size: *mut usize) -> fmi3Status = |inst| crate::fmi2::fmu_state::size(inst, out(size, "size")?, fmu_state);
-                fmi3SerializeFMUState [SERIALIZE_FMU_STATE] (instance: fmi3Instance, fmu_state: fmi3FMUState, serialized_state: *mut fmi3Byte, size: usize) -> fmi3Status = |inst| crate::fmi2::fmu_state::serialize_to(inst, fmu_state, serialized_state, size);
-                fmi3DeserializeFMUState [DESERIALIZE_FMU_STATE] (instance: fmi3Instance, serialized_state: *const fmi3Byte, size: usize, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| crate::fmi2::fmu_state::deserialize_to(inst, out(fmu_state, "FMUState")?, slice(serialized_state, size, "serializedState[]")?);
+                fmi3GetFMUState [GET_FMU_STATE] (instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| states::get(inst, out(fmu_state, "FMUState")?);
+                fmi3SetFMUState [SET_FMU_STATE] (instance: fmi3Instance, fmu_state: fmi3FMUState) -> fmi3Status = |inst| states::set(inst, fmu_state);
+                fmi3FreeFMUState [FREE_FMU_STATE] (instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| states::free(inst, out(fmu_state, "FMUState")?);
+                fmi3SerializedFMUStateSize [SERIALIZED_FMU_STATE_SIZE] (instance: fmi3Instance, fmu_state: fmi3FMUState, size: *mut usize) -> fmi3Status = |inst| states::size(inst, out(size, "size")?, fmu_state);
+                fmi3SerializeFMUState [SERIALIZE_FMU_STATE] (instance: fmi3Instance, fmu_state: fmi3FMUState, serialized_state: *mut fmi3Byte, size: usize) -> fmi3Status = |inst| states::serialize_to(inst, fmu_state, serialized_state, size);
+                fmi3DeserializeFMUState [DESERIALIZE_FMU_STATE] (instance: fmi3Instance, serialized_state: *const fmi3Byte, size: usize, fmu_state: *mut fmi3FMUState) -> fmi3Status = |inst| states::deserialize_to(inst, out(fmu_state, "FMUState")?, slice(serialized_state, size, "serializedState[]")?);
 
                 /// `sensitivity = J seed` (section 2.3.11); `nSeed` is `nKnowns`,
                 /// `nSensitivity` is `nUnknowns`.

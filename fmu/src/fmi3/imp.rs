@@ -121,6 +121,7 @@ unsafe fn logger(
 }
 
 /// `fmi3InstantiateModelExchange`: NULL, after logging why (Co-Simulation only).
+#[allow(clippy::extra_unused_type_parameters)] // The table calls every raw function with the model.
 pub(super) unsafe fn instantiate_model_exchange<M: Model>(
     instance_name: fmi3String,
     _instantiation_token: fmi3String,
@@ -143,7 +144,7 @@ pub(super) unsafe fn instantiate_model_exchange<M: Model>(
 }
 
 /// `fmi3InstantiateScheduledExecution`: NULL, after logging why.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments, clippy::extra_unused_type_parameters)]
 pub(super) unsafe fn instantiate_scheduled_execution<M: Model>(
     instance_name: fmi3String,
     _instantiation_token: fmi3String,

@@ -24,6 +24,7 @@ pub mod state;
 mod export;
 mod imp;
 
+use crate::fmi2::fmu_state as states;
 use crate::fmi2::guard::{out, panic_message, slice, slice_mut};
 use crate::fmi2::Instance;
 use crate::logging::Category;
