@@ -3,7 +3,7 @@
 <fmiModelDescription
    fmiVersion="3.0"
    modelName="TcipcPlant"
-   instantiationToken="{b1257105-053e-8498-af44-a1c758ff7c7e}"
+   instantiationToken="{da8349f2-84e2-8837-b06b-49c9873149b5}"
    description="Two connected inverted pendulums on carts (eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
    author="tcipc contributors"
    version="0.1.0"
@@ -55,6 +55,17 @@
       <BaseUnit s="-2" rad="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="1" unit="1"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="N/m" unit="N/m"/>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
     <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
@@ -65,37 +76,37 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="U1" valueReference="0" description="Control torque on pendulum 1" causality="input" variability="continuous" unit="N.m" start="0"/>
-    <Float64 name="U2" valueReference="1" description="Control torque on pendulum 2" causality="input" variability="continuous" unit="N.m" start="0"/>
-    <Float64 name="d1" valueReference="2" description="Disturbance acceleration added to ddtheta1 (not in the paper)" causality="input" variability="continuous" unit="rad/s2" start="0"/>
-    <Float64 name="d2" valueReference="3" description="Disturbance acceleration added to ddtheta2 (not in the paper)" causality="input" variability="continuous" unit="rad/s2" start="0"/>
-    <Float64 name="theta1" valueReference="4" description="Angle of pendulum 1 (state x11)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="dtheta1" valueReference="5" description="Angular velocity of pendulum 1 (state x12)" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="theta2" valueReference="6" description="Angle of pendulum 2 (state x21)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="dtheta2" valueReference="7" description="Angular velocity of pendulum 2 (state x22)" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="xi" valueReference="8" description="Prescribed signal xi = sin(omega t)" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="xt1" valueReference="9" description="Prescribed position of cart 1, xt1 = sin(omega1 t)" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="xt2" valueReference="10" description="Prescribed position of cart 2, xt2 = sin(omega2 t) + F" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="der_theta1" valueReference="11" description="der(theta1) = dtheta1" causality="local" variability="continuous" initial="calculated" unit="rad/s" derivative="4"/>
-    <Float64 name="der_dtheta1" valueReference="12" description="der(dtheta1): eq. (1), first line" causality="local" variability="continuous" initial="calculated" unit="rad/s2" derivative="5"/>
-    <Float64 name="der_theta2" valueReference="13" description="der(theta2) = dtheta2" causality="local" variability="continuous" initial="calculated" unit="rad/s" derivative="6"/>
-    <Float64 name="der_dtheta2" valueReference="14" description="der(dtheta2): eq. (1), second line" causality="local" variability="continuous" initial="calculated" unit="rad/s2" derivative="7"/>
-    <Float64 name="g" valueReference="15" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="0" start="9.8"/>
-    <Float64 name="M" valueReference="16" description="Cart mass M" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="10"/>
-    <Float64 name="m" valueReference="17" description="Pendulum mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="10"/>
-    <Float64 name="l" valueReference="18" description="Pendulum length l" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="1"/>
-    <Float64 name="k" valueReference="19" description="Spring constant k of the coupling" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="0" start="1"/>
-    <Float64 name="omega" valueReference="20" description="Frequency omega of xi = sin(omega t)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="5"/>
-    <Float64 name="omega1" valueReference="21" description="Frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="2"/>
-    <Float64 name="omega2" valueReference="22" description="Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="2"/>
-    <Float64 name="F" valueReference="23" description="Offset F of cart 2" causality="parameter" variability="fixed" initial="exact" unit="m" start="1"/>
-    <Float64 name="c" valueReference="24" description="c = 1 - M/(m + M) (eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="1"/>
-    <Float64 name="theta1_0" valueReference="25" description="Initial theta1" causality="parameter" variability="fixed" initial="exact" unit="rad" start="0.3"/>
-    <Float64 name="dtheta1_0" valueReference="26" description="Initial dtheta1" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="-0.3"/>
-    <Float64 name="theta2_0" valueReference="27" description="Initial theta2" causality="parameter" variability="fixed" initial="exact" unit="rad" start="-0.5"/>
-    <Float64 name="dtheta2_0" valueReference="28" description="Initial dtheta2" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.5"/>
-    <Float64 name="rtol" valueReference="29" description="Relative tolerance of the integrator&apos;s local error per step" causality="parameter" variability="tunable" initial="exact" unit="1" min="1e-14" max="0.1" start="1e-10"/>
-    <Float64 name="atol" valueReference="30" description="Absolute tolerance of the integrator&apos;s local error per step (rad, rad/s)" causality="parameter" variability="tunable" initial="exact" unit="1" min="1e-16" max="1" start="1e-12"/>
+    <Float64 name="U1" valueReference="0" description="Control torque on pendulum 1" causality="input" variability="continuous" declaredType="N.m" start="0"/>
+    <Float64 name="U2" valueReference="1" description="Control torque on pendulum 2" causality="input" variability="continuous" declaredType="N.m" start="0"/>
+    <Float64 name="d1" valueReference="2" description="Disturbance acceleration added to ddtheta1 (not in the paper)" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
+    <Float64 name="d2" valueReference="3" description="Disturbance acceleration added to ddtheta2 (not in the paper)" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
+    <Float64 name="theta1" valueReference="4" description="Angle of pendulum 1 (state x11)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
+    <Float64 name="dtheta1" valueReference="5" description="Angular velocity of pendulum 1 (state x12)" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="theta2" valueReference="6" description="Angle of pendulum 2 (state x21)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>
+    <Float64 name="dtheta2" valueReference="7" description="Angular velocity of pendulum 2 (state x22)" causality="output" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="xi" valueReference="8" description="Prescribed signal xi = sin(omega t)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="xt1" valueReference="9" description="Prescribed position of cart 1, xt1 = sin(omega1 t)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="xt2" valueReference="10" description="Prescribed position of cart 2, xt2 = sin(omega2 t) + F" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="der_theta1" valueReference="11" description="der(theta1) = dtheta1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="4"/>
+    <Float64 name="der_dtheta1" valueReference="12" description="der(dtheta1): eq. (1), first line" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="5"/>
+    <Float64 name="der_theta2" valueReference="13" description="der(theta2) = dtheta2" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="6"/>
+    <Float64 name="der_dtheta2" valueReference="14" description="der(dtheta2): eq. (1), second line" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="7"/>
+    <Float64 name="g" valueReference="15" description="Gravitational acceleration g" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0" start="9.8"/>
+    <Float64 name="M" valueReference="16" description="Cart mass M" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0" start="10"/>
+    <Float64 name="m" valueReference="17" description="Pendulum mass m" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0" start="10"/>
+    <Float64 name="l" valueReference="18" description="Pendulum length l" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0" start="1"/>
+    <Float64 name="k" valueReference="19" description="Spring constant k of the coupling" causality="parameter" variability="fixed" initial="exact" declaredType="N/m" min="0" start="1"/>
+    <Float64 name="omega" valueReference="20" description="Frequency omega of xi = sin(omega t)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="5"/>
+    <Float64 name="omega1" valueReference="21" description="Frequency omega1 of cart 1, xt1 = sin(omega1 t)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="2"/>
+    <Float64 name="omega2" valueReference="22" description="Frequency omega2 of cart 2, xt2 = sin(omega2 t) + F" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="2"/>
+    <Float64 name="F" valueReference="23" description="Offset F of cart 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="1"/>
+    <Float64 name="c" valueReference="24" description="c = 1 - M/(m + M) (eq. 1)" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="1"/>
+    <Float64 name="theta1_0" valueReference="25" description="Initial theta1" causality="parameter" variability="fixed" initial="exact" declaredType="rad" start="0.3"/>
+    <Float64 name="dtheta1_0" valueReference="26" description="Initial dtheta1" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="-0.3"/>
+    <Float64 name="theta2_0" valueReference="27" description="Initial theta2" causality="parameter" variability="fixed" initial="exact" declaredType="rad" start="-0.5"/>
+    <Float64 name="dtheta2_0" valueReference="28" description="Initial dtheta2" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="0.5"/>
+    <Float64 name="rtol" valueReference="29" description="Relative tolerance of the integrator&apos;s local error per step" causality="parameter" variability="tunable" initial="exact" declaredType="1" min="1e-14" max="0.1" start="1e-10"/>
+    <Float64 name="atol" valueReference="30" description="Absolute tolerance of the integrator&apos;s local error per step (rad, rad/s)" causality="parameter" variability="tunable" initial="exact" declaredType="1" min="1e-16" max="1" start="1e-12"/>
     <Float64 name="time" valueReference="31" description="Simulation time" causality="independent" variability="continuous"/>
   </ModelVariables>
   <ModelStructure>

@@ -137,8 +137,17 @@ fn render(s: &Structure, token: &str) -> String {
         o.push_str("  </UnitDefinitions>\n");
     }
 
-    if !info.types.is_empty() {
+    if !info.types.is_empty() || !s.units.is_empty() {
         o.push_str("  <TypeDefinitions>\n");
+        // One Float64 type per unit, which the variables of that unit declare: the same as a
+        // `unit` on each variable, and what importers with a strict reading of `Float64`
+        // (rust-fmi's, which knows no `unit` there) also read.
+        for &unit in &s.units {
+            o.push_str("    <Float64Type");
+            attr(&mut o, "name", unit);
+            attr(&mut o, "unit", unit);
+            o.push_str("/>\n");
+        }
         for t in info.types {
             o.push_str("    <EnumerationType");
             attr(&mut o, "name", t.name);
@@ -187,11 +196,11 @@ fn render(s: &Structure, token: &str) -> String {
         if let Some(init) = written_initial(v) {
             attr(&mut o, "initial", initial_name(init));
         }
-        if let Kind::Enumeration { type_name, .. } = v.kind {
-            attr(&mut o, "declaredType", type_name);
-        }
-        if let Some(u) = v.unit {
-            attr(&mut o, "unit", u);
+        match (v.kind, v.unit) {
+            (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
+            (Kind::Real { .. }, Some(unit)) => attr(&mut o, "declaredType", unit),
+            // FMI 3.0 integers and Booleans have no unit.
+            _ => {}
         }
         let bound = |x: f64| match v.kind {
             Kind::Real { .. } => real(x),
