@@ -67,3 +67,32 @@ def test_fmi3_closed_loop_equals_fmi2_bit_for_bit():
     assert np.any(reference != 0.0)
     for versions in [(3, 3), (2, 3), (3, 2)]:
         assert np.array_equal(_loop(*versions), reference), versions
+
+
+def test_paper_scenario_through_the_master_is_the_same_in_every_version_mix():
+    """The paper's scenario (tcipc.master, both laws, 10 s at h = 1e-3) with FMI 3.0 FMUs
+    (FMU3Slave) and in both mixes equals the FMI 2.0 run bit for bit."""
+    from tcipc.fmu import Slave
+    from tcipc.master import Scenario, run_scenario
+
+    for law in ("FTSMC", "CSMC"):
+        scenario = Scenario(stop=10.0, step=1e-3, law=law, beta="consistent")
+        runs = {}
+        for versions in [(2, 2), (3, 3), (2, 3), (3, 2)]:
+            paths = [{2: FMI2, 3: FMI3}[v] for v in versions]
+            plant = Slave(paths[0]["plant"], "plant")
+            ctrl = Slave(paths[1]["controller"], "controller")
+            try:
+                res = run_scenario(plant, ctrl, scenario)
+            finally:
+                plant.close()
+                ctrl.close()
+            assert res.ok, (versions, res.message)
+            runs[versions] = res
+        reference = runs[2, 2]
+        assert reference.n_done == 10_000 and np.all(np.isfinite(reference.data))
+        for versions, res in runs.items():
+            assert res.columns == reference.columns, versions
+            assert np.array_equal(res.data, reference.data), (law, versions)
+            assert res.parameters == reference.parameters, (law, versions)
+

@@ -38,6 +38,11 @@ class FMIError(Exception):
 
 _DoStep = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int])
 _GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p])
+# FMI 3.0: fmi3DoStep's four out-arguments, fmi3Get/SetFloat64's nValues.
+_DoStep3 = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_bool]
+            + [ctypes.c_void_p] * 4)
+_GetSetFloat64 = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p,
+                                 ctypes.c_size_t])
 
 
 class _ProcessLog:
@@ -148,13 +153,15 @@ class Slave:
     ):
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
 
         self.path = Path(path)
         if not self.path.exists():
             raise FileNotFoundError(f"{self.path}: no such FMU (run scripts/package first?)")
         self.md = read_model_description(str(self.path))
-        if self.md.fmiVersion != "2.0" or self.md.coSimulation is None:
-            raise ValueError(f"{self.path}: not an FMI 2.0 co-simulation FMU")
+        if self.md.fmiVersion not in ("2.0", "3.0") or self.md.coSimulation is None:
+            raise ValueError(f"{self.path}: not an FMI 2.0 or 3.0 co-simulation FMU")
+        self.fmi3 = self.md.fmiVersion == "3.0"
         self.name = instance_name or self.md.coSimulation.modelIdentifier
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
@@ -162,16 +169,27 @@ class Slave:
         self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
         self._own_unzipdir = self.path.is_file()
 
-        callbacks = log_callbacks(_append_labelled(self.messages))
-        self._callbacks = callbacks  # keep alive as long as the instance
-
-        self.fmu = FMU2Slave(
+        kind = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = kind(
             guid=self.md.guid,
             unzipDirectory=self._unzipdir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=self.name,
         )
-        self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
+        if self.fmi3:
+            receive = _append_labelled(self.messages)
+
+            def log_message(env, status, category, message):
+                receive(status, (category or b"").decode("utf-8", "replace"),
+                        (message or b"").decode("utf-8", "replace"))
+
+            self._call("fmi3InstantiateCoSimulation", self.fmu.instantiate, loggingOn=logging_on,
+                       logMessage=log_message)
+        else:
+            callbacks = log_callbacks(_append_labelled(self.messages))
+            self._callbacks = callbacks  # keep alive as long as the instance
+            self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
+        self._experiment = {}
         self.component = self.fmu.component
         self._log_categories: list[str] = []
         if not logging_on:
@@ -192,6 +210,8 @@ class Slave:
         self = cls.__new__(cls)
         self.path = Path(fmu.unzipDirectory)
         self.md = model_description
+        self.fmi3 = model_description.fmiVersion == "3.0"
+        self._experiment = {}
         self.name = name or fmu.instanceName
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
@@ -213,10 +233,21 @@ class Slave:
             f.restype, f.argtypes = sig[0], sig[1]
             return f
 
-        self.fast_do_step = proto("fmi2DoStep", _DoStep)
-        self.fast_get_real = proto("fmi2GetReal", _GetSetReal)
-        self.fast_set_real = proto("fmi2SetReal", _GetSetReal)
         self._lib = lib
+        if not self.fmi3:
+            self.fast_do_step = proto("fmi2DoStep", _DoStep)
+            self.fast_get_real = proto("fmi2GetReal", _GetSetReal)
+            self.fast_set_real = proto("fmi2SetReal", _GetSetReal)
+            return
+        # The FMI 2.0 shapes of the calls, on the FMI 3.0 functions: every variable is a
+        # scalar (nValues = nValueReferences); fmi3DoStep's out-arguments are kept.
+        do_step, get, put = (proto("fmi3DoStep", _DoStep3), proto("fmi3GetFloat64", _GetSetFloat64),
+                             proto("fmi3SetFloat64", _GetSetFloat64))
+        self._step_out = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double(float("nan")))
+        outs = [ctypes.addressof(o) for o in self._step_out]
+        self.fast_do_step = lambda c, t, h, no_prior: do_step(c, t, h, bool(no_prior), *outs)
+        self.fast_get_real = lambda c, vr, n, address: get(c, vr, n, address, n)
+        self.fast_set_real = lambda c, vr, n, address: put(c, vr, n, address, n)
 
     def _enable_status_logging(self):
         """fmi2SetDebugLogging for the status categories (again after fmi2Reset, which returns
@@ -269,15 +300,21 @@ class Slave:
         except FMICallException as exc:
             raise self.fail(exc.function, exc.status) from None
         except Exception as exc:
-            if function == "fmi2Instantiate":
+            if function in ("fmi2Instantiate", "fmi3InstantiateCoSimulation"):
                 raise FMIError(self.name, function, FMI_ERROR, list(self.messages)) from exc
             raise
         return result
 
     def setup_experiment(self, start: float, stop: float | None, tolerance: float | None = None):
+        if self.fmi3:  # FMI 3.0 passes the experiment to fmi3EnterInitializationMode
+            self._experiment = dict(tolerance=tolerance, startTime=start, stopTime=stop)
+            return
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, tolerance=tolerance, startTime=start, stopTime=stop)
 
     def enter_initialization_mode(self):
+        if self.fmi3:
+            self._call("fmi3EnterInitializationMode", self.fmu.enterInitializationMode, **self._experiment)
+            return
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
 
     def exit_initialization_mode(self):
@@ -292,13 +329,17 @@ class Slave:
         self.used = False
 
     def get_real(self, names: Iterable[str]) -> list[float]:
-        return self._call("fmi2GetReal", self.fmu.getReal, [self.vr(n) for n in names])
+        get = self.fmu.getFloat64 if self.fmi3 else self.fmu.getReal
+        return self._call("fmi2GetReal", get, [self.vr(n) for n in names])
 
     def set_real(self, names: Iterable[str], values: Iterable[float]):
-        self._call("fmi2SetReal", self.fmu.setReal, [self.vr(n) for n in names], [float(v) for v in values])
+        put = self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal
+        self._call("fmi2SetReal", put, [self.vr(n) for n in names], [float(v) for v in values])
 
     def get_value(self, name: str) -> Any:
         v = self.var(name)
+        if self.fmi3:
+            return self._get_value3(v)
         if v.type == "Real":
             return self._call("fmi2GetReal", self.fmu.getReal, [v.valueReference])[0]
         if v.type in ("Integer", "Enumeration"):
@@ -314,11 +355,35 @@ class Slave:
             return self._call("fmi2GetString", self.fmu.getString, [v.valueReference])[0].decode()
         raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
 
+    def _get_value3(self, v) -> Any:
+        vr = [v.valueReference]
+        if v.type == "Float64":
+            return self._call("fmi3GetFloat64", self.fmu.getFloat64, vr)[0]
+        if v.type == "Int32":
+            return self._call("fmi3GetInt32", self.fmu.getInt32, vr)[0]
+        if v.type == "Enumeration":
+            value = self._call("fmi3GetInt64", self.fmu.getInt64, vr)[0]
+            for item in (v.declaredType.items if v.declaredType is not None else []):
+                if int(item.value) == value:
+                    return item.name
+            return value
+        if v.type == "Boolean":
+            return bool(self._call("fmi3GetBoolean", self.fmu.getBoolean, vr)[0])
+        raise TypeError(f"{self.name}.{v.name}: unsupported type {v.type}")
+
     def set_value(self, name: str, value: Any):
         """Set a variable by name; enumerations take an item name or its integer value,
         booleans true/false/1/0; strings from the command line are converted by type."""
         v = self.var(name)
         vr = [v.valueReference]
+        if self.fmi3 and v.type in ("Float64", "Int32", "Enumeration"):
+            if v.type == "Float64":
+                self._call("fmi3SetFloat64", self.fmu.setFloat64, vr, [float(value)])
+            elif v.type == "Int32":
+                self._call("fmi3SetInt32", self.fmu.setInt32, vr, [int(value)])
+            else:
+                self._call("fmi3SetInt64", self.fmu.setInt64, vr, [self.enum_value(name, value)])
+            return
         if v.type == "Real":
             self._call("fmi2SetReal", self.fmu.setReal, vr, [float(value)])
         elif v.type == "Integer":
@@ -352,15 +417,24 @@ class Slave:
         return int(value)
 
     def get_state(self):
+        if self.fmi3:
+            return self._call("fmi3GetFMUState", self.fmu.getFMUState)
         return self._call("fmi2GetFMUstate", self.fmu.getFMUstate)
 
     def set_state(self, state):
+        if self.fmi3:
+            return self._call("fmi3SetFMUState", self.fmu.setFMUState, state)
         self._call("fmi2SetFMUstate", self.fmu.setFMUstate, state)
 
     def free_state(self, state):
+        if self.fmi3:
+            return self._call("fmi3FreeFMUState", self.fmu.freeFMUState, state)
         self._call("fmi2FreeFMUstate", self.fmu.freeFMUstate, state)
 
     def last_successful_time(self) -> float | None:
+        if self.fmi3:  # fmi3DoStep's out-argument of the last step
+            t = self._step_out[3].value
+            return None if t != t else t
         try:
             return self.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
         except Exception:
