@@ -124,9 +124,10 @@ macro_rules! __fmi2_functions {
     };
 }
 
-/// Exports every FMI 2.0 co-simulation function for model type `$model` from the calling
-/// `cdylib` crate, with the standard's C names and signatures, each a one-line forward to the
-/// generic function of the same name in [`fmu::fmi2`](crate::fmi2). Call it once, at the root
+/// Exports every FMI 2.0 co-simulation function and every FMI 3.0 function for model type
+/// `$model` from the calling `cdylib` crate, with the standards' C names and signatures, each
+/// a one-line forward to the generic function of the same name in [`fmu::fmi2`](crate::fmi2)
+/// or [`fmu::fmi3`](crate::fmi3). Call it once, at the root
 /// of the model's one-line FMU crate (`crate-type = ["cdylib"]`):
 /// `fmu::export_fmu!(my_model::MyModel);`. The symbols are `#[no_mangle]`, so only that crate
 /// calls it: the model crate itself stays a plain library that any binary can link beside
@@ -140,6 +141,13 @@ macro_rules! export_fmu {
             #[allow(unused_imports)]
             use $crate::c::*;
     $crate::__fmi2_functions!($crate::__fmi2_exports; $model);
+        };
+        // FMI 3.0's functions beside them (their names differ): one library serves both
+        // versions' archives.
+        const _: () = {
+            #[allow(unused_imports)]
+            use $crate::fmi3::c::*;
+    $crate::__fmi3_functions!($crate::__fmi3_exports; $model);
         };
     };
 }

@@ -1,9 +1,10 @@
-//! The table of the FMI 3.0 C functions, and [`export_fmu3!`](crate::export_fmu3).
+//! The table of the FMI 3.0 C functions, which [`export_fmu!`](crate::export_fmu) exports
+//! beside the FMI 2.0 ones.
 //!
 //! [`__fmi3_functions!`](crate::__fmi3_functions) is the one list of the functions (FMI 3.0.2
 //! section 2.3, `fmi3FunctionTypes.h`), each with its C name, signature and body, handed to a
 //! macro of the caller's choice: `fmi3/mod.rs` makes the generic functions of it,
-//! `export_fmu3!` the `#[no_mangle]` exports. Groups as in the FMI 2.0 table: `plain`, `raw`
+//! `export_fmu!` the `#[no_mangle]` exports. Groups as in the FMI 2.0 table: `plain`, `raw`
 //! (no instance yet, or freeing it) and `guarded` (the state table's entry in brackets, the
 //! body on the checked instance, with the C arguments in scope).
 
@@ -130,20 +131,8 @@ macro_rules! __fmi3_functions {
     };
 }
 
-/// Exports every FMI 3.0 function for model type `$model` from the calling `cdylib` crate,
-/// beside the FMI 2.0 ones of [`export_fmu!`](crate::export_fmu) (the names differ), each a
-/// one-line forward to the generic function of the same name in [`fmu::fmi3`](crate::fmi3).
-#[macro_export]
-macro_rules! export_fmu3 {
-    ($model:ty) => {
-        const _: () = {
-            #[allow(unused_imports)]
-            use $crate::fmi3::c::*;
-    $crate::__fmi3_functions!($crate::__fmi3_exports; $model);
-        };
-    };
-}
-
+/// The `#[no_mangle]` exports of the table for one model (used by
+/// [`export_fmu!`](crate::export_fmu)).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_exports {
@@ -154,7 +143,7 @@ macro_rules! __fmi3_exports {
         guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident] ( $($garg:ident : $gt:ty),* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
     ) => {
         $(
-            #[doc = concat!("`", stringify!($name), "` of FMI 3.0, exported by `fmu::export_fmu3!`.")]
+            #[doc = concat!("`", stringify!($name), "` of FMI 3.0, exported by `fmu::export_fmu!`.")]
             #[doc = ""]
             #[doc = "# Safety"]
             #[doc = "Callable from C at any time; returns a static string."]
@@ -165,7 +154,7 @@ macro_rules! __fmi3_exports {
             }
         )*
         $(
-            #[doc = concat!("`", stringify!($rname), "` of FMI 3.0, exported by `fmu::export_fmu3!`.")]
+            #[doc = concat!("`", stringify!($rname), "` of FMI 3.0, exported by `fmu::export_fmu!`.")]
             #[doc = ""]
             #[doc = "# Safety"]
             #[doc = "The pointer rules of the FMI 3.0 standard; see `fmu::fmi3`."]
@@ -176,7 +165,7 @@ macro_rules! __fmi3_exports {
             }
         )*
         $(
-            #[doc = concat!("`", stringify!($gname), "` of FMI 3.0, exported by `fmu::export_fmu3!`.")]
+            #[doc = concat!("`", stringify!($gname), "` of FMI 3.0, exported by `fmu::export_fmu!`.")]
             #[doc = ""]
             #[doc = "# Safety"]
             #[doc = "The pointer rules of the FMI 3.0 standard; see `fmu::fmi3`."]

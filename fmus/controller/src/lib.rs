@@ -1,4 +1,3 @@
 //! The `FtsmcController` FMU: exports the FMI functions of [`ftsmc_controller::Controller`].
 
 fmu::export_fmu!(ftsmc_controller::Controller);
-fmu::export_fmu3!(ftsmc_controller::Controller);

@@ -1,4 +1,3 @@
 //! The `TcipcPlant` FMU: exports the FMI functions of [`tcipc_plant::Plant`].
 
 fmu::export_fmu!(tcipc_plant::Plant);
-fmu::export_fmu3!(tcipc_plant::Plant);

@@ -357,7 +357,7 @@ pub fn stale_descriptions(root: &Path) -> Result<Vec<PathBuf>, Error> {
 }
 
 /// The FMI 3.0 functions an FMU binary must export for Co-Simulation (a sample that
-/// `fmu::export_fmu3!` gives; the Rust tests check the whole list).
+/// `fmu::export_fmu!` gives; the Rust tests check the whole list).
 pub const REQUIRED_SYMBOLS_FMI3: &[&str] = &[
     "fmi3DoStep",
     "fmi3EnterInitializationMode",
@@ -389,7 +389,7 @@ pub fn package_fmi3(
         .collect();
     if !missing.is_empty() {
         return Err(format!(
-            "{}: does not export {} (is fmu::export_fmu3! called in its FMU crate's root?)",
+            "{}: does not export {} (is fmu::export_fmu! called in its FMU crate's root?)",
             lib_path.display(),
             missing.join(", ")
         ));

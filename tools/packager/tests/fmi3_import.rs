@@ -7,7 +7,7 @@
 
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
-use fmi::traits::{FmiImport, FmiInstance};
+use fmi::traits::FmiImport;
 use std::path::PathBuf;
 
 fn packaged(m: &fmu_packager::Fmu) -> PathBuf {
