@@ -40,10 +40,11 @@ pub mod state;
 mod common;
 mod cosim;
 mod export;
-mod guard;
+pub(crate) mod guard;
 mod hot;
 mod values;
 
+pub(crate) use hot::instance_tag;
 pub use instance::Instance;
 
 use crate::model::Model;
