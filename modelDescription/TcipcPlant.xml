@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="TcipcPlant"
-  guid="{5ee83fa4-7f40-8e01-843f-8afd0e0d0af3}"
+  guid="{d5e80118-5bb5-83cb-b8eb-7328aa46a5a4}"
   description="Two connected inverted pendulums on carts (eq. 1), integrated by an adaptive embedded Runge-Kutta pair inside each communication step"
   author="tcipc contributors"
   version="0.1.0"
@@ -11,6 +11,15 @@
   generationTool="fmu (the FMI 2.0 layer of this workspace)"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
+  <ModelExchange
+    modelIdentifier="TcipcPlant"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
   <CoSimulation
     modelIdentifier="TcipcPlant"
     needsExecutionTool="false"

@@ -300,6 +300,7 @@ impl Model for Controller {
             can_interpolate_inputs: false,
             max_output_derivative_order: 0,
             provides_directional_derivative: false,
+            model_exchange: false,
         },
     };
 

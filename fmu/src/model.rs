@@ -26,6 +26,11 @@ pub struct Capabilities {
     pub max_output_derivative_order: u32,
     /// `providesDirectionalDerivative`.
     pub provides_directional_derivative: bool,
+    /// The FMU offers Model Exchange beside co-simulation (`<ModelExchange>` in the model
+    /// description, `fmi2Instantiate` with `fmi2ModelExchange`): the model implements
+    /// [`Model::evaluate`] and declares its continuous states by `der_*` variables with
+    /// `derivative_of`.
+    pub model_exchange: bool,
 }
 
 /// The model-level attributes of `modelDescription.xml`.
@@ -278,6 +283,18 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         let _ = (values, vr, order);
         Err(ModelError::Error(
             "output derivatives are not provided by this model".into(),
+        ))
+    }
+
+    /// Model Exchange (FMI 2.0.5 chapter 3): from the continuous states, inputs and parameters
+    /// in `values` at time `t`, computes the state derivatives (the variables with
+    /// `derivative_of`) and the outputs into `values`. Called only when
+    /// `capabilities.model_exchange` is true, in eventMode and continuousTimeMode, before a
+    /// read that follows a change of time, states or inputs.
+    fn evaluate(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError> {
+        let _ = (values, t);
+        Err(ModelError::Error(
+            "Model Exchange is not provided by this model".into(),
         ))
     }
 

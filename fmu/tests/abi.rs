@@ -43,6 +43,19 @@ fn generic_functions_have_the_standard_signatures() {
     let _: sys::fmi2GetIntegerStatusTYPE = Some(fmi2::fmi2GetIntegerStatus::<Osc>);
     let _: sys::fmi2GetBooleanStatusTYPE = Some(fmi2::fmi2GetBooleanStatus::<Osc>);
     let _: sys::fmi2GetStringStatusTYPE = Some(fmi2::fmi2GetStringStatus::<Osc>);
+    let _: sys::fmi2EnterEventModeTYPE = Some(fmi2::fmi2EnterEventMode::<Osc>);
+    let _: sys::fmi2EnterContinuousTimeModeTYPE = Some(fmi2::fmi2EnterContinuousTimeMode::<Osc>);
+    let _: sys::fmi2CompletedIntegratorStepTYPE = Some(fmi2::fmi2CompletedIntegratorStep::<Osc>);
+    let _: sys::fmi2SetTimeTYPE = Some(fmi2::fmi2SetTime::<Osc>);
+    let _: sys::fmi2SetContinuousStatesTYPE = Some(fmi2::fmi2SetContinuousStates::<Osc>);
+    let _: sys::fmi2GetDerivativesTYPE = Some(fmi2::fmi2GetDerivatives::<Osc>);
+    let _: sys::fmi2GetEventIndicatorsTYPE = Some(fmi2::fmi2GetEventIndicators::<Osc>);
+    let _: sys::fmi2GetContinuousStatesTYPE = Some(fmi2::fmi2GetContinuousStates::<Osc>);
+    let _: sys::fmi2GetNominalsOfContinuousStatesTYPE =
+        Some(fmi2::fmi2GetNominalsOfContinuousStates::<Osc>);
+    // `fmi2EventInfo` is the layer's own type (laid out as the standard's, below).
+    let _: unsafe extern "C" fn(sys::fmi2Component, *mut fmu::c::fmi2EventInfo) -> sys::fmi2Status =
+        fmi2::fmi2NewDiscreteStates::<Osc>;
 }
 
 /// `fmi2Instantiate` takes the layer's own `fmi2CallbackFunctions`: same fields, same types,
@@ -93,6 +106,30 @@ fn instantiate_matches_the_standard_signature() {
         sys::fmi2Boolean,
     ) -> sys::fmi2Component = fmi2::fmi2Instantiate::<Osc>;
     let _ = ours;
+}
+
+#[test]
+fn event_info_has_the_standard_layout() {
+    type Ours = fmu::c::fmi2EventInfo;
+    type Theirs = sys::fmi2EventInfo;
+    assert_eq!(size_of::<Ours>(), size_of::<Theirs>());
+    assert_eq!(align_of::<Ours>(), align_of::<Theirs>());
+    macro_rules! same_fields {
+        ($($field:ident),*) => {$(
+            assert_eq!(offset_of!(Ours, $field), offset_of!(Theirs, $field));
+        )*
+        let theirs = Theirs { $($field: Default::default(),)* };
+        let _ = Ours { $($field: theirs.$field,)* };
+        };
+    }
+    same_fields!(
+        newDiscreteStatesNeeded,
+        terminateSimulation,
+        nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged,
+        nextEventTimeDefined,
+        nextEventTime
+    );
 }
 
 #[test]

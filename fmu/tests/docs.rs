@@ -28,6 +28,7 @@ const INFO: ModelInfo = ModelInfo {
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
         provides_directional_derivative: false,
+        model_exchange: false,
     },
 };
 

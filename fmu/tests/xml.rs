@@ -31,6 +31,7 @@ const INFO: ModelInfo = ModelInfo {
         can_interpolate_inputs: true,
         max_output_derivative_order: 1,
         provides_directional_derivative: false,
+        model_exchange: false,
     },
 };
 

@@ -1,6 +1,6 @@
 //! The generated XML of a test model that uses every feature (enumerations, integers,
-//! derivatives, every dependency form) validates against the FMI 2.0 schema and passes fmpy's
-//! model-description checks (start values, combinations, units, `ModelStructure`). The schema and
+//! derivatives, Model Exchange beside co-simulation, every dependency form) validates against
+//! the FMI 2.0 schema and passes fmpy's model-description checks (start values, combinations, units, `ModelStructure`). The schema and
 //! lxml come with fmpy in the project's venv (`scripts/setup`); without the venv the test says
 //! so and passes, as the fmpy tests in `tests/` cover the packaged models there.
 
@@ -30,6 +30,7 @@ const INFO: ModelInfo = ModelInfo {
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
         provides_directional_derivative: true,
+        model_exchange: true,
     },
 };
 

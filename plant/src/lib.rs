@@ -266,6 +266,7 @@ impl Model for Plant {
             can_interpolate_inputs: true,
             max_output_derivative_order: 1,
             provides_directional_derivative: true,
+            model_exchange: true,
         },
     };
 
@@ -412,6 +413,18 @@ impl Model for Plant {
                 })
             }
         }
+    }
+
+    /// Model Exchange: eq. (1) at `(t, x, u)` from the states and inputs a solver set; the
+    /// prescribed signals are functions of `t`.
+    fn evaluate(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError> {
+        let u = Self::inputs(values);
+        self.t = t;
+        self.x = STATES.map(|v| values.real(v));
+        self.xdot = tcipc_dynamics::rhs(&self.co, t, &self.x.into(), &u).into();
+        self.w_end = self.co.drive(&u).into();
+        self.publish(values, self.co.signals(t).xi);
+        Ok(())
     }
 
     fn output_derivative(&self, values: &Values, vr: u32, order: u32) -> Result<f64, ModelError> {

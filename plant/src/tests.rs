@@ -363,3 +363,72 @@ fn an_absurd_step_is_a_bounded_discard() {
     let stats = plant.stats();
     assert!(stats.accepted + stats.rejected <= u64::from(MAX_STEPS));
 }
+
+/// A deterministic sequence in `[-1, 1)` (xorshift), for points spread over the state space.
+fn spread(seed: &mut u64) -> f64 {
+    *seed ^= *seed << 13;
+    *seed ^= *seed >> 7;
+    *seed ^= *seed << 17;
+    (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+#[test]
+fn evaluate_is_eq_1_at_the_time_states_and_inputs_given() {
+    let (mut plant, mut values, _) = instance();
+    let x = [0.1, -0.2, 0.3, 0.4];
+    let u = [1.5, -2.0, 0.25, -0.5];
+    for (&v, &value) in STATES.iter().zip(&x).chain(INPUTS.iter().zip(&u)) {
+        values.set_real(v, value);
+    }
+    plant.evaluate(&mut values, 0.7).unwrap();
+    let expected: [f64; 4] = tcipc_dynamics::rhs(&plant.co, 0.7, &x.into(), &u.into()).into();
+    assert_eq!(DERIVATIVES.map(|v| values.real(v)), expected);
+    assert_eq!(states(&values), x, "the states are the ones set");
+    let (xt1, xt2) = plant.co.carts(0.7);
+    assert_eq!(
+        [
+            values.real(vr::xi),
+            values.real(vr::xt1),
+            values.real(vr::xt2)
+        ],
+        [plant.co.signals(0.7).xi, xt1, xt2]
+    );
+}
+
+/// The Jacobian of the derivatives with respect to the states and inputs against central
+/// differences of `evaluate`, at spread states, inputs and times.
+#[test]
+fn the_jacobian_matches_central_differences_of_evaluate() {
+    let (mut plant, mut values, _) = instance();
+    let mut seed = 0x2545_f491_4f6c_dd1d;
+    for _ in 0..50 {
+        let t = 10.0 * (spread(&mut seed) + 1.0);
+        for &v in &STATES {
+            values.set_real(v, 2.0 * spread(&mut seed));
+        }
+        for &v in &INPUTS {
+            values.set_real(v, 20.0 * spread(&mut seed));
+        }
+        plant.evaluate(&mut values, t).unwrap();
+        for &known in STATES.iter().chain(&INPUTS) {
+            let x0 = values.real(known);
+            let h = 1e-6 * (1.0 + x0.abs());
+            let mut at = |x: f64| {
+                let mut v = values.clone();
+                v.set_real(known, x);
+                plant.evaluate(&mut v, t).unwrap();
+                DERIVATIVES.map(|d| v.real(d))
+            };
+            let (up, down) = (at(x0 + h), at(x0 - h));
+            plant.evaluate(&mut values, t).unwrap();
+            for (i, &unknown) in DERIVATIVES.iter().enumerate() {
+                let exact = plant.partial_derivative(&values, unknown, known).unwrap();
+                let central = (up[i] - down[i]) / (2.0 * h);
+                assert!(
+                    (exact - central).abs() <= 1e-6 * exact.abs().max(1.0),
+                    "d{unknown}/d{known} at t = {t}: exact {exact}, central {central}"
+                );
+            }
+        }
+    }
+}

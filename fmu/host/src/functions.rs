@@ -18,7 +18,7 @@ macro_rules! functions {
         status { $( $status:ident: $st:ty; )* }
         generic { $( $name:ident ( $($t:ty),* ) $(-> $ret:ty)?; )* }
     ) => {
-        /// Every function of the FMI 2.0 co-simulation interface, by its C name, with the
+        /// Every function of the FMI 2.0 co-simulation and Model Exchange interfaces, by its C name, with the
         /// signature of the standard's headers (which the layer's `tests/abi.rs` proves its
         /// functions have). Calling one is `unsafe`: the pointer rules of the standard apply.
         ///
@@ -95,7 +95,7 @@ functions! {
     }
     plain {
         fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate, fmi2Reset,
-        fmi2CancelStep
+        fmi2CancelStep, fmi2EnterEventMode, fmi2EnterContinuousTimeMode
     }
     values {
         fmi2GetReal, fmi2SetReal: fmi2Real;
@@ -157,6 +157,16 @@ functions! {
             *mut fmi2Real
         ) -> fmi2Status;
         fmi2DoStep(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
+        fmi2NewDiscreteStates(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
+        fmi2CompletedIntegratorStep(
+            fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean
+        ) -> fmi2Status;
+        fmi2SetTime(fmi2Component, fmi2Real) -> fmi2Status;
+        fmi2SetContinuousStates(fmi2Component, *const fmi2Real, usize) -> fmi2Status;
+        fmi2GetDerivatives(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+        fmi2GetEventIndicators(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+        fmi2GetContinuousStates(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+        fmi2GetNominalsOfContinuousStates(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
     }
 }
 

@@ -166,12 +166,27 @@ impl<'f> Instance<'f> {
         sink: Option<Box<Sink>>,
         logging_on: bool,
     ) -> Result<Self, String> {
+        Self::of_type(f, fmi2Type_fmi2CoSimulation, name, guid, sink, logging_on)
+    }
+
+    /// An instance for `fmu_type` (`fmi2ModelExchange` or `fmi2CoSimulation`), as [`new`](Self::new).
+    ///
+    /// # Errors
+    /// When the FMU refuses, with what it logged.
+    pub fn of_type(
+        f: &'f Functions,
+        fmu_type: fmi2Type,
+        name: &str,
+        guid: &str,
+        sink: Option<Box<Sink>>,
+        logging_on: bool,
+    ) -> Result<Self, String> {
         let name = CString::new(name).map_err(|e| e.to_string())?;
         let guid = CString::new(guid).map_err(|e| e.to_string())?;
         Self::fmi2Instantiate(
             f,
             Some(&name),
-            fmi2Type_fmi2CoSimulation,
+            fmu_type,
             Some(&guid),
             None,
             sink.map_or(Callbacks::NoLogger, Callbacks::Logger),
@@ -699,6 +714,17 @@ macro_rules! derivatives {
     )*};
 }
 
+/// The Model Exchange reads of an array of `n` reals.
+macro_rules! continuous_reads {
+    ($($name:ident,)*) => {$(
+        pub fn $name(&self, value: Option<&mut [f64]>, n: usize) -> fmi2Status {
+            let value = array_mut(value, n, "value");
+            // SAFETY: NULL or an array of `n` elements.
+            unsafe { (self.f.$name)(self.c, value, n) }
+        }
+    )*};
+}
+
 /// `fmi2Get<Type>Status` of the types without a pointer to copy.
 macro_rules! status_queries {
     ($($name:ident: $t:ty,)*) => {$(
@@ -750,8 +776,44 @@ impl Instance<'_> {
         fmi2ExitInitializationMode,
         fmi2Terminate,
         fmi2Reset,
-        fmi2CancelStep
+        fmi2CancelStep,
+        fmi2EnterEventMode,
+        fmi2EnterContinuousTimeMode
     );
+
+    pub fn fmi2NewDiscreteStates(&self, info: Option<&mut fmi2EventInfo>) -> fmi2Status {
+        // SAFETY: NULL or a valid out-pointer.
+        unsafe { (self.f.fmi2NewDiscreteStates)(self.c, out(info)) }
+    }
+
+    pub fn fmi2CompletedIntegratorStep(
+        &self,
+        no_prior: fmi2Boolean,
+        enter_event_mode: Option<&mut fmi2Boolean>,
+        terminate_simulation: Option<&mut fmi2Boolean>,
+    ) -> fmi2Status {
+        let (e, t) = (out(enter_event_mode), out(terminate_simulation));
+        // SAFETY: NULL or valid out-pointers.
+        unsafe { (self.f.fmi2CompletedIntegratorStep)(self.c, no_prior, e, t) }
+    }
+
+    pub fn fmi2SetTime(&self, time: f64) -> fmi2Status {
+        // SAFETY: no pointers but the instance.
+        unsafe { (self.f.fmi2SetTime)(self.c, time) }
+    }
+
+    pub fn fmi2SetContinuousStates(&self, x: Option<&[f64]>, nx: usize) -> fmi2Status {
+        let x = array(x, nx, "x");
+        // SAFETY: NULL or an array of `nx` elements.
+        unsafe { (self.f.fmi2SetContinuousStates)(self.c, x, nx) }
+    }
+
+    continuous_reads! {
+        fmi2GetDerivatives,
+        fmi2GetEventIndicators,
+        fmi2GetContinuousStates,
+        fmi2GetNominalsOfContinuousStates,
+    }
 
     pub fn fmi2DoStep(&self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
         // SAFETY: no pointers but the instance.
@@ -933,6 +995,24 @@ impl Instance<'static> {
     #[must_use]
     pub fn of<M: Model>(name: &str) -> Self {
         Self::with_sink::<M>(name, Some(Sink::recording()), true)
+    }
+
+    /// An in-process Model Exchange instance of `M` with a recording logger and debug
+    /// logging on.
+    ///
+    /// # Panics
+    /// When `fmi2Instantiate` refuses.
+    #[must_use]
+    pub fn model_exchange<M: Model>(name: &str) -> Self {
+        Self::of_type(
+            Functions::in_process::<M>(),
+            fmi2Type_fmi2ModelExchange,
+            name,
+            &fmu::xml::guid::<M>(),
+            Some(Box::new(Sink::recording())),
+            true,
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
     }
 
     /// An in-process instance of `M` without a logger.

@@ -81,8 +81,30 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     }
     o.push_str(">\n");
 
-    o.push_str("  <CoSimulation");
     let flag = |b: bool| if b { "true" } else { "false" };
+    if caps.model_exchange {
+        // The same library: `modelIdentifier` as for co-simulation.
+        o.push_str("  <ModelExchange");
+        for (name, value) in [
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            // fmi2CompletedIntegratorStep does nothing: the models have no step events.
+            ("completedIntegratorStepNotNeeded", "true"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            (
+                "providesDirectionalDerivative",
+                flag(caps.provides_directional_derivative),
+            ),
+        ] {
+            o.push_str("\n   ");
+            attr(&mut o, name, value);
+        }
+        o.push_str("/>\n");
+    }
+    o.push_str("  <CoSimulation");
     let order = caps.max_output_derivative_order.to_string();
     for (name, value) in [
         ("modelIdentifier", info.model_identifier),

@@ -6,6 +6,7 @@ use super::fmu_state;
 use super::guard::panic_message;
 use super::hot;
 use super::instance::Instance;
+use super::state::Interface;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{error, FmiResult};
@@ -49,10 +50,11 @@ fn refuse_instantiate(logger: &Logger, message: &str) -> fmi2Component {
 }
 
 /// `fmi2Instantiate` (section 2.1.5): NULL, after logging why, unless `fmuType` is
-/// `fmi2CoSimulation`, the GUID is this model's and `instanceName` and `functions` are given.
+/// `fmi2CoSimulation` or, for a model that offers it, `fmi2ModelExchange`, the GUID is this model's and `instanceName` and `functions` are given.
 /// `functions` is copied; `functions->logger` may be NULL (no logging). The instance name is
 /// copied, and the logger always receives the copy. `visible` has no effect (the FMU has no
 /// user interface); `loggingOn` switches debug logging (every category).
+#[allow(non_upper_case_globals)] // The C names of the types.
 pub(super) unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -85,14 +87,28 @@ pub(super) unsafe fn instantiate<M: Model>(
             if name.is_none() {
                 return refuse_instantiate(&logger, "instanceName is NULL");
             }
-            if fmu_type != fmi2Type_fmi2CoSimulation {
-                return refuse_instantiate(
-                    &logger,
-                    &format!(
-                        "expected fmuType fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type} (this FMU supports co-simulation only)"
-                    ),
-                );
-            }
+            let interface = match fmu_type {
+                fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+                fmi2Type_fmi2ModelExchange if M::INFO.capabilities.model_exchange => {
+                    Interface::ModelExchange
+                }
+                fmi2Type_fmi2ModelExchange => {
+                    return refuse_instantiate(
+                        &logger,
+                        &format!(
+                            "expected fmuType fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type} (fmi2ModelExchange: this FMU supports co-simulation only)"
+                        ),
+                    )
+                }
+                _ => {
+                    return refuse_instantiate(
+                        &logger,
+                        &format!(
+                            "expected fmuType fmi2ModelExchange ({fmi2Type_fmi2ModelExchange}) or fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type}"
+                        ),
+                    )
+                }
+            };
             if fmu_guid.is_null() {
                 return refuse_instantiate(&logger, "fmuGUID is NULL");
             }
@@ -108,11 +124,12 @@ pub(super) unsafe fn instantiate<M: Model>(
                     ),
                 );
             }
-            let inst = Instance::<M>::new(logger.clone(), guid);
+            let inst = Instance::<M>::new(logger.clone(), guid, interface);
             inst.log(Category::Events, || {
                 format!(
-                    "instantiated {} (visible = {}, loggingOn = {})",
+                    "instantiated {} as {} (visible = {}, loggingOn = {})",
                     M::INFO.model_identifier,
+                    interface.type_name(),
                     visible != fmi2False,
                     logging_on != fmi2False
                 )

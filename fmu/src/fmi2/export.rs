@@ -124,7 +124,8 @@ macro_rules! __fmi2_functions {
     };
 }
 
-/// Exports every FMI 2.0 co-simulation function for model type `$model` from the calling
+/// Exports every FMI 2.0 function (co-simulation and Model Exchange: `fmi2Instantiate` refuses
+/// `fmi2ModelExchange` unless the model offers it) for model type `$model` from the calling
 /// `cdylib` crate, with the standard's C names and signatures, each a one-line forward to the
 /// generic function of the same name in [`fmu::fmi2`](crate::fmi2). Call it once, at the root
 /// of the model's one-line FMU crate (`crate-type = ["cdylib"]`):
@@ -140,6 +141,7 @@ macro_rules! export_fmu {
             #[allow(unused_imports)]
             use $crate::c::*;
     $crate::__fmi2_functions!($crate::__fmi2_exports; $model);
+    $crate::__fmi2_me_functions!($crate::__fmi2_exports; $model);
         };
     };
 }

@@ -196,6 +196,14 @@ pub(super) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUsta
 /// `fmi2SetFMUstate` from `p`.
 pub(super) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> FmiResult {
     let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid)) }?;
+    let state = stored.snapshot.state;
+    if !state.belongs_to(inst.interface) {
+        return error!(
+            "the FMUstate is in state {}, which an instance of {} cannot be in",
+            state.name(),
+            inst.interface.type_name()
+        );
+    }
     inst.sim = stored.snapshot.clone();
     inst.log(Category::Events, || {
         format!(

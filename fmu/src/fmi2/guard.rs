@@ -8,7 +8,7 @@
 use super::c::*;
 use super::hot;
 use super::instance::Instance;
-use super::state::{self, Call, State};
+use super::state::{self, Call, Interface, State};
 use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult};
@@ -32,7 +32,7 @@ pub(super) unsafe fn guard<M: Model>(
         // Nothing to log with: a null or foreign `c` has no logger.
         return fmi2Status_fmi2Error;
     };
-    let status = if !call.allows(inst.sim.state) {
+    let status = if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
         refused(inst, call)
     } else {
         // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
@@ -71,16 +71,23 @@ fn run<M: Model>(
 #[inline(never)]
 fn refused<M: Model>(inst: &mut Instance<M>, call: &Call) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let fail = refusal(inst.sim.state, call);
+        let fail = refusal(inst.sim.state, inst.interface, call);
         report(inst, call, &fail)
     }))
     .unwrap_or(fmi2Status_fmi2Fatal)
 }
 
-/// Why `call` is refused in `state` (which the table does not allow it in).
-fn refusal(state: State, call: &Call) -> Fail {
+/// Why `call` is refused in `state` of an instance of `interface` (the table does not allow
+/// it there, or the function is of the other interface).
+fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
     if state == State::Fatal {
         return Fail::Fatal("not allowed in state fatal (only fmi2FreeInstance is)".into());
+    }
+    if !call.serves(interface) {
+        return Fail::Error(format!(
+            "not a function of this instance's interface (it was instantiated as {})",
+            interface.type_name()
+        ));
     }
     Fail::Error(format!(
         "not allowed in state {} (expected one of: {})",

@@ -4,7 +4,7 @@
 //! types, causality, numbers).
 
 use super::hot;
-use super::state::{settable_in, state_names, State};
+use super::state::{settable_in, state_names, Interface, State};
 use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
@@ -27,7 +27,8 @@ pub struct Snapshot<M> {
     /// `fmi2LastSuccessfulTime`: the end of the last completed step.
     pub last_successful_time: f64,
     pub input_derivatives: InputDerivatives,
-    /// Knowns were set in Initialization Mode since the last [`Model::initialize`].
+    /// Knowns were set in Initialization Mode since the last [`Model::initialize`], or time,
+    /// states or inputs in eventMode or continuousTimeMode since the last [`Model::evaluate`].
     pub dirty: bool,
     /// A tunable parameter was set since the last step: [`Model::validate`] before the next.
     pub needs_validate: bool,
@@ -73,6 +74,11 @@ pub struct Instance<M> {
     pub(crate) initial_logging_on: bool,
     /// The model's GUID, computed once (it goes into every serialized FMU state).
     pub(crate) guid: String,
+    /// The `fmuType` it was instantiated with: fixed for its lifetime.
+    pub(crate) interface: Interface,
+    /// Model Exchange: the value references of the continuous states and their derivatives
+    /// ([`super::me::continuous_states`]); empty for co-simulation.
+    pub(crate) continuous: Box<[(u32, u32)]>,
     pub(crate) sim: Snapshot<M>,
     /// The ranges of the fast path of `fmi2SetReal` ([`hot::real_input_bounds`]).
     pub(crate) real_input_bounds: Box<[f64]>,
@@ -220,13 +226,18 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
 
 impl<M: Model> Instance<M> {
     #[must_use]
-    pub(crate) fn new(logger: Logger, guid: String) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String, interface: Interface) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
             tag: hot::instance_tag::<M>(),
             logger,
             initial_logging_on,
             guid,
+            interface,
+            continuous: match interface {
+                Interface::ModelExchange => super::me::continuous_states::<M>().into(),
+                Interface::CoSimulation => Box::new([]),
+            },
             sim: Snapshot::fresh(),
             real_input_bounds: hot::real_input_bounds::<M>(),
             fmu_states: Vec::new(),
@@ -311,7 +322,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// Computes the initial unknowns once more and checks the parameters (FMI 2.0.5 section
-    /// 4.2.4: on leaving Initialization Mode the slave is ready to step).
+    /// 4.2.4: on leaving Initialization Mode the slave is ready to step; section 3.2.3: a
+    /// model for Model Exchange is in eventMode).
     pub(crate) fn exit_initialization_mode(&mut self) -> FmiResult {
         let sim = &mut self.sim;
         sim.model
@@ -320,8 +332,9 @@ impl<M: Model> Instance<M> {
         sim.dirty = false;
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
-        sim.state = State::StepComplete;
-        self.log(Category::Events, || "entered stepComplete".into());
+        sim.state = self.interface.initialized();
+        let name = sim.state.name();
+        self.log(Category::Events, || format!("entered {name}"));
         Ok(Res::Ok)
     }
 
@@ -344,11 +357,13 @@ impl<M: Model> Instance<M> {
     // ---- values ---------------------------------------------------------------------------
 
     /// In Initialization Mode a get after a set sees the initial unknowns computed from the
-    /// knowns set so far (FMI 2.0.5 section 2.2.8, `InitialUnknowns`).
+    /// knowns set so far (FMI 2.0.5 section 2.2.8, `InitialUnknowns`); in eventMode and
+    /// continuousTimeMode the outputs and derivatives of the time, states and inputs set so far
+    /// (section 3.1: the model is evaluated lazily, when something is read).
     #[inline]
-    fn refresh(&mut self) -> FmiResult<()> {
-        // `dirty` first: it is false in every state after Initialization Mode.
-        if self.sim.dirty && self.sim.state == State::InitializationMode {
+    pub(super) fn refresh(&mut self) -> FmiResult<()> {
+        // `dirty` first: it is false in every co-simulation state after Initialization Mode.
+        if self.sim.dirty {
             self.refresh_now()
         } else {
             Ok(())
@@ -359,9 +374,21 @@ impl<M: Model> Instance<M> {
     #[inline(never)]
     fn refresh_now(&mut self) -> FmiResult<()> {
         let sim = &mut self.sim;
-        sim.model
-            .initialize(&mut sim.values, sim.start_time)
-            .map_err(error_only)?;
+        match sim.state {
+            State::InitializationMode => sim
+                .model
+                .initialize(&mut sim.values, sim.start_time)
+                .map_err(error_only)?,
+            State::EventMode | State::ContinuousTimeMode => {
+                if sim.needs_validate {
+                    Self::validate(sim)?;
+                }
+                sim.model
+                    .evaluate(&mut sim.values, sim.time)
+                    .map_err(error_only)?;
+            }
+            _ => return Ok(()),
+        }
         sim.dirty = false;
         Ok(())
     }
@@ -428,7 +455,9 @@ impl<M: Model> Instance<M> {
         let sim = &mut self.sim;
         match sim.state {
             State::Instantiated | State::InitializationMode => sim.dirty = true,
-            State::StepComplete => {
+            State::StepComplete | State::EventMode | State::ContinuousTimeMode => {
+                // Model Exchange evaluates at the next read (co-simulation at the next step).
+                sim.dirty |= sim.state != State::StepComplete;
                 let tunable = vrs.iter().any(|&vr| {
                     M::variables().get(vr as usize).is_some_and(|v| {
                         v.causality == Causality::Parameter && v.variability == Variability::Tunable

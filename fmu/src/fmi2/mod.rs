@@ -1,5 +1,5 @@
-//! FMI 2.0 co-simulation (FMI 2.0.5 chapters 2 and 4): the C functions and the instance behind
-//! them.
+//! FMI 2.0 co-simulation and Model Exchange (FMI 2.0.5 chapters 2, 4 and 3): the C functions and
+//! the instance behind them.
 //!
 //! Every C function is declared once, in the table of `export`: its C name and signature, the
 //! state-table entry it is guarded with, and its body (a call into the modules below). The
@@ -15,7 +15,9 @@
 //! - `common` (section 2.1: versions, logging, instantiation), `values` (section 2.1.7: C
 //!   Booleans, Strings), [`fmu_state`] (section 2.1.8) and `cosim` (section 4.2.3: status);
 //! - [`instance`]: the standard's semantics of each call on one instance, in safe Rust;
-//! - [`state`]: the state machine of section 4.2.4 as a table.
+//! - [`state`]: the state machine of section 4.2.4 as a table (with the states of section
+//!   3.2.3), `me_state` the masks of the Model Exchange functions;
+//! - [`me`]: Model Exchange (chapter 3): its own table of C functions and their semantics.
 //!
 //! A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
 //! instance only (there is no shared state), and every way out of the error state (`fmi2Reset`,
@@ -42,6 +44,8 @@ mod cosim;
 mod export;
 mod guard;
 mod hot;
+pub mod me;
+mod me_state;
 mod values;
 
 pub use instance::Instance;
@@ -109,6 +113,7 @@ macro_rules! generic_functions {
     };
 }
 crate::__fmi2_functions!(generic_functions;);
+crate::__fmi2_me_functions!(generic_functions;);
 
 /// The state an instance is in, for tests and diagnostics; `None` for a null or foreign `c`.
 ///

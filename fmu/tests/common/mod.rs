@@ -101,6 +101,7 @@ impl Model for Osc {
             can_interpolate_inputs: true,
             max_output_derivative_order: 2,
             provides_directional_derivative: true,
+            model_exchange: false,
         },
     };
 
@@ -234,6 +235,7 @@ impl Model for Bare {
             can_interpolate_inputs: false,
             max_output_derivative_order: 0,
             provides_directional_derivative: false,
+            model_exchange: false,
         },
     };
     fn variables() -> &'static [Variable] {

@@ -65,6 +65,7 @@ impl Model for NullModel {
             can_interpolate_inputs: false,
             max_output_derivative_order: 0,
             provides_directional_derivative: false,
+            model_exchange: false,
         },
     };
 

@@ -1,0 +1,195 @@
+//! FMI 2.0 Model Exchange (FMI 2.0.5 chapter 3): the C functions of Model Exchange alone, in a
+//! table of the same shape as `export`'s (which gives their generic functions and their
+//! exports), and their semantics on an instance. The functions both interfaces share are
+//! `export`'s; their masks cover the states of both (`state`, and `me_state` for these).
+//!
+//! The layer keeps the time, the continuous states (the variables that a `der_*` variable's
+//! `derivative_of` names) and the inputs in the instance's values, and asks the model to
+//! evaluate ([`Model::evaluate`]) only when something is read after one of them changed. The
+//! layer's models have no events: the event functions report nothing to do.
+
+use super::c::*;
+use super::instance::Instance;
+use super::state::State;
+use crate::logging::Category;
+use crate::model::Model;
+use crate::status::{error, FmiResult, Res};
+
+/// The Model Exchange functions, with the C signatures of `fmi2FunctionTypes.h` (section 3.2).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_me_functions {
+    ($then:path; $($extra:tt)*) => {
+        $then! {
+            [$($extra)*]
+            plain {}
+            raw {}
+            fast {}
+            step {}
+            guarded {
+                /// `fmi2EnterEventMode` (section 3.2.2).
+                fmi2EnterEventMode [ENTER_EVENT_MODE] (c: fmi2Component) -> fmi2Status = |inst| me::enter_mode(inst, State::EventMode);
+                /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
+                fmi2NewDiscreteStates [NEW_DISCRETE_STATES] (c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status = |inst| me::new_discrete_states(inst, out(event_info, "fmi2eventInfo")?);
+                /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
+                fmi2EnterContinuousTimeMode [ENTER_CONTINUOUS_TIME_MODE] (c: fmi2Component) -> fmi2Status = |inst| me::enter_mode(inst, State::ContinuousTimeMode);
+                /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
+                /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
+                fmi2CompletedIntegratorStep [COMPLETED_INTEGRATOR_STEP] (c: fmi2Component, no_set_fmu_state_prior_to_current_point: fmi2Boolean, enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean) -> fmi2Status = |inst| me::completed_integrator_step(inst, no_set_fmu_state_prior_to_current_point, out(enter_event_mode, "enterEventMode")?, out(terminate_simulation, "terminateSimulation")?);
+                /// `fmi2SetTime` (section 3.2.1): a finite time.
+                fmi2SetTime [SET_TIME] (c: fmi2Component, time: fmi2Real) -> fmi2Status = |inst| me::set_time(inst, time);
+                /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
+                /// or none stored.
+                fmi2SetContinuousStates [SET_CONTINUOUS_STATES] (c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status = |inst| me::set_continuous_states(inst, nx, slice(x, nx, "x[]")?);
+                /// `fmi2GetDerivatives` (section 3.2.2).
+                fmi2GetDerivatives [GET_DERIVATIVES] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status = |inst| me::get_derivatives(inst, nx, slice_mut(derivatives, nx, "derivatives[]")?);
+                /// `fmi2GetEventIndicators` (section 3.2.2): the models have none (`ni = 0`).
+                fmi2GetEventIndicators [GET_EVENT_INDICATORS] (c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize) -> fmi2Status = |inst| me::get_event_indicators(inst, ni, slice_mut(event_indicators, ni, "eventIndicators[]")?);
+                /// `fmi2GetContinuousStates` (section 3.2.2).
+                fmi2GetContinuousStates [GET_CONTINUOUS_STATES] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status = |inst| me::get_continuous_states(inst, nx, slice_mut(x, nx, "x[]")?);
+                /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
+                fmi2GetNominalsOfContinuousStates [GET_NOMINALS_OF_CONTINUOUS_STATES] (c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status = |inst| me::get_nominals(inst, nx, slice_mut(x_nominal, nx, "x_nominal[]")?);
+            }
+        }
+    };
+}
+
+/// The value references of the continuous states of `M` and of their derivatives, in the
+/// order of the derivatives' value references (section 2.2.8: `ModelStructure/Derivatives`).
+#[must_use]
+pub fn continuous_states<M: Model>() -> Vec<(u32, u32)> {
+    let variables = M::variables();
+    let vr = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
+    variables
+        .iter()
+        .enumerate()
+        .filter_map(|(d, v)| {
+            let state = v.derivative_of?;
+            let s = variables.iter().position(|x| x.name == state)?;
+            Some((vr(s), vr(d)))
+        })
+        .collect()
+}
+
+/// Refuses an array length other than the model's number (`nx` or `ni`).
+fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
+    if given != expected {
+        return error!("expected {what} = {expected} but was {given}");
+    }
+    Ok(())
+}
+
+pub(super) fn enter_mode<M: Model>(inst: &mut Instance<M>, state: State) -> FmiResult {
+    inst.sim.state = state;
+    inst.log(Category::Events, || format!("entered {}", state.name()));
+    Ok(Res::Ok)
+}
+
+pub(super) fn new_discrete_states<M: Model>(
+    inst: &mut Instance<M>,
+    info: &mut fmi2EventInfo,
+) -> FmiResult {
+    let _ = inst;
+    // Nothing is discrete and the prescribed signals are functions of time: no event.
+    *info = fmi2EventInfo {
+        newDiscreteStatesNeeded: fmi2False,
+        terminateSimulation: fmi2False,
+        nominalsOfContinuousStatesChanged: fmi2False,
+        valuesOfContinuousStatesChanged: fmi2False,
+        nextEventTimeDefined: fmi2False,
+        nextEventTime: 0.0,
+    };
+    Ok(Res::Ok)
+}
+
+pub(super) fn completed_integrator_step<M: Model>(
+    inst: &mut Instance<M>,
+    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    enter_event_mode: &mut fmi2Boolean,
+    terminate_simulation: &mut fmi2Boolean,
+) -> FmiResult {
+    let _ = (inst, no_set_fmu_state_prior_to_current_point);
+    *enter_event_mode = fmi2False;
+    *terminate_simulation = fmi2False;
+    Ok(Res::Ok)
+}
+
+pub(super) fn set_time<M: Model>(inst: &mut Instance<M>, time: f64) -> FmiResult {
+    if !time.is_finite() {
+        return error!("expected a finite time but was {time}");
+    }
+    inst.sim.time = time;
+    inst.sim.dirty = true;
+    Ok(Res::Ok)
+}
+
+pub(super) fn set_continuous_states<M: Model>(
+    inst: &mut Instance<M>,
+    nx: usize,
+    x: &[f64],
+) -> FmiResult {
+    check_count("nx", inst.continuous.len(), nx)?;
+    for (i, (&value, &(state, _))) in x.iter().zip(inst.continuous.iter()).enumerate() {
+        if !value.is_finite() {
+            let name = M::variables()[state as usize].name;
+            return error!("expected finite states but x[{i}] ('{name}') was {value}");
+        }
+    }
+    for (&value, &(state, _)) in x.iter().zip(inst.continuous.iter()) {
+        inst.sim.values.set_real(state, value);
+    }
+    inst.sim.dirty = true;
+    Ok(Res::Ok)
+}
+
+/// Reads the states (`pick` the first of each pair) or their derivatives (the second) into
+/// `out`, after the model has evaluated what changed.
+fn read<M: Model>(
+    inst: &mut Instance<M>,
+    nx: usize,
+    out: &mut [f64],
+    pick: fn(&(u32, u32)) -> u32,
+) -> FmiResult {
+    check_count("nx", inst.continuous.len(), nx)?;
+    inst.refresh()?;
+    for (o, pair) in out.iter_mut().zip(inst.continuous.iter()) {
+        *o = inst.sim.values.real(pick(pair));
+    }
+    Ok(Res::Ok)
+}
+
+pub(super) fn get_derivatives<M: Model>(
+    inst: &mut Instance<M>,
+    nx: usize,
+    out: &mut [f64],
+) -> FmiResult {
+    read(inst, nx, out, |&(_, derivative)| derivative)
+}
+
+pub(super) fn get_continuous_states<M: Model>(
+    inst: &mut Instance<M>,
+    nx: usize,
+    out: &mut [f64],
+) -> FmiResult {
+    read(inst, nx, out, |&(state, _)| state)
+}
+
+pub(super) fn get_event_indicators<M: Model>(
+    inst: &mut Instance<M>,
+    ni: usize,
+    out: &mut [f64],
+) -> FmiResult {
+    let _ = (inst, out);
+    check_count("ni", 0, ni)?;
+    Ok(Res::Ok)
+}
+
+pub(super) fn get_nominals<M: Model>(
+    inst: &mut Instance<M>,
+    nx: usize,
+    out: &mut [f64],
+) -> FmiResult {
+    check_count("nx", inst.continuous.len(), nx)?;
+    out.fill(1.0);
+    Ok(Res::Ok)
+}

@@ -1,0 +1,547 @@
+//! FMI 2.0 Model Exchange (FMI 2.0.5 chapter 3) on a small model with two continuous states:
+//! every Model Exchange function and the shared functions whose masks differ in every state of
+//! section 3.2.3 (the expected table written out here from the standard, independently of the
+//! layer's), the refusal of the other interface's functions both ways, the `nx`/`ni` and
+//! finiteness checks, and the model's evaluation through the C functions.
+mod common;
+
+use common::*;
+use fmu::c::*;
+use fmu::state::State;
+use fmu::{Capabilities, DefaultExperiment, Model, ModelError, ModelInfo, Step, Values, Variable};
+use serde::{Deserialize, Serialize};
+use std::ptr::null_mut;
+
+const fn local() -> Variable {
+    Variable {
+        causality: fmu::Causality::Local,
+        ..Variable::real_output()
+    }
+}
+
+fmu::variables! {
+    /// The spring's value references.
+    pub mod vr {
+        u = Variable::real_input(0.0).describe("Force"),
+        x = Variable::real_output().describe("Position (state)")
+            .output_depends_on(&[]).initial_depends_on(&["x0"]),
+        v = Variable::real_output().describe("Velocity (state)")
+            .output_depends_on(&[]).initial_depends_on(&["v0"]),
+        der_x = local().describe("der(x) = v").derivative_of("x")
+            .output_depends_on(&["v"]).initial_depends_on(&["v0"]),
+        der_v = local().describe("der(v) = -k x + u + t").derivative_of("v")
+            .output_depends_on(&["x", "u"]).initial_depends_on(&["x0", "u", "k"]),
+        k = Variable::real_parameter(4.0).tunable().describe("Stiffness"),
+        x0 = Variable::real_parameter(1.0).describe("Initial position"),
+        v0 = Variable::real_parameter(0.0).describe("Initial velocity"),
+    }
+}
+
+/// `der(x) = v`, `der(v) = -k x + u + t`: the time enters, so `fmi2SetTime` is observable.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Spring;
+
+impl Spring {
+    fn derivatives(values: &mut Values, t: f64) {
+        let (x, v) = (values.real(vr::x), values.real(vr::v));
+        values.set_real(vr::der_x, v);
+        values.set_real(vr::der_v, -values.real(vr::k) * x + values.real(vr::u) + t);
+    }
+}
+
+impl Model for Spring {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "Spring",
+        description: "A spring with a time-dependent force",
+        author: "tests",
+        version: "1",
+        license: "MIT",
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+            tolerance: None,
+        },
+        types: &[],
+        capabilities: Capabilities {
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            provides_directional_derivative: true,
+            model_exchange: true,
+        },
+    };
+
+    fn variables() -> &'static [Variable] {
+        &vr::VARIABLES
+    }
+
+    fn new() -> Self {
+        Self
+    }
+
+    fn initialize(&mut self, values: &mut Values, t0: f64) -> Result<(), ModelError> {
+        values.set_real(vr::x, values.real(vr::x0));
+        values.set_real(vr::v, values.real(vr::v0));
+        Self::derivatives(values, t0);
+        Ok(())
+    }
+
+    fn do_step(&mut self, _values: &mut Values, _step: &Step) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    fn evaluate(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError> {
+        Self::derivatives(values, t);
+        Ok(())
+    }
+
+    fn partial_derivative(
+        &self,
+        values: &Values,
+        unknown: u32,
+        known: u32,
+    ) -> Result<f64, ModelError> {
+        Ok(match (unknown, known) {
+            (vr::der_x, vr::v) | (vr::der_v, vr::u) | (vr::x, vr::x) | (vr::v, vr::v) => 1.0,
+            (vr::der_v, vr::x) => -values.real(vr::k),
+            _ => 0.0,
+        })
+    }
+}
+
+const INSTANTIATED: &str = "instantiated";
+const INIT: &str = "initializationMode";
+const EVENT: &str = "eventMode";
+const CONTINUOUS: &str = "continuousTimeMode";
+const TERMINATED: &str = "terminated";
+const ERROR_STATE: &str = "error";
+const STATES: [&str; 6] = [
+    INSTANTIATED,
+    INIT,
+    EVENT,
+    CONTINUOUS,
+    TERMINATED,
+    ERROR_STATE,
+];
+
+fn me() -> Instance<'static> {
+    Instance::model_exchange::<Spring>("spring")
+}
+
+/// A Model Exchange instance in `state`, its log cleared.
+fn reach(state: &str) -> Instance<'static> {
+    let f = me();
+    if state != INSTANTIATED {
+        assert_eq!(f.setup(0.0, None), OK);
+        assert_eq!(f.enter(), OK);
+    }
+    match state {
+        INSTANTIATED | INIT => {}
+        EVENT => assert_eq!(f.exit(), OK),
+        CONTINUOUS => {
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
+        }
+        TERMINATED => {
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.terminate(), OK);
+        }
+        ERROR_STATE => {
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.fmi2SetTime(f64::NAN), ERROR);
+        }
+        _ => panic!("unknown state {state}"),
+    }
+    assert_eq!(f.state().map(State::name), Some(state));
+    f.clear_log();
+    f
+}
+
+type Call = fn(&Instance<'static>) -> fmi2Status;
+
+/// `(function, a call with valid arguments, the states section 3.2.3 allows it in)`.
+fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
+    const READABLE: &[&str] = &[INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE];
+    vec![
+        (
+            "fmi2EnterEventMode",
+            |f| f.fmi2EnterEventMode(),
+            &[EVENT, CONTINUOUS],
+        ),
+        (
+            "fmi2NewDiscreteStates",
+            |f| f.fmi2NewDiscreteStates(Some(&mut fmi2EventInfo::default())),
+            &[EVENT],
+        ),
+        (
+            "fmi2EnterContinuousTimeMode",
+            |f| f.fmi2EnterContinuousTimeMode(),
+            &[EVENT],
+        ),
+        (
+            "fmi2CompletedIntegratorStep",
+            |f| f.fmi2CompletedIntegratorStep(fmi2True, Some(&mut 7), Some(&mut 7)),
+            &[CONTINUOUS],
+        ),
+        ("fmi2SetTime", |f| f.fmi2SetTime(0.25), &[EVENT, CONTINUOUS]),
+        (
+            "fmi2SetContinuousStates",
+            |f| f.fmi2SetContinuousStates(Some(&[0.5, 0.25]), 2),
+            &[CONTINUOUS],
+        ),
+        (
+            "fmi2GetEventIndicators",
+            |f| f.fmi2GetEventIndicators(None, 0),
+            READABLE,
+        ),
+        (
+            "fmi2GetContinuousStates",
+            |f| f.fmi2GetContinuousStates(Some(&mut [0.0; 2]), 2),
+            READABLE,
+        ),
+        (
+            "fmi2GetDerivatives",
+            |f| f.fmi2GetDerivatives(Some(&mut [0.0; 2]), 2),
+            &[EVENT, CONTINUOUS, TERMINATED, ERROR_STATE],
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates",
+            |f| f.fmi2GetNominalsOfContinuousStates(Some(&mut [0.0; 2]), 2),
+            &[INSTANTIATED, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE],
+        ),
+        ("fmi2Terminate", |f| f.terminate(), &[EVENT, CONTINUOUS]),
+        (
+            "fmi2SetReal",
+            |f| f.set_real(vr::u, 1.0),
+            &[INSTANTIATED, INIT, EVENT, CONTINUOUS],
+        ),
+        ("fmi2GetReal", |f| f.get_reals(&[vr::der_v]).0, READABLE),
+        (
+            "fmi2GetDirectionalDerivative",
+            |f| {
+                f.fmi2GetDirectionalDerivative(
+                    Some(&[vr::der_v]),
+                    1,
+                    Some(&[vr::x]),
+                    1,
+                    Some(&[1.0]),
+                    Some(&mut [0.0]),
+                )
+            },
+            READABLE,
+        ),
+        ("fmi2ExitInitializationMode", |f| f.exit(), &[INIT]),
+    ]
+}
+
+#[test]
+fn every_model_exchange_function_in_every_state() {
+    for (name, call, allowed) in table() {
+        for state in STATES {
+            let f = reach(state);
+            let status = call(&f);
+            if allowed.contains(&state) {
+                assert_eq!(status, OK, "{name} in {state}: {:?}", f.messages());
+            } else {
+                assert_eq!(status, ERROR, "{name} in {state}");
+                assert_eq!(f.state(), Some(State::Error), "{name} in {state}");
+                assert!(
+                    has(
+                        &f.messages(),
+                        &format!("{name}: not allowed in state {state}")
+                    ),
+                    "{name} in {state}: {:?}",
+                    f.messages()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_mode_changes_of_the_state_diagram() {
+    let f = reach(INIT);
+    assert_eq!(f.exit(), OK);
+    assert_eq!(f.state(), Some(State::EventMode));
+    assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
+    assert_eq!(f.state(), Some(State::ContinuousTimeMode));
+    assert_eq!(f.fmi2EnterEventMode(), OK);
+    assert_eq!(f.state(), Some(State::EventMode));
+    let mut info = fmi2EventInfo {
+        newDiscreteStatesNeeded: 7,
+        terminateSimulation: 7,
+        nominalsOfContinuousStatesChanged: 7,
+        valuesOfContinuousStatesChanged: 7,
+        nextEventTimeDefined: 7,
+        nextEventTime: 7.0,
+    };
+    assert_eq!(f.fmi2NewDiscreteStates(Some(&mut info)), OK);
+    assert_eq!(
+        info,
+        fmi2EventInfo::default(),
+        "nothing to do, no next event"
+    );
+    assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
+    let (mut enter, mut terminate) = (7, 7);
+    assert_eq!(
+        f.fmi2CompletedIntegratorStep(fmi2False, Some(&mut enter), Some(&mut terminate)),
+        OK
+    );
+    assert_eq!((enter, terminate), (fmi2False, fmi2False));
+    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.state(), Some(State::Terminated));
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.state(), Some(State::Instantiated));
+    // Still Model Exchange after the reset.
+    f.initialize_me();
+}
+
+/// What a Model Exchange setup, enter and exit leave (see `reach`).
+trait InitializeMe {
+    fn initialize_me(&self);
+}
+
+impl InitializeMe for Instance<'_> {
+    fn initialize_me(&self) {
+        assert_eq!(self.setup(0.0, None), OK);
+        assert_eq!(self.enter(), OK);
+        assert_eq!(self.exit(), OK);
+        assert_eq!(self.state(), Some(State::EventMode));
+    }
+}
+
+#[test]
+fn null_out_pointers_are_refused() {
+    let f = reach(EVENT);
+    assert_eq!(f.fmi2NewDiscreteStates(None), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2NewDiscreteStates: fmi2eventInfo is NULL"
+    ));
+    let f = reach(CONTINUOUS);
+    assert_eq!(
+        f.fmi2CompletedIntegratorStep(fmi2False, None, Some(&mut 0)),
+        ERROR
+    );
+    assert!(has(
+        &f.messages(),
+        "fmi2CompletedIntegratorStep: enterEventMode is NULL"
+    ));
+    let f = reach(CONTINUOUS);
+    assert_eq!(f.fmi2GetDerivatives(None, 2), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2GetDerivatives: derivatives[] is NULL but its length is 2"
+    ));
+}
+
+#[test]
+fn array_lengths_must_be_the_models() {
+    let cases: [(&str, Call, &str); 5] = [
+        (
+            "fmi2SetContinuousStates",
+            |f| f.fmi2SetContinuousStates(Some(&[1.0]), 1),
+            "expected nx = 2 but was 1",
+        ),
+        (
+            "fmi2GetDerivatives",
+            |f| f.fmi2GetDerivatives(Some(&mut [0.0; 3]), 3),
+            "expected nx = 2 but was 3",
+        ),
+        (
+            "fmi2GetContinuousStates",
+            |f| f.fmi2GetContinuousStates(None, 0),
+            "expected nx = 2 but was 0",
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates",
+            |f| f.fmi2GetNominalsOfContinuousStates(Some(&mut [0.0]), 1),
+            "expected nx = 2 but was 1",
+        ),
+        (
+            "fmi2GetEventIndicators",
+            |f| f.fmi2GetEventIndicators(Some(&mut [0.0]), 1),
+            "expected ni = 0 but was 1",
+        ),
+    ];
+    for (name, call, message) in cases {
+        let f = reach(CONTINUOUS);
+        assert_eq!(call(&f), ERROR, "{name}");
+        assert!(
+            has(&f.messages(), &format!("{name}: {message}")),
+            "{name}: {:?}",
+            f.messages()
+        );
+        assert_eq!(f.state(), Some(State::Error));
+    }
+}
+
+#[test]
+fn non_finite_states_and_times_are_refused_and_change_nothing() {
+    for t in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let f = reach(CONTINUOUS);
+        assert_eq!(f.fmi2SetTime(t), ERROR);
+        assert!(has(
+            &f.messages(),
+            &format!("fmi2SetTime: expected a finite time but was {t}")
+        ));
+    }
+    let f = reach(CONTINUOUS);
+    assert_eq!(f.fmi2SetContinuousStates(Some(&[5.0, f64::NAN]), 2), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetContinuousStates: expected finite states but x[1] ('v') was NaN"
+    ));
+    let mut x = [0.0; 2];
+    assert_eq!(f.fmi2GetContinuousStates(Some(&mut x), 2), OK);
+    assert_eq!(x, [1.0, 0.0], "nothing of the refused call stored");
+}
+
+#[test]
+fn derivatives_follow_time_states_and_inputs() {
+    let f = reach(INIT);
+    let mut x = [0.0; 2];
+    assert_eq!(f.fmi2GetContinuousStates(Some(&mut x), 2), OK);
+    assert_eq!(x, [1.0, 0.0], "the initial states from x0, v0");
+    assert_eq!(f.exit(), OK);
+    let mut dx = [0.0; 2];
+    assert_eq!(f.fmi2GetDerivatives(Some(&mut dx), 2), OK);
+    assert_eq!(dx, [0.0, -4.0]);
+    assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
+    assert_eq!(f.fmi2SetTime(0.5), OK);
+    assert_eq!(f.fmi2SetContinuousStates(Some(&[2.0, 3.0]), 2), OK);
+    assert_eq!(f.set_real(vr::u, 1.5), OK);
+    assert_eq!(f.fmi2GetDerivatives(Some(&mut dx), 2), OK);
+    assert_eq!(dx, [3.0, -8.0 + 1.5 + 0.5]);
+    assert_eq!(f.reals(&[vr::x, vr::v, vr::der_v]), [2.0, 3.0, -6.0]);
+    let mut nominals = [0.0; 2];
+    assert_eq!(
+        f.fmi2GetNominalsOfContinuousStates(Some(&mut nominals), 2),
+        OK
+    );
+    assert_eq!(nominals, [1.0, 1.0]);
+    // The Jacobian of the derivatives: d der_v / d (x, u).
+    let mut jv = [0.0; 2];
+    assert_eq!(
+        f.fmi2GetDirectionalDerivative(
+            Some(&[vr::der_x, vr::der_v]),
+            2,
+            Some(&[vr::x, vr::v, vr::u]),
+            3,
+            Some(&[1.0, 10.0, 100.0]),
+            Some(&mut jv),
+        ),
+        OK
+    );
+    assert_eq!(jv, [10.0, -4.0 + 100.0]);
+    // A tunable parameter in event mode.
+    assert_eq!(f.fmi2EnterEventMode(), OK);
+    assert_eq!(f.set_real(vr::k, 1.0), OK);
+    assert_eq!(f.fmi2GetDerivatives(Some(&mut dx), 2), OK);
+    assert_eq!(dx, [3.0, -2.0 + 1.5 + 0.5]);
+    // Not in continuous-time mode (section 3.2.3: continuous inputs only).
+    assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
+    assert_eq!(f.set_real(vr::k, 2.0), ERROR);
+    assert!(has(
+        &f.messages(),
+        "cannot set 'k' in state continuousTimeMode"
+    ));
+}
+
+#[test]
+fn each_interface_refuses_the_others_functions() {
+    let interface = |f: &Instance<'static>, name: &str, of: &str| {
+        has(
+            &f.messages(),
+            &format!(
+                "{name}: not a function of this instance's interface (it was instantiated as {of})"
+            ),
+        )
+    };
+    // Co-simulation functions in Model Exchange, also in states both interfaces have.
+    for state in [INIT, TERMINATED] {
+        let f = reach(state);
+        assert_eq!(
+            f.fmi2GetRealOutputDerivatives(Some(&[vr::x]), 1, Some(&[1]), Some(&mut [0.0])),
+            ERROR
+        );
+        assert!(
+            interface(&f, "fmi2GetRealOutputDerivatives", "fmi2ModelExchange"),
+            "{:?}",
+            f.messages()
+        );
+    }
+    let f = reach(EVENT);
+    assert_eq!(f.fmi2DoStep(0.0, 0.1, fmi2False), ERROR);
+    assert!(interface(&f, "fmi2DoStep", "fmi2ModelExchange"));
+    let f = reach(TERMINATED);
+    assert_eq!(
+        f.fmi2GetRealStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut 0.0)),
+        ERROR
+    );
+    assert!(interface(&f, "fmi2GetRealStatus", "fmi2ModelExchange"));
+
+    // Model Exchange functions in co-simulation.
+    for (name, call, _) in table().into_iter().take(10) {
+        let f = Instance::of::<Spring>("cs");
+        f.initialize();
+        f.clear_log();
+        assert_eq!(call(&f), ERROR, "{name}");
+        assert!(
+            interface(&f, name, "fmi2CoSimulation"),
+            "{name}: {:?}",
+            f.messages()
+        );
+        assert_eq!(f.state(), Some(State::Error));
+    }
+}
+
+#[test]
+fn fmu_states_stay_with_their_interface() {
+    let f = reach(CONTINUOUS);
+    assert_eq!(f.fmi2SetContinuousStates(Some(&[0.5, 0.25]), 2), OK);
+    let s = f.get_state();
+    assert_eq!(f.fmi2SetContinuousStates(Some(&[9.0, 9.0]), 2), OK);
+    assert_eq!(f.set_state(s), OK);
+    assert_eq!(f.state(), Some(State::ContinuousTimeMode));
+    let mut x = [0.0; 2];
+    assert_eq!(f.fmi2GetContinuousStates(Some(&mut x), 2), OK);
+    assert_eq!(x, [0.5, 0.25]);
+
+    // A co-simulation instance's stepComplete state is no state of Model Exchange.
+    let cs = Instance::of::<Spring>("cs");
+    cs.initialize();
+    let bytes = cs.serialize(cs.get_state());
+    let (status, restored) = f.deserialize(&bytes);
+    assert_eq!(status, OK);
+    assert_eq!(f.set_state(restored.expect("deserialized")), ERROR);
+    assert!(has(
+        &f.messages(),
+        "fmi2SetFMUstate: the FMUstate is in state stepComplete, which an instance of fmi2ModelExchange cannot be in"
+    ));
+}
+
+#[test]
+fn a_model_without_model_exchange_refuses_to_be_instantiated_for_it() {
+    let sink = Sink::recording();
+    let cb = callbacks(&sink);
+    let name = std::ffi::CString::new("osc").unwrap();
+    let guid = guid::<Osc>();
+    let c = unsafe {
+        fmu::fmi2::fmi2Instantiate::<Osc>(
+            name.as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    assert_eq!(c, null_mut());
+    let messages: Vec<String> = sink.take().into_iter().map(|r| r.message).collect();
+    assert!(has(
+        &messages,
+        "fmi2Instantiate: expected fmuType fmi2CoSimulation (1) but was 0 (fmi2ModelExchange: this FMU supports co-simulation only)"
+    ), "{messages:?}");
+}
