@@ -16,6 +16,7 @@ from . import report
 from . import sweep as sw
 from .fmu import FMIError, Slave
 from .master import BETA_SETS, EXCHANGE_ORDERS, PAPER_X0, Reference, Scenario, run_scenario
+from .model_exchange import IntegratedPlant
 from .metrics import compute_metrics, fixed_time_reaching_bound, to_json
 from .paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
 
@@ -65,6 +66,14 @@ def cosim_parser() -> argparse.ArgumentParser:
     ap.add_argument("--map", action="append", default=[], metavar="FMU.CANONICAL=ACTUAL",
                     help="variable-name mapping, e.g. plant.theta1=phi1 (repeatable)")
     ap.add_argument("--order", choices=tuple(EXCHANGE_ORDERS), default="gauss-seidel")
+    ap.add_argument("--plant-interface", choices=("cs", "me"), default="cs",
+                    help="cs: the plant FMU steps itself (co-simulation); me: the master integrates it "
+                         "through its Model Exchange interface with scipy's solve_ivp (default cs)")
+    ap.add_argument("--plant-solver", default="DOP853",
+                    help="solve_ivp method for --plant-interface me; BDF, Radau and LSODA use the "
+                         "FMU's Jacobian (default DOP853)")
+    ap.add_argument("--plant-rtol", type=float, default=1e-10, help="solve_ivp rtol for --plant-interface me")
+    ap.add_argument("--plant-atol", type=float, default=1e-12, help="solve_ivp atol for --plant-interface me")
     ap.add_argument("--tolerance", type=float, default=None, help="tolerance passed to the plant's fmi2SetupExperiment")
     ap.add_argument("--out", default=None, help="trajectory CSV (e.g. results/run.csv)")
     ap.add_argument("--out-every", type=int, default=1, help="write every k-th row to the CSV")
@@ -96,7 +105,12 @@ def cosim(argv: Sequence[str] | None = None) -> int:
         return 2
     progress = not args.quiet and sys.stderr.isatty() and sc.n_steps() >= 20000
     try:
-        with Slave(args.plant, "plant", maps["plant"], args.fmi_logging) as plant, \
+        if args.plant_interface == "me":
+            plant_fmu = IntegratedPlant(args.plant, "plant", maps["plant"], args.fmi_logging,
+                                        method=args.plant_solver, rtol=args.plant_rtol, atol=args.plant_atol)
+        else:
+            plant_fmu = Slave(args.plant, "plant", maps["plant"], args.fmi_logging)
+        with plant_fmu as plant, \
                 Slave(args.controller, "controller", maps["controller"], args.fmi_logging) as ctrl:
             res = run_scenario(plant, ctrl, sc, progress=progress)
     except FMIError as exc:
@@ -114,7 +128,8 @@ def cosim(argv: Sequence[str] | None = None) -> int:
     if not args.quiet:
         p1, p2 = metrics["pendulum1"], metrics["pendulum2"]
         status = "ok" if res.ok else f"FAILED: {res.message}"
-        print(f"{sc.law or '-'} beta={sc.beta} h={sc.step:g} {sc.order}: {res.n_done} steps in "
+        print(f"{sc.law or '-'} beta={sc.beta} h={sc.step:g} {sc.order} plant {args.plant_interface}: "
+              f"{res.n_done} steps in "
               f"{res.wall_time:.2f} s, {status}")
         def g(x, unit="s"):
             return "never" if x is None else f"{x:.6g} {unit}"

@@ -147,15 +147,15 @@ class Slave:
         max_messages: int = 200,
     ):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
 
         self.path = Path(path)
         if not self.path.exists():
             raise FileNotFoundError(f"{self.path}: no such FMU (run scripts/package first?)")
         self.md = read_model_description(str(self.path))
-        if self.md.fmiVersion != "2.0" or self.md.coSimulation is None:
-            raise ValueError(f"{self.path}: not an FMI 2.0 co-simulation FMU")
-        self.name = instance_name or self.md.coSimulation.modelIdentifier
+        interface = getattr(self.md, self.INTERFACE)
+        if self.md.fmiVersion != "2.0" or interface is None:
+            raise ValueError(f"{self.path}: not an FMI 2.0 {self.INTERFACE_NAME} FMU")
+        self.name = instance_name or interface.modelIdentifier
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages: collections.deque[str] = collections.deque(maxlen=max_messages)
@@ -165,10 +165,10 @@ class Slave:
         callbacks = log_callbacks(_append_labelled(self.messages))
         self._callbacks = callbacks  # keep alive as long as the instance
 
-        self.fmu = FMU2Slave(
+        self.fmu = self._fmpy_class()(
             guid=self.md.guid,
             unzipDirectory=self._unzipdir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            modelIdentifier=interface.modelIdentifier,
             instanceName=self.name,
         )
         self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
@@ -182,6 +182,16 @@ class Slave:
         self._enable_status_logging()
         self.used = False  # set once a run has started; run_scenario calls fmi2Reset then
         self._bind_fast_calls()
+
+    #: The model description's element of the interface wrapped, and its name in messages.
+    INTERFACE = "coSimulation"
+    INTERFACE_NAME = "co-simulation"
+
+    @staticmethod
+    def _fmpy_class():
+        from fmpy.fmi2 import FMU2Slave
+
+        return FMU2Slave
 
     @classmethod
     def adopt(cls, fmu, model_description, mapping: Mapping[str, str] | None = None,

@@ -61,3 +61,54 @@ fn every_model_loads_steps_and_answers_through_the_fmi_importer() {
         assert_eq!(instance.name(), "import-test");
     }
 }
+
+/// A model that declares Model Exchange instantiates as one through the importer and answers its
+/// derivatives; the others (the controller) are refused.
+#[test]
+fn model_exchange_instantiates_where_it_is_declared_and_only_there() {
+    use fmi::fmi2::instance::ModelExchange;
+    for m in fmu_packager::models() {
+        let path = packaged(&m);
+        let import: Fmi2Import = fmi::import::from_path(&path).unwrap();
+        let md = import.model_description();
+        let Some(me) = md.model_exchange.as_ref() else {
+            assert!(
+                import.instantiate_me("me-test", false, true).is_err(),
+                "{}: instantiated as Model Exchange without declaring it",
+                m.id
+            );
+            continue;
+        };
+        assert_eq!(me.model_identifier, m.id);
+        let derivatives: Vec<u32> = md
+            .model_structure
+            .derivatives
+            .unknowns
+            .iter()
+            .map(|u| md.model_variables.variables[u.index as usize - 1].value_reference)
+            .collect();
+        let nx = derivatives.len();
+        assert!(nx > 0, "{}", m.id);
+        let mut instance = import.instantiate_me("me-test", false, true).unwrap();
+        instance.setup_experiment(None, 0.0, None).unwrap();
+        Common::enter_initialization_mode(&mut instance).unwrap();
+        Common::exit_initialization_mode(&mut instance).unwrap();
+        let mut flags = fmi::EventFlags::default();
+        instance.new_discrete_states(&mut flags).unwrap();
+        assert!(!flags.discrete_states_need_update && !flags.terminate_simulation);
+        instance.enter_continuous_time_mode().unwrap();
+        let mut x = vec![f64::NAN; nx];
+        instance.get_continuous_states(&mut x).unwrap();
+        x.iter_mut().for_each(|v| *v *= 0.5);
+        instance.set_time(0.25).unwrap();
+        instance.set_continuous_states(&x).unwrap();
+        let mut dx = vec![f64::NAN; nx];
+        instance.get_derivatives(&mut dx).unwrap();
+        let mut by_name = vec![f64::NAN; nx];
+        instance.get_real(&derivatives, &mut by_name).unwrap();
+        assert!(dx.iter().all(|v| v.is_finite()), "{}: {dx:?}", m.id);
+        assert_eq!(dx, by_name, "{}", m.id);
+        let mut too_many = vec![0.0; nx + 1];
+        assert!(instance.get_derivatives(&mut too_many).is_err());
+    }
+}

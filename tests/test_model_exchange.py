@@ -1,0 +1,172 @@
+"""The plant FMU as FMI 2.0 Model Exchange (dist/TcipcPlant.fmu, the same archive and library as
+its co-simulation): its model description, fmpy's CVode through it against the co-simulation
+interface, the Jacobian against central differences of fmi2GetDerivatives, a BDF integration
+that uses it, the closed loop with the master integrating the plant (tcipc.model_exchange)
+against the co-simulation closed loop, and the controller's refusal to be Model Exchange."""
+
+from __future__ import annotations
+
+import ctypes
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Model
+from fmpy.validation import validate_fmu
+
+from tcipc.fmu import Slave, log_callbacks
+from tcipc.master import Scenario, run_scenario
+from tcipc.model_exchange import IntegratedPlant
+
+STATES = ["theta1", "dtheta1", "theta2", "dtheta2"]
+DERIVATIVES = ["der_theta1", "der_dtheta1", "der_theta2", "der_dtheta2"]
+INPUTS = ["U1", "U2", "d1", "d2"]
+# A constant input, so that the open-loop run is not the free fall alone.
+START = {"U1": 3.0, "U2": -2.0, "d1": 0.1, "d2": -0.05}
+
+
+def test_the_plant_declares_both_interfaces_and_the_controller_one(plant_fmu, controller_fmu):
+    md = read_model_description(plant_fmu)
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == "TcipcPlant"
+    assert md.modelExchange.providesDirectionalDerivative
+    assert md.numberOfEventIndicators == 0
+    assert [d.variable.name for d in md.derivatives] == DERIVATIVES
+    assert [d.variable.derivative.name for d in md.derivatives] == STATES
+    assert validate_fmu(str(plant_fmu)) == []
+    cmd = read_model_description(controller_fmu)
+    assert cmd.modelExchange is None
+
+
+def test_the_controller_refuses_model_exchange_with_a_message(controller_fmu):
+    with pytest.raises(ValueError, match="not an FMI 2.0 Model Exchange FMU"):
+        IntegratedPlant(controller_fmu)
+    # And through the C function, past the model description.
+    md = read_model_description(controller_fmu)
+    messages: list[str] = []
+    callbacks = log_callbacks(lambda status, category, message: messages.append(message))
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(controller_fmu),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="c")
+    with pytest.raises(Exception):
+        fmu.instantiate(callbacks=callbacks)
+    assert any("expected fmuType fmi2CoSimulation (1) but was 0 (fmi2ModelExchange: this FMU "
+               "supports co-simulation only)" in m for m in messages), messages
+
+
+def test_cvode_through_model_exchange_agrees_with_co_simulation(plant_fmu):
+    # Open loop the pendulums fall (past 1.5 rad by t = 0.5 s, a thousand by t = 2 s): 0.5 s.
+    common = dict(start_values=START, stop_time=0.5, output_interval=1e-3, output=STATES)
+    me = simulate_fmu(plant_fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10,
+                      **common)
+    cs = simulate_fmu(plant_fmu, fmi_type="CoSimulation", **common)
+    assert len(me) == len(cs) == 501
+    np.testing.assert_allclose(me["time"], cs["time"], atol=1e-12)
+    for name in STATES:
+        # CVode at rtol 1e-10 against the plant's own RK pair at 1e-10/1e-12.
+        np.testing.assert_allclose(me[name], cs[name], rtol=0, atol=1e-6, err_msg=name)
+    assert np.max(np.abs(cs["theta1"] - 0.3)) > 0.5, "the run moves"
+
+
+@pytest.fixture
+def model(plant_fmu):
+    plant = IntegratedPlant(plant_fmu, "me")
+    plant.setup_experiment(0.0, None)
+    plant.enter_initialization_mode()
+    plant.exit_initialization_mode()
+    yield plant
+    plant.close()
+
+
+def test_the_jacobian_matches_central_differences_of_get_derivatives(model):
+    fmu, vr = model.fmu, {v.name: v.valueReference for v in model.md.modelVariables}
+    rng = np.random.default_rng(7)
+    knowns = STATES + INPUTS
+    for _ in range(20):
+        t = rng.uniform(0.0, 20.0)
+        x = rng.uniform(-2.0, 2.0, 4)
+        u = rng.uniform(-20.0, 20.0, 4)
+        fmu.setReal([vr[n] for n in INPUTS], list(u))
+
+        def f(x_, u_):
+            fmu.setReal([vr[n] for n in INPUTS], list(u_))
+            return model.derivatives(t, x_)
+
+        model.derivatives(t, x)  # time and states of the Jacobian
+        exact = np.array([fmu.getDirectionalDerivative([vr[d] for d in DERIVATIVES], [vr[k]], [1.0])
+                          for k in knowns]).T
+        for j, k in enumerate(knowns):
+            z = np.concatenate([x, u])
+            step = 1e-6 * (1.0 + abs(z[j]))
+            up, down = z.copy(), z.copy()
+            up[j] += step
+            down[j] -= step
+            central = (f(up[:4], up[4:]) - f(down[:4], down[4:])) / (2 * step)
+            np.testing.assert_allclose(exact[:, j], central, rtol=1e-6, atol=1e-6,
+                                       err_msg=f"d der / d {k} at t = {t}")
+        fmu.setReal([vr[n] for n in INPUTS], list(u))
+        np.testing.assert_array_equal(model.jacobian(t, x), exact[:, :4])
+
+
+def test_bdf_with_the_fmus_jacobian_agrees_with_co_simulation(plant_fmu):
+    from scipy.integrate import solve_ivp
+
+    plant = IntegratedPlant(plant_fmu, "bdf", method="BDF")
+    try:
+        plant.setup_experiment(0.0, None)
+        for name, value in START.items():
+            plant.set_value(name, value)
+        plant.enter_initialization_mode()
+        plant.exit_initialization_mode()
+        x0 = np.array(plant.get_real(STATES))
+        sol = solve_ivp(plant.derivatives, (0.0, 0.5), x0, method="BDF", jac=plant.jacobian,
+                        rtol=1e-10, atol=1e-12, t_eval=[0.5])
+        assert sol.success and sol.njev > 0, "BDF used the Jacobian"
+    finally:
+        plant.close()
+    cs = simulate_fmu(plant_fmu, start_values=START, stop_time=0.5, output_interval=1e-2, output=STATES)
+    np.testing.assert_allclose(sol.y[:, -1], [cs[n][-1] for n in STATES], rtol=0, atol=1e-6)
+
+
+@pytest.fixture(scope="module")
+def paper_cs(plant_fmu, controller_fmu):
+    with Slave(plant_fmu, "plant") as plant, Slave(controller_fmu, "controller") as ctrl:
+        return run_scenario(plant, ctrl, Scenario())
+
+
+def test_the_closed_loop_with_the_master_integrating_the_plant_reproduces_co_simulation(
+        plant_fmu, controller_fmu, paper_cs):
+    with IntegratedPlant(plant_fmu, "plant") as plant, Slave(controller_fmu, "controller") as ctrl:
+        me = run_scenario(plant, ctrl, Scenario())
+    assert me.ok and paper_cs.ok, (me.message, paper_cs.message)
+    assert me.n_done == paper_cs.n_done == 10_000
+    for name in STATES[0::2]:
+        assert np.max(np.abs(me[name] - paper_cs[name])) <= 1e-6, name
+    assert abs(paper_cs["theta1"][-1]) < 1e-3, "the loop settles"
+
+
+def test_model_exchange_refuses_non_finite_states_through_fmpy(model):
+    from fmpy.fmi1 import FMICallException
+
+    x = (ctypes.c_double * 4)(0.0, float("nan"), 0.0, 0.0)
+    with pytest.raises(FMICallException):
+        model.fmu.setContinuousStates(x, 4)
+    assert any("expected finite states but x[1] ('dtheta1') was NaN" in m for m in model.messages), \
+        list(model.messages)
+
+
+
+def test_cosim_runs_the_plant_either_way_side_by_side(tmp_path):
+    root = Path(__file__).resolve().parents[1]
+    runs = {}
+    for interface in ("cs", "me"):
+        csv = tmp_path / f"{interface}.csv"
+        proc = subprocess.run([str(root / "scripts" / "cosim"), "--stop", "0.5", "--plant-interface", interface,
+                               "--out", str(csv)], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        assert f"plant {interface}:" in proc.stdout
+        runs[interface] = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert runs["cs"].shape == runs["me"].shape == (501, runs["cs"].shape[1])
+    # theta1, dtheta1, theta2, dtheta2 follow time; the CSV has 12 significant digits.
+    np.testing.assert_allclose(runs["me"][:, 1:5], runs["cs"][:, 1:5], rtol=0, atol=1e-6)
