@@ -1,12 +1,14 @@
-//! The FMI 2.0 co-simulation layer every model of this project shares.
+//! The FMI 2.0 layer every model of this project shares: co-simulation for every model, Model
+//! Exchange beside it for a model that offers it (`Capabilities::model_exchange`,
+//! [`Model::evaluate`]).
 //!
 //! A model crate declares its variables once ([`variables!`]) and implements [`Model`] in plain
 //! safe Rust; a one-line FMU crate calls [`export_fmu!`] for it. This crate owns every `extern "C"` function,
 //! every `unsafe` block, the FMI state machine, logging, FMU state and the model description.
 //!
 //! # Where things are
-//! - [`fmi2`]: FMI 2.0 co-simulation: the table of the C functions (which gives the generic
-//!   functions and `export_fmu!`), the guard, the hot path, one module per group of functions,
+//! - [`fmi2`]: FMI 2.0 co-simulation and Model Exchange (`fmi2::me`): the tables of the C
+//!   functions (which give the generic functions and `export_fmu!`), the guard, the hot path, one module per group of functions,
 //!   the instance and the state machine; [`c`] (its C types), [`state`] and [`fmu_state`] are
 //!   re-exported here.
 //! - [`description`] (also [`xml`]): `modelDescription.xml` from a declaration, the checks of
