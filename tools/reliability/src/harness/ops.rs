@@ -44,10 +44,15 @@ pub(super) struct Host<'a> {
     slots: [Option<Slot>; SLOTS],
     blobs: Vec<Vec<u8>>,
     reals: Vec<u32>,
+    /// Whether the model offers Model Exchange, and its number of continuous states.
+    model_exchange: bool,
+    nx: usize,
 }
 
 /// `fmi2SetInteger` or `fmi2SetBoolean` of an instance.
 type SetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&[i32]>) -> fmi2Status;
+/// A Model Exchange read of `n` reals (`fmi2GetDerivatives` and the like) of an instance.
+type ReadReals = fn(&Instance<'static>, Option<&mut [f64]>, usize) -> fmi2Status;
 /// `fmi2GetInteger` or `fmi2GetBoolean` of an instance.
 type GetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&mut [i32]>) -> fmi2Status;
 
@@ -80,6 +85,8 @@ impl<'a> Host<'a> {
             slots: [None, None, None],
             blobs: Vec::new(),
             reals,
+            model_exchange: M::INFO.capabilities.model_exchange,
+            nx: fmu::fmi2::me::continuous_states::<M>().len(),
         }
     }
 
@@ -120,7 +127,7 @@ impl<'a> Host<'a> {
 
     pub(super) fn op(&mut self) {
         let s = self.input.below(SLOTS);
-        match self.input.u8() % 32 {
+        match self.input.u8() % 34 {
             0 | 1 => self.instantiate(s),
             2 => self.free(s),
             3 => self.setup_experiment(s),
@@ -166,7 +173,98 @@ impl<'a> Host<'a> {
                 self.call(s, "fmi2CancelStep", Instance::fmi2CancelStep);
             }
             29 | 30 => self.initialize(s),
+            32 | 33 => self.model_exchange_call(s),
             _ => self.replay_step(s),
+        }
+    }
+
+    /// One of the Model Exchange functions, with a time or states (possibly non-finite) and an
+    /// array length (the model's or another, the array possibly NULL) from the input. A wrong
+    /// length or a non-finite value must be refused.
+    fn model_exchange_call(&mut self, s: usize) {
+        let which = self.input.u8() % 10;
+        let n = match self.input.u8() % 4 {
+            0 => self.input.below(2 * self.nx + 2),
+            _ => self.nx,
+        };
+        let null = self.input.u8() % 16 == 0;
+        let mut values: Vec<f64> = (0..n).map(|_| self.input.f64()).collect();
+        let finite = values.iter().all(|v| v.is_finite());
+        let count_ok = n == self.nx;
+        let status = match which {
+            0 => self.call(s, "fmi2EnterEventMode", Instance::fmi2EnterEventMode),
+            1 => self.call(s, "fmi2NewDiscreteStates", |i| {
+                let mut info = fmi2EventInfo::default();
+                let status = i.fmi2NewDiscreteStates((!null).then_some(&mut info));
+                if status_ok(status) {
+                    assert_eq!(
+                        info,
+                        fmi2EventInfo::default(),
+                        "fmi2NewDiscreteStates: an event"
+                    );
+                }
+                status
+            }),
+            2 => self.call(s, "fmi2EnterContinuousTimeMode", |i| {
+                i.fmi2EnterContinuousTimeMode()
+            }),
+            3 => self.call(s, "fmi2CompletedIntegratorStep", |i| {
+                let (mut enter, mut end) = (fmi2True, fmi2True);
+                let status = i.fmi2CompletedIntegratorStep(
+                    fmi2True,
+                    (!null).then_some(&mut enter),
+                    Some(&mut end),
+                );
+                if status_ok(status) {
+                    assert_eq!((enter, end), (fmi2False, fmi2False));
+                }
+                status
+            }),
+            4 => {
+                let t = values.first().copied().unwrap_or(0.0);
+                let status = self.call(s, "fmi2SetTime", |i| i.fmi2SetTime(t));
+                if !t.is_finite() {
+                    assert_ne!(status, fmi2Status_fmi2OK, "fmi2SetTime({t}) accepted");
+                }
+                status
+            }
+            5 => {
+                let x = (!null).then_some(&values[..]);
+                let status = self.call(s, "fmi2SetContinuousStates", |i| {
+                    i.fmi2SetContinuousStates(x, n)
+                });
+                if !(finite && count_ok) {
+                    assert_ne!(
+                        status, fmi2Status_fmi2OK,
+                        "fmi2SetContinuousStates accepted {values:?}"
+                    );
+                }
+                status
+            }
+            _ => {
+                let out = (!null).then_some(&mut values[..]);
+                let (name, read): (&str, ReadReals) = match which {
+                    6 => ("fmi2GetDerivatives", Instance::fmi2GetDerivatives),
+                    7 => ("fmi2GetContinuousStates", Instance::fmi2GetContinuousStates),
+                    8 => (
+                        "fmi2GetNominalsOfContinuousStates",
+                        Instance::fmi2GetNominalsOfContinuousStates,
+                    ),
+                    _ => ("fmi2GetEventIndicators", Instance::fmi2GetEventIndicators),
+                };
+                let status = self.call(s, name, |i| read(i, out, n));
+                let expected = if which == 9 { 0 } else { self.nx };
+                if n != expected {
+                    assert_ne!(status, fmi2Status_fmi2OK, "{name} accepted a length {n}");
+                }
+                status
+            }
+        };
+        if !self.model_exchange && self.slots[s].is_some() {
+            assert_ne!(
+                status, fmi2Status_fmi2OK,
+                "a Model Exchange function in co-simulation"
+            );
         }
     }
 
@@ -213,7 +311,8 @@ impl<'a> Host<'a> {
             if logging_on { fmi2True } else { fmi2False },
         );
         let valid = name_kind != 0
-            && fmu_type == fmi2Type_fmi2CoSimulation
+            && (fmu_type == fmi2Type_fmi2CoSimulation
+                || (fmu_type == fmi2Type_fmi2ModelExchange && self.model_exchange))
             && guid_kind >= 2
             && !functions_null;
         assert_eq!(
