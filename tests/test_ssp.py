@@ -339,7 +339,9 @@ def test_fmus_carry_win64_dlls_with_every_fmi_function(model_id, tmp_path):
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
     exported = [n for n in lines if n.startswith("fmi2")]
-    assert len(exported) == 34 and "fmi2DoStep" in exported
+    # the 34 functions of co-simulation and the 10 of Model Exchange alone (every FMU exports
+    # both; an instantiation for an interface the model description does not declare is refused)
+    assert len(exported) == 44 and "fmi2DoStep" in exported and "fmi2GetDerivatives" in exported
     imports = lines[-1].removeprefix("imports: ").split()
     # the packager's PE reader against binutils' (mingw-w64's objdump)
     objdump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True)
