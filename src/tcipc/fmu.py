@@ -152,28 +152,27 @@ class Slave:
         max_messages: int = 200,
     ):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-        from fmpy.fmi3 import FMU3Slave
 
         self.path = Path(path)
         if not self.path.exists():
             raise FileNotFoundError(f"{self.path}: no such FMU (run scripts/package first?)")
         self.md = read_model_description(str(self.path))
-        if self.md.fmiVersion not in ("2.0", "3.0") or self.md.coSimulation is None:
-            raise ValueError(f"{self.path}: not an FMI 2.0 or 3.0 co-simulation FMU")
+        interface = getattr(self.md, self.INTERFACE)
+        if self.md.fmiVersion not in self.FMI_VERSIONS or interface is None:
+            versions = " or ".join(self.FMI_VERSIONS)
+            raise ValueError(f"{self.path}: not an FMI {versions} {self.INTERFACE_NAME} FMU")
         self.fmi3 = self.md.fmiVersion == "3.0"
-        self.name = instance_name or self.md.coSimulation.modelIdentifier
+        self.name = instance_name or interface.modelIdentifier
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages: collections.deque[str] = collections.deque(maxlen=max_messages)
         self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
         self._own_unzipdir = self.path.is_file()
 
-        kind = FMU3Slave if self.fmi3 else FMU2Slave
-        self.fmu = kind(
+        self.fmu = self._fmpy_class(self.fmi3)(
             guid=self.md.guid,
             unzipDirectory=self._unzipdir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            modelIdentifier=interface.modelIdentifier,
             instanceName=self.name,
         )
         if self.fmi3:
@@ -200,6 +199,19 @@ class Slave:
         self._enable_status_logging()
         self.used = False  # set once a run has started; run_scenario calls fmi2Reset then
         self._bind_fast_calls()
+
+    #: The model description's element of the interface wrapped, its name in messages, and the
+    #: FMI versions wrapped.
+    INTERFACE = "coSimulation"
+    INTERFACE_NAME = "co-simulation"
+    FMI_VERSIONS = ("2.0", "3.0")
+
+    @staticmethod
+    def _fmpy_class(fmi3: bool):
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+
+        return FMU3Slave if fmi3 else FMU2Slave
 
     @classmethod
     def adopt(cls, fmu, model_description, mapping: Mapping[str, str] | None = None,

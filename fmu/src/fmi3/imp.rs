@@ -3,6 +3,7 @@
 use super::c::*;
 use super::{instance, instance_tag, time_vr, Instance3};
 use crate::fmi2::guard::{panic_message, slice, slice_mut};
+use crate::fmi2::state::Interface;
 use crate::fmi2::Instance;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
@@ -228,7 +229,7 @@ pub(super) unsafe fn instantiate_co_simulation<M: Model>(
                     ),
                 );
             }
-            let inst = Instance::<M>::new(logger.clone(), token);
+            let inst = Instance::<M>::new(logger.clone(), token, Interface::CoSimulation);
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} for Co-Simulation (visible = {visible}, loggingOn = {logging_on}, earlyReturnAllowed = {early_return_allowed})",

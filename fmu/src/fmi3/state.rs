@@ -23,8 +23,12 @@ pub const fn name(state: State) -> &'static str {
         State::Terminated => "Terminated",
         State::Error => "error",
         State::Fatal => "fatal",
-        // Never entered by an FMI 3.0 instance (no asynchronous steps).
-        State::StepInProgress | State::StepCanceled => "(none)",
+        // Never entered by an FMI 3.0 instance (no asynchronous steps; FMI 3.0 Model Exchange
+        // is not offered, so FMI 2.0's Model Exchange states neither).
+        State::StepInProgress
+        | State::StepCanceled
+        | State::EventMode
+        | State::ContinuousTimeMode => "(none)",
     }
 }
 

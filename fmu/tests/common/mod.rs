@@ -94,6 +94,7 @@ impl Model for Osc {
             can_interpolate_inputs: true,
             max_output_derivative_order: 2,
             provides_directional_derivative: true,
+            model_exchange: false,
         },
     };
 
@@ -222,6 +223,7 @@ impl Model for Bare {
             can_interpolate_inputs: false,
             max_output_derivative_order: 0,
             provides_directional_derivative: false,
+            model_exchange: false,
         },
         ..Osc::INFO
     };
