@@ -24,6 +24,7 @@ mod fmi3;
 mod guid;
 mod model_description;
 mod rules;
+mod sections;
 mod structure;
 mod units;
 mod writer;

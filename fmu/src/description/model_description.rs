@@ -2,14 +2,13 @@
 
 use super::check::DeclarationError;
 use super::guid::guid_of_text;
-use super::rules::{
-    causality_name, initial_name, start_text, type_name, variability_name, written_initial,
+use super::rules::{causality_name, initial_name, type_name, variability_name, written_initial};
+use super::sections::{
+    bounds_and_start, enumeration_items, log_categories_and_experiment, unit_definitions,
 };
 use super::structure::Structure;
-use super::units::base_unit;
-use super::writer::{attr, attr_opt, real};
+use super::writer::{attr, attr_opt};
 use super::GENERATION_TOOL;
-use crate::logging::LOG_CATEGORIES;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
 use crate::Model;
@@ -105,18 +104,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     }
     o.push_str("/>\n");
 
-    if !s.units.is_empty() {
-        o.push_str("  <UnitDefinitions>\n");
-        for &name in &s.units {
-            let Some(b) = base_unit(name) else { continue };
-            o.push_str("    <Unit");
-            attr(&mut o, "name", name);
-            o.push_str(">\n      <BaseUnit");
-            b.write_attributes(&mut o);
-            o.push_str("/>\n    </Unit>\n");
-        }
-        o.push_str("  </UnitDefinitions>\n");
-    }
+    unit_definitions(&mut o, s);
 
     if !info.types.is_empty() {
         o.push_str("  <TypeDefinitions>\n");
@@ -125,36 +113,13 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
             attr(&mut o, "name", t.name);
             attr_opt(&mut o, "description", t.description);
             o.push_str(">\n      <Enumeration>\n");
-            for (name, value, description) in t.items {
-                o.push_str("        <Item");
-                attr(&mut o, "name", name);
-                attr(&mut o, "value", &value.to_string());
-                attr_opt(&mut o, "description", description);
-                o.push_str("/>\n");
-            }
+            enumeration_items(&mut o, "        ", t.items);
             o.push_str("      </Enumeration>\n    </SimpleType>\n");
         }
         o.push_str("  </TypeDefinitions>\n");
     }
 
-    o.push_str("  <LogCategories>\n");
-    for (name, description) in LOG_CATEGORIES {
-        o.push_str("    <Category");
-        attr(&mut o, "name", name);
-        attr_opt(&mut o, "description", description);
-        o.push_str("/>\n");
-    }
-    o.push_str("  </LogCategories>\n");
-
-    let e = &info.default_experiment;
-    o.push_str("  <DefaultExperiment");
-    attr(&mut o, "startTime", &real(e.start_time));
-    attr(&mut o, "stopTime", &real(e.stop_time));
-    if let Some(t) = e.tolerance {
-        attr(&mut o, "tolerance", &real(t));
-    }
-    attr(&mut o, "stepSize", &real(e.step_size));
-    o.push_str("/>\n");
+    log_categories_and_experiment(&mut o, s);
 
     o.push_str("  <ModelVariables>\n");
     for (i, v) in s.variables.iter().enumerate() {
@@ -176,20 +141,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
         if let Some(u) = v.unit {
             attr(&mut o, "unit", u);
         }
-        let bound = |x: f64| match v.kind {
-            Kind::Real { .. } => real(x),
-            // Checked to be integral and in range.
-            _ => format!("{}", x as i32),
-        };
-        if let Some(m) = v.min {
-            attr(&mut o, "min", &bound(m));
-        }
-        if let Some(m) = v.max {
-            attr(&mut o, "max", &bound(m));
-        }
-        if let Some(st) = start_text(&v.kind) {
-            attr(&mut o, "start", &st);
-        }
+        bounds_and_start(&mut o, v);
         if let Some(d) = s.derivative[i] {
             attr(&mut o, "derivative", &d.to_string());
         }

@@ -1,0 +1,77 @@
+//! The parts of `modelDescription.xml` that FMI 2.0 and FMI 3.0 write alike.
+
+use super::rules::start_text;
+use super::structure::Structure;
+use super::units::base_unit;
+use super::writer::{attr, attr_opt, real};
+use crate::logging::LOG_CATEGORIES;
+use crate::var::{Kind, Variable};
+
+/// `UnitDefinitions`, if any variable has a unit.
+pub(super) fn unit_definitions(o: &mut String, s: &Structure) {
+    if s.units.is_empty() {
+        return;
+    }
+    o.push_str("  <UnitDefinitions>\n");
+    for &name in &s.units {
+        let Some(b) = base_unit(name) else { continue };
+        o.push_str("    <Unit");
+        attr(o, "name", name);
+        o.push_str(">\n      <BaseUnit");
+        b.write_attributes(o);
+        o.push_str("/>\n    </Unit>\n");
+    }
+    o.push_str("  </UnitDefinitions>\n");
+}
+
+/// The `Item`s of an enumeration type, each on a line that starts with `indent`.
+pub(super) fn enumeration_items(o: &mut String, indent: &str, items: &[(&str, i32, &str)]) {
+    for (name, value, description) in items {
+        o.push_str(indent);
+        o.push_str("<Item");
+        attr(o, "name", name);
+        attr(o, "value", &value.to_string());
+        attr_opt(o, "description", description);
+        o.push_str("/>\n");
+    }
+}
+
+/// `LogCategories` and `DefaultExperiment`.
+pub(super) fn log_categories_and_experiment(o: &mut String, s: &Structure) {
+    o.push_str("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        o.push_str("    <Category");
+        attr(o, "name", name);
+        attr_opt(o, "description", description);
+        o.push_str("/>\n");
+    }
+    o.push_str("  </LogCategories>\n");
+
+    let e = &s.info.default_experiment;
+    o.push_str("  <DefaultExperiment");
+    attr(o, "startTime", &real(e.start_time));
+    attr(o, "stopTime", &real(e.stop_time));
+    if let Some(t) = e.tolerance {
+        attr(o, "tolerance", &real(t));
+    }
+    attr(o, "stepSize", &real(e.step_size));
+    o.push_str("/>\n");
+}
+
+/// A variable's `min`, `max` and `start` attributes.
+pub(super) fn bounds_and_start(o: &mut String, v: &Variable) {
+    let bound = |x: f64| match v.kind {
+        Kind::Real { .. } => real(x),
+        // Checked to be integral and in range.
+        _ => format!("{}", x as i32),
+    };
+    if let Some(m) = v.min {
+        attr(o, "min", &bound(m));
+    }
+    if let Some(m) = v.max {
+        attr(o, "max", &bound(m));
+    }
+    if let Some(st) = start_text(&v.kind) {
+        attr(o, "start", &st);
+    }
+}
