@@ -23,11 +23,12 @@ pub(super) fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// `fmi2SetDebugLogging` with its `categories` (section 2.1.5).
-pub(super) unsafe fn set_debug_logging<M: Model>(
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
+/// 2.1.5, FMI 3.0 section 2.3.2).
+pub(crate) unsafe fn set_debug_logging<M: Model>(
     inst: &mut Instance<M>,
-    logging_on: fmi2Boolean,
-    categories: &[fmi2String],
+    logging_on: bool,
+    categories: &[*const c_char],
 ) -> FmiResult {
     let mut names = Vec::with_capacity(categories.len());
     for (i, &p) in categories.iter().enumerate() {
@@ -37,7 +38,7 @@ pub(super) unsafe fn set_debug_logging<M: Model>(
         // SAFETY: non-null, NUL-terminated by the host; copied before returning.
         names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
     }
-    inst.set_debug_logging(logging_on != fmi2False, &names)
+    inst.set_debug_logging(logging_on, &names)
 }
 
 /// Logs a refusal of `fmi2Instantiate`, if there is a logger.

@@ -54,7 +54,7 @@ macro_rules! __fmi2_functions {
             guarded {
                 /// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every
                 /// category; an unknown category is `fmi2Error` and changes nothing.
-                fmi2SetDebugLogging [SET_DEBUG_LOGGING] (c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) -> fmi2Status = |inst| common::set_debug_logging(inst, logging_on, slice(categories, n_categories, "categories")?);
+                fmi2SetDebugLogging [SET_DEBUG_LOGGING] (c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) -> fmi2Status = |inst| common::set_debug_logging(inst, logging_on != fmi2False, slice(categories, n_categories, "categories")?);
                 /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
                 /// time optional.
                 fmi2SetupExperiment [SETUP_EXPERIMENT] (c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) -> fmi2Status = |inst| inst.setup_experiment((tolerance_defined != fmi2False).then_some(tolerance), start_time, (stop_time_defined != fmi2False).then_some(stop_time));

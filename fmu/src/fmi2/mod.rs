@@ -37,7 +37,7 @@ pub mod fmu_state;
 pub mod instance;
 pub mod state;
 
-mod common;
+pub(crate) mod common;
 mod cosim;
 mod export;
 pub(crate) mod guard;

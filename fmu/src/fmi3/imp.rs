@@ -268,22 +268,7 @@ pub(super) unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     });
 }
 
-/// `fmi3SetDebugLogging` with its categories.
-pub(super) unsafe fn set_debug_logging<M: Model>(
-    inst: &mut Instance<M>,
-    logging_on: bool,
-    categories: &[fmi3String],
-) -> FmiResult {
-    let mut names = Vec::with_capacity(categories.len());
-    for (i, &p) in categories.iter().enumerate() {
-        if p.is_null() {
-            return error!("categories[{i}] is NULL");
-        }
-        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
-        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
-    }
-    inst.set_debug_logging(logging_on, &names)
-}
+pub(super) use crate::fmi2::common::set_debug_logging;
 
 /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then Initialization
 /// Mode. A tolerance that is not finite and positive is ignored with a warning, as for FMI 2.0.
@@ -342,22 +327,21 @@ pub(super) fn set_float64<M: Model>(
     inst.set_real(vrs, values)
 }
 
-pub(super) fn get_int32<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    out: &mut [i32],
-) -> FmiResult {
-    typed::<M>(vrs, "Int32")?;
-    inst.get_integer(vrs, out)
+/// The value accessors that only check the variables' type before they go to the instance.
+macro_rules! typed_access {
+    ($($name:ident($fmi_type:literal, $method:ident, $values:ty);)*) => {$(
+        pub(super) fn $name<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: $values) -> FmiResult {
+            typed::<M>(vrs, $fmi_type)?;
+            inst.$method(vrs, values)
+        }
+    )*};
 }
 
-pub(super) fn set_int32<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    values: &[i32],
-) -> FmiResult {
-    typed::<M>(vrs, "Int32")?;
-    inst.set_integer(vrs, values)
+typed_access! {
+    get_int32("Int32", get_integer, &mut [i32]);
+    set_int32("Int32", set_integer, &[i32]);
+    get_boolean("Boolean", get_boolean, &mut [bool]);
+    set_boolean("Boolean", set_boolean, &[bool]);
 }
 
 pub(super) fn get_int64<M: Model>(
@@ -394,22 +378,18 @@ pub(super) fn set_int64<M: Model>(
     inst.set_integer(vrs, &ints)
 }
 
-pub(super) fn get_boolean<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    out: &mut [bool],
-) -> FmiResult {
-    typed::<M>(vrs, "Boolean")?;
-    inst.get_boolean(vrs, out)
-}
-
-pub(super) fn set_boolean<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    values: &[bool],
-) -> FmiResult {
-    typed::<M>(vrs, "Boolean")?;
-    inst.set_boolean(vrs, values)
+/// Refuses partial derivatives of anything but Float64 variables, `time` included.
+fn partials<M: Model>(unknowns: &[u32], knowns: &[u32]) -> FmiResult {
+    typed::<M>(unknowns, "Float64")?;
+    typed::<M>(knowns, "Float64")?;
+    if unknowns
+        .iter()
+        .chain(knowns)
+        .any(|&vr| vr == time_vr::<M>())
+    {
+        return error!("no partial derivatives of or with respect to 'time'");
+    }
+    Ok(Res::Ok)
 }
 
 /// `fmi3GetDirectionalDerivative`: `sensitivity = J seed`, as `fmi2GetDirectionalDerivative`.
@@ -420,15 +400,7 @@ pub(super) fn directional<M: Model>(
     seed: &[f64],
     sensitivity: &mut [f64],
 ) -> FmiResult {
-    typed::<M>(unknowns, "Float64")?;
-    typed::<M>(knowns, "Float64")?;
-    if unknowns
-        .iter()
-        .chain(knowns)
-        .any(|&vr| vr == time_vr::<M>())
-    {
-        return error!("no partial derivatives of or with respect to 'time'");
-    }
+    partials::<M>(unknowns, knowns)?;
     inst.get_directional_derivative(unknowns, knowns, seed, sensitivity)
 }
 
@@ -441,15 +413,7 @@ pub(super) fn adjoint<M: Model>(
     seed: &[f64],
     sensitivity: &mut [f64],
 ) -> FmiResult {
-    typed::<M>(unknowns, "Float64")?;
-    typed::<M>(knowns, "Float64")?;
-    if unknowns
-        .iter()
-        .chain(knowns)
-        .any(|&vr| vr == time_vr::<M>())
-    {
-        return error!("no partial derivatives of or with respect to 'time'");
-    }
+    partials::<M>(unknowns, knowns)?;
     let mut sums = vec![0.0; knowns.len()];
     for (&u, &s) in unknowns.iter().zip(seed) {
         // Row `u` of the Jacobian: its directional derivatives along each known.
