@@ -72,7 +72,7 @@ fn run<M: Model>(
 fn refused<M: Model>(inst: &mut Instance<M>, call: &Call) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
         let fail = refusal(inst.sim.state, call);
-        report(inst, call, &fail)
+        report(inst, call.name, &fail)
     }))
     .unwrap_or(fmi2Status_fmi2Fatal)
 }
@@ -103,7 +103,8 @@ fn trace_panicked<M: Model>(inst: &Instance<M>, call: &Call) -> bool {
 #[cold]
 #[inline(never)]
 pub(super) fn failed<M: Model>(inst: &mut Instance<M>, call: &Call, fail: Fail) -> fmi2Status {
-    catch_unwind(AssertUnwindSafe(|| report(inst, call, &fail))).unwrap_or(fmi2Status_fmi2Fatal)
+    catch_unwind(AssertUnwindSafe(|| report(inst, call.name, &fail)))
+        .unwrap_or(fmi2Status_fmi2Fatal)
 }
 
 /// A body that panicked.
@@ -115,28 +116,36 @@ pub(super) fn panicked<M: Model>(
     payload: Box<dyn std::any::Any + Send>,
 ) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let message = format!("internal error (panic: {})", panic_message(&*payload));
+        let fatal = *call == state::RESET || *call == state::SET_FMU_STATE;
+        let fail = panic_fail(&*payload, fatal);
         drop(payload);
-        let fail = if *call == state::RESET || *call == state::SET_FMU_STATE {
-            Fail::Fatal(message)
-        } else {
-            Fail::Error(message)
-        };
-        report(inst, call, &fail)
+        report(inst, call.name, &fail)
     }))
     .unwrap_or(fmi2Status_fmi2Fatal)
 }
 
-/// Turns a failed call into its status: logs `"<function>: <message>"` and moves to the error
-/// or fatal state (FMI 2.0.5 section 2.1.3). A discard changes no state here; `fmi2DoStep`
-/// moves to stepFailed itself.
-fn report<M: Model>(inst: &mut Instance<M>, call: &Call, fail: &Fail) -> fmi2Status {
+/// The failure of a body that panicked: fatal where the instance may be half reset or half
+/// restored, an error elsewhere.
+pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> Fail {
+    let message = format!("internal error (panic: {})", panic_message(payload));
+    if fatal {
+        Fail::Fatal(message)
+    } else {
+        Fail::Error(message)
+    }
+}
+
+/// Turns a failed call of `function` into its status, the same for FMI 2.0 and FMI 3.0: logs
+/// `"<function>: <message>"` and moves to the error or fatal state (FMI 2.0.5 section 2.1.3,
+/// FMI 3.0.2 section 2.2.3). A discard changes no state here; the step functions move to
+/// their failed state themselves.
+pub(crate) fn report<M: Model>(inst: &mut Instance<M>, function: &str, fail: &Fail) -> fmi2Status {
     let category = match fail {
         Fail::Discard(_) => Category::StatusDiscard,
         Fail::Error(_) => Category::StatusError,
         Fail::Fatal(_) => Category::StatusFatal,
     };
-    inst.log(category, || format!("{}: {}", call.name, fail.message()));
+    inst.log(category, || format!("{function}: {}", fail.message()));
     match fail {
         Fail::Discard(_) => {}
         Fail::Error(_) => {

@@ -25,7 +25,7 @@ mod export;
 mod imp;
 
 use crate::fmi2::fmu_state as states;
-use crate::fmi2::guard::{out, panic_message, slice, slice_mut};
+use crate::fmi2::guard::{out, panic_fail, report, slice, slice_mut};
 use crate::fmi2::Instance;
 use crate::logging::Category;
 use crate::model::Model;
@@ -93,7 +93,7 @@ unsafe fn guard<M: Model>(
     if !call.allows(inst.sim.state) {
         return catch_unwind(AssertUnwindSafe(|| {
             let fail = refusal(inst.sim.state, call);
-            report(inst, call, &fail)
+            report(inst, call.name, &fail)
         }))
         .unwrap_or(fmi3Status_fmi3Fatal);
     }
@@ -103,15 +103,10 @@ unsafe fn guard<M: Model>(
     }));
     catch_unwind(AssertUnwindSafe(|| match outcome {
         Ok(Ok(res)) => res.status(),
-        Ok(Err(fail)) => report(inst, call, &fail),
+        Ok(Err(fail)) => report(inst, call.name, &fail),
         Err(payload) => {
-            let message = format!("internal error (panic: {})", panic_message(&*payload));
-            let fail = if *call == state::RESET || *call == state::SET_FMU_STATE {
-                Fail::Fatal(message)
-            } else {
-                Fail::Error(message)
-            };
-            report(inst, call, &fail)
+            let fatal = *call == state::RESET || *call == state::SET_FMU_STATE;
+            report(inst, call.name, &panic_fail(&*payload, fatal))
         }
     }))
     .unwrap_or(fmi3Status_fmi3Fatal)
@@ -130,27 +125,6 @@ fn refusal(state: State, call: &Call) -> Fail {
             call.allowed_names()
         )),
     }
-}
-
-/// Logs `"<function>: <message>"` and moves to the error or fatal state (section 2.2.3); a
-/// discard changes no state here (`fmi3DoStep` moved already).
-fn report<M: Model>(inst: &mut Instance<M>, call: &Call, fail: &Fail) -> fmi3Status {
-    let category = match fail {
-        Fail::Discard(_) => Category::StatusDiscard,
-        Fail::Error(_) => Category::StatusError,
-        Fail::Fatal(_) => Category::StatusFatal,
-    };
-    inst.log(category, || format!("{}: {}", call.name, fail.message()));
-    match fail {
-        Fail::Discard(_) => {}
-        Fail::Error(_) => {
-            if inst.sim.state != State::Fatal {
-                inst.sim.state = State::Error;
-            }
-        }
-        Fail::Fatal(_) => inst.sim.state = State::Fatal,
-    }
-    fail.status()
 }
 
 /// The generic functions of the table.
