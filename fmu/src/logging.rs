@@ -218,77 +218,34 @@ impl Logger {
             Category::StatusFatal => fmi2Status_fmi2Fatal,
             Category::Events | Category::All => fmi2Status_fmi2OK,
         };
-        // The status numbers of both versions are the same (FMI 3.0 has no fmi2Pending).
+        self.send(status, category, message());
+    }
+
+    /// Calls the host's logger with `message`: an FMI 2.0 one with format `"%s"` and the
+    /// message as its one argument. The status numbers of both versions are the same (FMI 3.0
+    /// has no fmi2Pending).
+    fn send(&self, status: fmi2Status, category: Category, message: String) {
+        // A NUL inside the message would cut it short in C; show it instead.
+        let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        let category = category.c_name().as_ptr();
         match self.callback {
-            Callback::Fmi2(Some(callback)) => send(
-                callback,
-                self.environment,
-                &self.instance_name,
-                status,
-                category,
-                message(),
-            ),
-            Callback::Fmi3(Some(callback)) => {
-                send_fmi3(callback, self.environment, status, category, message())
-            }
+            // SAFETY: every pointer is a valid NUL-terminated string that outlives the call,
+            // and the format "%s" consumes exactly the one `char *` argument passed.
+            Callback::Fmi2(Some(callback)) => unsafe {
+                callback(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category,
+                    c"%s".as_ptr(),
+                    message.as_ptr(),
+                );
+            },
+            // SAFETY: both strings are valid, NUL-terminated and outlive the call.
+            Callback::Fmi3(Some(callback)) => unsafe {
+                callback(self.environment, status, category, message.as_ptr());
+            },
             Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
-    }
-}
-
-/// Calls the host's logger with format `"%s"` and `message` as its one argument.
-fn send(
-    callback: unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        *const std::os::raw::c_char,
-        fmi2Status,
-        *const std::os::raw::c_char,
-        *const std::os::raw::c_char,
-        ...
-    ),
-    environment: fmi2ComponentEnvironment,
-    instance_name: &CStr,
-    status: fmi2Status,
-    category: Category,
-    message: String,
-) {
-    // A NUL inside the message would cut it short in C; show it instead.
-    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-    // SAFETY: every pointer is a valid NUL-terminated string that outlives the call, and the
-    // format "%s" consumes exactly the one `char *` argument passed.
-    unsafe {
-        callback(
-            environment,
-            instance_name.as_ptr(),
-            status,
-            category.c_name().as_ptr(),
-            c"%s".as_ptr(),
-            message.as_ptr(),
-        );
-    }
-}
-
-/// Calls an FMI 3.0 host's `logMessage` with `message`.
-fn send_fmi3(
-    callback: unsafe extern "C" fn(
-        crate::fmi3::c::fmi3InstanceEnvironment,
-        crate::fmi3::c::fmi3Status,
-        crate::fmi3::c::fmi3String,
-        crate::fmi3::c::fmi3String,
-    ),
-    environment: fmi2ComponentEnvironment,
-    status: fmi2Status,
-    category: Category,
-    message: String,
-) {
-    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-    // SAFETY: both strings are valid, NUL-terminated and outlive the call.
-    unsafe {
-        callback(
-            environment,
-            status,
-            category.c_name().as_ptr(),
-            message.as_ptr(),
-        );
     }
 }
