@@ -8,7 +8,7 @@ use super::check::DeclarationError;
 use super::guid::guid_of_text;
 use super::rules::{causality_name, initial_name, variability_name, written_initial};
 use super::sections::{
-    bounds_and_start, enumeration_items, log_categories_and_experiment, unit_definitions,
+    bounds_and_start, enumeration_items, log_categories_and_experiment, open_root, unit_definitions,
 };
 use super::structure::{Structure, Unknown};
 use super::writer::{attr, attr_opt};
@@ -66,39 +66,20 @@ fn render(s: &Structure, token: &str) -> String {
     let caps = &info.capabilities;
     let flag = |b: bool| if b { "true" } else { "false" };
     let mut o = String::with_capacity(4096 + 512 * s.variables.len());
-    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str(
-        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
-         command; edit the declaration, not this file. -->\n",
+    open_root(
+        &mut o,
+        info,
+        "\n  ",
+        [
+            ("fmiVersion", "3.0"),
+            ("modelName", info.model_identifier),
+            ("instantiationToken", token),
+        ],
+        &[
+            ("generationTool", GENERATION_TOOL_FMI3),
+            ("variableNamingConvention", "flat"),
+        ],
     );
-    o.push_str("<fmiModelDescription");
-    for (name, value) in [
-        ("fmiVersion", "3.0"),
-        ("modelName", info.model_identifier),
-        ("instantiationToken", token),
-    ] {
-        o.push_str("\n  ");
-        attr(&mut o, name, value);
-    }
-    for (name, value) in [
-        ("description", info.description),
-        ("author", info.author),
-        ("version", info.version),
-        ("license", info.license),
-    ] {
-        if !value.is_empty() {
-            o.push_str("\n  ");
-            attr(&mut o, name, value);
-        }
-    }
-    for (name, value) in [
-        ("generationTool", GENERATION_TOOL_FMI3),
-        ("variableNamingConvention", "flat"),
-    ] {
-        o.push_str("\n  ");
-        attr(&mut o, name, value);
-    }
-    o.push_str(">\n");
 
     o.push_str("  <CoSimulation");
     let order = caps.max_output_derivative_order.to_string();

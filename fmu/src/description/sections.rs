@@ -5,7 +5,42 @@ use super::structure::Structure;
 use super::units::base_unit;
 use super::writer::{attr, attr_opt, real};
 use crate::logging::LOG_CATEGORIES;
+use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
+
+/// The XML declaration, the note that the file is generated and the start tag of
+/// `fmiModelDescription`: the `identity` attributes, the model's optional ones that are not
+/// empty and the `tool` ones, each on a line of its own that starts with `indent`.
+pub(super) fn open_root(
+    o: &mut String,
+    info: &ModelInfo,
+    indent: &str,
+    identity: [(&str, &str); 3],
+    tool: &[(&str, &str)],
+) {
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str(
+        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
+         command; edit the declaration, not this file. -->\n",
+    );
+    o.push_str("<fmiModelDescription");
+    let optional = [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("license", info.license),
+    ];
+    let present = optional.into_iter().filter(|(_, value)| !value.is_empty());
+    for (name, value) in identity
+        .into_iter()
+        .chain(present)
+        .chain(tool.iter().copied())
+    {
+        o.push_str(indent);
+        attr(o, name, value);
+    }
+    o.push_str(">\n");
+}
 
 /// `UnitDefinitions`, if any variable has a unit.
 pub(super) fn unit_definitions(o: &mut String, s: &Structure) {
