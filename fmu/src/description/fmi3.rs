@@ -6,12 +6,12 @@
 
 use super::check::DeclarationError;
 use super::guid::guid_of_text;
-use super::rules::{causality_name, initial_name, variability_name, written_initial};
 use super::sections::{
-    bounds_and_start, enumeration_items, log_categories_and_experiment, open_root, unit_definitions,
+    bounds_and_start, enumeration_type, log_categories_and_experiment, open_root, unit_definitions,
+    variable_attributes,
 };
 use super::structure::{Structure, Unknown};
-use super::writer::{attr, attr_opt};
+use super::writer::attr;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
 use crate::Model;
@@ -120,12 +120,7 @@ fn render(s: &Structure, token: &str) -> String {
             o.push_str("/>\n");
         }
         for t in info.types {
-            o.push_str("    <EnumerationType");
-            attr(&mut o, "name", t.name);
-            attr_opt(&mut o, "description", t.description);
-            o.push_str(">\n");
-            enumeration_items(&mut o, "      ", t.items);
-            o.push_str("    </EnumerationType>\n");
+            enumeration_type(&mut o, t, "EnumerationType", None);
         }
         o.push_str("  </TypeDefinitions>\n");
     }
@@ -136,14 +131,7 @@ fn render(s: &Structure, token: &str) -> String {
     for (i, v) in s.variables.iter().enumerate() {
         o.push_str("    <");
         o.push_str(fmi3_type(&v.kind));
-        attr(&mut o, "name", v.name);
-        attr(&mut o, "valueReference", &i.to_string());
-        attr_opt(&mut o, "description", v.description);
-        attr(&mut o, "causality", causality_name(v.causality));
-        attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = written_initial(v) {
-            attr(&mut o, "initial", initial_name(init));
-        }
+        variable_attributes(&mut o, i, v);
         match (v.kind, v.unit) {
             (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
             (Kind::Real { .. }, Some(unit)) => attr(&mut o, "declaredType", unit),

@@ -2,12 +2,13 @@
 
 use super::check::DeclarationError;
 use super::guid::guid_of_text;
-use super::rules::{causality_name, initial_name, type_name, variability_name, written_initial};
+use super::rules::type_name;
 use super::sections::{
-    bounds_and_start, enumeration_items, log_categories_and_experiment, open_root, unit_definitions,
+    bounds_and_start, enumeration_type, log_categories_and_experiment, open_root, unit_definitions,
+    variable_attributes,
 };
 use super::structure::Structure;
-use super::writer::{attr, attr_opt};
+use super::writer::attr;
 use super::GENERATION_TOOL;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
@@ -90,12 +91,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     if !info.types.is_empty() {
         o.push_str("  <TypeDefinitions>\n");
         for t in info.types {
-            o.push_str("    <SimpleType");
-            attr(&mut o, "name", t.name);
-            attr_opt(&mut o, "description", t.description);
-            o.push_str(">\n      <Enumeration>\n");
-            enumeration_items(&mut o, "        ", t.items);
-            o.push_str("      </Enumeration>\n    </SimpleType>\n");
+            enumeration_type(&mut o, t, "SimpleType", Some("Enumeration"));
         }
         o.push_str("  </TypeDefinitions>\n");
     }
@@ -106,14 +102,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     for (i, v) in s.variables.iter().enumerate() {
         let _ = writeln!(o, "    <!-- {} -->", i + 1);
         o.push_str("    <ScalarVariable");
-        attr(&mut o, "name", v.name);
-        attr(&mut o, "valueReference", &i.to_string());
-        attr_opt(&mut o, "description", v.description);
-        attr(&mut o, "causality", causality_name(v.causality));
-        attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = written_initial(v) {
-            attr(&mut o, "initial", initial_name(init));
-        }
+        variable_attributes(&mut o, i, v);
         o.push_str(">\n      <");
         o.push_str(type_name(&v.kind));
         if let Kind::Enumeration { type_name, .. } = v.kind {

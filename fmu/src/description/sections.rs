@@ -1,12 +1,13 @@
 //! The parts of `modelDescription.xml` that FMI 2.0 and FMI 3.0 write alike.
 
-use super::rules::start_text;
+use super::rules::{causality_name, initial_name, start_text, variability_name, written_initial};
 use super::structure::Structure;
 use super::units::base_unit;
 use super::writer::{attr, attr_opt, real};
 use crate::logging::LOG_CATEGORIES;
 use crate::model::ModelInfo;
-use crate::var::{Kind, Variable};
+use crate::var::{EnumType, Kind, Variable};
+use std::fmt::Write as _;
 
 /// The XML declaration, the note that the file is generated and the start tag of
 /// `fmiModelDescription`: the `identity` attributes, the model's optional ones that are not
@@ -59,15 +60,44 @@ pub(super) fn unit_definitions(o: &mut String, s: &Structure) {
     o.push_str("  </UnitDefinitions>\n");
 }
 
-/// The `Item`s of an enumeration type, each on a line that starts with `indent`.
-pub(super) fn enumeration_items(o: &mut String, indent: &str, items: &[(&str, i32, &str)]) {
-    for (name, value, description) in items {
+/// An enumeration type as `element`, its items inside `inner` where the version has one.
+pub(super) fn enumeration_type(o: &mut String, t: &EnumType, element: &str, inner: Option<&str>) {
+    let _ = write!(o, "    <{element}");
+    attr(o, "name", t.name);
+    attr_opt(o, "description", t.description);
+    o.push_str(">\n");
+    if let Some(inner) = inner {
+        let _ = writeln!(o, "      <{inner}>");
+    }
+    let indent = if inner.is_some() {
+        "        "
+    } else {
+        "      "
+    };
+    for (name, value, description) in t.items {
         o.push_str(indent);
         o.push_str("<Item");
         attr(o, "name", name);
         attr(o, "value", &value.to_string());
         attr_opt(o, "description", description);
         o.push_str("/>\n");
+    }
+    if let Some(inner) = inner {
+        let _ = writeln!(o, "      </{inner}>");
+    }
+    let _ = writeln!(o, "    </{element}>");
+}
+
+/// The attributes every variable has in both versions: name, value reference, description,
+/// causality, variability and (where written) initial.
+pub(super) fn variable_attributes(o: &mut String, value_reference: usize, v: &Variable) {
+    attr(o, "name", v.name);
+    attr(o, "valueReference", &value_reference.to_string());
+    attr_opt(o, "description", v.description);
+    attr(o, "causality", causality_name(v.causality));
+    attr(o, "variability", variability_name(v.variability));
+    if let Some(init) = written_initial(v) {
+        attr(o, "initial", initial_name(init));
     }
 }
 
