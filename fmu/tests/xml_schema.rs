@@ -57,12 +57,14 @@ fmu::variables! {
     }
 }
 
-#[test]
-fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
+/// Validates `text` against the FMI `version` schema and fmpy's checks of a model
+/// description, then runs the Python `check` on fmpy's reading of it, `m`.
+fn validates(version: u8, text: &str, check: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let python = root.join(".venv/bin/python");
-    let schema =
-        root.join(".venv/lib/python3.11/site-packages/fmpy/schema/fmi2/fmi2ModelDescription.xsd");
+    let schema = root.join(format!(
+        ".venv/lib/python3.11/site-packages/fmpy/schema/fmi{version}/fmi{version}ModelDescription.xsd"
+    ));
     if !python.is_file() || !schema.is_file() {
         eprintln!(
             "skipped: no venv with fmpy at {} (run scripts/setup)",
@@ -70,21 +72,21 @@ fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
         );
         return;
     }
-    let text = xml::describe(&INFO, &vr::VARIABLES).unwrap();
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
-    let file = dir.join("SchemaModel.xml");
+    let file = dir.join(format!("SchemaModel{version}.xml"));
     std::fs::write(&file, text).unwrap();
     let out = Command::new(python)
         .arg("-c")
-        .arg(
+        .arg(format!(
             "import sys; from lxml import etree; \
              s = etree.XMLSchema(etree.parse(sys.argv[1])); d = etree.parse(sys.argv[2]); \
              ok = s.validate(d); print(s.error_log); \
              from fmpy import read_model_description as r; \
-             r(sys.argv[2], validate=True, validate_variable_names=True, \
+             m = r(sys.argv[2], validate=True, validate_variable_names=True, \
                validate_model_structure=True); \
-             sys.exit(0 if ok else 1)",
-        )
+             {check}; \
+             sys.exit(0 if ok else 1)"
+        ))
         .arg(&schema)
         .arg(&file)
         .output()
@@ -98,49 +100,19 @@ fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
     );
 }
 
+#[test]
+fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
+    let text = xml::describe(&INFO, &vr::VARIABLES).unwrap();
+    validates(2, &text, "assert m.fmiVersion == '2.0', m.fmiVersion");
+}
+
 /// The FMI 3.0 description of the same test model validates against the FMI 3.0 schema and
 /// passes fmpy's checks (its instantiation token, the independent `time`, value-reference
 /// dependencies).
 #[test]
 fn generated_fmi3_xml_validates_against_the_fmi3_schema_and_fmpy() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let python = root.join(".venv/bin/python");
-    let schema =
-        root.join(".venv/lib/python3.11/site-packages/fmpy/schema/fmi3/fmi3ModelDescription.xsd");
-    if !python.is_file() || !schema.is_file() {
-        eprintln!(
-            "skipped: no venv with fmpy at {} (run scripts/setup)",
-            python.display()
-        );
-        return;
-    }
     let text = xml::describe_fmi3(&INFO, &vr::VARIABLES).unwrap();
     assert!(text.contains("instantiationToken=\"{"), "{text}");
     assert!(text.contains("causality=\"independent\""), "{text}");
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
-    let file = dir.join("SchemaModel3.xml");
-    std::fs::write(&file, text).unwrap();
-    let out = Command::new(python)
-        .arg("-c")
-        .arg(
-            "import sys; from lxml import etree; \
-             s = etree.XMLSchema(etree.parse(sys.argv[1])); d = etree.parse(sys.argv[2]); \
-             ok = s.validate(d); print(s.error_log); \
-             from fmpy import read_model_description as r; \
-             m = r(sys.argv[2], validate=True, validate_variable_names=True, \
-               validate_model_structure=True); \
-             assert m.fmiVersion == '3.0', m.fmiVersion; \
-             sys.exit(0 if ok else 1)",
-        )
-        .arg(&schema)
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{} does not validate:\n{}{}",
-        file.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    validates(3, &text, "assert m.fmiVersion == '3.0', m.fmiVersion");
 }
