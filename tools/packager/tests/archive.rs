@@ -5,20 +5,11 @@
 
 use fmu_packager::{check_exports, entries, exported_functions, models, package, zip, Entry};
 use std::io::Read;
-use std::path::PathBuf;
 use std::process::Command;
 
-/// The debug cdylib cargo built for `lib` as a dependency of this test (`target/debug/deps`).
-fn debug_library(lib: &str) -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    exe.parent().unwrap().join(format!("lib{lib}.so"))
-}
+mod common;
 
-fn out_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{debug_library, out_dir};
 
 #[test]
 fn zip_is_deterministic_with_fixed_metadata() {

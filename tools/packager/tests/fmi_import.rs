@@ -10,12 +10,11 @@ use fmi::fmi2::schema::Causality;
 use fmi::traits::{FmiImport, FmiInstance};
 use std::path::PathBuf;
 
+mod common;
+
 fn packaged(m: &fmu_packager::Fmu) -> PathBuf {
-    let root = fmu_packager::workspace_root();
-    let exe = std::env::current_exe().unwrap();
-    // The debug cdylib cargo built as a dependency of this test.
-    let lib = exe.parent().unwrap().join(format!("lib{}.so", m.lib));
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmi-import");
+    let (root, lib) = (fmu_packager::workspace_root(), common::debug_library(m.lib));
+    let out = common::out_dir("fmi-import");
     fmu_packager::package(m, &root, &lib, &out).unwrap()
 }
 
