@@ -112,6 +112,25 @@ type Call = unsafe fn(fmi3Instance) -> fmi3Status;
 /// enters are allowed nowhere.
 fn calls() -> Vec<(&'static str, &'static str, Call)> {
     macro_rules! call {
+        // A getter or setter of values, with no value references.
+        ($states:literal, $name:ident, values_out) => {
+            call!($states, $name, |c| f3::$name::<Osc>(
+                c,
+                null(),
+                0,
+                null_mut(),
+                0
+            ))
+        };
+        ($states:literal, $name:ident, values_in) => {
+            call!($states, $name, |c| f3::$name::<Osc>(
+                c,
+                null(),
+                0,
+                null(),
+                0
+            ))
+        };
         ($states:literal, $name:ident, |$c:ident| $body:expr) => {
             (stringify!($name), $states, {
                 unsafe fn f($c: fmi3Instance) -> fmi3Status {
@@ -139,87 +158,21 @@ fn calls() -> Vec<(&'static str, &'static str, Call)> {
         call!("", fmi3EnterEventMode, |c| f3::fmi3EnterEventMode::<Osc>(c)),
         call!("SD", fmi3Terminate, |c| f3::fmi3Terminate::<Osc>(c)),
         call!("INSDTE", fmi3Reset, |c| f3::fmi3Reset::<Osc>(c)),
-        call!("NSDTE", fmi3GetFloat32, |c| f3::fmi3GetFloat32::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
+        call!("NSDTE", fmi3GetFloat32, values_out),
         call!("NSDTE", fmi3GetFloat64, |c| {
             let mut x = 0.0;
             f3::fmi3GetFloat64::<Osc>(c, &VR_LIMIT, 1, &mut x, 1)
         }),
-        call!("NSDTE", fmi3GetInt8, |c| f3::fmi3GetInt8::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetUInt8, |c| f3::fmi3GetUInt8::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetInt16, |c| f3::fmi3GetInt16::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetUInt16, |c| f3::fmi3GetUInt16::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetInt32, |c| f3::fmi3GetInt32::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetUInt32, |c| f3::fmi3GetUInt32::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetInt64, |c| f3::fmi3GetInt64::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetUInt64, |c| f3::fmi3GetUInt64::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetBoolean, |c| f3::fmi3GetBoolean::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
-        call!("NSDTE", fmi3GetString, |c| f3::fmi3GetString::<Osc>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            0
-        )),
+        call!("NSDTE", fmi3GetInt8, values_out),
+        call!("NSDTE", fmi3GetUInt8, values_out),
+        call!("NSDTE", fmi3GetInt16, values_out),
+        call!("NSDTE", fmi3GetUInt16, values_out),
+        call!("NSDTE", fmi3GetInt32, values_out),
+        call!("NSDTE", fmi3GetUInt32, values_out),
+        call!("NSDTE", fmi3GetInt64, values_out),
+        call!("NSDTE", fmi3GetUInt64, values_out),
+        call!("NSDTE", fmi3GetBoolean, values_out),
+        call!("NSDTE", fmi3GetString, values_out),
         call!("NSDTE", fmi3GetBinary, |c| f3::fmi3GetBinary::<Osc>(
             c,
             null(),
@@ -234,90 +187,18 @@ fn calls() -> Vec<(&'static str, &'static str, Call)> {
             0,
             null_mut()
         )),
-        call!("INS", fmi3SetFloat32, |c| f3::fmi3SetFloat32::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetFloat64, |c| f3::fmi3SetFloat64::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetInt8, |c| f3::fmi3SetInt8::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetUInt8, |c| f3::fmi3SetUInt8::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetInt16, |c| f3::fmi3SetInt16::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetUInt16, |c| f3::fmi3SetUInt16::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetInt32, |c| f3::fmi3SetInt32::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetUInt32, |c| f3::fmi3SetUInt32::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetInt64, |c| f3::fmi3SetInt64::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetUInt64, |c| f3::fmi3SetUInt64::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetBoolean, |c| f3::fmi3SetBoolean::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
-        call!("INS", fmi3SetString, |c| f3::fmi3SetString::<Osc>(
-            c,
-            null(),
-            0,
-            null(),
-            0
-        )),
+        call!("INS", fmi3SetFloat32, values_in),
+        call!("INS", fmi3SetFloat64, values_in),
+        call!("INS", fmi3SetInt8, values_in),
+        call!("INS", fmi3SetUInt8, values_in),
+        call!("INS", fmi3SetInt16, values_in),
+        call!("INS", fmi3SetUInt16, values_in),
+        call!("INS", fmi3SetInt32, values_in),
+        call!("INS", fmi3SetUInt32, values_in),
+        call!("INS", fmi3SetInt64, values_in),
+        call!("INS", fmi3SetUInt64, values_in),
+        call!("INS", fmi3SetBoolean, values_in),
+        call!("INS", fmi3SetString, values_in),
         call!("INS", fmi3SetBinary, |c| f3::fmi3SetBinary::<Osc>(
             c,
             null(),
