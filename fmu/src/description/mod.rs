@@ -15,9 +15,10 @@
 //! `modelDescription/*.xml` can be compared with what the declaration generates.
 //!
 //! By concern: `rules` (section 2.2.7 and the standard's names), `check` (the declaration's
-//! checks), `structure` (`ModelStructure`), `units`, `guid`, `model_description` (the
-//! rendering) and `writer` (the one XML writer, which the documentation and the packager's SSP
-//! files use too). Everything is re-exported here.
+//! checks), `structure` (`ModelStructure`), `units`, `guid`, `model_description` and `fmi3`
+//! (the renderings of FMI 2.0 and FMI 3.0), `sections` (what both renderings write alike) and
+//! `writer` (the one XML writer, which the documentation and the packager's SSP files use
+//! too). Everything is re-exported here.
 
 mod check;
 mod fmi3;
