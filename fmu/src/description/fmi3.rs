@@ -6,11 +6,12 @@
 
 use super::check::DeclarationError;
 use super::guid::guid_of_text;
-use super::rules::{causality_name, initial_name, start_text, variability_name, written_initial};
+use super::sections::{
+    bounds_and_start, enumeration_type, log_categories_and_experiment, open_root, unit_definitions,
+    variable_attributes,
+};
 use super::structure::{Structure, Unknown};
-use super::units::base_unit;
-use super::writer::{attr, attr_opt, real};
-use crate::logging::LOG_CATEGORIES;
+use super::writer::attr;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
 use crate::Model;
@@ -65,39 +66,20 @@ fn render(s: &Structure, token: &str) -> String {
     let caps = &info.capabilities;
     let flag = |b: bool| if b { "true" } else { "false" };
     let mut o = String::with_capacity(4096 + 512 * s.variables.len());
-    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    o.push_str(
-        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
-         command; edit the declaration, not this file. -->\n",
+    open_root(
+        &mut o,
+        info,
+        "\n  ",
+        [
+            ("fmiVersion", "3.0"),
+            ("modelName", info.model_identifier),
+            ("instantiationToken", token),
+        ],
+        &[
+            ("generationTool", GENERATION_TOOL_FMI3),
+            ("variableNamingConvention", "flat"),
+        ],
     );
-    o.push_str("<fmiModelDescription");
-    for (name, value) in [
-        ("fmiVersion", "3.0"),
-        ("modelName", info.model_identifier),
-        ("instantiationToken", token),
-    ] {
-        o.push_str("\n  ");
-        attr(&mut o, name, value);
-    }
-    for (name, value) in [
-        ("description", info.description),
-        ("author", info.author),
-        ("version", info.version),
-        ("license", info.license),
-    ] {
-        if !value.is_empty() {
-            o.push_str("\n  ");
-            attr(&mut o, name, value);
-        }
-    }
-    for (name, value) in [
-        ("generationTool", GENERATION_TOOL_FMI3),
-        ("variableNamingConvention", "flat"),
-    ] {
-        o.push_str("\n  ");
-        attr(&mut o, name, value);
-    }
-    o.push_str(">\n");
 
     o.push_str("  <CoSimulation");
     let order = caps.max_output_derivative_order.to_string();
@@ -124,18 +106,7 @@ fn render(s: &Structure, token: &str) -> String {
     }
     o.push_str("/>\n");
 
-    if !s.units.is_empty() {
-        o.push_str("  <UnitDefinitions>\n");
-        for &name in &s.units {
-            let Some(b) = base_unit(name) else { continue };
-            o.push_str("    <Unit");
-            attr(&mut o, "name", name);
-            o.push_str(">\n      <BaseUnit");
-            b.write_attributes(&mut o);
-            o.push_str("/>\n    </Unit>\n");
-        }
-        o.push_str("  </UnitDefinitions>\n");
-    }
+    unit_definitions(&mut o, s);
 
     if !info.types.is_empty() || !s.units.is_empty() {
         o.push_str("  <TypeDefinitions>\n");
@@ -149,73 +120,25 @@ fn render(s: &Structure, token: &str) -> String {
             o.push_str("/>\n");
         }
         for t in info.types {
-            o.push_str("    <EnumerationType");
-            attr(&mut o, "name", t.name);
-            attr_opt(&mut o, "description", t.description);
-            o.push_str(">\n");
-            for (name, value, description) in t.items {
-                o.push_str("      <Item");
-                attr(&mut o, "name", name);
-                attr(&mut o, "value", &value.to_string());
-                attr_opt(&mut o, "description", description);
-                o.push_str("/>\n");
-            }
-            o.push_str("    </EnumerationType>\n");
+            enumeration_type(&mut o, t, "EnumerationType", None);
         }
         o.push_str("  </TypeDefinitions>\n");
     }
 
-    o.push_str("  <LogCategories>\n");
-    for (name, description) in LOG_CATEGORIES {
-        o.push_str("    <Category");
-        attr(&mut o, "name", name);
-        attr_opt(&mut o, "description", description);
-        o.push_str("/>\n");
-    }
-    o.push_str("  </LogCategories>\n");
-
-    let e = &info.default_experiment;
-    o.push_str("  <DefaultExperiment");
-    attr(&mut o, "startTime", &real(e.start_time));
-    attr(&mut o, "stopTime", &real(e.stop_time));
-    if let Some(t) = e.tolerance {
-        attr(&mut o, "tolerance", &real(t));
-    }
-    attr(&mut o, "stepSize", &real(e.step_size));
-    o.push_str("/>\n");
+    log_categories_and_experiment(&mut o, s);
 
     o.push_str("  <ModelVariables>\n");
     for (i, v) in s.variables.iter().enumerate() {
         o.push_str("    <");
         o.push_str(fmi3_type(&v.kind));
-        attr(&mut o, "name", v.name);
-        attr(&mut o, "valueReference", &i.to_string());
-        attr_opt(&mut o, "description", v.description);
-        attr(&mut o, "causality", causality_name(v.causality));
-        attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = written_initial(v) {
-            attr(&mut o, "initial", initial_name(init));
-        }
+        variable_attributes(&mut o, i, v);
         match (v.kind, v.unit) {
             (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
             (Kind::Real { .. }, Some(unit)) => attr(&mut o, "declaredType", unit),
             // FMI 3.0 integers and Booleans have no unit.
             _ => {}
         }
-        let bound = |x: f64| match v.kind {
-            Kind::Real { .. } => real(x),
-            // Checked to be integral and in range.
-            _ => format!("{}", x as i32),
-        };
-        if let Some(m) = v.min {
-            attr(&mut o, "min", &bound(m));
-        }
-        if let Some(m) = v.max {
-            attr(&mut o, "max", &bound(m));
-        }
-        if let Some(st) = start_text(&v.kind) {
-            attr(&mut o, "start", &st);
-        }
+        bounds_and_start(&mut o, v);
         if let Some(d) = s.derivative[i] {
             attr(&mut o, "derivative", &(d - 1).to_string());
         }
