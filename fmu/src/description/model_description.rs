@@ -63,37 +63,8 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     );
 
     let flag = |b: bool| if b { "true" } else { "false" };
-    if caps.model_exchange {
-        // The same library: `modelIdentifier` as for co-simulation.
-        o.push_str("  <ModelExchange");
-        for (name, value) in [
-            ("modelIdentifier", info.model_identifier),
-            ("needsExecutionTool", "false"),
-            // fmi2CompletedIntegratorStep does nothing: the models have no step events.
-            ("completedIntegratorStepNotNeeded", "true"),
-            ("canBeInstantiatedOnlyOncePerProcess", "false"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-            ("canGetAndSetFMUstate", "true"),
-            ("canSerializeFMUstate", "true"),
-            (
-                "providesDirectionalDerivative",
-                flag(caps.provides_directional_derivative),
-            ),
-        ] {
-            o.push_str("\n   ");
-            attr(&mut o, name, value);
-        }
-        o.push_str("/>\n");
-    }
-    o.push_str("  <CoSimulation");
-    let order = caps.max_output_derivative_order.to_string();
-    for (name, value) in [
-        ("modelIdentifier", info.model_identifier),
-        ("needsExecutionTool", "false"),
-        ("canHandleVariableCommunicationStepSize", "true"),
-        ("canInterpolateInputs", flag(caps.can_interpolate_inputs)),
-        ("maxOutputDerivativeOrder", &order),
-        ("canRunAsynchronuously", "false"),
+    // The capabilities both interfaces declare alike, after their own ones.
+    let shared = [
         ("canBeInstantiatedOnlyOncePerProcess", "false"),
         ("canNotUseMemoryManagementFunctions", "true"),
         ("canGetAndSetFMUstate", "true"),
@@ -102,11 +73,38 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
             "providesDirectionalDerivative",
             flag(caps.provides_directional_derivative),
         ),
-    ] {
-        o.push_str("\n   ");
-        attr(&mut o, name, value);
+    ];
+    let mut interface = |tag: &str, own: &[(&str, &str)]| {
+        o.push_str("  <");
+        o.push_str(tag);
+        let head = [
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+        ];
+        for &(name, value) in head.iter().chain(own).chain(&shared) {
+            o.push_str("\n   ");
+            attr(&mut o, name, value);
+        }
+        o.push_str("/>\n");
+    };
+    if caps.model_exchange {
+        // The same library: `modelIdentifier` as for co-simulation. fmi2CompletedIntegratorStep
+        // does nothing: the models have no step events.
+        interface(
+            "ModelExchange",
+            &[("completedIntegratorStepNotNeeded", "true")],
+        );
     }
-    o.push_str("/>\n");
+    let order = caps.max_output_derivative_order.to_string();
+    interface(
+        "CoSimulation",
+        &[
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", flag(caps.can_interpolate_inputs)),
+            ("maxOutputDerivativeOrder", &order),
+            ("canRunAsynchronuously", "false"),
+        ],
+    );
 
     unit_definitions(&mut o, s);
 

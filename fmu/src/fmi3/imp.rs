@@ -132,14 +132,31 @@ pub(super) unsafe fn instantiate_model_exchange<M: Model>(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    catch_unwind(|| {
-        let (logger, _) =
-            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
-        refuse(
-            &logger,
+    unsafe {
+        refuse_interface(
+            (instance_name, logging_on, instance_environment, log_message),
             "fmi3InstantiateModelExchange",
             "this FMI 3.0 FMU offers Co-Simulation only (see the model description)",
         )
+    }
+}
+
+/// NULL from an instantiation function of an interface the FMU does not offer, after logging
+/// `why` through the host's logger.
+unsafe fn refuse_interface(
+    (instance_name, logging_on, instance_environment, log_message): (
+        fmi3String,
+        fmi3Boolean,
+        fmi3InstanceEnvironment,
+        fmi3LogMessageCallback,
+    ),
+    function: &str,
+    why: &str,
+) -> fmi3Instance {
+    catch_unwind(|| {
+        let (logger, _) =
+            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        refuse(&logger, function, why)
     })
     .unwrap_or(std::ptr::null_mut())
 }
@@ -158,16 +175,13 @@ pub(super) unsafe fn instantiate_scheduled_execution<M: Model>(
     _lock_preemption: fmi3LockPreemptionCallback,
     _unlock_preemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    catch_unwind(|| {
-        let (logger, _) =
-            unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
-        refuse(
-            &logger,
+    unsafe {
+        refuse_interface(
+            (instance_name, logging_on, instance_environment, log_message),
             "fmi3InstantiateScheduledExecution",
             "this FMU does not offer Scheduled Execution",
         )
-    })
-    .unwrap_or(std::ptr::null_mut())
+    }
 }
 
 /// `fmi3InstantiateCoSimulation` (section 4.2.1): NULL, after logging why, unless the
