@@ -14,6 +14,7 @@ from typing import Any, Sequence
 from . import compare as cmp
 from . import experiment as ex
 from . import report
+from . import robustness as robust
 from . import sweep as sw
 from .fmu import FMIError, Slave
 from .master import BETA_SETS, EXCHANGE_ORDERS, PAPER_X0, Reference, Scenario, run_scenario
@@ -328,6 +329,8 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     (results / "metrics.json").write_text(to_json(metrics) + "\n")
     if not args.no_study:
         report.write_report(paper, table, summary, h_plot, runtime, results / "REPORT.md", extra)
+    if not args.reference_models:  # the robustness study (issue #24): its CSV, plots, REPORT.md section
+        robust.study(args.plant, args.controller, args.jobs, results, None if args.no_docs else DOCS)
     if not args.no_docs:
         DOCS.mkdir(exist_ok=True)
         for f in files:
@@ -342,3 +345,9 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     runtime = time.perf_counter() - t_start
     print(f"experiment: done in {runtime:.0f} s; results in {results}", file=sys.stderr)
     return 0
+
+
+def robustness(argv: Sequence[str] | None = None) -> int:
+    """``tcipc-robustness``: the robustness study (:mod:`tcipc.robustness`; also run by
+    ``tcipc-experiment``)."""
+    return robust.main(argv)

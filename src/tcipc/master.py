@@ -110,10 +110,32 @@ class Reference:
 
 
 @dataclass
+class Disturbance:
+    """The matched disturbance ``d_1(t) = d_2(t) = amplitude sin(frequency t) + offset``
+    [rad/s^2] on the plant's inputs ``d1, d2``, set at each communication point and held over
+    the step."""
+
+    amplitude: float = 2.0
+    frequency: float = 3.0  # rad/s
+    offset: float = 1.0
+
+    def table(self, t: np.ndarray) -> np.ndarray:
+        """``d1, d2`` at the times ``t``: shape ``(len(t), 2)``."""
+        d = self.amplitude * np.sin(self.frequency * t) + self.offset
+        return np.column_stack([d, d])
+
+
+@dataclass
 class Scenario:
     """One closed-loop run. ``law``/``beta`` are ``None`` to keep the controller's values;
     ``x0`` ``None`` keeps the plant's start values. ``plant_params``/``controller_params`` are
-    set by name (after law, beta and x0, so they win) before Initialization Mode."""
+    set by name (after law, beta and x0, so they win) before Initialization Mode.
+
+    The master-side effects (off by default; each as a plain array an engine can take):
+    ``noise_sigma``/``noise_seed`` (:meth:`measurement_noise`, added to what the controller
+    reads; the recorded states stay the plant's), ``input_delay`` (samples: the U applied over
+    ``[t_n, t_n + h]`` is the controller's output of ``t_(n-d)``, 0 before the first) and
+    ``disturbance`` (:meth:`disturbance_table`, on the plant's inputs ``d1, d2``)."""
 
     start: float = 0.0
     stop: float = 10.0
@@ -126,6 +148,35 @@ class Scenario:
     controller_params: dict[str, Any] = field(default_factory=dict)
     order: str = "gauss-seidel"
     tolerance: float | None = None
+    noise_sigma: float = 0.0
+    noise_seed: int = 0
+    input_delay: int = 0
+    disturbance: Disturbance | None = None
+
+    def times(self) -> np.ndarray:
+        """The communication points ``t_n = start + n h``, ``n = 0..N``."""
+        return self.start + np.arange(self.n_steps() + 1) * self.step
+
+    def measurement_noise(self) -> np.ndarray | None:
+        """The ``(N+1) x 4`` offsets added to the controller's (theta1, dtheta1, theta2,
+        dtheta2) at each ``t_n``: white Gaussian, standard deviation ``noise_sigma`` on the
+        angles and ``10 noise_sigma`` on the rates, from ``default_rng(noise_seed)``; None when
+        ``noise_sigma`` is 0."""
+        if self.noise_sigma == 0.0:
+            return None
+        if not self.noise_sigma > 0.0:
+            raise ValueError(f"noise_sigma must be >= 0 but was {self.noise_sigma}")
+        scale = self.noise_sigma * np.array([1.0, 10.0, 1.0, 10.0])
+        return np.random.default_rng(self.noise_seed).standard_normal((self.n_steps() + 1, 4)) * scale
+
+    def disturbance_table(self) -> np.ndarray | None:
+        """The ``(N+1) x 2`` plant inputs ``d1, d2`` at each ``t_n``; None without a disturbance."""
+        return None if self.disturbance is None else self.disturbance.table(self.times())
+
+    def has_effects(self) -> bool:
+        if self.input_delay < 0:
+            raise ValueError(f"input_delay must be >= 0 samples but was {self.input_delay}")
+        return self.noise_sigma != 0.0 or self.input_delay != 0 or self.disturbance is not None
 
     def n_steps(self) -> int:
         span = self.stop - self.start
@@ -165,7 +216,9 @@ class Scenario:
                           "frequency": list(self.reference.frequency)},
             "plant_params": dict(self.plant_params), "controller_params": dict(self.controller_params),
             "order": self.order,
-        }
+        } | ({"noise_sigma": self.noise_sigma, "noise_seed": self.noise_seed, "input_delay": self.input_delay,
+              "disturbance": None if self.disturbance is None else vars(self.disturbance)}
+             if self.has_effects() else {})
 
 
 @dataclass
@@ -293,6 +346,21 @@ class ClosedLoop:
         self.message = ""
         self.parameters: dict[str, Any] = {}
         self._initialized = False
+        # master-side effects (Scenario.has_effects); without them the calls are the nominal ones
+        self.effects = scenario.has_effects()
+        self.noise = scenario.measurement_noise()
+        self.d_table = scenario.disturbance_table()
+        self.delay = int(scenario.input_delay)
+        if self.noise is not None:
+            # what the controller reads: the plant's measurements plus noise, then the references
+            self.cin = np.zeros((self.N + 1, 10))
+            self.cin[:, 4:] = self.data[:, self.c_ref:self.c_ref + 6]
+        if self.delay:
+            # U as the plant receives it: row n holds the controller's output of row n - delay
+            self.u_hist = np.zeros((self.N + 1 + self.delay, 2))
+        if self.d_table is not None:
+            self.d_table = np.ascontiguousarray(self.d_table, dtype=np.float64)
+            self.vr_d = (ctypes.c_uint * 2)(plant.vr("d1"), plant.vr("d2"))
 
     # raw addresses into the data array
     def _addr(self, row: int, col: int) -> int:
@@ -312,6 +380,8 @@ class ClosedLoop:
             p.set_value(name, value)
         for name, value in sc.controller_settings().items():
             c.set_value(name, value)
+        if self.d_table is not None:  # d(t0) before Initialization Mode: the plant's start sees it
+            self._check(p, p.function("SetReal"), p.fast_set_real(p.component, self.vr_d, 2, self.d_table.ctypes.data))
         p.enter_initialization_mode()
         c.enter_initialization_mode()
 
@@ -319,9 +389,14 @@ class ClosedLoop:
         self._check(p, p.function("GetReal"), p.fast_get_real(p.component, self.vr_meas, 4, self._addr(0, self.c_meas)))
         if self.n_other:
             self._check(p, p.function("GetReal"), p.fast_get_real(p.component, self.vr_other, self.n_other, self._addr(0, self.c_other)))
-        self._check(c, c.function("SetReal"), c.fast_set_real(c.component, self.vr_cin, 10, self._addr(0, self.c_meas)))
+        if self.noise is not None:
+            self._measure(None, None, 0, 0)
+        self._check(c, c.function("SetReal"), c.fast_set_real(c.component, self.vr_cin, 10, self._cin_addr(0)))
         self._check(c, c.function("GetReal"), c.fast_get_real(c.component, self.vr_cout, self.n_cout, self._addr(0, self.c_ctrl)))
-        self._check(p, p.function("SetReal"), p.fast_set_real(p.component, self.vr_u, 2, self._addr(0, self.c_ctrl)))
+        if self.delay:
+            u_addr = self.u_hist.ctypes.data + 16 * self.delay
+            self._check(c, c.function("GetReal"), c.fast_get_real(c.component, self.vr_cout, 2, u_addr))
+        self._check(p, p.function("SetReal"), p.fast_set_real(p.component, self.vr_u, 2, self._u_addr(0)))
         for name in _READBACK:
             if c.has(name):
                 self.parameters[name] = c.get_value(name)
@@ -331,6 +406,37 @@ class ClosedLoop:
         if not np.all(np.isfinite(self.data[0, 1:self.c_ctrl + self.n_cout])):
             self.ok = False
             self.message = "non-finite value at t0"
+
+    def _cin_addr(self, row: int) -> int:
+        """The address of the controller's inputs of ``row``."""
+        return self._addr(row, self.c_meas) if self.noise is None else self.cin.ctypes.data + row * 80
+
+    def _u_addr(self, row: int) -> int:
+        """The address of the U the plant receives at ``row``."""
+        return self._addr(row, self.c_ctrl) if not self.delay else self.u_hist.ctypes.data + row * 16
+
+    def _measure(self, _component: Any, _vrs: Any, _count: int, row: int) -> int:
+        """The controller's reading of ``row``: the plant's measurements plus the noise (a
+        step call whose "address" is the row)."""
+        np.add(self.data[row, self.c_meas:self.c_ref], self.noise[row], out=self.cin[row, :4])
+        return 0
+
+    def _add_effect_calls(self, calls: dict[str, list[tuple]]):
+        """The nominal calls of one step changed for the scenario's effects, in place."""
+        p, c = self.plant, self.controller
+        if self.d_table is not None:  # d(t_n) held over the step from t_n
+            calls["plant.doStep"].insert(0, (p.fast_set_real, p.component, self.vr_d, 2, self.d_table.ctypes.data,
+                                             16, p, p.function("SetReal")))
+        if self.noise is not None:
+            calls["plant.outputs"].append((self._measure, None, None, 0, 1, 1, p, "noise"))
+            calls["controller.inputs"] = [(c.fast_set_real, c.component, self.vr_cin, 10, self._cin_addr(1), 80, c,
+                                           c.function("SetReal"))]
+        if self.delay:
+            calls["controller.outputs"].append((c.fast_get_real, c.component, self.vr_cout, 2,
+                                                self.u_hist.ctypes.data + 16 * (1 + self.delay), 16, c,
+                                                c.function("GetReal")))
+            calls["plant.inputs"] = [(p.fast_set_real, p.component, self.vr_u, 2, self._u_addr(1), 16, p,
+                                      p.function("SetReal"))]
 
     @staticmethod
     def _check(slave: Slave, function: str, status: int):
@@ -360,6 +466,8 @@ class ClosedLoop:
             "controller.outputs": [(c.fast_get_real, cc, self.vr_cout, self.n_cout, a_ctrl, rowb, c, c.function("GetReal"))],
             "controller.inputs": [(c.fast_set_real, cc, self.vr_cin, 10, a_meas, rowb, c, c.function("SetReal"))],
         }
+        if self.effects:
+            self._add_effect_calls(calls)
         return [call for name in EXCHANGE_ORDERS[self.sc.order] for call in calls[name]]
 
     def advance(self, n_end: int | None = None, progress=None):
@@ -440,8 +548,8 @@ class ClosedLoop:
         self.message = ""
         self._clear_from(n + 1)
         # re-set the inputs of the exchange at t_n (the FMU state need not include them)
-        self.plant.fast_set_real(self.plant.component, self.vr_u, 2, self._addr(n, self.c_ctrl))
-        self.controller.fast_set_real(self.controller.component, self.vr_cin, 10, self._addr(n, self.c_meas))
+        self.plant.fast_set_real(self.plant.component, self.vr_u, 2, self._u_addr(n))
+        self.controller.fast_set_real(self.controller.component, self.vr_cin, 10, self._cin_addr(n))
 
     def free_state(self, saved):
         _, ps, cs = saved
@@ -461,7 +569,12 @@ class ClosedLoop:
         ref_cols = ["yr1", "yr2"]
         order = ["time"] + plant_cols + ctrl_cols + ref_cols
         idx = [self.columns.index(n) for n in order]
-        return Result(columns=order, data=self.data[:, idx], ok=self.ok, message=self.message,
+        data = self.data[:, idx]
+        if self.delay:  # what the plant received, beside what the controller computed
+            applied = self.u_hist[: self.N + 1].copy()
+            applied[self.n + 1:] = np.nan
+            order, data = order + ["U1_applied", "U2_applied"], np.hstack([data, applied])
+        return Result(columns=order, data=data, ok=self.ok, message=self.message,
                       n_done=self.n, scenario=self.sc, parameters=dict(self.parameters),
                       wall_time=wall_time)
 

@@ -1,0 +1,227 @@
+"""Robustness of FTSMC and CSMC where a controller is really used (issue #24; ``tcipc-robustness``,
+also run by ``scripts/experiment``): sample period, measurement noise, input delay, model
+mismatch and a matched disturbance, each applied alone to the paper scenario, from the FMUs.
+
+The design (:func:`design`) is 3 laws x 24 runs; the master applies noise, delay and disturbance
+(:class:`tcipc.master.Scenario`'s ``noise_sigma``, ``input_delay``, ``disturbance``), the
+mismatch goes through the plant FMU's parameters while the controller keeps its nominal ones.
+The runs go over a process pool (each process instantiates the FMUs once, :mod:`tcipc.cache`);
+:mod:`tcipc.robustness_metrics` scores them, :mod:`tcipc.robustness_report` plots and reports.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import os
+import shutil
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from . import robustness_report as rep
+from .cache import PROCESS
+from .fmu import FMIError
+from .master import PAPER_X0, Disturbance, Result, Scenario, run_scenario
+from .paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
+from .robustness_metrics import Row, row_from_result, write_csv
+
+STOP = 10.0
+NOMINAL_STEP = 1e-3
+SAMPLE_PERIODS = (1e-3, 5e-3, 1e-2, 2e-2, 5e-2)
+NOISE_SIGMAS = (1e-5, 1e-4, 1e-3)
+NOISE_SEEDS = (0, 1, 2)
+DELAYS = (1, 2, 5, 10)
+#: (level, factors on the plant's nominal parameters)
+MISMATCHES: tuple[tuple[str, dict[str, float]], ...] = (
+    ("m,M x0.8", {"m": 0.8, "M": 0.8}),
+    ("m,M x1.2", {"m": 1.2, "M": 1.2}),
+    ("k x2", {"k": 2.0}),
+    ("m,M x0.8 k x2", {"m": 0.8, "M": 0.8, "k": 2.0}),
+    ("m,M x1.2 k x2", {"m": 1.2, "M": 1.2, "k": 2.0}),
+)
+DISTURBANCE = Disturbance(amplitude=2.0, frequency=3.0, offset=1.0)
+DISTURBANCE_LEVEL = "2 sin 3t + 1"
+#: CSMC's lambda at about the FTSMC's settling speed (besides the controller's default).
+FAST_LAMBDA = 12.0
+#: The trace kept for the U_1 plot: this sample period, over this window.
+TRACE_STEP = 1e-2
+TRACE_WINDOW = (5.0, 6.0)
+
+
+@dataclass(frozen=True)
+class Law:
+    """A control law: FTSMC with the controller's defaults, or CSMC with a lambda."""
+
+    name: str
+    lam: float | None = None
+
+    @property
+    def label(self) -> str:
+        return self.name if self.lam is None else f"{self.name} lambda={self.lam:g}"
+
+    def controller_params(self) -> dict[str, Any]:
+        return {} if self.lam is None else {"lambda": self.lam}
+
+
+@dataclass
+class Run:
+    """One run of the design: the law, the effect and its level, and the scenario."""
+
+    law: Law
+    effect: str
+    level: str
+    seed: int | None
+    scenario: Scenario
+    trace: bool = False  # keep U_1 over TRACE_WINDOW for the plot
+
+    @property
+    def key(self) -> str:
+        return f"{self.law.label}|{self.effect}|{self.level}|{self.seed}"
+
+
+@dataclass
+class Outcome:
+    """A scored run, with the U_1 trace when asked for."""
+
+    key: str
+    row: Row
+    seconds: float
+    trace: np.ndarray | None = field(default=None, repr=False)  # (time, U1) columns
+
+
+def start_values(path: str | os.PathLike, names: Sequence[str]) -> dict[str, float]:
+    """Start values of numeric variables from an FMU's model description (FMI 2.0 or 3.0)."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(path))
+    found = {v.name: v.start for v in md.modelVariables if v.name in names}
+    missing = [n for n in names if n not in found or found[n] is None]
+    if missing:
+        raise KeyError(f"{path}: no start value for {', '.join(missing)}")
+    return {n: float(found[n]) for n in names}
+
+
+def laws(controller_defaults: Mapping[str, float]) -> tuple[Law, ...]:
+    """FTSMC, CSMC with the controller's default lambda (the paper's 3) and with FAST_LAMBDA."""
+    return Law("FTSMC"), Law("CSMC", controller_defaults["lambda"]), Law("CSMC", FAST_LAMBDA)
+
+
+def design(controller_defaults: Mapping[str, float], plant_nominal: Mapping[str, float]) -> list[Run]:
+    """The 3 x 24 runs: per law, the effects in the order of the issue."""
+    runs: list[Run] = []
+
+    def scenario(law: Law, **kw: Any) -> Scenario:
+        kw.setdefault("step", NOMINAL_STEP)
+        return Scenario(stop=STOP, law=law.name, beta="consistent", x0=PAPER_X0,
+                        controller_params=law.controller_params(), **kw)
+
+    for law in laws(controller_defaults):
+        for h in SAMPLE_PERIODS:
+            runs.append(Run(law, "sample_period", f"{h:g}", None, scenario(law, step=h), trace=h == TRACE_STEP))
+        for sigma in NOISE_SIGMAS:
+            for seed in NOISE_SEEDS:
+                runs.append(Run(law, "noise", f"{sigma:g}", seed, scenario(law, noise_sigma=sigma, noise_seed=seed)))
+        for d in DELAYS:
+            runs.append(Run(law, "delay", f"{d}", None, scenario(law, input_delay=d)))
+        for level, factors in MISMATCHES:
+            plant = {name: plant_nominal[name] * f for name, f in factors.items()}
+            runs.append(Run(law, "mismatch", level, None, scenario(law, plant_params=plant)))
+        runs.append(Run(law, "disturbance", DISTURBANCE_LEVEL, None, scenario(law, disturbance=DISTURBANCE)))
+    return runs
+
+
+# ------------------------------------------------------------------------------------------
+# running: a process pool, each process with its own FMU instances
+# ------------------------------------------------------------------------------------------
+_SOURCES: tuple[str, str] = (str(DEFAULT_PLANT), str(DEFAULT_CONTROLLER))
+
+
+def _init_worker(plant: str, controller: str) -> None:
+    global _SOURCES
+    _SOURCES = (plant, controller)
+
+
+def score(run: Run, res: Result) -> Row:
+    return row_from_result(res, run.law.name, run.law.lam, run.effect, run.level, run.seed)
+
+
+def _run(run: Run) -> Outcome:
+    t0 = time.perf_counter()
+    plant, ctrl = PROCESS.get(*_SOURCES)
+    try:
+        res = run_scenario(plant, ctrl, run.scenario)
+    except FMIError as exc:  # reported as a failed run (its message on stderr), not a crash
+        PROCESS.drop(*_SOURCES)
+        print(f"robustness: {run.key}: {exc}", file=sys.stderr)
+        row = Row(run.law.name, run.law.lam, run.effect, run.level, run.seed, run.scenario.step, "discard")
+        return Outcome(run.key, row, time.perf_counter() - t0)
+    trace = None
+    if run.trace:
+        t = res.time
+        keep = (t >= TRACE_WINDOW[0] - 1e-9) & (t <= TRACE_WINDOW[1] + 1e-9)
+        trace = np.column_stack([t[keep], res["U1"][keep]])
+    return Outcome(run.key, score(run, res), time.perf_counter() - t0, trace)
+
+
+def run_study(runs: Sequence[Run], plant: str, controller: str, jobs: int) -> list[Outcome]:
+    """Every run, returned in the design's order (the long ones go first, so that the pool's
+    processes end together)."""
+    order = sorted(range(len(runs)), key=lambda i: runs[i].scenario.step)
+    todo = [runs[i] for i in order]
+    if jobs <= 1:
+        _init_worker(plant, controller)
+        done = [_run(r) for r in todo]
+    else:
+        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(plant, controller)) as pool:
+            done = pool.map(_run, todo, chunksize=1)
+    out: list[Outcome] = [done[0]] * len(runs)
+    for i, o in zip(order, done):
+        out[i] = o
+    return out
+
+
+def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | None) -> list[Row]:
+    """The whole study: results/robustness.csv, its plots, its section of results/REPORT.md;
+    the plots the README shows copied to ``docs`` (unless None). Returns the rows."""
+    t0 = time.perf_counter()
+    ctrl = start_values(controller, ("lambda",))
+    nominal = start_values(plant, ("m", "M", "k"))
+    runs = design(ctrl, nominal)
+    outcomes = run_study(runs, plant, controller, jobs)
+    rows = [o.row for o in outcomes]
+    results.mkdir(parents=True, exist_ok=True)
+    write_csv(rows, results / "robustness.csv")
+    traces = {o.row.law + ("" if o.row.lam is None else f" lambda={o.row.lam:g}"): o.trace
+              for o in outcomes if o.trace is not None}
+    files = rep.plot_effects(rows, results) + [rep.plot_trace(traces, TRACE_STEP, results)]
+    seconds = time.perf_counter() - t0
+    rep.write_section(rows, results / "REPORT.md", seconds)
+    if docs is not None:
+        docs.mkdir(exist_ok=True)
+        for f in files:
+            shutil.copy2(f, docs / f.name)
+    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({jobs} processes); {results / 'robustness.csv'}",
+          file=sys.stderr)
+    return rows
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="tcipc-robustness", description=__doc__.split("\n")[0])
+    ap.add_argument("--plant", default=str(DEFAULT_PLANT), help="plant FMU (default: %(default)s)")
+    ap.add_argument("--controller", default=str(DEFAULT_CONTROLLER), help="controller FMU (default: %(default)s)")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes (default: %(default)s)")
+    ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
+    ap.add_argument("--no-docs", action="store_true", help="do not copy the plots into docs/")
+    args = ap.parse_args(argv)
+    for path in (args.plant, args.controller):
+        if not Path(path).is_file():
+            print(f"tcipc-robustness: {path}: no such FMU (run scripts/package first?)", file=sys.stderr)
+            return 2
+    study(args.plant, args.controller, args.jobs, Path(args.results), None if args.no_docs else DOCS)
+    return 0
