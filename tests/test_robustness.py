@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -324,3 +325,10 @@ def test_bars_and_winners_from_hand_made_rows():
     assert rep.largest_within_bars(rows, "FTSMC", "delay") == "2"
     assert rep.worst(rep.cell(rows, "FTSMC", "delay", "5"), "max_e") == np.inf
 
+
+
+def test_readme_and_docs_show_the_committed_plots():
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    for name in ("robustness_effects.png", "robustness_u1_h0.01.png"):
+        assert f"docs/{name}" in readme and (root / "docs" / name).is_file()

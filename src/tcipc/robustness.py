@@ -91,6 +91,7 @@ class Outcome:
     key: str
     row: Row
     seconds: float
+    cpu_seconds: float
     trace: np.ndarray | None = field(default=None, repr=False)  # (time, U1) columns
 
 
@@ -151,7 +152,7 @@ def score(run: Run, res: Result) -> Row:
 
 
 def _run(run: Run) -> Outcome:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     plant, ctrl = PROCESS.get(*_SOURCES)
     try:
         res = run_scenario(plant, ctrl, run.scenario)
@@ -159,13 +160,13 @@ def _run(run: Run) -> Outcome:
         PROCESS.drop(*_SOURCES)
         print(f"robustness: {run.key}: {exc}", file=sys.stderr)
         row = Row(run.law.name, run.law.lam, run.effect, run.level, run.seed, run.scenario.step, "discard")
-        return Outcome(run.key, row, time.perf_counter() - t0)
+        return Outcome(run.key, row, time.perf_counter() - t0, time.process_time() - c0)
     trace = None
     if run.trace:
         t = res.time
         keep = (t >= TRACE_WINDOW[0] - 1e-9) & (t <= TRACE_WINDOW[1] + 1e-9)
         trace = np.column_stack([t[keep], res["U1"][keep]])
-    return Outcome(run.key, score(run, res), time.perf_counter() - t0, trace)
+    return Outcome(run.key, score(run, res), time.perf_counter() - t0, time.process_time() - c0, trace)
 
 
 def run_study(runs: Sequence[Run], plant: str, controller: str, jobs: int) -> list[Outcome]:
@@ -206,8 +207,9 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
         docs.mkdir(exist_ok=True)
         for f in files:
             shutil.copy2(f, docs / f.name)
-    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({jobs} processes); {results / 'robustness.csv'}",
-          file=sys.stderr)
+    cpu = sum(o.cpu_seconds for o in outcomes)
+    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({jobs} processes; the runs took {cpu:.1f} s of CPU); "
+          f"{results / 'robustness.csv'}", file=sys.stderr)
     return rows
 
 

@@ -46,16 +46,17 @@ def worst(runs: Sequence[Row], metric: str) -> float:
     return max(v if finite(v) else np.inf for v in vals) if vals else np.nan
 
 
-def meets_bars(runs: Sequence[Row]) -> bool:
-    return worst(runs, "max_e") < MAX_E_BAR and worst(runs, "tv_u1") < TV_BAR
+def meets_bars(runs: Sequence[Row], chattering: bool = True) -> bool:
+    """max_e below its bar, and (``chattering``) tv_u1 below its bar, in every run."""
+    return worst(runs, "max_e") < MAX_E_BAR and (not chattering or worst(runs, "tv_u1") < TV_BAR)
 
 
-def largest_within_bars(rows: Sequence[Row], law: str, effect: str) -> str | None:
-    """The largest level up to which every level (and seed) meets both bars; None if the first
+def largest_within_bars(rows: Sequence[Row], law: str, effect: str, chattering: bool = True) -> str | None:
+    """The largest level up to which every level (and seed) meets the bars; None if the first
     does not."""
     best = None
     for level in sorted(levels(rows, effect), key=float):
-        if not meets_bars(cell(rows, law, effect, level)):
+        if not meets_bars(cell(rows, law, effect, level), chattering):
             break
         best = level
     return best
@@ -83,6 +84,7 @@ def plot_effects(rows: Sequence[Row], outdir: Path) -> list[Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullLocator
 
     fig, axes = plt.subplots(2, 3, figsize=(15, 8))
     for j, effect in enumerate(SWEPT):
@@ -98,11 +100,14 @@ def plot_effects(rows: Sequence[Row], outdir: Path) -> list[Path]:
                         runs = cell(rows, law, effect, v)
                         ax.plot([float(v)] * len(runs), [getattr(r, metric) for r in runs], ".", color=color, alpha=0.5)
                 ax.axhline(bar, color="gray", ls="--", lw=0.8)
-        log_axes(axes[0, j], SWEPT[effect], "chattering tv_u1 [N m/s]", log_y=True)
-        log_axes(axes[1, j], SWEPT[effect], "max |theta_i|, 5..10 s [rad]", log_y=True)
-    axes[0, 0].legend()
-    axes[0, 0].text(0.02, 0.02, "dashed: the bars 100 N m/s and 1e-4 rad", transform=axes[0, 0].transAxes, fontsize=8)
-    fig.suptitle("Robustness (paper scenario, each effect alone at h = 1e-3 s unless h is swept)")
+        for i, ylabel in enumerate(("chattering tv_u1 [N m/s]", "max |theta_i|, 5..10 s [rad]")):
+            ax = axes[i, j]
+            log_axes(ax, SWEPT[effect], ylabel, log_y=True)
+            # no minor ticks on the decades-wide y axes: they would cost seconds of layout, and show little
+            ax.yaxis.set_minor_locator(NullLocator())
+    axes[0, 1].legend(loc="lower right")
+    fig.suptitle("Robustness: the paper scenario, each effect alone at h = 1e-3 s unless h is swept "
+                 "(dashed: the bars 100 N m/s and 1e-4 rad)")
     return [save(fig, outdir / "robustness_effects.png")]
 
 
@@ -157,8 +162,10 @@ def answers(rows: Sequence[Row]) -> list[str]:
     for effect in SWEPT:
         parts = []
         for law in laws:
-            best = largest_within_bars(rows, law, effect)
-            parts.append(f"{law} {best + ' ' + UNITS[effect] if best else 'none'}")
+            both = largest_within_bars(rows, law, effect)
+            alone = largest_within_bars(rows, law, effect, chattering=False)
+            parts.append(f"{law} {both + ' ' + UNITS[effect] if both else 'none'} "
+                         f"(max_e alone: {alone + ' ' + UNITS[effect] if alone else 'none'})")
         out.append(f"- **{effect}**: " + "; ".join(parts) + ".")
     nominal = {law: cell(rows, law, "sample_period", levels(rows, "sample_period")[0]) for law in laws}
     out += ["", "The disturbance d_1 = d_2 = 2 sin 3t + 1 rad/s^2:", ""]
@@ -176,13 +183,60 @@ def answers(rows: Sequence[Row]) -> list[str]:
     return out
 
 
+def _at(rows: Sequence[Row], law: str, effect: str, level: str, metric: str) -> str:
+    return g(worst(cell(rows, law, effect, level), metric))
+
+
+def reading(rows: Sequence[Row]) -> list[str]:
+    """What surprised, and where the paper's claims carry over, with the rows' figures (a
+    missing row reads as -)."""
+    ft, c3, c12 = (law_labels(rows) + ["-", "-", "-"])[:3]
+    dist = "2 sin 3t + 1"
+
+    def at(law: str, effect: str, level: str, metric: str = "tv_u1") -> str:
+        return _at(rows, law, effect, level, metric)
+
+    h_ft = largest_within_bars(rows, ft, "sample_period", chattering=False)
+    return [
+        "What surprised:", "",
+        "- **Sampling and delay make the CSMC chatter, not the FTSMC.** At h = 5 ms tv_u1 is "
+        f"{at(c3, 'sample_period', '0.005')} and {at(c12, 'sample_period', '0.005')} N m/s for the CSMCs against "
+        f"{at(ft, 'sample_period', '0.005')} for the FTSMC; with a delay of 5 samples {at(c3, 'delay', '5')} and "
+        f"{at(c12, 'delay', '5')} against {at(ft, 'delay', '5')}. The CSMC's boundary layer sat(s/phi) is a gain "
+        "zeta/phi = 500 1/s (the defaults zeta = 5, phi = 0.01), more than a loop sampled at 5 ms or delayed by 5 ms "
+        "can hold: U_1 becomes a square wave of +-zeta c m l^2 = +-25 N m at half the sample rate "
+        "(robustness_u1_h0.01.png). The FTSMC has no switching element (zeta sig^0.9(S) is continuous) and degrades "
+        "smoothly, although fractional powers are often said to make finite-time laws chatter more.",
+        f"- **Noise breaks the chattering bar at once.** At sigma = 1e-5 rad tv_u1 is {at(ft, 'noise', '1e-05')}, "
+        f"{at(c3, 'noise', '1e-05')} and {at(c12, 'noise', '1e-05')} N m/s; the FTSMC's is the lowest at every "
+        f"sigma, its error is not: max_e {at(ft, 'noise', '0.0001', 'max_e')} rad against "
+        f"{at(c12, 'noise', '0.0001', 'max_e')} (CSMC lambda=12) at sigma = 1e-4.",
+        f"- **m and M 20 % off change almost nothing** (FTSMC max_e {at(ft, 'mismatch', 'm,M x0.8', 'max_e')} and "
+        f"{at(ft, 'mismatch', 'm,M x1.2', 'max_e')} rad, nominal {at(ft, 'sample_period', '0.001', 'max_e')}): "
+        "scaled alike they keep c and m/M, and the coupling term scales with 1/m as the input gain does, so only the "
+        "loop gain moves. k x2 hurts: the coupling it leaves uncancelled acts as a disturbance, "
+        f"{at(ft, 'mismatch', 'k x2', 'max_e')} rad (FTSMC), {at(c3, 'mismatch', 'k x2', 'max_e')} and "
+        f"{at(c12, 'mismatch', 'k x2', 'max_e')} rad (CSMCs).",
+        f"- **Under the disturbance the CSMC with lambda = 12 leaves the least error** "
+        f"({at(c12, 'disturbance', dist, 'max_e')} rad, the FTSMC {at(ft, 'disturbance', dist, 'max_e')}); tv_u1 "
+        "there is the torque that cancels d, the same for every law, not chattering.",
+        "",
+        "Where the paper's claims carry over: the FTSMC's faster convergence and lower error than the CSMC's hold "
+        f"under sampling (max_e < 1e-4 rad up to h = {h_ft} s), input delay and mismatch, with far less chattering "
+        "under sampling and delay. Where they do not: convergence to zero becomes a floor set by the effect; under "
+        "noise its error is no lower than the CSMC's; and the paper's law, whose proof assumes exact cancellation "
+        "and no disturbance, does not reject a matched disturbance (the CSMC does not either: its boundary layer "
+        "bounds the error by about phi max|d| / (zeta lambda)).",
+    ]
+
+
 def section(rows: Sequence[Row], seconds: float) -> str:
     lines = [SECTION, "",
              f"`tcipc-robustness` (also in `scripts/experiment`): {len(rows)} runs in {seconds:.1f} s; every row "
              "in `results/robustness.csv`, the plots `robustness_effects.png` (chattering and error against h, "
              "sigma and d) and `robustness_u1_h0.01.png`. The paper scenario, each effect alone at h = 1e-3 s "
              "(unless h is swept); the metrics on the samples t_n = n h, the error on 5 <= t_n <= 10 s.", ""]
-    lines += answers(rows)
+    lines += answers(rows) + [""] + reading(rows)
     lines += ["", "max_e and tv_u1 by effect and level (-: no value, the run did not end ok):", ""] + table(rows)
     lines += ["", "peak |U| after 0.1 s [N m] and settling to 1e-3 rad [s] under mismatch and disturbance "
               "(-: never settled, or the run did not end ok):", ""]
