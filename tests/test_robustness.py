@@ -143,6 +143,33 @@ def test_zero_sigma_and_no_delay_give_the_nominal_run_bit_for_bit(slaves, nomina
     assert zero.columns == nominal.columns and np.array_equal(zero.data, nominal.data)
 
 
+def test_the_effects_path_keeps_the_jacobi_order_too(slaves):
+    nominal = run_scenario(*slaves, Scenario(law="CSMC", order="jacobi", **SHORT))
+    zero = run_scenario(*slaves, ZeroNoise(law="CSMC", order="jacobi", noise_sigma=1.0,
+                                           disturbance=Disturbance(0.0, 3.0, 0.0), **SHORT))
+    assert np.array_equal(zero.data, nominal.data)
+    delayed = run_scenario(*slaves, Scenario(law="CSMC", order="jacobi", input_delay=2, **SHORT))
+    assert delayed.ok and np.array_equal(delayed["U1_applied"][2:], delayed["U1"][:-2])
+
+
+def test_every_effect_at_once_is_the_same_on_the_fmi3_fmus(slaves, plant_fmu, controller_fmu):
+    """The hooks use only the master's raw calls, which both FMI versions have: the FMI 3.0 FMUs
+    (dist/fmi3/) give the FMI 2.0 run bit for bit."""
+    from tcipc.fmu import Slave
+
+    sc = Scenario(law="FTSMC", noise_sigma=1e-4, noise_seed=5, input_delay=3, disturbance=Disturbance(),
+                  plant_params={"k": 2.0}, **SHORT)
+    two = run_scenario(*slaves, sc)
+    plant = Slave(plant_fmu.parent / "fmi3" / plant_fmu.name, "plant")
+    ctrl = Slave(controller_fmu.parent / "fmi3" / controller_fmu.name, "controller")
+    try:
+        three = run_scenario(plant, ctrl, sc)
+    finally:
+        plant.close()
+        ctrl.close()
+    assert two.ok and three.columns == two.columns and np.array_equal(three.data, two.data)
+
+
 @pytest.mark.parametrize("d", [1, 3, 10])
 def test_a_delay_of_d_samples_shifts_the_applied_u_by_d_exactly(slaves, nominal, d):
     res = run_scenario(*slaves, Scenario(law="CSMC", input_delay=d, **SHORT))
@@ -332,3 +359,11 @@ def test_readme_and_docs_show_the_committed_plots():
     readme = (root / "README.md").read_text()
     for name in ("robustness_effects.png", "robustness_u1_h0.01.png"):
         assert f"docs/{name}" in readme and (root / "docs" / name).is_file()
+
+
+def test_the_command_refuses_a_missing_fmu(tmp_path, capsys):
+    from tcipc import cli
+
+    assert cli.robustness(["--plant", str(tmp_path / "none.fmu"), "--results", str(tmp_path)]) == 2
+    assert "none.fmu: no such FMU" in capsys.readouterr().err
+    assert not (tmp_path / "robustness.csv").exists()
