@@ -28,7 +28,7 @@ from .cache import PROCESS
 from .fmu import FMIError
 from .master import PAPER_X0, Disturbance, Result, Scenario, run_scenario
 from .paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
-from .robustness_metrics import Row, row_from_result, write_csv
+from .robustness_metrics import Row, applied_u, row_from_result, write_csv
 
 STOP = 10.0
 NOMINAL_STEP = 1e-3
@@ -165,7 +165,7 @@ def _run(run: Run) -> Outcome:
     if run.trace:
         t = res.time
         keep = (t >= TRACE_WINDOW[0] - 1e-9) & (t <= TRACE_WINDOW[1] + 1e-9)
-        trace = np.column_stack([t[keep], res["U1"][keep]])
+        trace = np.column_stack([t[keep], applied_u(res)[0][keep]])
     return Outcome(run.key, score(run, res), time.perf_counter() - t0, time.process_time() - c0, trace)
 
 
