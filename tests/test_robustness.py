@@ -335,6 +335,24 @@ def test_the_study_writes_its_csv_plots_and_report_section(plant_fmu, controller
     ft = [r for r in rows if r.law == "FTSMC" and r.effect == "sample_period"]
     assert rep.largest_within_bars(rows, "FTSMC", "sample_period") is not None
     assert rep.meets_bars(ft[:1]) and ft[0].max_e < rep.MAX_E_BAR
+    # what the README and the report's reading say in words, pinned on the rows
+    c3, c12 = "CSMC lambda=3", "CSMC lambda=12"
+    assert rep.largest_within_bars(rows, "FTSMC", "sample_period") == "0.02"
+    assert rep.largest_within_bars(rows, c3, "sample_period") == rep.largest_within_bars(rows, c12, "sample_period") \
+        == "0.001"
+    assert rep.largest_within_bars(rows, "FTSMC", "delay") == "5"
+    assert all(rep.largest_within_bars(rows, law, "noise") is None for law in ("FTSMC", c3, c12))
+    for sigma in ("1e-05", "0.0001", "0.001"):
+        assert rep.lowest(rows, "noise", sigma, "tv_u1") == "FTSMC"
+        assert rep.lowest(rows, "noise", sigma, "max_e") == c12
+    for effect, lv in (("sample_period", ("0.005", "0.01", "0.02")), ("delay", ("1", "2", "5", "10")),
+                       ("mismatch", rep.levels(rows, "mismatch"))):
+        assert all(rep.lowest(rows, effect, v, "max_e") == "FTSMC" for v in lv), effect
+    for law in (c3, c12):  # the CSMC's boundary layer chatters from 5 ms and from a delay of 5 samples
+        assert rep.worst(rep.cell(rows, law, "sample_period", "0.005"), "tv_u1") > 1e3
+        assert rep.worst(rep.cell(rows, law, "delay", "5"), "tv_u1") > 1e3
+    assert rep.lowest(rows, "disturbance", "2 sin 3t + 1", "max_e") == c12
+    assert all(r.max_e > rep.MAX_E_BAR for r in rows if r.effect == "disturbance")
 
 
 def test_bars_and_winners_from_hand_made_rows():

@@ -208,7 +208,8 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
         for f in files:
             shutil.copy2(f, docs / f.name)
     cpu = sum(o.cpu_seconds for o in outcomes)
-    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({jobs} processes; the runs took {cpu:.1f} s of CPU); "
+    procs = f"{jobs} process" + ("es" if jobs > 1 else "")
+    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({procs}; the runs took {cpu:.1f} s of CPU); "
           f"{results / 'robustness.csv'}", file=sys.stderr)
     return rows
 
