@@ -328,9 +328,14 @@ def test_the_study_writes_its_csv_plots_and_report_section(plant_fmu, controller
     for name in ("robustness_effects.png", "robustness_u1_h0.01.png"):
         assert (tmp_path / name).stat().st_size > 10_000
     text = (tmp_path / "REPORT.md").read_text()
-    assert text.startswith("# Report\n\n## Earlier\n\ntext\n\n" + rep.SECTION)
-    rep.write_section(rows, tmp_path / "REPORT.md", 1.0)  # replaced, not appended twice
-    assert (tmp_path / "REPORT.md").read_text().count(rep.SECTION) == 1
+    assert text.startswith("# Report\n\n## Earlier\n\ntext\n\n" + rep.BEGIN + "\n" + rep.SECTION)
+    # run again with another section after it (the comparison's): replaced in place, the other kept
+    later = "<!-- comparison: begin -->\n## Later\n\nmore\n<!-- comparison: end -->\n"
+    (tmp_path / "REPORT.md").write_text(text + "\n" + later)
+    rep.write_section(rows, tmp_path / "REPORT.md", 1.0)
+    again = (tmp_path / "REPORT.md").read_text()
+    assert again.count(rep.SECTION) == 1 and again.endswith(rep.END + "\n" + later)
+    assert "72 runs in 1.0 s" in again
     # the answers follow the rows: the bars hold for FTSMC at h = 1e-3 s and not for CSMC at 5e-3 s
     ft = [r for r in rows if r.law == "FTSMC" and r.effect == "sample_period"]
     assert rep.largest_within_bars(rows, "FTSMC", "sample_period") is not None

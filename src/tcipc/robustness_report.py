@@ -3,7 +3,6 @@ from its rows only (:class:`tcipc.robustness_metrics.Row`)."""
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
@@ -21,6 +20,7 @@ SWEPT = {"sample_period": "sample period h [s]", "noise": "noise sigma [rad] (10
 UNITS = {"sample_period": "s", "noise": "rad", "delay": "samples"}
 COLORS = ("tab:blue", "tab:red", "tab:orange")
 SECTION = "## Robustness: sampling, noise, delay, mismatch, disturbance"
+BEGIN, END = "<!-- robustness: begin -->", "<!-- robustness: end -->"
 
 
 def label(r: Row) -> str:
@@ -247,12 +247,13 @@ def section(rows: Sequence[Row], seconds: float) -> str:
 
 def write_section(rows: Sequence[Row], path: Path, seconds: float,
                   make: Callable[[Sequence[Row], float], str] = section) -> None:
-    """Puts the section into the report at ``path``, replacing an earlier one (the rest stays)."""
+    """Puts the section, between its markers, into the report at ``path``: in place of an
+    earlier one, else at the end; the rest of the report stays as it is."""
     text = path.read_text() if path.is_file() else ""
-    pattern = re.compile(re.escape(SECTION) + r".*?(?=^## |\Z)", re.S | re.M)
-    new = make(rows, seconds)
-    if pattern.search(text):
-        text = pattern.sub(lambda _: new, text)
+    new = f"{BEGIN}\n{make(rows, seconds)}{END}\n"
+    if BEGIN in text and END in text:
+        head, rest = text.split(BEGIN, 1)
+        text = head + new + rest.split(END, 1)[1].lstrip("\n")
     else:
         text = (text.rstrip("\n") + "\n\n" if text else "") + new
     path.write_text(text)
