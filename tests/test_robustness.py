@@ -332,10 +332,11 @@ def test_the_study_writes_its_csv_plots_and_report_section(plant_fmu, controller
     # run again with another section after it (the comparison's): replaced in place, the other kept
     later = "<!-- comparison: begin -->\n## Later\n\nmore\n<!-- comparison: end -->\n"
     (tmp_path / "REPORT.md").write_text(text + "\n" + later)
-    rep.write_section(rows, tmp_path / "REPORT.md", 1.0)
+    rep.write_section(tmp_path / "REPORT.md", rep.section(rows, 1.0, {"zeta": 5.0, "phi": 0.01, "cml2": 5.0}))
     again = (tmp_path / "REPORT.md").read_text()
     assert again.count(rep.SECTION) == 1 and again.endswith(rep.END + "\n" + later)
-    assert "72 runs in 1.0 s" in again
+    assert "72 runs in 1.0 s" in again and "zeta/phi = 500 1/s" in again and "+-25 N m" in again
+    assert "zeta/phi = 500 1/s" in text and "+-25 N m" in text  # from the FMUs' start values
     # the answers follow the rows: the bars hold for FTSMC at h = 1e-3 s and not for CSMC at 5e-3 s
     ft = [r for r in rows if r.law == "FTSMC" and r.effect == "sample_period"]
     assert rep.largest_within_bars(rows, "FTSMC", "sample_period") is not None

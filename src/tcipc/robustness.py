@@ -191,8 +191,8 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
     """The whole study: results/robustness.csv, its plots, its section of results/REPORT.md;
     the plots the README shows copied to ``docs`` (unless None). Returns the rows."""
     t0 = time.perf_counter()
-    ctrl = start_values(controller, ("lambda",))
-    nominal = start_values(plant, ("m", "M", "k"))
+    ctrl = start_values(controller, ("lambda", "zeta", "phi"))
+    nominal = start_values(plant, ("m", "M", "k", "l"))
     runs = design(ctrl, nominal)
     outcomes = run_study(runs, plant, controller, jobs)
     rows = [o.row for o in outcomes]
@@ -202,7 +202,9 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
               for o in outcomes if o.trace is not None}
     files = rep.plot_effects(rows, results) + [rep.plot_trace(traces, TRACE_STEP, results)]
     seconds = time.perf_counter() - t0
-    rep.write_section(rows, results / "REPORT.md", seconds)
+    c = 1.0 - nominal["M"] / (nominal["m"] + nominal["M"])  # docs/model.md eq. (1)
+    csmc = {"zeta": ctrl["zeta"], "phi": ctrl["phi"], "cml2": c * nominal["m"] * nominal["l"] ** 2}
+    rep.write_section(results / "REPORT.md", rep.section(rows, seconds, csmc))
     if docs is not None:
         docs.mkdir(exist_ok=True)
         for f in files:

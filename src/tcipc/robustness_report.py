@@ -4,7 +4,7 @@ from its rows only (:class:`tcipc.robustness_metrics.Row`)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -187,9 +187,11 @@ def _at(rows: Sequence[Row], law: str, effect: str, level: str, metric: str) -> 
     return g(worst(cell(rows, law, effect, level), metric))
 
 
-def reading(rows: Sequence[Row]) -> list[str]:
+def reading(rows: Sequence[Row], csmc: Mapping[str, float]) -> list[str]:
     """What surprised, and where the paper's claims carry over, with the rows' figures (a
-    missing row reads as -)."""
+    missing row reads as -); ``csmc``: the CSMC's defaults ``zeta``, ``phi`` and its input
+    scale ``cml2`` = c m l^2 (N m per rad/s^2)."""
+    zeta, phi = csmc["zeta"], csmc["phi"]
     ft, c3, c12 = (law_labels(rows) + ["-", "-", "-"])[:3]
     dist = "2 sin 3t + 1"
 
@@ -203,8 +205,9 @@ def reading(rows: Sequence[Row]) -> list[str]:
         f"{at(c3, 'sample_period', '0.005')} and {at(c12, 'sample_period', '0.005')} N m/s for the CSMCs against "
         f"{at(ft, 'sample_period', '0.005')} for the FTSMC; with a delay of 5 samples {at(c3, 'delay', '5')} and "
         f"{at(c12, 'delay', '5')} against {at(ft, 'delay', '5')}. The CSMC's boundary layer sat(s/phi) is a gain "
-        "zeta/phi = 500 1/s (the defaults zeta = 5, phi = 0.01), more than a loop sampled at 5 ms or delayed by 5 ms "
-        "can hold: U_1 becomes a square wave of +-zeta c m l^2 = +-25 N m at half the sample rate "
+        f"zeta/phi = {zeta / phi:g} 1/s (the defaults zeta = {zeta:g}, phi = {phi:g}), more than a loop sampled at "
+        f"5 ms or delayed by 5 ms can hold: U_1 becomes a square wave of +-zeta c m l^2 = "
+        f"+-{zeta * csmc['cml2']:g} N m at half the sample rate "
         "(robustness_u1_h0.01.png). The FTSMC has no switching element (zeta sig^0.9(S) is continuous) and degrades "
         "smoothly, although fractional powers are often said to make finite-time laws chatter more.",
         f"- **Noise breaks the chattering bar at once.** At sigma = 1e-5 rad tv_u1 is {at(ft, 'noise', '1e-05')}, "
@@ -230,13 +233,14 @@ def reading(rows: Sequence[Row]) -> list[str]:
     ]
 
 
-def section(rows: Sequence[Row], seconds: float) -> str:
+def section(rows: Sequence[Row], seconds: float, csmc: Mapping[str, float]) -> str:
+    """The report's section (``csmc``: as for :func:`reading`)."""
     lines = [SECTION, "",
              f"`tcipc-robustness` (also in `scripts/experiment`): {len(rows)} runs in {seconds:.1f} s; every row "
              "in `results/robustness.csv`, the plots `robustness_effects.png` (chattering and error against h, "
              "sigma and d) and `robustness_u1_h0.01.png`. The paper scenario, each effect alone at h = 1e-3 s "
              "(unless h is swept); the metrics on the samples t_n = n h, the error on 5 <= t_n <= 10 s.", ""]
-    lines += answers(rows) + [""] + reading(rows)
+    lines += answers(rows) + [""] + reading(rows, csmc)
     lines += ["", "max_e and tv_u1 by effect and level (-: no value, the run did not end ok):", ""] + table(rows)
     lines += ["", "peak |U| after 0.1 s [N m] and settling to 1e-3 rad [s] under mismatch and disturbance "
               "(-: never settled, or the run did not end ok):", ""]
@@ -245,12 +249,11 @@ def section(rows: Sequence[Row], seconds: float) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_section(rows: Sequence[Row], path: Path, seconds: float,
-                  make: Callable[[Sequence[Row], float], str] = section) -> None:
-    """Puts the section, between its markers, into the report at ``path``: in place of an
+def write_section(path: Path, section: str) -> None:
+    """Puts ``section``, between its markers, into the report at ``path``: in place of an
     earlier one, else at the end; the rest of the report stays as it is."""
     text = path.read_text() if path.is_file() else ""
-    new = f"{BEGIN}\n{make(rows, seconds)}{END}\n"
+    new = f"{BEGIN}\n{section}{END}\n"
     if BEGIN in text and END in text:
         head, rest = text.split(BEGIN, 1)
         text = head + new + rest.split(END, 1)[1].lstrip("\n")
