@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the hand-made seed inputs of the fuzz corpus (fuzz/corpus/<model>/seed-*): each is a
+"""Writes the hand-made seed inputs of the fuzz corpus (fuzz/seeds/<model>/seed*): each is a
 program of reliability::harness (one byte slot, one byte operation, then the arguments). The
 seed3-* programs start with FMI3 (0xf3): their operations 34 and up are FMI 3.0 ones (ops3.rs);
 the seedme-* programs start with FMI3_ME (0xf5): operations 62 and up are FMI 3.0 Model Exchange

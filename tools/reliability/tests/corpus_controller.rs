@@ -1,10 +1,12 @@
-//! Replays the controller's fuzz corpus (`fuzz/corpus/controller`) through the fuzz harness on stable
-//! Rust: every input that the fuzzer kept (and every crash reproducer added to it) still runs
-//! without a broken invariant.
+//! Replays the controller's fuzz corpus (`fuzz/seeds/controller` and `fuzz/corpus.zip`) through
+//! the fuzz harness on stable Rust: every input that the fuzzer kept, every seed and every crash
+//! reproducer still runs without a broken invariant.
+
+mod corpus;
 
 #[test]
 fn controller_corpus_replays_clean() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/controller");
-    let n = reliability::harness::replay::<ftsmc_controller::Controller>(&dir);
-    assert!(n > 0, "empty corpus in {}", dir.display());
+    let inputs = corpus::corpus("controller");
+    assert!(inputs.len() > 100, "{} inputs", inputs.len());
+    reliability::harness::replay::<ftsmc_controller::Controller>(&inputs);
 }

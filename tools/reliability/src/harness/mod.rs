@@ -147,26 +147,18 @@ pub fn run_with_limit<M: Model>(data: &[u8], limit: Option<std::time::Duration>)
 pub const REPLAY_CALL_CPU: std::time::Duration = std::time::Duration::from_secs(10);
 pub const REPLAY_FILE_WALL: std::time::Duration = std::time::Duration::from_secs(15);
 
-/// Runs every file of `dir` through [`run_with_limit`] (see [`REPLAY_CALL_CPU`]), in name
-/// order; the number of files. Each failure names its file.
-pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
+/// Runs each input through [`run_with_limit`] (see [`REPLAY_CALL_CPU`]), in order; the number
+/// of inputs. Each failure names its input.
+pub fn replay<M: Model>(inputs: &[(String, Vec<u8>)]) -> usize {
     let slowdown = std::env::var("RELIABILITY_SLOWDOWN")
         .ok()
         .and_then(|s| s.parse::<u32>().ok())
         .unwrap_or(1)
         .max(1);
     let (call_cpu, file_wall) = (REPLAY_CALL_CPU * slowdown, REPLAY_FILE_WALL * slowdown);
-    for file in &files {
-        let data = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    for (name, data) in inputs {
         let (done, watched) = std::sync::mpsc::channel::<()>();
-        let name = file.display().to_string();
+        let watched_name = name.clone();
         let watchdog = std::thread::spawn(move || {
             if let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = watched.recv_timeout(file_wall)
             {
@@ -174,13 +166,13 @@ pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
                 use std::io::Write as _;
                 let _ = writeln!(
                     std::io::stderr().lock(),
-                    "{name}: no return within {file_wall:?} (a hang): \
+                    "{watched_name}: no return within {file_wall:?} (a hang): \
                      RELIABILITY_TRACE=1 shows the call"
                 );
                 std::process::exit(101);
             }
         });
-        let outcome = std::panic::catch_unwind(|| run_with_limit::<M>(&data, Some(call_cpu)));
+        let outcome = std::panic::catch_unwind(|| run_with_limit::<M>(data, Some(call_cpu)));
         let _ = done.send(());
         let _ = watchdog.join();
         if let Err(payload) = outcome {
@@ -189,8 +181,8 @@ pub fn replay<M: Model>(dir: &std::path::Path) -> usize {
                 .cloned()
                 .or_else(|| payload.downcast_ref::<&str>().map(|s| (*s).to_string()))
                 .unwrap_or_default();
-            panic!("{}: {why}", file.display());
+            panic!("{name}: {why}");
         }
     }
-    files.len()
+    inputs.len()
 }
