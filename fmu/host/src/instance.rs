@@ -14,6 +14,7 @@
 //! What is left to trust is the FMU: that it checks the NULLs the standard forbids, as the
 //! FMUs of this project do (the tests say so), and otherwise keeps to the standard.
 
+use crate::args::{array, array_mut, out, strings};
 use crate::functions::Functions;
 use crate::logger::{Record, Sink, LOGGER};
 use crate::states::{fmu_state_calls, States};
@@ -69,29 +70,6 @@ impl<F: Table> Drop for Handle<'_, F> {
         // SAFETY: `c` is NULL or a live instance, freed once.
         unsafe { (self.f.free_instance())(self.c) }
     }
-}
-
-/// `Some(a)` as a pointer to its first element, after checking that it has `n` of them.
-pub(crate) fn array<T>(a: Option<&[T]>, n: usize, what: &str) -> *const T {
-    a.map_or(null(), |a| {
-        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
-        a.as_ptr()
-    })
-}
-
-pub(crate) fn array_mut<T>(a: Option<&mut [T]>, n: usize, what: &str) -> *mut T {
-    a.map_or(null_mut(), |a| {
-        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
-        a.as_mut_ptr()
-    })
-}
-
-pub(crate) fn out<T>(p: Option<&mut T>) -> *mut T {
-    p.map_or(null_mut(), std::ptr::from_mut)
-}
-
-pub(crate) fn strings(a: Option<&[Option<&CStr>]>) -> Option<Vec<fmi2String>> {
-    a.map(|a| a.iter().map(|s| s.map_or(null(), CStr::as_ptr)).collect())
 }
 
 /// `instantiate(name, token)` with both as C strings; its refusal as a message naming
@@ -243,7 +221,7 @@ macro_rules! logging_and_experiment {
             n: usize,
             categories: Option<&[Option<&CStr>]>,
         ) -> $status {
-            let names = crate::instance::strings(categories);
+            let names = crate::args::strings(categories);
             let p = array(names.as_deref(), n, "categories");
             // SAFETY: an array of `n` NULL or NUL-terminated strings, or NULL.
             unsafe { (self.f.$logging)(self.c, on, n, p) }

@@ -4,10 +4,10 @@
 //! length given apart and checked against it: for the value functions, the values array against
 //! `nValues`, so that the FMU is never told it has more elements than it has).
 
+use crate::args::{array, array_mut, out};
 use crate::functions::Functions3;
 use crate::instance::{
-    array, array_mut, constructors, continuous_reads, logging_and_experiment, me_calls, named, ok,
-    out, plain,
+    constructors, continuous_reads, logging_and_experiment, me_calls, named, ok, plain,
 };
 use crate::logger::{Record, Sink, LOG_MESSAGE};
 use crate::states::fmu_state_calls;

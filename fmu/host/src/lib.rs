@@ -13,6 +13,7 @@
 //!
 //! This crate and the FMI layer are the only ones with `unsafe` code.
 
+mod args;
 mod clock;
 mod counting;
 mod functions;

@@ -142,13 +142,13 @@ macro_rules! fmu_state_calls {
             pub fn $size(&self, state: Option<crate::StateId>, size: Option<&mut usize>) -> u32 {
                 let p = self.states.pointer(state);
                 // SAFETY: NULL or a live state; NULL or a valid out-pointer.
-                unsafe { (self.f.$size)(self.c, p, crate::instance::out(size)) }
+                unsafe { (self.f.$size)(self.c, p, crate::args::out(size)) }
             }
 
             #[doc = concat!("`", stringify!($serialize), "` into the first `n` bytes of `buffer` (NULL for `None`).")]
             pub fn $serialize(&self, state: Option<crate::StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32 {
                 let p = self.states.pointer(state);
-                let buffer = crate::instance::array_mut(buffer, n, "serializedState").cast();
+                let buffer = crate::args::array_mut(buffer, n, "serializedState").cast();
                 // SAFETY: NULL or a live state; NULL or `n` writable bytes.
                 unsafe { (self.f.$serialize)(self.c, p, buffer, n) }
             }
@@ -160,7 +160,7 @@ macro_rules! fmu_state_calls {
                 n: usize,
                 arg: crate::StateArg,
             ) -> (u32, Option<crate::StateId>) {
-                let bytes = crate::instance::array(bytes, n, "serializedState").cast();
+                let bytes = crate::args::array(bytes, n, "serializedState").cast();
                 let f = self.f.$deserialize;
                 // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
                 self.states.with_arg(arg, |p| unsafe { f(self.c, bytes, n, p) })

@@ -3,7 +3,7 @@
 //! any arguments (an instance exactly when they are valid and the model offers Model
 //! Exchange), each Model Exchange function with fuzzed times, states, lengths and NULL
 //! arguments, a few explicit Euler steps in Continuous-Time Mode, and those steps repeated from
-//! a restored FMU state. Besides the oracle's checks after every call (with [`transition`] for
+//! a restored FMU state. Besides the oracle's checks after every call (with [`transition`](super::oracle::transition) for
 //! the state machines of both interfaces):
 //! - a wrong `nContinuousStates` or `nEventIndicators`, a NULL array or out-argument, a
 //!   non-finite time or state is never OK;
@@ -15,9 +15,9 @@
 // The C names of the statuses are matched on as constants.
 #![allow(non_upper_case_globals)]
 
-use super::ops::Host;
 use super::oracle::{bits, status_ok};
 use super::version::V3;
+use super::Host;
 use fmu::fmi3::c::*;
 use fmu::state::State;
 use fmu_host::{FmuStates, Instance3, StateArg};
@@ -51,76 +51,6 @@ const READS: [(&str, Read, bool); 4] = [
         true,
     ),
 ];
-
-/// What a call may do from a state: be refused (`fmi3Error`), or be called, and if OK leave a
-/// given state (`None`: a state another check judges).
-#[derive(Debug)]
-pub(super) enum Expect {
-    Refused,
-    Allowed(Option<State>),
-}
-
-/// What `name` may do from `before` (out of error and fatal, which the oracle's other checks
-/// cover) by FMI 3.0.2's state machines: Co-Simulation without Event Mode (section 4.3.1),
-/// Model Exchange (section 3.2, with the common states of section 2.3); `None` for a function
-/// not in the table.
-pub(super) fn transition(name: &str, model_exchange: bool, before: State) -> Option<Expect> {
-    use State::*;
-    let me = model_exchange;
-    let to = |allowed: bool, after: Option<State>| {
-        Some(if allowed {
-            Expect::Allowed(after)
-        } else {
-            Expect::Refused
-        })
-    };
-    let stay = Some(before);
-    match name {
-        "fmi3EnterInitializationMode" => to(before == Instantiated, Some(InitializationMode)),
-        "fmi3ExitInitializationMode" => to(
-            before == InitializationMode,
-            Some(if me { EventMode } else { StepComplete }),
-        ),
-        "fmi3EnterEventMode" => to(me && before == ContinuousTimeMode, Some(EventMode)),
-        "fmi3UpdateDiscreteStates" => to(me && before == EventMode, stay),
-        "fmi3EnterContinuousTimeMode" => to(me && before == EventMode, Some(ContinuousTimeMode)),
-        "fmi3CompletedIntegratorStep" | "fmi3SetTime" | "fmi3SetContinuousStates" => {
-            to(me && before == ContinuousTimeMode, stay)
-        }
-        "fmi3GetContinuousStateDerivatives"
-        | "fmi3GetEventIndicators"
-        | "fmi3GetContinuousStates"
-        | "fmi3GetNominalsOfContinuousStates" => to(
-            me && matches!(
-                before,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated
-            ),
-            stay,
-        ),
-        "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates" => {
-            to(me && matches!(before, Instantiated | EventMode), stay)
-        }
-        "fmi3Terminate" => to(
-            if me {
-                matches!(before, EventMode | ContinuousTimeMode)
-            } else {
-                matches!(before, StepComplete | StepFailed)
-            },
-            Some(Terminated),
-        ),
-        // The step's outcome is checked by the step's operation.
-        "fmi3DoStep" => to(!me && before == StepComplete, None),
-        "fmi3GetOutputDerivatives" => to(
-            !me && matches!(before, StepComplete | StepFailed | Terminated),
-            stay,
-        ),
-        "fmi3EnterStepMode"
-        | "fmi3EvaluateDiscreteStates"
-        | "fmi3EnterConfigurationMode"
-        | "fmi3ExitConfigurationMode" => to(false, None),
-        _ => None,
-    }
-}
 
 impl Host<'_> {
     pub(super) fn op_me3(&mut self, s: usize, code: u8) {

@@ -39,7 +39,7 @@
 //! before FMI 3.0 was added, so the corpus keeps its meaning. A program that starts with
 //! [`FMI3_ME_PROGRAM`] makes FMI 3.0 Model Exchange calls besides (`me3`), on FMI 3.0 Model
 //! Exchange instances in the same slots, with the checks of `me3`'s documentation and the
-//! state machines of both FMI 3.0 interfaces after every FMI 3.0 call (`me3::transition`).
+//! state machines of both FMI 3.0 interfaces after every FMI 3.0 call (`oracle::transition`).
 
 //!
 //! The modules: `input` decodes the bytes into arguments, `ops`, `ops3` and `me3` make the FMI
@@ -55,9 +55,16 @@ mod oracle;
 mod states;
 mod version;
 
-use fmu::Model;
+use fmu::state::State;
+use fmu::{Kind, Model};
+use fmu_host::{thread_cpu_time, Functions, Functions3, Instance, Instance3, StateId};
+use input::Bytes;
+use oracle::{check, Call};
+use states::Blob;
 use std::cell::Cell;
+use std::ffi::{CStr, CString};
 use std::sync::Once;
+use version::Version;
 
 /// Operations per input.
 const MAX_OPS: usize = 256;
@@ -109,11 +116,6 @@ pub fn run_pseudo_random<M: Model>(seed: u64, count: usize, len: usize, prefix: 
     }
 }
 
-/// The first byte of a program that makes FMI 3.0 calls besides FMI 2.0 ones.
-pub const FMI3_PROGRAM: u8 = ops::FMI3_PROGRAM;
-/// The first byte of a program that makes FMI 3.0 Model Exchange calls too.
-pub const FMI3_ME_PROGRAM: u8 = ops::FMI3_ME_PROGRAM;
-
 /// Runs the program `data` against model `M`; panics on a broken invariant.
 pub fn run<M: Model>(data: &[u8]) {
     run_with_limit::<M>(data, None);
@@ -124,7 +126,7 @@ pub fn run<M: Model>(data: &[u8]) {
 pub fn run_with_limit<M: Model>(data: &[u8], limit: Option<std::time::Duration>) {
     install_panic_hook();
     let panics_before = PANICKED.with(Cell::get);
-    let mut host = ops::Host::new::<M>(data);
+    let mut host = Host::new::<M>(data);
     host.limit = limit;
     let mut ops = 0;
     while !host.input.done() && ops < MAX_OPS {
@@ -185,4 +187,186 @@ pub fn replay<M: Model>(inputs: &[(String, Vec<u8>)]) -> usize {
         }
     }
     inputs.len()
+}
+
+/// Instances at once (per version), FMU states per instance, blobs kept.
+const SLOTS: usize = 3;
+const MAX_STATES: usize = 4;
+const MAX_BLOBS: usize = 4;
+
+/// The first byte of a program that makes FMI 3.0 calls too: its operations are chosen among
+/// the FMI 2.0 ones and [`ops3::OPS`] more. A program without it means what it meant
+/// before FMI 3.0 was added (no file of the committed corpus starts with this byte).
+pub const FMI3_PROGRAM: u8 = 0xf3;
+/// The first byte of a program that makes FMI 3.0 Model Exchange calls too: its operations
+/// are those of an [`FMI3_PROGRAM`] and [`me3::OPS`] more (no file of the committed
+/// corpus starts with this byte).
+pub const FMI3_ME_PROGRAM: u8 = 0xf5;
+/// The FMI 2.0 operations.
+const OPS: u8 = 34;
+
+/// One live instance (`I`: of either version) and what the oracle needs to know of it.
+struct Slot<I> {
+    instance: I,
+    logger: bool,
+    name: String,
+    initial_logging_on: bool,
+    /// Whether debug logging is off (only error and fatal messages may arrive).
+    logging_off: bool,
+    /// Live FMU states of this instance, with the state-machine state they hold (if known).
+    states: Vec<(StateId, Option<State>)>,
+    /// Whether it is a Model Exchange instance.
+    model_exchange: bool,
+}
+
+struct Host<'a> {
+    input: Bytes<'a>,
+    limit: Option<std::time::Duration>,
+    functions: &'static Functions,
+    functions3: &'static Functions3,
+    guid: CString,
+    token: CString,
+    nvars: u32,
+    /// The instance of the empty slots: every call with a NULL `fmi2Component`.
+    null: Instance<'static>,
+    /// The same for FMI 3.0: every call with a NULL `fmi3Instance`.
+    null3: Instance3<'static>,
+    slots: [Option<Slot<Instance<'static>>>; SLOTS],
+    slots3: [Option<Slot<Instance3<'static>>>; SLOTS],
+    blobs: Vec<Blob>,
+    reals: Vec<u32>,
+    /// Each variable's FMI 3.0 type, by value reference (`time` last).
+    types3: Vec<ops3::Type3>,
+    /// Whether the model offers Model Exchange, and its number of continuous states.
+    model_exchange: bool,
+    nx: usize,
+    /// The FMI 3.0 operations of the program: none, those of [`FMI3_PROGRAM`], or those and
+    /// the Model Exchange ones ([`FMI3_ME_PROGRAM`]).
+    ops3: u8,
+}
+
+/// Checks the time `t` after a step from `tc` by `h` that was completed: `tc + h` exactly.
+fn completed_at(t: Option<f64>, tc: f64, h: f64) {
+    assert_eq!(
+        t.map(f64::to_bits),
+        Some((tc + h).to_bits()),
+        "time after a step from {tc} by {h}"
+    );
+}
+
+/// Checks the last successful time `t` of a step from `tc` by `h` that was discarded: in
+/// `[tc, tc + h]` (`tc` may differ from the instance's time by the comparison's tolerance).
+fn discarded_at(t: f64, tc: f64, h: f64) {
+    let slack = 1e-6 * h.abs().max(tc.abs());
+    assert!(
+        t >= tc - slack && t <= tc + h,
+        "discarded step: last successful time {t} outside [{tc}, {}]",
+        tc + h
+    );
+}
+
+/// What the oracle needs to judge an instantiation: the function, whether its arguments are
+/// valid, whether a refusal must have been heard by a logger, and the instance's settings.
+struct Instantiation<'n> {
+    function: &'static str,
+    valid: bool,
+    heard: bool,
+    logger: bool,
+    name: Option<&'n CStr>,
+    logging_on: bool,
+    model_exchange: bool,
+}
+
+/// The instance name of an instantiation: `kind` 0 NULL, 1 empty, else `name`.
+fn name_arg(kind: u8, name: &CStr) -> Option<&CStr> {
+    match kind {
+        0 => None,
+        1 => Some(c""),
+        _ => Some(name),
+    }
+}
+
+/// The GUID or instantiation token: `kind` 0 NULL, 1 a wrong one, else `right`.
+fn token_arg(kind: u8, right: &CStr) -> Option<&CStr> {
+    match kind {
+        0 => None,
+        1 => Some(c"{00000000-0000-0000-0000-000000000000}"),
+        _ => Some(right),
+    }
+}
+
+impl<'a> Host<'a> {
+    fn new<M: Model>(data: &'a [u8]) -> Self {
+        let ops3 = match data.first() {
+            Some(&FMI3_PROGRAM) => ops3::OPS,
+            Some(&FMI3_ME_PROGRAM) => ops3::OPS + me3::OPS,
+            _ => 0,
+        };
+        let data = if ops3 > 0 { &data[1..] } else { data };
+        let reals = M::variables()
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| matches!(v.kind, Kind::Real { .. }))
+            .map(|(i, _)| i as u32)
+            .collect();
+        let functions = Functions::in_process::<M>();
+        let functions3 = Functions3::in_process::<M>();
+        Self {
+            input: Bytes::new(data),
+            limit: None,
+            functions,
+            functions3,
+            guid: CString::new(fmu::xml::guid::<M>()).unwrap_or_default(),
+            token: CString::new(fmu::xml::instantiation_token::<M>()).unwrap_or_default(),
+            nvars: M::variables().len() as u32,
+            null: Instance::null(functions),
+            null3: Instance3::null(functions3),
+            slots: [None, None, None],
+            slots3: [None, None, None],
+            blobs: Vec::new(),
+            reals,
+            types3: ops3::types::<M>(),
+            model_exchange: M::INFO.capabilities.model_exchange,
+            nx: fmu::fmi2::me::continuous_states::<M>().len(),
+            ops3,
+        }
+    }
+
+    /// Calls `f` with the instance of slot `s` of version `V` (a NULL instance when the slot
+    /// is empty) and checks the invariants of the module documentation.
+    fn call_in<V: Version>(
+        &mut self,
+        s: usize,
+        name: &str,
+        f: impl FnOnce(&V::Instance) -> u32,
+    ) -> u32 {
+        let before = self.state_of::<V>(s);
+        let clock = std::time::Instant::now();
+        let cpu = thread_cpu_time();
+        let status = match V::slots(self)[s].as_ref() {
+            Some(slot) => f(&slot.instance),
+            None => f(V::null(self)),
+        };
+        let call = Call {
+            s,
+            name,
+            status,
+            before,
+            elapsed: clock.elapsed(),
+            cpu: thread_cpu_time().saturating_sub(cpu),
+        };
+        check::<V>(&call, self.limit, V::slots_mut(self)[s].as_mut());
+        status
+    }
+
+    /// One operation: an FMI 2.0 one, or in a program of [`FMI3_PROGRAM`] or
+    /// [`FMI3_ME_PROGRAM`] one of either version.
+    fn op(&mut self) {
+        let s = self.input.below(SLOTS);
+        let code = self.input.u8();
+        match code % (OPS + self.ops3) {
+            k if k < OPS => self.op2(s, k),
+            k => self.op3(s, k - OPS),
+        }
+    }
 }

@@ -1,79 +1,22 @@
 //! The operations: each reads its arguments from the input and makes one or a few FMI calls
 //! through [`fmu_host::Instance`] (FMI 2.0) or [`fmu_host::Instance3`] (FMI 3.0, `ops3`), on
 //! one of [`SLOTS`] instances per version (an empty slot calls with a NULL instance), each with
-//! up to [`MAX_STATES`] FMU states; serialized states are kept for later deserialization, as
-//! they are or damaged (`states`).
+//! up to [`MAX_STATES`](super::MAX_STATES) FMU states; serialized states are kept for later
+//! deserialization, as they are or damaged (`states`).
 
 // The C names of the statuses are matched on as constants.
 #![allow(non_upper_case_globals)]
 
 use super::input::{Array, Bytes, CATEGORY_NAMES};
-use super::oracle::{bits, check, status_ok, Call};
-use super::states::Blob;
-use super::trace;
+use super::oracle::{bits, status_ok};
 use super::version::{Version, V2, V3};
+use super::{
+    completed_at, discarded_at, name_arg, token_arg, trace, Host, Instantiation, Slot, SLOTS,
+};
 use fmu::c::*;
 use fmu::state::State;
-use fmu::{Kind, Model};
-use fmu_host::{thread_cpu_time, Callbacks, Functions, Functions3, Instance, Instance3, Sink};
-use fmu_host::{Record, StateId};
+use fmu_host::{Callbacks, Instance, Record, Sink};
 use std::ffi::{CStr, CString};
-
-/// Instances at once (per version), FMU states per instance, blobs kept.
-pub(super) const SLOTS: usize = 3;
-pub(super) const MAX_STATES: usize = 4;
-pub(super) const MAX_BLOBS: usize = 4;
-
-/// The first byte of a program that makes FMI 3.0 calls too: its operations are chosen among
-/// the FMI 2.0 ones and [`super::ops3::OPS`] more. A program without it means what it meant
-/// before FMI 3.0 was added (no file of the committed corpus starts with this byte).
-pub(super) const FMI3_PROGRAM: u8 = 0xf3;
-/// The first byte of a program that makes FMI 3.0 Model Exchange calls too: its operations
-/// are those of an [`FMI3_PROGRAM`] and [`super::me3::OPS`] more (no file of the committed
-/// corpus starts with this byte).
-pub(super) const FMI3_ME_PROGRAM: u8 = 0xf5;
-/// The FMI 2.0 operations.
-const OPS: u8 = 34;
-
-/// One live instance (`I`: of either version) and what the oracle needs to know of it.
-pub(super) struct Slot<I> {
-    pub instance: I,
-    pub logger: bool,
-    pub name: String,
-    pub initial_logging_on: bool,
-    /// Whether debug logging is off (only error and fatal messages may arrive).
-    pub logging_off: bool,
-    /// Live FMU states of this instance, with the state-machine state they hold (if known).
-    pub states: Vec<(StateId, Option<State>)>,
-    /// Whether it is a Model Exchange instance.
-    pub model_exchange: bool,
-}
-
-pub(super) struct Host<'a> {
-    pub input: Bytes<'a>,
-    pub limit: Option<std::time::Duration>,
-    pub(super) functions: &'static Functions,
-    pub(super) functions3: &'static Functions3,
-    guid: CString,
-    pub(super) token: CString,
-    pub(super) nvars: u32,
-    /// The instance of the empty slots: every call with a NULL `fmi2Component`.
-    pub(super) null: Instance<'static>,
-    /// The same for FMI 3.0: every call with a NULL `fmi3Instance`.
-    pub(super) null3: Instance3<'static>,
-    pub(super) slots: [Option<Slot<Instance<'static>>>; SLOTS],
-    pub(super) slots3: [Option<Slot<Instance3<'static>>>; SLOTS],
-    pub(super) blobs: Vec<Blob>,
-    pub(super) reals: Vec<u32>,
-    /// Each variable's FMI 3.0 type, by value reference (`time` last).
-    pub(super) types3: Vec<super::ops3::Type3>,
-    /// Whether the model offers Model Exchange, and its number of continuous states.
-    pub(super) model_exchange: bool,
-    pub(super) nx: usize,
-    /// The FMI 3.0 operations of the program: none, those of [`FMI3_PROGRAM`], or those and
-    /// the Model Exchange ones ([`FMI3_ME_PROGRAM`]).
-    ops3: u8,
-}
 
 /// `fmi2SetInteger` or `fmi2SetBoolean` of an instance.
 type SetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&[i32]>) -> fmi2Status;
@@ -81,56 +24,6 @@ type SetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&[i32]>) -> 
 type ReadReals = fn(&Instance<'static>, Option<&mut [f64]>, usize) -> fmi2Status;
 /// `fmi2GetInteger` or `fmi2GetBoolean` of an instance.
 type GetInts = fn(&Instance<'static>, Option<&[u32]>, usize, Option<&mut [i32]>) -> fmi2Status;
-
-/// Checks the time `t` after a step from `tc` by `h` that was completed: `tc + h` exactly.
-pub(super) fn completed_at(t: Option<f64>, tc: f64, h: f64) {
-    assert_eq!(
-        t.map(f64::to_bits),
-        Some((tc + h).to_bits()),
-        "time after a step from {tc} by {h}"
-    );
-}
-
-/// Checks the last successful time `t` of a step from `tc` by `h` that was discarded: in
-/// `[tc, tc + h]` (`tc` may differ from the instance's time by the comparison's tolerance).
-pub(super) fn discarded_at(t: f64, tc: f64, h: f64) {
-    let slack = 1e-6 * h.abs().max(tc.abs());
-    assert!(
-        t >= tc - slack && t <= tc + h,
-        "discarded step: last successful time {t} outside [{tc}, {}]",
-        tc + h
-    );
-}
-
-/// What the oracle needs to judge an instantiation: the function, whether its arguments are
-/// valid, whether a refusal must have been heard by a logger, and the instance's settings.
-pub(super) struct Instantiation<'n> {
-    pub function: &'static str,
-    pub valid: bool,
-    pub heard: bool,
-    pub logger: bool,
-    pub name: Option<&'n CStr>,
-    pub logging_on: bool,
-    pub model_exchange: bool,
-}
-
-/// The instance name of an instantiation: `kind` 0 NULL, 1 empty, else `name`.
-pub(super) fn name_arg(kind: u8, name: &CStr) -> Option<&CStr> {
-    match kind {
-        0 => None,
-        1 => Some(c""),
-        _ => Some(name),
-    }
-}
-
-/// The GUID or instantiation token: `kind` 0 NULL, 1 a wrong one, else `right`.
-pub(super) fn token_arg(kind: u8, right: &CStr) -> Option<&CStr> {
-    match kind {
-        0 => None,
-        1 => Some(c"{00000000-0000-0000-0000-000000000000}"),
-        _ => Some(right),
-    }
-}
 
 /// `a` if it has at least `n` elements, else NULL: an array argument next to a NULL one, which
 /// the FMU must refuse before it reads this one.
@@ -143,42 +36,6 @@ fn at_least_mut<T>(a: &mut [T], n: usize) -> Option<&mut [T]> {
 }
 
 impl<'a> Host<'a> {
-    pub(super) fn new<M: Model>(data: &'a [u8]) -> Self {
-        let ops3 = match data.first() {
-            Some(&FMI3_PROGRAM) => super::ops3::OPS,
-            Some(&FMI3_ME_PROGRAM) => super::ops3::OPS + super::me3::OPS,
-            _ => 0,
-        };
-        let data = if ops3 > 0 { &data[1..] } else { data };
-        let reals = M::variables()
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| matches!(v.kind, Kind::Real { .. }))
-            .map(|(i, _)| i as u32)
-            .collect();
-        let functions = Functions::in_process::<M>();
-        let functions3 = Functions3::in_process::<M>();
-        Self {
-            input: Bytes::new(data),
-            limit: None,
-            functions,
-            functions3,
-            guid: CString::new(fmu::xml::guid::<M>()).unwrap_or_default(),
-            token: CString::new(fmu::xml::instantiation_token::<M>()).unwrap_or_default(),
-            nvars: M::variables().len() as u32,
-            null: Instance::null(functions),
-            null3: Instance3::null(functions3),
-            slots: [None, None, None],
-            slots3: [None, None, None],
-            blobs: Vec::new(),
-            reals,
-            types3: super::ops3::types::<M>(),
-            model_exchange: M::INFO.capabilities.model_exchange,
-            nx: fmu::fmi2::me::continuous_states::<M>().len(),
-            ops3,
-        }
-    }
-
     fn state(&self, s: usize) -> Option<State> {
         self.state_of::<V2>(s)
     }
@@ -193,45 +50,7 @@ impl<'a> Host<'a> {
         self.call_in::<V2>(s, name, f)
     }
 
-    /// Calls `f` with the instance of slot `s` of version `V` (a NULL instance when the slot
-    /// is empty) and checks the invariants of the module documentation.
-    pub(super) fn call_in<V: Version>(
-        &mut self,
-        s: usize,
-        name: &str,
-        f: impl FnOnce(&V::Instance) -> u32,
-    ) -> u32 {
-        let before = self.state_of::<V>(s);
-        let clock = std::time::Instant::now();
-        let cpu = thread_cpu_time();
-        let status = match V::slots(self)[s].as_ref() {
-            Some(slot) => f(&slot.instance),
-            None => f(V::null(self)),
-        };
-        let call = Call {
-            s,
-            name,
-            status,
-            before,
-            elapsed: clock.elapsed(),
-            cpu: thread_cpu_time().saturating_sub(cpu),
-        };
-        check::<V>(&call, self.limit, V::slots_mut(self)[s].as_mut());
-        status
-    }
-
-    /// One operation: an FMI 2.0 one, or in a program of [`FMI3_PROGRAM`] or
-    /// [`FMI3_ME_PROGRAM`] one of either version.
-    pub(super) fn op(&mut self) {
-        let s = self.input.below(SLOTS);
-        let code = self.input.u8();
-        match code % (OPS + self.ops3) {
-            k if k < OPS => self.op2(s, k),
-            k => self.op3(s, k - OPS),
-        }
-    }
-
-    fn op2(&mut self, s: usize, code: u8) {
+    pub(super) fn op2(&mut self, s: usize, code: u8) {
         match code {
             0 | 1 => self.instantiate(s),
             2 => self.free::<V2>(s),

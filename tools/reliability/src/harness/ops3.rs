@@ -18,9 +18,9 @@
 #![allow(non_upper_case_globals)]
 
 use super::input::{Array, Bytes};
-use super::ops::{completed_at, discarded_at, name_arg, token_arg, Host, Instantiation};
 use super::oracle::{bits, status_ok};
 use super::version::V3;
+use super::{completed_at, discarded_at, name_arg, token_arg, Host, Instantiation};
 use fmu::fmi3::c::*;
 use fmu::state::State;
 use fmu::{Kind, Model};
@@ -70,7 +70,7 @@ type Partial = fn(
 type Plain = fn(&Instance3<'static>) -> u32;
 
 /// The functions without arguments but the instance (the oracle knows in which states of which
-/// interface each is offered: `me3::transition`).
+/// interface each is offered: `oracle::transition`).
 const PLAIN: [(&str, Plain); 9] = [
     (
         "fmi3ExitInitializationMode",

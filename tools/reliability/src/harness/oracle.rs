@@ -4,9 +4,8 @@
 // The C names of the statuses are matched on as constants.
 #![allow(non_upper_case_globals)]
 
-use super::me3::Expect;
-use super::ops::Slot;
 use super::version::Version;
+use super::Slot;
 use fmu::c::*;
 use fmu::state::State;
 use fmu::LOG_CATEGORIES;
@@ -79,7 +78,7 @@ pub(super) fn check<V: Version>(
         }
     }
     if V::FMI3 && !matches!(before, State::Error | State::Fatal) {
-        match super::me3::transition(name, slot.model_exchange, before) {
+        match transition(name, slot.model_exchange, before) {
             Some(Expect::Refused) => assert_eq!(
                 status, fmi2Status_fmi2Error,
                 "{name} in {before:?} (Model Exchange: {})",
@@ -149,5 +148,75 @@ fn check_records<I>(
                 && r.message.len() > prefix.len()),
             "{name} answered {status} without a message naming it: {records:?}"
         );
+    }
+}
+
+/// What a call may do from a state: be refused (`fmi3Error`), or be called, and if OK leave a
+/// given state (`None`: a state another check judges).
+#[derive(Debug)]
+pub(super) enum Expect {
+    Refused,
+    Allowed(Option<State>),
+}
+
+/// What `name` may do from `before` (out of error and fatal, which the oracle's other checks
+/// cover) by FMI 3.0.2's state machines: Co-Simulation without Event Mode (section 4.3.1),
+/// Model Exchange (section 3.2, with the common states of section 2.3); `None` for a function
+/// not in the table.
+pub(super) fn transition(name: &str, model_exchange: bool, before: State) -> Option<Expect> {
+    use State::*;
+    let me = model_exchange;
+    let to = |allowed: bool, after: Option<State>| {
+        Some(if allowed {
+            Expect::Allowed(after)
+        } else {
+            Expect::Refused
+        })
+    };
+    let stay = Some(before);
+    match name {
+        "fmi3EnterInitializationMode" => to(before == Instantiated, Some(InitializationMode)),
+        "fmi3ExitInitializationMode" => to(
+            before == InitializationMode,
+            Some(if me { EventMode } else { StepComplete }),
+        ),
+        "fmi3EnterEventMode" => to(me && before == ContinuousTimeMode, Some(EventMode)),
+        "fmi3UpdateDiscreteStates" => to(me && before == EventMode, stay),
+        "fmi3EnterContinuousTimeMode" => to(me && before == EventMode, Some(ContinuousTimeMode)),
+        "fmi3CompletedIntegratorStep" | "fmi3SetTime" | "fmi3SetContinuousStates" => {
+            to(me && before == ContinuousTimeMode, stay)
+        }
+        "fmi3GetContinuousStateDerivatives"
+        | "fmi3GetEventIndicators"
+        | "fmi3GetContinuousStates"
+        | "fmi3GetNominalsOfContinuousStates" => to(
+            me && matches!(
+                before,
+                InitializationMode | EventMode | ContinuousTimeMode | Terminated
+            ),
+            stay,
+        ),
+        "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates" => {
+            to(me && matches!(before, Instantiated | EventMode), stay)
+        }
+        "fmi3Terminate" => to(
+            if me {
+                matches!(before, EventMode | ContinuousTimeMode)
+            } else {
+                matches!(before, StepComplete | StepFailed)
+            },
+            Some(Terminated),
+        ),
+        // The step's outcome is checked by the step's operation.
+        "fmi3DoStep" => to(!me && before == StepComplete, None),
+        "fmi3GetOutputDerivatives" => to(
+            !me && matches!(before, StepComplete | StepFailed | Terminated),
+            stay,
+        ),
+        "fmi3EnterStepMode"
+        | "fmi3EvaluateDiscreteStates"
+        | "fmi3EnterConfigurationMode"
+        | "fmi3ExitConfigurationMode" => to(false, None),
+        _ => None,
     }
 }

@@ -2,9 +2,9 @@
 //! serialize and deserialize (kept blobs, damaged blobs, random bytes), a step repeated from a
 //! restored state, and freeing an instance with its states.
 
-use super::ops::{Host, MAX_BLOBS, MAX_STATES};
 use super::oracle::status_ok;
 use super::version::Version;
+use super::{Host, MAX_BLOBS, MAX_STATES};
 use fmu::fmu_state::fnv1a;
 use fmu::state::State;
 use fmu_host::{FmuStates, StateArg, StateId};

@@ -1,7 +1,7 @@
 //! What the operations and the oracle need to know of an FMI version: its instances' slots,
 //! the names of its functions, and how to ask an instance for its time and take a step.
 
-use super::ops::{Host, Slot, SLOTS};
+use super::{Host, Slot, SLOTS};
 use fmu::state::State;
 use fmu_host::{FmuStates, Instance, Instance3, Record};
 
