@@ -1,6 +1,6 @@
-//! The tables of an FMU's FMI 2.0 and FMI 3.0 C functions, filled either in process from the
-//! layer's generic functions ([`Functions::in_process`], [`Functions3::in_process`]) or from a
-//! shared library ([`Library::load`], as a third-party master loads an FMU). Calls go straight
+//! The tables of an FMU's FMI 2.0 and FMI 3.0 C functions, filled in process from the layer's
+//! generic functions ([`Functions::in_process`], [`Functions3::in_process`]); a shared library
+//! is loaded and called through rust-fmi's importer (`fmi` crate) instead. Calls go straight
 //! through these pointers: no wrapper, no dispatch, nothing allocated.
 
 use fmu::c::*;
@@ -9,7 +9,6 @@ use fmu::state::State;
 use fmu::Model;
 use std::marker::PhantomData;
 use std::os::raw::c_char;
-use std::path::Path;
 
 /// `Self { .. }` with each function the layer's generic one of that name in `$module`, for
 /// model `$m` (the `$plain` ones are not generic), and the fields `$extra`.
@@ -20,17 +19,6 @@ macro_rules! in_process {
             $( $f: $krate::$module::$f::<$m>, )*
             $( $extra: $v, )*
         }
-    };
-}
-
-/// `Ok(Self { .. })` with each function `$f` the symbol of its name in `$library` and each
-/// `$none` field `None` (an `unsafe` block: the symbols must have the fields' types).
-macro_rules! resolve {
-    ($library:ident; $($f:ident,)*; $($none:ident),*) => {
-        Ok(Self {
-            $( $f: *$library.get(concat!(stringify!($f), "\0").as_bytes())?, )*
-            $( $none: None, )*
-        })
     };
 }
 
@@ -46,9 +34,9 @@ macro_rules! functions {
         /// signature of the standard's headers (which the layer's `tests/abi.rs` proves its
         /// functions have). Calling one is `unsafe`: the pointer rules of the standard apply.
         ///
-        /// Not `Clone` and not constructible outside this crate: a table is either `'static`
-        /// (in process) or borrowed from the [`Library`] that keeps its code mapped, so that
-        /// the safe calls of [`Instance`](crate::Instance) only ever go through valid pointers.
+        /// Not `Clone` and not constructible outside this crate: a table is `'static` (in
+        /// process), so that the safe calls of [`Instance`](crate::Instance) only ever go
+        /// through valid pointers.
         #[allow(non_snake_case)]
         #[non_exhaustive]
         pub struct Functions {
@@ -98,17 +86,6 @@ macro_rules! functions {
                 // SAFETY: as above.
                 unsafe { (self.fmi2FreeInstance)(c) };
                 calls
-            }
-
-            /// Resolves every function by its FMI name.
-            ///
-            /// # Safety
-            /// `library` is an FMI 2.0 FMU: its symbols of these names have these signatures.
-            unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
-                // SAFETY: the caller's promise.
-                unsafe {
-                    resolve!(library; $($common,)* $($plain,)* $($get, $set,)* $($status,)* $($name,)*; instance_state, tag_is_current)
-                }
             }
         }
     };
@@ -235,7 +212,7 @@ macro_rules! functions3 {
         guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident $($fast:tt)*] ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
     ) => {
         /// Every FMI 3.0 function, by its C name. As [`Functions`]: calling one is `unsafe`,
-        /// and a table is `'static` or borrowed from its [`Library`].
+        /// and a table is `'static`.
         #[allow(non_snake_case)]
         #[non_exhaustive]
         pub struct Functions3 {
@@ -271,15 +248,6 @@ macro_rules! functions3 {
                 // SAFETY: as above.
                 unsafe { (self.fmi3FreeInstance)(c) };
                 calls
-            }
-
-            /// Resolves every function by its FMI name.
-            ///
-            /// # Safety
-            /// `library` is an FMI 3.0 FMU: its symbols of these names have these signatures.
-            unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
-                // SAFETY: the caller's promise.
-                unsafe { resolve!(library; $($name,)* $($rname,)* $($gname,)*; instance_state, tag_is_current) }
             }
         }
     };
@@ -344,53 +312,5 @@ impl Functions3 {
     #[must_use]
     pub fn in_process<M: Model>() -> &'static Self {
         &InProcess::<M>::FUNCTIONS3
-    }
-}
-
-/// An FMU's shared library, loaded, and its functions.
-pub struct Library {
-    functions: Functions,
-    /// The FMI 3.0 functions, or why the library has none.
-    functions3: Result<Functions3, String>,
-    /// Keeps the code of `functions` mapped.
-    _library: libloading::Library,
-}
-
-impl Library {
-    /// Loads the shared library at `path` and resolves every FMI 2.0 function by its name, and
-    /// every FMI 3.0 function if it has them.
-    ///
-    /// # Errors
-    /// When the library cannot be loaded or lacks a function.
-    pub fn load(path: &Path) -> Result<Self, String> {
-        // SAFETY: loading runs the library's initializers (ours, Rust cdylibs, have none that
-        // matter); a library at this path is an FMU of this project, whose exports have the
-        // signatures of the FMI 2.0 headers.
-        unsafe {
-            let library = libloading::Library::new(path)
-                .map_err(|e| format!("{}: {e} (build it with scripts/package)", path.display()))?;
-            let functions =
-                Functions::resolve(&library).map_err(|e| format!("{}: {e}", path.display()))?;
-            let functions3 =
-                Functions3::resolve(&library).map_err(|e| format!("{}: {e}", path.display()));
-            Ok(Self {
-                functions,
-                functions3,
-                _library: library,
-            })
-        }
-    }
-
-    #[must_use]
-    pub fn functions(&self) -> &Functions {
-        &self.functions
-    }
-
-    /// The FMI 3.0 functions.
-    ///
-    /// # Errors
-    /// When the library lacks one.
-    pub fn functions3(&self) -> Result<&Functions3, String> {
-        self.functions3.as_ref().map_err(Clone::clone)
     }
 }

@@ -1,9 +1,10 @@
-//! The one test host of the project: how the tests, the reliability harness, the fuzz targets
-//! and the benchmarks call an FMU.
+//! The in-process test host of the project: how the tests, the reliability harness, the fuzz
+//! targets and the benchmarks call the layer's generic functions of a model, including the calls
+//! a well-behaved importer cannot make. A packaged shared library is loaded and called through
+//! rust-fmi's importer (the `fmi` crate) instead.
 //!
-//! - [`Functions`], [`Functions3`]: the tables of an FMU's FMI 2.0 and FMI 3.0 C functions, in
-//!   process ([`Functions::in_process`], the layer's generic functions for a model) or from its
-//!   shared library ([`Library::load`], as a third-party master loads it).
+//! - [`Functions`], [`Functions3`]: the tables of a model's FMI 2.0 and FMI 3.0 C functions, in
+//!   process ([`Functions::in_process`], the layer's generic functions for a model).
 //! - [`Instance`], [`Instance3`]: one FMI 2.0 or FMI 3.0 instance behind a safe API, including
 //!   the misuse calls (NULL pointers, wrong lengths, NULL instances) made safe as the module
 //!   documentation of `instance` says; [`FmuStates`], their FMU-state calls under one name.
@@ -24,7 +25,7 @@ mod states;
 
 pub use clock::thread_cpu_time;
 pub use counting::Counting;
-pub use functions::{Functions, Functions3, Library};
+pub use functions::{Functions, Functions3};
 pub use instance::{Callbacks, Handle, Instance, Table};
 pub use instance3::Instance3;
 pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};

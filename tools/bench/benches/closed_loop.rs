@@ -8,19 +8,26 @@
 //!     cargo bench -p bench --bench closed_loop -- \
 //!         --warm-up-time 1 --measurement-time 3
 
-use bench::closed_loop::{Direct, Master, Pair, Slave, H, STEPS};
+use bench::closed_loop::{Direct, Imports, Master, Pair, Slave, H, STEPS};
 use criterion::measurement::WallTime;
 use criterion::{
     criterion_group, criterion_main, BatchSize, BenchmarkGroup, Criterion, Throughput,
 };
+use fmi::fmi2::instance::InstanceCS;
+use fmi::fmi3::instance::InstanceCS as InstanceCS3;
 use fmu_host::{Instance, Instance3};
 
-/// The closed loop through `pair`'s C functions, by the FMI version of `I`, as `name`.
-fn master<'a, I: Slave<'a>>(g: &mut BenchmarkGroup<WallTime>, name: &str, pair: &'a Pair) {
+/// The closed loop through the C functions of `plant` and `controller`, by the FMI version and
+/// importer of `I`, as `name`.
+fn master<'a, I: Slave<'a>>(
+    g: &mut BenchmarkGroup<WallTime>,
+    name: &str,
+    (plant, controller): (&'a I::Source, &'a I::Source),
+) {
     let stop = Some(STEPS as f64 * H);
     g.bench_function(name, |b| {
         b.iter_batched_ref(
-            || Master::<I>::start(pair, stop).unwrap(),
+            || Master::<I>::start(plant, controller, stop).unwrap(),
             |m| m.run(STEPS, H).unwrap(),
             BatchSize::PerIteration,
         );
@@ -28,7 +35,7 @@ fn master<'a, I: Slave<'a>>(g: &mut BenchmarkGroup<WallTime>, name: &str, pair: 
 }
 
 fn closed_loop(c: &mut Criterion) {
-    let c_abi = Pair::load().unwrap_or_else(|e| panic!("{e}"));
+    let c_abi = Imports::load().unwrap_or_else(|e| panic!("{e}"));
     let in_process = Pair::in_process();
     let mut g = c.benchmark_group("closed loop 100000 steps");
     g.sample_size(10);
@@ -40,10 +47,15 @@ fn closed_loop(c: &mut Criterion) {
             BatchSize::PerIteration,
         );
     });
-    master::<Instance>(&mut g, "in-process C functions", &in_process);
-    master::<Instance>(&mut g, "C ABI (dlopen)", &c_abi);
-    master::<Instance3>(&mut g, "FMI 3.0 in-process C functions", &in_process);
-    master::<Instance3>(&mut g, "FMI 3.0 C ABI (dlopen)", &c_abi);
+    let in_process = (&in_process.plant, &in_process.controller);
+    master::<Instance>(&mut g, "in-process C functions", in_process);
+    master::<InstanceCS>(&mut g, "C ABI (dlopen)", (&c_abi.plant, &c_abi.controller));
+    master::<Instance3>(&mut g, "FMI 3.0 in-process C functions", in_process);
+    master::<InstanceCS3>(
+        &mut g,
+        "FMI 3.0 C ABI (dlopen)",
+        (&c_abi.plant3, &c_abi.controller3),
+    );
     g.finish();
 }
 

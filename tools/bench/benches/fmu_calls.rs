@@ -1,7 +1,8 @@
 //! Per call, for each FMU: `fmi2DoStep` at h = 1e-4 and 1e-3, one `fmi2GetReal` of all
 //! outputs, one `fmi2SetReal` of all inputs, each twice: on the model crate's Rust API
 //! (`Model::do_step` on `Values`, `Values::real`/`set_real`) and through the packaged shared
-//! library's C ABI (loaded by `fmu_host::Library`; `bench::library_path`).
+//! library's C ABI (loaded and called by rust-fmi's importer, the `fmi` crate;
+//! `bench::closed_loop::Imports`).
 //!
 //!     scripts/bench                       (builds, packages, runs everything)
 //!     cargo bench -p bench --bench fmu_calls -- \
@@ -11,10 +12,14 @@
 //! (the plant's at 0, the controller's at the initial measurement), each chunk on a fresh,
 //! initialized instance that has taken one untimed step; only the steps are timed.
 
-use bench::closed_loop::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS};
+use bench::closed_loop::{
+    Imports, CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS,
+};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiInstance;
 use fmu::{InputDerivatives, Model, Step, Values};
-use fmu_host::{Functions, Instance, Library};
 use ftsmc_controller::Controller;
 use std::time::{Duration, Instant};
 use tcipc_plant::Plant;
@@ -27,7 +32,8 @@ struct Case {
     inputs: &'static [u32],
     input_values: Vec<f64>,
     outputs: &'static [u32],
-    library: &'static str,
+    /// The FMU's FMI 2.0 import.
+    import: fn(&Imports) -> &Fmi2Import,
 }
 
 fn plant_case() -> Case {
@@ -35,7 +41,7 @@ fn plant_case() -> Case {
         inputs: &PLANT_INPUTS,
         input_values: vec![0.0; 4],
         outputs: &PLANT_OUTPUTS,
-        library: "tcipc_plant_fmu",
+        import: |i| &i.plant,
     }
 }
 
@@ -46,7 +52,7 @@ fn controller_case() -> Case {
         inputs: &CONTROLLER_INPUTS,
         input_values,
         outputs: &CONTROLLER_OUTPUTS,
-        library: "ftsmc_controller_fmu",
+        import: |i| &i.controller,
     }
 }
 
@@ -69,14 +75,12 @@ fn fresh_model<M: Model>(case: &Case, h: f64, derivatives: &InputDerivatives) ->
 }
 
 /// An instance through initialization mode with `case`'s inputs, after one step of `h`.
-fn fresh_slave<'a>(f: &'a Functions, case: &Case, h: f64, guid: &str) -> Instance<'a> {
-    let slave = Instance::new(f, "bench", guid, None, false).unwrap();
-    slave.try_setup(0.0, None).unwrap();
-    slave
-        .try_set_reals(case.inputs, &case.input_values)
-        .unwrap();
-    slave.try_exit().unwrap();
-    slave.try_do_step(0.0, h).unwrap();
+fn fresh_slave(import: &Fmi2Import, case: &Case, h: f64) -> InstanceCS {
+    let mut slave = import.instantiate_cs("bench", false, false).unwrap();
+    FmiInstance::enter_initialization_mode(&mut slave, None, 0.0, None).unwrap();
+    slave.set_real(case.inputs, &case.input_values).unwrap();
+    FmiInstance::exit_initialization_mode(&mut slave).unwrap();
+    slave.do_step(0.0, h, true).unwrap();
     slave
 }
 
@@ -105,17 +109,16 @@ fn steps_rust<M: Model>(case: &Case, h: f64, iters: u64) -> Duration {
 }
 
 /// Times `iters` calls of `fmi2DoStep(h)`, in chunks on fresh instances.
-fn steps_c<M: Model>(f: &Functions, case: &Case, h: f64, iters: u64) -> Duration {
-    let guid = fmu::xml::guid::<M>();
+fn steps_c(import: &Fmi2Import, case: &Case, h: f64, iters: u64) -> Duration {
     let chunk = (CHUNK_TIME / h).round() as u64;
     let mut total = Duration::ZERO;
     let mut left = iters;
     while left > 0 {
         let n = left.min(chunk);
-        let slave = fresh_slave(f, case, h, &guid);
+        let slave = fresh_slave(import, case, h);
         let start = Instant::now();
         for i in 1..=n {
-            if slave.do_step(i as f64 * h, h) != 0 {
+            if slave.do_step(i as f64 * h, h, true).is_err() {
                 panic!("fmi2DoStep failed");
             }
         }
@@ -128,9 +131,8 @@ fn steps_c<M: Model>(f: &Functions, case: &Case, h: f64, iters: u64) -> Duration
 
 fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
     let name = M::INFO.model_identifier;
-    let path = bench::library_path(case.library);
-    let library = Library::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    let f = library.functions();
+    let imports = Imports::load().unwrap_or_else(|e| panic!("{e}"));
+    let import = (case.import)(&imports);
     let mut g = c.benchmark_group(name);
     for h in [1e-4, 1e-3] {
         g.bench_function(
@@ -142,14 +144,13 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         g.bench_function(
             BenchmarkId::new(format!("fmi2DoStep h={h:e}"), "c_abi"),
             |b| {
-                b.iter_custom(|iters| steps_c::<M>(f, case, h, iters));
+                b.iter_custom(|iters| steps_c(import, case, h, iters));
             },
         );
     }
     let derivatives = InputDerivatives::new(M::variables().len());
     let (_, mut values) = fresh_model::<M>(case, 1e-4, &derivatives);
-    let guid = fmu::xml::guid::<M>();
-    let slave = fresh_slave(f, case, 1e-4, &guid);
+    let mut slave = fresh_slave(import, case, 1e-4);
     let mut out = vec![0.0; case.outputs.len()];
     let get = format!("fmi2GetReal {} outputs", case.outputs.len());
     let set = format!("fmi2SetReal {} inputs", case.inputs.len());
@@ -163,7 +164,7 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         });
     });
     g.bench_function(BenchmarkId::new(get.as_str(), "c_abi"), |b| {
-        b.iter(|| black_box(slave.get_reals_into(black_box(case.outputs), black_box(&mut out))));
+        b.iter(|| black_box(slave.get_real(black_box(case.outputs), black_box(&mut out))));
     });
     g.bench_function(BenchmarkId::new(set.as_str(), "rust"), |b| {
         b.iter(|| {
@@ -177,9 +178,7 @@ fn bench_fmu<M: Model>(c: &mut Criterion, case: &Case) {
         });
     });
     g.bench_function(BenchmarkId::new(set.as_str(), "c_abi"), |b| {
-        b.iter(|| {
-            black_box(slave.set_reals(black_box(case.inputs), black_box(&case.input_values)))
-        });
+        b.iter(|| black_box(slave.set_real(black_box(case.inputs), black_box(&case.input_values))));
     });
     g.finish();
 }

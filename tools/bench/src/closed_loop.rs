@@ -20,8 +20,13 @@
 //! and the disturbances `d1, d2` stay at their start values (0), as in the paper.
 //! `scripts/bench_fmpy.py` runs the same loop through fmpy.
 
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::fmi3::import::Fmi3Import;
+use fmi::fmi3::{Fmi3Error, Fmi3Res};
+use fmi::traits::{FmiImport, FmiInstance};
 use fmu::{InputDerivatives, Model, Step, Values};
-use fmu_host::{Callbacks, Functions, Functions3, Instance, Instance3, Library, Sink};
+use fmu_host::{Callbacks, Functions, Functions3, Instance, Instance3, Sink};
 use ftsmc_controller::{vars::vr as cvr, Controller};
 use std::ffi::{CStr, CString};
 use tcipc_plant::{vr as pvr, Plant};
@@ -197,64 +202,25 @@ impl Default for Direct {
     }
 }
 
-/// Where an FMU's C functions come from.
-pub enum Source {
-    /// Its shared library.
-    Loaded(Box<Library>),
-    /// The layer's generic functions, in process.
-    InProcess(&'static Functions, &'static Functions3),
-}
+/// An FMU's C functions in process: the layer's generic functions (what the exports forward
+/// to), through [`fmu_host`]: rust-fmi's importer loads only shared libraries.
+pub struct Source(&'static Functions, &'static Functions3);
 
 impl Source {
     /// The layer's generic functions of `M`, in process.
     #[must_use]
     pub fn in_process<M: Model>() -> Self {
-        Self::InProcess(Functions::in_process::<M>(), Functions3::in_process::<M>())
-    }
-
-    #[must_use]
-    pub fn functions(&self) -> &Functions {
-        match self {
-            Self::Loaded(library) => library.functions(),
-            Self::InProcess(functions, _) => functions,
-        }
-    }
-
-    /// The FMI 3.0 functions.
-    ///
-    /// # Errors
-    /// When the library has none.
-    pub fn functions3(&self) -> Result<&Functions3, String> {
-        match self {
-            Self::Loaded(library) => library.functions3(),
-            Self::InProcess(_, functions) => Ok(functions),
-        }
+        Self(Functions::in_process::<M>(), Functions3::in_process::<M>())
     }
 }
 
-/// The two FMUs' C functions: each loaded from its shared library, or in process.
+/// The two FMUs' C functions in process.
 pub struct Pair {
     pub plant: Source,
     pub controller: Source,
 }
 
 impl Pair {
-    /// The packaged libraries (see [`crate::library_path`]).
-    ///
-    /// # Errors
-    /// When a library cannot be loaded.
-    pub fn load() -> Result<Self, String> {
-        Ok(Self {
-            plant: Source::Loaded(Box::new(Library::load(&crate::library_path(
-                "tcipc_plant_fmu",
-            ))?)),
-            controller: Source::Loaded(Box::new(Library::load(&crate::library_path(
-                "ftsmc_controller_fmu",
-            ))?)),
-        })
-    }
-
-    /// The layer's generic functions, in process.
     #[must_use]
     pub fn in_process() -> Self {
         Self {
@@ -264,9 +230,63 @@ impl Pair {
     }
 }
 
-/// The calls of a communication step, by FMI version: an FMI 2.0 [`Instance`] or an FMI 3.0
-/// [`Instance3`] of one FMU. The statuses are the C ones (the same numbers in both versions).
+/// The two packaged FMUs as rust-fmi's importer (`fmi` crate) loads them, as FMI 2.0 and as
+/// FMI 3.0 FMUs: each an FMU folder of its committed model description and its shared library
+/// ([`crate::library_path`]), which the importer `dlopen`s.
+pub struct Imports {
+    pub plant: Fmi2Import,
+    pub controller: Fmi2Import,
+    pub plant3: Fmi3Import,
+    pub controller3: Fmi3Import,
+}
+
+impl Imports {
+    /// # Errors
+    /// When a library or a model description is missing or the importer refuses it.
+    pub fn load() -> Result<Self, String> {
+        const PLANT: (&str, &str) = ("TcipcPlant", "tcipc_plant_fmu");
+        const CONTROLLER: (&str, &str) = ("FtsmcController", "ftsmc_controller_fmu");
+        Ok(Self {
+            plant: import(PLANT, "", "linux64")?,
+            controller: import(CONTROLLER, "", "linux64")?,
+            plant3: import(PLANT, "fmi3", "x86_64-linux")?,
+            controller3: import(CONTROLLER, "fmi3", "x86_64-linux")?,
+        })
+    }
+}
+
+/// The FMU `id` (its library `lib`) for importer `I`, in a temporary folder: the committed
+/// `modelDescription/<xml_dir>/<id>.xml` and `binaries/<platform>/<id>.so`.
+fn import<I: FmiImport>(
+    (id, lib): (&str, &str),
+    xml_dir: &str,
+    platform: &str,
+) -> Result<I, String> {
+    let xml = crate::workspace_root()
+        .join("modelDescription")
+        .join(xml_dir)
+        .join(format!("{id}.xml"));
+    let description =
+        std::fs::read_to_string(&xml).map_err(|e| format!("{}: {e}", xml.display()))?;
+    let dir = tempfile::Builder::new()
+        .prefix("bench-fmu")
+        .tempdir()
+        .map_err(|e| e.to_string())?;
+    let binaries = dir.path().join("binaries").join(platform);
+    std::fs::create_dir_all(&binaries).map_err(|e| e.to_string())?;
+    let library = crate::library_path(lib);
+    std::fs::copy(&library, binaries.join(format!("{id}.so")))
+        .map_err(|e| format!("{}: {e} (build it with scripts/package)", library.display()))?;
+    I::new(dir, &description).map_err(|e| format!("{id}: {e}"))
+}
+
+/// The calls of a communication step, by FMI version and importer: an FMI 2.0 [`Instance`] or
+/// an FMI 3.0 [`Instance3`] of one FMU in process, or rust-fmi's FMI 2.0 and FMI 3.0
+/// Co-Simulation instances of a shared library. The statuses are the C ones (the same numbers
+/// in both versions; rust-fmi's results map back to them).
 pub trait Slave<'a>: Sized {
+    /// Where an instance comes from.
+    type Source: 'a;
     /// The version, for messages.
     const FMI: &'static str;
     /// The GUID or instantiation token of `M`.
@@ -277,7 +297,7 @@ pub trait Slave<'a>: Sized {
     /// # Errors
     /// When the FMU refuses, or `source` lacks the version.
     fn instantiate(
-        source: &'a Source,
+        source: &'a Self::Source,
         name: &CStr,
         token: &CStr,
         sink: Option<Box<Sink>>,
@@ -286,13 +306,13 @@ pub trait Slave<'a>: Sized {
     ///
     /// # Errors
     /// When a call is not OK.
-    fn enter(&self, stop: Option<f64>) -> Result<(), String>;
+    fn enter(&mut self, stop: Option<f64>) -> Result<(), String>;
     /// # Errors
     /// When the call is not OK.
-    fn exit(&self) -> Result<(), String>;
-    fn do_step(&self, t: f64, h: f64) -> u32;
-    fn get_into(&self, vr: &[u32], out: &mut [f64]) -> u32;
-    fn set(&self, vr: &[u32], values: &[f64]) -> u32;
+    fn exit(&mut self) -> Result<(), String>;
+    fn do_step(&mut self, t: f64, h: f64) -> u32;
+    fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32;
+    fn set(&mut self, vr: &[u32], values: &[f64]) -> u32;
     /// Frees the instance, handing back its sink.
     fn free(self) -> Option<Box<Sink>>;
 }
@@ -303,34 +323,35 @@ macro_rules! slave {
     ($ty:ident, $fmi:literal, $($token:ident)::+, $enter:ident, $get:ident, $set:ident,
      |$source:ident, $name:ident, $t:ident, $sink:ident| $instantiate:expr) => {
         impl<'a> Slave<'a> for $ty<'a> {
+            type Source = Source;
             const FMI: &'static str = $fmi;
             fn token<M: Model>() -> CString {
                 CString::new($($token)::+::<M>()).unwrap_or_default()
             }
             fn instantiate(
-                $source: &'a Source,
+                $source: &'a Self::Source,
                 $name: &CStr,
                 $t: &CStr,
                 $sink: Option<Box<Sink>>,
             ) -> Result<Self, String> {
                 $instantiate
             }
-            fn enter(&self, stop: Option<f64>) -> Result<(), String> {
+            fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
                 self.$enter(0.0, stop)
             }
-            fn exit(&self) -> Result<(), String> {
+            fn exit(&mut self) -> Result<(), String> {
                 self.try_exit()
             }
             #[inline]
-            fn do_step(&self, t: f64, h: f64) -> u32 {
+            fn do_step(&mut self, t: f64, h: f64) -> u32 {
                 $ty::do_step(self, t, h)
             }
             #[inline]
-            fn get_into(&self, vr: &[u32], out: &mut [f64]) -> u32 {
+            fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
                 self.$get(vr, out)
             }
             #[inline]
-            fn set(&self, vr: &[u32], values: &[f64]) -> u32 {
+            fn set(&mut self, vr: &[u32], values: &[f64]) -> u32 {
                 self.$set(vr, values)
             }
             fn free(self) -> Option<Box<Sink>> {
@@ -344,7 +365,7 @@ slave! { Instance, "FMI 2.0", fmu::xml::guid, try_setup, get_reals_into, set_rea
     |source, name, token, sink| {
         let logger = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
         let (co_simulation, off) = (fmu::c::fmi2Type_fmi2CoSimulation, fmu::c::fmi2False);
-        Instance::fmi2Instantiate(source.functions(), Some(name), co_simulation, Some(token), None, logger, off, off)
+        Instance::fmi2Instantiate(source.0, Some(name), co_simulation, Some(token), None, logger, off, off)
             .map_err(|records| format!("fmi2Instantiate refused: {records:?}"))
     }
 }
@@ -352,13 +373,135 @@ slave! { Instance, "FMI 2.0", fmu::xml::guid, try_setup, get_reals_into, set_rea
 slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, try_enter, get_float64_into, set_float64,
     |source, name, token, sink| {
         let no_options = (false, false, false, false);
-        Instance3::fmi3InstantiateCoSimulation(source.functions3()?, Some(name), Some(token), None, no_options, None, 0, sink)
+        Instance3::fmi3InstantiateCoSimulation(source.1, Some(name), Some(token), None, no_options, None, 0, sink)
             .map_err(|records| format!("fmi3InstantiateCoSimulation refused: {records:?}"))
     }
 }
 
-/// The paper's closed loop through the FMUs' C functions, as a Rust master runs it, through
-/// FMI 2.0 ([`Master::new`]) or FMI 3.0 ([`Master::new3`]).
+/// rust-fmi's FMI 2.0 result as the C status (`fmi2OK`, `fmi2Warning`, else `fmi2Error`: the
+/// master only asks for OK).
+#[inline]
+fn fmi2_status(r: Result<Fmi2Res, Fmi2Error>) -> u32 {
+    match r {
+        Ok(Fmi2Res::OK) => fmu::c::fmi2Status_fmi2OK,
+        Ok(_) => fmu::c::fmi2Status_fmi2Warning,
+        Err(_) => fmu::c::fmi2Status_fmi2Error,
+    }
+}
+
+/// The same for FMI 3.0.
+#[inline]
+fn fmi3_status(r: Result<Fmi3Res, Fmi3Error>) -> u32 {
+    match r {
+        Ok(Fmi3Res::OK) => fmu::c::fmi2Status_fmi2OK,
+        Ok(_) => fmu::c::fmi2Status_fmi2Warning,
+        Err(_) => fmu::c::fmi2Status_fmi2Error,
+    }
+}
+
+/// rust-fmi's FMI 2.0 Co-Simulation instance (it takes the GUID from the model description
+/// and gives its own logger, which is never called with logging off: no sink).
+impl<'a> Slave<'a> for fmi::fmi2::instance::InstanceCS {
+    type Source = Fmi2Import;
+    const FMI: &'static str = "FMI 2.0 (rust-fmi)";
+    fn token<M: Model>() -> CString {
+        CString::default()
+    }
+    fn instantiate(
+        source: &'a Fmi2Import,
+        name: &CStr,
+        _token: &CStr,
+        _sink: Option<Box<Sink>>,
+    ) -> Result<Self, String> {
+        let name = name.to_str().map_err(|e| e.to_string())?;
+        source
+            .instantiate_cs(name, false, false)
+            .map_err(|e| format!("fmi2Instantiate: {e}"))
+    }
+    fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
+        FmiInstance::enter_initialization_mode(self, None, 0.0, stop)
+            .map(drop)
+            .map_err(|e| format!("fmi2EnterInitializationMode: {e}"))
+    }
+    fn exit(&mut self) -> Result<(), String> {
+        FmiInstance::exit_initialization_mode(self)
+            .map(drop)
+            .map_err(|e| format!("fmi2ExitInitializationMode: {e}"))
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> u32 {
+        fmi2_status(fmi::fmi2::instance::CoSimulation::do_step(self, t, h, true))
+    }
+    #[inline]
+    fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
+        fmi2_status(fmi::fmi2::instance::Common::get_real(self, vr, out))
+    }
+    #[inline]
+    fn set(&mut self, vr: &[u32], values: &[f64]) -> u32 {
+        fmi2_status(fmi::fmi2::instance::Common::set_real(self, vr, values))
+    }
+    fn free(self) -> Option<Box<Sink>> {
+        None
+    }
+}
+
+/// rust-fmi's FMI 3.0 Co-Simulation instance (token and logger as for FMI 2.0).
+impl<'a> Slave<'a> for fmi::fmi3::instance::InstanceCS {
+    type Source = Fmi3Import;
+    const FMI: &'static str = "FMI 3.0 (rust-fmi)";
+    fn token<M: Model>() -> CString {
+        CString::default()
+    }
+    fn instantiate(
+        source: &'a Fmi3Import,
+        name: &CStr,
+        _token: &CStr,
+        _sink: Option<Box<Sink>>,
+    ) -> Result<Self, String> {
+        let name = name.to_str().map_err(|e| e.to_string())?;
+        fmi::fmi3::Fmi3Model::instantiate_cs(source, name, false, false, false, false, &[])
+            .map_err(|e| format!("fmi3InstantiateCoSimulation: {e}"))
+    }
+    fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
+        fmi::fmi3::Common::enter_initialization_mode(self, None, 0.0, stop)
+            .map(drop)
+            .map_err(|e| format!("fmi3EnterInitializationMode: {e}"))
+    }
+    fn exit(&mut self) -> Result<(), String> {
+        fmi::fmi3::Common::exit_initialization_mode(self)
+            .map(drop)
+            .map_err(|e| format!("fmi3ExitInitializationMode: {e}"))
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> u32 {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        fmi3_status(fmi::fmi3::CoSimulation::do_step(
+            self,
+            t,
+            h,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        ))
+    }
+    #[inline]
+    fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
+        fmi3_status(fmi::fmi3::GetSet::get_float64(self, vr, out))
+    }
+    #[inline]
+    fn set(&mut self, vr: &[u32], values: &[f64]) -> u32 {
+        fmi3_status(fmi::fmi3::GetSet::set_float64(self, vr, values))
+    }
+    fn free(self) -> Option<Box<Sink>> {
+        None
+    }
+}
+
+/// The paper's closed loop through the FMUs' C functions, as a Rust master runs it: in process
+/// through FMI 2.0 ([`Master::new`]) or FMI 3.0 ([`Master::new3`]), or the shared libraries
+/// through rust-fmi ([`Master::imported`], [`Master::imported3`]).
 pub struct Master<'a, I = Instance<'a>> {
     pub plant: I,
     pub controller: I,
@@ -366,7 +509,7 @@ pub struct Master<'a, I = Instance<'a>> {
     pub n: usize,
     y: [f64; 4],
     u: [f64; 2],
-    _source: std::marker::PhantomData<&'a Pair>,
+    _source: std::marker::PhantomData<&'a ()>,
 }
 
 impl<'a> Master<'a> {
@@ -376,7 +519,7 @@ impl<'a> Master<'a> {
     /// # Errors
     /// When an FMU refuses a call.
     pub fn new(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        Self::start(pair, stop)
+        Self::start(&pair.plant, &pair.controller, stop)
     }
 }
 
@@ -386,7 +529,27 @@ impl<'a> Master<'a, Instance3<'a>> {
     /// # Errors
     /// When an FMU refuses a call.
     pub fn new3(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        Self::start(pair, stop)
+        Self::start(&pair.plant, &pair.controller, stop)
+    }
+}
+
+impl<'a> Master<'a, fmi::fmi2::instance::InstanceCS> {
+    /// As [`Master::new`], the shared libraries through rust-fmi's FMI 2.0 importer.
+    ///
+    /// # Errors
+    /// When an FMU refuses a call.
+    pub fn imported(imports: &'a Imports, stop: Option<f64>) -> Result<Self, String> {
+        Self::start(&imports.plant, &imports.controller, stop)
+    }
+}
+
+impl<'a> Master<'a, fmi::fmi3::instance::InstanceCS> {
+    /// As [`Master::new`], the shared libraries through rust-fmi's FMI 3.0 importer.
+    ///
+    /// # Errors
+    /// When an FMU refuses a call.
+    pub fn imported3(imports: &'a Imports, stop: Option<f64>) -> Result<Self, String> {
+        Self::start(&imports.plant3, &imports.controller3, stop)
     }
 }
 
@@ -395,14 +558,14 @@ impl<'a, I: Slave<'a>> Master<'a, I> {
     ///
     /// # Errors
     /// When an FMU refuses a call.
-    pub fn start(pair: &'a Pair, stop: Option<f64>) -> Result<Self, String> {
-        let plant = I::instantiate(&pair.plant, c"plant", &I::token::<Plant>(), None)?;
-        let controller = I::instantiate(
-            &pair.controller,
-            c"controller",
-            &I::token::<Controller>(),
-            None,
-        )?;
+    pub fn start(
+        plant: &'a I::Source,
+        controller: &'a I::Source,
+        stop: Option<f64>,
+    ) -> Result<Self, String> {
+        let mut plant = I::instantiate(plant, c"plant", &I::token::<Plant>(), None)?;
+        let mut controller =
+            I::instantiate(controller, c"controller", &I::token::<Controller>(), None)?;
         plant.enter(stop)?;
         controller.enter(stop)?;
         let mut y = [0.0; 4];
@@ -434,7 +597,7 @@ impl<'a, I: Slave<'a>> Master<'a, I> {
     /// When a call does not return OK.
     #[inline]
     pub fn run(&mut self, steps: usize, h: f64) -> Result<(), String> {
-        let (p, c) = (&self.plant, &self.controller);
+        let (p, c) = (&mut self.plant, &mut self.controller);
         for _ in 0..steps {
             let t = self.n as f64 * h;
             let status = p.do_step(t, h)

@@ -1,8 +1,9 @@
 //! Benchmarks of the project's FMUs (the figures are in `docs/performance.md`).
 //!
 //! - [`closed_loop`]: the paper's closed loop (docs/model.md scenario, Gauss-Seidel order) three
-//!   ways: the model crates' Rust API directly, the layer's generic C functions in process, and
-//!   the packaged shared libraries through their C ABI.
+//!   ways: the model crates' Rust API directly, the layer's generic C functions in process
+//!   (through `fmu_host`), and the packaged shared libraries through their C ABI (through
+//!   rust-fmi's importer, the `fmi` crate).
 //!
 //! The benches are in `benches/`, the interleaved closed-loop ratio in `src/bin/closed_loop.rs`,
 //! the plant's work-precision data in `src/bin/work_precision.rs`, the allocation counts in

@@ -39,7 +39,7 @@ fn allocations_in(f: impl FnOnce()) -> u64 {
 /// An instance of `M` with the host's logger into a counting sink, debug logging off. The sink
 /// is made by the caller, so that only the FMU's allocations fall between the instantiation's
 /// counts.
-fn instantiate<'a, I: Slave<'a>>(
+fn instantiate<'a, I: Slave<'a, Source = Source>>(
     source: &'a Source,
     name: &std::ffi::CStr,
     token: &std::ffi::CStr,
@@ -52,7 +52,7 @@ const CALLS: usize = 1000;
 
 /// One FMU alone, through the FMI version of `I`: instance size, then the calls of a
 /// communication step, counted.
-fn check<'a, M: Model, I: Slave<'a>>(
+fn check<'a, M: Model, I: Slave<'a, Source = Source>>(
     source: &'a Source,
     inputs: &[u32],
     input_values: &[f64],
@@ -68,7 +68,7 @@ fn check<'a, M: Model, I: Slave<'a>>(
     let first: I = instantiate(source, c"first", &token, Box::new(Sink::counting()));
     let sink = Box::new(Sink::counting());
     let (live0, allocs0) = (live_bytes(), allocations());
-    let slave: I = instantiate(source, c"second", &token, sink);
+    let mut slave: I = instantiate(source, c"second", &token, sink);
     let bytes = live_bytes() - live0;
     let instantiate_allocs = allocations() - allocs0;
     let first_logs = first.free().map(|s| s.count());
@@ -166,8 +166,8 @@ fn controller_fmi3_steps_gets_and_sets_without_allocating() {
 }
 
 /// The closed loop through the FMI version of `I` makes no allocation after its first step.
-fn closed_loop<'a, I: Slave<'a>>(pair: &'a Pair) {
-    let mut master = Master::<I>::start(pair, None).unwrap();
+fn closed_loop<'a, I: Slave<'a, Source = Source>>(pair: &'a Pair) {
+    let mut master = Master::<I>::start(&pair.plant, &pair.controller, None).unwrap();
     master.run(1, 1e-4).unwrap();
     let n = allocations_in(|| master.run(CALLS, 1e-4).unwrap());
     println!(

@@ -1,5 +1,6 @@
-//! The soak run (`scripts/soak`): the plant and the controller FMUs, loaded as the
-//! shared libraries they ship as (`dlopen`), in closed loop for 10^7 communication steps.
+//! The soak run (`scripts/soak`): the plant and the controller FMUs, loaded from their
+//! `.fmu` archives by rust-fmi's importer (`fmi` crate: unpacked, the shared libraries
+//! `dlopen`ed), in closed loop for 10^7 communication steps.
 //!
 //! Checks, and reports: memory stays flat (RSS from `/proc/self/statm` every 10^6 steps), and
 //! time does not drift: communication points are `t0 + n h` (never summed), and after every
@@ -7,51 +8,42 @@
 //! `(n + 1) h`. For contrast it also reports how far a master summing `t += h` would have
 //! drifted.
 //!
-//! `cargo run --release -p reliability --example soak -- PLANT.so PLANT.xml CONTROLLER.so
-//! CONTROLLER.xml [STEPS] [H]`
+//! `cargo run --release -p reliability --example soak -- PLANT.fmu CONTROLLER.fmu [STEPS] [H]`
 
-use fmu_host::{Instance, Library};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::{FmiImport, FmiInstance};
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// One FMU: its library, its model description's text (for the GUID and value references).
-struct Fmu {
-    library: Library,
-    xml: String,
+fn load(fmu: &str) -> Result<Fmi2Import, String> {
+    fmi::import::from_path(fmu).map_err(|e| format!("{fmu}: {e}"))
 }
 
-/// `attr="…"` of the first element that contains `key`.
-fn attribute(element: &str, attr: &str) -> Option<String> {
-    let start = element.find(&format!(" {attr}=\""))? + attr.len() + 3;
-    let end = element[start..].find('"')? + start;
-    Some(element[start..end].to_string())
+/// An initialized instance (rust-fmi's logger, logging off).
+fn instantiate(import: &Fmi2Import, name: &str) -> Result<InstanceCS, String> {
+    let mut instance = import
+        .instantiate_cs(name, false, false)
+        .map_err(|e| format!("{name}: {e}"))?;
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None)
+        .map_err(|e| format!("{name}: {e}"))?;
+    FmiInstance::exit_initialization_mode(&mut instance).map_err(|e| format!("{name}: {e}"))?;
+    Ok(instance)
 }
 
-impl Fmu {
-    fn load(so: &str, xml_path: &str) -> Result<Self, String> {
-        let xml = std::fs::read_to_string(xml_path).map_err(|e| format!("{xml_path}: {e}"))?;
-        let library = Library::load(std::path::Path::new(so))?;
-        Ok(Self { library, xml })
-    }
-
-    /// An initialized instance (no logger).
-    fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
-        let guid = attribute(&self.xml, "guid").ok_or("no guid in the model description")?;
-        let instance = Instance::new(self.library.functions(), name, &guid, None, false)?;
-        instance.try_setup(0.0, None)?;
-        instance.try_exit()?;
-        Ok(instance)
-    }
-
-    /// The value reference of variable `name`.
-    fn vr(&self, name: &str) -> Result<u32, String> {
-        let key = format!("<ScalarVariable name=\"{name}\"");
-        let at = self.xml.find(&key).ok_or(format!("no variable {name}"))?;
-        let element = &self.xml[at..at + self.xml[at..].find('>').unwrap_or(0)];
-        attribute(element, "valueReference")
-            .and_then(|v| v.parse().ok())
-            .ok_or(format!("no valueReference for {name}"))
-    }
+/// The value references of the variables `names`.
+fn vrs(import: &Fmi2Import, names: &[&str]) -> Result<Vec<u32>, String> {
+    let variables = &import.model_description().model_variables.variables;
+    names
+        .iter()
+        .map(|name| {
+            variables
+                .iter()
+                .find(|v| v.name == *name)
+                .map(|v| v.value_reference)
+                .ok_or(format!("no variable {name}"))
+        })
+        .collect()
 }
 
 fn rss_bytes() -> usize {
@@ -68,10 +60,8 @@ fn ulps(a: f64, b: f64) -> f64 {
 }
 
 fn run(args: &[String]) -> Result<(), String> {
-    let [plant_so, plant_xml, ctl_so, ctl_xml, rest @ ..] = args else {
-        return Err(
-            "usage: soak PLANT.so PLANT.xml CONTROLLER.so CONTROLLER.xml [STEPS] [H]".into(),
-        );
+    let [plant_fmu, ctl_fmu, rest @ ..] = args else {
+        return Err("usage: soak PLANT.fmu CONTROLLER.fmu [STEPS] [H]".into());
     };
     let steps: u64 = match rest.first() {
         Some(s) => s.parse::<f64>().map_err(|e| format!("STEPS: {e}"))? as u64,
@@ -81,21 +71,14 @@ fn run(args: &[String]) -> Result<(), String> {
         Some(s) => s.parse().map_err(|e| format!("H: {e}"))?,
         None => 1e-3,
     };
-    let plant_fmu = Fmu::load(plant_so, plant_xml)?;
-    let ctl_fmu = Fmu::load(ctl_so, ctl_xml)?;
+    let (plant_fmu, ctl_fmu) = (load(plant_fmu)?, load(ctl_fmu)?);
     let states = ["theta1", "dtheta1", "theta2", "dtheta2"];
-    let plant_out: Vec<u32> = states
-        .iter()
-        .map(|n| plant_fmu.vr(n))
-        .collect::<Result<_, _>>()?;
-    let ctl_in: Vec<u32> = states
-        .iter()
-        .map(|n| ctl_fmu.vr(n))
-        .collect::<Result<_, _>>()?;
-    let ctl_out = [ctl_fmu.vr("U1")?, ctl_fmu.vr("U2")?];
-    let plant_in = [plant_fmu.vr("U1")?, plant_fmu.vr("U2")?];
-    let mut plant = plant_fmu.instantiate("plant")?;
-    let mut ctl = ctl_fmu.instantiate("controller")?;
+    let plant_out = vrs(&plant_fmu, &states)?;
+    let ctl_in = vrs(&ctl_fmu, &states)?;
+    let ctl_out = vrs(&ctl_fmu, &["U1", "U2"])?;
+    let plant_in = vrs(&plant_fmu, &["U1", "U2"])?;
+    let mut plant = instantiate(&plant_fmu, "plant")?;
+    let mut ctl = instantiate(&ctl_fmu, "controller")?;
 
     let t0 = 0.0;
     let mut x = [0.0; 4];
@@ -106,33 +89,30 @@ fn run(args: &[String]) -> Result<(), String> {
     let chunk = (steps / 10).max(1);
     let mut rss = vec![(0, rss_bytes())];
     let clock = Instant::now();
-    if plant.get_reals_into(&plant_out, &mut x) != 0 {
+    if plant.get_real(&plant_out, &mut x).is_err() {
         return Err("fmi2GetReal of the plant's initial state failed".into());
     }
     for n in 0..steps {
         // Communication points from the step count, never summed.
         let tc = t0 + n as f64 * h;
         let expected_end = t0 + (n + 1) as f64 * h;
-        if ctl.set_reals(&ctl_in, &x) != 0
-            || ctl.do_step(tc, h) != 0
-            || ctl.get_reals_into(&ctl_out, &mut u) != 0
+        if ctl.set_real(&ctl_in, &x).is_err()
+            || ctl.do_step(tc, h, true).is_err()
+            || ctl.get_real(&ctl_out, &mut u).is_err()
         {
             return Err(format!("controller failed at step {n} (t = {tc})"));
         }
-        if plant.set_reals(&plant_in, &u) != 0 {
+        if plant.set_real(&plant_in, &u).is_err() {
             return Err(format!("plant refused U = {u:?} at step {n} (t = {tc})"));
         }
-        let status = plant.do_step(tc, h);
-        if status != 0 {
-            return Err(format!(
-                "plant fmi2DoStep answered {status} at step {n} (t = {tc})"
-            ));
+        if let Err(e) = plant.do_step(tc, h, true) {
+            return Err(format!("plant fmi2DoStep: {e} at step {n} (t = {tc})"));
         }
-        if plant.get_reals_into(&plant_out, &mut x) != 0 {
+        if plant.get_real(&plant_out, &mut x).is_err() {
             return Err(format!("plant fmi2GetReal failed at step {n}"));
         }
         for fmu in [&mut plant, &mut ctl] {
-            let t = fmu.last_successful_time();
+            let t = fmu.last_successful_time().map_err(|e| e.to_string())?;
             if t.to_bits() != (tc + h).to_bits() {
                 return Err(format!(
                     "step {n}: fmi2LastSuccessfulTime {t} != tc + h = {}",
@@ -148,11 +128,11 @@ fn run(args: &[String]) -> Result<(), String> {
         }
     }
     let wall = clock.elapsed();
-    let end = plant.last_successful_time();
-    plant.terminate();
-    ctl.terminate();
+    let end = plant.last_successful_time().map_err(|e| e.to_string())?;
+    FmiInstance::terminate(&mut plant).map_err(|e| e.to_string())?;
+    FmiInstance::terminate(&mut ctl).map_err(|e| e.to_string())?;
     let exact = t0 + steps as f64 * h;
-    println!("steps: {steps} of h = {h} (closed loop plant + controller, dlopen'ed)");
+    println!("steps: {steps} of h = {h} (closed loop plant + controller, through rust-fmi)");
     println!(
         "wall time: {:.1} s ({:.2} us per closed-loop step)",
         wall.as_secs_f64(),

@@ -1,7 +1,8 @@
 //! The paper's closed loop (100,000 communication steps at h = 1e-4) five ways, interleaved
 //! in blocks of 2,000 steps in one process so that their ratios hold on a loaded machine: the
 //! model crates' Rust API (the floor), and for FMI 2.0 and for FMI 3.0 the layer's generic C
-//! functions in process and the packaged shared libraries through their C ABI (`libloading`).
+//! functions in process and the packaged shared libraries through their C ABI, loaded and
+//! called by rust-fmi's importer (`fmi` crate).
 //! Checks that the five end in the very same state, prints medians, spreads, rates and the
 //! per-round ratios, and writes them as JSON.
 //!
@@ -14,7 +15,9 @@
 //! LTO with one codegen unit per crate. The C ABI side loads the release libraries, built with
 //! fat LTO, as shipped.)
 
-use bench::closed_loop::{Direct, Master, Pair, H, STEPS};
+use bench::closed_loop::{Direct, Imports, Master, Pair, H, STEPS};
+use fmi::fmi2::instance::InstanceCS;
+use fmi::fmi3::instance::InstanceCS as InstanceCS3;
 use fmu_host::Instance3;
 use std::time::Instant;
 
@@ -34,21 +37,25 @@ enum Loop<'a> {
     Direct(Box<Direct>),
     Fmi2(Master<'a>),
     Fmi3(Master<'a, Instance3<'a>>),
+    // rust-fmi's instances hold their whole function tables.
+    Imported(Box<Master<'a, InstanceCS>>),
+    Imported3(Box<Master<'a, InstanceCS3>>),
 }
 
 impl<'a> Loop<'a> {
     fn new(
         way: usize,
-        c_abi: &'a Pair,
+        c_abi: &'a Imports,
         in_process: &'a Pair,
         steps: usize,
     ) -> Result<Self, String> {
         let stop = Some(steps as f64 * H);
-        let pair = if way % 2 == 1 { in_process } else { c_abi };
         Ok(match way {
             0 => Self::Direct(Box::new(Direct::new())),
-            1 | 2 => Self::Fmi2(Master::new(pair, stop)?),
-            _ => Self::Fmi3(Master::new3(pair, stop)?),
+            1 => Self::Fmi2(Master::new(in_process, stop)?),
+            2 => Self::Imported(Box::new(Master::imported(c_abi, stop)?)),
+            3 => Self::Fmi3(Master::new3(in_process, stop)?),
+            _ => Self::Imported3(Box::new(Master::imported3(c_abi, stop)?)),
         })
     }
 
@@ -57,6 +64,8 @@ impl<'a> Loop<'a> {
             Self::Direct(d) => d.run(steps, H),
             Self::Fmi2(m) => m.run(steps, H),
             Self::Fmi3(m) => m.run(steps, H),
+            Self::Imported(m) => m.run(steps, H),
+            Self::Imported3(m) => m.run(steps, H),
         }
     }
 
@@ -65,13 +74,15 @@ impl<'a> Loop<'a> {
             Self::Direct(d) => d.state(),
             Self::Fmi2(m) => m.state(),
             Self::Fmi3(m) => m.state(),
+            Self::Imported(m) => m.state(),
+            Self::Imported3(m) => m.state(),
         }
     }
 }
 
 fn run(
     way: usize,
-    c_abi: &Pair,
+    c_abi: &Imports,
     in_process: &Pair,
     steps: usize,
 ) -> Result<(f64, [f64; 4]), String> {
@@ -123,7 +134,7 @@ fn main() -> Result<(), String> {
                     .ok()
                     .and_then(|s| s.parse().ok())
                     .unwrap_or(STEPS);
-                let (t, state) = run(way, &Pair::load()?, &Pair::in_process(), steps)?;
+                let (t, state) = run(way, &Imports::load()?, &Pair::in_process(), steps)?;
                 println!(
                     "{}: {steps} steps in {t} s, final state {state:?}",
                     WAYS[way]
@@ -135,7 +146,7 @@ fn main() -> Result<(), String> {
             _ => return Err(format!("unknown argument {a}")),
         }
     }
-    let c_abi = Pair::load()?;
+    let c_abi = Imports::load()?;
     let in_process = Pair::in_process();
     // Warm-up round (pages, caches, the GUID cache), not counted.
     let (_, reference) = run(0, &c_abi, &in_process, STEPS)?;
