@@ -443,14 +443,6 @@ impl<'f> Instance<'f> {
         unsafe { (self.f.fmi2DoStep)(self.c, t, h, fmi2True) }
     }
 
-    /// [`Self::do_step`] that fails unless OK.
-    ///
-    /// # Errors
-    /// On a status other than `fmi2OK`.
-    pub fn try_do_step(&self, t: f64, h: f64) -> Result<(), String> {
-        ok(self.do_step(t, h), "fmi2DoStep")
-    }
-
     pub fn terminate(&self) -> fmi2Status {
         self.fmi2Terminate()
     }
@@ -465,14 +457,6 @@ impl<'f> Instance<'f> {
         assert_eq!(vr.len(), out.len());
         // SAFETY: both arrays have `vr.len()` elements; `c` is NULL or live.
         unsafe { (self.f.fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) }
-    }
-
-    /// [`Self::get_reals_into`] that fails unless OK.
-    ///
-    /// # Errors
-    /// On a status other than `fmi2OK`.
-    pub fn try_get_reals_into(&self, vr: &[u32], out: &mut [f64]) -> Result<(), String> {
-        ok(self.get_reals_into(vr, out), "fmi2GetReal")
     }
 
     /// `fmi2GetReal` of `vr`: the status and the values (NaN where not written).
@@ -512,14 +496,6 @@ impl<'f> Instance<'f> {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both arrays have `vr.len()` elements; `c` is NULL or live.
         unsafe { (self.f.fmi2SetReal)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
-    }
-
-    /// [`Self::set_reals`] that fails unless OK.
-    ///
-    /// # Errors
-    /// On a status other than `fmi2OK`.
-    pub fn try_set_reals(&self, vr: &[u32], values: &[f64]) -> Result<(), String> {
-        ok(self.set_reals(vr, values), "fmi2SetReal")
     }
 
     pub fn set_real(&self, vr: u32, value: f64) -> fmi2Status {

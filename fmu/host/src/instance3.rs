@@ -165,12 +165,6 @@ impl<'f> Instance3<'f> {
         }
     }
 
-    /// # Errors
-    /// When [`Self::do_step`] is not OK.
-    pub fn try_do_step(&self, t: f64, h: f64) -> Result<(), String> {
-        ok(self.do_step(t, h), "fmi3DoStep")
-    }
-
     /// `fmi3GetFloat64(vr, out)`; the lengths must agree.
     #[inline]
     pub fn get_float64_into(&self, vr: &[u32], out: &mut [f64]) -> fmi3Status {
