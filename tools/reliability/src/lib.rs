@@ -4,7 +4,9 @@
 //!   the stable corpus replay (`tests/corpus_*.rs`) share: `run::<M>(bytes)` drives a model
 //!   through the generic C functions of [`fmu::fmi2`] and [`fmu::fmi3`] (by way of
 //!   `fmu_host`) and checks invariants after every call.
-//! - [`load`]: many instances at once, instances stepped from many threads.
+//!
+//! The load test (`tests/load.rs`) and the soak run (`examples/soak.rs`) call the packaged
+//! shared libraries through rust-fmi's importer (the `fmi` crate) instead.
 //!
 //! This crate is generic over [`fmu::Model`] and links no model: the two model crates export
 //! the same `fmi2*` symbols, so each test binary (and each fuzz target) links one of them. Its
@@ -12,4 +14,3 @@
 #![forbid(unsafe_code)]
 
 pub mod harness;
-pub mod load;
