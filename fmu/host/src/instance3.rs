@@ -4,10 +4,10 @@
 //! length given apart and checked against it: for the value functions, the values array against
 //! `nValues`, so that the FMU is never told it has more elements than it has).
 
+use crate::args::{array, array_mut, out};
 use crate::functions::Functions3;
 use crate::instance::{
-    array, array_mut, constructors, continuous_reads, logging_and_experiment, me_calls, named, ok,
-    out, plain,
+    constructors, continuous_reads, logging_and_experiment, me_calls, named, ok, plain,
 };
 use crate::logger::{Record, Sink, LOG_MESSAGE};
 use crate::states::fmu_state_calls;
@@ -163,12 +163,6 @@ impl<'f> Instance3<'f> {
                 &mut last,
             )
         }
-    }
-
-    /// # Errors
-    /// When [`Self::do_step`] is not OK.
-    pub fn try_do_step(&self, t: f64, h: f64) -> Result<(), String> {
-        ok(self.do_step(t, h), "fmi3DoStep")
     }
 
     /// `fmi3GetFloat64(vr, out)`; the lengths must agree.
