@@ -31,6 +31,8 @@ MODELS = {"tcipc-plant", "ftsmc-controller"}
 #: Each FMU crate and the one model it exports.
 FMUS = {"tcipc-plant-fmu": "tcipc-plant", "ftsmc-controller-fmu": "ftsmc-controller"}
 TOOLS = {"fmu-packager", "bench", "null-fmu", "reliability"}
+#: The native master (on rust-fmi) and its Python extension module.
+ENGINE = {"tcipc-engine", "tcipc-native"}
 
 
 @pytest.fixture(scope="module")
@@ -48,8 +50,15 @@ def workspace_deps(package: dict, names, kinds=(None, "build")) -> set:
 
 
 def test_every_crate_has_a_role(packages):
-    roles = LAYER | HOST | DYNAMICS | MODELS | set(FMUS) | TOOLS
+    roles = LAYER | HOST | DYNAMICS | MODELS | set(FMUS) | TOOLS | ENGINE
     assert set(packages) - roles == set(), "a crate without a role: add it to this test"
+
+
+def test_the_native_master_imports_fmus_through_rust_fmi_only(packages):
+    """No workspace crate below it: it loads FMUs as any third-party master does."""
+    assert workspace_deps(packages["tcipc-engine"], packages) == set()
+    assert {d["name"] for d in packages["tcipc-engine"]["dependencies"]} >= {"fmi"}
+    assert workspace_deps(packages["tcipc-native"], packages) == {"tcipc-engine"}
 
 
 def test_the_layer_and_the_dynamics_depend_on_no_crate_of_the_workspace(packages):

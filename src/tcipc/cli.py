@@ -18,6 +18,7 @@ from . import sweep as sw
 from .fmu import FMIError, Slave
 from .master import BETA_SETS, EXCHANGE_ORDERS, PAPER_X0, Reference, Scenario, run_scenario
 from .model_exchange import IntegratedPlant
+from .native import ENGINES, NativePair
 from .metrics import compute_metrics, fixed_time_reaching_bound, to_json
 from .paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
 
@@ -67,6 +68,9 @@ def cosim_parser() -> argparse.ArgumentParser:
     ap.add_argument("--map", action="append", default=[], metavar="FMU.CANONICAL=ACTUAL",
                     help="variable-name mapping, e.g. plant.theta1=phi1 (repeatable)")
     ap.add_argument("--order", choices=tuple(EXCHANGE_ORDERS), default="gauss-seidel")
+    ap.add_argument("--engine", choices=ENGINES, default="native",
+                    help="native: the Rust master on rust-fmi (tcipc._native); fmpy: the Python master "
+                         "on fmpy (the same rows to the bit; --plant-interface me always runs on it)")
     ap.add_argument("--plant-interface", choices=("cs", "me"), default="cs",
                     help="cs: the plant FMU steps itself (co-simulation); me: the master integrates it "
                          "through its Model Exchange interface with scipy's solve_ivp (default cs)")
@@ -106,14 +110,19 @@ def cosim(argv: Sequence[str] | None = None) -> int:
         return 2
     progress = not args.quiet and sys.stderr.isatty() and sc.n_steps() >= 20000
     try:
-        if args.plant_interface == "me":
+        if args.engine == "native" and args.plant_interface == "cs":
+            with NativePair(args.plant, args.controller, maps["plant"], maps["controller"],
+                            args.fmi_logging) as pair:
+                res = pair.run(sc)
+        elif args.plant_interface == "me":
             plant_fmu = IntegratedPlant(args.plant, "plant", maps["plant"], args.fmi_logging,
                                         method=args.plant_solver, rtol=args.plant_rtol, atol=args.plant_atol)
         else:
             plant_fmu = Slave(args.plant, "plant", maps["plant"], args.fmi_logging)
-        with plant_fmu as plant, \
-                Slave(args.controller, "controller", maps["controller"], args.fmi_logging) as ctrl:
-            res = run_scenario(plant, ctrl, sc, progress=progress)
+        if args.engine == "fmpy" or args.plant_interface == "me":
+            with plant_fmu as plant, \
+                    Slave(args.controller, "controller", maps["controller"], args.fmi_logging) as ctrl:
+                res = run_scenario(plant, ctrl, sc, progress=progress)
     except FMIError as exc:
         print(f"cosim: FMI error: {exc}", file=sys.stderr)
         return 1
@@ -178,6 +187,10 @@ def sweep_parser() -> argparse.ArgumentParser:
     ap.add_argument("--ship-code", action="store_true",
                     help="send this package's code with every task (pickled by value), for a cluster "
                          "whose environment has its dependencies (fmpy, numpy, dask) but not the package")
+    ap.add_argument("--engine", choices=ENGINES, default=None,
+                    help="native: the Rust master (tcipc._native, which the workers import with the "
+                         "package); fmpy: the Python master (the same rows); default native, fmpy "
+                         "with --ship-code")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                     help="LocalCluster worker processes (one thread each)")
     ap.add_argument("--batch-size", type=int, default=None,
@@ -226,7 +239,11 @@ def sweep(argv: Sequence[str] | None = None) -> int:
         rows = sw.run_sweep(samples, client=client, plant=Path(args.plant), controller=Path(args.controller),
                             laws=args.laws, stop=args.stop, step=args.step, order=args.order, tail=args.tail,
                             success_bound=args.success_bound, batch_size=args.batch_size,
-                            progress=not args.quiet and sys.stderr.isatty(), ship=args.ship_code)
+                            progress=not args.quiet and sys.stderr.isatty(), ship=args.ship_code,
+                            engine=args.engine or ("fmpy" if args.ship_code else "native"))
+    except ValueError as exc:
+        print(f"sweep: {exc}", file=sys.stderr)
+        return 2
     except Exception as exc:
         # the scheduler unpickles the task graph, the workers the plugin and the tasks
         text = str(exc)
@@ -286,6 +303,9 @@ def experiment(argv: Sequence[str] | None = None) -> int:
                          "full: the whole study")
     ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
                     help="the comparison's Dask scheduler; default: a LocalCluster")
+    ap.add_argument("--engine", choices=ENGINES, default="native",
+                    help="native: the Rust master (tcipc._native); fmpy: the Python master (the same "
+                         "figures); --reference-models always runs on the fmpy master's code")
     args = ap.parse_args(argv)
     if args.reference_models:
         args.plant = args.controller = ex.PYTHON_MODELS
@@ -294,14 +314,14 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     t_start = time.perf_counter()
     results.mkdir(parents=True, exist_ok=True)
     steps = tuple(args.steps)
-    paper = ex.run_all(ex.paper_tasks(steps, results), args.jobs, args.plant, args.controller, "paper scenario")
+    paper = ex.run_all(ex.paper_tasks(steps, results), args.jobs, args.plant, args.controller, "paper scenario", args.engine)
     h_plot = min(steps)
     files = ex.plot_paper(paper, h_plot, results)
     study = {}
     table: list[dict[str, Any]] = []
     summary: dict[str, Any] = {}
     if not args.no_study:
-        study = ex.run_all(ex.study_tasks(), args.jobs, args.plant, args.controller, "fixed-time study")
+        study = ex.run_all(ex.study_tasks(), args.jobs, args.plant, args.controller, "fixed-time study", args.engine)
         files += ex.plot_study(study, results)
         table = report.study_table(study)
         for v in ex.VARIANTS:
@@ -311,7 +331,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
             reach = [r["reach_S_1e-3"] for r in rows if r["reach_S_1e-3"] is not None]
             summary[v] = {"all": report.growth(rows), "scales": report.growth(scale_rows),
                           "max_peak_U": max(peaks) if peaks else None, "max_reach": max(reach) if reach else None}
-        extra = ex.run_all(ex.extra_tasks(), args.jobs, args.plant, args.controller, "beyond the study")
+        extra = ex.run_all(ex.extra_tasks(), args.jobs, args.plant, args.controller, "beyond the study", args.engine)
     else:
         extra = {}
     runtime = time.perf_counter() - t_start
@@ -335,7 +355,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     if args.comparison != "none" and not args.reference_models and not args.no_study:
         cargs = argparse.Namespace(grid=args.comparison, scheduler=args.scheduler, ship_code=False,
                                    workers=args.jobs, plant=args.plant, controller=args.controller,
-                                   results=str(results), no_docs=args.no_docs)
+                                   results=str(results), no_docs=args.no_docs, engine=args.engine)
         status = cmp.compare(cargs, cmp.command_line("scripts/experiment", argv))
         if status:
             return status

@@ -215,19 +215,23 @@ def run_until_fallen(plant, controller, sc: Scenario, fallen: float | None) -> R
     return loop.result(wall_time=time.perf_counter() - t_wall)
 
 
-def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu: bytes) -> list[dict[str, Any]]:
+def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu: bytes,
+              engine: str = "native") -> list[dict[str, Any]]:
     """Runs each spec (``params``, ``x0``, ``stop``, ``step``) on this worker's FMU instances (a
-    Dask task); returns the spec with the run's metrics."""
-    cache = sw.worker_cache()
+    Dask task), on the ``native`` or the ``fmpy`` engine (the same rows); returns the spec with
+    the run's metrics."""
+    cache = sw.worker_native_cache() if engine == "native" else sw.worker_cache()
     key = source_key(plant_fmu, controller_fmu)
     out = []
     for spec in specs:
-        plant, controller = cache.get(plant_fmu, controller_fmu, key)
+        pair = cache.get(plant_fmu, controller_fmu, key)
         sc = Scenario(stop=spec["stop"], step=spec["step"], law=None, beta=None, x0=tuple(spec["x0"]),
                       controller_params=dict(spec["params"]))
         t_wall = time.perf_counter()
         try:
-            m = sw.run_metrics(run_until_fallen(plant, controller, sc, spec.get("fallen")), tail=0.5 * spec["stop"])
+            res = (pair.run(sc, fallen=spec.get("fallen")) if engine == "native"
+                   else run_until_fallen(pair[0], pair[1], sc, spec.get("fallen")))
+            m = sw.run_metrics(res, tail=0.5 * spec["stop"])
         except FMIError as exc:
             cache.drop(plant_fmu, controller_fmu, key)
             m = {"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:300],
@@ -238,7 +242,7 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
 
 
 def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_bytes: bytes, fmus, label: str,
-              progress: bool, ship: bool) -> list[dict[str, Any]]:
+              progress: bool, ship: bool, engine: str = "native") -> list[dict[str, Any]]:
     """The specs on the Dask client, in batches; results in the order of ``specs``."""
     threads = max(1, sum(client.nthreads().values()))
     indexed = [{**s, "index": i} for i, s in enumerate(specs)]
@@ -246,7 +250,7 @@ def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_byte
     indexed.sort(key=lambda s: -s["stop"] / s["step"])
     size = max(1, math.ceil(len(indexed) / (6 * threads)))
     task = sw.shipped(run_batch) if ship else run_batch
-    futures = [client.submit(task, b, fmus[0], fmus[1], pure=False) for b in sw.batches(indexed, size)]
+    futures = [client.submit(task, b, fmus[0], fmus[1], engine, pure=False) for b in sw.batches(indexed, size)]
     got = sw.gather(futures, len(specs), progress, desc=label)
     got.sort(key=lambda r: r["index"])
     if [r["index"] for r in got] != list(range(len(specs))):
@@ -376,8 +380,12 @@ def open_client(scheduler: str | None, workers: int):
 
 
 def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progress: bool = False,
-                   ship: bool = False) -> dict[str, Any]:
-    """Parts 1-3 on the client; returns the rows, the fronts and the timings."""
+                   ship: bool = False, engine: str = "native") -> dict[str, Any]:
+    """Parts 1-3 on the client, on the ``native`` or the ``fmpy`` engine (``ship`` needs
+    ``fmpy``: the native engine comes with the installed package); returns the rows, the
+    fronts and the timings."""
+    if ship and engine == "native":
+        raise ValueError("--ship-code sends the Python code only: it runs with --engine fmpy")
     defaults = controller_defaults(controller)
     settings = gain_settings(grid, defaults)
     for law in LAWS:
@@ -412,7 +420,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
                    grid.ft_step, candidate=name, beta_i2=b2, beta_i1=b2 / (2 - b2), B_factor=bf, scale=s)
               for name, b2, bf, _ in candidates for j, s in enumerate(grid.scales)]
     t0 = time.perf_counter()
-    runs13 = run_specs(specs1 + specs3, client, plant_bytes, ctrl_bytes, fmus, "parts 1 and 3", progress, ship)
+    runs13 = run_specs(specs1 + specs3, client, plant_bytes, ctrl_bytes, fmus, "parts 1 and 3", progress, ship, engine)
     t1 = time.perf_counter()
     runs1, runs3 = runs13[:len(specs1)], runs13[len(specs1):]
 
@@ -441,7 +449,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
     specs2 = [spec(2, s, u, "random", i, x0, grid.stop, grid.step, selection=sel, fallen=FALLEN)
               for s, u, sel in chosen for i, x0 in enumerate(rnd)]
     t2 = time.perf_counter()
-    runs2 = run_specs(specs2, client, plant_bytes, ctrl_bytes, fmus, "part 2", progress, ship) if specs2 else []
+    runs2 = run_specs(specs2, client, plant_bytes, ctrl_bytes, fmus, "part 2", progress, ship, engine) if specs2 else []
     t3 = time.perf_counter()
     for s, u, sel in chosen:
         rs = [r for r in runs2 if r["setting"] == s.key() and r["u_max"] == u and r["selection"] == sel]
@@ -815,7 +823,11 @@ def add_arguments(ap: argparse.ArgumentParser, default_grid: str = "full"):
     ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
                     help="an existing Dask scheduler (tcp://host:8786); default: a LocalCluster")
     ap.add_argument("--ship-code", action="store_true",
-                    help="send this package's code with every task, for a cluster without the package")
+                    help="send this package's code with every task, for a cluster without the package "
+                         "(runs the fmpy engine)")
+    ap.add_argument("--engine", choices=("native", "fmpy"), default=None,
+                    help="native: the Rust master (tcipc._native); fmpy: the Python master (the same rows); "
+                         "default native, fmpy with --ship-code")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="LocalCluster worker processes")
     ap.add_argument("--plant", default=str(DEFAULT_PLANT))
     ap.add_argument("--controller", default=str(DEFAULT_CONTROLLER))
@@ -835,7 +847,8 @@ def compare(args, command: str) -> int:
     client, cluster = open_client(args.scheduler, args.workers)
     try:
         out = run_comparison(grid, client=client, plant=Path(args.plant), controller=Path(args.controller),
-                             progress=sys.stderr.isatty(), ship=args.ship_code)
+                             progress=sys.stderr.isatty(), ship=args.ship_code,
+                             engine=args.engine or ("fmpy" if args.ship_code else "native"))
     finally:
         client.close()
         if cluster is not None:

@@ -62,21 +62,27 @@ MARKERS = {"CSMC": "s", "FTSMC": "o", "FTSMC+fixed-time reaching": "^", "FTSMC+s
 # workers: each process instantiates the two FMUs once (tcipc.cache) and resets them between runs
 # ------------------------------------------------------------------------------------------
 _SOURCES: tuple[str, str] = (PYTHON_MODELS, PYTHON_MODELS)
+_ENGINE = "native"
 
 
-def _init_worker(plant: str, controller: str):
-    global _SOURCES
+def _init_worker(plant: str, controller: str, engine: str = "native"):
+    global _SOURCES, _ENGINE
     _SOURCES = (plant, controller)
+    # the pure-Python reference models run on the fmpy master's code only
+    _ENGINE = "fmpy" if plant == PYTHON_MODELS else engine
 
 
 def _run(task: dict[str, Any]) -> dict[str, Any]:
     sc: Scenario = task["scenario"]
-    plant, ctrl = PROCESS.get(*_SOURCES)
+    from . import native
+
+    cache = native.PROCESS if _ENGINE == "native" else PROCESS
+    pair = cache.get(*_SOURCES)
     out: dict[str, Any] = {"key": task["key"], "meta": task.get("meta", {})}
     try:
-        res = run_scenario(plant, ctrl, sc)
+        res = pair.run(sc) if _ENGINE == "native" else run_scenario(pair[0], pair[1], sc)
     except FMIError as exc:  # reported as a failed run, not a crash
-        PROCESS.drop(*_SOURCES)  # after an FMI error the instances may be unusable
+        cache.drop(*_SOURCES)  # after an FMI error the instances may be unusable
         out["metrics"] = {"ok": False, "message": str(exc), "settle_1e-2": None, "settle_1e-3": None,
                           "reach_S_1e-3": None, "peak_abs_U": None, "T_reach_bound": None,
                           "T_reach_bound_V0": None, "T_reach_bound_fixed": None}
@@ -98,20 +104,21 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def run_all(tasks: list[dict[str, Any]], jobs: int, plant: str, controller: str, label: str) -> dict[str, Any]:
+def run_all(tasks: list[dict[str, Any]], jobs: int, plant: str, controller: str, label: str,
+            engine: str = "native") -> dict[str, Any]:
     from tqdm import tqdm
 
     t0 = time.perf_counter()
     results: dict[str, Any] = {}
     show = sys.stderr.isatty()
     if jobs <= 1:
-        _init_worker(plant, controller)
+        _init_worker(plant, controller, engine)
         it = map(_run, tasks)
         for r in tqdm(it, total=len(tasks), desc=label, disable=not show):
             results[r["key"]] = r
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        with ctx.Pool(jobs, initializer=_init_worker, initargs=(plant, controller)) as pool:
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(plant, controller, engine)) as pool:
             for r in tqdm(pool.imap_unordered(_run, tasks), total=len(tasks), desc=label, disable=not show):
                 results[r["key"]] = r
     print(f"{label}: {len(tasks)} runs in {time.perf_counter() - t0:.1f} s", file=sys.stderr)

@@ -137,10 +137,15 @@ def log_callbacks(receive: Callable[[int, str, str], None]):
     return callbacks
 
 
-def _append_labelled(sink):
+def _append_labelled(sink, texts=None):
+    """A receiver that appends each message to ``sink`` with its status and category, and its
+    text alone to ``texts`` (what a run's Discard message quotes, in both engines: rust-fmi
+    hands the native master the text only)."""
     def receive(status, category, message):
         label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
         sink.append(f"[{label}] {category}: {message}" if category else f"[{label}] {message}")
+        if texts is not None:
+            texts.append(message)
 
     return receive
 
@@ -178,6 +183,7 @@ class Slave:
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages: collections.deque[str] = collections.deque(maxlen=max_messages)
+        self.texts: collections.deque[str] = collections.deque(maxlen=max_messages)
         self._unzipdir = extract(str(self.path)) if self.path.is_file() else str(self.path)
         self._own_unzipdir = self.path.is_file()
 
@@ -188,7 +194,7 @@ class Slave:
             instanceName=self.name,
         )
         if self.fmi3:
-            receive = _append_labelled(self.messages)
+            receive = _append_labelled(self.messages, self.texts)
 
             def log_message(env, status, category, message):
                 receive(status, (category or b"").decode("utf-8", "replace"),
@@ -197,7 +203,7 @@ class Slave:
             self._call(self.INSTANTIATE3, self.fmu.instantiate, loggingOn=logging_on,
                        logMessage=log_message)
         else:
-            callbacks = log_callbacks(_append_labelled(self.messages))
+            callbacks = log_callbacks(_append_labelled(self.messages, self.texts))
             self._callbacks = callbacks  # keep alive as long as the instance
             self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
         self._experiment = {}
@@ -242,6 +248,7 @@ class Slave:
         self.mapping = dict(mapping or {})
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages = collections.deque(maxlen=200)
+        self.texts = collections.deque(maxlen=200)
         self._unzipdir, self._own_unzipdir = fmu.unzipDirectory, False
         self.fmu = fmu
         self.component = fmu.component
@@ -283,6 +290,7 @@ class Slave:
                 self.fmu.setDebugLogging(True, self._log_categories)
             except Exception:
                 self.messages.clear()
+                self.texts.clear()
 
     # -- names --------------------------------------------------------------------------------
     def resolve(self, name: str) -> str:

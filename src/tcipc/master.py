@@ -302,6 +302,7 @@ class ClosedLoop:
         p, c, sc = self.plant, self.controller, self.sc
         for s in (p, c):
             s.messages.clear()
+            s.texts.clear()
             if s.used:
                 s.reset()
             s.used = True
@@ -401,7 +402,7 @@ class ClosedLoop:
                     self.ok = False
                     last = st.slave.last_successful_time()
                     t = t0 + n * h
-                    log = "; ".join(st.slave.messages) or "no FMU message"
+                    log = "; ".join(st.slave.texts) or "no FMU message"
                     self.message = (f"{st.slave.name}: {st.function} at t={t:.6g} returned {status_name(st.function, st.status)}"
                                     + (f" (last successful time {last:.6g})" if last is not None else "")
                                     + f": {log}")

@@ -127,7 +127,9 @@ class IntegratedPlant(Slave):
             sol = solve_ivp(self.derivatives, (start, t + h), self._x.copy(), method=self.method,
                             rtol=self.rtol, atol=self.atol, **jac)
             if not sol.success:
-                self.messages.append(f"{self.name}: solve_ivp ({self.method}) from t = {t}: {sol.message}")
+                text = f"{self.name}: solve_ivp ({self.method}) from t = {t}: {sol.message}"
+                self.messages.append(text)
+                self.texts.append(text)
                 return FMI_DISCARD
             self.fmu.setTime(t + h)
             self._x[:] = sol.y[:, -1]

@@ -49,6 +49,7 @@ class PySlave:
                                                 type=typ, start=start, declaredType=None)
         self.names_by_vr = [v[0] for v in self.VARIABLES]
         self.messages: list[str] = []
+        self.texts = self.messages  # a run's Discard message quotes them as they are
         self.component = 1
         self.used = False
         self.values: dict[str, Any] = {}

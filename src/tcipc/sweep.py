@@ -193,9 +193,12 @@ class FmuCachePlugin(WorkerPlugin):
 
     def __init__(self):
         self.cache = FmuCache()
+        self.native = None  # the native engine's pairs, made on the worker on first use
 
     def teardown(self, worker):
         self.cache.clear()
+        if self.native is not None:
+            self.native.clear()
 
 
 def worker_cache() -> FmuCache:
@@ -209,27 +212,51 @@ def worker_cache() -> FmuCache:
     return plugin.cache if plugin is not None else PROCESS
 
 
+def worker_native_cache():
+    """The native engine's pairs of this Dask worker, or of this process outside Dask."""
+    from distributed import get_worker
+
+    from . import native
+
+    try:
+        plugin = get_worker().plugins.get(PLUGIN)
+    except ValueError:  # not in a Dask task
+        plugin = None
+    if plugin is None:
+        return native.PROCESS
+    if plugin.native is None:
+        plugin.native = native.NativeCache()
+    return plugin.native
+
+
 def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: float, step: float,
               order: str, tail: float, success_bound: float, plant_fmu: bytes,
-              controller_fmu: bytes) -> list[dict[str, Any]]:
-    """Runs every sample of the batch with every law in this process (a Dask task)."""
-    cache = worker_cache()
+              controller_fmu: bytes, engine: str = "native") -> list[dict[str, Any]]:
+    """Runs every sample of the batch with every law in this process (a Dask task), on the
+    ``native`` or the ``fmpy`` engine (the same rows)."""
+    cache = worker_native_cache() if engine == "native" else worker_cache()
     key = source_key(plant_fmu, controller_fmu)
     rows = []
     for sample in samples:
         for law in laws:
-            plant, controller = cache.get(plant_fmu, controller_fmu, key)
+            pair = cache.get(plant_fmu, controller_fmu, key)
+            controller = pair.controller if engine == "native" else pair[1]
             nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
             row = dict(sample)
             row["law"] = law
             try:
-                loop = DisturbedLoop(plant, controller, sc, disturbance_table(sample, grid(sc)))
-                loop.initialize()
-                loop.advance()
-                loop.finish()
-                row.update(run_metrics(loop.result(), tail))
+                table = disturbance_table(sample, grid(sc))
+                if engine == "native":
+                    res = pair.run(sc, (("d1", "d2"), table))
+                else:
+                    loop = DisturbedLoop(pair[0], controller, sc, table)
+                    loop.initialize()
+                    loop.advance()
+                    loop.finish()
+                    res = loop.result()
+                row.update(run_metrics(res, tail))
             except FMIError as exc:
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run
@@ -329,13 +356,18 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
               laws: Sequence[str] = LAWS, stop: float = 10.0, step: float = 1e-3,
               order: str = "gauss-seidel", tail: float = 5.0, success_bound: float = 1e-2,
               batch_size: int | None = None, progress: bool = False,
-              ship: bool = False) -> list[dict[str, Any]]:
+              ship: bool = False, engine: str = "native") -> list[dict[str, Any]]:
     """Runs the sweep on a ``dask.distributed`` client; rows sorted by sample, then law.
 
-    ``ship``: send this package's code with the tasks (a cluster without the package).
+    ``ship``: send this package's code with the tasks (a cluster without the package), which
+    needs ``engine="fmpy"``: the native engine is the package's compiled extension module,
+    which the workers have when the package (the wheel) is installed there.
     Workers may die and others join while it runs: the scheduler runs a lost worker's batches
     again elsewhere, and the rows are checked to be exactly one per sample and law.
     """
+    if ship and engine == "native":
+        raise ValueError("--ship-code sends the Python code only: it runs with --engine fmpy; "
+                         "for the native engine install the package (the wheel) on the workers")
     Scenario(stop=stop, step=step).n_steps()  # refuse a bad grid or plant before submitting
     check_plant(plant)
     threads = max(1, sum(client.nthreads().values()))
@@ -355,7 +387,7 @@ def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controlle
             for name, data in (("plant", plant_bytes), ("controller", ctrl_bytes))]
     futures = [
         client.submit(task, batch, tuple(laws), stop, step, order, tail, success_bound,
-                      fmus[0], fmus[1], pure=False)
+                      fmus[0], fmus[1], engine, pure=False)
         for batch in batches(samples, batch_size)
     ]
     rows = gather(futures, len(samples) * len(laws), progress)

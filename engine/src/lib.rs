@@ -1,0 +1,383 @@
+//! The native closed-loop master: a plant FMU and a controller FMU, FMI 2.0 or 3.0
+//! co-simulation, stepped through rust-fmi's importer by the calls of docs/model.md's
+//! "Co-simulation semantics", the same calls with the same arguments in the same order as the
+//! Python master (`src/tcipc/master.py`), so that both give the same trajectories to the bit.
+//!
+//! The run works on the Python master's data array: one row per communication point
+//! `t_n = t0 + n h`, the time and the references filled in by the caller, the FMUs' outputs
+//! written in by the run (the exchange of step `n` reads and writes row `n + 1`).
+
+#![forbid(unsafe_code)]
+
+mod log_capture;
+mod slave;
+
+pub use slave::{Failure, Kind, Slave, Value, DISCARD, ERROR, FATAL, OK, PENDING, WARNING};
+
+/// The exchange order of one communication step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// plant.doStep, plant outputs, controller inputs, controller.doStep, controller outputs,
+    /// plant inputs: the controller steps on the plant's new outputs.
+    GaussSeidel,
+    /// plant.doStep, controller.doStep, plant outputs, controller outputs, plant inputs,
+    /// controller inputs: both step from the previous exchange.
+    Jacobi,
+}
+
+/// Where the values live in a row of the data array.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// Values per row.
+    pub ncol: usize,
+    /// The plant's 4 measurements, followed by the 6 references: the controller's 10 inputs.
+    pub c_meas: usize,
+    /// The plant's other outputs (`vr_other.len()` of them).
+    pub c_other: usize,
+    /// The controller's outputs (`vr_cout.len()`), U1 and U2 first: the plant's inputs.
+    pub c_ctrl: usize,
+}
+
+/// A per-step table of plant inputs, set on the plant before each of its steps (row `n`
+/// before the step from `t_n`, held over the step), e.g. the disturbances `d1, d2`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantInputTable {
+    pub vrs: Vec<u32>,
+    /// Row-major, `vrs.len()` values per row, a row per communication point `0..=n_steps`.
+    pub values: Vec<f64>,
+}
+
+/// One run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spec {
+    pub t0: f64,
+    pub h: f64,
+    pub n_steps: usize,
+    /// The plant's tolerance for fmi2SetupExperiment / fmi3EnterInitializationMode.
+    pub tolerance: Option<f64>,
+    pub order: Order,
+    /// Set by value reference, in this order, before Initialization Mode.
+    pub plant_settings: Vec<(u32, Value)>,
+    pub controller_settings: Vec<(u32, Value)>,
+    pub vr_meas: Vec<u32>,
+    pub vr_other: Vec<u32>,
+    pub vr_u: Vec<u32>,
+    pub vr_cin: Vec<u32>,
+    pub vr_cout: Vec<u32>,
+    pub plant_inputs: Option<PlantInputTable>,
+    /// Controller variables read back in Initialization Mode.
+    pub readback: Vec<(u32, Kind)>,
+    pub layout: Layout,
+}
+
+/// A Discard that ended the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Discard {
+    /// 0 for the plant, 1 for the controller.
+    pub slave: usize,
+    pub function: String,
+    pub status: i32,
+    /// The step whose call was discarded.
+    pub step: usize,
+    pub last_successful_time: Option<f64>,
+    pub messages: Vec<String>,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum End {
+    Completed,
+    Discarded(Discard),
+    /// The first row with a non-finite simulated value.
+    NonFinite(usize),
+}
+
+/// The outcome of a run besides the data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// The completed steps: rows `0..=n_done` hold the run.
+    pub n_done: usize,
+    pub end: End,
+    pub readback: Vec<Value>,
+}
+
+struct StepStatus {
+    slave: usize,
+    function: &'static str,
+    status: i32,
+    step: usize,
+}
+
+/// The function names of one FMI version.
+struct Names {
+    do_step: &'static str,
+    get: &'static str,
+    set: &'static str,
+}
+
+fn names(fmi3: bool) -> Names {
+    if fmi3 {
+        Names {
+            do_step: "fmi3DoStep",
+            get: "fmi3GetFloat64",
+            set: "fmi3SetFloat64",
+        }
+    } else {
+        Names {
+            do_step: "fmi2DoStep",
+            get: "fmi2GetReal",
+            set: "fmi2SetReal",
+        }
+    }
+}
+
+/// Runs `spec` on the two instances (reset first if they were used), writing into `data`
+/// (`(n_steps + 1) * layout.ncol` values). An Error or Fatal status, or a Discard outside the
+/// step loop, is a [`Failure`]; a Discard in the loop ends the run ([`End::Discarded`]).
+pub fn run(
+    plant: &mut Slave,
+    controller: &mut Slave,
+    spec: &Spec,
+    data: &mut [f64],
+) -> Result<Outcome, Failure> {
+    let l = &spec.layout;
+    let rows = spec.n_steps + 1;
+    if data.len() != rows * l.ncol
+        || spec.vr_meas.len() != 4
+        || spec.vr_cin.len() != 10
+        || spec.vr_u.len() != 2
+        || spec.vr_cout.len() < 2
+        || l.c_meas + 10 > l.ncol
+        || l.c_other + spec.vr_other.len() > l.ncol
+        || l.c_ctrl + spec.vr_cout.len() > l.ncol
+        || spec
+            .plant_inputs
+            .as_ref()
+            .is_some_and(|p| p.values.len() != rows * p.vrs.len())
+    {
+        return Err(Failure {
+            instance: "master".into(),
+            function: "run".into(),
+            status: ERROR,
+            messages: vec!["the data array, layout and value references do not fit".into()],
+        });
+    }
+    plant.begin()?;
+    controller.begin()?;
+    let stop = spec.t0 + spec.n_steps as f64 * spec.h;
+    plant.setup_experiment(spec.t0, stop, spec.tolerance)?;
+    controller.setup_experiment(spec.t0, stop, None)?;
+    apply_settings(plant, &spec.plant_settings)?;
+    apply_settings(controller, &spec.controller_settings)?;
+    plant.enter_initialization_mode()?;
+    controller.enter_initialization_mode()?;
+    let readback = initialize(plant, controller, spec, data)?;
+    let end_cols = l.c_ctrl + spec.vr_cout.len();
+    if !data[1..end_cols].iter().all(|x| x.is_finite()) {
+        return Ok(finish(plant, controller, 0, End::NonFinite(0), readback));
+    }
+    match advance(plant, controller, spec, data) {
+        Ok(()) => {}
+        Err(st) if st.status == DISCARD => {
+            let n = st.step;
+            clear_from(data, l, n + 1);
+            let s = if st.slave == 0 {
+                &mut *plant
+            } else {
+                &mut *controller
+            };
+            let discard = Discard {
+                slave: st.slave,
+                function: st.function.to_owned(),
+                status: st.status,
+                step: n,
+                last_successful_time: s.last_successful_time(),
+                messages: s.messages(),
+            };
+            return Ok(finish(
+                plant,
+                controller,
+                n,
+                End::Discarded(discard),
+                readback,
+            ));
+        }
+        Err(st) => {
+            let s = if st.slave == 0 { plant } else { controller };
+            return Err(s.failure(st.function, st.status));
+        }
+    }
+    // a plant that does not check its own states: the first non-finite row ends the run
+    let bad = (1..rows).find(|&r| {
+        !data[r * l.ncol + 1..r * l.ncol + end_cols]
+            .iter()
+            .all(|x| x.is_finite())
+    });
+    let outcome = match bad {
+        None => finish(plant, controller, spec.n_steps, End::Completed, readback),
+        Some(bad) => {
+            clear_from(data, l, bad);
+            finish(plant, controller, bad - 1, End::NonFinite(bad), readback)
+        }
+    };
+    Ok(outcome)
+}
+
+fn finish(
+    plant: &mut Slave,
+    controller: &mut Slave,
+    n_done: usize,
+    end: End,
+    readback: Vec<Value>,
+) -> Outcome {
+    // the run is over either way: a failing fmi2Terminate changes none of its rows
+    plant.terminate();
+    controller.terminate();
+    Outcome {
+        n_done,
+        end,
+        readback,
+    }
+}
+
+/// NaN in every simulated column (not time, not the references) from `row` on.
+fn clear_from(data: &mut [f64], l: &Layout, row: usize) {
+    for r in data.chunks_exact_mut(l.ncol).skip(row) {
+        r[l.c_meas..l.c_meas + 4].fill(f64::NAN);
+        r[l.c_other..].fill(f64::NAN);
+    }
+}
+
+fn init_check(s: &mut Slave, function: &str, status: i32) -> Result<(), Failure> {
+    if status > WARNING {
+        return Err(s.failure(function, status));
+    }
+    Ok(())
+}
+
+/// Parameters, Initialization Mode and the exchange at `t0` (row 0).
+fn initialize(
+    plant: &mut Slave,
+    controller: &mut Slave,
+    spec: &Spec,
+    data: &mut [f64],
+) -> Result<Vec<Value>, Failure> {
+    let l = &spec.layout;
+    let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
+    let n_other = spec.vr_other.len();
+    let n_cout = spec.vr_cout.len();
+    let row = &mut data[..l.ncol];
+    let s = plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]);
+    init_check(plant, np.get, s)?;
+    if n_other > 0 {
+        let s = plant.get_real(&spec.vr_other, &mut row[l.c_other..l.c_other + n_other]);
+        init_check(plant, np.get, s)?;
+    }
+    let s = controller.set_real(&spec.vr_cin, &row[l.c_meas..l.c_meas + 10]);
+    init_check(controller, nc.set, s)?;
+    let s = controller.get_real(&spec.vr_cout, &mut row[l.c_ctrl..l.c_ctrl + n_cout]);
+    init_check(controller, nc.get, s)?;
+    let s = plant.set_real(&spec.vr_u, &row[l.c_ctrl..l.c_ctrl + 2]);
+    init_check(plant, np.set, s)?;
+    let readback = spec
+        .readback
+        .iter()
+        .map(|&(vr, kind)| controller.get_value(vr, kind))
+        .collect::<Result<Vec<_>, _>>()?;
+    plant.exit_initialization_mode()?;
+    controller.exit_initialization_mode()?;
+    Ok(readback)
+}
+
+/// Sets the parameters (before Initialization Mode).
+fn apply_settings(slave: &mut Slave, settings: &[(u32, Value)]) -> Result<(), Failure> {
+    settings
+        .iter()
+        .try_for_each(|(vr, value)| slave.set_value(*vr, value))
+}
+
+/// The step loop: steps `0..n_steps`, or up to the first call whose status is above Warning.
+fn advance(
+    plant: &mut Slave,
+    controller: &mut Slave,
+    spec: &Spec,
+    data: &mut [f64],
+) -> Result<(), StepStatus> {
+    let l = &spec.layout;
+    let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
+    let (t0, h) = (spec.t0, spec.h);
+    let n_other = spec.vr_other.len();
+    let n_cout = spec.vr_cout.len();
+    let ncol = l.ncol;
+    let table = spec.plant_inputs.as_ref();
+    macro_rules! check {
+        ($slave:expr, $function:expr, $status:expr, $n:expr) => {
+            let s = $status;
+            if s > WARNING {
+                return Err(StepStatus {
+                    slave: $slave,
+                    function: $function,
+                    status: s,
+                    step: $n,
+                });
+            }
+        };
+    }
+    for n in 0..spec.n_steps {
+        // t_n = t0 + n h: a product, never a running sum
+        let t = t0 + n as f64 * h;
+        let row = &mut data[(n + 1) * ncol..(n + 2) * ncol];
+        if let Some(p) = table {
+            let w = p.vrs.len();
+            check!(
+                0,
+                np.set,
+                plant.set_real(&p.vrs, &p.values[n * w..(n + 1) * w]),
+                n
+            );
+        }
+        match spec.order {
+            Order::GaussSeidel => {
+                check!(0, np.do_step, plant.do_step(t, h), n);
+                check!(
+                    0,
+                    np.get,
+                    plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]),
+                    n
+                );
+                if n_other > 0 {
+                    let out = &mut row[l.c_other..l.c_other + n_other];
+                    check!(0, np.get, plant.get_real(&spec.vr_other, out), n);
+                }
+                let cin = &row[l.c_meas..l.c_meas + 10];
+                check!(1, nc.set, controller.set_real(&spec.vr_cin, cin), n);
+                check!(1, nc.do_step, controller.do_step(t, h), n);
+                let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
+                check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
+                let u = &row[l.c_ctrl..l.c_ctrl + 2];
+                check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
+            }
+            Order::Jacobi => {
+                check!(0, np.do_step, plant.do_step(t, h), n);
+                check!(1, nc.do_step, controller.do_step(t, h), n);
+                check!(
+                    0,
+                    np.get,
+                    plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]),
+                    n
+                );
+                if n_other > 0 {
+                    let out = &mut row[l.c_other..l.c_other + n_other];
+                    check!(0, np.get, plant.get_real(&spec.vr_other, out), n);
+                }
+                let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
+                check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
+                let u = &row[l.c_ctrl..l.c_ctrl + 2];
+                check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
+                let cin = &row[l.c_meas..l.c_meas + 10];
+                check!(1, nc.set, controller.set_real(&spec.vr_cin, cin), n);
+            }
+        }
+    }
+    Ok(())
+}

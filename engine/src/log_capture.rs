@@ -1,0 +1,59 @@
+//! The FMUs' log messages. rust-fmi hands every message of every instance to the `log` crate's
+//! one logger; this logger keeps the FMU messages (those of rust-fmi's logger callbacks) in a
+//! buffer of the calling thread, from which the master takes them after each call of an
+//! instance (FMI calls are synchronous: a message logged during a call is that instance's).
+
+use std::cell::{Cell, RefCell};
+
+/// The module paths under which rust-fmi's FMI 2.0 (fmi-sys) and FMI 3.0 logger callbacks log.
+const FMU_MODULES: [&str; 2] = ["logger", "fmu"];
+
+thread_local! {
+    static BUFFER: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    static PENDING: Cell<bool> = const { Cell::new(false) };
+}
+
+struct Capture;
+
+impl log::Log for Capture {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Trace
+    }
+
+    fn log(&self, record: &log::Record) {
+        if !record
+            .module_path()
+            .is_some_and(|m| FMU_MODULES.contains(&m))
+        {
+            return;
+        }
+        let text = record.args().to_string();
+        BUFFER.with(|b| b.borrow_mut().push(text));
+        PENDING.with(|p| p.set(true));
+    }
+
+    fn flush(&self) {}
+}
+
+static CAPTURE: Capture = Capture;
+
+/// Installs the logger once per process (a process that has another `log` logger keeps it:
+/// then the messages go there and the master reports none).
+pub fn install() {
+    if log::set_logger(&CAPTURE).is_ok() {
+        // FMI 2.0's fmi2Discard messages arrive at the Trace level
+        log::set_max_level(log::LevelFilter::Trace);
+    }
+}
+
+/// Whether this thread has messages waiting.
+#[inline]
+pub fn pending() -> bool {
+    PENDING.with(Cell::get)
+}
+
+/// This thread's waiting messages, oldest first.
+pub fn take() -> Vec<String> {
+    PENDING.with(|p| p.set(false));
+    BUFFER.with(|b| std::mem::take(&mut *b.borrow_mut()))
+}

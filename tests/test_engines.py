@@ -1,0 +1,106 @@
+"""Both engines, one meaning: the native master (tcipc._native, on rust-fmi) and the fmpy master
+make the same FMI calls with the same arguments in the same order, so ``tcipc-cosim --engine
+native`` and ``--engine fmpy`` write byte-identical trajectory files and the same metrics (a
+Discard's status, time and message included), for FMI 2.0 and FMI 3.0 FMUs; the sweep's and the
+comparison's rows agree to the bit too."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tcipc import cli
+from tcipc import compare as cmp
+from tcipc import sweep as sw
+from tcipc.fmu import FMIError, Slave
+from tcipc.master import Scenario
+from tcipc.native import NativePair
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SCENARIOS = {
+    "paper": [],
+    "sine": ["--ref", "sine", "--ref-amp", "0.2", "0.1", "--ref-freq", "2", "1"],
+    "disturbed": ["--set", "plant.d1=3", "--set", "plant.d2=-2"],
+    "mismatch": ["--law", "CSMC", "--set", "plant.m=12", "--set", "plant.l=0.6"],
+    "jacobi": ["--order", "jacobi", "--x0", "0.2", "0", "-0.1", "0.3"],
+    # U_max = 1 N m lets the pendulums fall: the plant's divergence check discards a step
+    "diverging": ["--law", "CSMC", "--x0", "3", "50", "-3", "-50", "--set", "controller.U_max=1",
+                  "--step", "1e-2"],
+}
+
+
+def _run(engine: str, args: list[str], out: Path) -> tuple[int, bytes, dict]:
+    code = cli.cosim(["--engine", engine, "--quiet", "--out", str(out / f"{engine}.csv"),
+                      "--metrics", str(out / f"{engine}.json"), *args])
+    metrics = json.loads((out / f"{engine}.json").read_text())
+    metrics.pop("wall_time_s")
+    return code, (out / f"{engine}.csv").read_bytes(), metrics
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+@pytest.mark.parametrize("name", list(SCENARIOS))
+def test_cosim_writes_the_same_files_on_both_engines(name, version, plant_fmu, controller_fmu, tmp_path):
+    folder = plant_fmu.parent / "fmi3" if version == "fmi3" else plant_fmu.parent
+    args = ["--plant", str(folder / plant_fmu.name), "--controller", str(folder / controller_fmu.name),
+            *SCENARIOS[name]]
+    native = _run("native", args, tmp_path)
+    fmpy = _run("fmpy", args, tmp_path)
+    assert native[0] == fmpy[0] == (3 if name == "diverging" else 0)
+    assert native[1] == fmpy[1], "the trajectory files differ"
+    assert native[2] == fmpy[2]
+    if name == "diverging":
+        m = native[2]
+        assert not m["ok"] and 0 < m["steps"] < 1000
+        assert m["message"].startswith(f"plant: {version}DoStep at t=") and "Discard" in m["message"], m
+        assert "diverged" in m["message"]
+
+
+def test_the_console_script_writes_byte_identical_files(tmp_path):
+    """``tcipc-cosim`` as users call it, in a process of its own per engine."""
+    exe = ROOT / ".venv" / "bin" / "tcipc-cosim"
+    for engine in ("native", "fmpy"):
+        subprocess.run([str(exe), "--engine", engine, "--quiet", "--out", str(tmp_path / f"{engine}.csv")],
+                       check=True, cwd=ROOT, timeout=300)
+    a, b = (tmp_path / "native.csv").read_bytes(), (tmp_path / "fmpy.csv").read_bytes()
+    assert len(a.splitlines()) == 10002 and a == b
+
+
+def test_an_fmu_error_raises_with_the_fmus_message(plant_fmu, controller_fmu):
+    with NativePair(plant_fmu, controller_fmu) as pair:
+        with pytest.raises(FMIError, match="zeta = 0 is outside") as err:
+            pair.run(Scenario(stop=0.1, controller_params={"zeta": 0.0}))
+        assert err.value.instance == "controller" and err.value.status == 3
+        assert pair.run(Scenario(stop=0.1)).ok  # fmi2Reset recovers the instances
+
+
+def test_the_sweeps_disturbed_runs_give_the_same_rows(plant_fmu, controller_fmu):
+    samples = sw.make_samples(4, seed=3)
+    args = (sw.LAWS, 2.0, 1e-3, "gauss-seidel", 1.0, 1e-2, plant_fmu.read_bytes(), controller_fmu.read_bytes())
+    rows = {e: sw.run_batch(samples, *args, engine=e) for e in ("native", "fmpy")}
+    for r in rows["native"] + rows["fmpy"]:
+        r.pop("wall_s")
+    assert rows["native"] == rows["fmpy"]
+    assert all(r["ok"] for r in rows["native"])
+
+
+def test_the_comparisons_fallen_runs_end_alike(plant_fmu, controller_fmu):
+    """A run stopped once an angle error passes ``fallen`` (checked every 0.25 s) ends at the
+    same row on both engines."""
+    sc = Scenario(stop=4.0, step=1e-3, law="CSMC", x0=(1.5, 3.0, -1.5, -3.0), controller_params={"U_max": 5.0})
+    with NativePair(plant_fmu, controller_fmu) as pair, Slave(plant_fmu, "plant") as p, \
+            Slave(controller_fmu, "controller") as c:
+        ends = []
+        for fallen in (0.5, 1e3):
+            a = pair.run(sc, fallen=fallen)
+            b = cmp.run_until_fallen(p, c, sc, fallen)
+            assert (a.ok, a.n_done, a.message) == (b.ok, b.n_done, b.message)
+            assert np.array_equal(a.data, b.data, equal_nan=True)
+            ends.append(a)
+    assert ends[0].message.startswith("fallen: an angle error beyond 0.5 rad") and ends[0].n_done % 250 == 0
+    assert ends[1].message.startswith("fallen: an angle error beyond 1000 rad")
+    assert ends[0].n_done < ends[1].n_done < sc.n_steps()
