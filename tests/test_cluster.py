@@ -1,7 +1,9 @@
 """scripts/sweep on a Dask cluster of separate processes, started as a user starts them
 (``dask scheduler``, ``dask worker``, in a directory of their own, not a LocalCluster): a worker
 killed with SIGKILL mid-sweep and another started lose no row and change none; and a cluster
-whose environment has the dependencies but not this package runs the sweep with --ship-code.
+whose environment has the dependencies but not this package runs the sweep with --ship-code (on
+the fmpy engine: the native one comes with the installed package, the wheel, which the first
+test's scheduler and workers run).
 Every process a test starts is ended when it ends, also when it fails."""
 
 from __future__ import annotations
@@ -50,10 +52,40 @@ def wait_for(condition, timeout: float, what: str, interval: float = 0.02):
         time.sleep(interval)
 
 
-def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plant_fmu, controller_fmu):
+def bare_env(venv: Path) -> tuple[str, dict[str, str]]:
+    """A virtual environment that sees this one's site-packages (fmpy, numpy, dask) as a plain
+    directory, so that their .pth files, among them the editable install of tcipc, are not
+    read: the dependencies import, the package does not (until installed there)."""
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+    python = str(venv / "bin" / "python")
+    site = Path(subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                               capture_output=True, text=True, check=True).stdout.strip())
+    (site / "dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    return python, dict(os.environ, PYTHONSAFEPATH="1")  # nor from the current directory
+
+
+@pytest.fixture
+def env_with_the_wheel(tmp_path):
+    """Workers as the README prepares them: the wheel of scripts/wheel installed (with the native
+    engine inside) in an environment of their own, run outside the checkout."""
+    wheels = sorted((ROOT / "dist").glob("tcipc-*.whl"))
+    assert len(wheels) == 1, f"expected one wheel in dist/ (scripts/wheel) but found {wheels}"
+    python, env = bare_env(tmp_path / "workers")
+    subprocess.run([sys.executable, "-m", "pip", "--python", python, "install", "--disable-pip-version-check",
+                    "-q", "--no-deps", "--no-index", str(wheels[0])], check=True, timeout=300)
+    where = subprocess.run([python, "-c", "import tcipc._native, tcipc; print(tcipc.__file__)"], cwd=tmp_path,
+                           env=env, capture_output=True, text=True, check=True).stdout.strip()
+    assert Path(where).is_relative_to(tmp_path / "workers"), where
+    return python, env
+
+
+def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plant_fmu, controller_fmu,
+                                                                   env_with_the_wheel):
+    """On the native engine (the default), the scheduler and workers running the installed wheel."""
+    python, env = env_with_the_wheel
     samples = sweep.make_samples(40, seed=9)
     out = tmp_path / "cluster.csv"
-    with ProcessCluster(tmp_path / "cluster") as cluster:
+    with ProcessCluster(tmp_path / "cluster", dask=[python, "-m", "dask"], env=env) as cluster:
         address = cluster.start_scheduler()
         cluster.start_worker("a")
         cluster.start_worker("b")
@@ -89,16 +121,8 @@ def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plan
 
 @pytest.fixture
 def env_without_the_package(tmp_path):
-    """A virtual environment that sees this one's site-packages (fmpy, numpy, dask) as a plain
-    directory, so that their .pth files, among them the editable install of tcipc, are not
-    read: the dependencies import, the package does not."""
-    venv = tmp_path / "bare"
-    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
-    site = Path(subprocess.run([str(venv / "bin" / "python"), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                               capture_output=True, text=True, check=True).stdout.strip())
-    (site / "dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    python = str(venv / "bin" / "python")
-    env = dict(os.environ, PYTHONSAFEPATH="1")  # nor from the current directory
+    """The dependencies without the package (:func:`bare_env`)."""
+    python, env = bare_env(tmp_path / "bare")
     probe = subprocess.run([python, "-c", "import dask, distributed, fmpy, numpy\ntry:\n import tcipc\nexcept ImportError:\n pass\n"
                             "else:\n raise SystemExit('tcipc is importable')"], cwd=tmp_path, env=env,
                            capture_output=True, text=True)

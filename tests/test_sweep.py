@@ -136,7 +136,9 @@ def test_a_run_the_fmu_refuses_is_a_failed_row_not_a_failed_batch(plant_fmu, con
 # --------------------------------------------------------------------------------------------
 
 def _cached_pairs(dask_worker) -> int:
-    return len(dask_worker.plugins[sweep.PLUGIN].cache)
+    """The worker's instance pairs of the engine that ran (the native one by default)."""
+    plugin = dask_worker.plugins[sweep.PLUGIN]
+    return len(plugin.native) if plugin.native is not None else len(plugin.cache)
 
 
 def _sweep_on(n_workers, samples, plant_fmu, controller_fmu, batch_size=None):

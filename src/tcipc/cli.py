@@ -298,7 +298,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
                     help="run the pure-Python models of tcipc.reference_model instead of the FMUs "
                          "(a check of the master and of the pipeline; slow)")
     ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
-    ap.add_argument("--comparison", choices=(*cmp.GRIDS, "none"), default="reduced",
+    ap.add_argument("--comparison", choices=(*cmp.GRIDS, "none"), default="full",
                     help="grid of the comparison at equal effort (tcipc-compare --grid) after the study; "
                          "full: the whole study")
     ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -348,7 +348,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     (results / "metrics.json").write_text(to_json(metrics) + "\n")
     if not args.no_study:
         report.write_report(paper, table, summary, h_plot, runtime, results / "REPORT.md", extra)
-    if not args.no_docs:
+    if not args.no_docs and DOCS is not None:
         DOCS.mkdir(exist_ok=True)
         for f in files:
             shutil.copy2(f, DOCS / f.name)

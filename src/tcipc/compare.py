@@ -861,7 +861,7 @@ def compare(args, command: str) -> int:
 
     (results / "comparison.json").write_text(to_json(summary_json(out, args.grid, command, runtime)) + "\n")
     write_section(results / "REPORT.md", report_section(out, grid, args.grid, command, runtime))
-    if not args.no_docs:
+    if not args.no_docs and DOCS is not None:
         DOCS.mkdir(exist_ok=True)
         for f in files:
             shutil.copy2(f, DOCS / f.name)

@@ -246,6 +246,9 @@ class NativeCache:
     def __reduce__(self) -> tuple[type[NativeCache], tuple[()]]:
         return (NativeCache, ())  # instances stay in their process
 
+    def __len__(self) -> int:
+        return len(self._pairs)
+
     def get(self, plant: Source, controller: Source, key: str | None = None) -> NativePair:
         """This thread's pair of the FMUs (archives as bytes or paths; ``key``: their
         :func:`~tcipc.cache.source_key`, if known)."""

@@ -176,7 +176,7 @@ impl Pair {
             .detach(move || answer.recv())
             .map_err(|_| closed())?
             .map_err(failure_err)?;
-        let bytes: Vec<u8> = data.iter().flat_map(|x| x.to_ne_bytes()).collect();
+
         let end = match outcome.end {
             End::Completed => ("completed",).into_pyobject(py)?.into_any(),
             End::NonFinite(row) => ("nonfinite", row).into_pyobject(py)?.into_any(),
@@ -197,7 +197,13 @@ impl Pair {
             .into_iter()
             .map(|v| value_object(py, v))
             .collect::<PyResult<_>>()?;
-        Ok((PyBytes::new(py, &bytes), outcome.n_done, end, readback))
+        let bytes = PyBytes::new_with(py, data.len() * 8, |buf| {
+            for (chunk, x) in buf.chunks_exact_mut(8).zip(&data) {
+                chunk.copy_from_slice(&x.to_ne_bytes());
+            }
+            Ok(())
+        })?;
+        Ok((bytes, outcome.n_done, end, readback))
     }
 
     /// Frees both instances (also when the pair is collected).
