@@ -47,6 +47,16 @@ pub struct PlantInputTable {
     pub values: Vec<f64>,
 }
 
+/// Ends a run as failed once the largest magnitude in some columns passes a bound, checked
+/// every `every` steps over the rows since the last check (a pendulum fallen that far is not
+/// caught again; the plant's own divergence check would take far longer to stop the run).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fallen {
+    pub every: usize,
+    pub bound: f64,
+    pub columns: Vec<usize>,
+}
+
 /// One run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spec {
@@ -68,6 +78,7 @@ pub struct Spec {
     /// Controller variables read back in Initialization Mode.
     pub readback: Vec<(u32, Kind)>,
     pub layout: Layout,
+    pub fallen: Option<Fallen>,
 }
 
 /// A Discard that ended the run.
@@ -90,6 +101,8 @@ pub enum End {
     Discarded(Discard),
     /// The first row with a non-finite simulated value.
     NonFinite(usize),
+    /// The check of [`Fallen`] at this row found the bound passed.
+    Fallen(usize),
 }
 
 /// The outcome of a run besides the data.
@@ -154,6 +167,10 @@ pub fn run(
             .plant_inputs
             .as_ref()
             .is_some_and(|p| p.values.len() != rows * p.vrs.len())
+        || spec
+            .fallen
+            .as_ref()
+            .is_some_and(|f| f.columns.iter().any(|&c| c >= l.ncol))
     {
         return Err(Failure {
             instance: "master".into(),
@@ -176,51 +193,94 @@ pub fn run(
     if !data[1..end_cols].iter().all(|x| x.is_finite()) {
         return Ok(finish(plant, controller, 0, End::NonFinite(0), readback));
     }
-    match advance(plant, controller, spec, data) {
-        Ok(()) => {}
-        Err(st) if st.status == DISCARD => {
-            let n = st.step;
-            clear_from(data, l, n + 1);
-            let s = if st.slave == 0 {
-                &mut *plant
-            } else {
-                &mut *controller
-            };
-            let discard = Discard {
-                slave: st.slave,
-                function: st.function.to_owned(),
-                status: st.status,
-                step: n,
-                last_successful_time: s.last_successful_time(),
-                messages: s.messages(),
-            };
+    // The steps in chunks (one chunk without a fallen check), each ended by a Discard within
+    // it, else by its first non-finite row, else by the fallen check at its end: the order in
+    // which the Python master's chunked loop meets them.
+    let chunk = spec
+        .fallen
+        .as_ref()
+        .map_or(spec.n_steps, |f| f.every.max(1));
+    let mut n = 0;
+    while n < spec.n_steps {
+        let n_end = (n + chunk).min(spec.n_steps);
+        match advance(plant, controller, spec, data, n, n_end) {
+            Ok(()) => {}
+            Err(st) if st.status == DISCARD => {
+                let n = st.step;
+                clear_from(data, l, n + 1);
+                let s = if st.slave == 0 {
+                    &mut *plant
+                } else {
+                    &mut *controller
+                };
+                let discard = Discard {
+                    slave: st.slave,
+                    function: st.function.to_owned(),
+                    status: st.status,
+                    step: n,
+                    last_successful_time: s.last_successful_time(),
+                    messages: s.messages(),
+                };
+                return Ok(finish(
+                    plant,
+                    controller,
+                    n,
+                    End::Discarded(discard),
+                    readback,
+                ));
+            }
+            Err(st) => {
+                let s = if st.slave == 0 { plant } else { controller };
+                return Err(s.failure(st.function, st.status));
+            }
+        }
+        // a plant that does not check its own states: the first non-finite row ends the run
+        let bad = (n + 1..=n_end).find(|&r| {
+            !data[r * l.ncol + 1..r * l.ncol + end_cols]
+                .iter()
+                .all(|x| x.is_finite())
+        });
+        if let Some(bad) = bad {
+            clear_from(data, l, bad);
             return Ok(finish(
                 plant,
                 controller,
-                n,
-                End::Discarded(discard),
+                bad - 1,
+                End::NonFinite(bad),
                 readback,
             ));
         }
-        Err(st) => {
-            let s = if st.slave == 0 { plant } else { controller };
-            return Err(s.failure(st.function, st.status));
+        n = n_end;
+        if let Some(f) = &spec.fallen {
+            if passes(data, l.ncol, n.saturating_sub(chunk), n, f) {
+                clear_from(data, l, n + 1);
+                return Ok(finish(plant, controller, n, End::Fallen(n), readback));
+            }
         }
     }
-    // a plant that does not check its own states: the first non-finite row ends the run
-    let bad = (1..rows).find(|&r| {
-        !data[r * l.ncol + 1..r * l.ncol + end_cols]
-            .iter()
-            .all(|x| x.is_finite())
-    });
-    let outcome = match bad {
-        None => finish(plant, controller, spec.n_steps, End::Completed, readback),
-        Some(bad) => {
-            clear_from(data, l, bad);
-            finish(plant, controller, bad - 1, End::NonFinite(bad), readback)
+    Ok(finish(
+        plant,
+        controller,
+        spec.n_steps,
+        End::Completed,
+        readback,
+    ))
+}
+
+/// Whether the largest magnitude of `f.columns` in rows `lo..=hi` is above `f.bound`; a NaN
+/// there makes the largest NaN, which is above nothing (numpy's `max` propagates NaN).
+fn passes(data: &[f64], ncol: usize, lo: usize, hi: usize, f: &Fallen) -> bool {
+    let mut worst = 0.0f64;
+    for r in lo..=hi {
+        for &c in &f.columns {
+            let x = data[r * ncol + c].abs();
+            if x.is_nan() {
+                return false;
+            }
+            worst = worst.max(x);
         }
-    };
-    Ok(outcome)
+    }
+    worst > f.bound
 }
 
 fn finish(
@@ -296,12 +356,14 @@ fn apply_settings(slave: &mut Slave, settings: &[(u32, Value)]) -> Result<(), Fa
         .try_for_each(|(vr, value)| slave.set_value(*vr, value))
 }
 
-/// The step loop: steps `0..n_steps`, or up to the first call whose status is above Warning.
+/// The step loop: steps `from..to`, or up to the first call whose status is above Warning.
 fn advance(
     plant: &mut Slave,
     controller: &mut Slave,
     spec: &Spec,
     data: &mut [f64],
+    from: usize,
+    to: usize,
 ) -> Result<(), StepStatus> {
     let l = &spec.layout;
     let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
@@ -323,7 +385,7 @@ fn advance(
             }
         };
     }
-    for n in 0..spec.n_steps {
+    for n in from..to {
         // t_n = t0 + n h: a product, never a running sum
         let t = t0 + n as f64 * h;
         let row = &mut data[(n + 1) * ncol..(n + 2) * ncol];

@@ -298,7 +298,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
                     help="run the pure-Python models of tcipc.reference_model instead of the FMUs "
                          "(a check of the master and of the pipeline; slow)")
     ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
-    ap.add_argument("--comparison", choices=(*cmp.GRIDS, "none"), default="full",
+    ap.add_argument("--comparison", choices=(*cmp.GRIDS, "none"), default="reduced",
                     help="grid of the comparison at equal effort (tcipc-compare --grid) after the study; "
                          "full: the whole study")
     ap.add_argument("--scheduler", default=None, metavar="ADDRESS",

@@ -122,35 +122,6 @@ class Description:
         return value
 
 
-def _fallen(loop: ClosedLoop, end: tuple[Any, ...], fallen: float) -> tuple[Any, ...]:
-    """The end of the whole run ``end`` as the Python master's chunks of 0.25 s would have met
-    it, with the run stopped at the first chunk whose angle errors exceed ``fallen``: each
-    chunk ends at a Discard within it, else at its first non-finite row, else at its end, where
-    the angle errors are checked (``loop.n`` and the rows after it set to match)."""
-    discard = end[4] if end[0] == "discard" else None
-    last = discard if discard is not None else loop.N
-    block = loop.data[1:last + 1, 1:loop.c_ctrl + loop.n_cout]
-    finite = np.all(np.isfinite(block), axis=1)
-    bad = None if finite.all() else int(np.argmax(~finite)) + 1
-    cols = [loop.columns.index(n) for n in ("e1", "e2")]
-    chunk = max(1, int(round(0.25 / loop.h)))
-    n = 0
-    while n < loop.N:
-        n_end = min(n + chunk, loop.N)
-        if discard is not None and n <= discard < n_end:
-            return end
-        if bad is not None and bad <= n_end:
-            loop._clear_from(bad)
-            loop.n = bad - 1
-            return ("nonfinite", bad)
-        n = n_end
-        if float(np.max(np.abs(loop.data[max(0, n - chunk):n + 1, cols]))) > fallen:
-            loop._clear_from(n + 1)
-            loop.n = n
-            return ("fallen",)
-    return end
-
-
 def _fmi_error(exc: Exception) -> FMIError:
     instance, function, status, messages = exc.args
     return FMIError(instance, function, status, messages)
@@ -176,7 +147,7 @@ class NativePair:
         """One run. ``plant_inputs`` is ``(names, table)``: plant inputs set before every plant
         step, row ``n`` (of ``N + 1``) before the step from ``t_n`` (the sweep's ``d1, d2``).
         ``fallen``: the run ends as failed once an angle error exceeds it, checked every 0.25 s,
-        as :func:`tcipc.compare.run_until_fallen` ends it. A Discard gives ``ok=False``;
+        as :func:`tcipc.compare.run_until_fallen` ends it (in the native loop: it stops there). A Discard gives ``ok=False``;
         fmi2Error/Fatal raise :class:`~tcipc.fmu.FMIError` with the FMU's messages."""
         t_wall = time.perf_counter()
         p, c = self.plant, self.controller
@@ -198,14 +169,14 @@ class NativePair:
                 scenario.order, settings_p, settings_c, list(loop.vr_meas),
                 list(loop.vr_other)[:loop.n_other], list(loop.vr_u), list(loop.vr_cin),
                 list(loop.vr_cout), loop.c_meas, loop.c_other, loop.c_ctrl,
-                [c.readback(n) for n in readback], inputs)
+                [c.readback(n) for n in readback], inputs,
+                None if fallen is None else (max(1, int(round(0.25 / loop.h))), float(fallen),
+                                             [loop.columns.index(n) for n in ("e1", "e2")]))
         except _native.FmiCallError as exc:
             raise _fmi_error(exc) from None
         loop.data[:] = np.frombuffer(data, dtype=np.float64).reshape(loop.data.shape)
         loop.n = n_done
         loop.parameters = {n: c.value_of(n, v) for n, v in zip(readback, values)}
-        if fallen is not None and not (end[0] == "nonfinite" and end[1] == 0):
-            end = _fallen(loop, end, fallen)
         if end[0] == "fallen":
             loop.ok = False
             loop.message = f"fallen: an angle error beyond {fallen:g} rad by t = {loop.data[loop.n, 0]:.6g} s"

@@ -12,7 +12,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use tcipc_engine::{
-    run, End, Failure, Kind, Layout, Order, Outcome, PlantInputTable, Slave, Spec, Value,
+    run, End, Failure, Fallen, Kind, Layout, Order, Outcome, PlantInputTable, Slave, Spec, Value,
 };
 
 pyo3::create_exception!(
@@ -104,7 +104,7 @@ impl Pair {
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (data, ncol, t0, h, n_steps, tolerance, order, plant_settings,
                         controller_settings, vr_meas, vr_other, vr_u, vr_cin, vr_cout,
-                        c_meas, c_other, c_ctrl, readback, plant_inputs=None))]
+                        c_meas, c_other, c_ctrl, readback, plant_inputs=None, fallen=None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -127,6 +127,7 @@ impl Pair {
         c_ctrl: usize,
         readback: Vec<(u32, String)>,
         plant_inputs: Option<(Vec<u32>, Vec<u8>)>,
+        fallen: Option<(usize, f64, Vec<usize>)>,
     ) -> PyResult<RunReply<'py>> {
         let order = match order {
             "gauss-seidel" => Order::GaussSeidel,
@@ -160,6 +161,11 @@ impl Pair {
                 c_other,
                 c_ctrl,
             },
+            fallen: fallen.map(|(every, bound, columns)| Fallen {
+                every,
+                bound,
+                columns,
+            }),
         };
         let (reply, answer) = mpsc::channel();
         let job = Job {
@@ -180,6 +186,7 @@ impl Pair {
         let end = match outcome.end {
             End::Completed => ("completed",).into_pyobject(py)?.into_any(),
             End::NonFinite(row) => ("nonfinite", row).into_pyobject(py)?.into_any(),
+            End::Fallen(row) => ("fallen", row).into_pyobject(py)?.into_any(),
             End::Discarded(d) => (
                 "discard",
                 d.slave,
