@@ -23,8 +23,9 @@ from tcipc.cluster import ProcessCluster, workers_by_name
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = str(ROOT / "scripts" / "sweep")
-#: Small sweep: ~0.15 s a run, batches of one sample (two runs), so that tasks are running when
-#: the worker dies and some are left for the worker that joins (it starts in about 2 s).
+#: Small sweep: ~0.15 s a run on the fmpy engine, ~0.03 s on the native one, batches of one
+#: sample (two runs), so that tasks are running when the worker dies and some are left for the
+#: worker that joins (it starts in about 2 s).
 SMALL = dict(stop=2.0, step=1e-3, tail=0.5, order="gauss-seidel", success_bound=1e-2)
 
 
@@ -83,7 +84,7 @@ def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plan
                                                                    env_with_the_wheel):
     """On the native engine (the default), the scheduler and workers running the installed wheel."""
     python, env = env_with_the_wheel
-    samples = sweep.make_samples(40, seed=9)
+    samples = sweep.make_samples(150, seed=9)
     out = tmp_path / "cluster.csv"
     with ProcessCluster(tmp_path / "cluster", dask=[python, "-m", "dask"], env=env) as cluster:
         address = cluster.start_scheduler()
@@ -93,7 +94,7 @@ def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plan
             monitor.wait_for_workers(2, timeout=60)
             names = workers_by_name(monitor)
             run = cluster.popen("sweep", [SWEEP, "--scheduler", address,
-                                          *sweep_args(40, 9, plant_fmu, controller_fmu, out)])
+                                          *sweep_args(150, 9, plant_fmu, controller_fmu, out)])
 
             def running_on(worker: str) -> bool:
                 return any(str(k).startswith("run_batch") for k in monitor.processing().get(worker, ()))
