@@ -1,0 +1,37 @@
+"""Types of the extension module ``tcipc._native`` (``engine/python/src/lib.rs``); the typed
+wrapper is :mod:`tcipc.native`."""
+
+from typing import Any
+
+class FmiCallError(Exception):
+    """``args``: ``(instance, function, status, messages)``."""
+
+#: ``(archive bytes, FMI 3.0?, instance name, log categories switched on)``
+Load = tuple[bytes, bool, str, list[str]]
+
+class Pair:
+    def __init__(self, plant: Load, controller: Load) -> None: ...
+    def run(
+        self,
+        data: bytes,
+        ncol: int,
+        t0: float,
+        h: float,
+        n_steps: int,
+        tolerance: float | None,
+        order: str,
+        plant_settings: list[tuple[int, str, Any]],
+        controller_settings: list[tuple[int, str, Any]],
+        vr_meas: list[int],
+        vr_other: list[int],
+        vr_u: list[int],
+        vr_cin: list[int],
+        vr_cout: list[int],
+        c_meas: int,
+        c_other: int,
+        c_ctrl: int,
+        readback: list[tuple[int, str]],
+        plant_inputs: tuple[list[int], bytes] | None = None,
+        fallen: tuple[int, float, list[int]] | None = None,
+    ) -> tuple[bytes, int, tuple[Any, ...], list[Any]]: ...
+    def close(self) -> None: ...
