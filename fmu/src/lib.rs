@@ -35,6 +35,7 @@
 //!   `fmi2Instantiate` was given.
 //! - No global mutable state in this layer: instances are independent and `Send`.
 
+mod export;
 mod model;
 mod var;
 

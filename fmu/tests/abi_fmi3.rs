@@ -9,31 +9,34 @@ use fmi_sys::fmi3 as sys;
 use fmu::fmi3;
 use std::mem::size_of;
 
-/// From the table (`__fmi3_functions!`): `assign_every_function`, which assigns each function
-/// to the field of its name of an `Fmi3Binding` (it compiles only if every function has
-/// `fmi-sys`'s type; it is never called, as a binding is made by loading a library), and
-/// `NAMES`, the table's functions.
+/// From the list of `export_fmu!` (`__fmi3_functions!`): `assign_every_function`, which
+/// assigns each function to the field of its name of an `Fmi3Binding` (it compiles only if
+/// every function has `fmi-sys`'s type; it is never called, as a binding is made by loading a
+/// library), and `NAMES`, the list's functions.
 macro_rules! standard_types {
-    (
-        []
-        plain { $( $name:ident () -> $ret:ty = $f:path; )* }
-        raw { $( $rname:ident ( $($rarg:ident : $rt:ty),* ) -> $rret:ty = $rf:ident; )* }
-        guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident $($fast:tt)*] ( $($garg:ident : $gt:ty),* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
-    ) => {
+    ([] $($group:ident {
+        $($name:ident $(<$m:ident>)? ($($arg:ident: $t:ty),* $(,)?) $(-> $ret:ty)?;)*
+    })*) => {
         #[allow(dead_code)]
         fn assign_every_function(binding: &mut sys::Fmi3Binding) {
-            $( binding.$name = Ok(fmi3::$name); )*
-            $( binding.$rname = Ok(fmi3::$rname::<Osc>); )*
-            $( binding.$gname = Ok(fmi3::$gname::<Osc>); )*
+            $($( binding.$name = Ok(fmi3::$name $(::<osc!($m)>)?); )*)*
         }
 
-        const NAMES: &[&str] = &[$(stringify!($name),)* $(stringify!($rname),)* $(stringify!($gname),)*];
+        const NAMES: &[&str] = &[$($(stringify!($name),)*)*];
     };
 }
+
+/// The model of a generic function (`$m` only marks it as generic).
+macro_rules! osc {
+    ($m:ident) => {
+        Osc
+    };
+}
+
 fmu::__fmi3_functions!(standard_types;);
 
 #[test]
-fn the_table_has_every_function_of_the_standard_once() {
+fn the_list_has_every_function_of_the_standard_once() {
     // fmi3FunctionTypes.h of FMI 3.0 declares 75 function types (`fmi3…TYPE`).
     assert_eq!(NAMES.len(), 75, "{NAMES:?}");
     let mut unique = NAMES.to_vec();

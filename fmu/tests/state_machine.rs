@@ -184,8 +184,6 @@ fn every_function_in_every_state() {
         for state in STATES {
             let f = reach(state);
             let status = call(&f, donor_state, &blob);
-            // The hot paths' tag follows every call.
-            assert_eq!(f.tag_is_current(), Some(true), "{name} in {state}");
             let refusal = format!("{name}: not allowed in state {state}");
             let refused = has(&f.messages(), &refusal);
             if allowed.contains(&state) {

@@ -301,12 +301,6 @@ fn check_every_function_in_every_state<M: Model>(interface: Interface) -> usize 
         for &(letter, state) in letters.iter().filter(|(_, s)| states.contains(s)) {
             let c = reach::<M>(interface, state);
             let status = unsafe { call(c) };
-            // The hot paths' tag follows every call.
-            assert_eq!(
-                unsafe { f3::tag_is_current::<M>(c) },
-                Some(true),
-                "{name} in {state:?} ({interface:?})"
-            );
             let log = take_log();
             let refused = log
                 .iter()

@@ -67,16 +67,12 @@ macro_rules! functions {
             /// The state-machine state of an instance (`fmu::fmi2::instance_state`): only in
             /// process, where the host knows the model.
             pub instance_state: Option<unsafe fn(fmi2Component) -> Option<State>>,
-            /// Whether an instance's hot-path tag is current (`fmu::fmi2::tag_is_current`):
-            /// only in process.
-            pub tag_is_current: Option<unsafe fn(fmi2Component) -> Option<bool>>,
         }
 
         impl Functions {
             const fn of<M: Model>() -> Self {
                 in_process!(fmu::fmi2, M; $($common,)*; $($plain,)* $($get, $set,)* $($status,)* $($name,)*;
-                    instance_state: Some(fmu::fmi2::instance_state::<M>),
-                    tag_is_current: Some(fmu::fmi2::tag_is_current::<M>))
+                    instance_state: Some(fmu::fmi2::instance_state::<M>))
             }
 
             /// Calls the functions without pointers but the instance, and the value and status
@@ -107,7 +103,7 @@ macro_rules! functions {
             unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
                 // SAFETY: the caller's promise.
                 unsafe {
-                    resolve!(library; $($common,)* $($plain,)* $($get, $set,)* $($status,)* $($name,)*; instance_state, tag_is_current)
+                    resolve!(library; $($common,)* $($plain,)* $($get, $set,)* $($status,)* $($name,)*; instance_state)
                 }
             }
         }
@@ -230,9 +226,9 @@ zero!(bool = false, f64 = 0.0, usize = 0, u32 = 0);
 macro_rules! functions3 {
     (
         []
-        plain { $( $name:ident () -> $ret:ty = $f:path; )* }
-        raw { $( $rname:ident ( $($rarg:ident : $rt:ty),* ) -> $rret:ty = $rf:ident; )* }
-        guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident $($fast:tt)*] ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
+        plain { $( $name:ident () -> $ret:ty; )* }
+        raw { $( $rname:ident<M> ( $($rarg:ident : $rt:ty),* $(,)? ) $(-> $rret:ty)?; )* }
+        guarded { $( $gname:ident<M> ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* $(,)? ) -> $gret:ty; )* }
     ) => {
         /// Every FMI 3.0 function, by its C name. As [`Functions`]: calling one is `unsafe`,
         /// and a table is `'static` or borrowed from its [`Library`].
@@ -240,21 +236,17 @@ macro_rules! functions3 {
         #[non_exhaustive]
         pub struct Functions3 {
             $( pub $name: unsafe extern "C" fn() -> $ret, )*
-            $( pub $rname: unsafe extern "C" fn($($rt),*) -> $rret, )*
+            $( pub $rname: unsafe extern "C" fn($($rt),*) $(-> $rret)?, )*
             $( pub $gname: unsafe extern "C" fn($ct $(, $gt)*) -> $gret, )*
             /// The state-machine state of an instance (`fmu::fmi3::instance_state`): only in
             /// process.
             pub instance_state: Option<unsafe fn(fmi3Instance) -> Option<State>>,
-            /// Whether an instance's hot-path tag is current (`fmu::fmi3::tag_is_current`):
-            /// only in process.
-            pub tag_is_current: Option<unsafe fn(fmi3Instance) -> Option<bool>>,
         }
 
         impl Functions3 {
             const fn of<M: Model>() -> Self {
                 in_process!(fmu::fmi3, M; $($name,)*; $($rname,)* $($gname,)*;
-                    instance_state: Some(fmu::fmi3::instance_state::<M>),
-                    tag_is_current: Some(fmu::fmi3::tag_is_current::<M>))
+                    instance_state: Some(fmu::fmi3::instance_state::<M>))
             }
 
             /// Calls every function that takes an instance with `c`, and every other argument
@@ -279,7 +271,7 @@ macro_rules! functions3 {
             /// `library` is an FMI 3.0 FMU: its symbols of these names have these signatures.
             unsafe fn resolve(library: &libloading::Library) -> Result<Self, libloading::Error> {
                 // SAFETY: the caller's promise.
-                unsafe { resolve!(library; $($name,)* $($rname,)* $($gname,)*; instance_state, tag_is_current) }
+                unsafe { resolve!(library; $($name,)* $($rname,)* $($gname,)*; instance_state) }
             }
         }
     };
@@ -295,9 +287,6 @@ macro_rules! table {
             }
             fn instance_state(&self) -> Option<unsafe fn(*mut std::os::raw::c_void) -> Option<State>> {
                 self.instance_state
-            }
-            fn tag_is_current(&self) -> Option<unsafe fn(*mut std::os::raw::c_void) -> Option<bool>> {
-                self.tag_is_current
             }
         }
     )*};

@@ -42,8 +42,6 @@ pub trait Table {
     fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
     /// The state of an instance, where the host knows it (in process).
     fn instance_state(&self) -> Option<unsafe fn(*mut c_void) -> Option<State>>;
-    /// Whether an instance's hot-path tag is current, where the host knows the model.
-    fn tag_is_current(&self) -> Option<unsafe fn(*mut c_void) -> Option<bool>>;
 }
 
 /// One instance of an FMU whose functions are the table `F`, freed on drop (the FMU frees
@@ -223,13 +221,6 @@ impl<'f, F: Table> Handle<'f, F> {
     pub fn state(&self) -> Option<State> {
         // SAFETY: `c` is NULL or a live instance of the table's model.
         self.f.instance_state().and_then(|f| unsafe { f(self.c) })
-    }
-
-    /// Whether the hot-path tag is current (in process only; `None` for a NULL instance).
-    #[must_use]
-    pub fn tag_is_current(&self) -> Option<bool> {
-        // SAFETY: as in `state`.
-        self.f.tag_is_current().and_then(|f| unsafe { f(self.c) })
     }
 }
 

@@ -8,7 +8,8 @@
 //! has exactly `fmi-sys`'s function type, and that [`fmi2CallbackFunctions`] has its layout.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
-use std::os::raw::{c_char, c_int, c_uint, c_void};
+pub use std::os::raw::c_char;
+use std::os::raw::{c_int, c_uint, c_void};
 
 /// The headers' type aliases, `name = type`.
 macro_rules! c_types {

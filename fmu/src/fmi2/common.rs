@@ -4,7 +4,7 @@
 use super::c::*;
 use super::fmu_state;
 use super::guard::panic_message;
-use super::hot;
+use super::guard::{instance, instance_tag};
 use super::instance::Instance;
 use super::state::Interface;
 use crate::logging::{Category, Logger};
@@ -115,7 +115,8 @@ pub(super) unsafe fn instantiate<M: Model>(
             if let Some(why) = unsafe { identity_mismatch(("fmuGUID", "GUID"), &guid, fmu_guid) } {
                 return refuse_instantiate(&logger, &why);
             }
-            let inst = Instance::<M>::new(logger.clone(), guid, (Fmi::V2, interface));
+            let tag = instance_tag::<M>();
+            let inst = Instance::<M>::new(tag, logger.clone(), guid, (Fmi::V2, interface));
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} as {} (visible = {}, loggingOn = {})",
@@ -163,7 +164,7 @@ pub(crate) unsafe fn identity_mismatch(
 pub(super) unsafe fn free_instance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
-        if let Some(inst) = unsafe { hot::instance::<M>(c) } {
+        if let Some(inst) = unsafe { instance::<M>(c, instance_tag::<M>()) } {
             inst.log(Category::Events, || "freed".into());
             // Untag first, so that a later call with the dangling pointer is more likely to
             // be refused than to use freed memory.

@@ -1,75 +1,109 @@
-//! The one guard every call goes through, and the pointer helpers of the C functions.
+//! The one guard every call of either version goes through, and the pointer helpers of the C
+//! functions.
 //!
-//! The guard checks the instance pointer (null, tag), checks the call against the state table
-//! ([`super::state`]), runs the body under `catch_unwind`, and turns a failure into an
-//! `fmi2Status` with a log line naming the function. (The fast paths of [`super::hot`] make
-//! the same checks ahead of it; anything they refuse takes the guard's way, with its messages.)
+//! The guard checks the instance pointer (null, alignment, the version's tag), checks the
+//! call against the state table ([`super::state`]) and the instance's interface, runs the
+//! body under `catch_unwind`, and turns a failure into a status with a log line naming the
+//! function. The cheap accept tests of the hot calls are inside their bodies
+//! ([`Instance::do_step`], [`Instance::get_real`], [`Instance::set_real`]).
 
 use super::c::*;
-use super::hot;
+use super::fmu_state::fnv1a;
 use super::instance::Instance;
-use super::state::{self, Call, Interface, State};
+use super::state::{Call, Interface, State};
 use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult};
+use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Runs `body` on a checked instance and turns the outcome into an `fmi2Status`: the one
-/// place where statuses are made.
-///
-/// The success path is a tag check, the state table's bit test, one byte for the call trace and
-/// the body under one `catch_unwind`; everything that reports (a refusal, a failure, a panic,
-/// the trace) is in `#[cold]` functions, each under its own `catch_unwind`, so that a panic
-/// while reporting is `fmi2Fatal` (nothing is left to report it with but the status).
+/// Tag at the start of every FMI 2.0 instance of `M`, checked on every call so that a stale or
+/// foreign pointer is refused rather than used (a cheap check, not a proof): "FMI2INST" mixed
+/// with the model identifier and version, so that an instance of another FMU of this layer in
+/// the same process (whose functions have the same names) is refused too.
+#[must_use]
+pub const fn instance_tag<M: Model>() -> u64 {
+    0x464d_4932_494e_5354 // "FMI2INST"
+        ^ fnv1a(M::INFO.model_identifier.as_bytes())
+        ^ fnv1a(M::INFO.version.as_bytes()).rotate_left(32)
+}
+
+/// The instance behind `c`, if `c` is non-null, aligned and starts with `tag` (a version's
+/// instance tag).
+#[inline(always)]
+pub(crate) unsafe fn instance<'a, M: Model>(
+    c: *mut c_void,
+    tag: u64,
+) -> Option<&'a mut Instance<M>> {
+    if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the host promises it came from the instantiation. The tag
+    // is the first field (`repr(C)`), read before anything else is trusted.
+    if unsafe { *(c as *const u64) } != tag {
+        return None;
+    }
+    Some(unsafe { &mut *c.cast::<Instance<M>>() })
+}
+
+/// Runs `body` on a checked FMI 2.0 instance (see [`checked`]).
 #[inline(always)]
 pub(super) unsafe fn guard<M: Model>(
     c: fmi2Component,
     call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
+    unsafe { checked(c, const { instance_tag::<M>() }, call, refusal, body) }
+}
+
+/// Runs `body` on the instance behind `c` if it has `tag` and `call` is allowed in its state
+/// and interface (else the report of `refusal`), and turns the outcome into a status (FMI 2.0's
+/// and FMI 3.0's have the same values): the one place where statuses are made.
+///
+/// The success path is the tag check, the state table's bit test, the interface's bit test,
+/// one byte for the call trace and the body under one `catch_unwind`; everything that reports
+/// (a refusal, a failure, a panic, the trace) is in `#[cold]` functions, each under its own
+/// `catch_unwind`, so that a panic while reporting is fatal.
+#[inline(always)]
+pub(crate) unsafe fn checked<M: Model>(
+    c: *mut c_void,
+    tag: u64,
+    call: &'static Call,
+    refusal: fn(State, Interface, &Call) -> Fail,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
     // SAFETY: see the module's pointer rules.
-    let Some(inst) = (unsafe { hot::instance::<M>(c) }) else {
+    let Some(inst) = (unsafe { instance::<M>(c, tag) }) else {
         // Nothing to log with: a null or foreign `c` has no logger.
         return fmi2Status_fmi2Error;
     };
-    let status = if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
-        refused(inst, call)
-    } else {
-        // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would
-        // go through memory on the success path); `failed` catches its own panics.
-        let body = move |inst: &mut Instance<M>| match body(&mut *inst) {
-            Ok(res) => res.status(),
-            Err(fail) => failed(inst, call, fail),
-        };
-        if inst.logger.settings.traces_calls() && trace_panicked(inst, call) {
-            // Nothing is left to report it with but the status.
-            fmi2Status_fmi2Fatal
-        } else {
-            run(inst, call, body)
-        }
-    };
-    inst.retag();
-    status
-}
-
-/// The body under `catch_unwind`; a panic is reported by [`panicked`].
-#[inline(always)]
-fn run<M: Model>(
-    inst: &mut Instance<M>,
-    call: &Call,
-    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
-) -> fmi2Status {
+    if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
+        return refused(inst, call, refusal);
+    }
+    if inst.logger.settings.traces_calls() && trace_panicked(inst, call) {
+        return fmi2Status_fmi2Fatal;
+    }
+    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would go
+    // through memory on the success path); `failed` catches its own panics.
     let this = &mut *inst;
-    match catch_unwind(AssertUnwindSafe(move || body(this))) {
+    let run = move || match body(&mut *this) {
+        Ok(res) => res.status(),
+        Err(fail) => failed(this, call, fail),
+    };
+    match catch_unwind(AssertUnwindSafe(run)) {
         Ok(status) => status,
         Err(payload) => panicked(inst, call, payload),
     }
 }
 
-/// A call the state table refuses.
+/// A call the state table refuses, with the version's words for why.
 #[cold]
 #[inline(never)]
-fn refused<M: Model>(inst: &mut Instance<M>, call: &Call) -> fmi2Status {
+fn refused<M: Model>(
+    inst: &mut Instance<M>,
+    call: &Call,
+    refusal: fn(State, Interface, &Call) -> Fail,
+) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
         let fail = refusal(inst.sim.state, inst.interface, call);
         report(inst, call.name, &fail)
@@ -109,21 +143,22 @@ fn trace_panicked<M: Model>(inst: &Instance<M>, call: &Call) -> bool {
 /// A body that returned a failure.
 #[cold]
 #[inline(never)]
-pub(super) fn failed<M: Model>(inst: &mut Instance<M>, call: &Call, fail: Fail) -> fmi2Status {
+fn failed<M: Model>(inst: &mut Instance<M>, call: &Call, fail: Fail) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| report(inst, call.name, &fail)))
         .unwrap_or(fmi2Status_fmi2Fatal)
 }
 
-/// A body that panicked.
+/// A body that panicked: fatal where the instance may be half reset or half restored
+/// (`Reset`, `SetFMUstate`), an error elsewhere.
 #[cold]
 #[inline(never)]
-pub(super) fn panicked<M: Model>(
+fn panicked<M: Model>(
     inst: &mut Instance<M>,
     call: &Call,
     payload: Box<dyn std::any::Any + Send>,
 ) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let fatal = *call == state::RESET || *call == state::SET_FMU_STATE;
+        let fatal = call.restores;
         let fail = panic_fail(&*payload, fatal);
         drop(payload);
         report(inst, call.name, &fail)

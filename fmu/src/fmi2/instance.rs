@@ -3,7 +3,6 @@
 //! and the call's state mask; the methods here check everything else (value references,
 //! types, causality, numbers).
 
-use super::hot;
 use super::state::{settable_in, Interface, State};
 use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
@@ -74,8 +73,8 @@ impl<M: Model> Snapshot<M> {
 /// An FMU instance. `repr(C)` keeps `tag` first, where the C functions read it.
 #[repr(C)]
 pub struct Instance<M> {
-    /// The version's instance tag ([`hot::instance_tag`], `fmi3::instance_tag`), bit 0 set
-    /// while the hot paths may be taken ([`Instance::retag`]); 0 once freed.
+    /// The version's instance tag ([`super::instance_tag`], `fmi3::instance_tag`); 0 once
+    /// freed.
     pub(crate) tag: u64,
     pub(crate) logger: Logger,
     /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
@@ -90,7 +89,7 @@ pub struct Instance<M> {
     /// ([`super::me::continuous_states`]); empty for co-simulation.
     pub(crate) continuous: Box<[(u32, u32)]>,
     pub(crate) sim: Snapshot<M>,
-    /// The ranges of the fast path of `fmi2SetReal` ([`hot::real_input_bounds`]).
+    /// The ranges of the cheap accept test of [`Instance::set_real`] ([`real_input_bounds`]).
     pub(crate) real_input_bounds: Box<[f64]>,
     /// The addresses of the FMU states this instance handed out and that are not freed yet:
     /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
@@ -218,6 +217,49 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
         .max(4.0 * f64::EPSILON * scale)
 }
 
+/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
+/// step at once: a cheap test that accepts only steps [`step_check`] accepts (test
+/// `fast_step_test_is_stricter`), so that only what it refuses needs the full checks.
+///
+/// `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that advances
+/// time (NaN fails both). The start may be a few ulps off the current point (`4 eps |tc|`, at
+/// most `time_tolerance`'s least value; masters that compute `n h` are that far from the
+/// FMU's `t + h`); the end may not pass the stop time at all.
+#[inline]
+pub(crate) fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
+    let end = tc + h;
+    end > tc
+        && end <= f64::MAX
+        && (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs()
+        && stop.is_none_or(|stop| end <= stop)
+}
+
+/// Per value reference, the values `fmi2SetReal` may store without further checks in
+/// stepComplete: `[lo, hi]` for a Real input (its `min`/`max`, within the finite numbers, so
+/// that the one range test also refuses NaN and infinities), an empty range for every other
+/// variable; all the `lo` first, then all the `hi`. Depends on the declaration only, so an
+/// instance builds it once.
+fn real_input_bounds<M: Model>() -> Box<[f64]> {
+    let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
+    ranges
+        .iter()
+        .map(|r| r.0)
+        .chain(ranges.iter().map(|r| r.1))
+        .collect()
+}
+
+/// The `real_input_bounds` entries `(lo, hi)` of a variable.
+fn real_input_range(v: &Variable) -> (f64, f64) {
+    if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
+        (
+            v.min.unwrap_or(f64::MIN).max(f64::MIN),
+            v.max.unwrap_or(f64::MAX).min(f64::MAX),
+        )
+    } else {
+        (f64::INFINITY, f64::NEG_INFINITY)
+    }
+}
+
 /// The first check `fmi2DoStep(tc, h)` fails, if any.
 pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
     let fail = |m: String| Some(Fail::Error(m));
@@ -254,10 +296,15 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
 
 impl<M: Model> Instance<M> {
     #[must_use]
-    pub(crate) fn new(logger: Logger, guid: String, (fmi, interface): (Fmi, Interface)) -> Self {
+    pub(crate) fn new(
+        tag: u64,
+        logger: Logger,
+        guid: String,
+        (fmi, interface): (Fmi, Interface),
+    ) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
-            tag: hot::instance_tag::<M>(),
+            tag,
             logger,
             initial_logging_on,
             guid,
@@ -268,7 +315,7 @@ impl<M: Model> Instance<M> {
                 Interface::CoSimulation => Box::new([]),
             },
             sim: Snapshot::fresh(),
-            real_input_bounds: hot::real_input_bounds::<M>(),
+            real_input_bounds: real_input_bounds::<M>(),
             fmu_states: Vec::new(),
         }
     }
@@ -441,8 +488,39 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
+    /// Reals: the cheap accept test first (nothing to compute first, every value reference a
+    /// declared Real), the full checks only for what it refuses.
+    #[inline]
     pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        if !self.sim.dirty && self.get_reals_at_once(vrs, out) {
+            return Ok(Res::Ok);
+        }
         self.get((vrs, out), Access::Real, Values::real)
+    }
+
+    /// True if every value reference is a declared Real, with the values in `out`; false (and
+    /// `out` partly written) for the full checks and their messages. Cannot panic.
+    #[inline]
+    pub(crate) fn get_reals_at_once(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+        let variables = M::variables();
+        // As long as the declaration (always, but the compiler does not know), so that one
+        // test per value covers both.
+        let Some(reals) = self.sim.values.reals().get(..variables.len()) else {
+            return false;
+        };
+        for (&vr, o) in vrs.iter().zip(out) {
+            match (variables.get(vr as usize), reals.get(vr as usize)) {
+                (
+                    Some(Variable {
+                        kind: Kind::Real { .. },
+                        ..
+                    }),
+                    Some(&x),
+                ) => *o = x,
+                _ => return false,
+            }
+        }
+        true
     }
 
     /// Integers and enumerations.
@@ -499,8 +577,46 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Sets reals, all or none: every value is checked before any is stored.
+    /// Sets reals, all or none: every value is checked before any is stored. In stepComplete
+    /// the cheap accept test first: Real inputs within their range are settable there, and
+    /// their bookkeeping has nothing to do (inputs are never tunable parameters).
+    #[inline]
     pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        if self.sim.state == State::StepComplete && self.set_reals_at_once(vrs, values) {
+            return Ok(Res::Ok);
+        }
+        self.set_real_checked(vrs, values)
+    }
+
+    /// True if every value is for a Real input and within its range (one range test per
+    /// value, [`real_input_bounds`]), with the values stored; false, with nothing stored, for
+    /// the full checks and their messages. Cannot panic.
+    #[inline]
+    pub(crate) fn set_reals_at_once(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        let n = M::variables().len();
+        // All three as long as the declaration (always, but the compiler does not know), so
+        // that one test per value proves every index in bounds.
+        let (Some((lo, hi)), Some(reals)) = (
+            self.real_input_bounds.get(..2 * n).map(|b| b.split_at(n)),
+            self.sim.values.reals_mut().get_mut(..n),
+        ) else {
+            return false;
+        };
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let vr = vr as usize;
+            if !(vr < n && x >= lo[vr] && x <= hi[vr]) {
+                return false;
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            reals[vr as usize] = x;
+        }
+        true
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {
@@ -671,8 +787,10 @@ impl<M: Model> Instance<M> {
     /// is `current_communication_point + h`.
     pub(crate) fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
-        if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
-            return Err(fail);
+        if !steps_at_once(tc, h, self.sim.time, self.sim.stop_time) {
+            if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
+                return Err(fail);
+            }
         }
         if self.sim.needs_validate {
             Self::validate(&mut self.sim)?;
@@ -686,10 +804,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The model's step from `tc` over `h`, nothing else, so that `fmi2DoStep` needs
-    /// `catch_unwind` around the model's code only.
+    /// The model's step from `tc` over `h`.
     #[inline]
-    pub(crate) fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
+    fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
         let step = Step {
             time: tc,
@@ -699,9 +816,9 @@ impl<M: Model> Instance<M> {
         sim.model.do_step(&mut sim.values, &step)
     }
 
-    /// The bookkeeping after the model completed its step to `end` (cannot panic).
+    /// The bookkeeping after the model completed its step to `end`.
     #[inline]
-    pub(crate) fn step_completed(&mut self, end: f64) {
+    fn step_completed(&mut self, end: f64) {
         let sim = &mut self.sim;
         // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
@@ -721,7 +838,7 @@ impl<M: Model> Instance<M> {
     /// at the model's last successful time.
     #[cold]
     #[inline(never)]
-    pub(crate) fn step_failed(&mut self, e: ModelError) -> Fail {
+    fn step_failed(&mut self, e: ModelError) -> Fail {
         let sim = &mut self.sim;
         sim.input_derivatives.clear();
         match e {
@@ -735,6 +852,145 @@ impl<M: Model> Instance<M> {
                 Fail::Discard(message)
             }
             e @ ModelError::Error(_) => e.into(),
+        }
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast test of `do_step` accepts only steps the full checks accept, and accepts the
+    /// steps masters make.
+    #[test]
+    fn fast_step_test_is_stricter() {
+        let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
+        let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
+        times.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]);
+        let steps = [
+            1e-4,
+            1e-3,
+            0.5,
+            1.0,
+            1e-300,
+            5e-324,
+            0.0,
+            -1e-4,
+            f64::NAN,
+            f64::INFINITY,
+            f64::MAX,
+        ];
+        let (mut checked, mut accepted, mut near) = (0, 0, 0);
+        for &time in &times {
+            let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
+            for n in [
+                -100_000,
+                -9,
+                -5,
+                -4,
+                -3,
+                -1,
+                1,
+                2,
+                3,
+                4,
+                5,
+                9,
+                100_000,
+                1 << 40,
+            ] {
+                starts.push(ulps(time, n));
+            }
+            for &h in &steps {
+                starts.extend([time + 0.009 * h, time - 0.011 * h, time + 1e-9 * time]);
+                for &tc in &starts {
+                    let mut stops = vec![None, Some(tc), Some(tc + h), Some(time)];
+                    for n in [-9, -3, -1, 1, 3] {
+                        stops.push(Some(ulps(tc + h, n)));
+                    }
+                    stops.extend([Some(tc + 0.995 * h), Some(tc + 0.98 * h), Some(f64::MAX)]);
+                    for &stop in &stops {
+                        let valid = steps_at_once(tc, h, time, stop);
+                        let refused = step_check(tc, h, time, stop);
+                        assert!(
+                            !valid || refused.is_none(),
+                            "tc {tc}, h {h}, time {time}, stop {stop:?}: {refused:?}"
+                        );
+                        checked += 1;
+                        accepted += usize::from(valid);
+                        near += usize::from(valid && tc != time);
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 10_000 && accepted > 1_000 && near > 500,
+            "{checked} {accepted} {near}"
+        );
+        // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
+        // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
+        // last step that ends a few ulps past the stop time takes the full checks.
+        for h in [1e-4, 1e-3, 0.1, 1.0 / 3.0] {
+            let n_steps = 100_000;
+            let stop = Some(f64::from(n_steps) * h);
+            let (mut fmu_time, mut t) = (0.0, 0.0);
+            for n in 0..n_steps {
+                let tc = f64::from(n) * h;
+                for (tc, time, how) in [(tc, fmu_time, "n h"), (t, t, "t += h")] {
+                    let last = n == n_steps - 1;
+                    assert!(
+                        steps_at_once(tc, h, time, stop)
+                            || last && step_check(tc, h, time, stop).is_none(),
+                        "{how}: n {n}, h {h}"
+                    );
+                }
+                fmu_time = tc + h;
+                t += h;
+            }
+        }
+    }
+
+    /// The range test of `set_real`'s fast path: finite values in `[min, max]` of Real inputs
+    /// only.
+    #[test]
+    fn real_input_ranges() {
+        let input = Variable::real_input(0.0);
+        let bounded = Variable {
+            min: Some(-1.0),
+            max: Some(2.0),
+            ..input
+        };
+        let wide = Variable {
+            min: Some(f64::NEG_INFINITY),
+            max: Some(f64::INFINITY),
+            ..input
+        };
+        let output = Variable {
+            causality: Causality::Output,
+            ..input
+        };
+        let accepts = |v: &Variable, x: f64| {
+            let (lo, hi) = real_input_range(v);
+            x >= lo && x <= hi
+        };
+        for v in [&input, &bounded, &wide] {
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(!accepts(v, x), "{x}");
+            }
+            assert!(accepts(v, 0.0));
+        }
+        for x in [f64::MAX, f64::MIN, 1e300] {
+            assert!(accepts(&input, x) && accepts(&wide, x) && !accepts(&bounded, x));
+        }
+        assert!(accepts(&bounded, -1.0) && accepts(&bounded, 2.0));
+        assert!(!accepts(&bounded, -1.0 - 1e-15) && !accepts(&bounded, 2.0 + 1e-15));
+        for x in [0.0, 1.0, f64::NAN] {
+            assert!(!accepts(&output, x));
         }
     }
 }

@@ -151,6 +151,8 @@ pub struct Call {
     pub allowed: u16,
     pub interfaces: u8,
     pub absent: Option<&'static str>,
+    /// A panic in it may leave the instance half reset or half restored: fatal, not an error.
+    pub restores: bool,
 }
 
 const BOTH: u8 = Interface::ModelExchange.bit() | Interface::CoSimulation.bit();
@@ -172,6 +174,15 @@ impl Call {
             allowed,
             interfaces,
             absent: None,
+            restores: false,
+        }
+    }
+
+    /// This function, which replaces the instance's data (`Reset`, `SetFMUstate`).
+    pub(crate) const fn restoring(self) -> Self {
+        Self {
+            restores: true,
+            ..self
         }
     }
 
@@ -248,7 +259,7 @@ pub const TERMINATE: Call = Call::new(
     "fmi2Terminate",
     STEP_COMPLETE | STEP_FAILED | EVENT | CONTINUOUS,
 );
-pub const RESET: Call = Call::new("fmi2Reset", ANY_BUT_BUSY);
+pub const RESET: Call = Call::new("fmi2Reset", ANY_BUT_BUSY).restoring();
 /// In stepFailed, terminated and error the values are for diagnosis only (section 4.2.4).
 pub const GET_REAL: Call = Call::new("fmi2GetReal", GETTABLE);
 pub const GET_INTEGER: Call = Call::new("fmi2GetInteger", GETTABLE);
@@ -261,7 +272,7 @@ pub const SET_INTEGER: Call = Call::new("fmi2SetInteger", SETTABLE);
 pub const SET_BOOLEAN: Call = Call::new("fmi2SetBoolean", SETTABLE);
 pub const SET_STRING: Call = Call::new("fmi2SetString", SETTABLE);
 pub const GET_FMU_STATE: Call = Call::new("fmi2GetFMUstate", ANY_BUT_BUSY);
-pub const SET_FMU_STATE: Call = Call::new("fmi2SetFMUstate", ANY_BUT_BUSY);
+pub const SET_FMU_STATE: Call = Call::new("fmi2SetFMUstate", ANY_BUT_BUSY).restoring();
 pub const FREE_FMU_STATE: Call = Call::new("fmi2FreeFMUstate", ANY_BUT_BUSY);
 pub const SERIALIZED_FMU_STATE_SIZE: Call = Call::new("fmi2SerializedFMUstateSize", ANY_BUT_BUSY);
 pub const SERIALIZE_FMU_STATE: Call = Call::new("fmi2SerializeFMUstate", ANY_BUT_BUSY);

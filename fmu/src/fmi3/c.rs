@@ -4,7 +4,8 @@
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
 use crate::fmi2::c::{c_enums, c_types};
-use std::os::raw::{c_char, c_uint, c_void};
+pub use std::os::raw::c_char;
+use std::os::raw::{c_uint, c_void};
 
 c_types! {
     fmi3Instance = *mut c_void, fmi3InstanceEnvironment = *mut c_void, fmi3FMUState = *mut c_void,

@@ -6,7 +6,7 @@ use crate::description::effective_initial;
 use crate::fmi2::common::identity_mismatch;
 use crate::fmi2::guard::{panic_message, slice, slice_mut};
 use crate::fmi2::me;
-use crate::fmi2::state::Interface;
+use crate::fmi2::state::{Interface, State};
 use crate::fmi2::values::get_as;
 use crate::fmi2::Instance;
 use crate::logging::{Category, Logger};
@@ -334,8 +334,8 @@ unsafe fn instantiate<M: Model>(
             if let Some(why) = mismatch.or_else(refused_option) {
                 return refuse(&logger, function, &why);
             }
-            let mut inst = Instance::<M>::new(logger.clone(), token, (Fmi::V3, interface));
-            inst.tag = instance_tag::<M>();
+            let tag = instance_tag::<M>();
+            let inst = Instance::<M>::new(tag, logger.clone(), token, (Fmi::V3, interface));
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} by {function} ({})",
@@ -404,6 +404,10 @@ pub(super) fn get_float64<M: Model>(
     vrs: &[u32],
     out: &mut [f64],
 ) -> FmiResult {
+    // The cheap accept test first: declared Reals only (so not `time`), nothing to compute.
+    if !inst.sim.dirty && inst.get_reals_at_once(vrs, out) {
+        return Ok(Res::Ok);
+    }
     typed::<M>(vrs, Type::Float64)?;
     let time = time_vr::<M>();
     if !vrs.contains(&time) {
@@ -429,16 +433,27 @@ macro_rules! typed_access {
     )*};
 }
 
+/// `fmi3SetFloat64`: the cheap accept test first (Real inputs within their range in Step Mode,
+/// so not `time`), the full checks only for what it refuses.
+pub(super) fn set_float64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[f64],
+) -> FmiResult {
+    if inst.sim.state == State::StepComplete && inst.set_reals_at_once(vrs, values) {
+        return Ok(Res::Ok);
+    }
+    typed::<M>(vrs, Type::Float64)?;
+    if vrs.contains(&time_vr::<M>()) {
+        return error!("cannot set 'time' (causality independent)");
+    }
+    if inst.sim.state == State::ContinuousTimeMode {
+        return set_with_states(inst, vrs, values);
+    }
+    inst.set_real(vrs, values)
+}
+
 typed_access! {
-    set_float64(Float64, &[f64]) = |inst: &mut Instance<M>, vrs: &[u32], values| {
-        if vrs.contains(&time_vr::<M>()) {
-            return error!("cannot set 'time' (causality independent)");
-        }
-        if inst.sim.state == crate::fmi2::state::State::ContinuousTimeMode {
-            return set_with_states(inst, vrs, values);
-        }
-        inst.set_real(vrs, values)
-    };
     get_int32(Int32, &mut [i32]) = Instance::get_integer;
     set_int32(Int32, &[i32]) = Instance::set_integer;
     get_boolean(Boolean, &mut [bool]) = Instance::get_boolean;
@@ -659,8 +674,8 @@ pub(super) fn do_step<M: Model>(
     outcome
 }
 
-/// The out-arguments of a step that returned (completed, failed or `discarded`), in both
-/// paths (`hot`): never an event or an early return. A discard leaves the instance in Step
+/// The out-arguments of a step that returned (completed, failed or `discarded`): never an
+/// event or an early return. A discard leaves the instance in Step
 /// Mode after a discarded step, with `terminateSimulation` true: a model discards only when it
 /// cannot go on from `lastSuccessfulTime`.
 #[inline]

@@ -17,8 +17,8 @@
 //!
 //! An FMI 3.0 instance is the shared instance tagged apart from an FMI 2.0 one
 //! ([`instance_tag`]), so that a library exporting both refuses an instance of one version
-//! passed to the other's functions. `fmi3GetFloat64`, `fmi3SetFloat64` and `fmi3DoStep` have
-//! FMI 2.0's fast paths ahead of the guard (`hot`).
+//! passed to the other's functions. Every function with an instance runs in FMI 2.0's guard,
+//! with FMI 3.0's tag and words for a refusal.
 //!
 //! The pointer rules are those of [`crate::fmi2`], with `fmi3Instance` for `fmi2Component`.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
@@ -26,25 +26,21 @@
 pub mod c;
 pub mod state;
 
-mod export;
-mod hot;
+mod functions;
 mod imp;
 
+pub use functions::*;
+
 use crate::fmi2::fmu_state as states;
-use crate::fmi2::guard::{out, panic_fail, report, slice, slice_mut};
-use crate::fmi2::me;
 use crate::fmi2::state::Interface;
 use crate::fmi2::Instance;
-use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{Fail, FmiResult};
 use c::*;
 use state::{Call, State};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The tag of an FMI 3.0 instance of `M`: the FMI 2.0 instance tag with "FMI3" mixed into its
-/// high half, so that neither version's check accepts the other's instances. Bit 0 is clear,
-/// and set as for FMI 2.0 when the instance may take the hot paths (`Instance::retag`).
+/// high half, so that neither version's check accepts the other's instances.
 #[must_use]
 pub const fn instance_tag<M: Model>() -> u64 {
     crate::fmi2::instance_tag::<M>() ^ 0x464d_4933_0000_0000 // "FMI3"
@@ -62,7 +58,7 @@ pub fn time_vr<M: Model>() -> u32 {
 /// `M`.
 unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
     // SAFETY: see the module's pointer rules.
-    unsafe { crate::fmi2::hot::instance_tagged(c, const { instance_tag::<M>() }) }
+    unsafe { crate::fmi2::guard::instance(c, const { instance_tag::<M>() }) }
 }
 
 /// The state an FMI 3.0 instance is in, for tests; `None` for a null or foreign `c`.
@@ -73,49 +69,14 @@ pub unsafe fn instance_state<M: Model>(c: fmi3Instance) -> Option<State> {
     unsafe { instance::<M>(c) }.map(|inst| inst.sim.state)
 }
 
-/// Whether the instance's tag says whether it may take the hot paths, for tests of the
-/// boundary's bookkeeping; `None` for a null or foreign `c`.
-///
-/// # Safety
-/// `c` is NULL or a live FMI 3.0 instance of this FMU.
-pub unsafe fn tag_is_current<M: Model>(c: fmi3Instance) -> Option<bool> {
-    unsafe { instance::<M>(c) }.map(|inst| crate::fmi2::hot::tag_is_current(inst))
-}
-
-/// Runs `body` on a checked instance and turns the outcome into an `fmi3Status`, as the FMI
-/// 2.0 guard does: the pointer, the state table, `catch_unwind`, the log line.
+/// Runs `body` on a checked FMI 3.0 instance in the one guard (`fmi2::guard::checked`).
+#[inline(always)]
 unsafe fn guard<M: Model>(
     c: fmi3Instance,
     call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
-    // SAFETY: see the module's pointer rules.
-    let Some(inst) = (unsafe { instance::<M>(c) }) else {
-        return fmi3Status_fmi3Error;
-    };
-    let status = if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
-        catch_unwind(AssertUnwindSafe(|| {
-            let fail = refusal(inst.sim.state, inst.interface, call);
-            report(inst, call.name, &fail)
-        }))
-        .unwrap_or(fmi3Status_fmi3Fatal)
-    } else {
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            inst.log(Category::All, || format!("{} called", call.name));
-            body(&mut *inst)
-        }));
-        catch_unwind(AssertUnwindSafe(|| match outcome {
-            Ok(Ok(res)) => res.status(),
-            Ok(Err(fail)) => report(inst, call.name, &fail),
-            Err(payload) => {
-                let fatal = *call == state::RESET || *call == state::SET_FMU_STATE;
-                report(inst, call.name, &panic_fail(&*payload, fatal))
-            }
-        }))
-        .unwrap_or(fmi3Status_fmi3Fatal)
-    };
-    inst.retag();
-    status
+    unsafe { crate::fmi2::guard::checked(c, const { instance_tag::<M>() }, call, refusal, body) }
 }
 
 /// Why `call` is refused in `state` of an instance of `interface`.
@@ -139,47 +100,3 @@ fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
         state::allowed_names(call)
     ))
 }
-
-/// The generic functions of the table.
-macro_rules! generic_functions {
-    (
-        []
-        plain { $( $name:ident () -> $ret:ty = $f:path; )* }
-        raw { $( $rname:ident ( $($rarg:ident : $rt:ty),* ) -> $rret:ty = $rf:ident; )* }
-        guarded { $( $(#[$meta:meta])* $gname:ident [$call:ident $(=> $($fast:tt)*)?] ( $($garg:tt)* ) -> $gret:ty = |$inst:pat_param| $body:expr; )* }
-    ) => {
-        $(
-            #[doc = concat!("`", stringify!($name), "`.")]
-            pub unsafe extern "C" fn $name() -> $ret {
-                $f()
-            }
-        )*
-        $(
-            #[doc = concat!("`", stringify!($rname), "`: see `imp::", stringify!($rf), "`.")]
-            #[allow(clippy::too_many_arguments)]
-            pub unsafe extern "C" fn $rname<M: Model>( $($rarg : $rt),* ) -> $rret {
-                unsafe { imp::$rf::<M>( $($rarg),* ) }
-            }
-        )*
-        $(
-            generic_functions! { @guarded [$($($fast)*)?] $(#[$meta])* $gname [$call] ( $($garg)* ) -> $gret = |$inst| $body }
-        )*
-    };
-    // A function without a fast path.
-    (@guarded [] $(#[$meta:meta])* $gname:ident [$call:ident] ( $c:ident : $ct:ty $(, $garg:ident : $gt:ty)* ) -> $gret:ty = |$inst:pat_param| $body:expr) => {
-        $(#[$meta])*
-        #[allow(clippy::too_many_arguments, unused_variables)]
-        pub unsafe extern "C" fn $gname<M: Model>( $c : $ct $(, $garg : $gt)* ) -> $gret {
-            unsafe { guard::<M>($c, &state::$call, |$inst: &mut Instance<M>| $body) }
-        }
-    };
-    // A function with the fast path `hot::$ff`, as FMI 2.0's (with the instance's fast
-    // method `$fast`, if given).
-    (@guarded [$fm:ident :: $ff:ident] $(#[$meta:meta])* $gname:ident [$call:ident] ( $($garg:tt)* ) -> $gret:ty = |$inst:pat_param| $body:expr) => {
-        crate::fmi2::fast_function! { $(#[$meta])* $gname [$call] ( $($garg)* ) -> $gret = |$inst| $body, |args, guarded| $fm::$ff::<M>(args, guarded) }
-    };
-    (@guarded [$fm:ident :: $ff:ident ($fast:path)] $(#[$meta:meta])* $gname:ident [$call:ident] ( $($garg:tt)* ) -> $gret:ty = |$inst:pat_param| $body:expr) => {
-        crate::fmi2::fast_function! { $(#[$meta])* $gname [$call] ( $($garg)* ) -> $gret = |$inst| $body, |args, guarded| $fm::$ff(args, $fast, guarded) }
-    };
-}
-crate::__fmi3_functions!(generic_functions;);

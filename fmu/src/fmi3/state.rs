@@ -112,7 +112,8 @@ pub const ENTER_EVENT_MODE: Call =
 /// Not after an error, as for FMI 2.0: the way out of the error state is a reset, an FMU
 /// state or freeing.
 pub const TERMINATE: Call = Call::new("fmi3Terminate", STEP | DISCARDED | EVENT | CONTINUOUS);
-pub const RESET: Call = Call::new("fmi3Reset", ANY);
+pub const RESET: Call = Call::new("fmi3Reset", ANY).restoring();
+pub const SET_FMU_STATE: Call = Call::new("fmi3SetFMUState", ANY).restoring();
 
 /// Functions of one mask or reason: `[CONSTANT "name" ...] constructor(arguments)`.
 macro_rules! calls {
@@ -140,7 +141,7 @@ calls! {
      SET_SHIFT_FRACTION "fmi3SetShiftFraction"] absent(NO_CLOCKS);
     [GET_NUMBER_OF_VARIABLE_DEPENDENCIES "fmi3GetNumberOfVariableDependencies"
      GET_VARIABLE_DEPENDENCIES "fmi3GetVariableDependencies" GET_FMU_STATE "fmi3GetFMUState"
-     SET_FMU_STATE "fmi3SetFMUState" FREE_FMU_STATE "fmi3FreeFMUState"
+     FREE_FMU_STATE "fmi3FreeFMUState"
      SERIALIZED_FMU_STATE_SIZE "fmi3SerializedFMUStateSize" SERIALIZE_FMU_STATE "fmi3SerializeFMUState"
      DESERIALIZE_FMU_STATE "fmi3DeserializeFMUState"] new(ANY);
     [GET_DIRECTIONAL_DERIVATIVE "fmi3GetDirectionalDerivative" GET_ADJOINT_DERIVATIVE "fmi3GetAdjointDerivative"] new(GET);

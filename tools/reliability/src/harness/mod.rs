@@ -17,8 +17,6 @@
 //!   call but `fmi2FreeInstance` answers `fmi2Fatal`; leaving error takes `fmi2Reset` or
 //!   `fmi2SetFMUstate`;
 //! - a call with a NULL instance answers `fmi2Error`;
-//! - the instance's tag says whether the hot paths may be taken ([`fmu::fmi2::tag_is_current`],
-//!   [`fmu::fmi3::tag_is_current`]);
 //! - every `fmi2Error`/`fmi2Fatal` of an instance with a logger was logged, with status error or
 //!   fatal, as `"<function>: <reason>"`; every message names the instance's own name and a
 //!   declared category; with debug logging off only error and fatal messages arrive;

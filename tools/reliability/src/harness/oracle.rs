@@ -58,11 +58,6 @@ pub(super) fn check<V: Version>(
     };
     let before = before.unwrap_or(State::Fatal);
     let after = V::state(&slot.instance).expect("a live instance");
-    assert_eq!(
-        V::tag_is_current(&slot.instance),
-        Some(true),
-        "{name}: the instance's tag is stale"
-    );
     if before == State::Fatal {
         assert_eq!(status, fmi2Status_fmi2Fatal, "{name} in fatal");
     }

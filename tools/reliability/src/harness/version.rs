@@ -32,8 +32,6 @@ pub(super) trait Version {
     fn free_null(host: &Host<'_>);
 
     fn state(instance: &Self::Instance) -> Option<State>;
-    /// Whether the instance's tag says whether the hot paths may be taken now.
-    fn tag_is_current(instance: &Self::Instance) -> Option<bool>;
     fn take_records(instance: &Self::Instance) -> Vec<Record>;
     /// The instance name the logger is given with each message (FMI 3.0's has none).
     fn logged_name(slot_name: &str) -> &str;
@@ -54,7 +52,7 @@ pub(super) struct V3;
 /// functions that ask its time, step it and read its reals.
 macro_rules! version {
     ($v:ident: $instance:ty, fmi3 $fmi3:literal, $slots:ident, $null:ident, $functions:ident,
-     $names:expr, tag |$i:ident| $tag:expr, logged |$n:ident| $logged:expr,
+     $names:expr, logged |$n:ident| $logged:expr,
      $now:ident, $step:ident, $reals:ident) => {
         impl Version for $v {
             type Instance = $instance;
@@ -77,9 +75,6 @@ macro_rules! version {
             }
             fn state(instance: &Self::Instance) -> Option<State> {
                 instance.state()
-            }
-            fn tag_is_current($i: &Self::Instance) -> Option<bool> {
-                $tag
             }
             fn take_records(instance: &Self::Instance) -> Vec<Record> {
                 instance.take_records()
@@ -110,7 +105,7 @@ version! { V2: Instance<'static>, fmi3 false, slots, null, functions,
         deserialize: "fmi2DeSerializeFMUstate",
         reset: "fmi2Reset",
     },
-    tag |i| i.tag_is_current(), logged |name| name,
+    logged |name| name,
     last_successful_time, step_at, all_reals
 }
 
@@ -124,6 +119,6 @@ version! { V3: Instance3<'static>, fmi3 true, slots3, null3, functions3,
         deserialize: "fmi3DeserializeFMUState",
         reset: "fmi3Reset",
     },
-    tag |i| i.tag_is_current(), logged |_name| "",
+    logged |_name| "",
     time3, step_at3, all_float64
 }
