@@ -4,7 +4,7 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::c::*;
-use super::guard::{guard, out, slice, slice_mut};
+use super::guard::{guard, guard_or, out, slice, slice_mut};
 use super::instance::Instance;
 use super::state::{self, State};
 use super::{common, cosim, fmu_state, me, values};
@@ -46,32 +46,38 @@ pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     unsafe { common::free_instance::<M>(c) }
 }
 
-/// `fmi2GetReal` (section 2.1.7).
+/// `fmi2GetReal` (section 2.1.7): the cheap accept test first, the full checks for the rest.
 pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    let accept = move |inst: &mut Instance<M>| unsafe { inst.get_reals_at_once(vr, nvr, value) };
+    let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
+    let values = move || unsafe { slice_mut(value, nvr, "value[]") };
     unsafe {
-        guard::<M>(c, &state::GET_REAL, |inst| {
-            inst.get_real(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?)
+        guard_or::<M>(c, &state::GET_REAL, accept, move |inst| {
+            inst.get_real(vrs()?, values()?)
         })
     }
 }
 
-/// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range
-/// value, or a variable that may not be set in this state, refuses the whole
-/// call (`fmi2Error`) and stores nothing.
+/// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range value, or a
+/// variable that may not be set in this state, refuses the whole call (`fmi2Error`) and
+/// stores nothing. The cheap accept test first, the full checks for the rest.
 pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    let accept = move |inst: &mut Instance<M>| unsafe { inst.set_reals_at_once(vr, nvr, value) };
+    let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
+    let values = move || unsafe { slice(value, nvr, "value[]") };
     unsafe {
-        guard::<M>(c, &state::SET_REAL, |inst| {
-            inst.set_real(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+        guard_or::<M>(c, &state::SET_REAL, accept, move |inst| {
+            inst.set_real(vrs()?, values()?)
         })
     }
 }
@@ -87,7 +93,7 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::DO_STEP, |inst| {
+        guard::<M>(c, &state::DO_STEP, move |inst| {
             inst.do_step(current_communication_point, communication_step_size)
         })
     }
@@ -102,7 +108,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_DEBUG_LOGGING, |inst| {
+        guard::<M>(c, &state::SET_DEBUG_LOGGING, move |inst| {
             common::set_debug_logging(
                 inst,
                 logging_on != fmi2False,
@@ -123,7 +129,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment<M: Model>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SETUP_EXPERIMENT, |inst| {
+        guard::<M>(c, &state::SETUP_EXPERIMENT, move |inst| {
             inst.setup_experiment(
                 (tolerance_defined != fmi2False).then_some(tolerance),
                 start_time,
@@ -135,7 +141,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment<M: Model>(
 
 pub unsafe extern "C" fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::ENTER_INITIALIZATION_MODE, |inst| {
+        guard::<M>(c, &state::ENTER_INITIALIZATION_MODE, move |inst| {
             inst.enter_initialization_mode()
         })
     }
@@ -143,7 +149,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component)
 
 pub unsafe extern "C" fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::EXIT_INITIALIZATION_MODE, |inst| {
+        guard::<M>(c, &state::EXIT_INITIALIZATION_MODE, move |inst| {
             inst.exit_initialization_mode()
         })
     }
@@ -152,12 +158,12 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) 
 /// `fmi2Terminate`: allowed in stepComplete and stepFailed only, so refused
 /// after an error.
 pub unsafe extern "C" fn fmi2Terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, &state::TERMINATE, |inst| inst.terminate()) }
+    unsafe { guard::<M>(c, &state::TERMINATE, move |inst| inst.terminate()) }
 }
 
 /// `fmi2Reset`: back to freshly instantiated (see `Instance::reset`).
 pub unsafe extern "C" fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, &state::RESET, |inst| inst.reset()) }
+    unsafe { guard::<M>(c, &state::RESET, move |inst| inst.reset()) }
 }
 
 /// Integers and enumerations.
@@ -168,7 +174,7 @@ pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_INTEGER, |inst| {
+        guard::<M>(c, &state::GET_INTEGER, move |inst| {
             inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?)
         })
     }
@@ -182,7 +188,7 @@ pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_BOOLEAN, |inst| {
+        guard::<M>(c, &state::GET_BOOLEAN, move |inst| {
             values::get_as(
                 inst,
                 (slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?),
@@ -201,7 +207,7 @@ pub unsafe extern "C" fn fmi2GetString<M: Model>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_STRING, |inst| {
+        guard::<M>(c, &state::GET_STRING, move |inst| {
             values::strings(
                 inst,
                 slice(vr, nvr, "vr[]")?,
@@ -220,7 +226,7 @@ pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_INTEGER, |inst| {
+        guard::<M>(c, &state::SET_INTEGER, move |inst| {
             inst.set_integer(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
         })
     }
@@ -234,7 +240,7 @@ pub unsafe extern "C" fn fmi2SetBoolean<M: Model>(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_BOOLEAN, |inst| {
+        guard::<M>(c, &state::SET_BOOLEAN, move |inst| {
             values::set_boolean(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
         })
     }
@@ -248,7 +254,7 @@ pub unsafe extern "C" fn fmi2SetString<M: Model>(
     value: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_STRING, |inst| {
+        guard::<M>(c, &state::SET_STRING, move |inst| {
             values::strings(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
         })
     }
@@ -261,7 +267,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_FMU_STATE, |inst| {
+        guard::<M>(c, &state::GET_FMU_STATE, move |inst| {
             fmu_state::get(inst, out(fmu_state, "FMUstate")?)
         })
     }
@@ -275,7 +281,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
     fmu_state: fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_FMU_STATE, |inst| {
+        guard::<M>(c, &state::SET_FMU_STATE, move |inst| {
             fmu_state::set(inst, fmu_state)
         })
     }
@@ -288,7 +294,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::FREE_FMU_STATE, |inst| {
+        guard::<M>(c, &state::FREE_FMU_STATE, move |inst| {
             fmu_state::free(inst, out(fmu_state, "FMUstate")?)
         })
     }
@@ -300,7 +306,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
     size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, |inst| {
+        guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
             fmu_state::size(inst, out(size, "size")?, fmu_state)
         })
     }
@@ -315,7 +321,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
     size: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SERIALIZE_FMU_STATE, |inst| {
+        guard::<M>(c, &state::SERIALIZE_FMU_STATE, move |inst| {
             fmu_state::serialize_to(inst, fmu_state, serialized_state.cast(), size)
         })
     }
@@ -331,7 +337,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::DESERIALIZE_FMU_STATE, |inst| {
+        guard::<M>(c, &state::DESERIALIZE_FMU_STATE, move |inst| {
             fmu_state::deserialize_to(
                 inst,
                 out(fmu_state, "FMUstate")?,
@@ -354,7 +360,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative<M: Model>(
     dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_DIRECTIONAL_DERIVATIVE, |inst| {
+        guard::<M>(c, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
             inst.get_directional_derivative(
                 slice(v_unknown_ref, n_unknown, "vUnknown_ref[]")?,
                 slice(v_known_ref, n_known, "vKnown_ref[]")?,
@@ -373,7 +379,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_REAL_INPUT_DERIVATIVES, |inst| {
+        guard::<M>(c, &state::SET_REAL_INPUT_DERIVATIVES, move |inst| {
             inst.set_input_derivatives(
                 slice(vr, nvr, "vr[]")?,
                 slice(order, nvr, "order[]")?,
@@ -391,7 +397,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_REAL_OUTPUT_DERIVATIVES, |inst| {
+        guard::<M>(c, &state::GET_REAL_OUTPUT_DERIVATIVES, move |inst| {
             inst.get_output_derivatives(
                 slice(vr, nvr, "vr[]")?,
                 slice(order, nvr, "order[]")?,
@@ -406,7 +412,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
 /// it.
 pub unsafe extern "C" fn fmi2CancelStep<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::CANCEL_STEP, |_inst| {
+        guard::<M>(c, &state::CANCEL_STEP, move |_inst| {
             error!("no asynchronous step to cancel (fmi2DoStep never returns fmi2Pending)")
         })
     }
@@ -419,7 +425,7 @@ pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
     value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_STATUS, |_inst| {
+        guard::<M>(c, &state::GET_STATUS, move |_inst| {
             out(value, "value")?;
             cosim::no_status(s, "fmi2Status")
         })
@@ -434,7 +440,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_REAL_STATUS, |inst| {
+        guard::<M>(c, &state::GET_REAL_STATUS, move |inst| {
             cosim::status(
                 s,
                 out(value, "value")?,
@@ -451,7 +457,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_INTEGER_STATUS, |_inst| {
+        guard::<M>(c, &state::GET_INTEGER_STATUS, move |_inst| {
             out(value, "value")?;
             cosim::no_status(s, "Integer")
         })
@@ -468,7 +474,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_BOOLEAN_STATUS, |inst| {
+        guard::<M>(c, &state::GET_BOOLEAN_STATUS, move |inst| {
             cosim::status(
                 s,
                 out(value, "value")?,
@@ -491,7 +497,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_STRING_STATUS, |_inst| {
+        guard::<M>(c, &state::GET_STRING_STATUS, move |_inst| {
             out(value, "value")?;
             cosim::no_status(s, "String")
         })
@@ -502,7 +508,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
 /// `fmi2EnterEventMode` (section 3.2.2).
 pub unsafe extern "C" fn fmi2EnterEventMode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::ENTER_EVENT_MODE, |inst| {
+        guard::<M>(c, &state::ENTER_EVENT_MODE, move |inst| {
             me::enter_mode(inst, State::EventMode)
         })
     }
@@ -514,7 +520,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
     event_info: *mut fmi2EventInfo,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::NEW_DISCRETE_STATES, |inst| {
+        guard::<M>(c, &state::NEW_DISCRETE_STATES, move |inst| {
             me::new_discrete_states(inst, out(event_info, "fmi2eventInfo")?)
         })
     }
@@ -523,7 +529,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
 /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+        guard::<M>(c, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
             me::enter_mode(inst, State::ContinuousTimeMode)
         })
     }
@@ -538,7 +544,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, |inst| {
+        guard::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
             let _ = no_set_fmu_state_prior_to_current_point;
             me::completed_integrator_step(
                 inst,
@@ -551,7 +557,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
 
 /// `fmi2SetTime` (section 3.2.1): a finite time.
 pub unsafe extern "C" fn fmi2SetTime<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    unsafe { guard::<M>(c, &state::SET_TIME, |inst| me::set_time(inst, time)) }
+    unsafe { guard::<M>(c, &state::SET_TIME, move |inst| me::set_time(inst, time)) }
 }
 
 /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
@@ -562,7 +568,7 @@ pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::SET_CONTINUOUS_STATES, |inst| {
+        guard::<M>(c, &state::SET_CONTINUOUS_STATES, move |inst| {
             me::set_continuous_states(inst, nx, slice(x, nx, "x[]")?)
         })
     }
@@ -575,7 +581,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_DERIVATIVES, |inst| {
+        guard::<M>(c, &state::GET_DERIVATIVES, move |inst| {
             me::get(
                 inst,
                 me::Vector::Derivatives,
@@ -593,7 +599,7 @@ pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
     ni: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_EVENT_INDICATORS, |inst| {
+        guard::<M>(c, &state::GET_EVENT_INDICATORS, move |inst| {
             me::get(
                 inst,
                 me::Vector::EventIndicators,
@@ -611,7 +617,7 @@ pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_CONTINUOUS_STATES, |inst| {
+        guard::<M>(c, &state::GET_CONTINUOUS_STATES, move |inst| {
             me::get(inst, me::Vector::States, nx, slice_mut(x, nx, "x[]")?)
         })
     }
@@ -624,7 +630,7 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, |inst| {
+        guard::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
             me::get(
                 inst,
                 me::Vector::Nominals,

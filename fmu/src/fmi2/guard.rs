@@ -4,8 +4,8 @@
 //! The guard checks the instance pointer (null, alignment, the version's tag), checks the
 //! call against the state table ([`super::state`]) and the instance's interface, runs the
 //! body under `catch_unwind`, and turns a failure into a status with a log line naming the
-//! function. The cheap accept tests of the hot calls are inside their bodies
-//! ([`Instance::do_step`], [`Instance::get_real`], [`Instance::set_real`]).
+//! function. A hot call's cheap accept test runs inside it, first ([`checked_or`]), and
+//! `fmi2DoStep`'s in [`Instance::do_step`].
 
 use super::c::*;
 use super::fmu_state::fnv1a;
@@ -13,7 +13,7 @@ use super::instance::Instance;
 use super::state::{Call, Interface, State};
 use crate::logging::Category;
 use crate::model::Model;
-use crate::status::{error, Fail, FmiResult};
+use crate::status::{Fail, FmiResult};
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -46,6 +46,9 @@ pub(crate) unsafe fn instance<'a, M: Model>(
     Some(unsafe { &mut *c.cast::<Instance<M>>() })
 }
 
+/// A version's words for why a call is refused in a state of an instance of an interface.
+pub(crate) type Refusal = fn(State, Interface, &Call) -> Fail;
+
 /// Runs `body` on a checked FMI 2.0 instance (see [`checked`]).
 #[inline(always)]
 pub(super) unsafe fn guard<M: Model>(
@@ -56,20 +59,54 @@ pub(super) unsafe fn guard<M: Model>(
     unsafe { checked(c, const { instance_tag::<M>() }, call, refusal, body) }
 }
 
+/// [`guard`] with a cheap accept test (see [`checked_or`]).
+#[inline(always)]
+pub(super) unsafe fn guard_or<M: Model>(
+    c: fmi2Component,
+    call: &'static Call,
+    accept: impl FnOnce(&mut Instance<M>) -> bool,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
+    unsafe {
+        checked_or(
+            c,
+            const { instance_tag::<M>() },
+            (call, refusal),
+            accept,
+            body,
+        )
+    }
+}
+
 /// Runs `body` on the instance behind `c` if it has `tag` and `call` is allowed in its state
 /// and interface (else the report of `refusal`), and turns the outcome into a status (FMI 2.0's
 /// and FMI 3.0's have the same values): the one place where statuses are made.
-///
-/// The success path is the tag check, the state table's bit test, the interface's bit test,
-/// one byte for the call trace and the body under one `catch_unwind`; everything that reports
-/// (a refusal, a failure, a panic, the trace) is in `#[cold]` functions, each under its own
-/// `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn checked<M: Model>(
     c: *mut c_void,
     tag: u64,
     call: &'static Call,
-    refusal: fn(State, Interface, &Call) -> Fail,
+    refusal: Refusal,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
+    unsafe { checked_or(c, tag, (call, refusal), |_| false, body) }
+}
+
+/// [`checked`] with a cheap accept test: `accept` runs first on an instance whose state and
+/// interface allow the call, outside `catch_unwind` (it must not panic: no model code), and
+/// answers `OK` if it did the call; anything it refuses takes `body`, with every check and
+/// message.
+///
+/// The way to `accept` is the tag check, the state table's bit test, the interface's bit test
+/// and one byte for the call trace; everything else (the body under `catch_unwind`, a refusal,
+/// the trace, a failure, a panic) is out of line, the reports in `#[cold]` functions, each
+/// under its own `catch_unwind`, so that a panic while reporting is fatal.
+#[inline(always)]
+pub(crate) unsafe fn checked_or<M: Model>(
+    c: *mut c_void,
+    tag: u64,
+    (call, refusal): (&'static Call, Refusal),
+    accept: impl FnOnce(&mut Instance<M>) -> bool,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
     // SAFETY: see the module's pointer rules.
@@ -80,11 +117,23 @@ pub(crate) unsafe fn checked<M: Model>(
     if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
         return refused(inst, call, refusal);
     }
-    if inst.logger.settings.traces_calls() && trace_panicked(inst, call) {
-        return fmi2Status_fmi2Fatal;
+    if inst.logger.settings.traces_calls() {
+        return traced(inst, call, body);
     }
-    // Only the status crosses the `catch_unwind` (a `Result` with a `String` inside would go
-    // through memory on the success path); `failed` catches its own panics.
+    if accept(inst) {
+        return fmi2Status_fmi2OK;
+    }
+    run(inst, call, body)
+}
+
+/// The body under `catch_unwind`. Only the status crosses it (a `Result` with a `String`
+/// inside would go through memory); `failed` catches its own panics.
+#[inline(never)]
+fn run<M: Model>(
+    inst: &mut Instance<M>,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
     let this = &mut *inst;
     let run = move || match body(&mut *this) {
         Ok(res) => res.status(),
@@ -96,14 +145,28 @@ pub(crate) unsafe fn checked<M: Model>(
     }
 }
 
+/// A call with the `logAll` trace: the trace, then the body.
+#[cold]
+#[inline(never)]
+fn traced<M: Model>(
+    inst: &mut Instance<M>,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
+    let logged = catch_unwind(AssertUnwindSafe(|| {
+        inst.log(Category::All, || format!("{} called", call.name));
+    }));
+    match logged {
+        Ok(()) => run(inst, call, body),
+        // Nothing is left to report it with but the status.
+        Err(_) => fmi2Status_fmi2Fatal,
+    }
+}
+
 /// A call the state table refuses, with the version's words for why.
 #[cold]
 #[inline(never)]
-fn refused<M: Model>(
-    inst: &mut Instance<M>,
-    call: &Call,
-    refusal: fn(State, Interface, &Call) -> Fail,
-) -> fmi2Status {
+fn refused<M: Model>(inst: &mut Instance<M>, call: &Call, refusal: Refusal) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
         let fail = refusal(inst.sim.state, inst.interface, call);
         report(inst, call.name, &fail)
@@ -128,16 +191,6 @@ fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
         state.name(),
         call.allowed_names()
     ))
-}
-
-/// The `logAll` trace of a call; true if logging it panicked.
-#[cold]
-#[inline(never)]
-fn trace_panicked<M: Model>(inst: &Instance<M>, call: &Call) -> bool {
-    catch_unwind(AssertUnwindSafe(|| {
-        inst.log(Category::All, || format!("{} called", call.name));
-    }))
-    .is_err()
 }
 
 /// A body that returned a failure.
@@ -218,37 +271,56 @@ pub(crate) const fn max_len<T, V>() -> usize {
     isize::MAX as usize / if size == 0 { 1 } else { size }
 }
 
-/// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise.
+/// The array `ptr[0..n]`; NULL is fine for `n == 0` and refused otherwise. The cheap accept
+/// test first, the message only for a refused array.
+#[inline(always)]
 pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
+    if n != 0 && !ptr.is_null() && n <= max_len::<T, T>() {
+        // SAFETY: non-null; the host promises `n` valid elements (module pointer rules).
+        return Ok(unsafe { std::slice::from_raw_parts(ptr, n) });
+    }
     if n == 0 {
         return Ok(&[]);
     }
-    if ptr.is_null() {
-        return error!("{what} is NULL but its length is {n}");
-    }
-    if n > max_len::<T, T>() {
-        return error!("{what} has an impossible length {n}");
-    }
-    // SAFETY: non-null; the host promises `n` valid elements (module pointer rules).
-    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+    Err(bad_array(what, n, ptr.is_null()))
 }
 
 /// The writable array `ptr[0..n]`, with the rules of [`slice`].
+#[inline(always)]
 pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
-    // The checks of `slice`, whose empty slice is not the writable one.
+    if n != 0 && !ptr.is_null() && n <= max_len::<T, T>() {
+        // SAFETY: non-null; the host promises `n` valid, writable elements it does not alias.
+        return Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) });
+    }
     if n == 0 {
         return Ok(&mut []);
     }
-    unsafe { slice(ptr, n, what) }?;
-    // SAFETY: non-null; the host promises `n` valid, writable elements it does not alias.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+    Err(bad_array(what, n, ptr.is_null()))
+}
+
+/// Why the array `what` of length `n > 0` is refused.
+#[cold]
+#[inline(never)]
+fn bad_array(what: &str, n: usize, null: bool) -> Fail {
+    Fail::Error(if null {
+        format!("{what} is NULL but its length is {n}")
+    } else {
+        format!("{what} has an impossible length {n}")
+    })
 }
 
 /// The value behind an out-pointer, refused when NULL.
+#[inline(always)]
 pub(crate) unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> FmiResult<&'a mut T> {
     // SAFETY: the host promises a valid pointer when it is non-null.
     match unsafe { ptr.as_mut() } {
         Some(r) => Ok(r),
-        None => error!("{what} is NULL"),
+        None => Err(null_pointer(what)),
     }
+}
+
+#[cold]
+#[inline(never)]
+fn null_pointer(what: &str) -> Fail {
+    Fail::Error(format!("{what} is NULL"))
 }

@@ -3,6 +3,7 @@
 //! and the call's state mask; the methods here check everything else (value references,
 //! types, causality, numbers).
 
+use super::guard::max_len;
 use super::state::{settable_in, Interface, State};
 use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
@@ -488,20 +489,36 @@ impl<M: Model> Instance<M> {
         Ok(Res::Ok)
     }
 
-    /// Reals: the cheap accept test first (nothing to compute first, every value reference a
-    /// declared Real), the full checks only for what it refuses.
-    #[inline]
     pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        if !self.sim.dirty && self.get_reals_at_once(vrs, out) {
-            return Ok(Res::Ok);
-        }
         self.get((vrs, out), Access::Real, Values::real)
     }
 
-    /// True if every value reference is a declared Real, with the values in `out`; false (and
-    /// `out` partly written) for the full checks and their messages. Cannot panic.
-    #[inline]
-    pub(crate) fn get_reals_at_once(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+    /// The cheap accept test of `fmi2GetReal` and `fmi3GetFloat64` (`ptr` arrays of `n`
+    /// elements, as the host passed them): true if there is nothing to compute first, both
+    /// arrays can be taken as they are and every value reference is a declared Real, with the
+    /// values in `out`; false (and `out` partly written) for the full checks and their
+    /// messages. Cannot panic: it runs outside `catch_unwind`.
+    ///
+    /// # Safety
+    /// The pointer rules of the C functions: `vrs` and `out` have `n` elements, `out` writable
+    /// and not aliasing `vrs`.
+    #[inline(always)]
+    pub(crate) unsafe fn get_reals_at_once(
+        &self,
+        vrs: *const u32,
+        n: usize,
+        out: *mut f64,
+    ) -> bool {
+        if self.sim.dirty || vrs.is_null() || out.is_null() || n > max_len::<u32, f64>() {
+            return false;
+        }
+        // SAFETY: non-null, of a possible length; the caller's promise.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(vrs, n),
+                std::slice::from_raw_parts_mut(out, n),
+            )
+        };
         let variables = M::variables();
         // As long as the declaration (always, but the compiler does not know), so that one
         // test per value covers both.
@@ -577,46 +594,62 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Sets reals, all or none: every value is checked before any is stored. In stepComplete
-    /// the cheap accept test first: Real inputs within their range are settable there, and
-    /// their bookkeeping has nothing to do (inputs are never tunable parameters).
-    #[inline]
-    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        if self.sim.state == State::StepComplete && self.set_reals_at_once(vrs, values) {
-            return Ok(Res::Ok);
+    /// The cheap accept test of `fmi2SetReal` and `fmi3SetFloat64` (arrays as in
+    /// [`get_reals_at_once`](Self::get_reals_at_once)): true if the instance is in
+    /// stepComplete and every value is for a Real input and within its range (one range test
+    /// per value, [`real_input_bounds`]), with the values stored; false, with nothing stored,
+    /// for the full checks and their messages. In stepComplete inputs are settable and their
+    /// bookkeeping has nothing to do (inputs are never tunable parameters). Cannot panic.
+    ///
+    /// # Safety
+    /// `vrs` and `values` have `n` elements.
+    #[inline(always)]
+    pub(crate) unsafe fn set_reals_at_once(
+        &mut self,
+        vrs: *const u32,
+        n: usize,
+        values: *const f64,
+    ) -> bool {
+        if self.sim.state != State::StepComplete
+            || vrs.is_null()
+            || values.is_null()
+            || n > max_len::<u32, f64>()
+        {
+            return false;
         }
-        self.set_real_checked(vrs, values)
-    }
-
-    /// True if every value is for a Real input and within its range (one range test per
-    /// value, [`real_input_bounds`]), with the values stored; false, with nothing stored, for
-    /// the full checks and their messages. Cannot panic.
-    #[inline]
-    pub(crate) fn set_reals_at_once(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        let n = M::variables().len();
+        // SAFETY: non-null, of a possible length; the caller's promise.
+        let (vrs, values) = unsafe {
+            (
+                std::slice::from_raw_parts(vrs, n),
+                std::slice::from_raw_parts(values, n),
+            )
+        };
+        let len = M::variables().len();
         // All three as long as the declaration (always, but the compiler does not know), so
         // that one test per value proves every index in bounds.
         let (Some((lo, hi)), Some(reals)) = (
-            self.real_input_bounds.get(..2 * n).map(|b| b.split_at(n)),
-            self.sim.values.reals_mut().get_mut(..n),
+            self.real_input_bounds
+                .get(..2 * len)
+                .map(|b| b.split_at(len)),
+            self.sim.values.reals_mut().get_mut(..len),
         ) else {
             return false;
         };
         for (&vr, &x) in vrs.iter().zip(values) {
             let vr = vr as usize;
-            if !(vr < n && x >= lo[vr] && x <= hi[vr]) {
+            if !(vr < len && x >= lo[vr] && x <= hi[vr]) {
                 return false;
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            reals[vr as usize] = x;
+            // SAFETY: `vr < len = reals.len()`, tested in the loop above.
+            unsafe { *reals.get_unchecked_mut(vr as usize) = x };
         }
         true
     }
 
-    #[cold]
-    #[inline(never)]
-    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+    /// Sets reals, all or none: every value is checked before any is stored.
+    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {

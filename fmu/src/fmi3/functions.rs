@@ -5,9 +5,10 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::c::*;
-use super::{guard, imp, state, states};
+use super::{guard, guard_or, imp, state, states};
 use crate::fmi2::guard::{out, slice, slice_mut};
 use crate::fmi2::me;
+use crate::fmi2::Instance;
 use crate::model::Model;
 use state::State;
 use std::os::raw::c_char;
@@ -110,7 +111,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_DEBUG_LOGGING, |inst| {
+        guard::<M>(instance, &state::SET_DEBUG_LOGGING, move |inst| {
             imp::set_debug_logging(
                 inst,
                 logging_on,
@@ -131,7 +132,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode<M: Model>(
     stop_time: fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ENTER_INITIALIZATION_MODE, |inst| {
+        guard::<M>(instance, &state::ENTER_INITIALIZATION_MODE, move |inst| {
             imp::enter_initialization_mode(
                 inst,
                 tolerance_defined.then_some(tolerance),
@@ -147,7 +148,7 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode<M: Model>(
     instance: fmi3Instance,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::EXIT_INITIALIZATION_MODE, |inst| {
+        guard::<M>(instance, &state::EXIT_INITIALIZATION_MODE, move |inst| {
             inst.exit_initialization_mode()
         })
     }
@@ -156,19 +157,19 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode<M: Model>(
 /// From Continuous-Time Mode (Model Exchange).
 pub unsafe extern "C" fn fmi3EnterEventMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ENTER_EVENT_MODE, |inst| {
+        guard::<M>(instance, &state::ENTER_EVENT_MODE, move |inst| {
             me::enter_mode(inst, State::EventMode)
         })
     }
 }
 
 pub unsafe extern "C" fn fmi3Terminate<M: Model>(instance: fmi3Instance) -> fmi3Status {
-    unsafe { guard::<M>(instance, &state::TERMINATE, |inst| inst.terminate()) }
+    unsafe { guard::<M>(instance, &state::TERMINATE, move |inst| inst.terminate()) }
 }
 
 /// Back to Instantiated, as after instantiation.
 pub unsafe extern "C" fn fmi3Reset<M: Model>(instance: fmi3Instance) -> fmi3Status {
-    unsafe { guard::<M>(instance, &state::RESET, |inst| inst.reset()) }
+    unsafe { guard::<M>(instance, &state::RESET, move |inst| inst.reset()) }
 }
 
 pub unsafe extern "C" fn fmi3GetFloat32<M: Model>(
@@ -179,7 +180,7 @@ pub unsafe extern "C" fn fmi3GetFloat32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_FLOAT32, |_inst| {
+        guard::<M>(instance, &state::GET_FLOAT32, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
         })
     }
@@ -193,8 +194,11 @@ pub unsafe extern "C" fn fmi3GetFloat64<M: Model>(
     values: *mut fmi3Float64,
     n_values: usize,
 ) -> fmi3Status {
+    let accept = move |inst: &mut Instance<M>| {
+        n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
+    };
     unsafe {
-        guard::<M>(instance, &state::GET_FLOAT64, |inst| {
+        guard_or::<M>(instance, &state::GET_FLOAT64, accept, move |inst| {
             imp::get_float64(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -212,7 +216,7 @@ pub unsafe extern "C" fn fmi3GetInt8<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INT8, |_inst| {
+        guard::<M>(instance, &state::GET_INT8, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
         })
     }
@@ -226,7 +230,7 @@ pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_UINT8, |_inst| {
+        guard::<M>(instance, &state::GET_UINT8, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
         })
     }
@@ -240,7 +244,7 @@ pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INT16, |_inst| {
+        guard::<M>(instance, &state::GET_INT16, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
         })
     }
@@ -254,7 +258,7 @@ pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_UINT16, |_inst| {
+        guard::<M>(instance, &state::GET_UINT16, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
         })
     }
@@ -269,7 +273,7 @@ pub unsafe extern "C" fn fmi3GetInt32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INT32, |inst| {
+        guard::<M>(instance, &state::GET_INT32, move |inst| {
             imp::get_int32(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -287,7 +291,7 @@ pub unsafe extern "C" fn fmi3GetUInt32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_UINT32, |_inst| {
+        guard::<M>(instance, &state::GET_UINT32, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
         })
     }
@@ -302,7 +306,7 @@ pub unsafe extern "C" fn fmi3GetInt64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INT64, |inst| {
+        guard::<M>(instance, &state::GET_INT64, move |inst| {
             imp::get_int64(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -320,7 +324,7 @@ pub unsafe extern "C" fn fmi3GetUInt64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_UINT64, |_inst| {
+        guard::<M>(instance, &state::GET_UINT64, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
         })
     }
@@ -334,7 +338,7 @@ pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_BOOLEAN, |inst| {
+        guard::<M>(instance, &state::GET_BOOLEAN, move |inst| {
             imp::get_boolean(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -352,7 +356,7 @@ pub unsafe extern "C" fn fmi3GetString<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_STRING, |_inst| {
+        guard::<M>(instance, &state::GET_STRING, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
         })
     }
@@ -367,7 +371,7 @@ pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_BINARY, |_inst| {
+        guard::<M>(instance, &state::GET_BINARY, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
         })
     }
@@ -379,7 +383,7 @@ pub unsafe extern "C" fn fmi3GetClock<M: Model>(
     _nvr: usize,
     _values: *mut fmi3Clock,
 ) -> fmi3Status {
-    unsafe { guard::<M>(instance, &state::GET_CLOCK, |_inst| imp::unreachable()) }
+    unsafe { guard::<M>(instance, &state::GET_CLOCK, move |_inst| imp::unreachable()) }
 }
 
 pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
@@ -390,7 +394,7 @@ pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_FLOAT32, |_inst| {
+        guard::<M>(instance, &state::SET_FLOAT32, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
         })
     }
@@ -405,8 +409,11 @@ pub unsafe extern "C" fn fmi3SetFloat64<M: Model>(
     values: *const fmi3Float64,
     n_values: usize,
 ) -> fmi3Status {
+    let accept = move |inst: &mut Instance<M>| {
+        n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
+    };
     unsafe {
-        guard::<M>(instance, &state::SET_FLOAT64, |inst| {
+        guard_or::<M>(instance, &state::SET_FLOAT64, accept, move |inst| {
             imp::set_float64(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -424,7 +431,7 @@ pub unsafe extern "C" fn fmi3SetInt8<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INT8, |_inst| {
+        guard::<M>(instance, &state::SET_INT8, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
         })
     }
@@ -438,7 +445,7 @@ pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_UINT8, |_inst| {
+        guard::<M>(instance, &state::SET_UINT8, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
         })
     }
@@ -452,7 +459,7 @@ pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INT16, |_inst| {
+        guard::<M>(instance, &state::SET_INT16, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
         })
     }
@@ -466,7 +473,7 @@ pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_UINT16, |_inst| {
+        guard::<M>(instance, &state::SET_UINT16, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
         })
     }
@@ -480,7 +487,7 @@ pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INT32, |inst| {
+        guard::<M>(instance, &state::SET_INT32, move |inst| {
             imp::set_int32(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -498,7 +505,7 @@ pub unsafe extern "C" fn fmi3SetUInt32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_UINT32, |_inst| {
+        guard::<M>(instance, &state::SET_UINT32, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
         })
     }
@@ -513,7 +520,7 @@ pub unsafe extern "C" fn fmi3SetInt64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INT64, |inst| {
+        guard::<M>(instance, &state::SET_INT64, move |inst| {
             imp::set_int64(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -531,7 +538,7 @@ pub unsafe extern "C" fn fmi3SetUInt64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_UINT64, |_inst| {
+        guard::<M>(instance, &state::SET_UINT64, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
         })
     }
@@ -545,7 +552,7 @@ pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_BOOLEAN, |inst| {
+        guard::<M>(instance, &state::SET_BOOLEAN, move |inst| {
             imp::set_boolean(
                 inst,
                 slice(vr, nvr, "valueReferences[]")?,
@@ -563,7 +570,7 @@ pub unsafe extern "C" fn fmi3SetString<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_STRING, |_inst| {
+        guard::<M>(instance, &state::SET_STRING, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
         })
     }
@@ -578,7 +585,7 @@ pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_BINARY, |_inst| {
+        guard::<M>(instance, &state::SET_BINARY, move |_inst| {
             imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
         })
     }
@@ -590,7 +597,7 @@ pub unsafe extern "C" fn fmi3SetClock<M: Model>(
     _nvr: usize,
     _values: *const fmi3Clock,
 ) -> fmi3Status {
-    unsafe { guard::<M>(instance, &state::SET_CLOCK, |_inst| imp::unreachable()) }
+    unsafe { guard::<M>(instance, &state::SET_CLOCK, move |_inst| imp::unreachable()) }
 }
 
 /// The dependencies of an unknown in the current state (section 2.3.9): the
@@ -605,7 +612,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies<M: Model>(
         guard::<M>(
             instance,
             &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES,
-            |inst| {
+            move |inst| {
                 imp::number_of_dependencies(
                     inst,
                     value_reference,
@@ -626,7 +633,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies<M: Model>(
     n_dependencies: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_VARIABLE_DEPENDENCIES, |inst| {
+        guard::<M>(instance, &state::GET_VARIABLE_DEPENDENCIES, move |inst| {
             imp::dependencies(
                 inst,
                 dependent,
@@ -656,7 +663,7 @@ pub unsafe extern "C" fn fmi3GetFMUState<M: Model>(
     fmu_state: *mut fmi3FMUState,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_FMU_STATE, |inst| {
+        guard::<M>(instance, &state::GET_FMU_STATE, move |inst| {
             states::get(inst, out(fmu_state, "FMUState")?)
         })
     }
@@ -667,7 +674,7 @@ pub unsafe extern "C" fn fmi3SetFMUState<M: Model>(
     fmu_state: fmi3FMUState,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_FMU_STATE, |inst| {
+        guard::<M>(instance, &state::SET_FMU_STATE, move |inst| {
             states::set(inst, fmu_state)
         })
     }
@@ -678,7 +685,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState<M: Model>(
     fmu_state: *mut fmi3FMUState,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::FREE_FMU_STATE, |inst| {
+        guard::<M>(instance, &state::FREE_FMU_STATE, move |inst| {
             states::free(inst, out(fmu_state, "FMUState")?)
         })
     }
@@ -690,7 +697,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize<M: Model>(
     size: *mut usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SERIALIZED_FMU_STATE_SIZE, |inst| {
+        guard::<M>(instance, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
             states::size(inst, out(size, "size")?, fmu_state)
         })
     }
@@ -703,7 +710,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState<M: Model>(
     size: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SERIALIZE_FMU_STATE, |inst| {
+        guard::<M>(instance, &state::SERIALIZE_FMU_STATE, move |inst| {
             states::serialize_to(inst, fmu_state, serialized_state, size)
         })
     }
@@ -716,7 +723,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState<M: Model>(
     fmu_state: *mut fmi3FMUState,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::DESERIALIZE_FMU_STATE, |inst| {
+        guard::<M>(instance, &state::DESERIALIZE_FMU_STATE, move |inst| {
             states::deserialize_to(
                 inst,
                 out(fmu_state, "FMUState")?,
@@ -740,7 +747,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative<M: Model>(
     n_sensitivity: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_DIRECTIONAL_DERIVATIVE, |inst| {
+        guard::<M>(instance, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
             imp::partial_derivatives(
                 inst,
                 (
@@ -770,7 +777,7 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative<M: Model>(
     n_sensitivity: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_ADJOINT_DERIVATIVE, |inst| {
+        guard::<M>(instance, &state::GET_ADJOINT_DERIVATIVE, move |inst| {
             imp::partial_derivatives(
                 inst,
                 (
@@ -791,7 +798,7 @@ pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
     instance: fmi3Instance,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ENTER_CONFIGURATION_MODE, |_inst| {
+        guard::<M>(instance, &state::ENTER_CONFIGURATION_MODE, move |_inst| {
             imp::unreachable()
         })
     }
@@ -799,7 +806,7 @@ pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
 
 pub unsafe extern "C" fn fmi3ExitConfigurationMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::EXIT_CONFIGURATION_MODE, |_inst| {
+        guard::<M>(instance, &state::EXIT_CONFIGURATION_MODE, move |_inst| {
             imp::unreachable()
         })
     }
@@ -813,7 +820,7 @@ pub unsafe extern "C" fn fmi3GetIntervalDecimal<M: Model>(
     _qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INTERVAL_DECIMAL, |_inst| {
+        guard::<M>(instance, &state::GET_INTERVAL_DECIMAL, move |_inst| {
             imp::unreachable()
         })
     }
@@ -828,7 +835,7 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction<M: Model>(
     _qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_INTERVAL_FRACTION, |_inst| {
+        guard::<M>(instance, &state::GET_INTERVAL_FRACTION, move |_inst| {
             imp::unreachable()
         })
     }
@@ -841,7 +848,7 @@ pub unsafe extern "C" fn fmi3GetShiftDecimal<M: Model>(
     _shifts: *mut fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_SHIFT_DECIMAL, |_inst| {
+        guard::<M>(instance, &state::GET_SHIFT_DECIMAL, move |_inst| {
             imp::unreachable()
         })
     }
@@ -855,7 +862,7 @@ pub unsafe extern "C" fn fmi3GetShiftFraction<M: Model>(
     _resolutions: *mut fmi3UInt64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_SHIFT_FRACTION, |_inst| {
+        guard::<M>(instance, &state::GET_SHIFT_FRACTION, move |_inst| {
             imp::unreachable()
         })
     }
@@ -868,7 +875,7 @@ pub unsafe extern "C" fn fmi3SetIntervalDecimal<M: Model>(
     _intervals: *const fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INTERVAL_DECIMAL, |_inst| {
+        guard::<M>(instance, &state::SET_INTERVAL_DECIMAL, move |_inst| {
             imp::unreachable()
         })
     }
@@ -882,7 +889,7 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction<M: Model>(
     _resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_INTERVAL_FRACTION, |_inst| {
+        guard::<M>(instance, &state::SET_INTERVAL_FRACTION, move |_inst| {
             imp::unreachable()
         })
     }
@@ -895,7 +902,7 @@ pub unsafe extern "C" fn fmi3SetShiftDecimal<M: Model>(
     _shifts: *const fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_SHIFT_DECIMAL, |_inst| {
+        guard::<M>(instance, &state::SET_SHIFT_DECIMAL, move |_inst| {
             imp::unreachable()
         })
     }
@@ -909,7 +916,7 @@ pub unsafe extern "C" fn fmi3SetShiftFraction<M: Model>(
     _resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_SHIFT_FRACTION, |_inst| {
+        guard::<M>(instance, &state::SET_SHIFT_FRACTION, move |_inst| {
             imp::unreachable()
         })
     }
@@ -919,7 +926,7 @@ pub unsafe extern "C" fn fmi3EvaluateDiscreteStates<M: Model>(
     instance: fmi3Instance,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::EVALUATE_DISCRETE_STATES, |_inst| {
+        guard::<M>(instance, &state::EVALUATE_DISCRETE_STATES, move |_inst| {
             imp::unreachable()
         })
     }
@@ -936,7 +943,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates<M: Model>(
     next_event_time: *mut fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::UPDATE_DISCRETE_STATES, |inst| {
+        guard::<M>(instance, &state::UPDATE_DISCRETE_STATES, move |inst| {
             me::update_discrete_states(
                 inst,
                 (
@@ -967,7 +974,7 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(
     instance: fmi3Instance,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+        guard::<M>(instance, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
             me::enter_mode(inst, State::ContinuousTimeMode)
         })
     }
@@ -982,7 +989,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep<M: Model>(
     terminate_simulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::COMPLETED_INTEGRATOR_STEP, |inst| {
+        guard::<M>(instance, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
             me::completed_integrator_step(
                 inst,
                 out(enter_event_mode, "enterEventMode")?,
@@ -996,7 +1003,11 @@ pub unsafe extern "C" fn fmi3SetTime<M: Model>(
     instance: fmi3Instance,
     time: fmi3Float64,
 ) -> fmi3Status {
-    unsafe { guard::<M>(instance, &state::SET_TIME, |inst| me::set_time(inst, time)) }
+    unsafe {
+        guard::<M>(instance, &state::SET_TIME, move |inst| {
+            me::set_time(inst, time)
+        })
+    }
 }
 
 pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
@@ -1005,7 +1016,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
     n_continuous_states: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::SET_CONTINUOUS_STATES, |inst| {
+        guard::<M>(instance, &state::SET_CONTINUOUS_STATES, move |inst| {
             me::set_continuous_states(
                 inst,
                 n_continuous_states,
@@ -1021,14 +1032,18 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives<M: Model>(
     n_continuous_states: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_CONTINUOUS_STATE_DERIVATIVES, |inst| {
-            me::get(
-                inst,
-                me::Vector::Derivatives,
-                n_continuous_states,
-                slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
-            )
-        })
+        guard::<M>(
+            instance,
+            &state::GET_CONTINUOUS_STATE_DERIVATIVES,
+            move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::Derivatives,
+                    n_continuous_states,
+                    slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
+                )
+            },
+        )
     }
 }
 
@@ -1038,7 +1053,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators<M: Model>(
     n_event_indicators: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_EVENT_INDICATORS, |inst| {
+        guard::<M>(instance, &state::GET_EVENT_INDICATORS, move |inst| {
             me::get(
                 inst,
                 me::Vector::EventIndicators,
@@ -1055,7 +1070,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates<M: Model>(
     n_continuous_states: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_CONTINUOUS_STATES, |inst| {
+        guard::<M>(instance, &state::GET_CONTINUOUS_STATES, move |inst| {
             me::get(
                 inst,
                 me::Vector::States,
@@ -1075,7 +1090,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates<M: Model>(
         guard::<M>(
             instance,
             &state::GET_NOMINALS_OF_CONTINUOUS_STATES,
-            |inst| {
+            move |inst| {
                 me::get(
                     inst,
                     me::Vector::Nominals,
@@ -1092,13 +1107,17 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators<M: Model>(
     n_event_indicators: *mut usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_NUMBER_OF_EVENT_INDICATORS, |inst| {
-            me::number_of(
-                inst,
-                me::Vector::EventIndicators,
-                out(n_event_indicators, "nEventIndicators")?,
-            )
-        })
+        guard::<M>(
+            instance,
+            &state::GET_NUMBER_OF_EVENT_INDICATORS,
+            move |inst| {
+                me::number_of(
+                    inst,
+                    me::Vector::EventIndicators,
+                    out(n_event_indicators, "nEventIndicators")?,
+                )
+            },
+        )
     }
 }
 
@@ -1107,19 +1126,23 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates<M: Model>(
     n_continuous_states: *mut usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_NUMBER_OF_CONTINUOUS_STATES, |inst| {
-            me::number_of(
-                inst,
-                me::Vector::States,
-                out(n_continuous_states, "nContinuousStates")?,
-            )
-        })
+        guard::<M>(
+            instance,
+            &state::GET_NUMBER_OF_CONTINUOUS_STATES,
+            move |inst| {
+                me::number_of(
+                    inst,
+                    me::Vector::States,
+                    out(n_continuous_states, "nContinuousStates")?,
+                )
+            },
+        )
     }
 }
 
 pub unsafe extern "C" fn fmi3EnterStepMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ENTER_STEP_MODE, |_inst| {
+        guard::<M>(instance, &state::ENTER_STEP_MODE, move |_inst| {
             imp::unreachable()
         })
     }
@@ -1136,7 +1159,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::GET_OUTPUT_DERIVATIVES, |inst| {
+        guard::<M>(instance, &state::GET_OUTPUT_DERIVATIVES, move |inst| {
             inst.get_output_derivatives(
                 slice(vr, nvr, "valueReferences[]")?,
                 slice(orders, nvr, "orders[]")?,
@@ -1160,7 +1183,7 @@ pub unsafe extern "C" fn fmi3DoStep<M: Model>(
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::DO_STEP, |inst| {
+        guard::<M>(instance, &state::DO_STEP, move |inst| {
             imp::do_step(
                 inst,
                 current_communication_point,
@@ -1182,7 +1205,7 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition<M: Model>(
     _activation_time: fmi3Float64,
 ) -> fmi3Status {
     unsafe {
-        guard::<M>(instance, &state::ACTIVATE_MODEL_PARTITION, |_inst| {
+        guard::<M>(instance, &state::ACTIVATE_MODEL_PARTITION, move |_inst| {
             imp::unreachable()
         })
     }

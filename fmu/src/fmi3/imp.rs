@@ -30,11 +30,13 @@ pub(super) fn unreachable() -> FmiResult {
 
 /// The array `ptr[0..n]` of an array function, whose `nValues` must be `n` (every variable
 /// is a scalar).
+#[inline(always)]
 pub(super) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> FmiResult<&'a [T]> {
     check_n_values(n, n_values)?;
     unsafe { slice(ptr, n, "values[]") }
 }
 
+#[inline(always)]
 pub(super) unsafe fn values_mut<'a, T>(
     ptr: *mut T,
     n: usize,
@@ -44,13 +46,20 @@ pub(super) unsafe fn values_mut<'a, T>(
     unsafe { slice_mut(ptr, n, "values[]") }
 }
 
+#[inline(always)]
 fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
-    if n != n_values {
-        return error!(
-            "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
-        );
+    if n == n_values {
+        return Ok(());
     }
-    Ok(())
+    Err(n_values_mismatch(n, n_values))
+}
+
+#[cold]
+#[inline(never)]
+fn n_values_mismatch(n: usize, n_values: usize) -> Fail {
+    Fail::Error(format!(
+        "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
+    ))
 }
 
 /// The variable of `vr`, `None` for `time`, or an error naming the number.
@@ -404,10 +413,6 @@ pub(super) fn get_float64<M: Model>(
     vrs: &[u32],
     out: &mut [f64],
 ) -> FmiResult {
-    // The cheap accept test first: declared Reals only (so not `time`), nothing to compute.
-    if !inst.sim.dirty && inst.get_reals_at_once(vrs, out) {
-        return Ok(Res::Ok);
-    }
     typed::<M>(vrs, Type::Float64)?;
     let time = time_vr::<M>();
     if !vrs.contains(&time) {
@@ -433,16 +438,13 @@ macro_rules! typed_access {
     )*};
 }
 
-/// `fmi3SetFloat64`: the cheap accept test first (Real inputs within their range in Step Mode,
-/// so not `time`), the full checks only for what it refuses.
+/// `fmi3SetFloat64`: Float64 variables, not `time`; in Continuous-Time Mode continuous states
+/// too.
 pub(super) fn set_float64<M: Model>(
     inst: &mut Instance<M>,
     vrs: &[u32],
     values: &[f64],
 ) -> FmiResult {
-    if inst.sim.state == State::StepComplete && inst.set_reals_at_once(vrs, values) {
-        return Ok(Res::Ok);
-    }
     typed::<M>(vrs, Type::Float64)?;
     if vrs.contains(&time_vr::<M>()) {
         return error!("cannot set 'time' (causality independent)");

@@ -79,6 +79,18 @@ unsafe fn guard<M: Model>(
     unsafe { crate::fmi2::guard::checked(c, const { instance_tag::<M>() }, call, refusal, body) }
 }
 
+/// [`guard`] with a cheap accept test (`fmi2::guard::checked_or`).
+#[inline(always)]
+unsafe fn guard_or<M: Model>(
+    c: fmi3Instance,
+    call: &'static Call,
+    accept: impl FnOnce(&mut Instance<M>) -> bool,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi3Status {
+    let tag = const { instance_tag::<M>() };
+    unsafe { crate::fmi2::guard::checked_or(c, tag, (call, refusal), accept, body) }
+}
+
 /// Why `call` is refused in `state` of an instance of `interface`.
 fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
     if state == State::Fatal {
