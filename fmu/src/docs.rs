@@ -4,8 +4,8 @@
 //! Both are deterministic (no dates), like the model description.
 
 use crate::description::{self as xml, escape};
-use crate::fmi2::state::Interface;
 use crate::model::ModelInfo;
+use crate::state::Interface;
 use crate::var::{EnumType, Kind, Variable};
 use crate::version::Fmi;
 use crate::Model;

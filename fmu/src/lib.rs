@@ -3,19 +3,23 @@
 //! (`Capabilities::model_exchange`, [`Model::evaluate`]).
 //!
 //! A model crate declares its variables once ([`variables!`]) and implements [`Model`] in plain
-//! safe Rust; a one-line FMU crate calls [`export_fmu!`] for it. This crate owns every `extern "C"` function,
-//! every `unsafe` block, the FMI state machine, logging, FMU state and the model description.
+//! safe Rust; a one-line FMU crate calls [`export_fmu!`] for it. This crate owns every
+//! `extern "C"` function, every `unsafe` block, the FMI state machine, logging, FMU state and
+//! the model description.
 //!
 //! # Where things are
-//! - [`fmi2`]: FMI 2.0 co-simulation and Model Exchange (`fmi2::me`): the tables of the C
-//!   functions (which give the generic functions and `export_fmu!`), the guard, the hot path, one module per group of functions,
-//!   the instance and the state machine; [`c`] (its C types), [`state`] and [`fmu_state`] are
-//!   re-exported here.
+//! - [`core`]: what both versions share, named by meaning and generic over the version's
+//!   [`core::Api`]: the instance and its semantics, the states, the one guard, FMU states and
+//!   Model Exchange; [`state`] and [`fmu_state`] are re-exported here.
+//! - [`fmi2`], [`fmi3`]: the adapters, each with its C types, its state table, its C functions
+//!   (plain generic functions, `fmu::fmi2::fmi2DoStep::<M>`) and its words for the core;
+//!   `fmi2`'s C types are [`c`]. Neither imports the other; the core imports neither.
+//! - `export`: [`export_fmu!`], the `#[no_mangle]` one-line forwards of both versions.
 //! - [`description`] (also [`xml`]): `modelDescription.xml` from a declaration, the checks of
 //!   the declaration, the rules of section 2.2.7, units, the GUID and the one XML writer.
 //! - [`docs`]: the HTML documentation and the README's variable tables.
 //! - [`logging`]: the host's logger, [`LOG_CATEGORIES`] and the logging policy.
-//! - [`status`]: `Result<Res, Fail>` inside, `fmi2Status` only at the boundary.
+//! - [`status`]: `Result<Res, Fail>` inside, the C status only at the boundary.
 //!
 //! # Policies
 //! - Every `fmi2Error` moves the instance to the error state, every `fmi2Fatal` to fatal
@@ -45,6 +49,7 @@ pub use model::{
 };
 pub use var::{Causality, Dependencies, EnumType, Initial, Kind, Variability, Variable};
 
+pub mod core;
 pub mod description;
 pub mod docs;
 pub mod fmi2;
@@ -53,8 +58,9 @@ pub mod logging;
 pub mod status;
 pub mod version;
 
+pub use core::{fmu_state, state};
 pub use description as xml;
-pub use fmi2::{c, fmu_state, state};
+pub use fmi2::c;
 
 pub use logging::LOG_CATEGORIES;
-pub use version::{Fmi, Name};
+pub use version::Fmi;

@@ -345,7 +345,8 @@ pub enum ModelError {
 pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     const INFO: ModelInfo;
 
-    /// Every variable, in value-reference order (the `VARIABLES` of [`variables!`](crate::variables)).
+    /// Every variable, in value-reference order (the `VARIABLES` of
+    /// [`variables!`](crate::variables)).
     /// Must not panic: the layer's hot paths call it outside `catch_unwind`.
     fn variables() -> &'static [Variable];
 

@@ -1,11 +1,16 @@
 //! Outcomes inside the layer. Function bodies return `Result<Res, Fail>` so that `?` works;
-//! only the boundary ([`crate::fmi2`]) turns them into an `fmi2Status`.
+//! only the guard turns them into a [`Status`].
 
-use crate::c::{
-    fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal,
-    fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
-};
 use crate::model::ModelError;
+
+/// A status as the C functions of both versions return it: `fmi2Status` and `fmi3Status` are
+/// the same C enumeration values (`fmi2::c`, `fmi3::c` assert it).
+pub type Status = std::os::raw::c_uint;
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
+pub const ERROR: Status = 3;
+pub const FATAL: Status = 4;
 
 /// A successful call: `fmi2OK`, or `fmi2Warning` (whose message was logged where it arose).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,21 +35,21 @@ pub type FmiResult<T = Res> = Result<T, Fail>;
 
 impl Res {
     #[must_use]
-    pub const fn status(self) -> fmi2Status {
+    pub const fn status(self) -> Status {
         match self {
-            Self::Ok => fmi2Status_fmi2OK,
-            Self::Warning => fmi2Status_fmi2Warning,
+            Self::Ok => OK,
+            Self::Warning => WARNING,
         }
     }
 }
 
 impl Fail {
     #[must_use]
-    pub const fn status(&self) -> fmi2Status {
+    pub const fn status(&self) -> Status {
         match self {
-            Self::Discard(_) => fmi2Status_fmi2Discard,
-            Self::Error(_) => fmi2Status_fmi2Error,
-            Self::Fatal(_) => fmi2Status_fmi2Fatal,
+            Self::Discard(_) => DISCARD,
+            Self::Error(_) => ERROR,
+            Self::Fatal(_) => FATAL,
         }
     }
 

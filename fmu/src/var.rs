@@ -84,7 +84,8 @@ pub struct Variable {
     pub max: Option<f64>,
     /// For outputs: dependencies at communication points (`ModelStructure/Outputs`).
     pub output_dependencies: Dependencies,
-    /// For initial unknowns: dependencies in Initialization Mode (`ModelStructure/InitialUnknowns`).
+    /// For initial unknowns: dependencies in Initialization Mode
+    /// (`ModelStructure/InitialUnknowns`).
     pub initial_dependencies: Dependencies,
     /// The name of the variable this one is the time derivative of (`derivative` attribute);
     /// such variables make up `ModelStructure/Derivatives`.

@@ -542,7 +542,7 @@ fn a_discarded_step_keeps_the_last_successful_time() {
     assert_eq!(f.set_real(vr::limit, 1e-9), OK);
     assert_eq!(f.do_step(0.5, 0.5), DISCARD);
     assert_eq!(terminated(), fmi2True);
-    assert_eq!(f.state(), Some(State::StepFailed));
+    assert_eq!(f.state(), Some(State::StepDiscarded));
     let discard = first_record(&f, DISCARD);
     assert_eq!(discard.category, "logStatusDiscard");
     assert!(discard.message.starts_with("fmi2DoStep: |x| = "));

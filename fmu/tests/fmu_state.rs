@@ -86,7 +86,7 @@ fn serialized_states_reproduce_the_run_in_another_instance() {
     let (s, restored) = g.deserialize_raw(&blob);
     assert_eq!(s, OK, "{}", g.last_error());
     assert_eq!(unsafe { g.set_raw_state(restored) }, OK);
-    assert_eq!(g.state(), Some(State::StepComplete));
+    assert_eq!(g.state(), Some(State::ReadyToStep));
     assert_eq!(run_on(&g, t, 20), original);
     // Serialization is deterministic.
     assert_eq!(unsafe { g.serialize_raw(restored) }, blob);

@@ -8,6 +8,8 @@ mod spring;
 
 use common::*;
 use fmu::c::*;
+use fmu::core::Api;
+use fmu::fmi2::Fmi2;
 use fmu::state::State;
 use spring::{vr, Spring};
 use std::ptr::null_mut;
@@ -55,7 +57,7 @@ fn reach(state: &str) -> Instance<'static> {
         }
         _ => panic!("unknown state {state}"),
     }
-    assert_eq!(f.state().map(State::name), Some(state));
+    assert_eq!(f.state().map(Fmi2::state_name), Some(state));
     f.clear_log();
     f
 }

@@ -11,9 +11,9 @@ mod spring;
 use common::{vr as osc, Osc};
 use fmi3_instance::{instantiate, instantiate_with, reach, take_log};
 use fmu::fmi3::c::*;
-use fmu::fmi3::{self as f3, state::State};
 use fmu::state::Interface::{CoSimulation, ModelExchange};
 use fmu::Model;
+use fmu::{fmi3 as f3, state::State};
 use spring::{vr, Spring};
 use std::ptr::null_mut;
 
@@ -295,7 +295,7 @@ fn variable_dependencies_of_every_unknown() {
         v.sort_unstable();
         v
     };
-    let c = reach::<Osc>(CoSimulation, State::StepComplete);
+    let c = reach::<Osc>(CoSimulation, State::ReadyToStep);
     let runtime = sorted([&[osc::u, osc::hold, time][..], &parameters].concat());
     for output in [osc::x, osc::v, osc::a] {
         assert_eq!(dependencies::<Osc>(c, output), runtime, "{output}");
@@ -333,7 +333,7 @@ fn the_interfaces_are_kept_apart() {
         .iter()
         .any(|(_, m)| m.contains("instantiationToken")));
 
-    let cs = reach::<Spring>(CoSimulation, State::StepComplete);
+    let cs = reach::<Spring>(CoSimulation, State::ReadyToStep);
     let me = reach::<Spring>(ModelExchange, State::EventMode);
     unsafe {
         let (mut a, mut b, mut d, mut t) = (false, false, false, 0.0);
@@ -365,7 +365,7 @@ fn the_interfaces_are_kept_apart() {
         };
         let cs = {
             f3::fmi3FreeInstance::<Spring>(cs);
-            reach::<Spring>(CoSimulation, State::StepComplete)
+            reach::<Spring>(CoSimulation, State::ReadyToStep)
         };
         let mut state: fmi3FMUState = null_mut();
         assert_eq!(f3::fmi3GetFMUState::<Spring>(me, &mut state), OK);

@@ -7,6 +7,8 @@ mod common;
 
 use common::*;
 use fmu::c::*;
+use fmu::core::Api;
+use fmu::fmi2::Fmi2;
 use fmu::state::State;
 use fmu_host::StateArg;
 use std::ptr::{null, null_mut};
@@ -55,7 +57,7 @@ fn reach(state: &str) -> Instance<'static> {
         }
         _ => panic!("unknown state {state}"),
     }
-    assert_eq!(f.state().map(State::name), Some(state));
+    assert_eq!(f.state().map(Fmi2::state_name), Some(state));
     f.clear_log();
     f
 }
@@ -254,7 +256,7 @@ fn life_cycle() {
     assert_eq!(f.enter(), OK);
     assert_eq!(f.state(), Some(State::InitializationMode));
     assert_eq!(f.exit(), OK);
-    assert_eq!(f.state(), Some(State::StepComplete));
+    assert_eq!(f.state(), Some(State::ReadyToStep));
     let mut t = 0.0;
     for _ in 0..10 {
         assert_eq!(f.do_step(t, 0.1), OK, "{}", f.last_error());
@@ -295,7 +297,7 @@ fn error_recovery() {
         "fmi2Terminate: not allowed in state error"
     ));
     assert_eq!(unsafe { f.set_raw_state(saved) }, OK);
-    assert_eq!(f.state(), Some(State::StepComplete));
+    assert_eq!(f.state(), Some(State::ReadyToStep));
     assert_eq!(f.do_step(0.0, 0.1), OK);
     assert_eq!(f.do_step(5.0, 0.1), ERROR);
     assert_eq!(f.reset(), OK);
@@ -320,7 +322,7 @@ fn status_queries() {
     assert_eq!(f.fmi2GetIntegerStatus(do_step, Some(&mut i)), DISCARD);
     assert_eq!(f.fmi2GetRealStatus(do_step, Some(&mut r)), DISCARD);
     // A discard of a status query changes no state.
-    assert_eq!(f.state(), Some(State::StepComplete));
+    assert_eq!(f.state(), Some(State::ReadyToStep));
     assert_eq!(f.do_step(0.0, 0.25), OK);
     assert_eq!(f.last_successful_time(), 0.25);
     // Unknown kind, null value: errors.

@@ -12,9 +12,9 @@ mod spring;
 use common::Osc;
 use fmi3_instance::{reach, take_log};
 use fmu::fmi3::c::*;
-use fmu::fmi3::{self as f3, state::State};
 use fmu::state::Interface;
 use fmu::Model;
+use fmu::{fmi3 as f3, state::State};
 use spring::Spring;
 use std::ffi::c_void;
 use std::ptr::{null, null_mut};
@@ -23,7 +23,7 @@ type Call = unsafe fn(fmi3Instance) -> fmi3Status;
 
 /// The continuous states of `M`, as many as its Model Exchange functions take.
 fn nx<M: Model>() -> usize {
-    fmu::fmi2::me::continuous_states::<M>().len()
+    fmu::core::continuous_states::<M>().len()
 }
 
 /// Every FMI 3.0 function with an instance, with valid arguments, and the states the
@@ -282,8 +282,8 @@ fn check_every_function_in_every_state<M: Model>(interface: Interface) -> usize 
     let letters = [
         ('I', State::Instantiated),
         ('N', State::InitializationMode),
-        ('S', State::StepComplete),
-        ('D', State::StepFailed),
+        ('S', State::ReadyToStep),
+        ('D', State::StepDiscarded),
         ('V', State::EventMode),
         ('C', State::ContinuousTimeMode),
         ('T', State::Terminated),

@@ -428,7 +428,7 @@ impl<'f> Instance<'f> {
         assert_eq!(self.enter(), fmi2Status_fmi2OK, "{}", self.last_error());
         assert_eq!(self.exit(), fmi2Status_fmi2OK, "{}", self.last_error());
         if let Some(state) = self.state() {
-            assert_eq!(state, State::StepComplete);
+            assert_eq!(state, State::ReadyToStep);
         }
     }
 

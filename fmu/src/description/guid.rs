@@ -1,33 +1,6 @@
-//! The GUID of a model: a hash of its whole model description, so that the same interface
-//! has the same GUID on every build and any change of the description changes it.
-
-use super::check::DeclarationError;
-use super::model_description::render;
-use super::structure::Structure;
-use crate::model::ModelInfo;
-use crate::var::Variable;
-use crate::Model;
-
-/// The GUID of the model `info` with `variables`: see [`guid`].
-pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    let structure = Structure::check(info, variables)?;
-    Ok(guid_of_text(&render(&structure, "")))
-}
-
-/// The GUID of `M`: a 128-bit FNV-1a hash of its whole model description (rendered with an
-/// empty GUID), formatted as a UUID (version 8, "custom") in braces. The same interface gives
-/// the same GUID on every build and Rust version; any change of the description changes it.
-///
-/// `fmi2Instantiate` calls this once per instance (about 70 us in a release build). It is not
-/// memoized: a process-wide cache would be heap that unloading the library orphans.
-///
-/// # Panics
-/// If the declaration is invalid (as [`model_description`]); packaging refuses such a model
-/// first, so a shipped FMU never panics here.
-#[must_use]
-pub fn guid<M: Model>() -> String {
-    describe_guid(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
-}
+//! The GUID of a model description's text (the model's GUID, [`super::guid`], is that of its
+//! model description rendered with an empty GUID), so that the same interface has the same
+//! GUID on every build and any change of the description changes it.
 
 /// 128-bit FNV-1a: stable by definition, unlike `std`'s `DefaultHasher`.
 fn fnv1a_128(bytes: &[u8]) -> u128 {

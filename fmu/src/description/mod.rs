@@ -32,8 +32,8 @@ mod writer;
 
 pub use check::DeclarationError;
 pub use fmi3::{describe_fmi3, instantiation_token, model_description_fmi3, GENERATION_TOOL_FMI3};
-pub use guid::{describe_guid, guid};
 pub use model_description::{describe, model_description, try_model_description};
+pub use model_description::{describe_guid, guid};
 pub use rules::{
     allowed_initials, causality_name, combination_allowed, default_initial, effective_initial,
     has_start, initial_name, start_text, type_name, variability_name, written_initial,

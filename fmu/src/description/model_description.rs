@@ -43,6 +43,27 @@ fn indices(list: &[usize]) -> String {
     v.join(" ")
 }
 
+/// The GUID of the model `info` with `variables`: see [`guid`].
+pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    let structure = Structure::check(info, variables)?;
+    Ok(guid_of_text(&render(&structure, "")))
+}
+
+/// The GUID of `M`: a 128-bit FNV-1a hash of its whole model description (rendered with an
+/// empty GUID), formatted as a UUID (version 8, "custom") in braces. The same interface gives
+/// the same GUID on every build and Rust version; any change of the description changes it.
+///
+/// `fmi2Instantiate` calls this once per instance (about 70 us in a release build). It is not
+/// memoized: a process-wide cache would be heap that unloading the library orphans.
+///
+/// # Panics
+/// If the declaration is invalid (as [`model_description`]); packaging refuses such a model
+/// first, so a shipped FMU never panics here.
+#[must_use]
+pub fn guid<M: Model>() -> String {
+    describe_guid(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
+}
+
 pub(super) fn render(s: &Structure, guid: &str) -> String {
     let info = s.info;
     let caps = &info.capabilities;

@@ -8,17 +8,9 @@
 //! has exactly `fmi-sys`'s function type, and that [`fmi2CallbackFunctions`] has its layout.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
+use crate::core::c::{c_enums, c_types};
 pub use std::os::raw::c_char;
 use std::os::raw::{c_int, c_uint, c_void};
-
-/// The headers' type aliases, `name = type`.
-macro_rules! c_types {
-    ($($(#[$meta:meta])* $name:ident = $t:ty),* $(,)?) => {$(
-        $(#[$meta])*
-        pub type $name = $t;
-    )*};
-}
-pub(crate) use c_types;
 
 c_types! {
     fmi2Component = *mut c_void, fmi2ComponentEnvironment = *mut c_void, fmi2FMUstate = *mut c_void,
@@ -29,34 +21,42 @@ c_types! {
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
-/// C enumerations as bindgen names them: the type (`c_uint`) and a constant per value, from 0.
-macro_rules! c_enums {
-    ($($type:ident { $($name:ident)* })*) => {$(
-        pub type $type = c_uint;
-        c_enums!(@values $type, 0, $($name)*);
-    )*};
-    (@values $type:ident, $value:expr, $name:ident $($rest:ident)*) => {
-        pub const $name: $type = $value;
-        c_enums!(@values $type, $value + 1, $($rest)*);
-    };
-    (@values $type:ident, $value:expr,) => {};
-}
-pub(crate) use c_enums;
-
 c_enums! {
-    fmi2Status { fmi2Status_fmi2OK fmi2Status_fmi2Warning fmi2Status_fmi2Discard fmi2Status_fmi2Error fmi2Status_fmi2Fatal fmi2Status_fmi2Pending }
+    fmi2Status {
+        fmi2Status_fmi2OK
+        fmi2Status_fmi2Warning
+        fmi2Status_fmi2Discard
+        fmi2Status_fmi2Error
+        fmi2Status_fmi2Fatal
+        fmi2Status_fmi2Pending
+    }
     fmi2Type { fmi2Type_fmi2ModelExchange fmi2Type_fmi2CoSimulation }
-    fmi2StatusKind { fmi2StatusKind_fmi2DoStepStatus fmi2StatusKind_fmi2PendingStatus fmi2StatusKind_fmi2LastSuccessfulTime fmi2StatusKind_fmi2Terminated }
+    fmi2StatusKind {
+        fmi2StatusKind_fmi2DoStepStatus
+        fmi2StatusKind_fmi2PendingStatus
+        fmi2StatusKind_fmi2LastSuccessfulTime
+        fmi2StatusKind_fmi2Terminated
+    }
 }
 
-// The callbacks, each on a line (rustfmt leaves macro arguments alone).
-c_types! {
-    /// The host's logger: variadic, `message` is a printf format.
-    fmi2CallbackLogger = Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, instanceName: fmi2String, status: fmi2Status, category: fmi2String, message: fmi2String, ...)>,
-    fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>,
-    fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>,
-    fmi2StepFinished = Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status)>,
-}
+// The callbacks.
+/// The host's logger: variadic, `message` is a printf format.
+pub type fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(
+        componentEnvironment: fmi2ComponentEnvironment,
+        instanceName: fmi2String,
+        status: fmi2Status,
+        category: fmi2String,
+        message: fmi2String,
+        ...
+    ),
+>;
+pub type fmi2CallbackAllocateMemory =
+    Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
+pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
+pub type fmi2StepFinished = Option<
+    unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status),
+>;
 
 /// `fmi2CallbackFunctions` (FMI 2.0.5 section 2.1.5).
 #[repr(C)]
@@ -80,3 +80,7 @@ pub struct fmi2EventInfo {
     pub nextEventTimeDefined: fmi2Boolean,
     pub nextEventTime: fmi2Real,
 }
+
+// The core's statuses are these.
+const _: () =
+    assert!(fmi2Status_fmi2OK == crate::status::OK && fmi2Status_fmi2Fatal == crate::status::FATAL);

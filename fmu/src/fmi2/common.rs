@@ -2,15 +2,14 @@
 //! in the table: versions, debug logging, instantiation and freeing.
 
 use super::c::*;
-use super::fmu_state;
-use super::guard::panic_message;
-use super::guard::{instance, instance_tag};
-use super::instance::Instance;
-use super::state::Interface;
+use super::{Fmi2, Instance};
+use crate::core::fmu_state;
+use crate::core::guard::{instance, panic_message};
+use crate::core::instance::identity_mismatch;
+use crate::core::state::Interface;
+use crate::core::Api;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
-use crate::status::{error, FmiResult};
-use crate::version::Fmi;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -25,24 +24,6 @@ pub(super) fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
-/// 2.1.5, FMI 3.0 section 2.3.2).
-pub(crate) unsafe fn set_debug_logging<M: Model>(
-    inst: &mut Instance<M>,
-    logging_on: bool,
-    categories: &[*const c_char],
-) -> FmiResult {
-    let mut names = Vec::with_capacity(categories.len());
-    for (i, &p) in categories.iter().enumerate() {
-        if p.is_null() {
-            return error!("categories[{i}] is NULL");
-        }
-        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
-        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
-    }
-    inst.set_debug_logging(logging_on, &names)
-}
-
 /// Logs a refusal of `fmi2Instantiate`, if there is a logger.
 fn refuse_instantiate(logger: &Logger, message: &str) -> fmi2Component {
     logger.log(Category::StatusError, || {
@@ -52,7 +33,8 @@ fn refuse_instantiate(logger: &Logger, message: &str) -> fmi2Component {
 }
 
 /// `fmi2Instantiate` (section 2.1.5): NULL, after logging why, unless `fmuType` is
-/// `fmi2CoSimulation` or, for a model that offers it, `fmi2ModelExchange`, the GUID is this model's and `instanceName` and `functions` are given.
+/// `fmi2CoSimulation` or, for a model that offers it, `fmi2ModelExchange`, the GUID is this
+/// model's and `instanceName` and `functions` are given.
 /// `functions` is copied; `functions->logger` may be NULL (no logging). The instance name is
 /// copied, and the logger always receives the copy. `visible` has no effect (the FMU has no
 /// user interface); `loggingOn` switches debug logging (every category).
@@ -115,13 +97,12 @@ pub(super) unsafe fn instantiate<M: Model>(
             if let Some(why) = unsafe { identity_mismatch(("fmuGUID", "GUID"), &guid, fmu_guid) } {
                 return refuse_instantiate(&logger, &why);
             }
-            let tag = instance_tag::<M>();
-            let inst = Instance::<M>::new(tag, logger.clone(), guid, (Fmi::V2, interface));
+            let inst = Instance::<M>::new(logger.clone(), guid, interface);
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} as {} (visible = {}, loggingOn = {})",
                     M::INFO.model_identifier,
-                    interface.type_name(),
+                    Fmi2::instance_of(interface),
                     visible != fmi2False,
                     logging_on != fmi2False
                 )
@@ -138,33 +119,12 @@ pub(super) unsafe fn instantiate<M: Model>(
     .unwrap_or(std::ptr::null_mut())
 }
 
-/// Why the host's `given` identity of the model description (the argument `name.0`, NULL or
-/// NUL-terminated) is not `expected` (its `name.1`), if it is not.
-pub(crate) unsafe fn identity_mismatch(
-    name: (&str, &str),
-    expected: &str,
-    given: *const c_char,
-) -> Option<String> {
-    if given.is_null() {
-        return Some(format!("{} is NULL", name.0));
-    }
-    // SAFETY: non-null, NUL-terminated by the host.
-    let given = unsafe { CStr::from_ptr(given) };
-    (given.to_bytes() != expected.as_bytes()).then(|| {
-        format!(
-            "expected {} {expected} but was {} (the modelDescription.xml does not belong to this binary)",
-            name.1,
-            given.to_string_lossy()
-        )
-    })
-}
-
 /// `fmi2FreeInstance` (section 2.1.5): allowed in every state, fatal included; NULL is
 /// ignored. Frees the FMU states of this instance that the host did not free.
 pub(super) unsafe fn free_instance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
-        if let Some(inst) = unsafe { instance::<M>(c, instance_tag::<M>()) } {
+        if let Some(inst) = unsafe { instance::<M, Fmi2>(c) } {
             inst.log(Category::Events, || "freed".into());
             // Untag first, so that a later call with the dangling pointer is more likely to
             // be refused than to use freed memory.

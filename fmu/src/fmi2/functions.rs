@@ -4,10 +4,11 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::c::*;
-use super::guard::{guard, guard_or, out, slice, slice_mut};
-use super::instance::Instance;
-use super::state::{self, State};
-use super::{common, cosim, fmu_state, me, values};
+use super::{common, cosim, guard, guard_or, state, values, Instance};
+use crate::core::instance::get_as;
+use crate::core::ptr::{out, slice, slice_mut};
+use crate::core::state::State;
+use crate::core::{fmu_state, me};
 use crate::model::Model;
 use crate::status::error;
 use std::os::raw::c_char;
@@ -109,7 +110,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, &state::SET_DEBUG_LOGGING, move |inst| {
-            common::set_debug_logging(
+            crate::core::instance::set_debug_logging(
                 inst,
                 logging_on != fmi2False,
                 slice(categories, n_categories, "categories")?,
@@ -189,7 +190,7 @@ pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, &state::GET_BOOLEAN, move |inst| {
-            values::get_as(
+            get_as(
                 inst,
                 (slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?),
                 Instance::get_boolean,
@@ -480,7 +481,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
                 out(value, "value")?,
                 (fmi2StatusKind_fmi2Terminated, "Boolean"),
                 || {
-                    if inst.sim.state == State::StepFailed {
+                    if inst.sim.state == State::StepDiscarded {
                         fmi2True
                     } else {
                         fmi2False
@@ -521,7 +522,15 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, &state::NEW_DISCRETE_STATES, move |inst| {
-            me::new_discrete_states(inst, out(event_info, "fmi2eventInfo")?)
+            let info = out(event_info, "fmi2eventInfo")?;
+            let flags = [
+                &mut info.newDiscreteStatesNeeded,
+                &mut info.terminateSimulation,
+                &mut info.nominalsOfContinuousStatesChanged,
+                &mut info.valuesOfContinuousStatesChanged,
+                &mut info.nextEventTimeDefined,
+            ];
+            me::update_discrete_states(inst, (flags, &mut info.nextEventTime))
         })
     }
 }

@@ -5,12 +5,11 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::c::*;
-use super::{guard, guard_or, imp, state, states};
-use crate::fmi2::guard::{out, slice, slice_mut};
-use crate::fmi2::me;
-use crate::fmi2::Instance;
+use super::{guard, guard_or, imp, state, states, Instance};
+use crate::core::me;
+use crate::core::ptr::{out, slice, slice_mut};
+use crate::core::state::State;
 use crate::model::Model;
-use state::State;
 use std::os::raw::c_char;
 
 pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {

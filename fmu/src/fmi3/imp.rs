@@ -1,19 +1,17 @@
 //! The bodies of the FMI 3.0 functions beyond a call of the shared instance.
 
 use super::c::*;
-use super::{instance, instance_tag, state, time_vr};
+use super::{time_vr, Fmi3, Instance};
+use crate::core::guard::{instance, panic_message};
+use crate::core::instance::{get_as, identity_mismatch};
+use crate::core::ptr::{slice, slice_mut};
+use crate::core::state::{Interface, State};
+use crate::core::{fmu_state, Api};
 use crate::description::effective_initial;
-use crate::fmi2::common::identity_mismatch;
-use crate::fmi2::guard::{panic_message, slice, slice_mut};
-use crate::fmi2::me;
-use crate::fmi2::state::{Interface, State};
-use crate::fmi2::values::get_as;
-use crate::fmi2::Instance;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Initial, Kind, Variable};
-use crate::version::Fmi;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -324,7 +322,7 @@ unsafe fn instantiate<M: Model>(
     refused_option: impl FnOnce() -> Option<String>,
     details: impl FnOnce() -> String,
 ) -> fmi3Instance {
-    let function = state::instantiated_with(interface);
+    let function = Fmi3::instance_of(interface);
     catch_unwind(AssertUnwindSafe(|| {
         let (logger, named) =
             unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
@@ -343,8 +341,7 @@ unsafe fn instantiate<M: Model>(
             if let Some(why) = mismatch.or_else(refused_option) {
                 return refuse(&logger, function, &why);
             }
-            let tag = instance_tag::<M>();
-            let inst = Instance::<M>::new(tag, logger.clone(), token, (Fmi::V3, interface));
+            let inst = Instance::<M>::new(logger.clone(), token, interface);
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} by {function} ({})",
@@ -370,18 +367,18 @@ unsafe fn instantiate<M: Model>(
 pub(super) unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
-        if let Some(inst) = unsafe { instance::<M>(c) } {
+        if let Some(inst) = unsafe { instance::<M, Fmi3>(c) } {
             inst.log(Category::Events, || "freed".into());
             inst.tag = 0;
             // SAFETY: the FMU states this instance made and that are not freed.
-            unsafe { crate::fmi2::fmu_state::free_all::<M>(&inst.fmu_states) };
+            unsafe { fmu_state::free_all::<M>(&inst.fmu_states) };
             // SAFETY: `c` came from `Box::into_raw` in `instantiate`.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
         }
     });
 }
 
-pub(super) use crate::fmi2::common::set_debug_logging;
+pub(super) use crate::core::instance::set_debug_logging;
 
 /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then Initialization
 /// Mode. A tolerance that is not finite and positive is ignored with a warning, as for FMI 2.0.
@@ -431,7 +428,11 @@ pub(super) fn get_float64<M: Model>(
 /// The value accessors that check the variables' type before they go to the instance.
 macro_rules! typed_access {
     ($($name:ident($fmi_type:ident, $values:ty) = $access:expr;)*) => {$(
-        pub(super) fn $name<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: $values) -> FmiResult {
+        pub(super) fn $name<M: Model>(
+            inst: &mut Instance<M>,
+            vrs: &[u32],
+            values: $values,
+        ) -> FmiResult {
             typed::<M>(vrs, Type::$fmi_type)?;
             ($access)(inst, vrs, values)
         }
@@ -552,7 +553,7 @@ pub(super) fn partial_derivatives<M: Model>(
 fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
     matches!(
         inst.sim.state,
-        crate::fmi2::state::State::Instantiated | crate::fmi2::state::State::InitializationMode
+        State::Instantiated | State::InitializationMode
     )
 }
 
@@ -561,7 +562,7 @@ fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
 /// variables with initial exact and the independent variable before. An unknown without a
 /// dependency list depends on all of them.
 fn knowns<M: Model>(initial: bool) -> Vec<u32> {
-    let states: Vec<u32> = me::continuous_states::<M>()
+    let states: Vec<u32> = crate::core::continuous_states::<M>()
         .into_iter()
         .map(|p| p.0)
         .collect();

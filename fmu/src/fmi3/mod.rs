@@ -31,19 +31,100 @@ mod imp;
 
 pub use functions::*;
 
-use crate::fmi2::fmu_state as states;
-use crate::fmi2::state::Interface;
-use crate::fmi2::Instance;
+use crate::core::fmu_state as states;
+use crate::core::guard;
+use crate::core::state::{Call, Interface, State};
+use crate::core::{Api, Name};
 use crate::model::Model;
 use crate::status::{Fail, FmiResult};
 use c::*;
-use state::{Call, State};
 
-/// The tag of an FMI 3.0 instance of `M`: the FMI 2.0 instance tag with "FMI3" mixed into its
-/// high half, so that neither version's check accepts the other's instances.
+/// FMI 3.0, for the core.
+pub enum Fmi3 {}
+
+/// An instance made by one of the `fmi3Instantiate*` functions.
+pub type Instance<M> = crate::core::Instance<M, Fmi3>;
+
+/// The tag of an FMI 3.0 instance of `M`.
 #[must_use]
 pub const fn instance_tag<M: Model>() -> u64 {
-    crate::fmi2::instance_tag::<M>() ^ 0x464d_4933_0000_0000 // "FMI3"
+    crate::core::instance_tag::<M, Fmi3>()
+}
+
+impl Api for Fmi3 {
+    // "FMI2INST" with "FMI3" mixed into its high half.
+    const TAG: u64 = 0x464d_4932_494e_5354 ^ 0x464d_4933_0000_0000;
+    const STATE_MAGIC: [u8; 8] = *b"FMI3STAT";
+    const STATES: &'static [State] = &[
+        State::Instantiated,
+        State::InitializationMode,
+        State::ReadyToStep,
+        State::StepDiscarded,
+        State::EventMode,
+        State::ContinuousTimeMode,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+    const SET_TIME_TO_SECOND_LAST_STEP: bool = true;
+
+    fn name(name: Name) -> &'static str {
+        match name {
+            Name::SetupExperiment => "fmi3EnterInitializationMode",
+            Name::GetFmuState => "fmi3GetFMUState",
+            Name::DeserializeFmuState => "fmi3DeserializeFMUState",
+            Name::SerializedFmuStateSize => "fmi3SerializedFMUStateSize",
+            Name::CompletedIntegratorStep => "fmi3CompletedIntegratorStep",
+            Name::EnterEventMode => "fmi3EnterEventMode",
+            Name::FmuState => "FMUState",
+            Name::States => "continuousStates",
+            Name::StateCount => "nContinuousStates",
+            Name::IndicatorCount => "nEventIndicators",
+        }
+    }
+
+    fn state_name(state: State) -> &'static str {
+        match state {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "Initialization Mode",
+            State::ReadyToStep => "Step Mode",
+            State::StepDiscarded => "Step Mode after a discarded step (terminateSimulation)",
+            State::Terminated => "Terminated",
+            State::Error => "error",
+            State::Fatal => "fatal",
+            State::EventMode => "Event Mode",
+            State::ContinuousTimeMode => "Continuous-Time Mode",
+        }
+    }
+
+    /// The instantiation function (FMI 3.0 has no type argument).
+    fn instance_of(interface: Interface) -> &'static str {
+        match interface {
+            Interface::ModelExchange => "fmi3InstantiateModelExchange",
+            Interface::CoSimulation => "fmi3InstantiateCoSimulation",
+        }
+    }
+
+    fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
+        if state == State::Fatal {
+            return Fail::Fatal("not allowed in state fatal (only fmi3FreeInstance is)".into());
+        }
+        let why = call.absent.unwrap_or("not a function of this interface");
+        if !call.serves(interface) {
+            return Fail::Error(format!(
+                "not offered to an instance of {}: {why}",
+                Self::instance_of(interface)
+            ));
+        }
+        if call.allowed == 0 {
+            return Fail::Error(format!("not offered: {why}"));
+        }
+        Fail::Error(format!(
+            "not allowed in state {} (expected one of: {})",
+            Self::state_name(state),
+            Self::state_names(call.allowed)
+        ))
+    }
 }
 
 /// The value reference of `time`, the independent variable every FMI 3.0 model description
@@ -54,32 +135,25 @@ pub fn time_vr<M: Model>() -> u32 {
     u32::try_from(M::variables().len()).unwrap_or(u32::MAX)
 }
 
-/// The instance behind `c`, if `c` is non-null, aligned and tagged as an FMI 3.0 instance of
-/// `M`.
-unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
-    // SAFETY: see the module's pointer rules.
-    unsafe { crate::fmi2::guard::instance(c, const { instance_tag::<M>() }) }
-}
-
 /// The state an FMI 3.0 instance is in, for tests; `None` for a null or foreign `c`.
 ///
 /// # Safety
 /// `c` is NULL or a live FMI 3.0 instance of this FMU.
 pub unsafe fn instance_state<M: Model>(c: fmi3Instance) -> Option<State> {
-    unsafe { instance::<M>(c) }.map(|inst| inst.sim.state)
+    unsafe { guard::instance::<M, Fmi3>(c) }.map(|inst| inst.sim.state)
 }
 
-/// Runs `body` on a checked FMI 3.0 instance in the one guard (`fmi2::guard::checked`).
+/// The one guard (`core::guard`), for FMI 3.0.
 #[inline(always)]
 unsafe fn guard<M: Model>(
     c: fmi3Instance,
     call: &'static Call,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
-    unsafe { crate::fmi2::guard::checked(c, const { instance_tag::<M>() }, call, refusal, body) }
+    unsafe { guard::guard(c, call, body) }
 }
 
-/// [`guard`] with a cheap accept test (`fmi2::guard::checked_or`).
+/// The one guard with a cheap accept test (`core::guard::guard_or`), for FMI 3.0.
 #[inline(always)]
 unsafe fn guard_or<M: Model>(
     c: fmi3Instance,
@@ -87,28 +161,5 @@ unsafe fn guard_or<M: Model>(
     accept: impl FnOnce(&mut Instance<M>) -> bool,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
-    let tag = const { instance_tag::<M>() };
-    unsafe { crate::fmi2::guard::checked_or(c, tag, (call, refusal), accept, body) }
-}
-
-/// Why `call` is refused in `state` of an instance of `interface`.
-fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
-    if state == State::Fatal {
-        return Fail::Fatal("not allowed in state fatal (only fmi3FreeInstance is)".into());
-    }
-    let why = call.absent.unwrap_or("not a function of this interface");
-    if !call.serves(interface) {
-        return Fail::Error(format!(
-            "not offered to an instance of {}: {why}",
-            state::instantiated_with(interface)
-        ));
-    }
-    if call.allowed == 0 {
-        return Fail::Error(format!("not offered: {why}"));
-    }
-    Fail::Error(format!(
-        "not allowed in state {} (expected one of: {})",
-        state::name(state),
-        state::allowed_names(call)
-    ))
+    unsafe { guard::guard_or(c, call, accept, body) }
 }

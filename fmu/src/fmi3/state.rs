@@ -3,76 +3,33 @@
 //! enters: each function has a bit mask of the states it may be called in and the interfaces
 //! it serves, checked once, at the top of every function.
 //!
-//! The states are those of [`crate::fmi2::state::State`], which the shared instance keeps,
-//! under FMI 3.0's names: stepComplete is Step Mode, stepFailed is the Step Mode after a
-//! discarded step that asked to terminate (`terminateSimulation`); eventMode and
-//! continuousTimeMode are Model Exchange's Event Mode and Continuous-Time Mode. Co-Simulation's
+//! The states are the core's, under FMI 3.0's names ([`Fmi3`]): ReadyToStep is Step Mode,
+//! StepDiscarded the Step Mode after a discarded step that asked to terminate
+//! (`terminateSimulation`); EventMode and ContinuousTimeMode are Model Exchange's. Co-Simulation's
 //! Event Mode, Configuration and Reconfiguration Mode, Intermediate Update Mode and Clock
 //! Activation Mode are never entered: the FMU has no events, no structural parameters, no
 //! intermediate variables and no clocks (`hasEventMode="false"`, eventModeUsed must be
 //! false), so the functions of those states have an empty mask (or do not serve
 //! Co-Simulation) and a reason.
 
-use crate::fmi2::state::Interface;
-pub use crate::fmi2::state::{Call, State};
-
-/// The state's name as FMI 3.0 writes it.
-#[must_use]
-pub const fn name(state: State) -> &'static str {
-    match state {
-        State::Instantiated => "Instantiated",
-        State::InitializationMode => "Initialization Mode",
-        State::StepComplete => "Step Mode",
-        State::StepFailed => "Step Mode after a discarded step (terminateSimulation)",
-        State::Terminated => "Terminated",
-        State::Error => "error",
-        State::Fatal => "fatal",
-        State::EventMode => "Event Mode",
-        State::ContinuousTimeMode => "Continuous-Time Mode",
-        // Never entered by an FMI 3.0 instance (no asynchronous steps).
-        State::StepInProgress | State::StepCanceled => "(none)",
-    }
-}
-
-/// The instantiation function of `interface`, for messages.
-#[must_use]
-pub const fn instantiated_with(interface: Interface) -> &'static str {
-    match interface {
-        Interface::ModelExchange => "fmi3InstantiateModelExchange",
-        Interface::CoSimulation => "fmi3InstantiateCoSimulation",
-    }
-}
-
-const ALL: [State; 9] = [
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::EventMode,
-    State::ContinuousTimeMode,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
+use super::Fmi3;
+use crate::core::state::{Call, Interface, State};
+use crate::core::Api;
 
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
 #[must_use]
 pub fn states(interface: Interface) -> Vec<State> {
-    ALL.into_iter()
+    Fmi3::STATES
+        .iter()
+        .copied()
         .filter(|s| s.belongs_to(interface))
         .collect()
 }
 
-/// The names of the states `call` is allowed in, for messages.
-#[must_use]
-pub fn allowed_names(call: &Call) -> String {
-    call.allowed_names_in(&ALL, name)
-}
-
 const INSTANTIATED: u16 = State::Instantiated.bit();
 const INIT: u16 = State::InitializationMode.bit();
-const STEP: u16 = State::StepComplete.bit();
-const DISCARDED: u16 = State::StepFailed.bit();
+const STEP: u16 = State::ReadyToStep.bit();
+const DISCARDED: u16 = State::StepDiscarded.bit();
 const EVENT: u16 = State::EventMode.bit();
 const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
 const TERMINATED: u16 = State::Terminated.bit();

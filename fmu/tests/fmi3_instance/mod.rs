@@ -4,9 +4,9 @@
 
 use super::common::{vr, PANIC_IN_NEW};
 use fmu::fmi3::c::*;
-use fmu::fmi3::{self as f3, state::State};
 use fmu::state::Interface;
 use fmu::Model;
+use fmu::{fmi3 as f3, state::State};
 use std::cell::RefCell;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -93,12 +93,12 @@ pub fn reach<M: Model>(interface: Interface, state: State) -> fmi3Instance {
         match state {
             State::Instantiated => {}
             State::InitializationMode => enter(c),
-            State::StepComplete | State::EventMode => init(c),
+            State::ReadyToStep | State::EventMode => init(c),
             State::ContinuousTimeMode => {
                 init(c);
                 assert_eq!(f3::fmi3EnterContinuousTimeMode::<M>(c), 0);
             }
-            State::StepFailed => {
+            State::StepDiscarded => {
                 init(c);
                 assert_eq!(f3::fmi3SetFloat64::<M>(c, &vr::limit, 1, &0.0, 1), 0);
                 let s = f3::fmi3DoStep::<M>(c, 0.0, 0.1, false, &mut a, &mut b, &mut d, &mut t);
@@ -128,7 +128,6 @@ pub fn reach<M: Model>(interface: Interface, state: State) -> fmi3Instance {
                 PANIC_IN_NEW.with(|p| p.set(false));
                 assert_eq!(s, fmi3Status_fmi3Fatal);
             }
-            State::StepInProgress | State::StepCanceled => unreachable!(),
         }
         assert_eq!(f3::instance_state::<M>(c), Some(state));
     }

@@ -113,7 +113,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
         let saved = host.get_state();
         refuse(&mut host, k, bad, which);
         assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
-        assert_eq!(host.state(), Some(State::StepComplete));
+        assert_eq!(host.state(), Some(State::ReadyToStep));
         outputs.extend(run(&mut host, k, n));
         assert_eq!(
             outputs, expected,

@@ -50,7 +50,7 @@ fn huge_input_discards_with_last_good_time_and_reset_recovers() {
     host.take_records();
     let status = host.do_step(t, 1.0);
     assert_eq!(status, fmi2Status_fmi2Discard, "{:?}", host.take_records());
-    assert_eq!(host.state(), Some(State::StepFailed));
+    assert_eq!(host.state(), Some(State::StepDiscarded));
     let last = host.last_successful_time();
     assert!((t..t + 1.0).contains(&last), "last successful time {last}");
     let outputs = host.reals(&OUTPUTS);
@@ -102,7 +102,7 @@ fn fmi3_huge_input_discards_asking_to_terminate_and_reset_recovers() {
     assert_eq!(status, fmi3Status_fmi3Discard, "{:?}", host.take_records());
     assert_eq!((event, terminate, early), (false, true, false));
     assert!((t..t + 1.0).contains(&last), "lastSuccessfulTime {last}");
-    assert_eq!(host.state(), Some(State::StepFailed));
+    assert_eq!(host.state(), Some(State::StepDiscarded));
     assert!(host
         .take_records()
         .iter()

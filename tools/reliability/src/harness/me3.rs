@@ -79,7 +79,7 @@ pub(super) fn transition(name: &str, model_exchange: bool, before: State) -> Opt
         "fmi3EnterInitializationMode" => to(before == Instantiated, Some(InitializationMode)),
         "fmi3ExitInitializationMode" => to(
             before == InitializationMode,
-            Some(if me { EventMode } else { StepComplete }),
+            Some(if me { EventMode } else { ReadyToStep }),
         ),
         "fmi3EnterEventMode" => to(me && before == ContinuousTimeMode, Some(EventMode)),
         "fmi3UpdateDiscreteStates" => to(me && before == EventMode, stay),
@@ -104,14 +104,14 @@ pub(super) fn transition(name: &str, model_exchange: bool, before: State) -> Opt
             if me {
                 matches!(before, EventMode | ContinuousTimeMode)
             } else {
-                matches!(before, StepComplete | StepFailed)
+                matches!(before, ReadyToStep | StepDiscarded)
             },
             Some(Terminated),
         ),
         // The step's outcome is checked by the step's operation.
-        "fmi3DoStep" => to(!me && before == StepComplete, None),
+        "fmi3DoStep" => to(!me && before == ReadyToStep, None),
         "fmi3GetOutputDerivatives" => to(
-            !me && matches!(before, StepComplete | StepFailed | Terminated),
+            !me && matches!(before, ReadyToStep | StepDiscarded | Terminated),
             stay,
         ),
         "fmi3EnterStepMode"

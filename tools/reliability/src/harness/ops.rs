@@ -174,7 +174,7 @@ impl<'a> Host<'a> {
             reals,
             types3: super::ops3::types::<M>(),
             model_exchange: M::INFO.capabilities.model_exchange,
-            nx: fmu::fmi2::me::continuous_states::<M>().len(),
+            nx: fmu::core::continuous_states::<M>().len(),
             ops3,
         }
     }
@@ -573,7 +573,7 @@ impl<'a> Host<'a> {
     pub(super) fn last_successful_time(&mut self, s: usize) -> Option<f64> {
         if !matches!(
             self.state(s),
-            Some(State::StepComplete | State::StepFailed | State::Terminated)
+            Some(State::ReadyToStep | State::StepDiscarded | State::Terminated)
         ) {
             return None;
         }
@@ -600,11 +600,11 @@ impl<'a> Host<'a> {
         }
         match status {
             fmi2Status_fmi2OK | fmi2Status_fmi2Warning => {
-                assert_eq!(self.state(s), Some(State::StepComplete));
+                assert_eq!(self.state(s), Some(State::ReadyToStep));
                 completed_at(self.last_successful_time(s), tc, h);
             }
             fmi2Status_fmi2Discard => {
-                assert_eq!(self.state(s), Some(State::StepFailed));
+                assert_eq!(self.state(s), Some(State::StepDiscarded));
                 let t = self.last_successful_time(s).unwrap_or(f64::NAN);
                 discarded_at(t, tc, h);
             }

@@ -386,7 +386,7 @@ impl<'a> Host<'a> {
     pub(super) fn time3(&mut self, s: usize) -> Option<f64> {
         if !matches!(
             self.state3(s),
-            Some(State::StepComplete | State::StepFailed | State::Terminated)
+            Some(State::ReadyToStep | State::StepDiscarded | State::Terminated)
         ) {
             return None;
         }
@@ -422,7 +422,7 @@ impl<'a> Host<'a> {
         }
         match status {
             fmi3Status_fmi3OK | fmi3Status_fmi3Warning => {
-                assert_eq!(self.state3(s), Some(State::StepComplete));
+                assert_eq!(self.state3(s), Some(State::ReadyToStep));
                 assert_eq!(
                     (event, terminate, early),
                     (false, false, false),
@@ -432,7 +432,7 @@ impl<'a> Host<'a> {
                 completed_at(self.time3(s), tc, h);
             }
             fmi3Status_fmi3Discard => {
-                assert_eq!(self.state3(s), Some(State::StepFailed));
+                assert_eq!(self.state3(s), Some(State::StepDiscarded));
                 assert!(terminate, "fmi3Discard without terminateSimulation");
                 discarded_at(last, tc, h);
             }

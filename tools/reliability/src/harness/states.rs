@@ -334,7 +334,7 @@ impl Host<'_> {
 
     /// Get a state, step, restore, step again: the two steps agree bit for bit.
     pub(super) fn replay_step<V: Version>(&mut self, s: usize) {
-        if self.state_of::<V>(s) != Some(State::StepComplete) || !self.new_state_slot::<V>(s) {
+        if self.state_of::<V>(s) != Some(State::ReadyToStep) || !self.new_state_slot::<V>(s) {
             return;
         }
         let Some(t) = V::now(self, s) else {

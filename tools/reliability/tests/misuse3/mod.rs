@@ -82,7 +82,7 @@ fn instance_of<M: Model>(interface: Interface, state: State) -> Instance3<'stati
     match state {
         State::Instantiated => {}
         State::InitializationMode => i.try_enter(0.0, None).unwrap(),
-        State::StepComplete | State::EventMode => i.initialize(),
+        State::ReadyToStep | State::EventMode => i.initialize(),
         State::ContinuousTimeMode => {
             i.initialize();
             ok(i.fmi3EnterContinuousTimeMode());
@@ -202,8 +202,8 @@ fn wrong_version<M: Model>() {
     }
     assert!(two.records().is_empty(), "{:?}", two.records());
     assert!(three.records().is_empty(), "{:?}", three.records());
-    assert_eq!(two.state(), Some(State::StepComplete));
-    assert_eq!(three.state(), Some(State::StepComplete));
+    assert_eq!(two.state(), Some(State::ReadyToStep));
+    assert_eq!(three.state(), Some(State::ReadyToStep));
     assert_eq!(two.do_step(0.0, 1e-3), fmu::c::fmi2Status_fmi2OK);
     assert_eq!(three.do_step(0.0, 1e-3), fmi3Status_fmi3OK);
 }
@@ -445,11 +445,7 @@ fn bad_arguments<M: Model>() {
         }));
     }
     for c in &cases {
-        refused(
-            &instance_in::<M>(State::StepComplete),
-            State::StepComplete,
-            c,
-        );
+        refused(&instance_in::<M>(State::ReadyToStep), State::ReadyToStep, c);
     }
 }
 
@@ -498,7 +494,7 @@ fn wrong_states<M: Model>() {
             ),
         ),
         (
-            State::StepComplete,
+            State::ReadyToStep,
             case(
                 "fmi3EnterInitializationMode",
                 "not allowed in state Step Mode",
@@ -506,7 +502,7 @@ fn wrong_states<M: Model>() {
             ),
         ),
         (
-            State::StepComplete,
+            State::ReadyToStep,
             case(
                 "fmi3ExitInitializationMode",
                 "not allowed in state Step Mode",
@@ -531,7 +527,7 @@ fn wrong_states<M: Model>() {
 
 /// The number of continuous states of `M`.
 fn nx<M: Model>() -> usize {
-    fmu::fmi2::me::continuous_states::<M>().len()
+    fmu::core::continuous_states::<M>().len()
 }
 
 /// A Model Exchange read (`fmi3GetContinuousStates` and the like) of `n` values into an
@@ -648,7 +644,7 @@ fn interfaces_apart<M: Model>() {
             assert_eq!(call(&me), fmi3Status_fmi3OK, "{name} in {allowed_in:?}");
         }
         let c = case(name, "not offered", call);
-        for state in [State::StepComplete, State::Instantiated] {
+        for state in [State::ReadyToStep, State::Instantiated] {
             refused(&instance_in::<M>(state), state, &c);
         }
     }
@@ -689,7 +685,7 @@ fn state_name(state: State) -> &'static str {
 fn model_exchange<M: Model>() {
     use State::{ContinuousTimeMode as Ctm, EventMode as Em, Instantiated as In};
     let n = nx::<M>();
-    let first = M::variables()[fmu::fmi2::me::continuous_states::<M>()[0].0 as usize].name;
+    let first = M::variables()[fmu::core::continuous_states::<M>()[0].0 as usize].name;
     let set = move |x: Vec<f64>, told: usize, null: bool| {
         move |i: &Instance3<'static>| i.fmi3SetContinuousStates((!null).then_some(&x[..]), told)
     };

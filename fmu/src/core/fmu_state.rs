@@ -2,26 +2,26 @@
 //! the six C functions of them.
 //!
 //! A serialized FMU state is a bincode `Header` followed by the bincode payload (a
-//! [`Snapshot`]). The header carries a magic, the format version, the model's GUID, the
+//! [`Snapshot`]). The header carries the magic of the version that wrote it
+//! ([`Api::STATE_MAGIC`]), the format version, the model's GUID, the
 //! payload's length and a checksum of it, so that a truncated, corrupt or foreign blob is
 //! refused with a message before the payload is decoded. Decoding is bounded by the blob's own
 //! size, so a corrupt length prefix cannot make it allocate more than that. Zero bytes after
 //! the payload are accepted (a host may pass a larger, zero-padded buffer); others are not.
 
-use super::c::*;
-use super::guard::slice_mut;
+pub use super::api::fnv1a;
+use super::api::{Api, Name};
 use super::instance::{Instance, Snapshot};
+use super::ptr::slice_mut;
 use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, FmiResult, Res};
-use crate::version::{Fmi, Name};
 use bincode::Options;
 use serde::{Deserialize, Serialize};
+use std::ffi::c_void;
 
-/// The first bytes of every serialized FMU state of this layer.
-pub const MAGIC: [u8; 8] = *b"FMI2STAT";
 /// Changes whenever the layout of `Header` or [`Snapshot`] changes.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 #[derive(Serialize, Deserialize)]
 struct Header {
@@ -32,25 +32,13 @@ struct Header {
     checksum: u64,
 }
 
-/// A boxed FMU state as handed to the host (`fmi2FMUstate`). `repr(C)` keeps `tag` first,
+/// A boxed FMU state as handed to the host (`fmi2FMUstate`, `fmi3FMUState`). `repr(C)` keeps
+/// `tag` first,
 /// where [`fmu_state_mut`] checks it before using the pointer.
 #[repr(C)]
 pub struct FmuState<M> {
     pub tag: u64,
     pub snapshot: Snapshot<M>,
-}
-
-/// FNV-1a, 64 bit: a checksum, and the tag that tells FMU states of different models apart.
-#[must_use]
-pub const fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut i = 0;
-    while i < bytes.len() {
-        h ^= bytes[i] as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-        i += 1;
-    }
-    h
 }
 
 /// The tag of the FMU states of the model with this GUID.
@@ -67,13 +55,13 @@ fn options(limit: u64) -> impl Options {
 }
 
 /// The serialized form of `snapshot`.
-pub fn serialize<M: Model>(snapshot: &Snapshot<M>, guid: &str) -> FmiResult<Vec<u8>> {
+pub fn serialize<M: Model, V: Api>(snapshot: &Snapshot<M>, guid: &str) -> FmiResult<Vec<u8>> {
     let payload = match options(u64::MAX).allow_trailing_bytes().serialize(snapshot) {
         Ok(p) => p,
         Err(e) => return error!("cannot serialize the FMU state: {e}"),
     };
     let header = Header {
-        magic: MAGIC,
+        magic: V::STATE_MAGIC,
         version: FORMAT_VERSION,
         guid: guid.to_owned(),
         payload_len: payload.len() as u64,
@@ -88,7 +76,7 @@ pub fn serialize<M: Model>(snapshot: &Snapshot<M>, guid: &str) -> FmiResult<Vec<
 }
 
 /// The snapshot in `blob`, checked against this model's GUID and declaration.
-pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> {
+pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> {
     let limit = blob.len() as u64;
     let mut rest = blob;
     let header: Header = match options(limit)
@@ -103,7 +91,7 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> 
             )
         }
     };
-    if header.magic != MAGIC {
+    if header.magic != V::STATE_MAGIC {
         return error!("not a serialized FMU state of this FMU (wrong magic)");
     }
     if header.version != FORMAT_VERSION {
@@ -143,12 +131,11 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> 
 }
 
 /// The FMU state behind `p`, if it is tagged as one of this model's.
-unsafe fn fmu_state_mut<'a, M: Model>(
-    p: fmi2FMUstate,
+unsafe fn fmu_state_mut<'a, M: Model, V: Api>(
+    p: *mut c_void,
     tag: u64,
-    fmi: Fmi,
 ) -> FmiResult<&'a mut FmuState<M>> {
-    let word = fmi.name(Name::FmuState);
+    let word = V::name(Name::FmuState);
     if p.is_null() {
         return error!("{word} is NULL");
     }
@@ -159,15 +146,15 @@ unsafe fn fmu_state_mut<'a, M: Model>(
     {
         return error!(
             "{word} was not made by this FMU's {} or {}, or was freed",
-            fmi.name(Name::GetFmuState),
-            fmi.name(Name::DeserializeFmuState)
+            V::name(Name::GetFmuState),
+            V::name(Name::DeserializeFmuState)
         );
     }
     // SAFETY: tagged as a live `FmuState<M>` of this model.
     Ok(unsafe { &mut *(p as *mut FmuState<M>) })
 }
 
-fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> fmi2FMUstate {
+fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> *mut c_void {
     Box::into_raw(Box::new(FmuState { tag, snapshot })).cast::<std::os::raw::c_void>()
 }
 
@@ -189,35 +176,38 @@ pub(crate) unsafe fn free_all<M: Model>(addresses: &[usize]) {
 }
 
 /// `fmi2GetFMUstate` into `slot`.
-pub(crate) unsafe fn get<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+pub(crate) unsafe fn get<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    slot: &mut *mut c_void,
+) -> FmiResult {
     let tag = state_tag(&inst.guid);
     if slot.is_null() {
         *slot = boxed_state(tag, inst.sim.clone());
         inst.fmu_states.push(*slot as usize);
     } else {
-        unsafe { fmu_state_mut::<M>(*slot, tag, inst.fmi) }?.snapshot = inst.sim.clone();
+        unsafe { fmu_state_mut::<M, V>(*slot, tag) }?.snapshot = inst.sim.clone();
     }
     inst.log(Category::Events, || "FMU state stored".into());
     Ok(Res::Ok)
 }
 
 /// `fmi2SetFMUstate` from `p`.
-pub(crate) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid), inst.fmi) }?;
+pub(crate) unsafe fn set<M: Model, V: Api>(inst: &mut Instance<M, V>, p: *mut c_void) -> FmiResult {
+    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
     let state = stored.snapshot.state;
     if !state.belongs_to(inst.interface) {
         return error!(
             "the {} is in state {}, which an instance of {} cannot be in",
-            inst.fmi.name(Name::FmuState),
-            inst.fmi.state_name(state),
-            inst.fmi.instance_of(inst.interface)
+            V::name(Name::FmuState),
+            V::state_name(state),
+            V::instance_of(inst.interface)
         );
     }
     inst.sim = stored.snapshot.clone();
     inst.log(Category::Events, || {
         format!(
             "FMU state restored (state {}, time {})",
-            inst.fmi.state_name(inst.sim.state),
+            V::state_name(inst.sim.state),
             inst.sim.time
         )
     });
@@ -225,7 +215,10 @@ pub(crate) unsafe fn set<M: Model>(inst: &mut Instance<M>, p: fmi2FMUstate) -> F
 }
 
 /// `fmi2FreeFMUstate` of `slot`.
-pub(crate) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate) -> FmiResult {
+pub(crate) unsafe fn free<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    slot: &mut *mut c_void,
+) -> FmiResult {
     if slot.is_null() {
         return Ok(Res::Ok);
     }
@@ -234,10 +227,10 @@ pub(crate) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUst
     let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
         return error!(
             "the {} was not made by this instance (or is already freed)",
-            inst.fmi.name(Name::FmuState)
+            V::name(Name::FmuState)
         );
     };
-    let stored = unsafe { fmu_state_mut::<M>(*slot, state_tag(&inst.guid), inst.fmi) }?;
+    let stored = unsafe { fmu_state_mut::<M, V>(*slot, state_tag(&inst.guid)) }?;
     stored.tag = 0;
     // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
     drop(unsafe { Box::from_raw((*slot).cast::<FmuState<M>>()) });
@@ -247,30 +240,30 @@ pub(crate) unsafe fn free<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUst
 }
 
 /// `fmi2SerializedFMUstateSize` of `p` into `size`: the length of [`serialize`]'s form.
-pub(crate) unsafe fn size<M: Model>(
-    inst: &mut Instance<M>,
+pub(crate) unsafe fn size<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
     size: &mut usize,
-    p: fmi2FMUstate,
+    p: *mut c_void,
 ) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid), inst.fmi) }?;
-    *size = serialize(&stored.snapshot, &inst.guid)?.len();
+    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
+    *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
     Ok(Res::Ok)
 }
 
 /// `fmi2SerializeFMUstate` of `p` into `buffer[0..size]`.
-pub(crate) unsafe fn serialize_to<M: Model>(
-    inst: &mut Instance<M>,
-    p: fmi2FMUstate,
+pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    p: *mut c_void,
     buffer: *mut u8,
     size: usize,
 ) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M>(p, state_tag(&inst.guid), inst.fmi) }?;
-    let bytes = serialize(&stored.snapshot, &inst.guid)?;
+    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
+    let bytes = serialize::<M, V>(&stored.snapshot, &inst.guid)?;
     if size < bytes.len() {
         return error!(
             "expected a size >= {} ({}) but was {size}",
             bytes.len(),
-            inst.fmi.name(Name::SerializedFmuStateSize)
+            V::name(Name::SerializedFmuStateSize)
         );
     }
     let buffer = unsafe { slice_mut(buffer, size, "serializedState") }?;
@@ -281,9 +274,9 @@ pub(crate) unsafe fn serialize_to<M: Model>(
 }
 
 /// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
-pub(crate) unsafe fn deserialize_to<M: Model>(
-    inst: &mut Instance<M>,
-    slot: &mut fmi2FMUstate,
+pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    slot: &mut *mut c_void,
     bytes: &[u8],
 ) -> FmiResult {
     let tag = state_tag(&inst.guid);
@@ -291,9 +284,9 @@ pub(crate) unsafe fn deserialize_to<M: Model>(
     let target = if slot.is_null() {
         None
     } else {
-        Some(unsafe { fmu_state_mut::<M>(*slot, tag, inst.fmi) }?)
+        Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?)
     };
-    let snapshot = deserialize::<M>(bytes, &inst.guid)?;
+    let snapshot = deserialize::<M, V>(bytes, &inst.guid)?;
     match target {
         Some(existing) => existing.snapshot = snapshot,
         None => {

@@ -1,36 +1,18 @@
 //! Model Exchange (FMI 2.0.5 chapter 3; FMI 3.0.2 chapter 3): the semantics on an instance of
-//! the C functions of Model Exchange alone, of both versions (their entries are in the tables
-//! of `export` and `fmi3::export`; FMI 2.0's masks in `me_state`).
+//! the C functions of Model Exchange alone, of both versions (their state-table entries are
+//! in `fmi2::state` and `fmi3::state`).
 //!
 //! The layer keeps the time, the continuous states (the variables that a `der_*` variable's
 //! `derivative_of` names) and the inputs in the instance's values, and asks the model to
 //! evaluate ([`Model::evaluate`]) only when something is read after one of them changed. The
 //! layer's models have no events: the event functions report nothing to do.
 
-use super::c::*;
+use super::api::{Api, Name};
 use super::instance::Instance;
 use super::state::State;
 use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, FmiResult, Res};
-use crate::version::{Fmi, Name};
-
-/// The value references of the continuous states of `M` and of their derivatives, in the
-/// order of the derivatives' value references (section 2.2.8: `ModelStructure/Derivatives`).
-#[must_use]
-pub fn continuous_states<M: Model>() -> Vec<(u32, u32)> {
-    let variables = M::variables();
-    let vr = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
-    variables
-        .iter()
-        .enumerate()
-        .filter_map(|(d, v)| {
-            let state = v.derivative_of?;
-            let s = variables.iter().position(|x| x.name == state)?;
-            Some((vr(s), vr(d)))
-        })
-        .collect()
-}
 
 /// Refuses an array length other than the model's number (`what`: the argument's name).
 fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
@@ -40,13 +22,13 @@ fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
     Ok(())
 }
 
-pub(crate) fn enter_mode<M: Model>(inst: &mut Instance<M>, state: State) -> FmiResult {
+pub(crate) fn enter_mode<M: Model, V: Api>(inst: &mut Instance<M, V>, state: State) -> FmiResult {
     inst.sim.state = state;
     if state == State::EventMode {
         inst.sim.event_time = Some(inst.sim.time);
     }
     inst.log(Category::Events, || {
-        format!("entered {}", inst.fmi.state_name(state))
+        format!("entered {}", V::state_name(state))
     });
     Ok(Res::Ok)
 }
@@ -60,8 +42,8 @@ pub(crate) type EventUpdate<'a, B> = ([&'a mut B; 5], &'a mut f64);
 
 /// The event iteration: nothing is discrete and the prescribed signals are functions of time,
 /// so there is nothing to update and no next event.
-pub(crate) fn update_discrete_states<M: Model, B: From<bool>>(
-    inst: &mut Instance<M>,
+pub(crate) fn update_discrete_states<M: Model, V: Api, B: From<bool>>(
+    inst: &mut Instance<M, V>,
     (flags, next_event_time): EventUpdate<B>,
 ) -> FmiResult {
     let _ = inst;
@@ -72,23 +54,9 @@ pub(crate) fn update_discrete_states<M: Model, B: From<bool>>(
     Ok(Res::Ok)
 }
 
-pub(super) fn new_discrete_states<M: Model>(
-    inst: &mut Instance<M>,
-    info: &mut fmi2EventInfo,
-) -> FmiResult {
-    let flags = [
-        &mut info.newDiscreteStatesNeeded,
-        &mut info.terminateSimulation,
-        &mut info.nominalsOfContinuousStatesChanged,
-        &mut info.valuesOfContinuousStatesChanged,
-        &mut info.nextEventTimeDefined,
-    ];
-    update_discrete_states(inst, (flags, &mut info.nextEventTime))
-}
-
 /// No step event, no end (either version's booleans).
-pub(crate) fn completed_integrator_step<M: Model, B: From<bool>>(
-    inst: &mut Instance<M>,
+pub(crate) fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
+    inst: &mut Instance<M, V>,
     enter_event_mode: &mut B,
     terminate_simulation: &mut B,
 ) -> FmiResult {
@@ -103,17 +71,18 @@ pub(crate) fn completed_integrator_step<M: Model, B: From<bool>>(
 /// the start time, the time of the second last `fmi3CompletedIntegratorStep` and of the last
 /// `fmi3EnterEventMode`; FMI 2.0.5 section 3.2.2 forbids going back over the previous
 /// `fmi2CompletedIntegratorStep` or `fmi2EnterEventMode` (and names no start time).
-fn earliest_time<M: Model>(inst: &Instance<M>) -> Option<(f64, String)> {
+fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String)> {
     let sim = &inst.sim;
-    let (start, step) = match inst.fmi {
-        Fmi::V2 => (None, sim.integrator_steps[0].map(|t| (t, "the last"))),
-        Fmi::V3 => (
+    let (start, step) = if V::SET_TIME_TO_SECOND_LAST_STEP {
+        (
             Some(sim.start_time),
             sim.integrator_steps[1].map(|t| (t, "the second last")),
-        ),
+        )
+    } else {
+        (None, sim.integrator_steps[0].map(|t| (t, "the last")))
     };
-    let completed = inst.fmi.name(Name::CompletedIntegratorStep);
-    let enter_event_mode = inst.fmi.name(Name::EnterEventMode);
+    let completed = V::name(Name::CompletedIntegratorStep);
+    let enter_event_mode = V::name(Name::EnterEventMode);
     let bounds = [
         start.map(|t| (t, "startTime".to_owned())),
         step.map(|(t, which)| (t, format!("the time of {which} {completed}"))),
@@ -126,7 +95,7 @@ fn earliest_time<M: Model>(inst: &Instance<M>) -> Option<(f64, String)> {
         .max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
-pub(crate) fn set_time<M: Model>(inst: &mut Instance<M>, time: f64) -> FmiResult {
+pub(crate) fn set_time<M: Model, V: Api>(inst: &mut Instance<M, V>, time: f64) -> FmiResult {
     if !time.is_finite() {
         return error!("expected a finite time but was {time}");
     }
@@ -140,12 +109,12 @@ pub(crate) fn set_time<M: Model>(inst: &mut Instance<M>, time: f64) -> FmiResult
     Ok(Res::Ok)
 }
 
-pub(crate) fn set_continuous_states<M: Model>(
-    inst: &mut Instance<M>,
+pub(crate) fn set_continuous_states<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
     nx: usize,
     x: &[f64],
 ) -> FmiResult {
-    let names = |n| inst.fmi.name(n);
+    let names = V::name;
     check_count(names(Name::StateCount), inst.continuous.len(), nx)?;
     for (i, (&value, &(state, _))) in x.iter().zip(inst.continuous.iter()).enumerate() {
         if !value.is_finite() {
@@ -174,17 +143,17 @@ pub(crate) enum Vector {
 
 impl Vector {
     /// The name of its length argument, and the length, for `inst`.
-    fn length<M: Model>(self, inst: &Instance<M>) -> (&'static str, usize) {
+    fn length<M: Model, V: Api>(self, inst: &Instance<M, V>) -> (&'static str, usize) {
         match self {
-            Self::EventIndicators => (inst.fmi.name(Name::IndicatorCount), 0),
-            _ => (inst.fmi.name(Name::StateCount), inst.continuous.len()),
+            Self::EventIndicators => (V::name(Name::IndicatorCount), 0),
+            _ => (V::name(Name::StateCount), inst.continuous.len()),
         }
     }
 }
 
 /// Reads `vector` into `out` of length `n`, after the model has evaluated what changed.
-pub(crate) fn get<M: Model>(
-    inst: &mut Instance<M>,
+pub(crate) fn get<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
     vector: Vector,
     n: usize,
     out: &mut [f64],
@@ -209,8 +178,8 @@ pub(crate) fn get<M: Model>(
 
 /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`: the length of
 /// `vector`.
-pub(crate) fn number_of<M: Model>(
-    inst: &mut Instance<M>,
+pub(crate) fn number_of<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
     vector: Vector,
     n: &mut usize,
 ) -> FmiResult {

@@ -3,15 +3,18 @@
 //! and the call's state mask; the methods here check everything else (value references,
 //! types, causality, numbers).
 
-use super::guard::max_len;
+use super::api::{instance_tag, Api, Name};
+use super::ptr::max_len;
 use super::state::{settable_in, Interface, State};
 use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Kind, Variability, Variable};
-use crate::version::{Fmi, Name};
 use serde::{Deserialize, Serialize};
+use std::ffi::CStr;
+use std::marker::PhantomData;
+use std::os::raw::c_char;
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
 /// continuation of a run (FMI 2.0.5 section 2.1.8: "the complete internal state").
@@ -71,23 +74,21 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// An FMU instance. `repr(C)` keeps `tag` first, where the C functions read it.
+/// An FMU instance of model `M`, made by version `V`. `repr(C)` keeps `tag` first, where the
+/// guard reads it.
 #[repr(C)]
-pub struct Instance<M> {
-    /// The version's instance tag ([`super::instance_tag`], `fmi3::instance_tag`); 0 once
-    /// freed.
+pub struct Instance<M, V> {
+    /// [`instance_tag`]`::<M, V>()`; 0 once freed.
     pub(crate) tag: u64,
     pub(crate) logger: Logger,
     /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
     pub(crate) initial_logging_on: bool,
     /// The model's GUID, computed once (it goes into every serialized FMU state).
     pub(crate) guid: String,
-    /// The version of the functions that made it and the interface it was instantiated
-    /// for: fixed for its lifetime.
-    pub(crate) fmi: Fmi,
+    /// The interface it was instantiated for: fixed for its lifetime.
     pub(crate) interface: Interface,
     /// Model Exchange: the value references of the continuous states and their derivatives
-    /// ([`super::me::continuous_states`]); empty for co-simulation.
+    /// ([`continuous_states`]); empty for co-simulation.
     pub(crate) continuous: Box<[(u32, u32)]>,
     pub(crate) sim: Snapshot<M>,
     /// The ranges of the cheap accept test of [`Instance::set_real`] ([`real_input_bounds`]).
@@ -97,6 +98,24 @@ pub struct Instance<M> {
     /// functions allocated), so a host that forgets one, or an instance that went fatal (where
     /// `fmi2FreeFMUstate` is refused), leaks nothing.
     pub(crate) fmu_states: Vec<usize>,
+    version: PhantomData<V>,
+}
+
+/// The value references of the continuous states of `M` and of their derivatives, in the
+/// order of the derivatives' value references (section 2.2.8: `ModelStructure/Derivatives`).
+#[must_use]
+pub fn continuous_states<M: Model>() -> Vec<(u32, u32)> {
+    let variables = M::variables();
+    let vr = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
+    variables
+        .iter()
+        .enumerate()
+        .filter_map(|(d, v)| {
+            let state = v.derivative_of?;
+            let s = variables.iter().position(|x| x.name == state)?;
+            Some((vr(s), vr(d)))
+        })
+        .collect()
 }
 
 /// What a `fmi2Get*`/`fmi2Set*` function accepts.
@@ -295,29 +314,81 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
     None
 }
 
-impl<M: Model> Instance<M> {
+/// An instance's getter of values of type `T`.
+pub(crate) type Getter<M, V, T> = fn(&mut Instance<M, V>, &[u32], &mut [T]) -> FmiResult;
+
+/// Gets `vrs` by `get` into `out`, each value converted (to `fmi2True`/`fmi2False`, to FMI 3.0's
+/// Int64).
+pub(crate) fn get_as<M: Model, V: Api, T: Copy + Default, U: From<T>>(
+    inst: &mut Instance<M, V>,
+    (vrs, out): (&[u32], &mut [U]),
+    get: Getter<M, V, T>,
+) -> FmiResult {
+    let mut values = vec![T::default(); vrs.len()];
+    let res = get(inst, vrs, &mut values)?;
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = U::from(v);
+    }
+    Ok(res)
+}
+
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
+/// 2.1.5, FMI 3.0 section 2.3.2).
+pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    logging_on: bool,
+    categories: &[*const c_char],
+) -> FmiResult {
+    let mut names = Vec::with_capacity(categories.len());
+    for (i, &p) in categories.iter().enumerate() {
+        if p.is_null() {
+            return error!("categories[{i}] is NULL");
+        }
+        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
+    }
+    inst.set_debug_logging(logging_on, &names)
+}
+
+/// Why the host's `given` identity of the model description (the argument `name.0`, NULL or
+/// NUL-terminated) is not `expected` (its `name.1`), if it is not.
+pub(crate) unsafe fn identity_mismatch(
+    name: (&str, &str),
+    expected: &str,
+    given: *const c_char,
+) -> Option<String> {
+    if given.is_null() {
+        return Some(format!("{} is NULL", name.0));
+    }
+    // SAFETY: non-null, NUL-terminated by the host.
+    let given = unsafe { CStr::from_ptr(given) };
+    (given.to_bytes() != expected.as_bytes()).then(|| {
+        format!(
+            "expected {} {expected} but was {} (the modelDescription.xml does not belong to this binary)",
+            name.1,
+            given.to_string_lossy()
+        )
+    })
+}
+
+impl<M: Model, V: Api> Instance<M, V> {
     #[must_use]
-    pub(crate) fn new(
-        tag: u64,
-        logger: Logger,
-        guid: String,
-        (fmi, interface): (Fmi, Interface),
-    ) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String, interface: Interface) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
-            tag,
+            tag: instance_tag::<M, V>(),
             logger,
             initial_logging_on,
             guid,
-            fmi,
             interface,
             continuous: match interface {
-                Interface::ModelExchange => super::me::continuous_states::<M>().into(),
+                Interface::ModelExchange => continuous_states::<M>().into(),
                 Interface::CoSimulation => Box::new([]),
             },
             sim: Snapshot::fresh(),
             real_input_bounds: real_input_bounds::<M>(),
             fmu_states: Vec::new(),
+            version: PhantomData,
         }
     }
 
@@ -367,7 +438,7 @@ impl<M: Model> Instance<M> {
                 self.log(Category::StatusWarning, || {
                     format!(
                         "{}: expected a finite tolerance > 0 but was {tol}; ignored",
-                        self.fmi.name(Name::SetupExperiment)
+                        V::name(Name::SetupExperiment)
                     )
                 });
                 res = Res::Warning;
@@ -411,7 +482,7 @@ impl<M: Model> Instance<M> {
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
         sim.state = self.interface.initialized();
-        let name = self.fmi.state_name(sim.state);
+        let name = V::state_name(sim.state);
         self.log(Category::Events, || format!("entered {name}"));
         Ok(Res::Ok)
     }
@@ -566,10 +637,10 @@ impl<M: Model> Instance<M> {
             Ok(mask) if mask & state.bit() == 0 => error!(
                 "cannot set '{}' in state {} (causality {}, variability {}: settable in {})",
                 v.name,
-                self.fmi.state_name(state),
+                V::state_name(state),
                 causality_name(v.causality),
                 variability_name(v.variability),
-                self.fmi.state_names(mask)
+                V::state_names(mask)
             ),
             Ok(_) => Ok(v),
         }
@@ -580,9 +651,9 @@ impl<M: Model> Instance<M> {
         let sim = &mut self.sim;
         match sim.state {
             State::Instantiated | State::InitializationMode => sim.dirty = true,
-            State::StepComplete | State::EventMode | State::ContinuousTimeMode => {
+            State::ReadyToStep | State::EventMode | State::ContinuousTimeMode => {
                 // Model Exchange evaluates at the next read (co-simulation at the next step).
-                sim.dirty |= sim.state != State::StepComplete;
+                sim.dirty |= sim.state != State::ReadyToStep;
                 let tunable = vrs.iter().any(|&vr| {
                     M::variables().get(vr as usize).is_some_and(|v| {
                         v.causality == Causality::Parameter && v.variability == Variability::Tunable
@@ -610,7 +681,7 @@ impl<M: Model> Instance<M> {
         n: usize,
         values: *const f64,
     ) -> bool {
-        if self.sim.state != State::StepComplete
+        if self.sim.state != State::ReadyToStep
             || vrs.is_null()
             || values.is_null()
             || n > max_len::<u32, f64>()
@@ -879,7 +950,7 @@ impl<M: Model> Instance<M> {
                 message,
                 last_successful_time,
             } => {
-                sim.state = State::StepFailed;
+                sim.state = State::StepDiscarded;
                 sim.time = last_successful_time;
                 sim.last_successful_time = last_successful_time;
                 Fail::Discard(message)

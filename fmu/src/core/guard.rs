@@ -1,0 +1,200 @@
+//! The one guard every call with an instance goes through, of either version, and the pointer
+//! helpers of the C functions.
+//!
+//! The guard checks the instance pointer (null, alignment, the version's tag), checks the
+//! call against its state-table entry and the instance's interface, runs the body under
+//! `catch_unwind`, and turns a failure into a status with a log line naming the function. A hot
+//! call's cheap accept test runs inside it, first ([`guard_or`]); `DoStep`'s is in
+//! [`Instance::do_step`].
+
+use super::api::{instance_tag, Api};
+use super::instance::Instance;
+use super::state::{Call, State};
+use crate::logging::Category;
+use crate::model::Model;
+use crate::status::{Fail, FmiResult, Status, ERROR, FATAL, OK};
+use std::ffi::c_void;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// The instance behind `c`, if `c` is non-null, aligned and starts with the tag of `M` and `V`.
+#[inline(always)]
+pub(crate) unsafe fn instance<'a, M: Model, V: Api>(
+    c: *mut c_void,
+) -> Option<&'a mut Instance<M, V>> {
+    if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M, V>>() != 0 {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the host promises it came from the instantiation. The tag
+    // is the first field (`repr(C)`), read before anything else is trusted.
+    if unsafe { *(c as *const u64) } != const { instance_tag::<M, V>() } {
+        return None;
+    }
+    Some(unsafe { &mut *c.cast::<Instance<M, V>>() })
+}
+
+/// Runs `body` on the instance behind `c` if it is one of `M` and `V` and `call` is allowed in
+/// its state and interface (else the version's refusal), and turns the outcome into a status
+/// (FMI 2.0's and FMI 3.0's have the same values): the one place where statuses are made.
+#[inline(always)]
+pub(crate) unsafe fn guard<M: Model, V: Api>(
+    c: *mut c_void,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+) -> Status {
+    unsafe { guard_or(c, call, |_| false, body) }
+}
+
+/// [`guard`] with a cheap accept test: `accept` runs first on an instance whose state and
+/// interface allow the call, outside `catch_unwind` (it must not panic: no model code), and
+/// answers `OK` if it did the call; anything it refuses takes `body`, with every check and
+/// message.
+///
+/// The way to `accept` is the tag check, the state table's bit test, the interface's bit test
+/// and one byte for the call trace; everything else (the body under `catch_unwind`, a refusal,
+/// the trace, a failure, a panic) is out of line, the reports in `#[cold]` functions, each
+/// under its own `catch_unwind`, so that a panic while reporting is fatal.
+#[inline(always)]
+pub(crate) unsafe fn guard_or<M: Model, V: Api>(
+    c: *mut c_void,
+    call: &'static Call,
+    accept: impl FnOnce(&mut Instance<M, V>) -> bool,
+    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+) -> Status {
+    // SAFETY: see the module's pointer rules.
+    let Some(inst) = (unsafe { instance::<M, V>(c) }) else {
+        // Nothing to log with: a null or foreign `c` has no logger.
+        return ERROR;
+    };
+    if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
+        return refused(inst, call);
+    }
+    if inst.logger.settings.traces_calls() {
+        return traced(inst, call, body);
+    }
+    if accept(inst) {
+        return OK;
+    }
+    run(inst, call, body)
+}
+
+/// The body under `catch_unwind`. Only the status crosses it (a `Result` with a `String`
+/// inside would go through memory); `failed` catches its own panics.
+#[inline(never)]
+fn run<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+) -> Status {
+    let this = &mut *inst;
+    let run = move || match body(&mut *this) {
+        Ok(res) => res.status(),
+        Err(fail) => failed(this, call, fail),
+    };
+    match catch_unwind(AssertUnwindSafe(run)) {
+        Ok(status) => status,
+        Err(payload) => panicked(inst, call, payload),
+    }
+}
+
+/// A call with the `logAll` trace: the trace, then the body.
+#[cold]
+#[inline(never)]
+fn traced<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    call: &'static Call,
+    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+) -> Status {
+    let logged = catch_unwind(AssertUnwindSafe(|| {
+        inst.log(Category::All, || format!("{} called", call.name));
+    }));
+    match logged {
+        Ok(()) => run(inst, call, body),
+        // Nothing is left to report it with but the status.
+        Err(_) => FATAL,
+    }
+}
+
+/// A call the state table refuses, with the version's words for why.
+#[cold]
+#[inline(never)]
+fn refused<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call) -> Status {
+    catch_unwind(AssertUnwindSafe(|| {
+        let fail = V::refusal(inst.sim.state, inst.interface, call);
+        report(inst, call.name, &fail)
+    }))
+    .unwrap_or(FATAL)
+}
+
+/// A body that returned a failure.
+#[cold]
+#[inline(never)]
+fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call, fail: Fail) -> Status {
+    catch_unwind(AssertUnwindSafe(|| report(inst, call.name, &fail))).unwrap_or(FATAL)
+}
+
+/// A body that panicked: fatal where the instance may be half reset or half restored
+/// (`Reset`, `SetFMUstate`), an error elsewhere.
+#[cold]
+#[inline(never)]
+fn panicked<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    call: &Call,
+    payload: Box<dyn std::any::Any + Send>,
+) -> Status {
+    catch_unwind(AssertUnwindSafe(|| {
+        let fatal = call.restores;
+        let fail = panic_fail(&*payload, fatal);
+        drop(payload);
+        report(inst, call.name, &fail)
+    }))
+    .unwrap_or(FATAL)
+}
+
+/// The failure of a body that panicked: fatal where the instance may be half reset or half
+/// restored, an error elsewhere.
+pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> Fail {
+    let message = format!("internal error (panic: {})", panic_message(payload));
+    if fatal {
+        Fail::Fatal(message)
+    } else {
+        Fail::Error(message)
+    }
+}
+
+/// Turns a failed call of `function` into its status, the same for FMI 2.0 and FMI 3.0: logs
+/// `"<function>: <message>"` and moves to the error or fatal state (FMI 2.0.5 section 2.1.3,
+/// FMI 3.0.2 section 2.2.3). A discard changes no state here; the step functions move to
+/// their failed state themselves.
+pub(crate) fn report<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    function: &str,
+    fail: &Fail,
+) -> Status {
+    let category = match fail {
+        Fail::Discard(_) => Category::StatusDiscard,
+        Fail::Error(_) => Category::StatusError,
+        Fail::Fatal(_) => Category::StatusFatal,
+    };
+    inst.log(category, || format!("{function}: {}", fail.message()));
+    match fail {
+        Fail::Discard(_) => {}
+        Fail::Error(_) => {
+            if inst.sim.state != State::Fatal {
+                inst.sim.state = State::Error;
+            }
+        }
+        Fail::Fatal(_) => inst.sim.state = State::Fatal,
+    }
+    fail.status()
+}
+
+/// The text of a panic's payload.
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".into()
+    }
+}
