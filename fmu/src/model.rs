@@ -185,7 +185,7 @@ impl Values {
         self.reals[vr as usize] = value;
     }
 
-    /// The real values, indexed by value reference (the layer's hot paths, which must not
+    /// The real values, indexed by value reference (the cheap accept tests, which must not
     /// panic).
     #[inline]
     pub(crate) fn reals(&self) -> &[f64] {
@@ -347,7 +347,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Every variable, in value-reference order (the `VARIABLES` of
     /// [`variables!`](crate::variables)).
-    /// Must not panic: the layer's hot paths call it outside `catch_unwind`.
+    /// Must not panic: the cheap accept tests call it outside `catch_unwind`.
     fn variables() -> &'static [Variable];
 
     /// A fresh model, as after `fmi2Instantiate` or `fmi2Reset`.

@@ -92,7 +92,11 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
         }
     };
     if header.magic != V::STATE_MAGIC {
-        return error!("not a serialized FMU state of this FMU (wrong magic)");
+        return error!(
+            "not a serialized FMU state of this FMU version (wrong magic {}, expected {})",
+            String::from_utf8_lossy(&header.magic),
+            String::from_utf8_lossy(&V::STATE_MAGIC)
+        );
     }
     if header.version != FORMAT_VERSION {
         return error!(

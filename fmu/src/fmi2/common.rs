@@ -1,5 +1,5 @@
 //! Functions of every FMI 2.0 interface type (FMI 2.0.5 section 2.1) that are more than a call
-//! in the table: versions, debug logging, instantiation and freeing.
+//! in the core: versions, instantiation and freeing.
 
 use super::c::*;
 use super::{Fmi2, Instance};

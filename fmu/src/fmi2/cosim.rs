@@ -1,5 +1,5 @@
 //! Co-simulation (FMI 2.0.5 chapter 4): the status queries (section 4.2.3). The step is
-//! `Instance::do_step` (section 4.2.2), its fast path in `hot`.
+//! `Instance::do_step` (section 4.2.2), whose cheap accept test comes first.
 
 use super::c::*;
 use crate::status::{error, Fail, FmiResult, Res};

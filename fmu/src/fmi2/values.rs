@@ -1,4 +1,4 @@
-//! Getting and setting values (FMI 2.0.5 section 2.1.7): what the table's bodies need beyond
+//! Getting and setting values (FMI 2.0.5 section 2.1.7): what the functions need beyond
 //! the instance's methods (the C Booleans, the String functions).
 
 use super::c::*;

@@ -966,7 +966,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates<M: Model>(
     }
 }
 
-/// Model Exchange (section 3.2): the shared semantics of FMI 2.0's functions (`fmi2::me`),
+/// Model Exchange (section 3.2): the core's semantics (`core::me`),
 /// with FMI 3.0's names and types; `nContinuousStates` and `nEventIndicators` must
 /// be the model's numbers, states and time finite.
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(

@@ -1,4 +1,4 @@
-//! The bodies of the FMI 3.0 functions beyond a call of the shared instance.
+//! The bodies of the FMI 3.0 functions beyond a call of the core.
 
 use super::c::*;
 use super::{time_vr, Fmi3, Instance};

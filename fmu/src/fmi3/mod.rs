@@ -1,11 +1,10 @@
-//! FMI 3.0 Co-Simulation and Model Exchange (FMI 3.0.2 chapters 2, 4 and 3): the C functions,
-//! beside the FMI 2.0 ones, on the same instance and the same model.
+//! FMI 3.0 Co-Simulation and Model Exchange (FMI 3.0.2 chapters 2, 4 and 3): the adapter of the
+//! C functions on the core ([`crate::core`]), beside the FMI 2.0 one, for the same model.
 //!
-//! Every FMI 3.0 function exists (section 2.3 lists them); the table of [`export`] declares each
-//! once with its C signature, its state-table entry ([`state`]) and its body. The semantics of
-//! values, steps, derivatives, Model Exchange (`fmi2::me`) and FMU states are the shared
-//! instance's ([`crate::fmi2::Instance`]), so both versions of an FMU compute the same numbers;
-//! this module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the array
+//! Every FMI 3.0 function exists (section 2.3 lists them), as a plain generic function of
+//! `functions` with its state-table entry ([`state`]). The semantics of values, steps,
+//! derivatives, Model Exchange and FMU states are the core's, so both versions of an FMU
+//! compute the same numbers; this module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the array
 //! functions, the types (Float64, Int32 for integers, Int64 for enumerations, C `bool`), the
 //! out-arguments of `fmi3DoStep` and `fmi3UpdateDiscreteStates`, the independent variable
 //! `time` (value reference [`time_vr`]), the adjoint derivatives, the variable dependencies and
@@ -15,10 +14,10 @@
 //! `fmi3InstantiateModelExchange` makes an instance of a model that offers Model Exchange
 //! (`Capabilities::model_exchange`) and refuses any other.
 //!
-//! An FMI 3.0 instance is the shared instance tagged apart from an FMI 2.0 one
+//! An FMI 3.0 instance is the core's instance of [`Fmi3`], tagged apart from an FMI 2.0 one
 //! ([`instance_tag`]), so that a library exporting both refuses an instance of one version
-//! passed to the other's functions. Every function with an instance runs in FMI 2.0's guard,
-//! with FMI 3.0's tag and words for a refusal.
+//! passed to the other's functions. Every function with an instance runs in the core's guard,
+//! with FMI 3.0's words for a refusal.
 //!
 //! The pointer rules are those of [`crate::fmi2`], with `fmi3Instance` for `fmi2Component`.
 #![allow(non_snake_case, clippy::missing_safety_doc)]

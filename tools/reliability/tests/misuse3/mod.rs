@@ -320,9 +320,9 @@ fn bad_arguments<M: Model>() {
         ),
         case(
             "fmi3DeserializeFMUState",
-            format!("but was one of GUID {}", fmu::xml::guid::<M>()),
+            "(wrong magic FMI2STAT, expected FMI3STAT)",
             |i| {
-                // A state of this FMU's FMI 2.0 side: its GUID is not the instantiation token.
+                // A state of this FMU's FMI 2.0 side, which says so.
                 let two = Instance::quiet::<M>();
                 let blob = two.serialize(two.get_state());
                 i.fmi3DeserializeFMUState(Some(&blob), blob.len(), StateArg::New)
