@@ -2,15 +2,15 @@
 //! C functions on the core ([`crate::core`]), beside the FMI 2.0 one, for the same model.
 //!
 //! Every FMI 3.0 function exists (section 2.3 lists them), as a plain generic function of
-//! `functions` with its state-table entry ([`state`]). The semantics of values, steps,
-//! derivatives, Model Exchange and FMU states are the core's, so both versions of an FMU
-//! compute the same numbers; this module adds what FMI 3.0 changes: the instantiation token,
-//! the `nValues` of the array functions, the types (Float64, Int32 for integers, Int64 for
-//! enumerations, C `bool`), the out-arguments of `fmi3DoStep` and `fmi3UpdateDiscreteStates`,
-//! the independent variable `time` (value reference [`time_vr`]), the adjoint derivatives, the
-//! variable dependencies and FMI 3.0's state tables. A function of a state this FMU never enters (Co-Simulation's Event
-//! Mode, clocks, Configuration Mode, Scheduled Execution) or of the other interface than the
-//! instance's is refused with its reason: `fmi3Error` (`fmi3Fatal` in the fatal state).
+//! `functions` with its state-table entry ([`state`]). The semantics of values, steps, derivatives,
+//! Model Exchange and FMU states are the core's, so both versions of an FMU compute the same
+//! numbers; this module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the
+//! array functions, the types (Float64, Int32 for integers, Int64 for enumerations, C `bool`), the
+//! out-arguments of `fmi3DoStep` and `fmi3UpdateDiscreteStates`, the independent variable `time`
+//! (value reference [`time_vr`]), the adjoint derivatives, the variable dependencies and FMI 3.0's
+//! state tables. A function of a state this FMU never enters (Co-Simulation's Event Mode, clocks,
+//! Configuration Mode, Scheduled Execution) or of the other interface than the instance's is
+//! refused with its reason: `fmi3Error` (`fmi3Fatal` in the fatal state).
 //! `fmi3InstantiateModelExchange` makes an instance of a model that offers Model Exchange
 //! (`Capabilities::model_exchange`) and refuses any other.
 //!
