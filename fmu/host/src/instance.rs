@@ -43,8 +43,6 @@ pub trait Table {
     fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
     /// The state of an instance, where the host knows it (in process).
     fn instance_state(&self) -> Option<unsafe fn(*mut c_void) -> Option<State>>;
-    /// Whether an instance's hot-path tag is current, where the host knows the model.
-    fn tag_is_current(&self) -> Option<unsafe fn(*mut c_void) -> Option<bool>>;
 }
 
 /// One instance of an FMU whose functions are the table `F`, freed on drop (the FMU frees
@@ -201,13 +199,6 @@ impl<'f, F: Table> Handle<'f, F> {
     pub fn state(&self) -> Option<State> {
         // SAFETY: `c` is NULL or a live instance of the table's model.
         self.f.instance_state().and_then(|f| unsafe { f(self.c) })
-    }
-
-    /// Whether the hot-path tag is current (in process only; `None` for a NULL instance).
-    #[must_use]
-    pub fn tag_is_current(&self) -> Option<bool> {
-        // SAFETY: as in `state`.
-        self.f.tag_is_current().and_then(|f| unsafe { f(self.c) })
     }
 }
 
@@ -415,7 +406,7 @@ impl<'f> Instance<'f> {
         assert_eq!(self.enter(), fmi2Status_fmi2OK, "{}", self.last_error());
         assert_eq!(self.exit(), fmi2Status_fmi2OK, "{}", self.last_error());
         if let Some(state) = self.state() {
-            assert_eq!(state, State::StepComplete);
+            assert_eq!(state, State::ReadyToStep);
         }
     }
 

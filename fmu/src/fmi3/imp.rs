@@ -1,19 +1,17 @@
-//! The bodies of the FMI 3.0 functions beyond a call of the shared instance.
+//! The bodies of the FMI 3.0 functions beyond a call of the core.
 
 use super::c::*;
-use super::{instance, instance_tag, state, time_vr};
+use super::{time_vr, Fmi3, Instance};
+use crate::core::guard::{instance, panic_message};
+use crate::core::instance::{get_as, identity_mismatch};
+use crate::core::ptr::{slice, slice_mut};
+use crate::core::state::{Interface, State};
+use crate::core::{fmu_state, Api};
 use crate::description::effective_initial;
-use crate::fmi2::common::identity_mismatch;
-use crate::fmi2::guard::{panic_message, slice, slice_mut};
-use crate::fmi2::me;
-use crate::fmi2::state::Interface;
-use crate::fmi2::values::get_as;
-use crate::fmi2::Instance;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Initial, Kind, Variable};
-use crate::version::Fmi;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -30,11 +28,13 @@ pub(super) fn unreachable() -> FmiResult {
 
 /// The array `ptr[0..n]` of an array function, whose `nValues` must be `n` (every variable
 /// is a scalar).
+#[inline(always)]
 pub(super) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> FmiResult<&'a [T]> {
     check_n_values(n, n_values)?;
     unsafe { slice(ptr, n, "values[]") }
 }
 
+#[inline(always)]
 pub(super) unsafe fn values_mut<'a, T>(
     ptr: *mut T,
     n: usize,
@@ -44,13 +44,20 @@ pub(super) unsafe fn values_mut<'a, T>(
     unsafe { slice_mut(ptr, n, "values[]") }
 }
 
+#[inline(always)]
 fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
-    if n != n_values {
-        return error!(
-            "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
-        );
+    if n == n_values {
+        return Ok(());
     }
-    Ok(())
+    Err(n_values_mismatch(n, n_values))
+}
+
+#[cold]
+#[inline(never)]
+fn n_values_mismatch(n: usize, n_values: usize) -> Fail {
+    Fail::Error(format!(
+        "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
+    ))
 }
 
 /// The variable of `vr`, `None` for `time`, or an error naming the number.
@@ -315,7 +322,7 @@ unsafe fn instantiate<M: Model>(
     refused_option: impl FnOnce() -> Option<String>,
     details: impl FnOnce() -> String,
 ) -> fmi3Instance {
-    let function = state::instantiated_with(interface);
+    let function = Fmi3::instance_of(interface);
     catch_unwind(AssertUnwindSafe(|| {
         let (logger, named) =
             unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
@@ -334,8 +341,7 @@ unsafe fn instantiate<M: Model>(
             if let Some(why) = mismatch.or_else(refused_option) {
                 return refuse(&logger, function, &why);
             }
-            let mut inst = Instance::<M>::new(logger.clone(), token, (Fmi::V3, interface));
-            inst.tag = instance_tag::<M>();
+            let inst = Instance::<M>::new(logger.clone(), token, interface);
             inst.log(Category::Events, || {
                 format!(
                     "instantiated {} by {function} ({})",
@@ -361,18 +367,18 @@ unsafe fn instantiate<M: Model>(
 pub(super) unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
-        if let Some(inst) = unsafe { instance::<M>(c) } {
+        if let Some(inst) = unsafe { instance::<M, Fmi3>(c) } {
             inst.log(Category::Events, || "freed".into());
             inst.tag = 0;
             // SAFETY: the FMU states this instance made and that are not freed.
-            unsafe { crate::fmi2::fmu_state::free_all::<M>(&inst.fmu_states) };
+            unsafe { fmu_state::free_all::<M>(&inst.fmu_states) };
             // SAFETY: `c` came from `Box::into_raw` in `instantiate`.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
         }
     });
 }
 
-pub(super) use crate::fmi2::common::set_debug_logging;
+pub(super) use crate::core::instance::set_debug_logging;
 
 /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then Initialization
 /// Mode. A tolerance that is not finite and positive is ignored with a warning, as for FMI 2.0.
@@ -422,23 +428,35 @@ pub(super) fn get_float64<M: Model>(
 /// The value accessors that check the variables' type before they go to the instance.
 macro_rules! typed_access {
     ($($name:ident($fmi_type:ident, $values:ty) = $access:expr;)*) => {$(
-        pub(super) fn $name<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: $values) -> FmiResult {
+        pub(super) fn $name<M: Model>(
+            inst: &mut Instance<M>,
+            vrs: &[u32],
+            values: $values,
+        ) -> FmiResult {
             typed::<M>(vrs, Type::$fmi_type)?;
             ($access)(inst, vrs, values)
         }
     )*};
 }
 
+/// `fmi3SetFloat64`: Float64 variables, not `time`; in Continuous-Time Mode continuous states
+/// too.
+pub(super) fn set_float64<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    values: &[f64],
+) -> FmiResult {
+    typed::<M>(vrs, Type::Float64)?;
+    if vrs.contains(&time_vr::<M>()) {
+        return error!("cannot set 'time' (causality independent)");
+    }
+    if inst.sim.state == State::ContinuousTimeMode {
+        return set_with_states(inst, vrs, values);
+    }
+    inst.set_real(vrs, values)
+}
+
 typed_access! {
-    set_float64(Float64, &[f64]) = |inst: &mut Instance<M>, vrs: &[u32], values| {
-        if vrs.contains(&time_vr::<M>()) {
-            return error!("cannot set 'time' (causality independent)");
-        }
-        if inst.sim.state == crate::fmi2::state::State::ContinuousTimeMode {
-            return set_with_states(inst, vrs, values);
-        }
-        inst.set_real(vrs, values)
-    };
     get_int32(Int32, &mut [i32]) = Instance::get_integer;
     set_int32(Int32, &[i32]) = Instance::set_integer;
     get_boolean(Boolean, &mut [bool]) = Instance::get_boolean;
@@ -535,7 +553,7 @@ pub(super) fn partial_derivatives<M: Model>(
 fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
     matches!(
         inst.sim.state,
-        crate::fmi2::state::State::Instantiated | crate::fmi2::state::State::InitializationMode
+        State::Instantiated | State::InitializationMode
     )
 }
 
@@ -544,7 +562,7 @@ fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
 /// variables with initial exact and the independent variable before. An unknown without a
 /// dependency list depends on all of them.
 fn knowns<M: Model>(initial: bool) -> Vec<u32> {
-    let states: Vec<u32> = me::continuous_states::<M>()
+    let states: Vec<u32> = crate::core::continuous_states::<M>()
         .into_iter()
         .map(|p| p.0)
         .collect();
@@ -659,8 +677,8 @@ pub(super) fn do_step<M: Model>(
     outcome
 }
 
-/// The out-arguments of a step that returned (completed, failed or `discarded`), in both
-/// paths (`hot`): never an event or an early return. A discard leaves the instance in Step
+/// The out-arguments of a step that returned (completed, failed or `discarded`): never an
+/// event or an early return. A discard leaves the instance in Step
 /// Mode after a discarded step, with `terminateSimulation` true: a model discards only when it
 /// cannot go on from `lastSuccessfulTime`.
 #[inline]

@@ -3,15 +3,18 @@
 //! and the call's state mask; the methods here check everything else (value references,
 //! types, causality, numbers).
 
-use super::hot;
+use super::api::{instance_tag, Api, Name};
+use super::ptr::max_len;
 use super::state::{settable_in, Interface, State};
 use crate::description::{causality_name, type_name, variability_name};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Kind, Variability, Variable};
-use crate::version::{Fmi, Name};
 use serde::{Deserialize, Serialize};
+use std::ffi::CStr;
+use std::marker::PhantomData;
+use std::os::raw::c_char;
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
 /// continuation of a run (FMI 2.0.5 section 2.1.8: "the complete internal state").
@@ -71,32 +74,48 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// An FMU instance. `repr(C)` keeps `tag` first, where the C functions read it.
+/// An FMU instance of model `M`, made by version `V`. `repr(C)` keeps `tag` first, where the
+/// guard reads it.
 #[repr(C)]
-pub struct Instance<M> {
-    /// The version's instance tag ([`hot::instance_tag`], `fmi3::instance_tag`), bit 0 set
-    /// while the hot paths may be taken ([`Instance::retag`]); 0 once freed.
+pub struct Instance<M, V> {
+    /// [`instance_tag`]`::<M, V>()`; 0 once freed.
     pub(crate) tag: u64,
     pub(crate) logger: Logger,
     /// `loggingOn` of `fmi2Instantiate`, restored by `fmi2Reset`.
     pub(crate) initial_logging_on: bool,
     /// The model's GUID, computed once (it goes into every serialized FMU state).
     pub(crate) guid: String,
-    /// The version of the functions that made it and the interface it was instantiated
-    /// for: fixed for its lifetime.
-    pub(crate) fmi: Fmi,
+    /// The interface it was instantiated for: fixed for its lifetime.
     pub(crate) interface: Interface,
     /// Model Exchange: the value references of the continuous states and their derivatives
-    /// ([`super::me::continuous_states`]); empty for co-simulation.
+    /// ([`continuous_states`]); empty for co-simulation.
     pub(crate) continuous: Box<[(u32, u32)]>,
     pub(crate) sim: Snapshot<M>,
-    /// The ranges of the fast path of `fmi2SetReal` ([`hot::real_input_bounds`]).
+    /// The ranges of the cheap accept test of [`Instance::set_real`] ([`real_input_bounds`]).
     pub(crate) real_input_bounds: Box<[f64]>,
     /// The addresses of the FMU states this instance handed out and that are not freed yet:
     /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
     /// functions allocated), so a host that forgets one, or an instance that went fatal (where
     /// `fmi2FreeFMUstate` is refused), leaks nothing.
     pub(crate) fmu_states: Vec<usize>,
+    version: PhantomData<V>,
+}
+
+/// The value references of the continuous states of `M` and of their derivatives, in the
+/// order of the derivatives' value references (section 2.2.8: `ModelStructure/Derivatives`).
+#[must_use]
+pub fn continuous_states<M: Model>() -> Vec<(u32, u32)> {
+    let variables = M::variables();
+    let vr = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
+    variables
+        .iter()
+        .enumerate()
+        .filter_map(|(d, v)| {
+            let state = v.derivative_of?;
+            let s = variables.iter().position(|x| x.name == state)?;
+            Some((vr(s), vr(d)))
+        })
+        .collect()
 }
 
 /// What a `fmi2Get*`/`fmi2Set*` function accepts.
@@ -218,6 +237,49 @@ fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
         .max(4.0 * f64::EPSILON * scale)
 }
 
+/// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
+/// step at once: a cheap test that accepts only steps [`step_check`] accepts (test
+/// `fast_step_test_is_stricter`), so that only what it refuses needs the full checks.
+///
+/// `end > tc` and `end <= MAX` make a finite, positive step from a finite `tc` that advances
+/// time (NaN fails both). The start may be a few ulps off the current point (`4 eps |tc|`, at
+/// most `time_tolerance`'s least value; masters that compute `n h` are that far from the
+/// FMU's `t + h`); the end may not pass the stop time at all.
+#[inline]
+pub(crate) fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bool {
+    let end = tc + h;
+    end > tc
+        && end <= f64::MAX
+        && (tc - time).abs() <= 4.0 * f64::EPSILON * tc.abs()
+        && stop.is_none_or(|stop| end <= stop)
+}
+
+/// Per value reference, the values `fmi2SetReal` may store without further checks in
+/// stepComplete: `[lo, hi]` for a Real input (its `min`/`max`, within the finite numbers, so
+/// that the one range test also refuses NaN and infinities), an empty range for every other
+/// variable; all the `lo` first, then all the `hi`. Depends on the declaration only, so an
+/// instance builds it once.
+fn real_input_bounds<M: Model>() -> Box<[f64]> {
+    let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
+    ranges
+        .iter()
+        .map(|r| r.0)
+        .chain(ranges.iter().map(|r| r.1))
+        .collect()
+}
+
+/// The `real_input_bounds` entries `(lo, hi)` of a variable.
+fn real_input_range(v: &Variable) -> (f64, f64) {
+    if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
+        (
+            v.min.unwrap_or(f64::MIN).max(f64::MIN),
+            v.max.unwrap_or(f64::MAX).min(f64::MAX),
+        )
+    } else {
+        (f64::INFINITY, f64::NEG_INFINITY)
+    }
+}
+
 /// The first check `fmi2DoStep(tc, h)` fails, if any.
 pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
     let fail = |m: String| Some(Fail::Error(m));
@@ -252,24 +314,81 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
     None
 }
 
-impl<M: Model> Instance<M> {
+/// An instance's getter of values of type `T`.
+pub(crate) type Getter<M, V, T> = fn(&mut Instance<M, V>, &[u32], &mut [T]) -> FmiResult;
+
+/// Gets `vrs` by `get` into `out`, each value converted (to `fmi2True`/`fmi2False`, to FMI 3.0's
+/// Int64).
+pub(crate) fn get_as<M: Model, V: Api, T: Copy + Default, U: From<T>>(
+    inst: &mut Instance<M, V>,
+    (vrs, out): (&[u32], &mut [U]),
+    get: Getter<M, V, T>,
+) -> FmiResult {
+    let mut values = vec![T::default(); vrs.len()];
+    let res = get(inst, vrs, &mut values)?;
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = U::from(v);
+    }
+    Ok(res)
+}
+
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
+/// 2.1.5, FMI 3.0 section 2.3.2).
+pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
+    inst: &mut Instance<M, V>,
+    logging_on: bool,
+    categories: &[*const c_char],
+) -> FmiResult {
+    let mut names = Vec::with_capacity(categories.len());
+    for (i, &p) in categories.iter().enumerate() {
+        if p.is_null() {
+            return error!("categories[{i}] is NULL");
+        }
+        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
+    }
+    inst.set_debug_logging(logging_on, &names)
+}
+
+/// Why the host's `given` identity of the model description (the argument `name.0`, NULL or
+/// NUL-terminated) is not `expected` (its `name.1`), if it is not.
+pub(crate) unsafe fn identity_mismatch(
+    name: (&str, &str),
+    expected: &str,
+    given: *const c_char,
+) -> Option<String> {
+    if given.is_null() {
+        return Some(format!("{} is NULL", name.0));
+    }
+    // SAFETY: non-null, NUL-terminated by the host.
+    let given = unsafe { CStr::from_ptr(given) };
+    (given.to_bytes() != expected.as_bytes()).then(|| {
+        format!(
+            "expected {} {expected} but was {} (the modelDescription.xml does not belong to this binary)",
+            name.1,
+            given.to_string_lossy()
+        )
+    })
+}
+
+impl<M: Model, V: Api> Instance<M, V> {
     #[must_use]
-    pub(crate) fn new(logger: Logger, guid: String, (fmi, interface): (Fmi, Interface)) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String, interface: Interface) -> Self {
         let initial_logging_on = logger.settings.logging_on;
         Self {
-            tag: hot::instance_tag::<M>(),
+            tag: instance_tag::<M, V>(),
             logger,
             initial_logging_on,
             guid,
-            fmi,
             interface,
             continuous: match interface {
-                Interface::ModelExchange => super::me::continuous_states::<M>().into(),
+                Interface::ModelExchange => continuous_states::<M>().into(),
                 Interface::CoSimulation => Box::new([]),
             },
             sim: Snapshot::fresh(),
-            real_input_bounds: hot::real_input_bounds::<M>(),
+            real_input_bounds: real_input_bounds::<M>(),
             fmu_states: Vec::new(),
+            version: PhantomData,
         }
     }
 
@@ -319,7 +438,7 @@ impl<M: Model> Instance<M> {
                 self.log(Category::StatusWarning, || {
                     format!(
                         "{}: expected a finite tolerance > 0 but was {tol}; ignored",
-                        self.fmi.name(Name::SetupExperiment)
+                        V::name(Name::SetupExperiment)
                     )
                 });
                 res = Res::Warning;
@@ -363,7 +482,7 @@ impl<M: Model> Instance<M> {
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
         sim.state = self.interface.initialized();
-        let name = self.fmi.state_name(sim.state);
+        let name = V::state_name(sim.state);
         self.log(Category::Events, || format!("entered {name}"));
         Ok(Res::Ok)
     }
@@ -445,6 +564,53 @@ impl<M: Model> Instance<M> {
         self.get((vrs, out), Access::Real, Values::real)
     }
 
+    /// The cheap accept test of `fmi2GetReal` and `fmi3GetFloat64` (`ptr` arrays of `n`
+    /// elements, as the host passed them): true if there is nothing to compute first, both
+    /// arrays can be taken as they are and every value reference is a declared Real, with the
+    /// values in `out`; false (and `out` partly written) for the full checks and their
+    /// messages. Cannot panic: it runs outside `catch_unwind`.
+    ///
+    /// # Safety
+    /// The pointer rules of the C functions: `vrs` and `out` have `n` elements, `out` writable
+    /// and not aliasing `vrs`.
+    #[inline(always)]
+    pub(crate) unsafe fn get_reals_at_once(
+        &self,
+        vrs: *const u32,
+        n: usize,
+        out: *mut f64,
+    ) -> bool {
+        if self.sim.dirty || vrs.is_null() || out.is_null() || n > max_len::<u32, f64>() {
+            return false;
+        }
+        // SAFETY: non-null, of a possible length; the caller's promise.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(vrs, n),
+                std::slice::from_raw_parts_mut(out, n),
+            )
+        };
+        let variables = M::variables();
+        // As long as the declaration (always, but the compiler does not know), so that one
+        // test per value covers both.
+        let Some(reals) = self.sim.values.reals().get(..variables.len()) else {
+            return false;
+        };
+        for (&vr, o) in vrs.iter().zip(out) {
+            match (variables.get(vr as usize), reals.get(vr as usize)) {
+                (
+                    Some(Variable {
+                        kind: Kind::Real { .. },
+                        ..
+                    }),
+                    Some(&x),
+                ) => *o = x,
+                _ => return false,
+            }
+        }
+        true
+    }
+
     /// Integers and enumerations.
     pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         self.get((vrs, out), Access::Integer, Values::integer)
@@ -471,10 +637,10 @@ impl<M: Model> Instance<M> {
             Ok(mask) if mask & state.bit() == 0 => error!(
                 "cannot set '{}' in state {} (causality {}, variability {}: settable in {})",
                 v.name,
-                self.fmi.state_name(state),
+                V::state_name(state),
                 causality_name(v.causality),
                 variability_name(v.variability),
-                self.fmi.state_names(mask)
+                V::state_names(mask)
             ),
             Ok(_) => Ok(v),
         }
@@ -485,9 +651,9 @@ impl<M: Model> Instance<M> {
         let sim = &mut self.sim;
         match sim.state {
             State::Instantiated | State::InitializationMode => sim.dirty = true,
-            State::StepComplete | State::EventMode | State::ContinuousTimeMode => {
+            State::ReadyToStep | State::EventMode | State::ContinuousTimeMode => {
                 // Model Exchange evaluates at the next read (co-simulation at the next step).
-                sim.dirty |= sim.state != State::StepComplete;
+                sim.dirty |= sim.state != State::ReadyToStep;
                 let tunable = vrs.iter().any(|&vr| {
                     M::variables().get(vr as usize).is_some_and(|v| {
                         v.causality == Causality::Parameter && v.variability == Variability::Tunable
@@ -497,6 +663,60 @@ impl<M: Model> Instance<M> {
             }
             _ => {}
         }
+    }
+
+    /// The cheap accept test of `fmi2SetReal` and `fmi3SetFloat64` (arrays as in
+    /// [`get_reals_at_once`](Self::get_reals_at_once)): true if the instance is in
+    /// stepComplete and every value is for a Real input and within its range (one range test
+    /// per value, [`real_input_bounds`]), with the values stored; false, with nothing stored,
+    /// for the full checks and their messages. In stepComplete inputs are settable and their
+    /// bookkeeping has nothing to do (inputs are never tunable parameters). Cannot panic.
+    ///
+    /// # Safety
+    /// `vrs` and `values` have `n` elements.
+    #[inline(always)]
+    pub(crate) unsafe fn set_reals_at_once(
+        &mut self,
+        vrs: *const u32,
+        n: usize,
+        values: *const f64,
+    ) -> bool {
+        if self.sim.state != State::ReadyToStep
+            || vrs.is_null()
+            || values.is_null()
+            || n > max_len::<u32, f64>()
+        {
+            return false;
+        }
+        // SAFETY: non-null, of a possible length; the caller's promise.
+        let (vrs, values) = unsafe {
+            (
+                std::slice::from_raw_parts(vrs, n),
+                std::slice::from_raw_parts(values, n),
+            )
+        };
+        let len = M::variables().len();
+        // All three as long as the declaration (always, but the compiler does not know), so
+        // that one test per value proves every index in bounds.
+        let (Some((lo, hi)), Some(reals)) = (
+            self.real_input_bounds
+                .get(..2 * len)
+                .map(|b| b.split_at(len)),
+            self.sim.values.reals_mut().get_mut(..len),
+        ) else {
+            return false;
+        };
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let vr = vr as usize;
+            if !(vr < len && x >= lo[vr] && x <= hi[vr]) {
+                return false;
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            // SAFETY: `vr < len = reals.len()`, tested in the loop above.
+            unsafe { *reals.get_unchecked_mut(vr as usize) = x };
+        }
+        true
     }
 
     /// Sets reals, all or none: every value is checked before any is stored.
@@ -671,8 +891,10 @@ impl<M: Model> Instance<M> {
     /// is `current_communication_point + h`.
     pub(crate) fn do_step(&mut self, current_communication_point: f64, h: f64) -> FmiResult {
         let tc = current_communication_point;
-        if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
-            return Err(fail);
+        if !steps_at_once(tc, h, self.sim.time, self.sim.stop_time) {
+            if let Some(fail) = step_check(tc, h, self.sim.time, self.sim.stop_time) {
+                return Err(fail);
+            }
         }
         if self.sim.needs_validate {
             Self::validate(&mut self.sim)?;
@@ -686,10 +908,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The model's step from `tc` over `h`, nothing else, so that `fmi2DoStep` needs
-    /// `catch_unwind` around the model's code only.
+    /// The model's step from `tc` over `h`.
     #[inline]
-    pub(crate) fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
+    fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
         let step = Step {
             time: tc,
@@ -699,9 +920,9 @@ impl<M: Model> Instance<M> {
         sim.model.do_step(&mut sim.values, &step)
     }
 
-    /// The bookkeeping after the model completed its step to `end` (cannot panic).
+    /// The bookkeeping after the model completed its step to `end`.
     #[inline]
-    pub(crate) fn step_completed(&mut self, end: f64) {
+    fn step_completed(&mut self, end: f64) {
         let sim = &mut self.sim;
         // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
@@ -721,7 +942,7 @@ impl<M: Model> Instance<M> {
     /// at the model's last successful time.
     #[cold]
     #[inline(never)]
-    pub(crate) fn step_failed(&mut self, e: ModelError) -> Fail {
+    fn step_failed(&mut self, e: ModelError) -> Fail {
         let sim = &mut self.sim;
         sim.input_derivatives.clear();
         match e {
@@ -729,12 +950,151 @@ impl<M: Model> Instance<M> {
                 message,
                 last_successful_time,
             } => {
-                sim.state = State::StepFailed;
+                sim.state = State::StepDiscarded;
                 sim.time = last_successful_time;
                 sim.last_successful_time = last_successful_time;
                 Fail::Discard(message)
             }
             e @ ModelError::Error(_) => e.into(),
+        }
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast test of `do_step` accepts only steps the full checks accept, and accepts the
+    /// steps masters make.
+    #[test]
+    fn fast_step_test_is_stricter() {
+        let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
+        let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
+        times.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]);
+        let steps = [
+            1e-4,
+            1e-3,
+            0.5,
+            1.0,
+            1e-300,
+            5e-324,
+            0.0,
+            -1e-4,
+            f64::NAN,
+            f64::INFINITY,
+            f64::MAX,
+        ];
+        let (mut checked, mut accepted, mut near) = (0, 0, 0);
+        for &time in &times {
+            let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
+            for n in [
+                -100_000,
+                -9,
+                -5,
+                -4,
+                -3,
+                -1,
+                1,
+                2,
+                3,
+                4,
+                5,
+                9,
+                100_000,
+                1 << 40,
+            ] {
+                starts.push(ulps(time, n));
+            }
+            for &h in &steps {
+                starts.extend([time + 0.009 * h, time - 0.011 * h, time + 1e-9 * time]);
+                for &tc in &starts {
+                    let mut stops = vec![None, Some(tc), Some(tc + h), Some(time)];
+                    for n in [-9, -3, -1, 1, 3] {
+                        stops.push(Some(ulps(tc + h, n)));
+                    }
+                    stops.extend([Some(tc + 0.995 * h), Some(tc + 0.98 * h), Some(f64::MAX)]);
+                    for &stop in &stops {
+                        let valid = steps_at_once(tc, h, time, stop);
+                        let refused = step_check(tc, h, time, stop);
+                        assert!(
+                            !valid || refused.is_none(),
+                            "tc {tc}, h {h}, time {time}, stop {stop:?}: {refused:?}"
+                        );
+                        checked += 1;
+                        accepted += usize::from(valid);
+                        near += usize::from(valid && tc != time);
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 10_000 && accepted > 1_000 && near > 500,
+            "{checked} {accepted} {near}"
+        );
+        // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
+        // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
+        // last step that ends a few ulps past the stop time takes the full checks.
+        for h in [1e-4, 1e-3, 0.1, 1.0 / 3.0] {
+            let n_steps = 100_000;
+            let stop = Some(f64::from(n_steps) * h);
+            let (mut fmu_time, mut t) = (0.0, 0.0);
+            for n in 0..n_steps {
+                let tc = f64::from(n) * h;
+                for (tc, time, how) in [(tc, fmu_time, "n h"), (t, t, "t += h")] {
+                    let last = n == n_steps - 1;
+                    assert!(
+                        steps_at_once(tc, h, time, stop)
+                            || last && step_check(tc, h, time, stop).is_none(),
+                        "{how}: n {n}, h {h}"
+                    );
+                }
+                fmu_time = tc + h;
+                t += h;
+            }
+        }
+    }
+
+    /// The range test of `set_real`'s fast path: finite values in `[min, max]` of Real inputs
+    /// only.
+    #[test]
+    fn real_input_ranges() {
+        let input = Variable::real_input(0.0);
+        let bounded = Variable {
+            min: Some(-1.0),
+            max: Some(2.0),
+            ..input
+        };
+        let wide = Variable {
+            min: Some(f64::NEG_INFINITY),
+            max: Some(f64::INFINITY),
+            ..input
+        };
+        let output = Variable {
+            causality: Causality::Output,
+            ..input
+        };
+        let accepts = |v: &Variable, x: f64| {
+            let (lo, hi) = real_input_range(v);
+            x >= lo && x <= hi
+        };
+        for v in [&input, &bounded, &wide] {
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(!accepts(v, x), "{x}");
+            }
+            assert!(accepts(v, 0.0));
+        }
+        for x in [f64::MAX, f64::MIN, 1e300] {
+            assert!(accepts(&input, x) && accepts(&wide, x) && !accepts(&bounded, x));
+        }
+        assert!(accepts(&bounded, -1.0) && accepts(&bounded, 2.0));
+        assert!(!accepts(&bounded, -1.0 - 1e-15) && !accepts(&bounded, 2.0 + 1e-15));
+        for x in [0.0, 1.0, f64::NAN] {
+            assert!(!accepts(&output, x));
         }
     }
 }
