@@ -63,9 +63,11 @@ def test_contents(fmu):
     if (ROOT / MODELS[model_id] / "README.md").is_file():
         expected.append("documentation/README.md")
     with zipfile.ZipFile(fmu) as z:
-        dll = f"binaries/win64/{model_id}.dll"
-        if dll in z.namelist():  # where the Windows cross toolchain is installed (tests/test_ssp.py)
-            expected.insert(2, dll)
+        # the cross-built binaries where their toolchains are installed (tests/test_platforms.py),
+        # after the Linux one, in this order
+        cross = [f"binaries/win64/{model_id}.dll", f"binaries/win32/{model_id}.dll",
+                 f"binaries/darwin64/{model_id}.dylib"]
+        expected[2:2] = [b for b in cross if b in z.namelist()]
         assert z.namelist() == expected
         for info in z.infolist():
             assert info.date_time == (1980, 1, 1, 0, 0, 0), info.filename

@@ -393,7 +393,7 @@ def test_sweep_disturbances_match_simulate_ssp_with_system_inputs(ssp, parameter
 
 
 # --------------------------------------------------------------------------------------------
-# Windows binaries (packaging; tools/packager/src/win64.rs)
+# Windows binaries (packaging; tools/packager/src/platform.rs)
 # --------------------------------------------------------------------------------------------
 
 def _win64_available() -> bool:
@@ -406,7 +406,7 @@ def _win64_available() -> bool:
 
 
 def _packager() -> Path:
-    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "fmu-packager"
+    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "fmu-packager"
 
 
 @pytest.mark.parametrize("model_id", ["TcipcPlant", "FtsmcController"])
@@ -439,17 +439,43 @@ def test_fmus_carry_win64_dlls_with_every_fmi_function(model_id, tmp_path):
     assert read_model_description(str(fmu)).coSimulation.modelIdentifier == model_id
 
 
-def test_packaging_without_the_windows_toolchain_builds_linux64_only(tmp_path):
-    """FMU_WIN64=0 takes the path of a machine without the target: it says so, and the FMUs
-    carry linux64 only (reusing the release build: cargo only checks it is up to date)."""
-    env = dict(os.environ, FMU_WIN64="0")
+def test_packaging_without_the_cross_toolchains_builds_linux_x86_64_only(tmp_path):
+    """FMU_CROSS=0 takes the path of a machine without any cross toolchain: it says so, and the
+    FMUs carry Linux x86_64 only (reusing the release build: cargo only checks it is up to
+    date)."""
+    env = dict(os.environ, FMU_CROSS="0")
     out = subprocess.run([str(ROOT / "scripts" / "package"), "--out", str(tmp_path)],
                          capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
-    assert "linux64 only" in out.stderr
-    for model_id in ("TcipcPlant", "FtsmcController"):
-        with zipfile.ZipFile(tmp_path / f"{model_id}.fmu") as z:
-            names = z.namelist()
-        assert f"binaries/linux64/{model_id}.so" in names
-        assert not any(n.startswith("binaries/win64/") for n in names), names
-    assert (tmp_path / "TcipcClosedLoop.ssp").is_file()
+    assert "Linux x86_64 binaries only" in out.stderr
+    for fmi_dir, linux in (("", "linux64"), ("fmi3", "x86_64-linux")):
+        for model_id in ("TcipcPlant", "FtsmcController"):
+            with zipfile.ZipFile(tmp_path / fmi_dir / f"{model_id}.fmu") as z:
+                binaries = [n for n in z.namelist() if n.startswith("binaries/")]
+            assert binaries == [f"binaries/{linux}/{model_id}.so"], binaries
+        assert (tmp_path / fmi_dir / "TcipcClosedLoop.ssp").is_file()
+
+
+def test_packaging_names_each_missing_toolchain_and_packs_the_others(tmp_path):
+    """Without i686-w64-mingw32-gcc (a PATH without it), scripts/package says that the
+    i686-pc-windows-gnu binaries need it and packs every other platform it has."""
+    import shutil
+
+    if not _win64_available() or shutil.which("i686-w64-mingw32-gcc") is None:
+        pytest.skip("needs the win64 and win32 toolchains to take one away")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    # a PATH whose every program is the real one, except the i686 mingw-w64 compiler
+    for folder in os.environ["PATH"].split(os.pathsep) + [str(ROOT / ".venv" / "bin")]:
+        for program in Path(folder).glob("*") if Path(folder).is_dir() else ():
+            link = bin_dir / program.name
+            if program.name != "i686-w64-mingw32-gcc" and not link.exists():
+                link.symlink_to(program)
+    env = dict(os.environ, PATH=str(bin_dir))
+    out = subprocess.run([str(ROOT / "scripts" / "package"), "--out", str(tmp_path / "dist")],
+                         capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert "no i686-pc-windows-gnu binaries: needs i686-w64-mingw32-gcc" in out.stderr, out.stderr
+    with zipfile.ZipFile(tmp_path / "dist" / "TcipcPlant.fmu") as z:
+        folders = [n.split("/")[1] for n in z.namelist() if n.startswith("binaries/")]
+    assert "win32" not in folders and folders[:2] == ["linux64", "win64"], folders

@@ -23,14 +23,15 @@ fn cells(v: &Variable, types: &[EnumType]) -> [String; 6] {
     ]
 }
 
-/// `documentation/index.html` of `M`'s FMI `fmi` archive: its description, FMI version,
-/// interfaces, identity (GUID or instantiation token), default experiment, capabilities,
-/// every variable and the enumeration types, as plain HTML5.
+/// `documentation/index.html` of `M`'s FMI `fmi` archive with binaries for `platforms` (as
+/// the packager names them): its description, FMI version, interfaces, platforms, identity
+/// (GUID or instantiation token), default experiment, capabilities, every variable and the
+/// enumeration types, as plain HTML5.
 ///
 /// # Panics
 /// If the declaration is invalid (as [`xml::model_description`]).
 #[must_use]
-pub fn html<M: Model>(fmi: Fmi) -> String {
+pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
     let identity = match fmi {
         Fmi::V2 => xml::try_model_description::<M>().map(|_| xml::guid::<M>()),
         Fmi::V3 => {
@@ -38,7 +39,7 @@ pub fn html<M: Model>(fmi: Fmi) -> String {
         }
     };
     let identity = identity.unwrap_or_else(|e| panic!("{e}"));
-    html_of(&M::INFO, M::variables(), fmi, &identity)
+    html_of(&M::INFO, M::variables(), fmi, &identity, platforms)
 }
 
 /// The interfaces an FMU of `info` offers, in the order of its model description.
@@ -120,9 +121,15 @@ fn description_shown(v: &Variable) -> String {
 }
 
 /// The HTML page of the model `info` with `variables` in an FMI `fmi` archive of the GUID
-/// (FMI 2.0) or instantiation token (FMI 3.0) `identity`.
+/// (FMI 2.0) or instantiation token (FMI 3.0) `identity` with binaries for `platforms`.
 #[must_use]
-pub fn html_of(info: &ModelInfo, variables: &[Variable], fmi: Fmi, identity: &str) -> String {
+pub fn html_of(
+    info: &ModelInfo,
+    variables: &[Variable],
+    fmi: Fmi,
+    identity: &str,
+    platforms: &[String],
+) -> String {
     let id = escape(info.model_identifier);
     let titles: Vec<&str> = interfaces(info).into_iter().map(Interface::title).collect();
     let interfaces = titles.join(", ");
@@ -147,6 +154,7 @@ pub fn html_of(info: &ModelInfo, variables: &[Variable], fmi: Fmi, identity: &st
     for (k, v) in [
         ("FMI version", version.to_owned()),
         ("Interfaces", interfaces.clone()),
+        ("Platforms", platforms.join(", ")),
         ("Model identifier", info.model_identifier.to_owned()),
         (
             match fmi {

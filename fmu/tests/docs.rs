@@ -83,7 +83,11 @@ fn assert_balanced(html: &str) {
 
 #[test]
 fn html_lists_every_variable() {
-    let page = docs::html::<DocModel>(Fmi::V2);
+    let platforms = [
+        "linux64 (Linux)".to_owned(),
+        "win32 (<32-bit> Windows)".to_owned(),
+    ];
+    let page = docs::html::<DocModel>(Fmi::V2, &platforms);
     assert!(page.starts_with("<!DOCTYPE html>\n<html lang=\"en\">"));
     assert!(page.contains("<meta charset=\"utf-8\">"));
     assert!(page.contains("<h1>DocModel</h1>"));
@@ -92,6 +96,9 @@ fn html_lists_every_variable() {
     assert!(page.contains("<title>DocModel: FMI 2.0 FMU (Co-Simulation)</title>"));
     assert!(page.contains("<th scope=\"row\">FMI version</th><td>2.0</td>"));
     assert!(page.contains("<th scope=\"row\">Interfaces</th><td>Co-Simulation</td>"));
+    assert!(page.contains(
+        "<th scope=\"row\">Platforms</th><td>linux64 (Linux), win32 (&lt;32-bit&gt; Windows)</td>"
+    ));
     assert!(page.contains(
         "<tr id=\"u\"><td class=\"num\">0</td><td><code>u</code></td><td>input</td><td>continuous</td>\
          <td></td><td>Real</td><td class=\"num\">0</td><td>N.m</td><td class=\"num\">-1</td>\
@@ -104,14 +111,14 @@ fn html_lists_every_variable() {
     assert!(page.contains("<td class=\"num\">1</td><td><code>smc</code></td><td>Sliding mode</td>"));
     assert!(page.contains("<th scope=\"row\">Stop time</th><td class=\"num\">5</td>"));
     assert_balanced(&page);
-    assert_eq!(page, docs::html::<DocModel>(Fmi::V2));
+    assert_eq!(page, docs::html::<DocModel>(Fmi::V2, &platforms));
 }
 
 /// The page of the FMI 3.0 archive names FMI 3.0 and the instantiation token, not FMI 2.0's
 /// version or GUID; the variables are the same.
 #[test]
 fn the_fmi3_page_names_its_version_and_token() {
-    let page = docs::html::<DocModel>(Fmi::V3);
+    let page = docs::html::<DocModel>(Fmi::V3, &[]);
     assert!(page.contains("<title>DocModel: FMI 3.0 FMU (Co-Simulation)</title>"));
     assert!(page.contains("<th scope=\"row\">FMI version</th><td>3.0</td>"));
     let token = xml::instantiation_token::<DocModel>();

@@ -7,11 +7,12 @@
 
 #![forbid(unsafe_code)]
 
+pub mod platform;
 pub mod ssp;
-pub mod win64;
 
 use fmu::xml::DeclarationError;
 use fmu::Model;
+use platform::{Platform, HOST};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -29,8 +30,9 @@ pub struct Fmu {
     pub model_description: fn() -> Result<String, DeclarationError>,
     /// The FMI 3.0 `modelDescription.xml`, from the same declaration.
     pub model_description_fmi3: fn() -> Result<String, DeclarationError>,
-    /// `documentation/index.html` of the archive of an FMI version.
-    pub html: fn(fmu::Fmi) -> String,
+    /// `documentation/index.html` of the archive of an FMI version with binaries for the
+    /// platforms given.
+    pub html: fn(fmu::Fmi, &[String]) -> String,
     pub markdown: fn() -> String,
 }
 
@@ -83,10 +85,9 @@ pub fn models() -> [Fmu; 2] {
 /// The FMI version of an archive: what it is named, holds and must export.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fmi {
-    /// FMI 2.0: `<out>/<id>.fmu`, `binaries/linux64`, `binaries/win64`.
+    /// FMI 2.0: `<out>/<id>.fmu`, FMI 2.0's platform names (`binaries/linux64`, ...).
     V2,
-    /// FMI 3.0: `<out>/fmi3/<id>.fmu`, FMI 3.0's platform tuples `binaries/x86_64-linux`,
-    /// `binaries/x86_64-windows`.
+    /// FMI 3.0: `<out>/fmi3/<id>.fmu`, FMI 3.0's platform tuples (`binaries/x86_64-linux`, ...).
     V3,
 }
 
@@ -100,15 +101,6 @@ impl Fmi {
         match self {
             Self::V2 => out.to_path_buf(),
             Self::V3 => out.join("fmi3"),
-        }
-    }
-
-    /// The `binaries/` folders of the Linux and the Windows x86_64 binaries.
-    #[must_use]
-    pub fn platforms(self) -> [&'static str; 2] {
-        match self {
-            Self::V2 => ["linux64", "win64"],
-            Self::V3 => ["x86_64-linux", "x86_64-windows"],
         }
     }
 
@@ -130,7 +122,7 @@ impl Fmi {
         .map_err(|e| e.to_string())
     }
 
-    /// The functions the Linux binary of this version's FMU must export.
+    /// The functions the binaries of this version's FMU must export.
     #[must_use]
     pub fn required_symbols(self) -> &'static [&'static str] {
         match self {
@@ -188,122 +180,6 @@ pub const REQUIRED_SYMBOLS: &[&str] = &[
 /// An error of the packager, with what it concerns.
 pub type Error = String;
 
-/// The `N` bytes of the binary `b` at `at`, or an error saying that the `format` (ELF, PE) is
-/// truncated there.
-fn bytes_at<const N: usize>(b: &[u8], at: usize, format: &str) -> Result<[u8; N], Error> {
-    b.get(at..at + N)
-        .and_then(|s| s.try_into().ok())
-        .ok_or_else(|| format!("{format} truncated at byte {at}"))
-}
-
-/// The little-endian `u16` of the binary `b` at `at`.
-pub(crate) fn u16_at(b: &[u8], at: usize, format: &str) -> Result<u16, Error> {
-    bytes_at(b, at, format).map(u16::from_le_bytes)
-}
-
-/// The little-endian `u32` of the binary `b` at `at`.
-pub(crate) fn u32_at(b: &[u8], at: usize, format: &str) -> Result<u32, Error> {
-    bytes_at(b, at, format).map(u32::from_le_bytes)
-}
-
-fn read_u64(b: &[u8], at: usize) -> Result<u64, Error> {
-    b.get(at..at + 8)
-        .map(|s| {
-            let mut a = [0; 8];
-            a.copy_from_slice(s);
-            u64::from_le_bytes(a)
-        })
-        .ok_or_else(|| format!("ELF truncated at byte {at}"))
-}
-
-fn usize_of(x: u64) -> Result<usize, Error> {
-    usize::try_from(x).map_err(|_| format!("ELF offset {x} too large"))
-}
-
-/// The names of the functions a 64-bit little-endian ELF shared library defines and exports
-/// (`.dynsym` entries of type FUNC, binding GLOBAL or WEAK, default or protected visibility,
-/// defined in a section).
-pub fn exported_functions(elf: &[u8]) -> Result<Vec<String>, Error> {
-    const SHT_DYNSYM: u32 = 11;
-    if elf.get(..4) != Some(b"\x7fELF".as_slice()) {
-        return Err("not an ELF file".into());
-    }
-    if elf.get(4) != Some(&2) || elf.get(5) != Some(&1) {
-        return Err("expected a 64-bit little-endian ELF (linux64)".into());
-    }
-    let shoff = usize_of(read_u64(elf, 0x28)?)?;
-    let shentsize = usize::from(u16_at(elf, 0x3a, "ELF")?);
-    let shnum = usize::from(u16_at(elf, 0x3c, "ELF")?);
-    let section = |i: usize| -> Result<(u32, usize, usize, u32, usize), Error> {
-        let at = shoff + i * shentsize;
-        Ok((
-            u32_at(elf, at + 4, "ELF")?,
-            usize_of(read_u64(elf, at + 0x18)?)?,
-            usize_of(read_u64(elf, at + 0x20)?)?,
-            u32_at(elf, at + 0x28, "ELF")?,
-            usize_of(read_u64(elf, at + 0x38)?)?,
-        ))
-    };
-    let mut names = Vec::new();
-    for i in 0..shnum {
-        let (kind, offset, size, link, entsize) = section(i)?;
-        if kind != SHT_DYNSYM {
-            continue;
-        }
-        let (_, str_offset, str_size, _, _) = section(link as usize)?;
-        let strtab = elf
-            .get(str_offset..str_offset + str_size)
-            .ok_or("ELF string table out of range")?;
-        let entsize = if entsize == 0 { 24 } else { entsize };
-        for s in (offset..offset + size).step_by(entsize) {
-            let name = u32_at(elf, s, "ELF")? as usize;
-            let info = *elf.get(s + 4).ok_or("ELF symbol out of range")?;
-            let other = *elf.get(s + 5).ok_or("ELF symbol out of range")?;
-            let shndx = u16_at(elf, s + 6, "ELF")?;
-            let (binding, kind, visibility) = (info >> 4, info & 0xf, other & 0x3);
-            let exported = matches!(binding, 1 | 2) && kind == 2 && matches!(visibility, 0 | 3);
-            if !exported || shndx == 0 {
-                continue;
-            }
-            let bytes = strtab.get(name..).ok_or("ELF symbol name out of range")?;
-            let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
-            names.push(String::from_utf8_lossy(&bytes[..end]).into_owned());
-        }
-    }
-    names.sort();
-    Ok(names)
-}
-
-/// The functions of `required` not in `exported` (which is sorted).
-pub(crate) fn missing_symbols(
-    required: &'static [&'static str],
-    exported: &[String],
-) -> Vec<&'static str> {
-    required
-        .iter()
-        .copied()
-        .filter(|s| exported.binary_search_by(|e| e.as_str().cmp(s)).is_err())
-        .collect()
-}
-
-/// Checks that `elf` exports every [`REQUIRED_SYMBOLS`] function; the error names the missing.
-pub fn check_exports(elf: &[u8]) -> Result<(), Error> {
-    check_exports_of(REQUIRED_SYMBOLS, elf)
-}
-
-/// Checks that `elf` exports every function of `required`; the error names the missing.
-fn check_exports_of(required: &'static [&'static str], elf: &[u8]) -> Result<(), Error> {
-    let missing = missing_symbols(required, &exported_functions(elf)?);
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "does not export {} (is fmu::export_fmu! called in its FMU crate's root?)",
-            missing.join(", ")
-        ))
-    }
-}
-
 /// One file of an archive: its path in the archive, its bytes, its Unix permissions.
 pub struct Entry {
     pub path: String,
@@ -330,26 +206,36 @@ pub fn zip(entries: &[Entry]) -> Result<Vec<u8>, Error> {
     Ok(cursor.into_inner())
 }
 
-/// The entries of `model`'s FMI `fmi` FMU, with `library` as its Linux binary.
-pub fn entries(model: &Fmu, fmi: Fmi, root: &Path, library: &[u8]) -> Result<Vec<Entry>, Error> {
-    let [linux, _] = fmi.platforms();
-    let mut entries = vec![
-        Entry {
-            path: "modelDescription.xml".into(),
-            bytes: fmi.model_description(model)?.into_bytes(),
-            mode: 0o644,
-        },
-        Entry {
-            path: format!("binaries/{linux}/{}.so", model.id),
-            bytes: library.to_vec(),
-            mode: 0o755,
-        },
-        Entry {
-            path: "documentation/index.html".into(),
-            bytes: (model.html)(fmi.layer()).into_bytes(),
-            mode: 0o644,
-        },
-    ];
+/// The entries of `model`'s FMI `fmi` FMU with `binaries`, each for its platform (in the
+/// order of [`platform::PLATFORMS`]; a platform this FMI version has no name for is left out),
+/// which its documentation lists.
+pub fn entries(
+    model: &Fmu,
+    fmi: Fmi,
+    root: &Path,
+    binaries: &[(&Platform, Vec<u8>)],
+) -> Result<Vec<Entry>, Error> {
+    let mut entries = vec![Entry {
+        path: "modelDescription.xml".into(),
+        bytes: fmi.model_description(model)?.into_bytes(),
+        mode: 0o644,
+    }];
+    let mut platforms = Vec::new();
+    for (p, binary) in binaries {
+        if let Some(entry) = p.entry(model, fmi, binary.clone()) {
+            platforms.push(format!(
+                "{} ({})",
+                p.folder(fmi).unwrap_or_default(),
+                p.title
+            ));
+            entries.push(entry);
+        }
+    }
+    entries.push(Entry {
+        path: "documentation/index.html".into(),
+        bytes: (model.html)(fmi.layer(), &platforms).into_bytes(),
+        mode: 0o644,
+    });
     let readme = root.join(model.crate_dir).join("README.md");
     if readme.is_file() {
         let bytes = std::fs::read(&readme).map_err(|e| format!("{}: {e}", readme.display()))?;
@@ -380,21 +266,27 @@ pub fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<bool, Error> {
 /// Packages `model` with the shared library at `lib_path` into `out/<id>.fmu` (FMI 2.0, Linux
 /// only), after checking that the library exports every FMI function.
 pub fn package(model: &Fmu, root: &Path, lib_path: &Path, out: &Path) -> Result<PathBuf, Error> {
-    package_fmi(model, Fmi::V2, root, lib_path, None, out)
+    package_fmi(model, Fmi::V2, root, lib_path, &[], out)
 }
 
 /// Packages `model` as an FMI `fmi` FMU into [`Fmi::dir`] of `out`, `<id>.fmu`: its model
-/// description, the library at `lib_path` (checked to export [`Fmi::required_symbols`]), with
-/// `win64` the model's Windows DLL (checked by [`win64::check`]) when given, the documentation.
+/// description, the Linux x86_64 library at `lib_path` and the libraries of `cross` (each
+/// platform's file, [`Platform::library`]), each checked by [`Platform::check`] (the cross-built
+/// ones to export exactly the FMI functions of the Linux one), the documentation.
 pub fn package_fmi(
     model: &Fmu,
     fmi: Fmi,
     root: &Path,
     lib_path: &Path,
-    win64: Option<&Path>,
+    cross: &[(&Platform, PathBuf)],
     out: &Path,
 ) -> Result<PathBuf, Error> {
-    let read = |path: &Path, target: &str| {
+    let read = |path: &Path, p: &Platform| {
+        let target = if p == HOST {
+            String::new()
+        } else {
+            format!(" --target {}", p.target)
+        };
         std::fs::read(path).map_err(|e| {
             format!(
                 "{}: {e} (build it with cargo build --release{target} -p <crate>)",
@@ -402,17 +294,35 @@ pub fn package_fmi(
             )
         })
     };
-    let library = read(lib_path, "")?;
-    check_exports_of(fmi.required_symbols(), &library)
+    let library = read(lib_path, HOST)?;
+    let host = HOST
+        .check(&library, fmi.required_symbols())
         .map_err(|e| format!("{}: {e}", lib_path.display()))?;
-    let mut entries = entries(model, fmi, root, &library)?;
-    if let Some(dll_path) = win64 {
-        let dll = read(dll_path, &format!(" --target {}", win64::TARGET))?;
-        win64::check(&dll).map_err(|e| format!("{}: {e}", dll_path.display()))?;
-        // after the Linux binary, before the documentation
-        entries.insert(2, win64::entry(model, fmi, dll));
+    let mut binaries = vec![(HOST, library)];
+    for &(p, ref path) in cross {
+        if p.folder(fmi).is_none() {
+            continue;
+        }
+        let binary = read(path, p)?;
+        let b = p
+            .check(&binary, fmi.required_symbols())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        if b.functions != host.functions {
+            let only = |a: &[String], b: &[String]| -> Vec<String> {
+                a.iter().filter(|f| !b.contains(f)).cloned().collect()
+            };
+            return Err(format!(
+                "{}: its FMI functions differ from the Linux library's (only here: {:?}; only \
+                 there: {:?})",
+                path.display(),
+                only(&b.functions, &host.functions),
+                only(&host.functions, &b.functions)
+            ));
+        }
+        binaries.push((p, binary));
     }
-    let archive = zip(&entries)?;
+    binaries.sort_by_key(|(p, _)| platform::PLATFORMS.iter().position(|q| q == *p));
+    let archive = zip(&entries(model, fmi, root, &binaries)?)?;
     let path = fmi.dir(out).join(format!("{}.fmu", model.id));
     write_if_changed(&path, &archive)?;
     Ok(path)

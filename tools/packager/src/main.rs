@@ -3,27 +3,29 @@
 //! ```text
 //! fmu-packager write                                  writes modelDescription/<id>.xml
 //! fmu-packager check                                  fails if those differ from the declarations
-//! fmu-packager package [--target-dir DIR] [--out DIR] [--win64]
+//! fmu-packager package [--target-dir DIR] [--out DIR] [--target TRIPLE]...
 //!                                                     writes DIR/<id>.fmu (default target, dist),
-//!                                                     with binaries/win64 if --win64, and
-//!                                                     DIR/TcipcClosedLoop.ssp; the same for
-//!                                                     FMI 3.0 in DIR/fmi3
+//!                                                     with the binaries of each cross-built Rust
+//!                                                     target given, and DIR/TcipcClosedLoop.ssp;
+//!                                                     the same for FMI 3.0 in DIR/fmi3
 //! fmu-packager markdown                               prints the README variable tables
-//! fmu-packager exports FILE                           lists the fmi2* functions a .so or .dll
-//!                                                     exports (and a DLL's imports); fails if
-//!                                                     one is missing (or an import is no
-//!                                                     system DLL)
+//! fmu-packager exports FILE                           lists the FMI functions a .so, .dll or
+//!                                                     .dylib exports, its platform, minimum
+//!                                                     macOS version and libraries; fails where
+//!                                                     `package` would refuse it
 //! ```
 #![forbid(unsafe_code)]
 
+use fmu_packager::platform::{self, Binary, Platform};
 use fmu_packager::{
-    models, package_fmi, ssp, stale_descriptions, win64, workspace_root, write_if_changed, Fmi,
+    models, package_fmi, ssp, stale_descriptions, workspace_root, write_if_changed, Fmi,
+    REQUIRED_SYMBOLS,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: fmu-packager write | check | package [--target-dir DIR] [--out DIR] [--win64] | markdown | exports FILE";
+    "usage: fmu-packager write | check | package [--target-dir DIR] [--out DIR] [--target TRIPLE]... | markdown | exports FILE";
 
 /// Prints `text`; a closed pipe (`| head`) is no error of the packager.
 fn print(text: &str) -> Result<(), String> {
@@ -46,7 +48,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let mut target_dir =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let mut out = root.join("dist");
-    let mut with_win64 = false;
+    let mut cross: Vec<&'static Platform> = Vec::new();
     let mut rest = options.iter();
     while let Some(o) = rest.next() {
         let mut value = || {
@@ -57,7 +59,14 @@ fn run(args: &[String]) -> Result<(), String> {
         match o.as_str() {
             "--target-dir" if command == "package" => target_dir = value()?,
             "--out" if command == "package" => out = value()?,
-            "--win64" if command == "package" => with_win64 = true,
+            "--target" if command == "package" => {
+                let triple = value()?;
+                let triple = triple.to_string_lossy();
+                let p = platform::of_target(&triple)
+                    .filter(|p| *p != platform::HOST)
+                    .ok_or_else(|| format!("no cross-built platform for the target {triple}"))?;
+                cross.push(p);
+            }
             _ => return Err(format!("unexpected argument {o:?}\n{USAGE}")),
         }
     }
@@ -93,8 +102,11 @@ fn run(args: &[String]) -> Result<(), String> {
             for fmi in Fmi::ALL {
                 for m in models() {
                     let library = m.library(&target_dir);
-                    let dll = with_win64.then(|| win64::library(&m, &target_dir));
-                    let path = package_fmi(&m, fmi, &root, &library, dll.as_deref(), &out)?;
+                    let binaries: Vec<_> = cross
+                        .iter()
+                        .map(|p| (*p, p.library(&m, &target_dir)))
+                        .collect();
+                    let path = package_fmi(&m, fmi, &root, &library, &binaries, &out)?;
                     print(&format!("{}\n", path.display()))?;
                 }
                 // The closed loop as an SSP system, packing the FMUs just written.
@@ -111,32 +123,30 @@ fn run(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-/// `exports FILE`: the FMI functions an FMU binary exports, checked like `package` checks them.
+/// `exports FILE`: the FMI functions an FMU binary exports and what it depends on, checked
+/// like `package` checks them (against the FMI 2.0 functions).
 fn exports(file: &str) -> Result<(), String> {
     let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
-    let is_pe = bytes.starts_with(b"MZ");
-    let names = if is_pe {
-        win64::exported_functions(&bytes)
-    } else {
-        fmu_packager::exported_functions(&bytes)
-    }
-    .map_err(|e| format!("{file}: {e}"))?;
-    let mut text: String = names
+    let b = Binary::read(&bytes).map_err(|e| format!("{file}: {e}"))?;
+    let p = platform::PLATFORMS
         .iter()
-        .filter(|n| n.starts_with("fmi2"))
-        .map(|n| format!("{n}\n"))
-        .collect();
-    if is_pe {
-        let imports = win64::imported_dlls(&bytes).map_err(|e| format!("{file}: {e}"))?;
-        text.push_str(&format!("imports: {}\n", imports.join(" ")));
+        .find(|p| (p.format, p.architecture) == (b.format, b.architecture))
+        .ok_or_else(|| {
+            format!(
+                "{file}: {:?} for {:?} is no platform of the FMUs",
+                b.format, b.architecture
+            )
+        })?;
+    let mut text: String = b.functions.iter().map(|n| format!("{n}\n")).collect();
+    text.push_str(&format!("platform: {} ({})\n", p.fmi3, p.target));
+    if let Some((major, minor)) = b.macos {
+        text.push_str(&format!("minimum macOS: {major}.{minor}\n"));
     }
+    text.push_str(&format!("imports: {}\n", b.libraries.join(" ")));
     print(&text)?;
-    if is_pe {
-        win64::check(&bytes)
-    } else {
-        fmu_packager::check_exports(&bytes)
-    }
-    .map_err(|e| format!("{file}: {e}"))
+    p.check(&bytes, REQUIRED_SYMBOLS)
+        .map(drop)
+        .map_err(|e| format!("{file}: {e}"))
 }
 
 fn main() -> ExitCode {

@@ -3,7 +3,8 @@
 
 #![forbid(unsafe_code)]
 
-use fmu_packager::{check_exports, entries, exported_functions, models, package, zip, Entry, Fmi};
+use fmu_packager::platform::{Binary, HOST, PLATFORMS};
+use fmu_packager::{entries, models, package, zip, Entry, Fmi, REQUIRED_SYMBOLS};
 use std::io::Read;
 use std::process::Command;
 
@@ -52,18 +53,35 @@ fn zip_is_deterministic_with_fixed_metadata() {
 fn fmu_entries_in_fixed_order() {
     let root = fmu_packager::workspace_root();
     // FMI 2.0's platform name and FMI 3.0's platform tuple
-    for (fmi, linux) in [(Fmi::V2, "linux64"), (Fmi::V3, "x86_64-linux")] {
+    let fmi2 = [
+        "linux64/{}.so",
+        "win64/{}.dll",
+        "win32/{}.dll",
+        "darwin64/{}.dylib",
+    ];
+    let fmi3 = [
+        "x86_64-linux/{}.so",
+        "x86_64-windows/{}.dll",
+        "x86-windows/{}.dll",
+        "aarch64-linux/{}.so",
+        "x86_64-darwin/{}.dylib",
+        "aarch64-darwin/{}.dylib",
+    ];
+    for (fmi, folders) in [(Fmi::V2, &fmi2[..]), (Fmi::V3, &fmi3[..])] {
         for m in models() {
-            let e = entries(&m, fmi, &root, b"\x7fELF").unwrap();
+            // one fake binary of every platform: FMI 2.0 has no name for two of them
+            let binaries: Vec<_> = PLATFORMS.iter().map(|p| (p, b"\x7fELF".to_vec())).collect();
+            let e = entries(&m, fmi, &root, &binaries).unwrap();
             let paths: Vec<&str> = e.iter().map(|e| e.path.as_str()).collect();
-            let so = format!("binaries/{linux}/{}.so", m.id);
-            let mut expected = vec![
-                "modelDescription.xml",
-                so.as_str(),
-                "documentation/index.html",
-            ];
+            let mut expected = vec!["modelDescription.xml".to_owned()];
+            expected.extend(
+                folders
+                    .iter()
+                    .map(|f| format!("binaries/{}", f.replace("{}", m.id))),
+            );
+            expected.push("documentation/index.html".into());
             if root.join(m.crate_dir).join("README.md").is_file() {
-                expected.push("documentation/README.md");
+                expected.push("documentation/README.md".into());
             }
             assert_eq!(paths, expected);
             let xml = match fmi {
@@ -83,7 +101,8 @@ fn the_documentation_names_the_archives_version_and_interfaces() {
     let root = fmu_packager::workspace_root();
     for fmi in Fmi::ALL {
         for m in models() {
-            let e = entries(&m, fmi, &root, b"\x7fELF").unwrap();
+            let binaries: Vec<_> = PLATFORMS.iter().map(|p| (p, b"\x7fELF".to_vec())).collect();
+            let e = entries(&m, fmi, &root, &binaries).unwrap();
             let text = |path: &str| {
                 let entry = e.iter().find(|e| e.path == path).unwrap();
                 String::from_utf8(entry.bytes.clone()).unwrap()
@@ -117,6 +136,20 @@ fn the_documentation_names_the_archives_version_and_interfaces() {
                 declared.join(", ")
             );
             assert!(html.contains(&row), "{} {fmi:?}: no {row}", m.id);
+            let platforms = match fmi {
+                Fmi::V2 => {
+                    "linux64 (Linux on x86-64), win64 (64-bit Windows), win32 (32-bit Windows), \
+                     darwin64 (macOS on Intel (10.13 or later))"
+                }
+                Fmi::V3 => {
+                    "x86_64-linux (Linux on x86-64), x86_64-windows (64-bit Windows), \
+                     x86-windows (32-bit Windows), aarch64-linux (Linux on 64-bit ARM), \
+                     x86_64-darwin (macOS on Intel (10.13 or later)), aarch64-darwin (macOS on \
+                     Apple silicon (11.0 or later))"
+                }
+            };
+            let row = format!("<th scope=\"row\">Platforms</th><td>{platforms}</td>");
+            assert!(html.contains(&row), "{} {fmi:?}: no {row}", m.id);
         }
     }
 }
@@ -127,8 +160,9 @@ fn packaging_twice_gives_identical_fmus() {
     for m in models() {
         // The library read once: other builds in the same target directory may replace it.
         let lib = std::fs::read(debug_library(m.lib)).unwrap();
-        let a = zip(&entries(&m, Fmi::V2, &root, &lib).unwrap()).unwrap();
-        let b = zip(&entries(&m, Fmi::V2, &root, &lib).unwrap()).unwrap();
+        let binaries = [(HOST, lib)];
+        let a = zip(&entries(&m, Fmi::V2, &root, &binaries).unwrap()).unwrap();
+        let b = zip(&entries(&m, Fmi::V2, &root, &binaries).unwrap()).unwrap();
         assert!(a == b, "{}: two archives of the same inputs differ", m.id);
     }
 }
@@ -150,7 +184,10 @@ fn package_writes_the_fmu_named_by_its_identifier() {
 fn the_libraries_export_every_fmi_function() {
     for m in models() {
         let lib = std::fs::read(debug_library(m.lib)).unwrap();
-        check_exports(&lib).unwrap_or_else(|e| panic!("{}: {e}", m.id));
+        for fmi in Fmi::ALL {
+            HOST.check(&lib, fmi.required_symbols())
+                .unwrap_or_else(|e| panic!("{}: {e}", m.id));
+        }
     }
 }
 
@@ -158,43 +195,57 @@ fn the_libraries_export_every_fmi_function() {
 fn a_missing_export_is_named() {
     // This test binary is an ELF with a dynamic symbol table but no FMI functions.
     let elf = std::fs::read(std::env::current_exe().unwrap()).unwrap();
-    let e = check_exports(&elf).unwrap_err();
+    let e = HOST.check(&elf, REQUIRED_SYMBOLS).unwrap_err();
     assert!(
         e.contains("fmi2GetTypesPlatform") && e.contains("fmi2GetStringStatus"),
         "{e}"
     );
-    assert!(check_exports(b"not an elf")
+    assert!(HOST
+        .check(b"not an elf", REQUIRED_SYMBOLS)
         .unwrap_err()
-        .contains("not an ELF"));
+        .contains("not a shared library"));
     assert!(
-        check_exports(b"\x7fELF\x02\x01").is_err(),
+        HOST.check(b"\x7fELF\x02\x01", REQUIRED_SYMBOLS).is_err(),
         "a truncated ELF is refused"
     );
 }
 
+/// The `object` crate's reading of the Linux library against binutils': the FMI functions
+/// (`nm -D`) and the `NEEDED` libraries (`readelf -d`).
 #[test]
-fn exported_functions_agree_with_nm() {
+fn the_binary_read_agrees_with_nm_and_readelf() {
     let lib = debug_library(models()[0].lib);
-    let Ok(out) = Command::new("nm")
-        .args(["-D", "--defined-only", "--format=posix"])
-        .arg(&lib)
-        .output()
-    else {
-        eprintln!("skipped: no nm");
+    let (Ok(nm), Ok(readelf)) = (
+        Command::new("nm")
+            .args(["-D", "--defined-only", "--format=posix"])
+            .arg(&lib)
+            .output(),
+        Command::new("readelf").arg("-d").arg(&lib).output(),
+    ) else {
+        eprintln!("skipped: no nm or readelf");
         return;
     };
     // nm's POSIX format: "name type value size"; T/W/i are defined functions.
-    let mut nm: Vec<String> = String::from_utf8_lossy(&out.stdout)
+    let mut functions: Vec<String> = String::from_utf8_lossy(&nm.stdout)
         .lines()
         .filter_map(|l| {
             let mut f = l.split_whitespace();
             let (name, kind) = (f.next()?, f.next()?);
             matches!(kind, "T" | "W" | "i").then(|| name.split('@').next().unwrap().to_owned())
         })
+        .filter(|n| n.starts_with("fmi2") || n.starts_with("fmi3"))
         .collect();
-    nm.sort();
-    nm.dedup();
-    let mut ours = exported_functions(&std::fs::read(&lib).unwrap()).unwrap();
-    ours.dedup();
-    assert_eq!(ours, nm);
+    functions.sort();
+    functions.dedup();
+    // readelf: " 0x... (NEEDED)  Shared library: [libc.so.6]"
+    let needed: Vec<String> = String::from_utf8_lossy(&readelf.stdout)
+        .lines()
+        .filter(|l| l.contains("(NEEDED)"))
+        .filter_map(|l| Some(l.split('[').nth(1)?.trim_end_matches(']').to_owned()))
+        .collect();
+    let b = Binary::read(&std::fs::read(&lib).unwrap()).unwrap();
+    assert!(functions.len() > 100, "{functions:?}");
+    assert_eq!(b.functions, functions);
+    assert!(!needed.is_empty());
+    assert_eq!(b.libraries, needed);
 }

@@ -27,7 +27,7 @@ pub fn imported<I: fmi::traits::FmiImport>(
         .into_iter()
         .map(|m| {
             let lib = debug_library(m.lib);
-            let path = fmu_packager::package_fmi(&m, version, &root, &lib, None, &out).unwrap();
+            let path = fmu_packager::package_fmi(&m, version, &root, &lib, &[], &out).unwrap();
             let import = fmi::import::from_path(&path)
                 .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
             (m, import)

@@ -1,11 +1,15 @@
-//! The checks of a Windows DLL before it is packed: the PE reader on a PE32+ image built here
-//! (exports, forwarders, imports), the refusal of missing FMI functions and of MinGW runtime
-//! DLLs, and the real cross-compiled DLLs where they were built.
+//! The checks of a binary before it is packed: the reading of a PE32+ image built here
+//! (exports, forwarders, imports), the refusal of missing FMI functions, of MinGW runtime DLLs
+//! and of another architecture, and the real cross-compiled binaries where they were built.
 
 #![forbid(unsafe_code)]
 
-use fmu_packager::win64;
+use fmu_packager::platform::{self, Binary, Platform, HOST, PLATFORMS};
 use fmu_packager::{models, Fmi, REQUIRED_SYMBOLS};
+
+fn win64() -> &'static Platform {
+    platform::of_target("x86_64-pc-windows-gnu").unwrap()
+}
 
 const TEXT_VA: usize = 0x1000;
 const TEXT_SIZE: usize = 0x2000;
@@ -47,7 +51,8 @@ fn pe(exports: &[&str], forward: &[&str], imports: &[&str]) -> Vec<u8> {
     let names: Vec<&str> = exports.iter().chain(forward).copied().collect();
     let (dir, functions, name_ptrs, ordinals) = (0x1000, 0x1100, 0x1200, 0x1300);
     put32(&mut b, opt + 112, dir);
-    put32(&mut b, opt + 116, 40);
+    // the export data: the directory, its tables and names (0x1000..0x2400)
+    put32(&mut b, opt + 116, 0x1400);
     put32(&mut b, off(dir) + 20, names.len());
     put32(&mut b, off(dir) + 24, names.len());
     put32(&mut b, off(dir) + 28, functions);
@@ -88,15 +93,13 @@ fn reads_exports_and_imports_of_a_pe32_plus_dll() {
         &["fmi2Forwarded"],
         &["KERNEL32.dll", "msvcrt.dll"],
     );
+    let b = Binary::read(&dll).unwrap();
     assert_eq!(
-        win64::exported_functions(&dll).unwrap(),
-        ["fmi2DoStep", "fmi2Reset", "helper"],
-        "a forwarder is no function of the DLL"
+        b.functions,
+        ["fmi2DoStep", "fmi2Reset"],
+        "a forwarder is no function of the DLL, a helper no FMI function"
     );
-    assert_eq!(
-        win64::imported_dlls(&dll).unwrap(),
-        ["KERNEL32.dll", "msvcrt.dll"]
-    );
+    assert_eq!(b.libraries, ["KERNEL32.dll", "msvcrt.dll"]);
 }
 
 #[test]
@@ -110,7 +113,7 @@ fn a_complete_dll_with_system_imports_passes() {
             "ntdll.dll",
         ],
     );
-    win64::check(&dll).unwrap();
+    win64().check(&dll, REQUIRED_SYMBOLS).unwrap();
 }
 
 #[test]
@@ -125,13 +128,13 @@ fn a_missing_function_and_a_mingw_runtime_are_named() {
         &[],
         &["KERNEL32.dll", "libgcc_s_seh-1.dll", "libwinpthread-1.dll"],
     );
-    let e = win64::check(&dll).unwrap_err();
+    let e = win64().check(&dll, REQUIRED_SYMBOLS).unwrap_err();
     assert!(
         e.contains("does not export fmi2DoStep, fmi2GetStringStatus"),
         "{e}"
     );
     assert!(
-        e.contains("imports libgcc_s_seh-1.dll, libwinpthread-1.dll"),
+        e.contains("depends on libgcc_s_seh-1.dll, libwinpthread-1.dll"),
         "{e}"
     );
     assert!(!e.contains("KERNEL32"), "{e}");
@@ -139,38 +142,76 @@ fn a_missing_function_and_a_mingw_runtime_are_named() {
 
 #[test]
 fn what_is_not_a_pe32_plus_image_is_refused_without_panic() {
-    assert!(win64::check(b"\x7fELF").unwrap_err().contains("not a PE"));
-    let mut dll = pe(REQUIRED_SYMBOLS, &[], &["KERNEL32.dll"]);
-    dll[0x44] = 0x4c; // machine i386
-    dll[0x45] = 0x01;
-    assert!(win64::check(&dll).unwrap_err().contains("x86-64"));
+    let check = |b: &[u8]| win64().check(b, REQUIRED_SYMBOLS);
+    assert!(check(b"\x7fELF")
+        .unwrap_err()
+        .contains("not a shared library"));
+    let e = check(&std::fs::read(std::env::current_exe().unwrap()).unwrap()).unwrap_err();
+    assert!(e.contains("is Elf for X86_64, not Pe for X86_64"), "{e}");
     let dll = pe(REQUIRED_SYMBOLS, &[], &["KERNEL32.dll"]);
     for cut in [0x30, 0x50, 0x150, 0x300, 0x1000] {
-        assert!(win64::check(&dll[..cut]).is_err(), "cut at {cut}");
+        assert!(check(&dll[..cut]).is_err(), "cut at {cut}");
     }
 }
 
 #[test]
 fn system_dlls_are_matched_without_case() {
-    assert!(win64::is_system_dll("KERNEL32.DLL"));
-    assert!(win64::is_system_dll("api-ms-win-crt-runtime-l1-1-0.dll"));
-    assert!(!win64::is_system_dll("libstdc++-6.dll"));
+    assert!(win64().is_system_library("KERNEL32.DLL"));
+    assert!(win64().is_system_library("api-ms-win-crt-runtime-l1-1-0.dll"));
+    assert!(!win64().is_system_library("libstdc++-6.dll"));
+    assert!(!HOST.is_system_library("api-ms-win-crt-runtime-l1-1-0.dll"));
+    assert!(HOST.is_system_library("libc.so.6"));
+    let mac = platform::of_target("aarch64-apple-darwin").unwrap();
+    assert!(mac.is_system_library("/usr/lib/libSystem.B.dylib"));
+    assert!(!mac.is_system_library("/usr/lib/libiconv.2.dylib"));
 }
 
-/// The DLLs `scripts/package` cross-compiled, where it did (skipped otherwise).
+/// Every platform has its own folder in FMI 3.0 and at most one in FMI 2.0, and a Rust target.
 #[test]
-fn the_cross_compiled_dlls_pass_the_check() {
+fn the_platforms_are_the_reference_fmus_six() {
+    let fmi3: Vec<&str> = PLATFORMS.iter().map(|p| p.fmi3).collect();
+    assert_eq!(
+        fmi3,
+        [
+            "x86_64-linux",
+            "x86_64-windows",
+            "x86-windows",
+            "aarch64-linux",
+            "x86_64-darwin",
+            "aarch64-darwin"
+        ]
+    );
+    let fmi2: Vec<&str> = PLATFORMS.iter().filter_map(|p| p.folder(Fmi::V2)).collect();
+    assert_eq!(fmi2, ["linux64", "win64", "win32", "darwin64"]);
+    for p in &PLATFORMS {
+        assert_eq!(platform::of_target(p.target), Some(p));
+    }
+}
+
+/// The binaries `scripts/package` cross-compiled, where it did (each one missing is named):
+/// the check passes, and they export the FMI functions of the Linux library.
+#[test]
+fn the_cross_compiled_binaries_pass_the_check() {
     let target = fmu_packager::workspace_root().join("target");
     for m in models() {
-        let path = win64::library(&m, &target);
-        let Ok(dll) = std::fs::read(&path) else {
-            eprintln!("skipped: no {}", path.display());
-            continue;
-        };
-        win64::check(&dll).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let entry = win64::entry(&m, Fmi::V2, dll.clone());
-        assert_eq!(entry.path, format!("binaries/win64/{}.dll", m.id));
-        let entry = win64::entry(&m, Fmi::V3, dll);
-        assert_eq!(entry.path, format!("binaries/x86_64-windows/{}.dll", m.id));
+        let linux = Binary::read(&std::fs::read(HOST.library(&m, &target)).unwrap()).unwrap();
+        for p in &PLATFORMS[1..] {
+            let path = p.library(&m, &target);
+            let Ok(binary) = std::fs::read(&path) else {
+                eprintln!("skipped: no {}", path.display());
+                continue;
+            };
+            let b = p
+                .check(&binary, REQUIRED_SYMBOLS)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(b.functions, linux.functions, "{}", path.display());
+            for fmi in Fmi::ALL {
+                if let Some(folder) = p.folder(fmi) {
+                    let entry = p.entry(&m, fmi, binary.clone()).unwrap();
+                    let name = format!("binaries/{folder}/{}.{}", m.id, p.extension());
+                    assert_eq!(entry.path, name);
+                }
+            }
+        }
     }
 }

@@ -1,7 +1,7 @@
 /*
  * A stand-in for Windows' bcryptprimitives.dll, which Wine 8.0 lacks: Rust's standard library
- * (1.78 and later) imports ProcessPrng from it, so the FMUs' win64 DLLs do not load without it.
- * tests/test_wine.py builds it beside the test executable only, never into an FMU: on Windows 10
+ * (1.78 and later) imports ProcessPrng from it, so the FMUs' Windows DLLs do not load without it.
+ * tests/test_platforms.py builds it beside the test executable only, never into an FMU: on Windows 10
  * and later the system's own DLL serves. The bytes come from BCryptGenRandom, which Wine has.
  */
 #include <windows.h>
