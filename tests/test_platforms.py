@@ -45,9 +45,10 @@ MODELS = ("TcipcPlant", "FtsmcController")
 
 # The binaries come from one Rust source; the DLLs import pow, sin and cos from msvcrt (Wine's),
 # the Linux libraries from glibc (x86_64 and aarch64 alike), and those differ in the last bits.
-# Measured over the 10 s (32-bit Windows, the farthest): at most 4.8e-16 rad in the angles,
-# 5.9e-13 rad/s in the rates, 3.2e-9 N.m in U (the law's fractional powers sig^alpha(e),
-# alpha < 1, amplify last-bit differences as e -> 0). The angles are held to the issue's
+# Measured over the 10 s, the same for the four Windows runs: at most 4.8e-16 rad in the
+# angles, 5.9e-13 rad/s in the rates, 3.2e-9 N.m in U (the law's fractional powers
+# sig^alpha(e), alpha < 1, amplify last-bit differences as e -> 0); aarch64 Linux: equal bit
+# for bit. The angles are held to the issue's
 # 1e-12 rad, the rates and U to some 20x and 30x of what was measured. A change of the loop
 # itself (e.g. the Jacobi order's one-step delay) moves the angles by 1.8e-3 rad and U by 5 N.m.
 ANGLE_TOLERANCE = 1e-12
