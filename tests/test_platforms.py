@@ -335,6 +335,8 @@ def test_the_macho_libraries_are_for_their_mac(fmi, folder, arch, macos, model_i
     assert f"platform: {platform} ({arch}-apple-darwin)" in lines, lines
     # the oldest macOS the issue allows, exactly: scripts/package sets MACOSX_DEPLOYMENT_TARGET
     assert f"minimum macOS: {macos}" in lines, lines
+    # not the path the linker wrote it to (the build folder of the machine that packaged it)
+    assert f"install name: @rpath/{model_id}.dylib" in lines, lines
     assert lines[-1] == "imports: /usr/lib/libSystem.B.dylib", lines
     functions = [n for n in lines if n.startswith(("fmi2", "fmi3"))]
     assert functions == [n for n in _exports(so) if n.startswith(("fmi2", "fmi3"))]

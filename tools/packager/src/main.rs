@@ -142,6 +142,9 @@ fn exports(file: &str) -> Result<(), String> {
     if let Some((major, minor)) = b.macos {
         text.push_str(&format!("minimum macOS: {major}.{minor}\n"));
     }
+    if let Some(name) = &b.install_name {
+        text.push_str(&format!("install name: {name}\n"));
+    }
     text.push_str(&format!("imports: {}\n", b.libraries.join(" ")));
     print(&text)?;
     p.check(&bytes, REQUIRED_SYMBOLS)

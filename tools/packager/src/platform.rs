@@ -205,7 +205,7 @@ impl Platform {
 
     /// Checks `binary` for an FMU of this platform: its format and architecture, every FMI
     /// function of `required` exported, only system libraries depended on, and for Mach-O the
-    /// minimum macOS version and (arm64) a code signature. Returns what it read; the error
+    /// minimum macOS version, an `@rpath/` install name and (arm64) a code signature. Returns what it read; the error
     /// names everything that is wrong.
     pub fn check(&self, binary: &[u8], required: &[&str]) -> Result<Binary, Error> {
         let b = Binary::read(binary)?;
@@ -250,6 +250,13 @@ impl Platform {
                 )),
                 Some(_) => {}
             }
+            match &b.install_name {
+                Some(name) if name.starts_with("@rpath/") => {}
+                name => problems.push(format!(
+                    "has the install name {name:?}, not @rpath/<name> (the build folder would \
+                     leak into the archive)"
+                )),
+            }
             if self.architecture == Architecture::Aarch64 && !b.signed {
                 problems.push("has no code signature, which Apple silicon requires".into());
             }
@@ -276,6 +283,8 @@ pub struct Binary {
     pub macos: Option<(u32, u32)>,
     /// Mach-O: whether it carries a code signature (`LC_CODE_SIGNATURE`).
     pub signed: bool,
+    /// Mach-O: its install name (`LC_ID_DYLIB`).
+    pub install_name: Option<String>,
 }
 
 fn text(bytes: &[u8]) -> String {
@@ -302,12 +311,12 @@ impl Binary {
             .collect();
         functions.sort();
         functions.dedup();
-        let (mut macos, mut signed) = (None, false);
+        let (mut macos, mut signed, mut install_name) = (None, false, None);
         let libraries = match &file {
             object::File::Elf32(elf) => needed(elf)?,
             object::File::Elf64(elf) => needed(elf)?,
-            object::File::MachO32(m) => dylibs(m, &mut macos, &mut signed)?,
-            object::File::MachO64(m) => dylibs(m, &mut macos, &mut signed)?,
+            object::File::MachO32(m) => dylibs(m, &mut macos, &mut signed, &mut install_name)?,
+            object::File::MachO64(m) => dylibs(m, &mut macos, &mut signed, &mut install_name)?,
             object::File::Pe32(pe) => dlls(pe)?,
             object::File::Pe64(pe) => dlls(pe)?,
             _ => return Err(format!("{:?} is no format of the FMUs", file.format())),
@@ -319,6 +328,7 @@ impl Binary {
             libraries,
             macos,
             signed,
+            install_name,
         })
     }
 }
@@ -358,11 +368,13 @@ fn dlls<H: ImageNtHeaders>(pe: &PeFile<'_, H>) -> Result<Vec<String>, Error> {
     Ok(out)
 }
 
-/// The dylibs a Mach-O file loads, its minimum macOS version and whether it is signed.
+/// The dylibs a Mach-O file loads, its minimum macOS version, whether it is signed and its
+/// install name.
 fn dylibs<H: MachHeader>(
     m: &MachOFile<'_, H>,
     macos: &mut Option<(u32, u32)>,
     signed: &mut bool,
+    install_name: &mut Option<String>,
 ) -> Result<Vec<String>, Error> {
     use object::read::macho::LoadCommandVariant;
     let bad = |e: object::Error| format!("load commands: {e}");
@@ -374,6 +386,9 @@ fn dylibs<H: MachHeader>(
         match c.variant().map_err(bad)? {
             LoadCommandVariant::Dylib(d) => {
                 out.push(text(c.string(endian, d.dylib.name).map_err(bad)?));
+            }
+            LoadCommandVariant::IdDylib(d) => {
+                *install_name = Some(text(c.string(endian, d.dylib.name).map_err(bad)?));
             }
             LoadCommandVariant::BuildVersion(b) => *macos = Some(version(b.minos.get(endian))),
             LoadCommandVariant::VersionMin(v) => *macos = Some(version(v.version.get(endian))),
