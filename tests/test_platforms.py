@@ -338,6 +338,13 @@ def test_the_macho_libraries_are_for_their_mac(fmi, folder, arch, macos, model_i
     # not the path the linker wrote it to (the build folder of the machine that packaged it)
     assert f"install name: @rpath/{model_id}.dylib" in lines, lines
     assert lines[-1] == "imports: /usr/lib/libSystem.B.dylib", lines
+    # the check can fail: an install name of a build folder is refused
+    name = f"@rpath/{model_id}.dylib".encode()
+    leaked = tmp_path / f"leaked-{model_id}.dylib"
+    leaked.write_bytes(dylib.read_bytes().replace(name, b"/build/" + name[len(b"@rpath/"):]))
+    out = subprocess.run([str(_packager()), "exports", str(leaked)], capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode != 0 and "has the install name /build/" in out.stderr, out.stderr
     functions = [n for n in lines if n.startswith(("fmi2", "fmi3"))]
     assert functions == [n for n in _exports(so) if n.startswith(("fmi2", "fmi3"))]
     assert len(functions) > 100, functions

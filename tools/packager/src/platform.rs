@@ -253,8 +253,9 @@ impl Platform {
             match &b.install_name {
                 Some(name) if name.starts_with("@rpath/") => {}
                 name => problems.push(format!(
-                    "has the install name {name:?}, not @rpath/<name> (the build folder would \
-                     leak into the archive)"
+                    "has the install name {}, not @rpath/<name> (the build folder would leak \
+                     into the archive)",
+                    name.as_deref().unwrap_or("(none)")
                 )),
             }
             if self.architecture == Architecture::Aarch64 && !b.signed {
