@@ -81,7 +81,8 @@ def test_a_model_depends_on_the_layer_and_the_dynamics_only(packages):
 def test_an_fmu_crate_exports_one_model(packages):
     for name, model in FMUS.items():
         assert workspace_deps(packages[name], packages) == LAYER | {model}, name
-        (target,) = packages[name]["targets"]
+        # a build script may set link arguments (the Mach-O install name); the code is the cdylib
+        (target,) = [t for t in packages[name]["targets"] if t["kind"] != ["custom-build"]]
         assert target["crate_types"] == ["cdylib"], name
         code = [line for line in Path(target["src_path"]).read_text().splitlines()
                 if line.strip() and not line.lstrip().startswith("//")]
