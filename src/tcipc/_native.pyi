@@ -13,8 +13,9 @@ class Pair:
     def __init__(self, plant: Load, controller: Load) -> None: ...
     def run(
         self,
-        data: bytes,
         ncol: int,
+        references: bytes | None,
+        out_columns: list[int],
         t0: float,
         h: float,
         n_steps: int,
@@ -33,5 +34,5 @@ class Pair:
         readback: list[tuple[int, str]],
         plant_inputs: tuple[list[int], bytes] | None = None,
         fallen: tuple[int, float, list[int]] | None = None,
-    ) -> tuple[bytes, int, tuple[Any, ...], list[Any]]: ...
+    ) -> tuple[bytearray, int, tuple[Any, ...], list[Any]]: ...
     def close(self) -> None: ...

@@ -289,7 +289,10 @@ class ClosedLoop:
     ``fmi2DoStep`` is told that a state before the current point may be restored.
     """
 
-    def __init__(self, plant: Slave, controller: Slave, scenario: Scenario, rollback: bool = False):
+    def __init__(self, plant: Slave, controller: Slave, scenario: Scenario, rollback: bool = False,
+                 layout_only: bool = False):
+        """``layout_only``: the name checks and the column layout, no data array (the native
+        engine lays its array out itself)."""
         if scenario.order not in EXCHANGE_ORDERS:
             raise ValueError(f"order must be one of {', '.join(EXCHANGE_ORDERS)} but was {scenario.order!r}")
         self.plant, self.controller, self.sc = plant, controller, scenario
@@ -338,13 +341,15 @@ class ClosedLoop:
         # the plant's U inputs are the first two controller outputs (U1, U2) of each row
         assert ctrl_out[:2] == ["U1", "U2"]
 
-        self.data = np.full((self.N + 1, self.ncol), np.nan)
-        self.data[:, 0] = self.t0 + np.arange(self.N + 1) * self.h  # t_n = t0 + n h
-        self.data[:, self.c_ref:self.c_ref + 6] = scenario.reference.table(self.data[:, 0])
         self.n = 0
         self.ok = True
         self.message = ""
         self.parameters: dict[str, Any] = {}
+        if layout_only:
+            return
+        self.data = np.full((self.N + 1, self.ncol), np.nan)
+        self.data[:, 0] = self.t0 + np.arange(self.N + 1) * self.h  # t_n = t0 + n h
+        self.data[:, self.c_ref:self.c_ref + 6] = scenario.reference.table(self.data[:, 0])
         self._initialized = False
         # master-side effects (Scenario.has_effects); without them the calls are the nominal ones
         self.effects = scenario.has_effects()
@@ -564,12 +569,17 @@ class ClosedLoop:
             except FMIError:
                 pass
 
-    def result(self, wall_time: float = 0.0) -> Result:
+    def result_columns(self) -> tuple[list[str], list[int]]:
+        """The columns of :class:`Result` (without the applied U of a delay) and their indices
+        in the data array."""
         ctrl_cols = [n for n in CONTROLLER_OUTPUTS if n in self.columns]
         plant_cols = [col for col in self.columns[1:self.c_ctrl] if col not in REFERENCES]
         ref_cols = ["yr1", "yr2"]
         order = ["time"] + plant_cols + ctrl_cols + ref_cols
-        idx = [self.columns.index(n) for n in order]
+        return order, [self.columns.index(n) for n in order]
+
+    def result(self, wall_time: float = 0.0) -> Result:
+        order, idx = self.result_columns()
         data = self.data[:, idx]
         if self.delay:  # what the plant received, beside what the controller computed
             applied = self.u_hist[: self.N + 1].copy()

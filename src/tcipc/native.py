@@ -151,7 +151,7 @@ class NativePair:
         fmi2Error/Fatal raise :class:`~tcipc.fmu.FMIError` with the FMU's messages."""
         t_wall = time.perf_counter()
         p, c = self.plant, self.controller
-        loop = ClosedLoop(p, c, scenario)  # type: ignore[arg-type]  # the name table of a Slave
+        loop = ClosedLoop(p, c, scenario, layout_only=True)  # type: ignore[arg-type]  # the name table of a Slave
         inputs = None
         if plant_inputs is not None:
             names, table = plant_inputs
@@ -160,12 +160,16 @@ class NativePair:
                 raise ValueError(f"expected a plant input table of shape {(loop.N + 1, len(names))} "
                                  f"but was {table.shape}")
             inputs = ([p.vr(n) for n in names], table.tobytes())
+        # zero references (the paper's) are laid out natively: no table to hand over
+        references = (None if scenario.reference.kind == "zero"
+                      else scenario.reference.table(scenario.times()).tobytes())
+        columns, out_columns = loop.result_columns()
         settings_p = [p.setting(n, v) for n, v in scenario.plant_settings().items()]
         settings_c = [c.setting(n, v) for n, v in scenario.controller_settings().items()]
         readback = [n for n in _READBACK if c.has(n)]
         try:
-            data, n_done, end, values = self._pair.run(
-                loop.data.tobytes(), loop.ncol, loop.t0, loop.h, loop.N, scenario.tolerance,
+            raw, n_done, end, values = self._pair.run(
+                loop.ncol, references, out_columns, loop.t0, loop.h, loop.N, scenario.tolerance,
                 scenario.order, settings_p, settings_c, list(loop.vr_meas),
                 list(loop.vr_other)[:loop.n_other], list(loop.vr_u), list(loop.vr_cin),
                 list(loop.vr_cout), loop.c_meas, loop.c_other, loop.c_ctrl,
@@ -174,27 +178,29 @@ class NativePair:
                                              [loop.columns.index(n) for n in ("e1", "e2")]))
         except _native.FmiCallError as exc:
             raise _fmi_error(exc) from None
-        loop.data[:] = np.frombuffer(data, dtype=np.float64).reshape(loop.data.shape)
-        loop.n = n_done
-        loop.parameters = {n: c.value_of(n, v) for n, v in zip(readback, values)}
+        # a view of the bytearray: writable, no copy
+        data = np.frombuffer(raw, dtype=np.float64).reshape(loop.N + 1, len(columns))
+        ok, message = True, ""
         if end[0] == "fallen":
-            loop.ok = False
-            loop.message = f"fallen: an angle error beyond {fallen:g} rad by t = {loop.data[loop.n, 0]:.6g} s"
+            ok = False
+            message = f"fallen: an angle error beyond {fallen:g} rad by t = {data[n_done, 0]:.6g} s"
         elif end[0] == "nonfinite":
             row = end[1]
-            loop.ok = False
-            loop.message = ("non-finite value at t0" if row == 0
-                            else f"non-finite value at t={loop.data[row, 0]:.6g}")
+            ok = False
+            message = "non-finite value at t0" if row == 0 else f"non-finite value at t={data[row, 0]:.6g}"
         elif end[0] == "discard":
             _, slave, function, status, n, last, texts = end
             name = (p, c)[slave].name
             t = loop.t0 + n * loop.h
             log = "; ".join(texts) or "no FMU message"
-            loop.ok = False
-            loop.message = (f"{name}: {function} at t={t:.6g} returned {status_name(function, status)}"
-                            + (f" (last successful time {last:.6g})" if last is not None else "")
-                            + f": {log}")
-        return loop.result(wall_time=time.perf_counter() - t_wall)
+            ok = False
+            message = (f"{name}: {function} at t={t:.6g} returned {status_name(function, status)}"
+                       + (f" (last successful time {last:.6g})" if last is not None else "")
+                       + f": {log}")
+        return Result(columns=columns, data=data, ok=ok, message=message, n_done=n_done,
+                      scenario=scenario,
+                      parameters={n: c.value_of(n, v) for n, v in zip(readback, values)},
+                      wall_time=time.perf_counter() - t_wall)
 
     def close(self) -> None:
         self._pair.close()

@@ -5,12 +5,12 @@
 
 #![forbid(unsafe_code)]
 
-use std::sync::mpsc;
+use std::sync::{mpsc, Mutex};
 use std::thread;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::PyByteArray;
 use tcipc_engine::{
     run, End, Failure, Fallen, Kind, Layout, Order, Outcome, PlantInputTable, Slave, Spec, Value,
 };
@@ -27,7 +27,7 @@ type Reply = Result<(Outcome, Vec<f64>), Failure>;
 
 /// `Pair.run`'s answer: the data, the completed steps, how the run ended, the read-back values.
 type RunReply<'py> = (
-    Bound<'py, PyBytes>,
+    Bound<'py, PyByteArray>,
     usize,
     Bound<'py, PyAny>,
     Vec<Bound<'py, PyAny>>,
@@ -44,6 +44,9 @@ struct Job {
 struct Pair {
     jobs: Option<mpsc::Sender<Job>>,
     worker: Option<thread::JoinHandle<()>>,
+    /// The data array, kept from run to run: its pages stay mapped (a fresh array of a
+    /// 100,000-step run costs thousands of page faults, more than its copying).
+    buffer: Mutex<Vec<f64>>,
 }
 
 /// One FMU to load: the archive's bytes, whether it is FMI 3.0, its instance name, the log
@@ -95,21 +98,27 @@ impl Pair {
         Ok(Pair {
             jobs: Some(jobs),
             worker: Some(worker),
+            buffer: Mutex::new(Vec::new()),
         })
     }
 
-    /// Runs one scenario; see `tcipc.native` for the arguments. Returns
-    /// `(data, n_done, end, readback)` with `end` one of `("completed",)`,
-    /// `("nonfinite", row)`, `("discard", slave, function, status, step, last_time, messages)`.
+    /// Runs one scenario; see `tcipc.native` for the arguments. The data array is laid out
+    /// here: the times `t0 + n h` in column 0, the `references` (`n_steps + 1` rows of 6, zeros
+    /// if None) from column `c_meas + 4`, NaN elsewhere. Returns `(data, n_done, end, readback)`,
+    /// `data` the columns `out_columns` of the array, row-major, `end` one of
+    /// `("completed",)`, `("nonfinite", row)`, `("fallen", row)`,
+    /// `("discard", slave, function, status, step, last_time, messages)`.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (data, ncol, t0, h, n_steps, tolerance, order, plant_settings,
-                        controller_settings, vr_meas, vr_other, vr_u, vr_cin, vr_cout,
-                        c_meas, c_other, c_ctrl, readback, plant_inputs=None, fallen=None))]
+    #[pyo3(signature = (ncol, references, out_columns, t0, h, n_steps, tolerance, order,
+                        plant_settings, controller_settings, vr_meas, vr_other, vr_u, vr_cin,
+                        vr_cout, c_meas, c_other, c_ctrl, readback, plant_inputs=None,
+                        fallen=None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
-        data: &[u8],
         ncol: usize,
+        references: Option<&[u8]>,
+        out_columns: Vec<usize>,
         t0: f64,
         h: f64,
         n_steps: usize,
@@ -167,12 +176,36 @@ impl Pair {
                 columns,
             }),
         };
+        let rows = n_steps + 1;
+        let c_ref = c_meas + 4;
+        if c_ref + 6 > ncol
+            || out_columns.iter().any(|&c| c >= ncol)
+            || references.is_some_and(|r| r.len() != rows * 6 * 8)
+        {
+            return Err(PyValueError::new_err(
+                "the layout, the references and the output columns do not fit",
+            ));
+        }
+        let mut data = std::mem::take(&mut *self.buffer.lock().map_err(|_| closed())?);
+        data.clear();
+        data.resize(rows * ncol, f64::NAN);
+        for (n, row) in data.chunks_exact_mut(ncol).enumerate() {
+            // t_n = t0 + n h, as the Python master's t0 + arange(N + 1) * h
+            row[0] = t0 + n as f64 * h;
+        }
+        if let Some(refs) = references {
+            for (row, r) in data.chunks_exact_mut(ncol).zip(refs.chunks_exact(48)) {
+                for (x, b) in row[c_ref..c_ref + 6].iter_mut().zip(r.chunks_exact(8)) {
+                    *x = f64::from_ne_bytes(b.try_into().expect("8 bytes"));
+                }
+            }
+        } else {
+            for row in data.chunks_exact_mut(ncol) {
+                row[c_ref..c_ref + 6].fill(0.0);
+            }
+        }
         let (reply, answer) = mpsc::channel();
-        let job = Job {
-            spec,
-            data: floats(data),
-            reply,
-        };
+        let job = Job { spec, data, reply };
         self.jobs
             .as_ref()
             .ok_or_else(closed)?
@@ -204,12 +237,17 @@ impl Pair {
             .into_iter()
             .map(|v| value_object(py, v))
             .collect::<PyResult<_>>()?;
-        let bytes = PyBytes::new_with(py, data.len() * 8, |buf| {
-            for (chunk, x) in buf.chunks_exact_mut(8).zip(&data) {
-                chunk.copy_from_slice(&x.to_ne_bytes());
+        // the columns in the caller's order, in one piece
+        let width = out_columns.len() * 8;
+        let bytes = PyByteArray::new_with(py, rows * width, |buf| {
+            for (out, row) in buf.chunks_exact_mut(width).zip(data.chunks_exact(ncol)) {
+                for (chunk, &c) in out.chunks_exact_mut(8).zip(&out_columns) {
+                    chunk.copy_from_slice(&row[c].to_ne_bytes());
+                }
             }
             Ok(())
         })?;
+        *self.buffer.lock().map_err(|_| closed())? = data;
         Ok((bytes, outcome.n_done, end, readback))
     }
 
