@@ -298,6 +298,60 @@ def test_a_row_of_each_effect_agrees_with_an_independent_loop(slaves, design, la
     assert row.peak_u == pytest.approx(ref.peak_u, rel=1e-9)
 
 
+# (law, lambda, effect, level, seed): the master-side effects, each a full 10 s run of the design
+ENGINE_ROWS = [
+    ("FTSMC", None, "noise", "0.001", 2),
+    ("CSMC", 3.0, "delay", "10", None),
+    ("FTSMC", None, "delay", "1", None),
+    ("CSMC", 12.0, "disturbance", "2 sin 3t + 1", None),
+    ("CSMC", 3.0, "sample_period", "0.05", None),
+]
+
+
+@pytest.fixture(scope="module")
+def native_pair(plant_fmu, controller_fmu):
+    from tcipc.native import NativePair
+
+    with NativePair(plant_fmu, controller_fmu) as pair:
+        yield pair
+
+
+@pytest.mark.parametrize("law,lam,effect,level,seed", ENGINE_ROWS, ids=[f"{r[2]}-{r[3]}" for r in ENGINE_ROWS])
+def test_both_engines_give_the_same_robustness_rows_bit_for_bit(slaves, native_pair, design, tmp_path,
+                                                                 law, lam, effect, level, seed):
+    run = _pick(design, law, lam, effect, level, seed)
+    fmpy = run_scenario(*slaves, run.scenario)
+    native = native_pair.run(run.scenario)
+    assert native.columns == fmpy.columns and native.n_done == fmpy.n_done
+    assert native.data.tobytes() == fmpy.data.tobytes()
+    rm.write_csv([rb.score(run, fmpy)], tmp_path / "fmpy.csv")
+    rm.write_csv([rb.score(run, native)], tmp_path / "native.csv")
+    assert (tmp_path / "native.csv").read_bytes() == (tmp_path / "fmpy.csv").read_bytes()
+    assert rb.score(run, native).status == "ok"
+
+
+def test_every_effect_at_once_in_jacobi_order_and_a_failing_run_alike_on_both_engines(slaves, native_pair):
+    sc = Scenario(law="FTSMC", order="jacobi", noise_sigma=1e-4, noise_seed=5, input_delay=3,
+                  disturbance=Disturbance(), plant_params={"k": 2.0}, **SHORT)
+    fmpy, native = run_scenario(*slaves, sc), native_pair.run(sc)
+    assert fmpy.ok and native.columns == fmpy.columns and native.data.tobytes() == fmpy.data.tobytes()
+    # a delay the loop cannot take at this sample period: both end the same way at the same row
+    sc = Scenario(law="CSMC", input_delay=10, stop=10.0, step=5e-2)
+    fmpy, native = run_scenario(*slaves, sc), native_pair.run(sc)
+    assert not fmpy.ok and "fmi2Discard" in fmpy.message
+    assert (native.ok, native.message, native.n_done) == (fmpy.ok, fmpy.message, fmpy.n_done)
+    assert np.array_equal(native.data, fmpy.data, equal_nan=True)
+
+
+def test_the_command_runs_on_the_native_engine_by_default_and_fmpy_on_request(monkeypatch):
+    engines = []
+    monkeypatch.setattr(rb, "study", lambda *a: engines.append(a[5]) or [])
+    fmu = str(rb.DEFAULT_PLANT)
+    assert rb.main(["--plant", fmu, "--controller", str(rb.DEFAULT_CONTROLLER), "--no-docs"]) == 0
+    assert rb.main(["--plant", fmu, "--controller", str(rb.DEFAULT_CONTROLLER), "--engine", "fmpy"]) == 0
+    assert engines == ["native", "fmpy"]
+
+
 # --------------------------------------------------------------------------------------------
 # the design and the whole study
 # --------------------------------------------------------------------------------------------

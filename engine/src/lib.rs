@@ -45,6 +45,9 @@ pub struct PlantInputTable {
     pub vrs: Vec<u32>,
     /// Row-major, `vrs.len()` values per row, a row per communication point `0..=n_steps`.
     pub values: Vec<f64>,
+    /// Whether row 0 is also set before Initialization Mode, so that the plant's start sees it
+    /// (the robustness study's disturbance, as the Python master sets it).
+    pub before_initialization: bool,
 }
 
 /// Ends a run as failed once the largest magnitude in some columns passes a bound, checked
@@ -75,6 +78,12 @@ pub struct Spec {
     pub vr_cin: Vec<u32>,
     pub vr_cout: Vec<u32>,
     pub plant_inputs: Option<PlantInputTable>,
+    /// Measurement noise, row-major, 4 values per communication point `0..=n_steps`: added to
+    /// the plant's 4 measurements the controller reads (the data keeps the plant's values).
+    pub noise: Option<Vec<f64>>,
+    /// Input delay in samples: the U the plant gets at `t_n` is the controller's output at
+    /// `t_(n - delay)`, 0 before the first (see [`Outcome::applied`]).
+    pub input_delay: usize,
     /// Controller variables read back in Initialization Mode.
     pub readback: Vec<(u32, Kind)>,
     pub layout: Layout,
@@ -112,6 +121,9 @@ pub struct Outcome {
     pub n_done: usize,
     pub end: End,
     pub readback: Vec<Value>,
+    /// With an input delay, the U1, U2 the plant got at each communication point, row-major,
+    /// NaN after row `n_done`; empty without a delay.
+    pub applied: Vec<f64>,
 }
 
 struct StepStatus {
@@ -167,6 +179,7 @@ pub fn run(
             .plant_inputs
             .as_ref()
             .is_some_and(|p| p.values.len() != rows * p.vrs.len())
+        || spec.noise.as_ref().is_some_and(|w| w.len() != rows * 4)
         || spec
             .fallen
             .as_ref()
@@ -186,12 +199,37 @@ pub fn run(
     controller.setup_experiment(spec.t0, stop, None)?;
     apply_settings(plant, &spec.plant_settings)?;
     apply_settings(controller, &spec.controller_settings)?;
+    if let Some(p) = spec
+        .plant_inputs
+        .as_ref()
+        .filter(|p| p.before_initialization)
+    {
+        let s = plant.set_real(&p.vrs, &p.values[..p.vrs.len()]);
+        init_check(plant, names(plant.fmi3()).set, s)?;
+    }
     plant.enter_initialization_mode()?;
     controller.enter_initialization_mode()?;
-    let readback = initialize(plant, controller, spec, data)?;
+    // row n + delay: the controller's U at t_n, which the plant gets at t_(n + delay)
+    let mut u_hist = vec![
+        0.0;
+        if spec.input_delay > 0 {
+            2 * (rows + spec.input_delay)
+        } else {
+            0
+        }
+    ];
+    let readback = initialize(plant, controller, spec, data, &mut u_hist)?;
     let end_cols = l.c_ctrl + spec.vr_cout.len();
     if !data[1..end_cols].iter().all(|x| x.is_finite()) {
-        return Ok(finish(plant, controller, 0, End::NonFinite(0), readback));
+        return Ok(finish(
+            plant,
+            controller,
+            0,
+            End::NonFinite(0),
+            readback,
+            &u_hist,
+            rows,
+        ));
     }
     // The steps in chunks (one chunk without a fallen check), each ended by a Discard within
     // it, else by its first non-finite row, else by the fallen check at its end: the order in
@@ -203,7 +241,7 @@ pub fn run(
     let mut n = 0;
     while n < spec.n_steps {
         let n_end = (n + chunk).min(spec.n_steps);
-        match advance(plant, controller, spec, data, n, n_end) {
+        match advance(plant, controller, spec, data, &mut u_hist, n, n_end) {
             Ok(()) => {}
             Err(st) if st.status == DISCARD => {
                 let n = st.step;
@@ -227,6 +265,8 @@ pub fn run(
                     n,
                     End::Discarded(discard),
                     readback,
+                    &u_hist,
+                    rows,
                 ));
             }
             Err(st) => {
@@ -235,11 +275,8 @@ pub fn run(
             }
         }
         // a plant that does not check its own states: the first non-finite row ends the run
-        let bad = (n + 1..=n_end).find(|&r| {
-            !data[r * l.ncol + 1..r * l.ncol + end_cols]
-                .iter()
-                .all(|x| x.is_finite())
-        });
+        let bad =
+            (n + 1..=n_end).find(|&r| !all_finite(&data[r * l.ncol + 1..r * l.ncol + end_cols]));
         if let Some(bad) = bad {
             clear_from(data, l, bad);
             return Ok(finish(
@@ -248,13 +285,23 @@ pub fn run(
                 bad - 1,
                 End::NonFinite(bad),
                 readback,
+                &u_hist,
+                rows,
             ));
         }
         n = n_end;
         if let Some(f) = &spec.fallen {
             if passes(data, l.ncol, n.saturating_sub(chunk), n, f) {
                 clear_from(data, l, n + 1);
-                return Ok(finish(plant, controller, n, End::Fallen(n), readback));
+                return Ok(finish(
+                    plant,
+                    controller,
+                    n,
+                    End::Fallen(n),
+                    readback,
+                    &u_hist,
+                    rows,
+                ));
             }
         }
     }
@@ -264,7 +311,16 @@ pub fn run(
         spec.n_steps,
         End::Completed,
         readback,
+        &u_hist,
+        rows,
     ))
+}
+
+/// Whether every value is finite, without a branch per value: `x * 0` is NaN exactly for an
+/// infinite or NaN `x`, and a NaN makes the sum NaN.
+#[inline]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |sum, x| sum + x * 0.0) == 0.0
 }
 
 /// Whether the largest magnitude of `f.columns` in rows `lo..=hi` is above `f.bound`; a NaN
@@ -289,14 +345,22 @@ fn finish(
     n_done: usize,
     end: End,
     readback: Vec<Value>,
+    u_hist: &[f64],
+    rows: usize,
 ) -> Outcome {
     // the run is over either way: a failing fmi2Terminate changes none of its rows
     plant.terminate();
     controller.terminate();
+    let mut applied = Vec::new();
+    if !u_hist.is_empty() {
+        applied.extend_from_slice(&u_hist[..2 * rows]);
+        applied[2 * (n_done + 1).min(rows)..].fill(f64::NAN);
+    }
     Outcome {
         n_done,
         end,
         readback,
+        applied,
     }
 }
 
@@ -321,6 +385,7 @@ fn initialize(
     controller: &mut Slave,
     spec: &Spec,
     data: &mut [f64],
+    u_hist: &mut [f64],
 ) -> Result<Vec<Value>, Failure> {
     let l = &spec.layout;
     let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
@@ -333,12 +398,20 @@ fn initialize(
         let s = plant.get_real(&spec.vr_other, &mut row[l.c_other..l.c_other + n_other]);
         init_check(plant, np.get, s)?;
     }
-    let s = controller.set_real(&spec.vr_cin, &row[l.c_meas..l.c_meas + 10]);
+    let s = controller.set_real(&spec.vr_cin, &reading(spec, row, 0));
     init_check(controller, nc.set, s)?;
     let s = controller.get_real(&spec.vr_cout, &mut row[l.c_ctrl..l.c_ctrl + n_cout]);
     init_check(controller, nc.get, s)?;
-    let s = plant.set_real(&spec.vr_u, &row[l.c_ctrl..l.c_ctrl + 2]);
-    init_check(plant, np.set, s)?;
+    let d = spec.input_delay;
+    if d > 0 {
+        let s = controller.get_real(&spec.vr_cout[..2], &mut u_hist[2 * d..2 * d + 2]);
+        init_check(controller, nc.get, s)?;
+        let s = plant.set_real(&spec.vr_u, &u_hist[..2]);
+        init_check(plant, np.set, s)?;
+    } else {
+        let s = plant.set_real(&spec.vr_u, &row[l.c_ctrl..l.c_ctrl + 2]);
+        init_check(plant, np.set, s)?;
+    }
     let readback = spec
         .readback
         .iter()
@@ -356,15 +429,42 @@ fn apply_settings(slave: &mut Slave, settings: &[(u32, Value)]) -> Result<(), Fa
         .try_for_each(|(vr, value)| slave.set_value(*vr, value))
 }
 
+/// What the controller reads at communication point `n` (its 10 inputs): the plant's
+/// measurements of `row`, plus the noise of row `n` if any, then the references.
+#[inline]
+fn reading(spec: &Spec, row: &[f64], n: usize) -> [f64; 10] {
+    let c = spec.layout.c_meas;
+    let mut cin = [0.0; 10];
+    cin.copy_from_slice(&row[c..c + 10]);
+    if let Some(w) = &spec.noise {
+        for (x, e) in cin[..4].iter_mut().zip(&w[4 * n..4 * n + 4]) {
+            *x += e;
+        }
+    }
+    cin
+}
+
+/// The U the plant gets at row `n` (the delayed one, or the row's own).
+#[inline]
+fn applied<'a>(spec: &Spec, row: &'a [f64], u_hist: &'a [f64], n: usize) -> &'a [f64] {
+    if spec.input_delay > 0 {
+        &u_hist[2 * n..2 * n + 2]
+    } else {
+        &row[spec.layout.c_ctrl..spec.layout.c_ctrl + 2]
+    }
+}
+
 /// The step loop: steps `from..to`, or up to the first call whose status is above Warning.
 fn advance(
     plant: &mut Slave,
     controller: &mut Slave,
     spec: &Spec,
     data: &mut [f64],
+    u_hist: &mut [f64],
     from: usize,
     to: usize,
 ) -> Result<(), StepStatus> {
+    let d = spec.input_delay;
     let l = &spec.layout;
     let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
     let (t0, h) = (spec.t0, spec.h);
@@ -411,12 +511,16 @@ fn advance(
                     let out = &mut row[l.c_other..l.c_other + n_other];
                     check!(0, np.get, plant.get_real(&spec.vr_other, out), n);
                 }
-                let cin = &row[l.c_meas..l.c_meas + 10];
-                check!(1, nc.set, controller.set_real(&spec.vr_cin, cin), n);
+                let cin = reading(spec, row, n + 1);
+                check!(1, nc.set, controller.set_real(&spec.vr_cin, &cin), n);
                 check!(1, nc.do_step, controller.do_step(t, h), n);
                 let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
                 check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
-                let u = &row[l.c_ctrl..l.c_ctrl + 2];
+                if d > 0 {
+                    let late = &mut u_hist[2 * (n + 1 + d)..2 * (n + 2 + d)];
+                    check!(1, nc.get, controller.get_real(&spec.vr_cout[..2], late), n);
+                }
+                let u = applied(spec, row, u_hist, n + 1);
                 check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
             }
             Order::Jacobi => {
@@ -434,10 +538,14 @@ fn advance(
                 }
                 let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
                 check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
-                let u = &row[l.c_ctrl..l.c_ctrl + 2];
+                if d > 0 {
+                    let late = &mut u_hist[2 * (n + 1 + d)..2 * (n + 2 + d)];
+                    check!(1, nc.get, controller.get_real(&spec.vr_cout[..2], late), n);
+                }
+                let u = applied(spec, row, u_hist, n + 1);
                 check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
-                let cin = &row[l.c_meas..l.c_meas + 10];
-                check!(1, nc.set, controller.set_real(&spec.vr_cin, cin), n);
+                let cin = reading(spec, row, n + 1);
+                check!(1, nc.set, controller.set_real(&spec.vr_cin, &cin), n);
             }
         }
     }

@@ -32,7 +32,9 @@ class Pair:
         c_other: int,
         c_ctrl: int,
         readback: list[tuple[int, str]],
-        plant_inputs: tuple[list[int], bytes] | None = None,
+        plant_inputs: tuple[list[int], bytes, bool] | None = None,
         fallen: tuple[int, float, list[int]] | None = None,
+        noise: bytes | None = None,
+        input_delay: int = 0,
     ) -> tuple[bytearray, int, tuple[Any, ...], list[Any]]: ...
     def close(self) -> None: ...

@@ -350,7 +350,7 @@ def experiment(argv: Sequence[str] | None = None) -> int:
     if not args.no_study:
         report.write_report(paper, table, summary, h_plot, runtime, results / "REPORT.md", extra)
     if not args.reference_models:  # the robustness study: its CSV, plots, REPORT.md section
-        robust.study(args.plant, args.controller, args.jobs, results, None if args.no_docs else DOCS)
+        robust.study(args.plant, args.controller, args.jobs, results, None if args.no_docs else DOCS, args.engine)
     if not args.no_docs and DOCS is not None:
         DOCS.mkdir(exist_ok=True)
         for f in files:

@@ -8,7 +8,8 @@ released while it steps. A run lays out its data array with the Python master's
 name checks and ``--map`` mapping), the native master makes the same FMI calls with the same
 arguments in the same order, and the :class:`~tcipc.master.Result` is built by the same code:
 both engines give the same rows to the bit. Per-step tables (the references, the plant inputs
-``d1, d2`` of a sweep) travel as arrays.
+``d1, d2`` of a sweep, the robustness study's noise and disturbance) travel as arrays; the
+study's input delay is applied natively too.
 """
 
 from __future__ import annotations
@@ -153,17 +154,28 @@ class NativePair:
         p, c = self.plant, self.controller
         loop = ClosedLoop(p, c, scenario, layout_only=True)  # type: ignore[arg-type]  # the name table of a Slave
         inputs = None
+        disturbance = scenario.disturbance_table()
+        if plant_inputs is not None and disturbance is not None:
+            raise ValueError("a plant input table and the scenario's disturbance exclude each other")
         if plant_inputs is not None:
             names, table = plant_inputs
             table = np.ascontiguousarray(table, dtype=np.float64)
             if table.shape != (loop.N + 1, len(names)):
                 raise ValueError(f"expected a plant input table of shape {(loop.N + 1, len(names))} "
                                  f"but was {table.shape}")
-            inputs = ([p.vr(n) for n in names], table.tobytes())
+            inputs = ([p.vr(n) for n in names], table.tobytes(), False)
+        elif disturbance is not None:  # d(t0) also before Initialization Mode, as the fmpy master sets it
+            inputs = ([p.vr("d1"), p.vr("d2")], np.ascontiguousarray(disturbance, dtype=np.float64).tobytes(), True)
+        noise = scenario.measurement_noise()
+        delay = int(scenario.input_delay)
+        if delay < 0:
+            raise ValueError(f"input_delay must be >= 0 samples but was {delay}")
         # zero references (the paper's) are laid out natively: no table to hand over
         references = (None if scenario.reference.kind == "zero"
                       else scenario.reference.table(scenario.times()).tobytes())
         columns, out_columns = loop.result_columns()
+        if delay:  # what the plant received, beside what the controller computed
+            columns = columns + ["U1_applied", "U2_applied"]
         settings_p = [p.setting(n, v) for n, v in scenario.plant_settings().items()]
         settings_c = [c.setting(n, v) for n, v in scenario.controller_settings().items()]
         readback = [n for n in _READBACK if c.has(n)]
@@ -175,7 +187,8 @@ class NativePair:
                 list(loop.vr_cout), loop.c_meas, loop.c_other, loop.c_ctrl,
                 [c.readback(n) for n in readback], inputs,
                 None if fallen is None else (max(1, int(round(0.25 / loop.h))), float(fallen),
-                                             [loop.columns.index(n) for n in ("e1", "e2")]))
+                                             [loop.columns.index(n) for n in ("e1", "e2")]),
+                None if noise is None else np.ascontiguousarray(noise, dtype=np.float64).tobytes(), delay)
         except _native.FmiCallError as exc:
             raise _fmi_error(exc) from None
         # a view of the bytearray: writable, no copy

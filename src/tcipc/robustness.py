@@ -5,7 +5,8 @@ mismatch and a matched disturbance, each applied alone to the paper scenario, fr
 The design (:func:`design`) is 3 laws x 24 runs; the master applies noise, delay and disturbance
 (:class:`tcipc.master.Scenario`'s ``noise_sigma``, ``input_delay``, ``disturbance``), the
 mismatch goes through the plant FMU's parameters while the controller keeps its nominal ones.
-The runs go over a process pool (each process instantiates the FMUs once, :mod:`tcipc.cache`);
+The runs go over a process pool (each process instantiates the FMUs once: :mod:`tcipc.native`'s
+pairs on the native engine, the default, or :mod:`tcipc.cache`'s slaves with ``--engine fmpy``);
 :mod:`tcipc.robustness_metrics` scores them, :mod:`tcipc.robustness_report` plots and reports.
 """
 
@@ -24,6 +25,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from . import robustness_report as rep
+from . import native
 from .cache import PROCESS
 from .fmu import FMIError
 from .master import PAPER_X0, Disturbance, Result, Scenario, run_scenario
@@ -140,11 +142,28 @@ def design(controller_defaults: Mapping[str, float], plant_nominal: Mapping[str,
 # running: a process pool, each process with its own FMU instances
 # ------------------------------------------------------------------------------------------
 _SOURCES: tuple[str, str] = (str(DEFAULT_PLANT), str(DEFAULT_CONTROLLER))
+_ENGINE = "native"
+_INHERITED: list[native.NativeCache] = []
 
 
-def _init_worker(plant: str, controller: str) -> None:
-    global _SOURCES
-    _SOURCES = (plant, controller)
+def _init_worker(plant: str, controller: str, engine: str = "native") -> None:
+    global _SOURCES, _ENGINE
+    if engine not in native.ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(native.ENGINES)} but was {engine!r}")
+    _SOURCES, _ENGINE = (plant, controller), engine
+    if mp.parent_process() is not None and len(native.PROCESS):
+        # a forked process inherits the parent's pairs without their threads: never used (their
+        # runs would wait forever) nor freed (joining a thread of another process), only kept
+        _INHERITED.append(native.PROCESS)
+        native.PROCESS = native.NativeCache()
+
+
+def _simulate(scenario: Scenario) -> Result:
+    """One run on this process's instances of the engine."""
+    if _ENGINE == "native":
+        return native.PROCESS.get(*_SOURCES).run(scenario)
+    plant, ctrl = PROCESS.get(*_SOURCES)
+    return run_scenario(plant, ctrl, scenario)
 
 
 def score(run: Run, res: Result) -> Row:
@@ -153,11 +172,10 @@ def score(run: Run, res: Result) -> Row:
 
 def _run(run: Run) -> Outcome:
     t0, c0 = time.perf_counter(), time.process_time()
-    plant, ctrl = PROCESS.get(*_SOURCES)
     try:
-        res = run_scenario(plant, ctrl, run.scenario)
+        res = _simulate(run.scenario)
     except FMIError as exc:  # reported as a failed run (its message on stderr), not a crash
-        PROCESS.drop(*_SOURCES)
+        (native.PROCESS if _ENGINE == "native" else PROCESS).drop(*_SOURCES)
         print(f"robustness: {run.key}: {exc}", file=sys.stderr)
         row = Row(run.law.name, run.law.lam, run.effect, run.level, run.seed, run.scenario.step, "discard")
         return Outcome(run.key, row, time.perf_counter() - t0, time.process_time() - c0)
@@ -169,17 +187,18 @@ def _run(run: Run) -> Outcome:
     return Outcome(run.key, score(run, res), time.perf_counter() - t0, time.process_time() - c0, trace)
 
 
-def run_study(runs: Sequence[Run], plant: str, controller: str, jobs: int) -> list[Outcome]:
+def run_study(runs: Sequence[Run], plant: str, controller: str, jobs: int,
+              engine: str = "native") -> list[Outcome]:
     """Every run, returned in the design's order (the long ones go first, so that the pool's
     processes end together)."""
     order = sorted(range(len(runs)), key=lambda i: runs[i].scenario.step)
     todo = [runs[i] for i in order]
     if jobs <= 1:
-        _init_worker(plant, controller)
+        _init_worker(plant, controller, engine)
         done = [_run(r) for r in todo]
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        with ctx.Pool(jobs, initializer=_init_worker, initargs=(plant, controller)) as pool:
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(plant, controller, engine)) as pool:
             done = pool.map(_run, todo, chunksize=1)
     out: list[Outcome] = [done[0]] * len(runs)
     for i, o in zip(order, done):
@@ -187,14 +206,15 @@ def run_study(runs: Sequence[Run], plant: str, controller: str, jobs: int) -> li
     return out
 
 
-def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | None) -> list[Row]:
+def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | None,
+          engine: str = "native") -> list[Row]:
     """The whole study: results/robustness.csv, its plots, its section of results/REPORT.md;
     the plots the README shows copied to ``docs`` (unless None). Returns the rows."""
     t0 = time.perf_counter()
     ctrl = start_values(controller, ("lambda", "zeta", "phi"))
     nominal = start_values(plant, ("m", "M", "k", "l"))
     runs = design(ctrl, nominal)
-    outcomes = run_study(runs, plant, controller, jobs)
+    outcomes = run_study(runs, plant, controller, jobs, engine)
     rows = [o.row for o in outcomes]
     results.mkdir(parents=True, exist_ok=True)
     write_csv(rows, results / "robustness.csv")
@@ -211,7 +231,7 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
             shutil.copy2(f, docs / f.name)
     cpu = sum(o.cpu_seconds for o in outcomes)
     procs = f"{jobs} process" + ("es" if jobs > 1 else "")
-    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({procs}; the runs took {cpu:.1f} s of CPU); "
+    print(f"robustness: {len(rows)} runs in {seconds:.1f} s ({procs}, {engine} engine; the runs took {cpu:.1f} s of CPU); "
           f"{results / 'robustness.csv'}", file=sys.stderr)
     return rows
 
@@ -223,10 +243,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes (default: %(default)s)")
     ap.add_argument("--results", default=str(RESULTS), help="output directory (default: %(default)s)")
     ap.add_argument("--no-docs", action="store_true", help="do not copy the plots into docs/")
+    ap.add_argument("--engine", choices=native.ENGINES, default="native",
+                    help="native: the Rust master (tcipc._native); fmpy: the Python master (the same rows)")
     args = ap.parse_args(argv)
     for path in (args.plant, args.controller):
         if not Path(path).is_file():
             print(f"tcipc-robustness: {path}: no such FMU (run scripts/package first?)", file=sys.stderr)
             return 2
-    study(args.plant, args.controller, args.jobs, Path(args.results), None if args.no_docs else DOCS)
+    study(args.plant, args.controller, args.jobs, Path(args.results), None if args.no_docs else DOCS, args.engine)
     return 0

@@ -112,7 +112,7 @@ impl Pair {
     #[pyo3(signature = (ncol, references, out_columns, t0, h, n_steps, tolerance, order,
                         plant_settings, controller_settings, vr_meas, vr_other, vr_u, vr_cin,
                         vr_cout, c_meas, c_other, c_ctrl, readback, plant_inputs=None,
-                        fallen=None))]
+                        fallen=None, noise=None, input_delay=0))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -135,8 +135,10 @@ impl Pair {
         c_other: usize,
         c_ctrl: usize,
         readback: Vec<(u32, String)>,
-        plant_inputs: Option<(Vec<u32>, Vec<u8>)>,
+        plant_inputs: Option<(Vec<u32>, Vec<u8>, bool)>,
         fallen: Option<(usize, f64, Vec<usize>)>,
+        noise: Option<&[u8]>,
+        input_delay: usize,
     ) -> PyResult<RunReply<'py>> {
         let order = match order {
             "gauss-seidel" => Order::GaussSeidel,
@@ -156,10 +158,15 @@ impl Pair {
             vr_u,
             vr_cin,
             vr_cout,
-            plant_inputs: plant_inputs.map(|(vrs, values)| PlantInputTable {
-                vrs,
-                values: floats(&values),
+            plant_inputs: plant_inputs.map(|(vrs, values, before_initialization)| {
+                PlantInputTable {
+                    vrs,
+                    values: floats(&values),
+                    before_initialization,
+                }
             }),
+            noise: noise.map(floats),
+            input_delay,
             readback: readback
                 .into_iter()
                 .map(|(vr, k)| Ok((vr, kind(&k)?)))
@@ -237,12 +244,25 @@ impl Pair {
             .into_iter()
             .map(|v| value_object(py, v))
             .collect::<PyResult<_>>()?;
-        // the columns in the caller's order, in one piece
-        let width = out_columns.len() * 8;
+        // the columns in the caller's order, then the applied U of a delay, in one piece
+        let n_applied = if input_delay > 0 { 2 } else { 0 };
+        let width = (out_columns.len() + n_applied) * 8;
+        let applied = &outcome.applied;
         let bytes = PyByteArray::new_with(py, rows * width, |buf| {
-            for (out, row) in buf.chunks_exact_mut(width).zip(data.chunks_exact(ncol)) {
-                for (chunk, &c) in out.chunks_exact_mut(8).zip(&out_columns) {
+            for (n, (out, row)) in buf
+                .chunks_exact_mut(width)
+                .zip(data.chunks_exact(ncol))
+                .enumerate()
+            {
+                let (own, late) = out.split_at_mut(out_columns.len() * 8);
+                for (chunk, &c) in own.chunks_exact_mut(8).zip(&out_columns) {
                     chunk.copy_from_slice(&row[c].to_ne_bytes());
+                }
+                for (chunk, x) in late
+                    .chunks_exact_mut(8)
+                    .zip(applied.get(2 * n..).unwrap_or_default())
+                {
+                    chunk.copy_from_slice(&x.to_ne_bytes());
                 }
             }
             Ok(())
