@@ -3,15 +3,20 @@
 //! buffer of the calling thread, from which the master takes them after each call of an
 //! instance (FMI calls are synchronous: a message logged during a call is that instance's).
 
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The module paths under which rust-fmi's FMI 2.0 (fmi-sys) and FMI 3.0 logger callbacks log.
 const FMU_MODULES: [&str; 2] = ["logger", "fmu"];
 
 thread_local! {
     static BUFFER: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
-    static PENDING: Cell<bool> = const { Cell::new(false) };
 }
+
+/// The messages waiting in all threads' buffers: checked after every FMI call, where a
+/// thread-local flag would cost a `__tls_get_addr` call in the extension module (a shared
+/// library); a thread reads its own buffer only once this is not 0.
+static WAITING: AtomicUsize = AtomicUsize::new(0);
 
 struct Capture;
 
@@ -29,7 +34,7 @@ impl log::Log for Capture {
         }
         let text = record.args().to_string();
         BUFFER.with(|b| b.borrow_mut().push(text));
-        PENDING.with(|p| p.set(true));
+        WAITING.fetch_add(1, Ordering::Relaxed);
     }
 
     fn flush(&self) {}
@@ -46,14 +51,15 @@ pub fn install() {
     }
 }
 
-/// Whether this thread has messages waiting.
+/// Whether this thread may have messages waiting (some thread has).
 #[inline]
 pub fn pending() -> bool {
-    PENDING.with(Cell::get)
+    WAITING.load(Ordering::Relaxed) != 0
 }
 
 /// This thread's waiting messages, oldest first.
 pub fn take() -> Vec<String> {
-    PENDING.with(|p| p.set(false));
-    BUFFER.with(|b| std::mem::take(&mut *b.borrow_mut()))
+    let taken = BUFFER.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    WAITING.fetch_sub(taken.len(), Ordering::Relaxed);
+    taken
 }

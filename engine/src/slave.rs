@@ -190,6 +190,7 @@ impl Slave {
 
     /// Moves the messages logged on this thread into this instance's (the call just made was
     /// this instance's: FMI calls are synchronous).
+    #[inline]
     fn collect(&mut self, status: i32) -> i32 {
         if log_capture::pending() {
             for m in log_capture::take() {
