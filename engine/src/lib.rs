@@ -320,7 +320,16 @@ pub fn run(
 /// infinite or NaN `x`, and a NaN makes the sum NaN.
 #[inline]
 fn all_finite(values: &[f64]) -> bool {
-    values.iter().fold(0.0, |sum, x| sum + x * 0.0) == 0.0
+    // four sums, so that the additions need not wait for each other
+    let mut sums = [0.0f64; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for (s, x) in sums.iter_mut().zip(c) {
+            *s += x * 0.0;
+        }
+    }
+    let rest = chunks.remainder().iter().fold(0.0, |sum, x| sum + x * 0.0);
+    sums.iter().sum::<f64>() + rest == 0.0
 }
 
 /// Whether the largest magnitude of `f.columns` in rows `lo..=hi` is above `f.bound`; a NaN

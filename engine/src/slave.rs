@@ -190,17 +190,24 @@ impl Slave {
 
     /// Moves the messages logged on this thread into this instance's (the call just made was
     /// this instance's: FMI calls are synchronous).
-    #[inline]
+    #[inline(always)]
     fn collect(&mut self, status: i32) -> i32 {
         if log_capture::pending() {
-            for m in log_capture::take() {
-                if self.messages.len() == MAX_MESSAGES {
-                    self.messages.pop_front();
-                }
-                self.messages.push_back(m);
-            }
+            self.take_messages();
         }
         status
+    }
+
+    // out of the step loop's code: messages are rare
+    #[cold]
+    #[inline(never)]
+    fn take_messages(&mut self) {
+        for m in log_capture::take() {
+            if self.messages.len() == MAX_MESSAGES {
+                self.messages.pop_front();
+            }
+            self.messages.push_back(m);
+        }
     }
 
     /// A [`Failure`] of `function` with this instance's messages.
