@@ -5,7 +5,9 @@
 //!
 //! The run works on the Python master's data array: one row per communication point
 //! `t_n = t0 + n h`, the time and the references filled in by the caller, the FMUs' outputs
-//! written in by the run (the exchange of step `n` reads and writes row `n + 1`).
+//! written in by the run (the exchange of step `n` reads and writes row `n + 1`). The effects
+//! of the robustness study (measurement noise, an input delay, a disturbance table set before
+//! Initialization Mode too) are applied as the Python master applies them.
 
 #![forbid(unsafe_code)]
 
