@@ -1,4 +1,4 @@
-"""The robustness study (tcipc.robustness, issue #24): the metric functions on hand-made series,
+"""The robustness study (tcipc.robustness): the metric functions on hand-made series,
 the master's noise, delay and disturbance hooks (tcipc.master.Scenario), one row of each effect
 recomputed by a loop written out here on the reference models of docs/model.md, and the study's
 CSV, plots and report section."""

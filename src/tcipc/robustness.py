@@ -1,4 +1,4 @@
-"""Robustness of FTSMC and CSMC where a controller is really used (issue #24; ``tcipc-robustness``,
+"""Robustness of FTSMC and CSMC where a controller is really used (``tcipc-robustness``,
 also run by ``scripts/experiment``): sample period, measurement noise, input delay, model
 mismatch and a matched disturbance, each applied alone to the paper scenario, from the FMUs.
 
@@ -115,7 +115,7 @@ def laws(controller_defaults: Mapping[str, float]) -> tuple[Law, ...]:
 
 
 def design(controller_defaults: Mapping[str, float], plant_nominal: Mapping[str, float]) -> list[Run]:
-    """The 3 x 24 runs: per law, the effects in the order of the issue."""
+    """The 3 x 24 runs: per law: sample period, noise, delay, mismatch, disturbance."""
     runs: list[Run] = []
 
     def scenario(law: Law, **kw: Any) -> Scenario:

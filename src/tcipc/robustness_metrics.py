@@ -1,4 +1,4 @@
-"""The robustness study's metrics and rows (issue #24; :mod:`tcipc.robustness` runs the study).
+"""The robustness study's metrics and rows (:mod:`tcipc.robustness` runs the study).
 
 Every metric is taken on the sample grid ``t_n = n h`` of one run, from the plant's true
 angles and the U the plant received (the applied U: the controller's output delayed by the

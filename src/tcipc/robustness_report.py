@@ -11,7 +11,7 @@ import numpy as np
 from .plots import log_axes, save
 from .robustness_metrics import Row, finite
 
-#: The bars of issue #24: max_e below MAX_E_BAR rad and tv_u1 below TV_BAR N m/s.
+#: The bars the study reads against: max_e below MAX_E_BAR rad and tv_u1 below TV_BAR N m/s.
 MAX_E_BAR = 1e-4
 TV_BAR = 100.0
 EFFECTS = ("sample_period", "noise", "delay", "mismatch", "disturbance")
@@ -145,7 +145,7 @@ def table(rows: Sequence[Row], metrics: Sequence[tuple[str, str]] = (("max_e", "
 
 
 def answers(rows: Sequence[Row]) -> list[str]:
-    """The issue's questions answered from the rows, as Markdown lines."""
+    """The study's questions answered from the rows, as Markdown lines."""
     laws = law_labels(rows)
     out = ["Which law keeps its error and its chattering lower (at how many of the effect's levels; "
            "noise: the worst of the three seeds):", ""]
