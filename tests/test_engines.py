@@ -104,3 +104,39 @@ def test_the_comparisons_fallen_runs_end_alike(plant_fmu, controller_fmu):
     assert ends[0].message.startswith("fallen: an angle error beyond 0.5 rad") and ends[0].n_done % 250 == 0
     assert ends[1].message.startswith("fallen: an angle error beyond 1000 rad")
     assert ends[0].n_done < ends[1].n_done < sc.n_steps()
+
+
+def _same(a: dict, b: dict) -> bool:
+    """Equal values, NaN equal to NaN (an all-NaN peak)."""
+    return a.keys() == b.keys() and all(
+        a[k] == b[k] or (isinstance(a[k], float) and isinstance(b[k], float) and np.isnan(a[k]) and np.isnan(b[k]))
+        for k in a)
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_native_metrics_are_the_python_metrics(version, plant_fmu, controller_fmu):
+    """``NativePair.metrics`` (computed in Rust, no trajectory) equals ``tcipc.sweep.run_metrics``
+    (the definition) on the same run's trajectory, value for value, on disturbed sweep runs
+    with wide ranges (settled, unsettled and discarded ones), the comparison's fallen runs and
+    two tails each."""
+    folder = plant_fmu.parent / "fmi3" if version == "fmi3" else plant_fmu.parent
+    plant, controller = folder / plant_fmu.name, folder / controller_fmu.name
+    wide = sw.Ranges(theta=1.5, dtheta=3.0, mismatch=0.5, dist_max=60.0)
+    seen = {"failed": 0, "unsettled": 0, "settled": 0}
+    with NativePair(plant, controller) as pair:
+        nominal = {n: float(pair.controller.var(n).start) for n in sw.MISMATCHED}
+        runs = []
+        for s in sw.make_samples(20, seed=5, ranges=wide):
+            for law in sw.LAWS:
+                sc = sw.scenario_for(s, law, 3.0, 1e-3, "gauss-seidel", nominal)
+                runs.append((sc, (("d1", "d2"), sw.disturbance_table(s, sw.grid(sc))), None))
+        for x0, fallen in (((1.5, 3.0, -1.5, -3.0), 0.5), ((0.3, 0.2, -0.3, 0.1), cmp.FALLEN)):
+            sc = Scenario(stop=2.0, step=1e-3, law="CSMC", x0=x0, controller_params={"U_max": 5.0})
+            runs.append((sc, None, fallen))
+        for sc, inputs, fallen in runs:
+            for tail in (0.5, 1.5):
+                native = pair.metrics(sc, tail, inputs, fallen=fallen)
+                oracle = sw.run_metrics(pair.run(sc, inputs, fallen=fallen), tail)
+                assert _same(native, oracle), (sc, native, oracle)
+            seen["failed" if not native["ok"] else "unsettled" if native["settle_1e-3"] is None else "settled"] += 1
+    assert all(n > 0 for n in seen.values()), seen

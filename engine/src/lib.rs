@@ -12,8 +12,10 @@
 #![forbid(unsafe_code)]
 
 mod log_capture;
+mod metrics;
 mod slave;
 
+pub use metrics::{study_metrics, MetricColumns, StudyMetrics, SETTLE_TOLERANCES};
 pub use slave::{Failure, Kind, Slave, Value, DISCARD, ERROR, FATAL, OK, PENDING, WARNING};
 
 /// The exchange order of one communication step.
@@ -236,6 +238,9 @@ pub fn run(
     // The steps in chunks (one chunk without a fallen check), each ended by a Discard within
     // it, else by its first non-finite row, else by the fallen check at its end: the order in
     // which the Python master's chunked loop meets them.
+    // the references set in Initialization Mode, with the measurements of row 0
+    let mut refs_set = [0.0; 6];
+    refs_set.copy_from_slice(&data[l.c_meas + 4..l.c_meas + 10]);
     let chunk = spec
         .fallen
         .as_ref()
@@ -243,7 +248,16 @@ pub fn run(
     let mut n = 0;
     while n < spec.n_steps {
         let n_end = (n + chunk).min(spec.n_steps);
-        match advance(plant, controller, spec, data, &mut u_hist, n, n_end) {
+        match advance(
+            plant,
+            controller,
+            spec,
+            data,
+            &mut u_hist,
+            &mut refs_set,
+            n,
+            n_end,
+        ) {
             Ok(()) => {}
             Err(st) if st.status == DISCARD => {
                 let n = st.step;
@@ -465,37 +479,39 @@ fn applied<'a>(spec: &Spec, row: &'a [f64], u_hist: &'a [f64], n: usize) -> &'a 
     }
 }
 
+/// A status above Warning of one call in the step loop.
+macro_rules! check {
+    ($slave:expr, $function:expr, $status:expr, $n:expr) => {
+        let s = $status;
+        if s > WARNING {
+            return Err(StepStatus {
+                slave: $slave,
+                function: $function,
+                status: s,
+                step: $n,
+            });
+        }
+    };
+}
+
 /// The step loop: steps `from..to`, or up to the first call whose status is above Warning.
+/// `refs_set` holds the references the controller has: they are set again only when they
+/// change (an FMU keeps an input's value until it is set again), the measurements every step.
+#[allow(clippy::too_many_arguments)]
 fn advance(
     plant: &mut Slave,
     controller: &mut Slave,
     spec: &Spec,
     data: &mut [f64],
     u_hist: &mut [f64],
+    refs_set: &mut [f64; 6],
     from: usize,
     to: usize,
 ) -> Result<(), StepStatus> {
-    let d = spec.input_delay;
-    let l = &spec.layout;
-    let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
+    let ncol = spec.layout.ncol;
+    let np = names(plant.fmi3());
     let (t0, h) = (spec.t0, spec.h);
-    let n_other = spec.vr_other.len();
-    let n_cout = spec.vr_cout.len();
-    let ncol = l.ncol;
     let table = spec.plant_inputs.as_ref();
-    macro_rules! check {
-        ($slave:expr, $function:expr, $status:expr, $n:expr) => {
-            let s = $status;
-            if s > WARNING {
-                return Err(StepStatus {
-                    slave: $slave,
-                    function: $function,
-                    status: s,
-                    step: $n,
-                });
-            }
-        };
-    }
     for n in from..to {
         // t_n = t0 + n h: a product, never a running sum
         let t = t0 + n as f64 * h;
@@ -509,56 +525,125 @@ fn advance(
                 n
             );
         }
+        let mut x = Exchange {
+            plant: &mut *plant,
+            controller: &mut *controller,
+            spec,
+            row,
+            u_hist: &mut *u_hist,
+            refs_set: &mut *refs_set,
+            n,
+        };
         match spec.order {
             Order::GaussSeidel => {
-                check!(0, np.do_step, plant.do_step(t, h), n);
-                check!(
-                    0,
-                    np.get,
-                    plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]),
-                    n
-                );
-                if n_other > 0 {
-                    let out = &mut row[l.c_other..l.c_other + n_other];
-                    check!(0, np.get, plant.get_real(&spec.vr_other, out), n);
-                }
-                let cin = reading(spec, row, n + 1);
-                check!(1, nc.set, controller.set_real(&spec.vr_cin, &cin), n);
-                check!(1, nc.do_step, controller.do_step(t, h), n);
-                let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
-                check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
-                if d > 0 {
-                    let late = &mut u_hist[2 * (n + 1 + d)..2 * (n + 2 + d)];
-                    check!(1, nc.get, controller.get_real(&spec.vr_cout[..2], late), n);
-                }
-                let u = applied(spec, row, u_hist, n + 1);
-                check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
+                x.plant_step(t, h)?;
+                x.plant_outputs()?;
+                x.controller_inputs()?;
+                x.controller_step(t, h)?;
+                x.controller_outputs()?;
+                x.plant_inputs()?;
             }
             Order::Jacobi => {
-                check!(0, np.do_step, plant.do_step(t, h), n);
-                check!(1, nc.do_step, controller.do_step(t, h), n);
-                check!(
-                    0,
-                    np.get,
-                    plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]),
-                    n
-                );
-                if n_other > 0 {
-                    let out = &mut row[l.c_other..l.c_other + n_other];
-                    check!(0, np.get, plant.get_real(&spec.vr_other, out), n);
-                }
-                let cout = &mut row[l.c_ctrl..l.c_ctrl + n_cout];
-                check!(1, nc.get, controller.get_real(&spec.vr_cout, cout), n);
-                if d > 0 {
-                    let late = &mut u_hist[2 * (n + 1 + d)..2 * (n + 2 + d)];
-                    check!(1, nc.get, controller.get_real(&spec.vr_cout[..2], late), n);
-                }
-                let u = applied(spec, row, u_hist, n + 1);
-                check!(0, np.set, plant.set_real(&spec.vr_u, u), n);
-                let cin = reading(spec, row, n + 1);
-                check!(1, nc.set, controller.set_real(&spec.vr_cin, &cin), n);
+                x.plant_step(t, h)?;
+                x.controller_step(t, h)?;
+                x.plant_outputs()?;
+                x.controller_outputs()?;
+                x.plant_inputs()?;
+                x.controller_inputs()?;
             }
         }
     }
     Ok(())
+}
+
+/// The calls of step `n` of the loop, which writes row `n + 1`; the exchange orders arrange
+/// them.
+struct Exchange<'a> {
+    plant: &'a mut Slave,
+    controller: &'a mut Slave,
+    spec: &'a Spec,
+    row: &'a mut [f64],
+    u_hist: &'a mut [f64],
+    refs_set: &'a mut [f64; 6],
+    n: usize,
+}
+
+impl Exchange<'_> {
+    #[inline(always)]
+    fn plant_step(&mut self, t: f64, h: f64) -> Result<(), StepStatus> {
+        let f = names(self.plant.fmi3()).do_step;
+        check!(0, f, self.plant.do_step(t, h), self.n);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn controller_step(&mut self, t: f64, h: f64) -> Result<(), StepStatus> {
+        let f = names(self.controller.fmi3()).do_step;
+        check!(1, f, self.controller.do_step(t, h), self.n);
+        Ok(())
+    }
+
+    /// The plant's measurements and other outputs into the row.
+    #[inline(always)]
+    fn plant_outputs(&mut self) -> Result<(), StepStatus> {
+        let (spec, l) = (self.spec, &self.spec.layout);
+        let f = names(self.plant.fmi3()).get;
+        let meas = &mut self.row[l.c_meas..l.c_meas + 4];
+        check!(0, f, self.plant.get_real(&spec.vr_meas, meas), self.n);
+        let n_other = spec.vr_other.len();
+        if n_other > 0 {
+            let out = &mut self.row[l.c_other..l.c_other + n_other];
+            check!(0, f, self.plant.get_real(&spec.vr_other, out), self.n);
+        }
+        Ok(())
+    }
+
+    /// The controller's outputs into the row, and with a delay its U into the history.
+    #[inline(always)]
+    fn controller_outputs(&mut self) -> Result<(), StepStatus> {
+        let (spec, l, n) = (self.spec, &self.spec.layout, self.n);
+        let f = names(self.controller.fmi3()).get;
+        let cout = &mut self.row[l.c_ctrl..l.c_ctrl + spec.vr_cout.len()];
+        check!(1, f, self.controller.get_real(&spec.vr_cout, cout), n);
+        let d = spec.input_delay;
+        if d > 0 {
+            let late = &mut self.u_hist[2 * (n + 1 + d)..2 * (n + 2 + d)];
+            check!(1, f, self.controller.get_real(&spec.vr_cout[..2], late), n);
+        }
+        Ok(())
+    }
+
+    /// The U the plant gets at row `n + 1`.
+    #[inline(always)]
+    fn plant_inputs(&mut self) -> Result<(), StepStatus> {
+        let f = names(self.plant.fmi3()).set;
+        let u = applied(self.spec, self.row, self.u_hist, self.n + 1);
+        check!(0, f, self.plant.set_real(&self.spec.vr_u, u), self.n);
+        Ok(())
+    }
+
+    /// What the controller reads at row `n + 1`: the measurements (plus the noise of the row),
+    /// and the references where they changed.
+    #[inline(always)]
+    fn controller_inputs(&mut self) -> Result<(), StepStatus> {
+        let (spec, n) = (self.spec, self.n);
+        let f = names(self.controller.fmi3()).set;
+        let cin = reading(spec, self.row, n + 1);
+        check!(
+            1,
+            f,
+            self.controller.set_real(&spec.vr_cin[..4], &cin[..4]),
+            n
+        );
+        let refs = &cin[4..];
+        if refs
+            .iter()
+            .zip(self.refs_set.iter())
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            check!(1, f, self.controller.set_real(&spec.vr_cin[4..], refs), n);
+            self.refs_set.copy_from_slice(refs);
+        }
+        Ok(())
+    }
 }

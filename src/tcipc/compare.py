@@ -229,9 +229,9 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
                       controller_params=dict(spec["params"]))
         t_wall = time.perf_counter()
         try:
-            res = (pair.run(sc, fallen=spec.get("fallen")) if engine == "native"
-                   else run_until_fallen(pair[0], pair[1], sc, spec.get("fallen")))
-            m = sw.run_metrics(res, tail=0.5 * spec["stop"])
+            m = (pair.metrics(sc, 0.5 * spec["stop"], fallen=spec.get("fallen")) if engine == "native"
+                 else sw.run_metrics(run_until_fallen(pair[0], pair[1], sc, spec.get("fallen")),
+                                     tail=0.5 * spec["stop"]))
         except FMIError as exc:
             cache.drop(plant_fmu, controller_fmu, key)
             m = {"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:300],

@@ -19,6 +19,7 @@ import os
 import threading
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -123,6 +124,21 @@ class Description:
         return value
 
 
+@dataclass
+class _Run:
+    """What :meth:`NativePair._run` gives back."""
+
+    loop: ClosedLoop
+    columns: list[str]
+    raw: bytearray
+    n_done: int
+    ok: bool
+    message: str
+    parameters: dict[str, Any]
+    #: ``(settle_1e-2, settle_1e-3, peak_abs_U, ultimate_bound)``, if asked for
+    metrics: tuple[float | None, float | None, float, float | None] | None
+
+
 def _fmi_error(exc: Exception) -> FMIError:
     instance, function, status, messages = exc.args
     return FMIError(instance, function, status, messages)
@@ -151,6 +167,29 @@ class NativePair:
         as :func:`tcipc.compare.run_until_fallen` ends it (in the native loop: it stops there). A Discard gives ``ok=False``;
         fmi2Error/Fatal raise :class:`~tcipc.fmu.FMIError` with the FMU's messages."""
         t_wall = time.perf_counter()
+        run = self._run(scenario, plant_inputs, fallen, None)
+        data = np.frombuffer(run.raw, dtype=np.float64).reshape(run.loop.N + 1, len(run.columns))
+        return Result(columns=run.columns, data=data, ok=run.ok, message=run.message,
+                      n_done=run.n_done, scenario=scenario, parameters=run.parameters,
+                      wall_time=time.perf_counter() - t_wall)
+
+    def metrics(self, scenario: Scenario, tail: float,
+                plant_inputs: tuple[Sequence[str], np.ndarray] | None = None,
+                fallen: float | None = None) -> dict[str, Any]:
+        """One run as :meth:`run` makes it, returning only its study metrics, computed natively
+        with the arithmetic of :func:`tcipc.sweep.run_metrics` (the same values to the bit; no
+        trajectory comes back): ``ok``, ``steps``, ``message``, ``settle_1e-2``,
+        ``settle_1e-3``, ``peak_abs_U``, ``ultimate_bound`` (over the last ``tail`` s)."""
+        run = self._run(scenario, plant_inputs, fallen, float(tail))
+        assert run.metrics is not None
+        s2, s3, peak, bound = run.metrics
+        return {"ok": run.ok, "steps": run.n_done, "message": run.message, "settle_1e-2": s2,
+                "settle_1e-3": s3, "peak_abs_U": peak, "ultimate_bound": bound}
+
+    def _run(self, scenario: Scenario, plant_inputs: tuple[Sequence[str], np.ndarray] | None,
+             fallen: float | None, tail: float | None) -> _Run:
+        """The native call of :meth:`run` (with the whole trajectory) or of :meth:`metrics`
+        (``tail`` given: none of it)."""
         p, c = self.plant, self.controller
         loop = ClosedLoop(p, c, scenario, layout_only=True)  # type: ignore[arg-type]  # the name table of a Slave
         inputs = None
@@ -176,31 +215,50 @@ class NativePair:
         columns, out_columns = loop.result_columns()
         if delay:  # what the plant received, beside what the controller computed
             columns = columns + ["U1_applied", "U2_applied"]
+        ncol, c_other, c_ctrl = loop.ncol, loop.c_other, loop.c_ctrl
+        vr_other, vr_cout = list(loop.vr_other)[:loop.n_other], list(loop.vr_cout)
+        fallen_cols = [loop.columns.index(n) for n in ("e1", "e2")]
+        metrics = None
+        if tail is not None:
+            out_columns = []
+            metrics_cols = [loop.columns.index(n) for n in ("e1", "e2", "U1", "U2")]
+            if c.has("e1") and c.has("e2"):
+                # only what the metrics read: the measurements, the references, then U1, U2,
+                # e1, e2 of the controller (whose other outputs and the plant's others are
+                # not read, nor checked for non-finite values)
+                vr_other, vr_cout = [], [c.vr(n) for n in ("U1", "U2", "e1", "e2")]
+                c_other = c_ctrl = loop.c_other
+                ncol = c_ctrl + 4
+                fallen_cols = [c_ctrl + 2, c_ctrl + 3]
+                metrics_cols = [c_ctrl + 2, c_ctrl + 3, c_ctrl, c_ctrl + 1]
+            metrics = (tail, metrics_cols)
         settings_p = [p.setting(n, v) for n, v in scenario.plant_settings().items()]
         settings_c = [c.setting(n, v) for n, v in scenario.controller_settings().items()]
         readback = [n for n in _READBACK if c.has(n)]
         try:
-            raw, n_done, end, values = self._pair.run(
-                loop.ncol, references, out_columns, loop.t0, loop.h, loop.N, scenario.tolerance,
-                scenario.order, settings_p, settings_c, list(loop.vr_meas),
-                list(loop.vr_other)[:loop.n_other], list(loop.vr_u), list(loop.vr_cin),
-                list(loop.vr_cout), loop.c_meas, loop.c_other, loop.c_ctrl,
+            raw, n_done, end, values, row = self._pair.run(
+                ncol, references, out_columns, loop.t0, loop.h, loop.N, scenario.tolerance,
+                scenario.order, settings_p, settings_c, list(loop.vr_meas), vr_other,
+                list(loop.vr_u), list(loop.vr_cin), vr_cout, loop.c_meas, c_other, c_ctrl,
                 [c.readback(n) for n in readback], inputs,
-                None if fallen is None else (max(1, int(round(0.25 / loop.h))), float(fallen),
-                                             [loop.columns.index(n) for n in ("e1", "e2")]),
-                None if noise is None else np.ascontiguousarray(noise, dtype=np.float64).tobytes(), delay)
+                None if fallen is None else (max(1, int(round(0.25 / loop.h))), float(fallen), fallen_cols),
+                None if noise is None else np.ascontiguousarray(noise, dtype=np.float64).tobytes(), delay,
+                metrics)
         except _native.FmiCallError as exc:
             raise _fmi_error(exc) from None
-        # a view of the bytearray: writable, no copy
-        data = np.frombuffer(raw, dtype=np.float64).reshape(loop.N + 1, len(columns))
         ok, message = True, ""
+
+        def time_of(n: int) -> float:
+            # the data array's time column, t0 + n h
+            return loop.t0 + n * loop.h
+
         if end[0] == "fallen":
             ok = False
-            message = f"fallen: an angle error beyond {fallen:g} rad by t = {data[n_done, 0]:.6g} s"
+            message = f"fallen: an angle error beyond {fallen:g} rad by t = {time_of(n_done):.6g} s"
         elif end[0] == "nonfinite":
-            row = end[1]
+            bad = end[1]
             ok = False
-            message = "non-finite value at t0" if row == 0 else f"non-finite value at t={data[row, 0]:.6g}"
+            message = "non-finite value at t0" if bad == 0 else f"non-finite value at t={time_of(bad):.6g}"
         elif end[0] == "discard":
             _, slave, function, status, n, last, texts = end
             name = (p, c)[slave].name
@@ -210,10 +268,8 @@ class NativePair:
             message = (f"{name}: {function} at t={t:.6g} returned {status_name(function, status)}"
                        + (f" (last successful time {last:.6g})" if last is not None else "")
                        + f": {log}")
-        return Result(columns=columns, data=data, ok=ok, message=message, n_done=n_done,
-                      scenario=scenario,
-                      parameters={n: c.value_of(n, v) for n, v in zip(readback, values)},
-                      wall_time=time.perf_counter() - t_wall)
+        return _Run(loop=loop, columns=columns, raw=raw, n_done=n_done, ok=ok, message=message,
+                    parameters={n: c.value_of(n, v) for n, v in zip(readback, values)}, metrics=row)
 
     def close(self) -> None:
         self._pair.close()

@@ -248,15 +248,14 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
             row["law"] = law
             try:
                 table = disturbance_table(sample, grid(sc))
-                if engine == "native":
-                    res = pair.run(sc, (("d1", "d2"), table))
+                if engine == "native":  # the metrics computed natively, no trajectory
+                    row.update(pair.metrics(sc, tail, (("d1", "d2"), table)))
                 else:
                     loop = DisturbedLoop(pair[0], controller, sc, table)
                     loop.initialize()
                     loop.advance()
                     loop.finish()
-                    res = loop.result()
-                row.update(run_metrics(res, tail))
+                    row.update(run_metrics(loop.result(), tail))
             except FMIError as exc:
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run

@@ -12,7 +12,8 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
 use tcipc_engine::{
-    run, End, Failure, Fallen, Kind, Layout, Order, Outcome, PlantInputTable, Slave, Spec, Value,
+    run, study_metrics, End, Failure, Fallen, Kind, Layout, MetricColumns, Order, Outcome,
+    PlantInputTable, Slave, Spec, StudyMetrics, Value,
 };
 
 pyo3::create_exception!(
@@ -23,19 +24,27 @@ pyo3::create_exception!(
      function, status, messages)."
 );
 
-type Reply = Result<(Outcome, Vec<f64>), Failure>;
+type Reply = Result<(Outcome, Vec<f64>, Option<StudyMetrics>), Failure>;
 
-/// `Pair.run`'s answer: the data, the completed steps, how the run ended, the read-back values.
+/// The study metrics as Python gets them: the settling times to 1e-2 and 1e-3 rad, the peak
+/// |U|, the ultimate bound.
+type MetricsRow = (Option<f64>, Option<f64>, f64, Option<f64>);
+
+/// `Pair.run`'s answer: the data, the completed steps, how the run ended, the read-back values,
+/// the study metrics if asked for.
 type RunReply<'py> = (
     Bound<'py, PyByteArray>,
     usize,
     Bound<'py, PyAny>,
     Vec<Bound<'py, PyAny>>,
+    Option<MetricsRow>,
 );
 
 struct Job {
     spec: Spec,
     data: Vec<f64>,
+    /// The tail of the ultimate bound and the metrics' columns, for a metrics row.
+    metrics: Option<(f64, MetricColumns)>,
     reply: mpsc::Sender<Reply>,
 }
 
@@ -86,8 +95,14 @@ impl Pair {
                     }
                 };
                 for mut job in rx {
-                    let reply = run(&mut p, &mut c, &job.spec, &mut job.data)
-                        .map(|outcome| (outcome, job.data));
+                    let reply = run(&mut p, &mut c, &job.spec, &mut job.data).map(|outcome| {
+                        let metrics = job.metrics.map(|(tail, cols)| {
+                            let completed = outcome.end == End::Completed;
+                            let ncol = job.spec.layout.ncol;
+                            study_metrics(&job.data, ncol, outcome.n_done, completed, cols, tail)
+                        });
+                        (outcome, job.data, metrics)
+                    });
                     let _ = job.reply.send(reply);
                 }
             })
@@ -107,12 +122,15 @@ impl Pair {
     /// if None) from column `c_meas + 4`, NaN elsewhere. Returns `(data, n_done, end, readback)`,
     /// `data` the columns `out_columns` of the array, row-major, `end` one of
     /// `("completed",)`, `("nonfinite", row)`, `("fallen", row)`,
-    /// `("discard", slave, function, status, step, last_time, messages)`.
+    /// `("discard", slave, function, status, step, last_time, messages)`. `metrics`:
+    /// `(tail, [e1, e2, U1, U2] columns)` asks for the study metrics of the run
+    /// (`tcipc.sweep.run_metrics`), `(settle_1e-2, settle_1e-3, peak_abs_U, ultimate_bound)`
+    /// as a fifth element (else None); a run that wants only them passes no `out_columns`.
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (ncol, references, out_columns, t0, h, n_steps, tolerance, order,
                         plant_settings, controller_settings, vr_meas, vr_other, vr_u, vr_cin,
                         vr_cout, c_meas, c_other, c_ctrl, readback, plant_inputs=None,
-                        fallen=None, noise=None, input_delay=0))]
+                        fallen=None, noise=None, input_delay=0, metrics=None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -139,6 +157,7 @@ impl Pair {
         fallen: Option<(usize, f64, Vec<usize>)>,
         noise: Option<&[u8]>,
         input_delay: usize,
+        metrics: Option<(f64, [usize; 4])>,
     ) -> PyResult<RunReply<'py>> {
         let order = match order {
             "gauss-seidel" => Order::GaussSeidel,
@@ -187,6 +206,7 @@ impl Pair {
         let c_ref = c_meas + 4;
         if c_ref + 6 > ncol
             || out_columns.iter().any(|&c| c >= ncol)
+            || metrics.is_some_and(|(_, cols)| cols.iter().any(|&c| c >= ncol))
             || references.is_some_and(|r| r.len() != rows * 6 * 8)
         {
             return Err(PyValueError::new_err(
@@ -212,13 +232,26 @@ impl Pair {
             }
         }
         let (reply, answer) = mpsc::channel();
-        let job = Job { spec, data, reply };
+        let job = Job {
+            spec,
+            data,
+            metrics: metrics.map(|(tail, [e1, e2, u1, u2])| {
+                (
+                    tail,
+                    MetricColumns {
+                        e: [e1, e2],
+                        u: [u1, u2],
+                    },
+                )
+            }),
+            reply,
+        };
         self.jobs
             .as_ref()
             .ok_or_else(closed)?
             .send(job)
             .map_err(|_| closed())?;
-        let (outcome, data) = py
+        let (outcome, data, metrics) = py
             .detach(move || answer.recv())
             .map_err(|_| closed())?
             .map_err(failure_err)?;
@@ -249,6 +282,9 @@ impl Pair {
         let width = (out_columns.len() + n_applied) * 8;
         let applied = &outcome.applied;
         let bytes = PyByteArray::new_with(py, rows * width, |buf| {
+            if width == 0 {
+                return Ok(());
+            }
             for (n, (out, row)) in buf
                 .chunks_exact_mut(width)
                 .zip(data.chunks_exact(ncol))
@@ -268,7 +304,8 @@ impl Pair {
             Ok(())
         })?;
         *self.buffer.lock().map_err(|_| closed())? = data;
-        Ok((bytes, outcome.n_done, end, readback))
+        let metrics = metrics.map(|m| (m.settle[0], m.settle[1], m.peak_abs_u, m.ultimate_bound));
+        Ok((bytes, outcome.n_done, end, readback, metrics))
     }
 
     /// Frees both instances (also when the pair is collected).
