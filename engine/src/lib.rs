@@ -291,8 +291,14 @@ pub fn run(
             }
         }
         // a plant that does not check its own states: the first non-finite row ends the run
-        let bad =
-            (n + 1..=n_end).find(|&r| !all_finite(&data[r * l.ncol + 1..r * l.ncol + end_cols]));
+        // (all the chunk's values at once first, the times included, which are finite: a
+        // search row by row only when some value is not)
+        let block = &data[(n + 1) * l.ncol..(n_end + 1) * l.ncol];
+        let bad = if all_finite(block) {
+            None
+        } else {
+            (n + 1..=n_end).find(|&r| !all_finite(&data[r * l.ncol + 1..r * l.ncol + end_cols]))
+        };
         if let Some(bad) = bad {
             clear_from(data, l, bad);
             return Ok(finish(

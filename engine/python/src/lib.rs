@@ -56,6 +56,8 @@ struct Pair {
     /// The data array, kept from run to run: its pages stay mapped (a fresh array of a
     /// 100,000-step run costs thousands of page faults, more than its copying).
     buffer: Mutex<Vec<f64>>,
+    /// The columns handed back, kept likewise.
+    out_buffer: Mutex<Vec<f64>>,
 }
 
 /// One FMU to load: the archive's bytes, whether it is FMI 3.0, its instance name, the log
@@ -114,6 +116,7 @@ impl Pair {
             jobs: Some(jobs),
             worker: Some(worker),
             buffer: Mutex::new(Vec::new()),
+            out_buffer: Mutex::new(Vec::new()),
         })
     }
 
@@ -277,32 +280,31 @@ impl Pair {
             .into_iter()
             .map(|v| value_object(py, v))
             .collect::<PyResult<_>>()?;
-        // the columns in the caller's order, then the applied U of a delay, in one piece
-        let n_applied = if input_delay > 0 { 2 } else { 0 };
-        let width = (out_columns.len() + n_applied) * 8;
+        // the columns in the caller's order, then the applied U of a delay, gathered into a
+        // vector kept from run to run, copied into the bytearray in one piece
         let applied = &outcome.applied;
-        let bytes = PyByteArray::new_with(py, rows * width, |buf| {
-            if width == 0 {
-                return Ok(());
-            }
-            for (n, (out, row)) in buf
+        let mut out = std::mem::take(&mut *self.out_buffer.lock().map_err(|_| closed())?);
+        let n_applied = applied.len().min(2);
+        let width = out_columns.len() + n_applied;
+        out.clear();
+        out.resize(rows * width, 0.0);
+        if width > 0 {
+            for (n, (dst, row)) in out
                 .chunks_exact_mut(width)
                 .zip(data.chunks_exact(ncol))
                 .enumerate()
             {
-                let (own, late) = out.split_at_mut(out_columns.len() * 8);
-                for (chunk, &c) in own.chunks_exact_mut(8).zip(&out_columns) {
-                    chunk.copy_from_slice(&row[c].to_ne_bytes());
+                let (own, late) = dst.split_at_mut(out_columns.len());
+                for (x, &c) in own.iter_mut().zip(&out_columns) {
+                    *x = row[c];
                 }
-                for (chunk, x) in late
-                    .chunks_exact_mut(8)
-                    .zip(applied.get(2 * n..).unwrap_or_default())
-                {
-                    chunk.copy_from_slice(&x.to_ne_bytes());
+                if n_applied > 0 {
+                    late.copy_from_slice(&applied[2 * n..2 * n + 2]);
                 }
             }
-            Ok(())
-        })?;
+        }
+        let bytes = PyByteArray::new(py, bytemuck::cast_slice(&out));
+        *self.out_buffer.lock().map_err(|_| closed())? = out;
         *self.buffer.lock().map_err(|_| closed())? = data;
         let metrics = metrics.map(|m| (m.settle[0], m.settle[1], m.peak_abs_u, m.ultimate_bound));
         Ok((bytes, outcome.n_done, end, readback, metrics))
