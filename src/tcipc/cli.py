@@ -232,7 +232,10 @@ def sweep(argv: Sequence[str] | None = None) -> int:
     if args.scheduler:
         client = Client(args.scheduler)
     else:
-        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+        # the native engine steps without the GIL: worker threads in this process, no processes
+        # to start; the fmpy master holds the GIL, so one process per worker
+        native = (args.engine or ("fmpy" if args.ship_code else "native")) == "native"
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=not native,
                                dashboard_address=None)
         client = Client(cluster)
     t_ready = time.perf_counter()

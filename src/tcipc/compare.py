@@ -368,14 +368,15 @@ def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 # The whole comparison
 # --------------------------------------------------------------------------------------------
 
-def open_client(scheduler: str | None, workers: int):
-    """A client of the cluster at ``scheduler``, or of a new LocalCluster (one thread per worker:
-    the step loop holds the GIL); returns (client, cluster or None)."""
+def open_client(scheduler: str | None, workers: int, processes: bool = True):
+    """A client of the cluster at ``scheduler``, or of a new LocalCluster (one thread per worker;
+    ``processes``: a process per worker, for the fmpy master, which holds the GIL; the native
+    engine steps without it); returns (client, cluster or None)."""
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
         return Client(scheduler), None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None)
     return Client(cluster), cluster
 
 
@@ -844,11 +845,11 @@ def compare(args, command: str) -> int:
     grid = GRIDS[args.grid]
     results = Path(args.results)
     t0 = time.perf_counter()
-    client, cluster = open_client(args.scheduler, args.workers)
+    engine = args.engine or ("fmpy" if args.ship_code else "native")
+    client, cluster = open_client(args.scheduler, args.workers, processes=engine != "native")
     try:
         out = run_comparison(grid, client=client, plant=Path(args.plant), controller=Path(args.controller),
-                             progress=sys.stderr.isatty(), ship=args.ship_code,
-                             engine=args.engine or ("fmpy" if args.ship_code else "native"))
+                             progress=sys.stderr.isatty(), ship=args.ship_code, engine=engine)
     finally:
         client.close()
         if cluster is not None:
