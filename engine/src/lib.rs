@@ -34,8 +34,10 @@ pub enum Order {
 pub struct Layout {
     /// Values per row.
     pub ncol: usize,
-    /// The plant's 4 measurements, followed by the 6 references: the controller's 10 inputs.
+    /// The plant's 4 measurements: the controller's first 4 inputs.
     pub c_meas: usize,
+    /// The 6 references: the controller's other 6 inputs (`vr_cin[4..]`, in their order).
+    pub c_ref: usize,
     /// The plant's other outputs (`vr_other.len()` of them).
     pub c_other: usize,
     /// The controller's outputs (`vr_cout.len()`), U1 and U2 first: the plant's inputs.
@@ -176,7 +178,8 @@ pub fn run(
         || spec.vr_cin.len() != 10
         || spec.vr_u.len() != 2
         || spec.vr_cout.len() < 2
-        || l.c_meas + 10 > l.ncol
+        || l.c_meas + 4 > l.ncol
+        || l.c_ref + 6 > l.ncol
         || l.c_other + spec.vr_other.len() > l.ncol
         || l.c_ctrl + spec.vr_cout.len() > l.ncol
         || spec
@@ -223,7 +226,9 @@ pub fn run(
         }
     ];
     let readback = initialize(plant, controller, spec, data, &mut u_hist)?;
-    let end_cols = l.c_ctrl + spec.vr_cout.len();
+    // the columns checked for non-finite values: all up to the last of the references and
+    // the controller's outputs (what comes after them is not read)
+    let end_cols = (l.c_ctrl + spec.vr_cout.len()).max(l.c_ref + 6);
     if !data[1..end_cols].iter().all(|x| x.is_finite()) {
         return Ok(finish(
             plant,
@@ -240,7 +245,7 @@ pub fn run(
     // which the Python master's chunked loop meets them.
     // the references set in Initialization Mode, with the measurements of row 0
     let mut refs_set = [0.0; 6];
-    refs_set.copy_from_slice(&data[l.c_meas + 4..l.c_meas + 10]);
+    refs_set.copy_from_slice(&data[l.c_ref..l.c_ref + 6]);
     let chunk = spec
         .fallen
         .as_ref()
@@ -398,8 +403,8 @@ fn finish(
 /// NaN in every simulated column (not time, not the references) from `row` on.
 fn clear_from(data: &mut [f64], l: &Layout, row: usize) {
     for r in data.chunks_exact_mut(l.ncol).skip(row) {
-        r[l.c_meas..l.c_meas + 4].fill(f64::NAN);
-        r[l.c_other..].fill(f64::NAN);
+        r[1..l.c_ref].fill(f64::NAN);
+        r[l.c_ref + 6..].fill(f64::NAN);
     }
 }
 
@@ -464,9 +469,10 @@ fn apply_settings(slave: &mut Slave, settings: &[(u32, Value)]) -> Result<(), Fa
 /// measurements of `row`, plus the noise of row `n` if any, then the references.
 #[inline]
 fn reading(spec: &Spec, row: &[f64], n: usize) -> [f64; 10] {
-    let c = spec.layout.c_meas;
+    let l = &spec.layout;
     let mut cin = [0.0; 10];
-    cin.copy_from_slice(&row[c..c + 10]);
+    cin[..4].copy_from_slice(&row[l.c_meas..l.c_meas + 4]);
+    cin[4..].copy_from_slice(&row[l.c_ref..l.c_ref + 6]);
     if let Some(w) = &spec.noise {
         for (x, e) in cin[..4].iter_mut().zip(&w[4 * n..4 * n + 4]) {
             *x += e;

@@ -37,6 +37,7 @@ class Pair:
         noise: bytes | None = None,
         input_delay: int = 0,
         metrics: tuple[float, list[int]] | None = None,
+        c_ref: int | None = None,
     ) -> tuple[bytearray, int, tuple[Any, ...], list[Any],
                tuple[float | None, float | None, float, float | None] | None]: ...
     def close(self) -> None: ...

@@ -28,12 +28,16 @@ import numpy as np
 from . import _native
 from .cache import Source, source_key
 from .fmu import FMIError, Slave, status_name
-from .master import _READBACK, ClosedLoop, Result, Scenario
+from .master import _READBACK, MEASUREMENTS, REFERENCES, ClosedLoop, Result, Scenario
 
 #: The engines of the command lines: ``native`` (this module) and ``fmpy`` (:mod:`tcipc.master`).
 ENGINES = ("native", "fmpy")
 
 Setting = tuple[int, str, Any]
+
+#: The references in the native data array: yr1, yr2 (the Result's) first.
+_REFERENCE_ORDER = ("yr1", "yr2", "dyr1", "ddyr1", "dyr2", "ddyr2")
+_REFERENCE_PERM = [REFERENCES.index(n) for n in _REFERENCE_ORDER]
 
 
 class Description:
@@ -209,41 +213,47 @@ class NativePair:
         delay = int(scenario.input_delay)
         if delay < 0:
             raise ValueError(f"input_delay must be >= 0 samples but was {delay}")
+        # The data array: the time, the measurements, the plant's other outputs, the
+        # controller's outputs, the references with yr1, yr2 first, then the outputs the
+        # controller lacks (NaN): the Result's columns are the first ones of each row (copied
+        # in one piece). A metrics row reads only U1, U2, e1, e2 of the controller and none of
+        # the plant's other outputs (nor checks them for non-finite values).
+        n_cout = loop.n_cout
+        others = loop.columns[loop.c_other:loop.c_ctrl]
+        ctrl = loop.columns[loop.c_ctrl:loop.c_ctrl + n_cout]
+        missing = loop.columns[loop.c_ctrl + n_cout:]
+        vr_other, vr_cout = list(loop.vr_other)[:loop.n_other], list(loop.vr_cout)
+        if tail is not None and c.has("e1") and c.has("e2"):
+            others, ctrl, missing, vr_other = [], ["U1", "U2", "e1", "e2"], [], []
+            vr_cout = [c.vr(n) for n in ctrl]
+        layout = ["time", *MEASUREMENTS, *others, *ctrl, *_REFERENCE_ORDER, *missing]
+        c_other = 1 + len(MEASUREMENTS)
+        c_ctrl = c_other + len(others)
+        c_ref = c_ctrl + len(ctrl)
+        vr_cin = list(loop.vr_cin)[:4] + [list(loop.vr_cin)[4 + i] for i in _REFERENCE_PERM]
         # zero references (the paper's) are laid out natively: no table to hand over
         references = (None if scenario.reference.kind == "zero"
-                      else scenario.reference.table(scenario.times()).tobytes())
-        columns, out_columns = loop.result_columns()
+                      else np.ascontiguousarray(scenario.reference.table(scenario.times())[:, _REFERENCE_PERM]).tobytes())
+        columns, _ = loop.result_columns()
+        out_columns = [] if tail is not None else [layout.index(n) for n in columns]
         if delay:  # what the plant received, beside what the controller computed
             columns = columns + ["U1_applied", "U2_applied"]
-        ncol, c_other, c_ctrl = loop.ncol, loop.c_other, loop.c_ctrl
-        vr_other, vr_cout = list(loop.vr_other)[:loop.n_other], list(loop.vr_cout)
-        fallen_cols = [loop.columns.index(n) for n in ("e1", "e2")]
+        fallen_cols = [layout.index(n) for n in ("e1", "e2")]
         metrics = None
         if tail is not None:
-            out_columns = []
-            metrics_cols = [loop.columns.index(n) for n in ("e1", "e2", "U1", "U2")]
-            if c.has("e1") and c.has("e2"):
-                # only what the metrics read: the measurements, the references, then U1, U2,
-                # e1, e2 of the controller (whose other outputs and the plant's others are
-                # not read, nor checked for non-finite values)
-                vr_other, vr_cout = [], [c.vr(n) for n in ("U1", "U2", "e1", "e2")]
-                c_other = c_ctrl = loop.c_other
-                ncol = c_ctrl + 4
-                fallen_cols = [c_ctrl + 2, c_ctrl + 3]
-                metrics_cols = [c_ctrl + 2, c_ctrl + 3, c_ctrl, c_ctrl + 1]
-            metrics = (tail, metrics_cols)
+            metrics = (tail, [layout.index(n) for n in ("e1", "e2", "U1", "U2")])
         settings_p = [p.setting(n, v) for n, v in scenario.plant_settings().items()]
         settings_c = [c.setting(n, v) for n, v in scenario.controller_settings().items()]
         readback = [n for n in _READBACK if c.has(n)]
         try:
             raw, n_done, end, values, row = self._pair.run(
-                ncol, references, out_columns, loop.t0, loop.h, loop.N, scenario.tolerance,
+                len(layout), references, out_columns, loop.t0, loop.h, loop.N, scenario.tolerance,
                 scenario.order, settings_p, settings_c, list(loop.vr_meas), vr_other,
-                list(loop.vr_u), list(loop.vr_cin), vr_cout, loop.c_meas, c_other, c_ctrl,
+                list(loop.vr_u), vr_cin, vr_cout, 1, c_other, c_ctrl,
                 [c.readback(n) for n in readback], inputs,
                 None if fallen is None else (max(1, int(round(0.25 / loop.h))), float(fallen), fallen_cols),
                 None if noise is None else np.ascontiguousarray(noise, dtype=np.float64).tobytes(), delay,
-                metrics)
+                metrics, c_ref)
         except _native.FmiCallError as exc:
             raise _fmi_error(exc) from None
         ok, message = True, ""

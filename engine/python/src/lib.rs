@@ -122,8 +122,8 @@ impl Pair {
 
     /// Runs one scenario; see `tcipc.native` for the arguments. The data array is laid out
     /// here: the times `t0 + n h` in column 0, the `references` (`n_steps + 1` rows of 6, zeros
-    /// if None) from column `c_meas + 4`, NaN elsewhere. Returns `(data, n_done, end, readback)`,
-    /// `data` the columns `out_columns` of the array, row-major, `end` one of
+    /// if None) from column `c_ref` (default `c_meas + 4`), NaN elsewhere. Returns
+    /// `(data, n_done, end, readback, metrics)`, `data` the columns `out_columns` of the array, row-major, `end` one of
     /// `("completed",)`, `("nonfinite", row)`, `("fallen", row)`,
     /// `("discard", slave, function, status, step, last_time, messages)`. `metrics`:
     /// `(tail, [e1, e2, U1, U2] columns)` asks for the study metrics of the run
@@ -133,7 +133,7 @@ impl Pair {
     #[pyo3(signature = (ncol, references, out_columns, t0, h, n_steps, tolerance, order,
                         plant_settings, controller_settings, vr_meas, vr_other, vr_u, vr_cin,
                         vr_cout, c_meas, c_other, c_ctrl, readback, plant_inputs=None,
-                        fallen=None, noise=None, input_delay=0, metrics=None))]
+                        fallen=None, noise=None, input_delay=0, metrics=None, c_ref=None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -161,7 +161,9 @@ impl Pair {
         noise: Option<&[u8]>,
         input_delay: usize,
         metrics: Option<(f64, [usize; 4])>,
+        c_ref: Option<usize>,
     ) -> PyResult<RunReply<'py>> {
+        let c_ref = c_ref.unwrap_or(c_meas + 4);
         let order = match order {
             "gauss-seidel" => Order::GaussSeidel,
             "jacobi" => Order::Jacobi,
@@ -196,6 +198,7 @@ impl Pair {
             layout: Layout {
                 ncol,
                 c_meas,
+                c_ref,
                 c_other,
                 c_ctrl,
             },
@@ -206,7 +209,6 @@ impl Pair {
             }),
         };
         let rows = n_steps + 1;
-        let c_ref = c_meas + 4;
         if c_ref + 6 > ncol
             || out_columns.iter().any(|&c| c >= ncol)
             || metrics.is_some_and(|(_, cols)| cols.iter().any(|&c| c >= ncol))
@@ -288,6 +290,8 @@ impl Pair {
         let width = out_columns.len() + n_applied;
         out.clear();
         out.resize(rows * width, 0.0);
+        // the columns 0, 1, 2, ...: a copy of each row's first values
+        let prefix = out_columns.iter().enumerate().all(|(i, &c)| i == c);
         if width > 0 {
             for (n, (dst, row)) in out
                 .chunks_exact_mut(width)
@@ -295,8 +299,12 @@ impl Pair {
                 .enumerate()
             {
                 let (own, late) = dst.split_at_mut(out_columns.len());
-                for (x, &c) in own.iter_mut().zip(&out_columns) {
-                    *x = row[c];
+                if prefix {
+                    own.copy_from_slice(&row[..own.len()]);
+                } else {
+                    for (x, &c) in own.iter_mut().zip(&out_columns) {
+                        *x = row[c];
+                    }
                 }
                 if n_applied > 0 {
                     late.copy_from_slice(&applied[2 * n..2 * n + 2]);
