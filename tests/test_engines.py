@@ -140,3 +140,22 @@ def test_the_native_metrics_are_the_python_metrics(version, plant_fmu, controlle
                 assert _same(native, oracle), (sc, native, oracle)
             seen["failed" if not native["ok"] else "unsettled" if native["settle_1e-3"] is None else "settled"] += 1
     assert all(n > 0 for n in seen.values()), seen
+
+
+def test_a_pairs_earlier_runs_leave_nothing_in_the_next(plant_fmu, controller_fmu):
+    """The pair keeps its data array from run to run: a run that ends early (fallen, a
+    Discard) after longer completed ones gives the rows of a fresh pair, NaN after its end."""
+    long = Scenario(stop=3.0, step=1e-3, law="CSMC", x0=(0.3, 0.2, -0.3, 0.1))
+    fell = Scenario(stop=2.0, step=1e-3, law="CSMC", x0=(1.5, 3.0, -1.5, -3.0), controller_params={"U_max": 5.0})
+    diverging = Scenario(stop=5.0, step=1e-2, law="CSMC", x0=(3.0, 50.0, -3.0, -50.0),
+                         controller_params={"U_max": 1.0})
+    with NativePair(plant_fmu, controller_fmu) as used:
+        for sc, fallen in ((fell, 0.5), (diverging, None)):
+            used.run(long)
+            a = used.run(sc, fallen=fallen)
+            with NativePair(plant_fmu, controller_fmu) as fresh:
+                b = fresh.run(sc, fallen=fallen)
+            assert not a.ok and a.n_done < sc.n_steps()
+            assert (a.ok, a.n_done, a.message) == (b.ok, b.n_done, b.message)
+            assert np.array_equal(a.data, b.data, equal_nan=True)
+            assert np.isnan(a["theta1"][a.n_done + 1:]).all() and np.isnan(a["U1"][a.n_done + 1:]).all()

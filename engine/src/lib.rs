@@ -199,6 +199,25 @@ pub fn run(
             messages: vec!["the data array, layout and value references do not fit".into()],
         });
     }
+    // The array may hold an earlier run's rows: the run writes the rows it makes and clears
+    // the simulated columns of the others; the columns no call writes (the outputs a
+    // controller lacks) are NaN.
+    let (n_other, n_cout) = (spec.vr_other.len(), spec.vr_cout.len());
+    let written = |c: usize| {
+        c == 0
+            || (l.c_meas..l.c_meas + 4).contains(&c)
+            || (l.c_ref..l.c_ref + 6).contains(&c)
+            || (l.c_other..l.c_other + n_other).contains(&c)
+            || (l.c_ctrl..l.c_ctrl + n_cout).contains(&c)
+    };
+    let unwritten: Vec<usize> = (0..l.ncol).filter(|&c| !written(c)).collect();
+    if !unwritten.is_empty() {
+        for r in data.chunks_exact_mut(l.ncol) {
+            for &c in &unwritten {
+                r[c] = f64::NAN;
+            }
+        }
+    }
     plant.begin()?;
     controller.begin()?;
     let stop = spec.t0 + spec.n_steps as f64 * spec.h;
@@ -230,6 +249,7 @@ pub fn run(
     // the controller's outputs (what comes after them is not read)
     let end_cols = (l.c_ctrl + spec.vr_cout.len()).max(l.c_ref + 6);
     if !data[1..end_cols].iter().all(|x| x.is_finite()) {
+        clear_from(data, l, 1);
         return Ok(finish(
             plant,
             controller,

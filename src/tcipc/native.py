@@ -15,7 +15,6 @@ study's input delay is applied natively too.
 from __future__ import annotations
 
 import io
-import os
 import threading
 import time
 from collections.abc import Mapping, Sequence
@@ -172,7 +171,8 @@ class NativePair:
         fmi2Error/Fatal raise :class:`~tcipc.fmu.FMIError` with the FMU's messages."""
         t_wall = time.perf_counter()
         run = self._run(scenario, plant_inputs, fallen, None)
-        data = np.frombuffer(run.raw, dtype=np.float64).reshape(run.loop.N + 1, len(run.columns))
+        # a view of the bytearray, writable, no copy: the first columns of its rows
+        data = np.frombuffer(run.raw, dtype=np.float64).reshape(run.loop.N + 1, -1)[:, :len(run.columns)]
         return Result(columns=run.columns, data=data, ok=run.ok, message=run.message,
                       n_done=run.n_done, scenario=scenario, parameters=run.parameters,
                       wall_time=time.perf_counter() - t_wall)

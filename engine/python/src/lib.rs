@@ -56,8 +56,6 @@ struct Pair {
     /// The data array, kept from run to run: its pages stay mapped (a fresh array of a
     /// 100,000-step run costs thousands of page faults, more than its copying).
     buffer: Mutex<Vec<f64>>,
-    /// The columns handed back, kept likewise.
-    out_buffer: Mutex<Vec<f64>>,
 }
 
 /// One FMU to load: the archive's bytes, whether it is FMI 3.0, its instance name, the log
@@ -116,14 +114,15 @@ impl Pair {
             jobs: Some(jobs),
             worker: Some(worker),
             buffer: Mutex::new(Vec::new()),
-            out_buffer: Mutex::new(Vec::new()),
         })
     }
 
     /// Runs one scenario; see `tcipc.native` for the arguments. The data array is laid out
     /// here: the times `t0 + n h` in column 0, the `references` (`n_steps + 1` rows of 6, zeros
     /// if None) from column `c_ref` (default `c_meas + 4`), NaN elsewhere. Returns
-    /// `(data, n_done, end, readback, metrics)`, `data` the columns `out_columns` of the array, row-major, `end` one of
+    /// `(data, n_done, end, readback, metrics)`, `data` the columns `out_columns` of the array,
+    /// row-major (where they are its first ones, without a delay: the whole array, of which
+    /// they are the first of each row), `end` one of
     /// `("completed",)`, `("nonfinite", row)`, `("fallen", row)`,
     /// `("discard", slave, function, status, step, last_time, messages)`. `metrics`:
     /// `(tail, [e1, e2, U1, U2] columns)` asks for the study metrics of the run
@@ -219,7 +218,8 @@ impl Pair {
             ));
         }
         let mut data = std::mem::take(&mut *self.buffer.lock().map_err(|_| closed())?);
-        data.clear();
+        // an earlier run's values stay where this run writes or clears its rows
+        data.truncate(rows * ncol);
         data.resize(rows * ncol, f64::NAN);
         for (n, row) in data.chunks_exact_mut(ncol).enumerate() {
             // t_n = t0 + n h, as the Python master's t0 + arange(N + 1) * h
@@ -285,14 +285,14 @@ impl Pair {
         // the columns in the caller's order, then the applied U of a delay, gathered into a
         // vector kept from run to run, copied into the bytearray in one piece
         let applied = &outcome.applied;
-        let mut out = std::mem::take(&mut *self.out_buffer.lock().map_err(|_| closed())?);
         let n_applied = applied.len().min(2);
         let width = out_columns.len() + n_applied;
-        out.clear();
-        out.resize(rows * width, 0.0);
         // the columns 0, 1, 2, ...: a copy of each row's first values
         let prefix = out_columns.iter().enumerate().all(|(i, &c)| i == c);
-        if width > 0 {
+        let fill = |out: &mut [f64]| {
+            if width == 0 {
+                return;
+            }
             for (n, (dst, row)) in out
                 .chunks_exact_mut(width)
                 .zip(data.chunks_exact(ncol))
@@ -310,9 +310,26 @@ impl Pair {
                     late.copy_from_slice(&applied[2 * n..2 * n + 2]);
                 }
             }
-        }
-        let bytes = PyByteArray::new(py, bytemuck::cast_slice(&out));
-        *self.out_buffer.lock().map_err(|_| closed())? = out;
+        };
+        // the Result's columns the first of each row, no delay: the whole array in one copy
+        // (the caller views the first `width` columns of its rows)
+        let whole = prefix && n_applied == 0 && width > 0;
+        let bytes = if whole {
+            PyByteArray::new(py, bytemuck::cast_slice(&data))
+        } else {
+            PyByteArray::new_with(py, rows * width * 8, |buf| {
+                match bytemuck::try_cast_slice_mut::<u8, f64>(buf) {
+                    // in place where the buffer is aligned for f64, as the allocator's are
+                    Ok(out) => fill(out),
+                    Err(_) => {
+                        let mut out = vec![0.0; rows * width];
+                        fill(&mut out);
+                        buf.copy_from_slice(bytemuck::cast_slice(&out));
+                    }
+                }
+                Ok(())
+            })?
+        };
         *self.buffer.lock().map_err(|_| closed())? = data;
         let metrics = metrics.map(|m| (m.settle[0], m.settle[1], m.peak_abs_u, m.ultimate_bound));
         Ok((bytes, outcome.n_done, end, readback, metrics))
