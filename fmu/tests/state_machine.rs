@@ -10,7 +10,7 @@ use fmu::c::*;
 use fmu::core::Api;
 use fmu::fmi2::Fmi2;
 use fmu::state::State;
-use fmu_host::StateArg;
+use fmu_host::{FmuStates, StateArg};
 use std::ptr::{null, null_mut};
 
 type Call = fn(&Instance<'static>, fmi2FMUstate, &[u8]) -> fmi2Status;
@@ -113,7 +113,6 @@ fn table() -> Vec<Row> {
         ALL_BUT_FATAL => fmi2Reset();
         GETTABLE => fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2GetString(None, 0, None);
         SETTABLE => fmi2SetReal, fmi2SetInteger, fmi2SetBoolean, fmi2SetString(None, 0, None);
-        ALL_BUT_FATAL => fmi2GetFMUstate, fmi2FreeFMUstate(StateArg::New);
         GETTABLE => fmi2GetDirectionalDerivative(None, 0, None, 0, None, None);
         SETTABLE => fmi2SetRealInputDerivatives(None, 0, None, None);
         &[STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR_STATE] =>
@@ -126,6 +125,18 @@ fn table() -> Vec<Row> {
         STATUS => fmi2GetBooleanStatus(fmi2StatusKind_fmi2Terminated, Some(&mut 0));
         STATUS => fmi2GetStringStatus(fmi2StatusKind_fmi2PendingStatus, Some(&mut None));
     };
+    rows.extend([
+        row(
+            "fmi2GetFMUstate",
+            |f, _, _| f.get_fmu_state(StateArg::New).0,
+            ALL_BUT_FATAL,
+        ),
+        row(
+            "fmi2FreeFMUstate",
+            |f, _, _| f.free_fmu_state(StateArg::New).0,
+            ALL_BUT_FATAL,
+        ),
+    ]);
     // The calls with another instance's state, which the host's safe calls cannot take.
     rows.extend([
         row(
@@ -159,7 +170,7 @@ fn table() -> Vec<Row> {
         row(
             "fmi2DeSerializeFMUstate",
             |f, _, blob| {
-                f.fmi2DeSerializeFMUstate(Some(blob), blob.len(), StateArg::New)
+                f.deserialize_fmu_state(Some(blob), blob.len(), StateArg::New)
                     .0
             },
             ALL_BUT_FATAL,

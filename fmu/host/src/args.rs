@@ -6,16 +6,18 @@ use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 
 /// `Some(a)` as a pointer to its first element, after checking that it has `n` of them.
-pub(crate) fn array<T>(a: Option<&[T]>, n: usize, what: &str) -> *const T {
+#[track_caller]
+pub(crate) fn array<T>(a: Option<&[T]>, n: usize) -> *const T {
     a.map_or(null(), |a| {
-        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
+        assert!(n <= a.len(), "an array of {} elements, told {n}", a.len());
         a.as_ptr()
     })
 }
 
-pub(crate) fn array_mut<T>(a: Option<&mut [T]>, n: usize, what: &str) -> *mut T {
+#[track_caller]
+pub(crate) fn array_mut<T>(a: Option<&mut [T]>, n: usize) -> *mut T {
     a.map_or(null_mut(), |a| {
-        assert!(n <= a.len(), "{what}: {} elements, told {n}", a.len());
+        assert!(n <= a.len(), "an array of {} elements, told {n}", a.len());
         a.as_mut_ptr()
     })
 }

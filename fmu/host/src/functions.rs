@@ -40,7 +40,7 @@ macro_rules! table {
                 $( pub $f: Raw<fmi_sys::$v::[<$f TYPE>]>, )*
                 $( pub $own: $t, )*
                 /// The state-machine state of an instance (`fmu::<version>::instance_state`).
-                pub instance_state: Option<unsafe fn($c) -> Option<State>>,
+                pub instance_state: unsafe fn($c) -> Option<State>,
             }
 
             impl $table {
@@ -49,7 +49,7 @@ macro_rules! table {
                         $( $plain: fmu::$v::$plain, )*
                         $( $f: fmu::$v::$f::<M>, )*
                         $( $own: fmu::$v::$own::<M>, )*
-                        instance_state: Some(fmu::$v::instance_state::<M>),
+                        instance_state: fmu::$v::instance_state::<M>,
                     }
                 }
             }
@@ -231,18 +231,35 @@ impl Functions3 {
 
 /// `Table` of a table type whose instance functions take `*mut c_void` (both versions').
 macro_rules! table_impl {
-    ($($functions:ident: $free:ident),*) => {$(
+    ($($functions:ident, $byte:ty: $free:ident $get:ident $set:ident $free_state:ident
+        $size:ident $serialize:ident $deserialize:ident;)*) => {$(
         impl crate::Table for $functions {
+            type Byte = $byte;
             fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void) {
                 self.$free
             }
-            fn instance_state(&self) -> Option<unsafe fn(*mut c_void) -> Option<State>> {
+            fn state_functions(&self) -> crate::StateFunctions<$byte> {
+                crate::StateFunctions {
+                    get: self.$get,
+                    set: self.$set,
+                    free: self.$free_state,
+                    size: self.$size,
+                    serialize: self.$serialize,
+                    deserialize: self.$deserialize,
+                }
+            }
+            fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State> {
                 self.instance_state
             }
         }
     )*};
 }
-table_impl!(Functions: fmi2FreeInstance, Functions3: fmi3FreeInstance);
+table_impl! {
+    Functions, fmu::c::fmi2Byte: fmi2FreeInstance fmi2GetFMUstate fmi2SetFMUstate
+        fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate;
+    Functions3, u8: fmi3FreeInstance fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState
+        fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState;
+}
 
 /// Holds the in-process table of `M` as a constant, so that a reference to it is `'static`.
 struct InProcess<M>(PhantomData<M>);

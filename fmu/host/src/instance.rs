@@ -17,14 +17,14 @@
 use crate::args::{array, array_mut, out, strings};
 use crate::functions::Functions;
 use crate::logger::{Record, Sink, LOGGER};
-use crate::states::{fmu_state_calls, States};
+use crate::states::{FmuStates, StateFunctions, States};
 pub use crate::states::{StateArg, StateId};
 use fmu::c::*;
 use fmu::state::State;
 use fmu::Model;
 use std::ffi::{CStr, CString};
 use std::os::raw::c_void;
-use std::ptr::{null, null_mut};
+use std::ptr::{self, null, null_mut};
 
 /// The callbacks given to `fmi2Instantiate`.
 pub enum Callbacks {
@@ -39,10 +39,14 @@ pub enum Callbacks {
 
 /// A table of an FMU's functions of one FMI version: what [`Handle`] needs of it.
 pub trait Table {
+    /// The version's byte type.
+    type Byte;
     /// `fmi2FreeInstance` or `fmi3FreeInstance`.
     fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
-    /// The state of an instance, where the host knows it (in process).
-    fn instance_state(&self) -> Option<unsafe fn(*mut c_void) -> Option<State>>;
+    /// The six FMU-state functions.
+    fn state_functions(&self) -> StateFunctions<Self::Byte>;
+    /// The state of an instance (`fmu::fmi2::instance_state`, `fmu::fmi3::instance_state`).
+    fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
 }
 
 /// One instance of an FMU whose functions are the table `F`, freed on drop (the FMU frees
@@ -193,12 +197,18 @@ impl<'f, F: Table> Handle<'f, F> {
             .unwrap_or_default()
     }
 
-    /// The state-machine state (in process only; `None` for a NULL instance, or one the
+    /// Panics unless `status` is OK, with `what` and the last error logged.
+    #[track_caller]
+    pub(crate) fn check(&self, status: u32, what: &str) {
+        assert_eq!(status, 0, "{what}: {}", self.last_error());
+    }
+
+    /// The state-machine state (`None` for a NULL instance, or one the
     /// table's model does not take for its own).
     #[must_use]
     pub fn state(&self) -> Option<State> {
         // SAFETY: `c` is NULL or a live instance of the table's model.
-        self.f.instance_state().and_then(|f| unsafe { f(self.c) })
+        unsafe { (self.f.instance_state())(self.c) }
     }
 }
 
@@ -206,37 +216,17 @@ impl<'f, F: Table> Handle<'f, F> {
 /// `fmi3EnterInitializationMode`), which have the same C shape in both versions.
 macro_rules! logging_and_experiment {
     ($boolean:ty, $status:ty: $logging:ident, $experiment:ident) => {
-        pub fn $logging(
-            &self,
-            on: $boolean,
-            n: usize,
-            categories: Option<&[Option<&CStr>]>,
-        ) -> $status {
-            let names = crate::args::strings(categories);
-            let p = array(names.as_deref(), n, "categories");
+        pub fn $logging(&self, on: $boolean, n: usize, c: Option<&[Option<&CStr>]>) -> $status {
+            let names = crate::args::strings(c);
+            let p = array(names.as_deref(), n);
             // SAFETY: an array of `n` NULL or NUL-terminated strings, or NULL.
             unsafe { (self.f.$logging)(self.c, on, n, p) }
         }
 
-        pub fn $experiment(
-            &self,
-            tolerance_defined: $boolean,
-            tolerance: f64,
-            start: f64,
-            stop_defined: $boolean,
-            stop: f64,
-        ) -> $status {
+        /// With `(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime)`.
+        pub fn $experiment(&self, td: $boolean, tol: f64, t: f64, sd: $boolean, s: f64) -> $status {
             // SAFETY: no pointers but the instance.
-            unsafe {
-                (self.f.$experiment)(
-                    self.c,
-                    tolerance_defined,
-                    tolerance,
-                    start,
-                    stop_defined,
-                    stop,
-                )
-            }
+            unsafe { (self.f.$experiment)(self.c, td, tol, t, sd, s) }
         }
     };
 }
@@ -246,7 +236,8 @@ pub(crate) use logging_and_experiment;
 /// `sink`, `None`: no logger; the closure makes it), the in-process constructors
 /// `with_sink` and `of` (`$token` gives the model's GUID or token).
 macro_rules! constructors {
-    ($ty:ident, $functions:ident, $($token:ident)::+, |$f:ident, $name:ident, $t:ident, $sink:ident, $on:ident| $make:expr) => {
+    ($ty:ident, $functions:ident, $($token:ident)::+,
+        |$f:ident, $name:ident, $t:ident, $sink:ident, $on:ident| $make:expr) => {
         impl<'f> $ty<'f> {
             /// A Co-Simulation instance logging into `sink` (`None`: no logger).
             ///
@@ -327,24 +318,19 @@ impl<'f> Instance<'f> {
             stepFinished: None,
             componentEnvironment: env.unwrap_or(null_mut()),
         });
-        let c_str = |s: Option<&CStr>| s.map_or(null(), CStr::as_ptr);
+        let [name, guid, location] = [name, guid, location].map(|s| s.map_or(null(), CStr::as_ptr));
+        let (instantiate, p) = (
+            f.fmi2Instantiate,
+            functions.as_ref().map_or(null(), ptr::from_ref),
+        );
         // SAFETY: NULL or NUL-terminated strings, NULL or callbacks that outlive the call (the
         // FMU copies them), whose environment is the boxed sink that the instance keeps.
-        let c = unsafe {
-            (f.fmi2Instantiate)(
-                c_str(name),
-                fmu_type,
-                c_str(guid),
-                c_str(location),
-                functions.as_ref().map_or(null(), std::ptr::from_ref),
-                visible,
-                logging_on,
-            )
-        };
+        let c = unsafe { instantiate(name, fmu_type, guid, location, p, visible, logging_on) };
         Self::made(f, c, sink)
     }
 
-    /// An instance for `fmu_type` (`fmi2ModelExchange` or `fmi2CoSimulation`), as [`new`](Self::new).
+    /// An instance for `fmu_type` (`fmi2ModelExchange` or `fmi2CoSimulation`), as
+    /// [`new`](Self::new).
     ///
     /// # Errors
     /// When the FMU refuses, with what it logged.
@@ -356,17 +342,10 @@ impl<'f> Instance<'f> {
         sink: Option<Box<Sink>>,
         logging_on: bool,
     ) -> Result<Self, String> {
+        let callbacks = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
         named("fmi2Instantiate", name, guid, |name, guid| {
-            Self::fmi2Instantiate(
-                f,
-                Some(name),
-                fmu_type,
-                Some(guid),
-                None,
-                sink.map_or(Callbacks::NoLogger, Callbacks::Logger),
-                fmi2False,
-                fmi2Boolean::from(logging_on),
-            )
+            let (name, guid, on) = (Some(name), Some(guid), fmi2Boolean::from(logging_on));
+            Self::fmi2Instantiate(f, name, fmu_type, guid, None, callbacks, fmi2False, on)
         })
     }
 
@@ -374,13 +353,8 @@ impl<'f> Instance<'f> {
 
     /// `fmi2SetupExperiment` without tolerance.
     pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        self.fmi2SetupExperiment(
-            fmi2False,
-            0.0,
-            start,
-            fmi2Boolean::from(stop.is_some()),
-            stop.unwrap_or(0.0),
-        )
+        let (defined, stop) = (fmi2Boolean::from(stop.is_some()), stop.unwrap_or(0.0));
+        self.fmi2SetupExperiment(fmi2False, 0.0, start, defined, stop)
     }
 
     pub fn enter(&self) -> fmi2Status {
@@ -397,14 +371,9 @@ impl<'f> Instance<'f> {
     /// Unless every call is OK and (where the host knows the state) the instance is in
     /// stepComplete.
     pub fn initialize(&self) {
-        assert_eq!(
-            self.setup(0.0, None),
-            fmi2Status_fmi2OK,
-            "{}",
-            self.last_error()
-        );
-        assert_eq!(self.enter(), fmi2Status_fmi2OK, "{}", self.last_error());
-        assert_eq!(self.exit(), fmi2Status_fmi2OK, "{}", self.last_error());
+        self.check(self.setup(0.0, None), "fmi2SetupExperiment");
+        self.check(self.enter(), "fmi2EnterInitializationMode");
+        self.check(self.exit(), "fmi2ExitInitializationMode");
         if let Some(state) = self.state() {
             assert_eq!(state, State::ReadyToStep);
         }
@@ -430,8 +399,7 @@ impl<'f> Instance<'f> {
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
     #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: `c` is NULL or a live instance of this table.
-        unsafe { (self.f.fmi2DoStep)(self.c, t, h, fmi2True) }
+        self.fmi2DoStep(t, h, fmi2True)
     }
 
     pub fn terminate(&self) -> fmi2Status {
@@ -463,12 +431,7 @@ impl<'f> Instance<'f> {
     #[must_use]
     pub fn reals(&self, vr: &[u32]) -> Vec<f64> {
         let (status, out) = self.get_reals(vr);
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2GetReal: {}",
-            self.last_error()
-        );
+        self.check(status, "fmi2GetReal");
         out
     }
 
@@ -542,12 +505,7 @@ impl<'f> Instance<'f> {
     pub fn last_successful_time(&self) -> f64 {
         let mut t = f64::NAN;
         let status = self.fmi2GetRealStatus(fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut t));
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2GetRealStatus: {}",
-            self.last_error()
-        );
+        self.check(status, "fmi2GetRealStatus");
         t
     }
 
@@ -556,12 +514,13 @@ impl<'f> Instance<'f> {
     /// # Panics
     /// Unless the call is OK and gives a state.
     pub fn get_state(&self) -> StateId {
-        let p = self.get_raw_state();
-        self.states.keep(p)
+        let (status, id) = self.get_fmu_state(StateArg::New);
+        self.check(status, "fmi2GetFMUstate");
+        id.expect("fmi2GetFMUstate: OK without a state")
     }
 
     pub fn set_state(&self, id: StateId) -> fmi2Status {
-        self.fmi2SetFMUstate(Some(id))
+        self.set_fmu_state(Some(id))
     }
 
     /// Frees a state.
@@ -569,13 +528,8 @@ impl<'f> Instance<'f> {
     /// # Panics
     /// Unless the call is OK and clears the pointer.
     pub fn free_state(&self, id: StateId) {
-        let (status, cleared) = self.fmi2FreeFMUstate(StateArg::Live(id));
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2FreeFMUstate: {}",
-            self.last_error()
-        );
+        let (status, cleared) = self.free_fmu_state(StateArg::Live(id));
+        self.check(status, "fmi2FreeFMUstate");
         assert!(cleared, "fmi2FreeFMUstate left the pointer set");
     }
 
@@ -584,96 +538,18 @@ impl<'f> Instance<'f> {
     /// # Panics
     /// Unless both calls are OK.
     pub fn serialize(&self, id: StateId) -> Vec<u8> {
-        // SAFETY: a live state of this instance.
-        unsafe { self.serialize_raw(self.states.live(id)) }
+        let mut size = 0;
+        let status = self.serialized_fmu_state_size(Some(id), Some(&mut size));
+        self.check(status, "fmi2SerializedFMUstateSize");
+        let mut bytes = vec![0_u8; size];
+        let status = self.serialize_fmu_state(Some(id), size, Some(&mut bytes));
+        self.check(status, "fmi2SerializeFMUstate");
+        bytes
     }
 
     /// Deserializes into a new state: the status and the state, if one was made.
     pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, Option<StateId>) {
-        self.fmi2DeSerializeFMUstate(Some(bytes), bytes.len(), StateArg::New)
-    }
-
-    // ---- FMU states as raw pointers, for the misuse tests of the layer --------------------
-
-    /// A new FMU state that this instance does not keep: the caller frees it (or
-    /// `fmi2FreeInstance` does), and may hand it to any instance.
-    ///
-    /// # Panics
-    /// Unless the call is OK and gives a state.
-    #[must_use]
-    pub fn get_raw_state(&self) -> fmi2FMUstate {
-        let mut p = null_mut();
-        // SAFETY: a valid out-pointer to NULL.
-        let status = unsafe { (self.f.fmi2GetFMUstate)(self.c, &mut p) };
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2GetFMUstate: {}",
-            self.last_error()
-        );
-        assert!(!p.is_null(), "fmi2GetFMUstate: OK without a state");
-        p
-    }
-
-    /// `fmi2SetFMUstate(s)`.
-    ///
-    /// # Safety
-    /// `s` is NULL or a state this FMU gave out and did not free (of this instance or another
-    /// one, of this model or another: which the FMU must tell apart).
-    pub unsafe fn set_raw_state(&self, s: fmi2FMUstate) -> fmi2Status {
-        // SAFETY: the caller's promise.
-        unsafe { (self.f.fmi2SetFMUstate)(self.c, s) }
-    }
-
-    /// Frees `s`.
-    ///
-    /// # Safety
-    /// As for [`Self::set_raw_state`].
-    ///
-    /// # Panics
-    /// Unless the call is OK and clears the pointer.
-    pub unsafe fn free_raw_state(&self, mut s: fmi2FMUstate) {
-        // SAFETY: the caller's promise.
-        let status = unsafe { (self.f.fmi2FreeFMUstate)(self.c, &mut s) };
-        assert_eq!(
-            status,
-            fmi2Status_fmi2OK,
-            "fmi2FreeFMUstate: {}",
-            self.last_error()
-        );
-        assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
-    }
-
-    /// The serialized form of `s`.
-    ///
-    /// # Safety
-    /// As for [`Self::set_raw_state`].
-    ///
-    /// # Panics
-    /// Unless both calls are OK.
-    pub unsafe fn serialize_raw(&self, s: fmi2FMUstate) -> Vec<u8> {
-        let mut size = 0;
-        // SAFETY: the caller's promise; a valid out-pointer.
-        let status = unsafe { (self.f.fmi2SerializedFMUstateSize)(self.c, s, &mut size) };
-        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
-        let mut bytes = vec![0_u8; size];
-        // SAFETY: the caller's promise; `size` writable bytes.
-        let status =
-            unsafe { (self.f.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
-        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.last_error());
-        bytes
-    }
-
-    /// Deserializes into a new state that this instance does not keep: the status and the
-    /// state (NULL on failure).
-    #[must_use]
-    pub fn deserialize_raw(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-        let mut p = null_mut();
-        // SAFETY: `bytes.len()` readable bytes, a valid out-pointer to NULL.
-        let status = unsafe {
-            (self.f.fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut p)
-        };
-        (status, p)
+        self.deserialize_fmu_state(Some(bytes), bytes.len(), StateArg::New)
     }
 }
 
@@ -681,13 +557,13 @@ impl<'f> Instance<'f> {
 macro_rules! values {
     ($($get:ident, $set:ident: $t:ty;)*) => {$(
         pub fn $get(&self, vr: Option<&[u32]>, n: usize, value: Option<&mut [$t]>) -> fmi2Status {
-            let (vr, value) = (array(vr, n, "vr"), array_mut(value, n, "value"));
+            let (vr, value) = (array(vr, n), array_mut(value, n));
             // SAFETY: NULL or arrays of `n` elements.
             unsafe { (self.f.$get)(self.c, vr, n, value) }
         }
 
         pub fn $set(&self, vr: Option<&[u32]>, n: usize, value: Option<&[$t]>) -> fmi2Status {
-            let (vr, value) = (array(vr, n, "vr"), array(value, n, "value"));
+            let (vr, value) = (array(vr, n), array(value, n));
             // SAFETY: NULL or arrays of `n` elements.
             unsafe { (self.f.$set)(self.c, vr, n, value) }
         }
@@ -704,8 +580,8 @@ macro_rules! derivatives {
             order: Option<&[i32]>,
             value: Option<$value>,
         ) -> fmi2Status {
-            let (vr, order) = (array(vr, n, "vr"), array(order, n, "order"));
-            let value = $array(value, n, "value");
+            let (vr, order) = (array(vr, n), array(order, n));
+            let value = $array(value, n);
             // SAFETY: NULL or arrays of `n` elements.
             unsafe { (self.f.$name)(self.c, vr, n, order, value) }
         }
@@ -716,7 +592,7 @@ macro_rules! derivatives {
 macro_rules! continuous_reads {
     ($status:ty: $($name:ident,)*) => {$(
         pub fn $name(&self, value: Option<&mut [f64]>, n: usize) -> $status {
-            let value = array_mut(value, n, "value");
+            let value = array_mut(value, n);
             // SAFETY: NULL or an array of `n` elements.
             unsafe { (self.f.$name)(self.c, value, n) }
         }
@@ -728,13 +604,15 @@ pub(crate) use continuous_reads;
 /// boolean): `CompletedIntegratorStep`, `SetTime`, `SetContinuousStates`.
 macro_rules! me_calls {
     ($status:ty, $boolean:ty: $completed:ident, $set_time:ident, $set_states:ident) => {
+        /// With `noSetFMUStatePriorToCurrentPoint`, then the out-arguments
+        /// `enterEventMode` and `terminateSimulation`.
         pub fn $completed(
             &self,
-            no_prior: $boolean,
-            enter_event_mode: Option<&mut $boolean>,
-            terminate_simulation: Option<&mut $boolean>,
+            p: $boolean,
+            e: Option<&mut $boolean>,
+            t: Option<&mut $boolean>,
         ) -> $status {
-            let (e, t) = (out(enter_event_mode), out(terminate_simulation));
+            let (no_prior, e, t) = (p, out(e), out(t));
             // SAFETY: NULL or valid out-pointers.
             unsafe { (self.f.$completed)(self.c, no_prior, e, t) }
         }
@@ -745,7 +623,7 @@ macro_rules! me_calls {
         }
 
         pub fn $set_states(&self, x: Option<&[f64]>, nx: usize) -> $status {
-            let x = array(x, nx, "x");
+            let x = array(x, nx);
             // SAFETY: NULL or an array of `nx` elements.
             unsafe { (self.f.$set_states)(self.c, x, nx) }
         }
@@ -793,6 +671,7 @@ impl Instance<'_> {
         fmi2GetNominalsOfContinuousStates,
     }
 
+    #[inline]
     pub fn fmi2DoStep(&self, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status {
         // SAFETY: no pointers but the instance.
         unsafe { (self.f.fmi2DoStep)(self.c, t, h, no_prior) }
@@ -811,9 +690,9 @@ impl Instance<'_> {
         n: usize,
         value: Option<&mut [Option<String>]>,
     ) -> fmi2Status {
-        let vr = array(vr, n, "vr");
+        let vr = array(vr, n);
         let mut raw: Option<Vec<fmi2String>> = value.as_ref().map(|v| vec![null(); v.len()]);
-        let p = array_mut(raw.as_deref_mut(), n, "value");
+        let p = array_mut(raw.as_deref_mut(), n);
         // SAFETY: NULL or arrays of `n` elements.
         let status = unsafe { (self.f.fmi2GetString)(self.c, vr, n, p) };
         if let (Some(value), Some(raw)) = (value, raw) {
@@ -831,7 +710,7 @@ impl Instance<'_> {
         value: Option<&[Option<&CStr>]>,
     ) -> fmi2Status {
         let values = strings(value);
-        let (vr, value) = (array(vr, n, "vr"), array(values.as_deref(), n, "value"));
+        let (vr, value) = (array(vr, n), array(values.as_deref(), n));
         // SAFETY: NULL or arrays of `n` elements (NULL or NUL-terminated strings).
         unsafe { (self.f.fmi2SetString)(self.c, vr, n, value) }
     }
@@ -846,18 +725,10 @@ impl Instance<'_> {
         dv_known: Option<&[f64]>,
         dv_unknown: Option<&mut [f64]>,
     ) -> fmi2Status {
-        let (unknown, known) = (
-            array(unknown, n_unknown, "vUnknown_ref"),
-            array(known, n_known, "vKnown_ref"),
-        );
-        let dv_known = array(dv_known, n_known, "dvKnown");
-        let dv_unknown = array_mut(dv_unknown, n_unknown, "dvUnknown");
+        let (u, k, f) = (array(unknown, n_unknown), array(known, n_known), self.f);
+        let (dk, du) = (array(dv_known, n_known), array_mut(dv_unknown, n_unknown));
         // SAFETY: NULL or arrays of their stated lengths.
-        unsafe {
-            (self.f.fmi2GetDirectionalDerivative)(
-                self.c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
-            )
-        }
+        unsafe { (f.fmi2GetDirectionalDerivative)(self.c, u, n_unknown, k, n_known, dk, du) }
     }
 
     derivatives! {
@@ -873,11 +744,7 @@ impl Instance<'_> {
     }
 
     /// `fmi2GetStringStatus`; the string is copied (`None` for NULL).
-    pub fn fmi2GetStringStatus(
-        &self,
-        kind: fmi2StatusKind,
-        value: Option<&mut Option<String>>,
-    ) -> fmi2Status {
+    pub fn fmi2GetStringStatus(&self, kind: u32, value: Option<&mut Option<String>>) -> u32 {
         let mut p: fmi2String = null();
         let target = if value.is_some() {
             &raw mut p
@@ -893,8 +760,6 @@ impl Instance<'_> {
     }
 }
 
-fmu_state_calls!(Instance: fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate);
-
 impl Instance<'static> {
     /// An in-process Model Exchange instance of `M` with a recording logger and debug
     /// logging on.
@@ -903,15 +768,13 @@ impl Instance<'static> {
     /// When `fmi2Instantiate` refuses.
     #[must_use]
     pub fn model_exchange<M: Model>(name: &str) -> Self {
-        Self::of_type(
+        let (f, sink) = (
             Functions::in_process::<M>(),
-            fmi2Type_fmi2ModelExchange,
-            name,
-            &fmu::xml::guid::<M>(),
             Some(Box::new(Sink::recording())),
-            true,
-        )
-        .unwrap_or_else(|e| panic!("{e}"))
+        );
+        let guid = fmu::xml::guid::<M>();
+        Self::of_type(f, fmi2Type_fmi2ModelExchange, name, &guid, sink, true)
+            .unwrap_or_else(|e| panic!("{e}"))
     }
 
     /// An in-process instance of `M` without a logger.

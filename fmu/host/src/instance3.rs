@@ -1,8 +1,9 @@
 //! One FMI 3.0 instance (Co-Simulation or Model Exchange) behind a safe API, as
-//! [`crate::Instance`] is for FMI 2.0: the calls of a master, and every function by its C name with the pointer arguments a misuse
-//! test needs, made safe by the rules of that module (an array is `Option<&[T]>` with its
-//! length given apart and checked against it: for the value functions, the values array against
-//! `nValues`, so that the FMU is never told it has more elements than it has).
+//! [`crate::Instance`] is for FMI 2.0: the calls of a master, and every function by its C
+//! name with the pointer arguments a misuse test needs, made safe by the rules of that module
+//! (an array is `Option<&[T]>` with its length given apart and checked against it: for the
+//! value functions, the values array against `nValues`, so that the FMU is never told it has
+//! more elements than it has).
 
 use crate::args::{array, array_mut, out};
 use crate::functions::Functions3;
@@ -10,7 +11,6 @@ use crate::instance::{
     constructors, continuous_reads, logging_and_experiment, me_calls, named, ok, plain,
 };
 use crate::logger::{Record, Sink, LOG_MESSAGE};
-use crate::states::fmu_state_calls;
 use fmu::fmi3::c::*;
 use fmu::Model;
 use std::ffi::CStr;
@@ -51,29 +51,20 @@ impl<'f> Instance3<'f> {
         name: Option<&CStr>,
         token: Option<&CStr>,
         resource_path: Option<&CStr>,
-        (visible, logging_on, event_mode_used, early_return_allowed): (bool, bool, bool, bool),
+        (visible, on, event_mode, early_return): (bool, bool, bool, bool),
         required: Option<&[u32]>,
-        n_required: usize,
+        n: usize,
         sink: Option<Box<Sink>>,
     ) -> Result<Self, Vec<Record>> {
         let (env, log) = logging(sink.as_deref());
-        // SAFETY: NULL or NUL-terminated strings, NULL or an array of `n_required`; the
-        // environment is the boxed sink that the instance keeps.
+        let [name, token, path] = [name, token, resource_path].map(c_str);
+        let (instantiate, required) = (f.fmi3InstantiateCoSimulation, array(required, n));
+        let flags = (visible, on, event_mode, early_return);
+        // SAFETY: NULL or NUL-terminated strings, NULL or an array of `n`; the environment is
+        // the boxed sink that the instance keeps.
         let c = unsafe {
-            (f.fmi3InstantiateCoSimulation)(
-                c_str(name),
-                c_str(token),
-                c_str(resource_path),
-                visible,
-                logging_on,
-                event_mode_used,
-                early_return_allowed,
-                array(required, n_required, "requiredIntermediateVariables"),
-                n_required,
-                env,
-                log,
-                None,
-            )
+            let (v, on, e, r) = flags;
+            instantiate(name, token, path, v, on, e, r, required, n, env, log, None)
         };
         Self::made(f, c, sink)
     }
@@ -91,21 +82,11 @@ impl<'f> Instance3<'f> {
         sink: Option<Box<Sink>>,
     ) -> Result<Self, Vec<Record>> {
         let (env, log) = logging(sink.as_deref());
-        let strings = [name, token, resource_path].map(c_str);
+        let [name, token, path] = [name, token, resource_path].map(c_str);
+        let instantiate = f.fmi3InstantiateModelExchange;
         // SAFETY: NULL or NUL-terminated strings; the environment is the boxed sink that the
         // instance keeps.
-        let c = unsafe {
-            let [name, token, resource_path] = strings;
-            (f.fmi3InstantiateModelExchange)(
-                name,
-                token,
-                resource_path,
-                visible,
-                logging_on,
-                env,
-                log,
-            )
-        };
+        let c = unsafe { instantiate(name, token, path, visible, logging_on, env, log) };
         Self::made(f, c, sink)
     }
 
@@ -116,16 +97,9 @@ impl<'f> Instance3<'f> {
     /// # Errors
     /// When it is not OK.
     pub fn try_enter(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        ok(
-            self.fmi3EnterInitializationMode(
-                false,
-                0.0,
-                start,
-                stop.is_some(),
-                stop.unwrap_or(0.0),
-            ),
-            "fmi3EnterInitializationMode",
-        )
+        let (defined, stop) = (stop.is_some(), stop.unwrap_or(0.0));
+        let status = self.fmi3EnterInitializationMode(false, 0.0, start, defined, stop);
+        ok(status, "fmi3EnterInitializationMode")
     }
 
     /// # Errors
@@ -150,19 +124,8 @@ impl<'f> Instance3<'f> {
     #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> fmi3Status {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        // SAFETY: valid out-pointers; `c` is NULL or live.
-        unsafe {
-            (self.f.fmi3DoStep)(
-                self.c,
-                t,
-                h,
-                true,
-                &mut event,
-                &mut terminate,
-                &mut early,
-                &mut last,
-            )
-        }
+        let outs = (Some(&mut event), Some(&mut terminate), Some(&mut early));
+        self.fmi3DoStep((t, h, true), outs.0, outs.1, outs.2, Some(&mut last))
     }
 
     /// `fmi3GetFloat64(vr, out)`; the lengths must agree.
@@ -201,16 +164,14 @@ impl<'f> Instance3<'f> {
 /// `fmi3Get<Type>` and `fmi3Set<Type>`: `nvr` value references, `n_values` values.
 macro_rules! values {
     ($($get:ident, $set:ident: $t:ty;)*) => {$(
-        pub fn $get(&self, vr: Option<&[u32]>, nvr: usize, value: Option<&mut [$t]>, n_values: usize) -> fmi3Status {
-            let (vr, value) = (array(vr, nvr, "valueReferences"), array_mut(value, n_values, "values"));
-            // SAFETY: NULL or arrays of `nvr` and `n_values` elements.
-            unsafe { (self.f.$get)(self.c, vr, nvr, value, n_values) }
+        pub fn $get(&self, vr: Option<&[u32]>, nvr: usize, v: Option<&mut [$t]>, n: usize) -> u32 {
+            // SAFETY: NULL or arrays of `nvr` and `n` elements.
+            unsafe { (self.f.$get)(self.c, array(vr, nvr), nvr, array_mut(v, n), n) }
         }
 
-        pub fn $set(&self, vr: Option<&[u32]>, nvr: usize, value: Option<&[$t]>, n_values: usize) -> fmi3Status {
-            let (vr, value) = (array(vr, nvr, "valueReferences"), array(value, n_values, "values"));
-            // SAFETY: NULL or arrays of `nvr` and `n_values` elements.
-            unsafe { (self.f.$set)(self.c, vr, nvr, value, n_values) }
+        pub fn $set(&self, vr: Option<&[u32]>, nvr: usize, v: Option<&[$t]>, n: usize) -> u32 {
+            // SAFETY: NULL or arrays of `nvr` and `n` elements.
+            unsafe { (self.f.$set)(self.c, array(vr, nvr), nvr, array(v, n), n) }
         }
     )*};
 }
@@ -226,10 +187,11 @@ macro_rules! partials {
             (seed, n_seed): (Option<&[f64]>, usize),
             (sensitivity, n_sensitivity): (Option<&mut [f64]>, usize),
         ) -> fmi3Status {
-            let (u, k) = (array(unknowns, n_unknowns, "unknowns"), array(knowns, n_knowns, "knowns"));
-            let (s, out) = (array(seed, n_seed, "seed"), array_mut(sensitivity, n_sensitivity, "sensitivity"));
+            let (u, k) = (array(unknowns, n_unknowns), array(knowns, n_knowns));
+            let (s, out) = (array(seed, n_seed), array_mut(sensitivity, n_sensitivity));
+            let f = self.f.$name;
             // SAFETY: NULL or arrays of their stated lengths.
-            unsafe { (self.f.$name)(self.c, u, n_unknowns, k, n_knowns, s, n_seed, out, n_sensitivity) }
+            unsafe { f(self.c, u, n_unknowns, k, n_knowns, s, n_seed, out, n_sensitivity) }
         }
     )*};
 }
@@ -263,6 +225,7 @@ impl Instance3<'_> {
 
     /// `fmi3DoStep` with NULL or real out-arguments: `eventHandlingNeeded`,
     /// `terminateSimulation`, `earlyReturn`, `lastSuccessfulTime`.
+    #[inline]
     pub fn fmi3DoStep(
         &self,
         (t, h, no_prior): (f64, f64, bool),
@@ -287,19 +250,9 @@ impl Instance3<'_> {
         [a, b, c, d, e]: [Option<&mut bool>; 5],
         next_event_time: Option<&mut f64>,
     ) -> fmi3Status {
-        let f = self.f.fmi3UpdateDiscreteStates;
+        let (f, [a, b, c, d, e]) = (self.f.fmi3UpdateDiscreteStates, [a, b, c, d, e].map(out));
         // SAFETY: NULL or valid out-pointers.
-        unsafe {
-            f(
-                self.c,
-                out(a),
-                out(b),
-                out(c),
-                out(d),
-                out(e),
-                out(next_event_time),
-            )
-        }
+        unsafe { f(self.c, a, b, c, d, e, out(next_event_time)) }
     }
 
     me_calls!(fmi3Status, bool:
@@ -331,25 +284,21 @@ impl Instance3<'_> {
         n_values: usize,
     ) -> fmi3Status {
         let f = self.f.fmi3GetOutputDerivatives;
-        let vr = array(vr, nvr, "valueReferences");
+        let vr = array(vr, nvr);
         // SAFETY: NULL or arrays of their stated lengths.
         unsafe {
             f(
                 self.c,
                 vr,
                 nvr,
-                array(orders, nvr, "orders"),
-                array_mut(values, n_values, "values"),
+                array(orders, nvr),
+                array_mut(values, n_values),
                 n_values,
             )
         }
     }
 
-    pub fn fmi3GetNumberOfVariableDependencies(
-        &self,
-        vr: u32,
-        n: Option<&mut usize>,
-    ) -> fmi3Status {
+    pub fn fmi3GetNumberOfVariableDependencies(&self, vr: u32, n: Option<&mut usize>) -> u32 {
         // SAFETY: NULL or a valid out-pointer.
         unsafe { (self.f.fmi3GetNumberOfVariableDependencies)(self.c, vr, out(n)) }
     }
@@ -363,16 +312,12 @@ impl Instance3<'_> {
         (elements, independents, independent_elements, kinds): Dependencies,
         n: usize,
     ) -> fmi3Status {
-        let e = array_mut(elements, n, "elementIndicesOfDependent");
-        let i = array_mut(independents, n, "independents");
-        let ie = array_mut(independent_elements, n, "elementIndicesOfIndependents");
-        let k = array_mut(kinds, n, "dependencyKinds");
+        let (e, i) = (array_mut(elements, n), array_mut(independents, n));
+        let (ie, k) = (array_mut(independent_elements, n), array_mut(kinds, n));
         // SAFETY: NULL or arrays of `n` elements.
         unsafe { (self.f.fmi3GetVariableDependencies)(self.c, dependent, e, i, ie, k, n) }
     }
 }
-
-fmu_state_calls!(Instance3: fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize, fmi3SerializeFMUState, fmi3DeserializeFMUState);
 
 impl Instance3<'_> {
     /// The FMI 2.0 functions without pointers but the instance, the value and the status
@@ -403,17 +348,8 @@ constructors!(
     fmu::xml::instantiation_token,
     |f, name, token, sink, on| {
         named("fmi3InstantiateCoSimulation", name, token, |name, token| {
-            let options = (false, on, false, false);
-            Self::fmi3InstantiateCoSimulation(
-                f,
-                Some(name),
-                Some(token),
-                None,
-                options,
-                None,
-                0,
-                sink,
-            )
+            let (name, token, options) = (Some(name), Some(token), (false, on, false, false));
+            Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
         })
     }
 );
@@ -429,15 +365,11 @@ impl Instance3<'static> {
         let token = fmu::xml::instantiation_token::<M>();
         let f = Functions3::in_process::<M>();
         let sink = Some(Box::new(Sink::recording()));
-        named(
-            "fmi3InstantiateModelExchange",
-            name,
-            &token,
-            |name, token| {
-                let strings = (Some(name), Some(token), None);
-                Self::fmi3InstantiateModelExchange(f, strings, (false, logging_on), sink)
-            },
-        )
-        .unwrap_or_else(|e| panic!("{e}"))
+        let instantiate = |name: &CStr, token: &CStr| {
+            let strings = (Some(name), Some(token), None);
+            Self::fmi3InstantiateModelExchange(f, strings, (false, logging_on), sink)
+        };
+        named("fmi3InstantiateModelExchange", name, &token, instantiate)
+            .unwrap_or_else(|e| panic!("{e}"))
     }
 }

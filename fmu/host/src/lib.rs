@@ -29,4 +29,4 @@ pub use functions::{Functions, Functions3};
 pub use instance::{Callbacks, Handle, Instance, Table};
 pub use instance3::Instance3;
 pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};
-pub use states::{FmuStates, StateArg, StateId};
+pub use states::{FmuStates, StateArg, StateFunctions, StateId};

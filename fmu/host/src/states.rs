@@ -1,7 +1,7 @@
 //! The FMU states an instance keeps, for either FMI version: the FMU only ever sees NULL or a
 //! live state of the very instance it is called with, named by a [`StateId`]. Both versions'
 //! FMU-state functions have the same C shape (`fmi2FMUstate` and `fmi3FMUState` are both
-//! `void *`), so one macro writes both instances' calls of them.
+//! `void *`), so one implementation of [`FmuStates`] serves both.
 
 use std::cell::RefCell;
 use std::os::raw::c_void;
@@ -81,29 +81,32 @@ impl States {
     }
 }
 
+/// One version's six FMU-state functions, with the version's byte type `B` (`fmi2Byte` is a
+/// `char`, `fmi3Byte` a `uint8_t`): every other argument has the same C type in both.
+pub struct StateFunctions<B> {
+    pub get: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
+    pub set: unsafe extern "C" fn(*mut c_void, *mut c_void) -> u32,
+    pub free: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
+    pub size: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> u32,
+    pub serialize: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut B, usize) -> u32,
+    pub deserialize: unsafe extern "C" fn(*mut c_void, *const B, usize, *mut *mut c_void) -> u32,
+}
+
 /// The FMU-state calls of an instance of either version, under one name each, so that the
-/// reliability harness drives both with one code.
+/// reliability harness and the tests drive both with one code: `fmi2GetFMUstate` /
+/// `fmi3GetFMUState` and so on, the state pointers as [`StateArg`] and [`StateId`].
 pub trait FmuStates {
-    /// `fmi2GetFMUstate` / `fmi3GetFMUState`: the status and the state the pointer names
-    /// afterwards.
+    /// The status and the state the pointer names afterwards.
     fn get_fmu_state(&self, arg: StateArg) -> (u32, Option<StateId>);
-    /// `fmi2SetFMUstate` / `fmi3SetFMUState` of NULL or a live state.
+    /// Of NULL or a live state.
     fn set_fmu_state(&self, state: Option<StateId>) -> u32;
-    /// `fmi2FreeFMUstate` / `fmi3FreeFMUState`: the status and whether the pointer is NULL
-    /// afterwards (the state, if it was one, then no longer kept).
+    /// The status and whether the pointer is NULL afterwards (the state, if it was one, then
+    /// no longer kept).
     fn free_fmu_state(&self, arg: StateArg) -> (u32, bool);
-    /// `fmi2SerializedFMUstateSize` / `fmi3SerializedFMUStateSize`.
     fn serialized_fmu_state_size(&self, state: Option<StateId>, size: Option<&mut usize>) -> u32;
-    /// `fmi2SerializeFMUstate` / `fmi3SerializeFMUState` into the first `n` bytes of `buffer`
-    /// (NULL for `None`).
-    fn serialize_fmu_state(
-        &self,
-        state: Option<StateId>,
-        n: usize,
-        buffer: Option<&mut [u8]>,
-    ) -> u32;
-    /// `fmi2DeSerializeFMUstate` / `fmi3DeserializeFMUState` of the first `n` bytes of `bytes`
-    /// (NULL for `None`).
+    /// Into the first `n` bytes of `buffer` (NULL for `None`).
+    fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32;
+    /// Of the first `n` bytes of `bytes` (NULL for `None`).
     fn deserialize_fmu_state(
         &self,
         bytes: Option<&[u8]>,
@@ -112,81 +115,47 @@ pub trait FmuStates {
     ) -> (u32, Option<StateId>);
 }
 
-/// The FMU-state calls of `$instance` (whose table is `self.f`, its handle `self.c`, its
-/// [`States`] `self.states`) by their C names, and [`FmuStates`] by them.
-macro_rules! fmu_state_calls {
-    ($instance:ident: $get:ident, $set:ident, $free:ident, $size:ident, $serialize:ident, $deserialize:ident) => {
-        #[allow(non_snake_case)]
-        impl $instance<'_> {
-            #[doc = concat!("`", stringify!($get), "`: see [`FmuStates::get_fmu_state`].")]
-            pub fn $get(&self, arg: crate::StateArg) -> (u32, Option<crate::StateId>) {
-                let f = self.f.$get;
-                // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
-                self.states.with_arg(arg, |p| unsafe { f(self.c, p) })
-            }
+impl<F: crate::Table> FmuStates for crate::Handle<'_, F> {
+    fn get_fmu_state(&self, arg: StateArg) -> (u32, Option<StateId>) {
+        let f = self.f.state_functions().get;
+        // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
+        self.states.with_arg(arg, |p| unsafe { f(self.c, p) })
+    }
 
-            #[doc = concat!("`", stringify!($set), "` of NULL or a live state.")]
-            pub fn $set(&self, state: Option<crate::StateId>) -> u32 {
-                // SAFETY: NULL or a live state of this instance.
-                unsafe { (self.f.$set)(self.c, self.states.pointer(state)) }
-            }
+    fn set_fmu_state(&self, state: Option<StateId>) -> u32 {
+        // SAFETY: NULL or a live state of this instance.
+        unsafe { (self.f.state_functions().set)(self.c, self.states.pointer(state)) }
+    }
 
-            #[doc = concat!("`", stringify!($free), "`: see [`FmuStates::free_fmu_state`].")]
-            pub fn $free(&self, arg: crate::StateArg) -> (u32, bool) {
-                let f = self.f.$free;
-                // SAFETY: as for the get call.
-                let (status, left) = self.states.with_arg(arg, |p| unsafe { f(self.c, p) });
-                (status, left.is_none())
-            }
+    fn free_fmu_state(&self, arg: StateArg) -> (u32, bool) {
+        let f = self.f.state_functions().free;
+        // SAFETY: as for the get call.
+        let (status, left) = self.states.with_arg(arg, |p| unsafe { f(self.c, p) });
+        (status, left.is_none())
+    }
 
-            pub fn $size(&self, state: Option<crate::StateId>, size: Option<&mut usize>) -> u32 {
-                let p = self.states.pointer(state);
-                // SAFETY: NULL or a live state; NULL or a valid out-pointer.
-                unsafe { (self.f.$size)(self.c, p, crate::args::out(size)) }
-            }
+    fn serialized_fmu_state_size(&self, state: Option<StateId>, size: Option<&mut usize>) -> u32 {
+        let p = self.states.pointer(state);
+        // SAFETY: NULL or a live state; NULL or a valid out-pointer.
+        unsafe { (self.f.state_functions().size)(self.c, p, crate::args::out(size)) }
+    }
 
-            #[doc = concat!("`", stringify!($serialize), "` into the first `n` bytes of `buffer` (NULL for `None`).")]
-            pub fn $serialize(&self, state: Option<crate::StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32 {
-                let p = self.states.pointer(state);
-                let buffer = crate::args::array_mut(buffer, n, "serializedState").cast();
-                // SAFETY: NULL or a live state; NULL or `n` writable bytes.
-                unsafe { (self.f.$serialize)(self.c, p, buffer, n) }
-            }
+    fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32 {
+        let (p, buffer) = (self.states.pointer(s), crate::args::array_mut(buffer, n));
+        // SAFETY: NULL or a live state; NULL or `n` writable bytes.
+        unsafe { (self.f.state_functions().serialize)(self.c, p, buffer.cast(), n) }
+    }
 
-            #[doc = concat!("`", stringify!($deserialize), "` of the first `n` bytes of `bytes` (NULL for `None`).")]
-            pub fn $deserialize(
-                &self,
-                bytes: Option<&[u8]>,
-                n: usize,
-                arg: crate::StateArg,
-            ) -> (u32, Option<crate::StateId>) {
-                let bytes = crate::args::array(bytes, n, "serializedState").cast();
-                let f = self.f.$deserialize;
-                // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
-                self.states.with_arg(arg, |p| unsafe { f(self.c, bytes, n, p) })
-            }
-        }
-
-        impl crate::FmuStates for $instance<'_> {
-            fn get_fmu_state(&self, arg: crate::StateArg) -> (u32, Option<crate::StateId>) {
-                self.$get(arg)
-            }
-            fn set_fmu_state(&self, state: Option<crate::StateId>) -> u32 {
-                self.$set(state)
-            }
-            fn free_fmu_state(&self, arg: crate::StateArg) -> (u32, bool) {
-                self.$free(arg)
-            }
-            fn serialized_fmu_state_size(&self, state: Option<crate::StateId>, size: Option<&mut usize>) -> u32 {
-                self.$size(state, size)
-            }
-            fn serialize_fmu_state(&self, state: Option<crate::StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32 {
-                self.$serialize(state, n, buffer)
-            }
-            fn deserialize_fmu_state(&self, bytes: Option<&[u8]>, n: usize, arg: crate::StateArg) -> (u32, Option<crate::StateId>) {
-                self.$deserialize(bytes, n, arg)
-            }
-        }
-    };
+    fn deserialize_fmu_state(
+        &self,
+        bytes: Option<&[u8]>,
+        n: usize,
+        arg: StateArg,
+    ) -> (u32, Option<StateId>) {
+        let bytes = crate::args::array(bytes, n).cast();
+        let f = self.f.state_functions().deserialize;
+        // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
+        self.states
+            .with_arg(arg, |p| unsafe { f(self.c, bytes, n, p) })
+    }
 }
-pub(crate) use fmu_state_calls;

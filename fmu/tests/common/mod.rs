@@ -11,6 +11,7 @@ use fmu::{
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::ffi::CString;
+use std::ptr::null_mut;
 
 /// A variable of any kind, for what the constructors of `Variable` do not cover.
 const fn var(kind: Kind, causality: Causality, variability: Variability) -> Variable {
@@ -276,4 +277,110 @@ pub fn refused(instance: &Instance, status: fmi2Status, message: &str) {
         "{:?}",
         instance.messages()
     );
+}
+
+/// FMU states as raw pointers, for the misuse tests of the layer: states that no instance
+/// keeps, handed to any instance (the host's safe calls take only an instance's own states).
+pub trait RawStates {
+    fn get_raw_state(&self) -> fmi2FMUstate;
+    /// # Safety
+    /// `s` is NULL or a state this FMU gave out and did not free (of this instance or another
+    /// one, of this model or another: which the FMU must tell apart).
+    unsafe fn set_raw_state(&self, s: fmi2FMUstate) -> fmi2Status;
+    /// # Safety
+    /// As for [`RawStates::set_raw_state`].
+    unsafe fn free_raw_state(&self, s: fmi2FMUstate);
+    /// # Safety
+    /// As for [`RawStates::set_raw_state`].
+    unsafe fn serialize_raw(&self, s: fmi2FMUstate) -> Vec<u8>;
+    fn deserialize_raw(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate);
+}
+
+impl RawStates for Instance<'_> {
+    /// A new FMU state that this instance does not keep: the caller frees it (or
+    /// `fmi2FreeInstance` does), and may hand it to any instance.
+    ///
+    /// # Panics
+    /// Unless the call is OK and gives a state.
+    fn get_raw_state(&self) -> fmi2FMUstate {
+        let mut p = null_mut();
+        // SAFETY: a valid out-pointer to NULL.
+        let status = unsafe { (self.functions().fmi2GetFMUstate)(self.component(), &mut p) };
+        assert_eq!(status, OK, "fmi2GetFMUstate: {}", self.last_error());
+        assert!(!p.is_null(), "fmi2GetFMUstate: OK without a state");
+        p
+    }
+
+    /// `fmi2SetFMUstate(s)`.
+    ///
+    /// # Safety
+    /// `s` is NULL or a state this FMU gave out and did not free (of this instance or another
+    /// one, of this model or another: which the FMU must tell apart).
+    unsafe fn set_raw_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: the caller's promise.
+        unsafe { (self.functions().fmi2SetFMUstate)(self.component(), s) }
+    }
+
+    /// Frees `s`.
+    ///
+    /// # Safety
+    /// As for [`Self::set_raw_state`].
+    ///
+    /// # Panics
+    /// Unless the call is OK and clears the pointer.
+    unsafe fn free_raw_state(&self, mut s: fmi2FMUstate) {
+        // SAFETY: the caller's promise.
+        let status = unsafe { (self.functions().fmi2FreeFMUstate)(self.component(), &mut s) };
+        assert_eq!(status, OK, "fmi2FreeFMUstate: {}", self.last_error());
+        assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
+    }
+
+    /// The serialized form of `s`.
+    ///
+    /// # Safety
+    /// As for [`Self::set_raw_state`].
+    ///
+    /// # Panics
+    /// Unless both calls are OK.
+    unsafe fn serialize_raw(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0;
+        // SAFETY: the caller's promise; a valid out-pointer.
+        let status = unsafe {
+            (self.functions().fmi2SerializedFMUstateSize)(self.component(), s, &mut size)
+        };
+        assert_eq!(
+            status,
+            OK,
+            "fmi2SerializedFMUstateSize: {}",
+            self.last_error()
+        );
+        let mut bytes = vec![0_u8; size];
+        // SAFETY: the caller's promise; `size` writable bytes.
+        let status = unsafe {
+            (self.functions().fmi2SerializeFMUstate)(
+                self.component(),
+                s,
+                bytes.as_mut_ptr().cast(),
+                size,
+            )
+        };
+        assert_eq!(status, OK, "fmi2SerializeFMUstate: {}", self.last_error());
+        bytes
+    }
+
+    /// Deserializes into a new state that this instance does not keep: the status and the
+    /// state (NULL on failure).
+    fn deserialize_raw(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let mut p = null_mut();
+        // SAFETY: `bytes.len()` readable bytes, a valid out-pointer to NULL.
+        let status = unsafe {
+            (self.functions().fmi2DeSerializeFMUstate)(
+                self.component(),
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut p,
+            )
+        };
+        (status, p)
+    }
 }

@@ -5,7 +5,7 @@
 
 use fmu::c::*;
 use fmu_host::Sink;
-use fmu_host::{Counting, Functions, Instance, StateArg};
+use fmu_host::{Counting, FmuStates, Functions, Instance, StateArg};
 use ftsmc_controller::vars::vr;
 use ftsmc_controller::Controller;
 
@@ -128,7 +128,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
         Setup::Stepping,
         |h| {
             let blob = [7u8; 40];
-            h.fmi2DeSerializeFMUstate(Some(&blob), blob.len(), StateArg::New)
+            h.deserialize_fmu_state(Some(&blob), blob.len(), StateArg::New)
                 .0
         },
         "fmi2DeSerializeFMUstate",
@@ -137,7 +137,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
     (
         "NULL FMU state",
         Setup::Stepping,
-        |h| h.fmi2SetFMUstate(None),
+        |h| h.set_fmu_state(None),
         "fmi2SetFMUstate",
         &["FMUstate is NULL"],
     ),

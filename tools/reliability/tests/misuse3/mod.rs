@@ -14,7 +14,7 @@
 use fmu::fmi3::c::*;
 use fmu::state::{Interface, State};
 use fmu::{Causality, Kind, Model};
-use fmu_host::{Functions, Functions3, Instance, Instance3, StateArg};
+use fmu_host::{FmuStates, Functions, Functions3, Instance, Instance3, StateArg};
 
 /// A call with an instance.
 type Call = Box<dyn Fn(&Instance3<'static>) -> fmi3Status>;
@@ -291,30 +291,30 @@ fn bad_arguments<M: Model>() {
             step(1.0, 1e-3, None),
         ),
         case("fmi3GetFMUState", "FMUState is NULL", |i| {
-            i.fmi3GetFMUState(StateArg::Null).0
+            i.get_fmu_state(StateArg::Null).0
         }),
-        case("fmi3SetFMUState", "NULL", |i| i.fmi3SetFMUState(None)),
+        case("fmi3SetFMUState", "NULL", |i| i.set_fmu_state(None)),
         case("fmi3FreeFMUState", "FMUState is NULL", |i| {
-            i.fmi3FreeFMUState(StateArg::Null).0
+            i.free_fmu_state(StateArg::Null).0
         }),
         case("fmi3SerializedFMUStateSize", "size is NULL", |i| {
-            let (_, state) = i.fmi3GetFMUState(StateArg::New);
-            i.fmi3SerializedFMUStateSize(state, None)
+            let (_, state) = i.get_fmu_state(StateArg::New);
+            i.serialized_fmu_state_size(state, None)
         }),
         case("fmi3SerializeFMUState", "", |i| {
-            let (_, state) = i.fmi3GetFMUState(StateArg::New);
-            i.fmi3SerializeFMUState(state, 4, Some(&mut [0; 4]))
+            let (_, state) = i.get_fmu_state(StateArg::New);
+            i.serialize_fmu_state(state, 4, Some(&mut [0; 4]))
         }),
         case(
             "fmi3DeserializeFMUState",
             "serializedState[] is NULL but its length is 8",
-            |i| i.fmi3DeserializeFMUState(None, 8, StateArg::New).0,
+            |i| i.deserialize_fmu_state(None, 8, StateArg::New).0,
         ),
         case(
             "fmi3DeserializeFMUState",
             "(64 bytes; header unreadable",
             |i| {
-                i.fmi3DeserializeFMUState(Some(&[0x5a; 64]), 64, StateArg::New)
+                i.deserialize_fmu_state(Some(&[0x5a; 64]), 64, StateArg::New)
                     .0
             },
         ),
@@ -325,7 +325,7 @@ fn bad_arguments<M: Model>() {
                 // A state of this FMU's FMI 2.0 side, which says so.
                 let two = Instance::quiet::<M>();
                 let blob = two.serialize(two.get_state());
-                i.fmi3DeserializeFMUState(Some(&blob), blob.len(), StateArg::New)
+                i.deserialize_fmu_state(Some(&blob), blob.len(), StateArg::New)
                     .0
             },
         ),
