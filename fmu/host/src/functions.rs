@@ -186,20 +186,6 @@ impl Functions {
             fmi2SetString fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
             fmi2GetBooleanStatus fmi2GetStringStatus)
     }
-
-    /// [`call_each`](Self::call_each) with a NULL instance: every call must be refused.
-    #[must_use]
-    pub fn each_with_null_instance(&self) -> Vec<(&'static str, fmi2Status)> {
-        // SAFETY: NULL.
-        unsafe { self.call_each(std::ptr::null_mut()) }
-    }
-
-    /// The layer's generic functions for `M`, in this process: a `'static` table (a constant,
-    /// nothing allocated).
-    #[must_use]
-    pub fn in_process<M: Model>() -> &'static Self {
-        &InProcess::<M>::FUNCTIONS
-    }
 }
 
 impl Functions3 {
@@ -212,27 +198,31 @@ impl Functions3 {
     pub(crate) unsafe fn call_each(&self, c: fmi3Instance) -> Vec<(&'static str, u32)> {
         functions3!(call_each!(self, c, fmi3FreeInstance;))
     }
-
-    /// Every FMI 3.0 function that takes an instance, then `fmi3FreeInstance`, with a NULL
-    /// instance and every other argument NULL, zero or false: each C name with its status
-    /// (every call must be refused).
-    #[must_use]
-    pub fn each_with_null_instance(&self) -> Vec<(&'static str, u32)> {
-        // SAFETY: NULL.
-        unsafe { self.call_each(std::ptr::null_mut()) }
-    }
-
-    /// The layer's generic FMI 3.0 functions for `M`, in this process (a constant).
-    #[must_use]
-    pub fn in_process<M: Model>() -> &'static Self {
-        &InProcess::<M>::FUNCTIONS3
-    }
 }
 
 /// `Table` of a table type whose instance functions take `*mut c_void` (both versions').
 macro_rules! table_impl {
-    ($($functions:ident, $byte:ty: $free:ident $get:ident $set:ident $free_state:ident
-        $size:ident $serialize:ident $deserialize:ident;)*) => {$(
+    ($($functions:ident, $byte:ty, $constant:ident: $free:ident $get:ident $set:ident
+        $free_state:ident $size:ident $serialize:ident $deserialize:ident;)*) => {$(
+        impl $functions {
+            /// Every function that takes an instance (FMI 2.0: those without pointers but the
+            /// instance, the value and the status functions), then the version's
+            /// `FreeInstance`, with a NULL instance and every other argument NULL, zero or
+            /// false: each C name with its status (every call must be refused).
+            #[must_use]
+            pub fn each_with_null_instance(&self) -> Vec<(&'static str, u32)> {
+                // SAFETY: NULL.
+                unsafe { self.call_each(std::ptr::null_mut()) }
+            }
+
+            /// The layer's generic functions for `M`, in this process: a `'static` table (a
+            /// constant, nothing allocated).
+            #[must_use]
+            pub fn in_process<M: Model>() -> &'static Self {
+                &InProcess::<M>::$constant
+            }
+        }
+
         impl crate::Table for $functions {
             type Byte = $byte;
             fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void) {
@@ -255,9 +245,9 @@ macro_rules! table_impl {
     )*};
 }
 table_impl! {
-    Functions, fmu::c::fmi2Byte: fmi2FreeInstance fmi2GetFMUstate fmi2SetFMUstate
+    Functions, fmu::c::fmi2Byte, FUNCTIONS: fmi2FreeInstance fmi2GetFMUstate fmi2SetFMUstate
         fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate;
-    Functions3, u8: fmi3FreeInstance fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState
+    Functions3, u8, FUNCTIONS3: fmi3FreeInstance fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState
         fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState;
 }
 

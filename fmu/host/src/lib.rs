@@ -1,18 +1,18 @@
 //! The in-process test host of the project: how the tests, the reliability harness, the fuzz
-//! targets and the benchmarks call the layer's generic functions of a model, including the calls
-//! a well-behaved importer cannot make. A packaged shared library is loaded and called through
-//! rust-fmi's importer (the `fmi` crate) instead.
+//! targets and the allocation and in-process benchmarks call the layer's generic functions of
+//! a model, including the calls a well-behaved importer cannot make. A packaged shared library
+//! is loaded and called through rust-fmi's importer (the `fmi` crate) instead; which of the two
+//! calls what, and why, is in `docs/reliability.md` ("Which importer calls the FMUs").
 //!
 //! - [`Functions`], [`Functions3`]: the tables of a model's FMI 2.0 and FMI 3.0 C functions, in
-//!   process ([`Functions::in_process`], the layer's generic functions for a model).
+//!   process ([`Functions::in_process`]), each typed by fmi-sys's alias of the standard's
+//!   headers.
 //! - [`Instance`], [`Instance3`]: one FMI 2.0 or FMI 3.0 instance behind a safe API, including
 //!   the misuse calls (NULL pointers, wrong lengths, NULL instances) made safe as the module
 //!   documentation of `instance` says; [`FmuStates`], their FMU-state calls under one name.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`, and the
 //!   FMI 3.0 `fmi3LogMessageCallback` [`LOG_MESSAGE`] into the same sinks).
 //! - [`Counting`]: a counting global allocator; [`thread_cpu_time`], to bound a call.
-//!
-//! This crate and the FMI layer are the only ones with `unsafe` code.
 
 mod args;
 mod clock;
