@@ -365,7 +365,8 @@ slave! { Instance, "FMI 2.0", fmu::xml::guid, try_setup, get_reals_into, set_rea
     |source, name, token, sink| {
         let logger = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
         let (co_simulation, off) = (fmu::c::fmi2Type_fmi2CoSimulation, fmu::c::fmi2False);
-        Instance::fmi2Instantiate(source.0, Some(name), co_simulation, Some(token), None, logger, off, off)
+        let (name, token) = (Some(name), Some(token));
+        Instance::fmi2Instantiate(source.0, name, co_simulation, token, None, logger, off, off)
             .map_err(|records| format!("fmi2Instantiate refused: {records:?}"))
     }
 }
@@ -373,7 +374,8 @@ slave! { Instance, "FMI 2.0", fmu::xml::guid, try_setup, get_reals_into, set_rea
 slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, try_enter, get_float64_into, set_float64,
     |source, name, token, sink| {
         let no_options = (false, false, false, false);
-        Instance3::fmi3InstantiateCoSimulation(source.1, Some(name), Some(token), None, no_options, None, 0, sink)
+        let (f, name, token) = (source.1, Some(name), Some(token));
+        Instance3::fmi3InstantiateCoSimulation(f, name, token, None, no_options, None, 0, sink)
             .map_err(|records| format!("fmi3InstantiateCoSimulation refused: {records:?}"))
     }
 }

@@ -1,10 +1,10 @@
-//! FMI 3.0 Model Exchange (FMI 3.0.2 chapter 3, through [`fmu_host::Instance3`]), in the
-//! programs of [`FMI3_ME_PROGRAM`](super::FMI3_ME_PROGRAM): `fmi3InstantiateModelExchange` with
-//! any arguments (an instance exactly when they are valid and the model offers Model
-//! Exchange), each Model Exchange function with fuzzed times, states, lengths and NULL
-//! arguments, a few explicit Euler steps in Continuous-Time Mode, and those steps repeated from
-//! a restored FMU state. Besides the oracle's checks after every call (with [`transition`](super::oracle::transition) for
-//! the state machines of both interfaces):
+//! FMI 3.0 Model Exchange (FMI 3.0.2 chapter 3, through [`fmu_host::Instance3`]), in the programs
+//! of [`FMI3_ME_PROGRAM`](super::FMI3_ME_PROGRAM): `fmi3InstantiateModelExchange` with any
+//! arguments (an instance exactly when they are valid and the model offers Model Exchange), each
+//! Model Exchange function with fuzzed times, states, lengths and NULL arguments, a few explicit
+//! Euler steps in Continuous-Time Mode, and those steps repeated from a restored FMU state. Besides
+//! the oracle's checks after every call (with [`transition`](super::oracle::transition) for the
+//! state machines of both interfaces):
 //! - a wrong `nContinuousStates` or `nEventIndicators`, a NULL array or out-argument, a
 //!   non-finite time or state is never OK;
 //! - OK out-arguments say what a model without events says: no discrete update, no event, no

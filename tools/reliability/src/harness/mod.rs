@@ -1,15 +1,15 @@
 //! The FMI call-sequence interpreter shared by the fuzz targets and the corpus replay.
 //!
-//! [`run`] reads `data` as a program: each operation is one byte choosing an FMI function,
-//! followed by the bytes of its arguments (instance slot, value references, values, step sizes,
-//! null pointers, FMU states, serialized blobs). It calls the generic functions of
-//! [`fmu::fmi2`] in-process through the safe misuse calls of [`fmu_host::Instance`], as a host
-//! would, within the host's obligations of FMI 2.0.5 section 2.1: every pointer is NULL or valid (an array with its true length), instances and
-//! FMU states are only used while alive. Everything else is fair game: wrong states, unknown
-//! value references, NaN and infinities, subnormals, zero, negative and huge step sizes, NULL
-//! where the standard does not allow it, foreign, truncated and corrupted serialized states
-//! (also with a recomputed checksum, so that the decoder itself is exercised), and reset,
-//! terminate and free in any order.
+//! [`run`] reads `data` as a program: each operation is one byte choosing an FMI function, followed
+//! by the bytes of its arguments (instance slot, value references, values, step sizes, null
+//! pointers, FMU states, serialized blobs). It calls the generic functions of [`fmu::fmi2`]
+//! in-process through the safe misuse calls of [`fmu_host::Instance`], as a host would, within the
+//! host's obligations of FMI 2.0.5 section 2.1: every pointer is NULL or valid (an array with its
+//! true length), instances and FMU states are only used while alive. Everything else is fair game:
+//! wrong states, unknown value references, NaN and infinities, subnormals, zero, negative and huge
+//! step sizes, NULL where the standard does not allow it, foreign, truncated and corrupted
+//! serialized states (also with a recomputed checksum, so that the decoder itself is exercised),
+//! and reset, terminate and free in any order.
 //!
 //! After every call it checks (a panic here is a finding):
 //! - the status is one of `fmi2OK` .. `fmi2Fatal` (never `fmi2Pending`);
@@ -40,10 +40,10 @@
 //! state machines of both FMI 3.0 interfaces after every FMI 3.0 call (`oracle::transition`).
 
 //!
-//! The modules: `input` decodes the bytes into arguments, `ops`, `ops3` and `me3` make the FMI
-//! 2.0, FMI 3.0 and FMI 3.0 Model Exchange calls (one operation at a time, the instances and their FMU states in slots),
-//! `states` the FMU-state operations of either version, `oracle` checks the invariants after
-//! each call, `version` is what they need to know of a version.
+//! The modules: `input` decodes the bytes into arguments, `ops`, `ops3` and `me3` make the FMI 2.0,
+//! FMI 3.0 and FMI 3.0 Model Exchange calls (one operation at a time, the instances and their FMU
+//! states in slots), `states` the FMU-state operations of either version, `oracle` checks the
+//! invariants after each call, `version` is what they need to know of a version.
 
 mod input;
 mod me3;
