@@ -2,10 +2,8 @@
 //! information, enumeration types and each variable (section 2.2.7's table, start values,
 //! bounds, units, enumeration starts). Each problem is a message that names what it concerns.
 
-use super::rules::{
-    allowed_initials, causality_name, combination_allowed, effective_initial, has_start,
-    initial_name, type_name, variability_name,
-};
+use super::rules::{allowed_initials, causality_name, combination_allowed, effective_initial};
+use super::rules::{initial_name, start_text, type_name, variability_name};
 use super::writer::{illegal_xml_char, real};
 use crate::model::{DefaultExperiment, ModelInfo};
 use crate::var::{Causality, EnumType, Initial, Kind, Variability, Variable};
@@ -21,15 +19,15 @@ pub struct DeclarationError {
 impl fmt::Display for DeclarationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "the declaration of model {} is invalid:", self.model)?;
-        for p in &self.problems {
-            write!(f, "\n  - {p}")?;
-        }
-        Ok(())
+        self.problems
+            .iter()
+            .try_for_each(|p| write!(f, "\n  - {p}"))
     }
 }
 
 impl std::error::Error for DeclarationError {}
 
+/// A problem if `s` holds a character XML cannot carry, even escaped.
 fn check_string(what: &str, s: &str, p: &mut Vec<String>) {
     if let Some(c) = illegal_xml_char(s) {
         p.push(format!("{what} contains {c:?}, which XML cannot carry"));
@@ -39,11 +37,10 @@ fn check_string(what: &str, s: &str, p: &mut Vec<String>) {
 pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     let id = info.model_identifier;
     let mut chars = id.chars();
-    let c_identifier = chars
+    let head = chars
         .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if !c_identifier {
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    if !(head && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')) {
         p.push(format!(
             "model_identifier {id:?} is not a C identifier (it names the shared library and the FMU)"
         ));
@@ -72,51 +69,49 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
             "default experiment: expected 0 < step size <= stop - start but was {step_size}"
         ));
     }
-    if let Some(t) = tolerance {
-        if !(t.is_finite() && t > 0.0) {
-            p.push(format!(
-                "default experiment: expected a positive tolerance but was {t}"
-            ));
-        }
+    if let Some(t) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        p.push(format!(
+            "default experiment: expected a positive tolerance but was {t}"
+        ));
     }
 }
 
 pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
     for (i, t) in types.iter().enumerate() {
-        if t.name.is_empty() {
+        let ty = t.name;
+        if ty.is_empty() {
             p.push("an enumeration type has an empty name".into());
         }
-        if types[..i].iter().any(|o| o.name == t.name) {
-            p.push(format!("enumeration type {} is declared twice", t.name));
+        if types[..i].iter().any(|o| o.name == ty) {
+            p.push(format!("enumeration type {ty} is declared twice"));
         }
-        check_string(&format!("enumeration type {}", t.name), t.name, p);
+        check_string(&format!("enumeration type {ty}"), ty, p);
         check_string(
-            &format!("description of enumeration type {}", t.name),
+            &format!("description of enumeration type {ty}"),
             t.description,
             p,
         );
         if t.items.is_empty() {
-            p.push(format!("enumeration type {} has no items", t.name));
+            p.push(format!("enumeration type {ty} has no items"));
         }
-        for (j, (name, value, description)) in t.items.iter().enumerate() {
+        for (j, &(name, value, description)) in t.items.iter().enumerate() {
+            let before = &t.items[..j];
             if name.is_empty() {
-                p.push(format!("enumeration type {}: an item has no name", t.name));
+                p.push(format!("enumeration type {ty}: an item has no name"));
             }
-            if t.items[..j].iter().any(|o| o.0 == *name) {
+            if before.iter().any(|o| o.0 == name) {
                 p.push(format!(
-                    "enumeration type {}: item name {name} is declared twice",
-                    t.name
+                    "enumeration type {ty}: item name {name} is declared twice"
                 ));
             }
-            if t.items[..j].iter().any(|o| o.1 == *value) {
+            if before.iter().any(|o| o.1 == value) {
                 p.push(format!(
-                    "enumeration type {}: item value {value} is declared twice",
-                    t.name
+                    "enumeration type {ty}: item value {value} is declared twice"
                 ));
             }
-            check_string(&format!("enumeration type {}: item", t.name), name, p);
+            check_string(&format!("enumeration type {ty}: item"), name, p);
             check_string(
-                &format!("enumeration type {}: item {name}", t.name),
+                &format!("enumeration type {ty}: item {name}"),
                 description,
                 p,
             );
@@ -143,18 +138,16 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         causality_name(c),
         variability_name(var)
     );
-    if !combination_allowed(c, var) {
-        p.push(format!(
+    let allowed = allowed_initials(c, var);
+    match v.initial {
+        _ if !combination_allowed(c, var) => p.push(format!(
             "variable {name}: {combination} is not allowed (FMI 2.0.5 section 2.2.7)"
-        ));
-    } else if let Some(i) = v.initial {
-        let allowed = allowed_initials(c, var);
-        if allowed.is_empty() {
-            p.push(format!(
-                "variable {name}: {combination} takes no initial, but initial {} is declared",
-                initial_name(i)
-            ));
-        } else if !allowed.contains(&i) {
+        )),
+        Some(i) if allowed.is_empty() => p.push(format!(
+            "variable {name}: {combination} takes no initial, but initial {} is declared",
+            initial_name(i)
+        )),
+        Some(i) if !allowed.contains(&i) => {
             let names: Vec<&str> = allowed.iter().map(|&a| initial_name(a)).collect();
             p.push(format!(
                 "variable {name}: {combination} allows initial {} but not {}",
@@ -162,6 +155,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
                 initial_name(i)
             ));
         }
+        _ => {}
     }
     if !matches!(v.kind, Kind::Real { .. }) && var == Variability::Continuous {
         p.push(format!(
@@ -170,27 +164,24 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         ));
     }
 
-    let needs_start = c == Causality::Input
-        || matches!(effective_initial(v), Some(Initial::Exact | Initial::Approx));
-    let forbids_start = c == Causality::Independent
-        || (combination_allowed(c, var) && effective_initial(v) == Some(Initial::Calculated));
-    if needs_start && !has_start(&v.kind) {
-        p.push(format!(
-            "variable {name}: {} needs a start value",
-            match effective_initial(v) {
-                Some(i) => format!("initial {}", initial_name(i)),
-                None => format!("causality {}", causality_name(c)),
-            }
-        ));
+    let initial = effective_initial(v);
+    let has_start = start_text(&v.kind).is_some();
+    if !has_start
+        && (c == Causality::Input || matches!(initial, Some(Initial::Exact | Initial::Approx)))
+    {
+        let what = match initial {
+            Some(i) => format!("initial {}", initial_name(i)),
+            None => format!("causality {}", causality_name(c)),
+        };
+        p.push(format!("variable {name}: {what} needs a start value"));
     }
-    if forbids_start && has_start(&v.kind) {
+    if has_start && c == Causality::Independent {
         p.push(format!(
-            "variable {name}: {} cannot have a start value",
-            if c == Causality::Independent {
-                "the independent variable".to_owned()
-            } else {
-                "initial calculated".to_owned()
-            }
+            "variable {name}: the independent variable cannot have a start value"
+        ));
+    } else if has_start && combination_allowed(c, var) && initial == Some(Initial::Calculated) {
+        p.push(format!(
+            "variable {name}: initial calculated cannot have a start value"
         ));
     }
 
@@ -217,53 +208,45 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         p.push(format!("variable {name}: min {lo} > max {hi}"));
     }
     let start = match v.kind {
-        Kind::Real { start } => {
-            if let Some(s) = start {
-                if !s.is_finite() {
-                    p.push(format!(
-                        "variable {name}: expected a finite start value but was {s}"
-                    ));
-                }
-            }
-            start
-        }
+        Kind::Real { start } => start,
         Kind::Integer { start } | Kind::Enumeration { start, .. } => start.map(f64::from),
         Kind::Boolean { .. } => None,
     };
-    if let Some(s) = start {
-        if s < lo || s > hi {
-            p.push(format!(
-                "variable {name}: start {s} is outside [{}, {}]",
-                real(lo),
-                real(hi)
-            ));
-        }
+    if let (Kind::Real { .. }, Some(s)) = (v.kind, start.filter(|s| !s.is_finite())) {
+        p.push(format!(
+            "variable {name}: expected a finite start value but was {s}"
+        ));
+    }
+    if let Some(s) = start.filter(|&s| s < lo || s > hi) {
+        p.push(format!(
+            "variable {name}: start {s} is outside [{}, {}]",
+            real(lo),
+            real(hi)
+        ));
     }
     if v.unit.is_some() && !matches!(v.kind, Kind::Real { .. }) {
         p.push(format!(
             "variable {name}: only Real variables have a unit in FMI 2.0"
         ));
     }
-    if let Kind::Enumeration { type_name, start } = v.kind {
-        match types.iter().find(|t| t.name == type_name) {
-            None => p.push(format!(
-                "variable {name}: enumeration type {type_name:?} is not in the model's types"
-            )),
-            Some(t) => {
-                if let Some(s) = start {
-                    if !t.items.iter().any(|i| i.1 == s) {
-                        let values: Vec<String> = t
-                            .items
-                            .iter()
-                            .map(|i| format!("{} ({})", i.1, i.0))
-                            .collect();
-                        p.push(format!(
-                            "variable {name}: start {s} is not an item of {type_name}, expected one of {}",
-                            values.join(", ")
-                        ));
-                    }
-                }
-            }
+    let Kind::Enumeration { type_name, start } = v.kind else {
+        return;
+    };
+    match (types.iter().find(|t| t.name == type_name), start) {
+        (None, _) => p.push(format!(
+            "variable {name}: enumeration type {type_name:?} is not in the model's types"
+        )),
+        (Some(t), Some(s)) if !t.items.iter().any(|i| i.1 == s) => {
+            let values: Vec<String> = t
+                .items
+                .iter()
+                .map(|i| format!("{} ({})", i.1, i.0))
+                .collect();
+            p.push(format!(
+                "variable {name}: start {s} is not an item of {type_name}, expected one of {}",
+                values.join(", ")
+            ));
         }
+        _ => {}
     }
 }

@@ -5,23 +5,6 @@
 use super::writer::real;
 use crate::var::{Causality, Initial, Kind, Variability, Variable};
 
-/// The `initial` the standard assumes when none is given (FMI 2.0.5 section 2.2.7, table 1),
-/// or `None` where `initial` is not allowed (inputs, the independent variable) or the
-/// combination itself is not.
-#[must_use]
-pub const fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
-    use Causality as C;
-    use Variability as V;
-    match (causality, variability) {
-        (C::Output | C::Local, V::Constant) | (C::Parameter, V::Fixed | V::Tunable) => {
-            Some(Initial::Exact)
-        }
-        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable)
-        | (C::Output | C::Local, V::Discrete | V::Continuous) => Some(Initial::Calculated),
-        _ => None,
-    }
-}
-
 /// Whether FMI 2.0.5 section 2.2.7 allows `causality` with `variability`.
 #[must_use]
 pub const fn combination_allowed(causality: Causality, variability: Variability) -> bool {
@@ -58,21 +41,22 @@ pub const fn allowed_initials(
     }
 }
 
-/// The `initial` that holds for `v`: the declared one, else the standard's default.
+/// The `initial` that holds for `v`: the declared one, else the standard's default (FMI 2.0.5
+/// section 2.2.7, table 1: the first of [`allowed_initials`]), or `None` where `initial` is not
+/// allowed (inputs, the independent variable) or the combination itself is not.
 #[must_use]
 pub fn effective_initial(v: &Variable) -> Option<Initial> {
-    v.initial.or(default_initial(v.causality, v.variability))
+    v.initial.or(allowed_initials(v.causality, v.variability)
+        .first()
+        .copied())
 }
 
 /// The `initial` attribute the model description writes for `v`: the effective one, where
 /// section 2.2.7 allows an `initial` at all.
 #[must_use]
 pub fn written_initial(v: &Variable) -> Option<Initial> {
-    if allowed_initials(v.causality, v.variability).is_empty() {
-        None
-    } else {
-        effective_initial(v)
-    }
+    let allowed = !allowed_initials(v.causality, v.variability).is_empty();
+    effective_initial(v).filter(|_| allowed)
 }
 
 /// The FMI name of a causality.
@@ -118,16 +102,6 @@ pub const fn type_name(k: &Kind) -> &'static str {
         Kind::Integer { .. } => "Integer",
         Kind::Boolean { .. } => "Boolean",
         Kind::Enumeration { .. } => "Enumeration",
-    }
-}
-
-/// Whether `k` has a start value.
-#[must_use]
-pub const fn has_start(k: &Kind) -> bool {
-    match *k {
-        Kind::Real { start } => start.is_some(),
-        Kind::Integer { start } | Kind::Enumeration { start, .. } => start.is_some(),
-        Kind::Boolean { start } => start.is_some(),
     }
 }
 

@@ -4,7 +4,7 @@
 
 use super::check::{check_info, check_types, check_variable, DeclarationError};
 use super::rules::effective_initial;
-use super::units::UNITS;
+use super::units::base_unit;
 use crate::model::ModelInfo;
 use crate::var::{Causality, Dependencies, Initial, Kind, Variability, Variable};
 use crate::Model;
@@ -18,27 +18,6 @@ pub struct Unknown {
     pub dependencies: Option<Vec<usize>>,
 }
 
-/// A checked declaration, with everything `ModelStructure` needs resolved to indices.
-pub(super) struct Structure<'a> {
-    pub(super) info: &'a ModelInfo,
-    pub(super) variables: &'a [Variable],
-    /// The `derivative` attribute (1-based index of the state) of each variable.
-    pub(super) derivative: Vec<Option<usize>>,
-    pub(super) units: BTreeSet<&'static str>,
-    pub(super) outputs: Vec<Unknown>,
-    pub(super) derivatives: Vec<Unknown>,
-    pub(super) initial_unknowns: Vec<Unknown>,
-}
-
-/// Which knowns an unknown's dependencies may name.
-#[derive(Clone, Copy)]
-enum Knowns {
-    /// `Outputs`, `Derivatives`: inputs, continuous states and the independent variable.
-    AtCommunicationPoint,
-    /// `InitialUnknowns`: inputs, variables with initial exact and the independent variable.
-    InInitializationMode,
-}
-
 /// The `ModelStructure` as the standard fixes it, for a declaration that is otherwise valid.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ModelStructure {
@@ -49,12 +28,17 @@ pub struct ModelStructure {
 
 /// The `ModelStructure` of `M` (indices 1-based), for tools and tests that need it as data.
 pub fn model_structure<M: Model>() -> Result<ModelStructure, DeclarationError> {
-    let s = Structure::check(&M::INFO, M::variables())?;
-    Ok(ModelStructure {
-        outputs: s.outputs,
-        derivatives: s.derivatives,
-        initial_unknowns: s.initial_unknowns,
-    })
+    Structure::check(&M::INFO, M::variables()).map(|s| s.model_structure)
+}
+
+/// A checked declaration, with everything `ModelStructure` needs resolved to indices.
+pub(super) struct Structure<'a> {
+    pub(super) info: &'a ModelInfo,
+    pub(super) variables: &'a [Variable],
+    /// The `derivative` attribute (1-based index of the state) of each variable.
+    pub(super) derivative: Vec<Option<usize>>,
+    pub(super) units: BTreeSet<&'static str>,
+    pub(super) model_structure: ModelStructure,
 }
 
 impl<'a> Structure<'a> {
@@ -76,144 +60,127 @@ impl<'a> Structure<'a> {
         let mut units = BTreeSet::new();
         let mut derivative = vec![None; variables.len()];
         for (i, v) in variables.iter().enumerate() {
+            let name = v.name;
             check_variable(v, info.types, &mut p);
-            if let Some(u) = v.unit {
-                match UNITS.iter().find(|(n, _)| *n == u) {
-                    Some((n, _)) => {
-                        units.insert(*n);
-                    }
-                    None => p.push(format!(
-                        "variable {}: unit {u:?} is not in fmu::xml::UNITS (add it there with its SI exponents)",
-                        v.name
-                    )),
-                }
+            match v.unit {
+                Some(u) if base_unit(u).is_some() => _ = units.insert(u),
+                Some(u) => p.push(format!(
+                    "variable {name}: unit {u:?} is not in fmu::xml::UNITS (add it there with its SI exponents)"
+                )),
+                None => {}
             }
-            if let Some(target) = v.derivative_of {
-                match index.get(target) {
-                    None => p.push(format!(
-                        "variable {}: derivative_of names {target:?}, which is not declared",
-                        v.name
-                    )),
-                    Some(&t) if t == i + 1 => {
+            let Some(target) = v.derivative_of else {
+                continue;
+            };
+            match index.get(target) {
+                None => p.push(format!(
+                    "variable {name}: derivative_of names {target:?}, which is not declared"
+                )),
+                Some(&t) if t == i + 1 => {
+                    p.push(format!("variable {name}: is declared its own derivative"));
+                }
+                Some(&t) => {
+                    let pair = [v, &variables[t - 1]];
+                    if !pair.iter().all(|v| matches!(v.kind, Kind::Real { .. })) {
                         p.push(format!(
-                            "variable {}: is declared its own derivative",
-                            v.name
+                            "variable {name}: a derivative and its state {target} must both be Real"
                         ));
                     }
-                    Some(&t) => {
-                        let state = &variables[t - 1];
-                        if !matches!(v.kind, Kind::Real { .. })
-                            || !matches!(state.kind, Kind::Real { .. })
-                        {
-                            p.push(format!(
-                                "variable {}: a derivative and its state {target} must both be Real",
-                                v.name
-                            ));
-                        }
-                        if v.variability != Variability::Continuous
-                            || state.variability != Variability::Continuous
-                        {
-                            p.push(format!(
-                                "variable {}: a derivative and its state {target} must both be continuous",
-                                v.name
-                            ));
-                        }
-                        derivative[i] = Some(t);
+                    if !pair
+                        .iter()
+                        .all(|v| v.variability == Variability::Continuous)
+                    {
+                        p.push(format!(
+                            "variable {name}: a derivative and its state {target} must both be continuous"
+                        ));
                     }
+                    derivative[i] = Some(t);
                 }
             }
         }
 
-        let is_state: Vec<bool> = (1..=variables.len())
-            .map(|i| derivative.contains(&Some(i)))
-            .collect();
-        let is_known = |j: usize, knowns: Knowns| {
+        // Which knowns dependencies may name: at communication points (`Outputs`,
+        // `Derivatives`) inputs, continuous states and the independent variable; in
+        // Initialization Mode (`InitialUnknowns`) inputs, variables with initial exact and the
+        // independent variable.
+        let is_known = |j: usize, initialization: bool| {
             let v = &variables[j - 1];
             matches!(v.causality, Causality::Input | Causality::Independent)
-                || match knowns {
-                    Knowns::AtCommunicationPoint => is_state[j - 1],
-                    Knowns::InInitializationMode => effective_initial(v) == Some(Initial::Exact),
+                || if initialization {
+                    effective_initial(v) == Some(Initial::Exact)
+                } else {
+                    derivative.contains(&Some(j))
                 }
         };
-        let resolve = |v: &Variable, deps: Dependencies, knowns: Knowns, p: &mut Vec<String>| {
-            let names = match deps {
-                Dependencies::All => return None,
-                Dependencies::On(names) => names,
+        let resolve = |v: &Variable, initialization: bool, p: &mut Vec<String>| {
+            let (what, deps, knowns) = if initialization {
+                (
+                    "initial_dependencies",
+                    v.initial_dependencies,
+                    "variables with initial exact",
+                )
+            } else {
+                (
+                    "output_dependencies",
+                    v.output_dependencies,
+                    "continuous states",
+                )
             };
-            let what = match knowns {
-                Knowns::AtCommunicationPoint => "output_dependencies",
-                Knowns::InInitializationMode => "initial_dependencies",
+            let Dependencies::On(names) = deps else {
+                return None;
             };
             let mut out = Vec::with_capacity(names.len());
             for name in names {
-                match index.get(name) {
-                    None => p.push(format!(
-                        "variable {}: {what} names {name:?}, which is not declared",
-                        v.name
-                    )),
-                    Some(&j) if !is_known(j, knowns) => p.push(format!(
-                        "variable {}: {what} names {name}, which is not a known there ({})",
-                        v.name,
-                        match knowns {
-                            Knowns::AtCommunicationPoint =>
-                                "only inputs, continuous states and the independent variable are",
-                            Knowns::InInitializationMode =>
-                                "only inputs, variables with initial exact and the independent variable are",
-                        }
-                    )),
-                    Some(&j) if out.contains(&j) => p.push(format!(
-                        "variable {}: {what} names {name} twice",
-                        v.name
-                    )),
-                    Some(&j) => out.push(j),
-                }
+                let problem = match index.get(name) {
+                    None => format!("names {name:?}, which is not declared"),
+                    Some(&j) if !is_known(j, initialization) => format!(
+                        "names {name}, which is not a known there (only inputs, {knowns} and the \
+                         independent variable are)"
+                    ),
+                    Some(&j) if out.contains(&j) => format!("names {name} twice"),
+                    Some(&j) => {
+                        out.push(j);
+                        continue;
+                    }
+                };
+                p.push(format!("variable {}: {what} {problem}", v.name));
             }
             out.sort_unstable();
             Some(out)
         };
 
-        let mut outputs = Vec::new();
-        let mut derivatives = Vec::new();
-        let mut initial = BTreeSet::new();
-        for (i, v) in variables.iter().enumerate() {
-            let approx_or_calculated = matches!(
+        let computed = |v: &Variable| {
+            matches!(
                 effective_initial(v),
                 Some(Initial::Approx | Initial::Calculated)
-            );
+            )
+        };
+        let (mut outputs, mut derivatives, mut initial) = (Vec::new(), Vec::new(), BTreeSet::new());
+        for (i, v) in variables.iter().enumerate() {
             let is_output = v.causality == Causality::Output;
-            if is_output && approx_or_calculated || v.causality == Causality::CalculatedParameter {
+            if is_output && computed(v) || v.causality == Causality::CalculatedParameter {
                 initial.insert(i + 1);
             }
             if let Some(t) = derivative[i] {
                 // A state and its derivative are initial unknowns when they are computed in
                 // Initialization Mode (section 3.1.3 of the standard, as fmpy checks it).
-                if approx_or_calculated {
-                    initial.insert(i + 1);
-                }
-                if matches!(
-                    effective_initial(&variables[t - 1]),
-                    Some(Initial::Approx | Initial::Calculated)
-                ) {
-                    initial.insert(t);
+                for (j, v) in [(i + 1, v), (t, &variables[t - 1])] {
+                    if computed(v) {
+                        initial.insert(j);
+                    }
                 }
             }
-            let at_points = is_output || derivative[i].is_some();
-            if at_points {
-                let dependencies = resolve(
-                    v,
-                    v.output_dependencies,
-                    Knowns::AtCommunicationPoint,
-                    &mut p,
-                );
+            if is_output || derivative[i].is_some() {
+                let dependencies = resolve(v, false, &mut p);
                 let u = Unknown {
                     index: i + 1,
-                    dependencies: dependencies.clone(),
+                    dependencies,
                 };
-                if is_output {
-                    outputs.push(u.clone());
-                }
                 if derivative[i].is_some() {
-                    derivatives.push(u);
+                    derivatives.push(u.clone());
+                }
+                if is_output {
+                    outputs.push(u);
                 }
             } else if v.output_dependencies != Dependencies::All {
                 p.push(format!(
@@ -225,14 +192,10 @@ impl<'a> Structure<'a> {
         let mut initial_unknowns = Vec::with_capacity(initial.len());
         for (i, v) in variables.iter().enumerate() {
             if initial.contains(&(i + 1)) {
+                let dependencies = resolve(v, true, &mut p);
                 initial_unknowns.push(Unknown {
                     index: i + 1,
-                    dependencies: resolve(
-                        v,
-                        v.initial_dependencies,
-                        Knowns::InInitializationMode,
-                        &mut p,
-                    ),
+                    dependencies,
                 });
             } else if v.initial_dependencies != Dependencies::All {
                 p.push(format!(
@@ -244,21 +207,21 @@ impl<'a> Structure<'a> {
             }
         }
 
-        if p.is_empty() {
-            Ok(Self {
-                info,
-                variables,
-                derivative,
-                units,
-                outputs,
-                derivatives,
-                initial_unknowns,
-            })
-        } else {
-            Err(DeclarationError {
-                model: info.model_identifier.to_owned(),
-                problems: p,
-            })
+        if !p.is_empty() {
+            let model = info.model_identifier.to_owned();
+            return Err(DeclarationError { model, problems: p });
         }
+        let model_structure = ModelStructure {
+            outputs,
+            derivatives,
+            initial_unknowns,
+        };
+        Ok(Self {
+            info,
+            variables,
+            derivative,
+            units,
+            model_structure,
+        })
     }
 }

@@ -1,0 +1,390 @@
+//! The `modelDescription.xml` of a checked declaration in either version: FMI 2.0.5 sections
+//! 2.2 and 4.3, or FMI 3.0.2 chapter 2.4 and section 4.3. Both write the same variables, units,
+//! enumerations and `ModelStructure`, each in its version's elements; FMI 3.0 adds the
+//! independent variable `time` it requires (value reference [`crate::fmi3::time_vr`]) and names
+//! value references where FMI 2.0 names 1-based indices.
+//!
+//! The GUID (FMI 2.0) and the instantiation token (FMI 3.0) are the hash of the description
+//! rendered with an empty identity, so the same interface has the same identity on every build,
+//! any change of the description changes it, and the two versions' identities differ (an FMU
+//! state of one version is refused by the other).
+
+use super::check::DeclarationError;
+use super::rules::written_initial;
+use super::rules::{causality_name, initial_name, start_text, type_name, variability_name};
+use super::structure::Structure;
+use super::units::base_unit;
+use super::writer::{attr, attr_opt, real};
+use crate::logging::LOG_CATEGORIES;
+use crate::model::ModelInfo;
+use crate::var::{Kind, Variable};
+use crate::version::Fmi;
+use crate::Model;
+use std::fmt::Write as _;
+
+/// The `generationTool` attributes. They carry no version on purpose: the identity hashes the
+/// whole description, and a new release of the tool alone must not change a model's GUID.
+const GENERATION_TOOL: [&str; 2] = [
+    "fmu (the FMI 2.0 layer of this workspace)",
+    "fmu (the FMI layer of this workspace, FMI 3.0)",
+];
+
+/// The `modelDescription.xml` of `M`.
+///
+/// # Panics
+/// If the declaration breaks a rule of the standard (see [`describe`]); this runs when the XML
+/// is written or packaged, so a broken declaration never ships.
+#[must_use]
+pub fn model_description<M: Model>() -> String {
+    try_model_description::<M>().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The `modelDescription.xml` of `M`, or every problem of its declaration.
+pub fn try_model_description<M: Model>() -> Result<String, DeclarationError> {
+    describe(&M::INFO, M::variables())
+}
+
+/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order).
+pub fn describe(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    describe_in(Fmi::V2, info, variables)
+}
+
+/// The FMI 3.0 description of `info` with `variables`.
+pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    describe_in(Fmi::V3, info, variables)
+}
+
+fn describe_in(
+    fmi: Fmi,
+    info: &ModelInfo,
+    variables: &[Variable],
+) -> Result<String, DeclarationError> {
+    let s = Structure::check(info, variables)?;
+    Ok(render(&s, fmi, &guid_of_text(&render(&s, fmi, ""))))
+}
+
+/// The GUID of the model `info` with `variables`: see [`guid`].
+pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
+    identity(Fmi::V2, info, variables)
+}
+
+/// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `info` with `variables`.
+pub(crate) fn identity(
+    fmi: Fmi,
+    info: &ModelInfo,
+    variables: &[Variable],
+) -> Result<String, DeclarationError> {
+    let s = Structure::check(info, variables)?;
+    Ok(guid_of_text(&render(&s, fmi, "")))
+}
+
+/// The GUID of `M`: a 128-bit FNV-1a hash of its whole model description (rendered with an
+/// empty GUID), formatted as a UUID (version 8, "custom") in braces. The same interface gives
+/// the same GUID on every build and Rust version; any change of the description changes it.
+///
+/// `fmi2Instantiate` calls this once per instance (about 70 us in a release build). It is not
+/// memoized: a process-wide cache would be heap that unloading the library orphans.
+///
+/// # Panics
+/// If the declaration is invalid (as [`model_description`]); packaging refuses such a model
+/// first, so a shipped FMU never panics here.
+#[must_use]
+pub fn guid<M: Model>() -> String {
+    identity(Fmi::V2, &M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The `instantiationToken` of `M`: the hash of its whole FMI 3.0 description, as [`guid`] is
+/// of the FMI 2.0 one.
+///
+/// # Panics
+/// If the declaration is invalid (packaging refuses such a model first).
+#[must_use]
+pub fn instantiation_token<M: Model>() -> String {
+    identity(Fmi::V3, &M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `text` hashed with 128-bit FNV-1a (stable by definition, unlike `std`'s `DefaultHasher`),
+/// as a braced UUID.
+fn guid_of_text(text: &str) -> String {
+    const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
+    let h = (text.bytes()).fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
+    // RFC 9562 version 8 and variant bits, so the GUID is a well-formed UUID.
+    let h = (h & !(0xf << 76) & !(0x3 << 62)) | (0x8 << 76) | (0x2 << 62);
+    let x = format!("{h:032x}");
+    let (a, b, c, d, e) = (&x[..8], &x[8..12], &x[12..16], &x[16..20], &x[20..]);
+    format!("{{{a}-{b}-{c}-{d}-{e}}}")
+}
+
+/// `open`, then each of `attributes` on a line of its own indented by `indent` spaces, then
+/// `close`.
+fn element(o: &mut String, open: &str, indent: usize, attributes: &[(&str, &str)], close: &str) {
+    o.push_str(open);
+    for (name, value) in attributes {
+        let _ = write!(o, "\n{:indent$}", "");
+        attr(o, name, value);
+    }
+    o.push_str(close);
+}
+
+fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
+    let (info, v2) = (s.info, fmi == Fmi::V2);
+    let (id, caps) = (info.model_identifier, &info.capabilities);
+    let mut o = String::with_capacity(4096 + 512 * s.variables.len());
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str(
+        "<!-- Generated from the model's variables! declaration by the fmu-packager write \
+         command; edit the declaration, not this file. -->\n",
+    );
+    let identity_name = if v2 { "guid" } else { "instantiationToken" };
+    let mut root = vec![
+        ("fmiVersion", fmi.number()),
+        ("modelName", id),
+        (identity_name, identity),
+    ];
+    let optional = [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("license", info.license),
+    ];
+    root.extend(optional.into_iter().filter(|(_, value)| !value.is_empty()));
+    root.extend([
+        ("generationTool", GENERATION_TOOL[usize::from(!v2)]),
+        ("variableNamingConvention", "flat"),
+    ]);
+    if v2 {
+        root.push(("numberOfEventIndicators", "0"));
+    }
+    let indent = if v2 { 1 } else { 2 };
+    element(&mut o, "<fmiModelDescription", indent, &root, ">\n");
+
+    let flag = |b: bool| if b { "true" } else { "false" };
+    let order = caps.max_output_derivative_order.to_string();
+    let directional = flag(caps.provides_directional_derivative);
+    // Model Exchange uses the same library, `modelIdentifier` as for Co-Simulation. Its
+    // CompletedIntegratorStep does nothing (no step events); nothing is discrete, so FMI 3.0
+    // has no EvaluateDiscreteStates.
+    let (me, cs) = if v2 {
+        let head = [("modelIdentifier", id), ("needsExecutionTool", "false")];
+        let me = [("completedIntegratorStepNotNeeded", "true")];
+        let cs = [
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", flag(caps.can_interpolate_inputs)),
+            ("maxOutputDerivativeOrder", &order),
+            ("canRunAsynchronuously", "false"),
+        ];
+        let shared = [
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", directional),
+        ];
+        (
+            [&head[..], &me, &shared].concat(),
+            [&head[..], &cs, &shared].concat(),
+        )
+    } else {
+        let head = [
+            ("modelIdentifier", id),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", "true"),
+            ("canSerializeFMUState", "true"),
+            ("providesDirectionalDerivatives", directional),
+            ("providesAdjointDerivatives", directional),
+            ("providesPerElementDependencies", "false"),
+        ];
+        let me = [
+            ("needsCompletedIntegratorStep", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ];
+        let cs = [
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", &order),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+            ("hasEventMode", "false"),
+        ];
+        ([&head[..], &me].concat(), [&head[..], &cs].concat())
+    };
+    if caps.model_exchange {
+        element(&mut o, "  <ModelExchange", indent + 2, &me, "/>\n");
+    }
+    element(&mut o, "  <CoSimulation", indent + 2, &cs, "/>\n");
+
+    if !s.units.is_empty() {
+        o.push_str("  <UnitDefinitions>\n");
+        for &name in &s.units {
+            let Some(b) = base_unit(name) else { continue };
+            o.push_str("    <Unit");
+            attr(&mut o, "name", name);
+            o.push_str(">\n      <BaseUnit");
+            b.write_attributes(&mut o);
+            o.push_str("/>\n    </Unit>\n");
+        }
+        o.push_str("  </UnitDefinitions>\n");
+    }
+
+    // FMI 3.0: one Float64 type per unit, which the variables of that unit declare: the same as
+    // a `unit` on each variable, and what importers with a strict reading of `Float64`
+    // (rust-fmi's, which knows no `unit` there) also read.
+    let float_types = if v2 { None } else { Some(&s.units) };
+    if !info.types.is_empty() || float_types.is_some_and(|u| !u.is_empty()) {
+        o.push_str("  <TypeDefinitions>\n");
+        for unit in float_types.into_iter().flatten() {
+            o.push_str("    <Float64Type");
+            attr(&mut o, "name", unit);
+            attr(&mut o, "unit", unit);
+            o.push_str("/>\n");
+        }
+        let (element, open, close) = if v2 {
+            (
+                "SimpleType",
+                ">\n      <Enumeration>\n",
+                "      </Enumeration>\n    </SimpleType>\n",
+            )
+        } else {
+            ("EnumerationType", ">\n", "    </EnumerationType>\n")
+        };
+        for t in info.types {
+            let _ = write!(o, "    <{element}");
+            attr(&mut o, "name", t.name);
+            attr_opt(&mut o, "description", t.description);
+            o.push_str(open);
+            for (name, value, description) in t.items {
+                o.push_str(if v2 { "        <Item" } else { "      <Item" });
+                attr(&mut o, "name", name);
+                attr(&mut o, "value", &value.to_string());
+                attr_opt(&mut o, "description", description);
+                o.push_str("/>\n");
+            }
+            o.push_str(close);
+        }
+        o.push_str("  </TypeDefinitions>\n");
+    }
+
+    o.push_str("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        o.push_str("    <Category");
+        attr(&mut o, "name", name);
+        attr_opt(
+            &mut o,
+            "description",
+            &description.replace("{fmi}", fmi.prefix()),
+        );
+        o.push_str("/>\n");
+    }
+    o.push_str("  </LogCategories>\n");
+    let e = &info.default_experiment;
+    o.push_str("  <DefaultExperiment");
+    attr(&mut o, "startTime", &real(e.start_time));
+    attr(&mut o, "stopTime", &real(e.stop_time));
+    if let Some(t) = e.tolerance {
+        attr(&mut o, "tolerance", &real(t));
+    }
+    attr(&mut o, "stepSize", &real(e.step_size));
+    o.push_str("/>\n");
+
+    // FMI 2.0 names a variable by its 1-based index, FMI 3.0 by its value reference.
+    let number = |index: usize| (index - usize::from(!v2)).to_string();
+    o.push_str("  <ModelVariables>\n");
+    for (i, v) in s.variables.iter().enumerate() {
+        if v2 {
+            let _ = write!(o, "    <!-- {} -->\n    <ScalarVariable", i + 1);
+        } else {
+            o.push_str(match v.kind {
+                Kind::Real { .. } => "    <Float64",
+                Kind::Integer { .. } => "    <Int32",
+                Kind::Boolean { .. } => "    <Boolean",
+                Kind::Enumeration { .. } => "    <Enumeration",
+            });
+        }
+        attr(&mut o, "name", v.name);
+        attr(&mut o, "valueReference", &i.to_string());
+        attr_opt(&mut o, "description", v.description);
+        attr(&mut o, "causality", causality_name(v.causality));
+        attr(&mut o, "variability", variability_name(v.variability));
+        if let Some(init) = written_initial(v) {
+            attr(&mut o, "initial", initial_name(init));
+        }
+        if v2 {
+            let _ = write!(o, ">\n      <{}", type_name(&v.kind));
+        }
+        // Only Real variables have a unit (checked); FMI 3.0's declare their unit's type.
+        match (v.kind, v.unit) {
+            (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
+            (_, Some(unit)) => attr(&mut o, if v2 { "unit" } else { "declaredType" }, unit),
+            _ => {}
+        }
+        let bound = |x: f64| match v.kind {
+            Kind::Real { .. } => real(x),
+            _ => format!("{}", x as i32), // checked to be integral and in range
+        };
+        for (name, x) in [("min", v.min), ("max", v.max)] {
+            if let Some(x) = x {
+                attr(&mut o, name, &bound(x));
+            }
+        }
+        if let Some(start) = start_text(&v.kind) {
+            attr(&mut o, "start", &start);
+        }
+        if let Some(d) = s.derivative[i] {
+            attr(&mut o, "derivative", &number(d));
+        }
+        o.push_str(if v2 {
+            "/>\n    </ScalarVariable>\n"
+        } else {
+            "/>\n"
+        });
+    }
+    if !v2 {
+        o.push_str("    <Float64");
+        attr(&mut o, "name", "time");
+        attr(&mut o, "valueReference", &s.variables.len().to_string());
+        attr(&mut o, "description", "Simulation time");
+        attr(&mut o, "causality", "independent");
+        attr(&mut o, "variability", "continuous");
+        o.push_str("/>\n");
+    }
+    o.push_str("  </ModelVariables>\n");
+
+    o.push_str("  <ModelStructure>\n");
+    let ms = &s.model_structure;
+    for (names, list) in [
+        (["Outputs", "Output"], &ms.outputs),
+        (
+            ["Derivatives", "ContinuousStateDerivative"],
+            &ms.derivatives,
+        ),
+        (["InitialUnknowns", "InitialUnknown"], &ms.initial_unknowns),
+    ] {
+        // FMI 2.0 groups the unknowns; its schema wants at least one in each group present.
+        let group = v2 && !list.is_empty();
+        if group {
+            let _ = writeln!(o, "    <{}>", names[0]);
+        }
+        for u in list {
+            if v2 {
+                o.push_str("      <Unknown");
+                attr(&mut o, "index", &u.index.to_string());
+            } else {
+                let _ = write!(o, "    <{}", names[1]);
+                attr(&mut o, "valueReference", &number(u.index));
+            }
+            if let Some(d) = &u.dependencies {
+                let d: Vec<String> = d.iter().map(|&j| number(j)).collect();
+                attr(&mut o, "dependencies", &d.join(" "));
+            }
+            o.push_str("/>\n");
+        }
+        if group {
+            let _ = writeln!(o, "    </{}>", names[0]);
+        }
+    }
+    o.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    o
+}
