@@ -18,42 +18,27 @@ fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
         (Some(x), Kind::Real { .. }) => real(x),
         (Some(x), _) => format!("{x}"),
     };
-    let mut start = xml::start_text(&v.kind).unwrap_or_default();
-    let ty = match v.kind {
-        Kind::Enumeration {
-            type_name,
-            start: s,
-        } => {
-            let items = types
-                .iter()
-                .filter(|t| t.name == type_name)
-                .flat_map(|t| t.items);
-            if let Some((item, _, _)) = items.into_iter().find(|i| Some(i.1) == s) {
-                start = format!("{start} ({item})");
-            }
-            format!("Enumeration {type_name}")
+    let (ty, item) = match v.kind {
+        Kind::Enumeration { type_name, start } => {
+            let t = types.iter().find(|t| t.name == type_name);
+            let item = t.and_then(|t| t.items.iter().find(|i| Some(i.1) == start));
+            (format!("Enumeration {type_name}"), item)
         }
-        ref k => xml::type_name(k).to_owned(),
+        ref k => (xml::type_name(k).to_owned(), None),
     };
+    let mut start = xml::start_text(&v.kind).unwrap_or_default();
+    if let Some((name, _, _)) = item {
+        start = format!("{start} ({name})");
+    }
     let description = match v.derivative_of {
         Some(state) if v.description.contains(&format!("der({state})")) => v.description.into(),
         Some(state) if v.description.is_empty() => format!("der({state})"),
         Some(state) => format!("{} (der({state}))", v.description),
         None => v.description.to_owned(),
     };
-    let initial = xml::written_initial(v)
-        .map_or("", xml::initial_name)
-        .to_owned();
-    let unit = v.unit.unwrap_or("").to_owned();
-    [
-        initial,
-        ty,
-        start,
-        unit,
-        bound(v.min),
-        bound(v.max),
-        description,
-    ]
+    let initial = xml::written_initial(v).map_or("", xml::initial_name);
+    let (unit, min, max) = (v.unit.unwrap_or("").to_owned(), bound(v.min), bound(v.max));
+    [initial.into(), ty, start, unit, min, max, description]
 }
 
 /// `s` as an HTML `id`: HTML5 ids cannot contain whitespace.
@@ -79,7 +64,7 @@ fn md(s: &str) -> String {
 pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
     let (info, variables) = (&M::INFO, M::variables());
     let identity = xml::identity(fmi, info, variables).unwrap_or_else(|e| panic!("{e}"));
-    let (caps, v2) = (&info.capabilities, fmi == Fmi::V2);
+    let caps = &info.capabilities;
     let id = escape(info.model_identifier);
     let interfaces = if caps.model_exchange {
         "Model Exchange, Co-Simulation"
@@ -100,37 +85,28 @@ pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
     );
     let _ = writeln!(o, "<h1>{id}</h1>\n<p>{}</p>", escape(info.description));
 
-    let yes_no = |b: bool| if b { "yes" } else { "no" }.to_owned();
+    let yes_no = |b: bool| if b { "yes" } else { "no" };
+    let (identity_name, derivatives) = match fmi {
+        Fmi::V2 => ("GUID", "Directional derivatives"),
+        Fmi::V3 => ("Instantiation token", "Directional and adjoint derivatives"),
+    };
+    let platforms = platforms.join(", ");
+    let order = caps.max_output_derivative_order.to_string();
+    let interpolates = yes_no(caps.can_interpolate_inputs);
     let rows = [
-        ("FMI version", version.to_owned()),
-        ("Interfaces", interfaces.to_owned()),
-        ("Platforms", platforms.join(", ")),
-        ("Model identifier", info.model_identifier.to_owned()),
-        (if v2 { "GUID" } else { "Instantiation token" }, identity),
-        ("Version", info.version.to_owned()),
-        ("Author", info.author.to_owned()),
-        ("License", info.license.to_owned()),
-        (
-            "Interpolates inputs (Co-Simulation)",
-            yes_no(caps.can_interpolate_inputs),
-        ),
-        (
-            "Output derivatives up to order (Co-Simulation)",
-            caps.max_output_derivative_order.to_string(),
-        ),
-        (
-            if v2 {
-                "Directional derivatives"
-            } else {
-                "Directional and adjoint derivatives"
-            },
-            yes_no(caps.provides_directional_derivative),
-        ),
-        ("FMU state", "get, set and serialize".to_owned()),
-        (
-            "Communication step size",
-            "variable (Co-Simulation)".to_owned(),
-        ),
+        ("FMI version", version),
+        ("Interfaces", interfaces),
+        ("Platforms", &platforms),
+        ("Model identifier", info.model_identifier),
+        (identity_name, &identity),
+        ("Version", info.version),
+        ("Author", info.author),
+        ("License", info.license),
+        ("Interpolates inputs (Co-Simulation)", interpolates),
+        ("Output derivatives up to order (Co-Simulation)", &order),
+        (derivatives, yes_no(caps.provides_directional_derivative)),
+        ("FMU state", "get, set and serialize"),
+        ("Communication step size", "variable (Co-Simulation)"),
     ];
     let e = &info.default_experiment;
     let experiment = [
@@ -140,12 +116,8 @@ pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
         e.tolerance.map(|t| ("Tolerance", t)),
     ];
     o.push_str("<table>\n<tbody>\n");
-    for (k, v) in rows {
-        let _ = writeln!(
-            o,
-            "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>",
-            escape(&v)
-        );
+    for (k, v) in rows.map(|(k, v)| (k, escape(v))) {
+        let _ = writeln!(o, "<tr><th scope=\"row\">{k}</th><td>{v}</td></tr>");
     }
     o.push_str("</tbody>\n</table>\n<h2>Default experiment</h2>\n<table>\n<tbody>\n");
     for (k, v) in experiment.into_iter().flatten() {

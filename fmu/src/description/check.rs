@@ -4,8 +4,8 @@
 
 use super::rules::{allowed_initials, causality_name, combination_allowed, effective_initial};
 use super::rules::{initial_name, start_text, type_name, variability_name};
-use super::writer::{illegal_xml_char, real};
-use crate::model::{DefaultExperiment, ModelInfo};
+use super::writer::real;
+use crate::model::ModelInfo;
 use crate::var::{Causality, EnumType, Initial, Kind, Variability, Variable};
 use std::fmt;
 
@@ -27,9 +27,10 @@ impl fmt::Display for DeclarationError {
 
 impl std::error::Error for DeclarationError {}
 
-/// A problem if `s` holds a character XML cannot carry, even escaped.
+/// A problem if `s` holds a character that XML 1.0 cannot carry at all, even escaped.
 fn check_string(what: &str, s: &str, p: &mut Vec<String>) {
-    if let Some(c) = illegal_xml_char(s) {
+    let legal = |c| matches!(c, '\t' | '\n' | '\r' | ' '..='\u{fffd}' | '\u{10000}'..);
+    if let Some(c) = s.chars().find(|&c| !legal(c)) {
         p.push(format!("{what} contains {c:?}, which XML cannot carry"));
     }
 }
@@ -53,23 +54,19 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     ] {
         check_string(&format!("model {what}"), s, p);
     }
-    let DefaultExperiment {
-        start_time,
-        stop_time,
-        step_size,
-        tolerance,
-    } = info.default_experiment;
-    if !(start_time.is_finite() && stop_time.is_finite() && start_time < stop_time) {
+    let e = info.default_experiment;
+    let (start, stop, step) = (e.start_time, e.stop_time, e.step_size);
+    if !(start.is_finite() && stop.is_finite() && start < stop) {
         p.push(format!(
-            "default experiment: expected finite start time < stop time but was {start_time} and {stop_time}"
+            "default experiment: expected finite start time < stop time but was {start} and {stop}"
         ));
     }
-    if !(step_size.is_finite() && step_size > 0.0 && step_size <= stop_time - start_time) {
+    if !(step.is_finite() && step > 0.0 && step <= stop - start) {
         p.push(format!(
-            "default experiment: expected 0 < step size <= stop - start but was {step_size}"
+            "default experiment: expected 0 < step size <= stop - start but was {step}"
         ));
     }
-    if let Some(t) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
+    if let Some(t) = e.tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
         p.push(format!(
             "default experiment: expected a positive tolerance but was {t}"
         ));

@@ -27,8 +27,7 @@ mod units;
 mod writer;
 
 pub use check::DeclarationError;
-pub(crate) use render::identity;
-pub use render::{describe, describe_fmi3, describe_guid, guid, instantiation_token};
+pub use render::{describe, describe_fmi3, describe_guid, guid, identity, instantiation_token};
 pub use render::{model_description, try_model_description};
 pub use rules::{
     allowed_initials, causality_name, combination_allowed, effective_initial, initial_name,

@@ -14,7 +14,7 @@ use super::rules::written_initial;
 use super::rules::{causality_name, initial_name, start_text, type_name, variability_name};
 use super::structure::Structure;
 use super::units::base_unit;
-use super::writer::{attr, attr_opt, real};
+use super::writer::{attr, attr_opt, escape, real};
 use crate::logging::LOG_CATEGORIES;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
@@ -54,12 +54,8 @@ pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String,
     describe_in(Fmi::V3, info, variables)
 }
 
-fn describe_in(
-    fmi: Fmi,
-    info: &ModelInfo,
-    variables: &[Variable],
-) -> Result<String, DeclarationError> {
-    let s = Structure::check(info, variables)?;
+fn describe_in(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
+    let s = Structure::check(info, vars)?;
     Ok(render(&s, fmi, &guid_of_text(&render(&s, fmi, ""))))
 }
 
@@ -68,13 +64,9 @@ pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String,
     identity(Fmi::V2, info, variables)
 }
 
-/// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `info` with `variables`.
-pub(crate) fn identity(
-    fmi: Fmi,
-    info: &ModelInfo,
-    variables: &[Variable],
-) -> Result<String, DeclarationError> {
-    let s = Structure::check(info, variables)?;
+/// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `info` with the variables `vars`.
+pub fn identity(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
+    let s = Structure::check(info, vars)?;
     Ok(guid_of_text(&render(&s, fmi, "")))
 }
 
@@ -220,9 +212,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         o.push_str("  <UnitDefinitions>\n");
         for &name in &s.units {
             let Some(b) = base_unit(name) else { continue };
-            o.push_str("    <Unit");
-            attr(&mut o, "name", name);
-            o.push_str(">\n      <BaseUnit");
+            let _ = write!(o, "    <Unit name=\"{}\">\n      <BaseUnit", escape(name));
             b.write_attributes(&mut o);
             o.push_str("/>\n    </Unit>\n");
         }
@@ -236,25 +226,18 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
     if !info.types.is_empty() || float_types.is_some_and(|u| !u.is_empty()) {
         o.push_str("  <TypeDefinitions>\n");
         for unit in float_types.into_iter().flatten() {
-            o.push_str("    <Float64Type");
-            attr(&mut o, "name", unit);
-            attr(&mut o, "unit", unit);
-            o.push_str("/>\n");
+            let unit = escape(unit);
+            let _ = writeln!(o, "    <Float64Type name=\"{unit}\" unit=\"{unit}\"/>");
         }
-        let (element, open, close) = if v2 {
-            (
-                "SimpleType",
-                ">\n      <Enumeration>\n",
-                "      </Enumeration>\n    </SimpleType>\n",
-            )
-        } else {
-            ("EnumerationType", ">\n", "    </EnumerationType>\n")
-        };
+        let element = if v2 { "SimpleType" } else { "EnumerationType" };
         for t in info.types {
             let _ = write!(o, "    <{element}");
             attr(&mut o, "name", t.name);
             attr_opt(&mut o, "description", t.description);
-            o.push_str(open);
+            o.push_str(">\n");
+            if v2 {
+                o.push_str("      <Enumeration>\n");
+            }
             for (name, value, description) in t.items {
                 o.push_str(if v2 { "        <Item" } else { "      <Item" });
                 attr(&mut o, "name", name);
@@ -262,21 +245,17 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
                 attr_opt(&mut o, "description", description);
                 o.push_str("/>\n");
             }
-            o.push_str(close);
+            o.push_str(if v2 { "      </Enumeration>\n" } else { "" });
+            let _ = writeln!(o, "    </{element}>");
         }
         o.push_str("  </TypeDefinitions>\n");
     }
 
     o.push_str("  <LogCategories>\n");
     for (name, description) in LOG_CATEGORIES {
-        o.push_str("    <Category");
-        attr(&mut o, "name", name);
-        attr_opt(
-            &mut o,
-            "description",
-            &description.replace("{fmi}", fmi.prefix()),
-        );
-        o.push_str("/>\n");
+        let name = escape(name);
+        let d = escape(&description.replace("{fmi}", fmi.prefix()));
+        let _ = writeln!(o, "    <Category name=\"{name}\" description=\"{d}\"/>");
     }
     o.push_str("  </LogCategories>\n");
     let e = &info.default_experiment;
@@ -342,13 +321,12 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         });
     }
     if !v2 {
-        o.push_str("    <Float64");
-        attr(&mut o, "name", "time");
-        attr(&mut o, "valueReference", &s.variables.len().to_string());
-        attr(&mut o, "description", "Simulation time");
-        attr(&mut o, "causality", "independent");
-        attr(&mut o, "variability", "continuous");
-        o.push_str("/>\n");
+        let vr = s.variables.len();
+        let _ = writeln!(
+            o,
+            "    <Float64 name=\"time\" valueReference=\"{vr}\" description=\"Simulation time\" \
+             causality=\"independent\" variability=\"continuous\"/>"
+        );
     }
     o.push_str("  </ModelVariables>\n");
 

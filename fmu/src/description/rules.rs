@@ -5,21 +5,17 @@
 use super::writer::real;
 use crate::var::{Causality, Initial, Kind, Variability, Variable};
 
-/// Whether FMI 2.0.5 section 2.2.7 allows `causality` with `variability`.
+/// Whether FMI 2.0.5 section 2.2.7 allows `causality` with `variability`: the combinations
+/// that take an `initial`, and inputs and the independent variable, which take none.
 #[must_use]
 pub const fn combination_allowed(causality: Causality, variability: Variability) -> bool {
     use Causality as C;
     use Variability as V;
-    matches!(
-        (causality, variability),
-        (C::Output | C::Local, V::Constant)
-            | (
-                C::Parameter | C::CalculatedParameter | C::Local,
-                V::Fixed | V::Tunable
-            )
-            | (C::Input | C::Output | C::Local, V::Discrete | V::Continuous)
-            | (C::Independent, V::Continuous)
-    )
+    !allowed_initials(causality, variability).is_empty()
+        || matches!(
+            (causality, variability),
+            (C::Input, V::Discrete | V::Continuous) | (C::Independent, V::Continuous)
+        )
 }
 
 /// The `initial` values section 2.2.7 allows for a valid combination (the default first).

@@ -6,7 +6,7 @@ use super::check::{check_info, check_types, check_variable, DeclarationError};
 use super::rules::effective_initial;
 use super::units::base_unit;
 use crate::model::ModelInfo;
-use crate::var::{Causality, Dependencies, Initial, Kind, Variability, Variable};
+use crate::var::{Causality, Dependencies, Initial, Kind, Variability::Continuous, Variable};
 use crate::Model;
 use std::collections::{BTreeSet, HashMap};
 
@@ -86,10 +86,7 @@ impl<'a> Structure<'a> {
                             "variable {name}: a derivative and its state {target} must both be Real"
                         ));
                     }
-                    if !pair
-                        .iter()
-                        .all(|v| v.variability == Variability::Continuous)
-                    {
+                    if !pair.iter().all(|v| v.variability == Continuous) {
                         p.push(format!(
                             "variable {name}: a derivative and its state {target} must both be continuous"
                         ));
@@ -112,49 +109,43 @@ impl<'a> Structure<'a> {
                     derivative.contains(&Some(j))
                 }
         };
-        let resolve = |v: &Variable, initialization: bool, p: &mut Vec<String>| {
-            let (what, deps, knowns) = if initialization {
-                (
-                    "initial_dependencies",
-                    v.initial_dependencies,
-                    "variables with initial exact",
-                )
-            } else {
-                (
-                    "output_dependencies",
-                    v.output_dependencies,
-                    "continuous states",
-                )
+        // The unknown of the `i`th variable (0-based) with `dependencies` on such knowns.
+        let unknown = |i: usize, dependencies, initialization: bool, p: &mut Vec<String>| {
+            let (what, knowns) = match initialization {
+                false => ("output_dependencies", "continuous states"),
+                true => ("initial_dependencies", "variables with initial exact"),
             };
-            let Dependencies::On(names) = deps else {
-                return None;
+            let dependencies = match dependencies {
+                Dependencies::All => None,
+                Dependencies::On(names) => Some(names),
             };
-            let mut out = Vec::with_capacity(names.len());
-            for name in names {
-                let problem = match index.get(name) {
-                    None => format!("names {name:?}, which is not declared"),
-                    Some(&j) if !is_known(j, initialization) => format!(
-                        "names {name}, which is not a known there (only inputs, {knowns} and the \
-                         independent variable are)"
-                    ),
-                    Some(&j) if out.contains(&j) => format!("names {name} twice"),
-                    Some(&j) => {
-                        out.push(j);
-                        continue;
-                    }
-                };
-                p.push(format!("variable {}: {what} {problem}", v.name));
+            let dependencies = dependencies.map(|names| {
+                let mut out = Vec::with_capacity(names.len());
+                for name in names {
+                    let problem = match index.get(name) {
+                        None => format!("names {name:?}, which is not declared"),
+                        Some(&j) if !is_known(j, initialization) => format!(
+                            "names {name}, which is not a known there (only inputs, {knowns} and \
+                             the independent variable are)"
+                        ),
+                        Some(&j) if out.contains(&j) => format!("names {name} twice"),
+                        Some(&j) => {
+                            out.push(j);
+                            continue;
+                        }
+                    };
+                    p.push(format!("variable {}: {what} {problem}", variables[i].name));
+                }
+                out.sort_unstable();
+                out
+            });
+            Unknown {
+                index: i + 1,
+                dependencies,
             }
-            out.sort_unstable();
-            Some(out)
         };
 
-        let computed = |v: &Variable| {
-            matches!(
-                effective_initial(v),
-                Some(Initial::Approx | Initial::Calculated)
-            )
-        };
+        let computed = |v: &Variable| !matches!(effective_initial(v), None | Some(Initial::Exact));
         let (mut outputs, mut derivatives, mut initial) = (Vec::new(), Vec::new(), BTreeSet::new());
         for (i, v) in variables.iter().enumerate() {
             let is_output = v.causality == Causality::Output;
@@ -171,11 +162,7 @@ impl<'a> Structure<'a> {
                 }
             }
             if is_output || derivative[i].is_some() {
-                let dependencies = resolve(v, false, &mut p);
-                let u = Unknown {
-                    index: i + 1,
-                    dependencies,
-                };
+                let u = unknown(i, v.output_dependencies, false, &mut p);
                 if derivative[i].is_some() {
                     derivatives.push(u.clone());
                 }
@@ -192,11 +179,7 @@ impl<'a> Structure<'a> {
         let mut initial_unknowns = Vec::with_capacity(initial.len());
         for (i, v) in variables.iter().enumerate() {
             if initial.contains(&(i + 1)) {
-                let dependencies = resolve(v, true, &mut p);
-                initial_unknowns.push(Unknown {
-                    index: i + 1,
-                    dependencies,
-                });
+                initial_unknowns.push(unknown(i, v.initial_dependencies, true, &mut p));
             } else if v.initial_dependencies != Dependencies::All {
                 p.push(format!(
                     "variable {}: initial_dependencies apply only to initial unknowns (outputs \

@@ -40,13 +40,6 @@ pub fn escape(s: &str) -> String {
     out
 }
 
-/// The first character of `s` that XML 1.0 cannot carry at all, even escaped.
-pub(super) fn illegal_xml_char(s: &str) -> Option<char> {
-    s.chars().find(|&c| {
-        (c < '\u{20}' && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{fffe}' | '\u{ffff}')
-    })
-}
-
 /// ` name="value"`, with `value` escaped.
 pub fn attr(out: &mut String, name: &str, value: &str) {
     let _ = write!(out, " {name}=\"{}\"", escape(value));
