@@ -209,7 +209,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         Kind::Integer { start } | Kind::Enumeration { start, .. } => start.map(f64::from),
         Kind::Boolean { .. } => None,
     };
-    if let (Kind::Real { .. }, Some(s)) = (v.kind, start.filter(|s| !s.is_finite())) {
+    if let Some(s) = start.filter(|s| !s.is_finite()) {
         p.push(format!(
             "variable {name}: expected a finite start value but was {s}"
         ));

@@ -22,8 +22,9 @@ use crate::version::Fmi;
 use crate::Model;
 use std::fmt::Write as _;
 
-/// The `generationTool` attributes. They carry no version on purpose: the identity hashes the
-/// whole description, and a new release of the tool alone must not change a model's GUID.
+/// The `generationTool` attributes of FMI 2.0 and FMI 3.0. They carry no version on purpose:
+/// the identity hashes the whole description, and a new release of the tool alone must not
+/// change a model's GUID.
 const GENERATION_TOOL: [&str; 2] = [
     "fmu (the FMI 2.0 layer of this workspace)",
     "fmu (the FMI layer of this workspace, FMI 3.0)",
@@ -100,7 +101,9 @@ pub fn instantiation_token<M: Model>() -> String {
 fn guid_of_text(text: &str) -> String {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
-    let h = (text.bytes()).fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
+    let h = text
+        .bytes()
+        .fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
     // RFC 9562 version 8 and variant bits, so the GUID is a well-formed UUID.
     let h = (h & !(0xf << 76) & !(0x3 << 62)) | (0x8 << 76) | (0x2 << 62);
     let x = format!("{h:032x}");
