@@ -3,6 +3,7 @@
 
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -12,32 +13,23 @@ ROOT = Path(__file__).resolve().parents[1]
 DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))
 
 
-def _packaged(name: str) -> Path:
-    path = DIST / name
-    if not path.is_file():
-        pytest.fail(f"{path} is missing: run scripts/package first")
-    return path
+def _packaged(name: str) -> Any:
+    """A session fixture: the path of `name` in dist/, which scripts/package writes."""
+
+    def packaged() -> Path:
+        path = DIST / name
+        if not path.is_file():
+            pytest.fail(f"{path} is missing: run scripts/package first")
+        return path
+
+    return pytest.fixture(scope="session")(packaged)
 
 
-@pytest.fixture(scope="session")
-def plant_fmu() -> Path:
-    return _packaged("TcipcPlant.fmu")
-
-
-@pytest.fixture(scope="session")
-def controller_fmu() -> Path:
-    return _packaged("FtsmcController.fmu")
-
-
-@pytest.fixture(scope="session")
-def ssp() -> Path:
-    return _packaged("TcipcClosedLoop.ssp")
-
-
-@pytest.fixture(scope="session")
-def ssp_fmi3() -> Path:
-    """The same system over the FMI 3.0 FMUs, beside them in dist/fmi3/."""
-    return _packaged("fmi3/TcipcClosedLoop.ssp")
+plant_fmu = _packaged("TcipcPlant.fmu")
+controller_fmu = _packaged("FtsmcController.fmu")
+ssp = _packaged("TcipcClosedLoop.ssp")
+# The same system over the FMI 3.0 FMUs, beside them in dist/fmi3/.
+ssp_fmi3 = _packaged("fmi3/TcipcClosedLoop.ssp")
 
 
 @pytest.fixture(scope="module")
