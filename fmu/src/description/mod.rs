@@ -1,4 +1,5 @@
-//! `modelDescription.xml`, generated from a model's declaration (FMI 2.0.5, chapters 2.2 and 4.3).
+//! `modelDescription.xml` of FMI 2.0 (FMI 2.0.5 chapters 2.2 and 4.3) and FMI 3.0, generated from
+//! a model's declaration.
 //!
 //! The declaration is checked while it is described: every rule of the standard that a
 //! declaration can break (section 2.2.7's table of causality, variability and initial, which
