@@ -1,8 +1,8 @@
 //! The generated XML of a test model that uses every feature (enumerations, integers,
 //! derivatives, Model Exchange beside co-simulation, every dependency form) validates against
 //! the FMI 2.0 schema and passes fmpy's model-description checks (start values, combinations, units, `ModelStructure`). The schema and
-//! lxml come with fmpy in the project's venv (`scripts/setup`); without the venv the test says
-//! so and passes, as the fmpy tests in `tests/` cover the packaged models there.
+//! lxml come with fmpy in the project's venv (`scripts/setup`, which `scripts/test` runs first);
+//! without it the test fails and says so.
 
 use fmu::xml;
 use fmu::{Capabilities, Causality, DefaultExperiment, EnumType, Initial, ModelInfo, Variable};
@@ -66,13 +66,11 @@ fn validates(version: u8, text: &str, check: &str) {
     let schema = root.join(format!(
         ".venv/lib/python3.11/site-packages/fmpy/schema/fmi{version}/fmi{version}ModelDescription.xsd"
     ));
-    if !python.is_file() || !schema.is_file() {
-        eprintln!(
-            "skipped: no venv with fmpy at {} (run scripts/setup)",
-            python.display()
-        );
-        return;
-    }
+    assert!(
+        python.is_file() && schema.is_file(),
+        "no venv with fmpy at {} (run scripts/setup)",
+        python.display()
+    );
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let file = dir.join(format!("SchemaModel{version}.xml"));
     std::fs::write(&file, text).unwrap();
