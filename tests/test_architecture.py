@@ -3,7 +3,8 @@
 Every crate has one role; a crate that has none fails the test, so that a new crate is placed
 deliberately. The rules:
 
-- the layer (``fmu``) and the dynamics crate depend on no other crate of the workspace;
+- the layer (``fmu`` and its attribute macro ``fmu-macros``) and the dynamics crate depend on no
+  other crate of the workspace;
 - the test host depends on the layer only;
 - a model depends on the layer and the dynamics crate only (never on another model, the host or
   a tool), and uses of the layer only its model interface (what ``fmu/src/lib.rs`` re-exports
@@ -24,7 +25,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-LAYER = {"fmu"}
+#: The layer and its one attribute macro (the exports, from the functions' signatures).
+LAYER = {"fmu", "fmu-macros"}
 HOST = {"fmu-host"}
 DYNAMICS = {"tcipc-dynamics"}
 MODELS = {"tcipc-plant", "ftsmc-controller"}
@@ -64,7 +66,7 @@ def test_the_native_master_imports_fmus_through_rust_fmi_only(packages):
 def test_the_layer_and_the_dynamics_depend_on_no_crate_of_the_workspace(packages):
     for name in LAYER | DYNAMICS:
         if name in packages:
-            assert workspace_deps(packages[name], packages) == set(), name
+            assert workspace_deps(packages[name], packages) <= LAYER - {name}, name
 
 
 def test_the_host_depends_on_the_layer_only(packages):
@@ -80,7 +82,7 @@ def test_a_model_depends_on_the_layer_and_the_dynamics_only(packages):
 
 def test_an_fmu_crate_exports_one_model(packages):
     for name, model in FMUS.items():
-        assert workspace_deps(packages[name], packages) == LAYER | {model}, name
+        assert workspace_deps(packages[name], packages) == {"fmu", model}, name
         # a build script may set link arguments (the Mach-O install name); the code is the cdylib
         (target,) = [t for t in packages[name]["targets"] if t["kind"] != ["custom-build"]]
         assert target["crate_types"] == ["cdylib"], name

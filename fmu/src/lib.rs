@@ -39,7 +39,6 @@
 //!   `fmi2Instantiate` was given.
 //! - No global mutable state in this layer: instances are independent and `Send`.
 
-mod export;
 mod model;
 mod var;
 
@@ -64,3 +63,18 @@ pub use fmi2::c;
 
 pub use logging::LOG_CATEGORIES;
 pub use version::Fmi;
+
+/// Exports every FMI 2.0 function (co-simulation and Model Exchange: `fmi2Instantiate` refuses
+/// `fmi2ModelExchange` unless the model offers it) and every FMI 3.0 function for model type
+/// `$model`, with the standards' C names and signatures: the `#[no_mangle]` one-line forwards
+/// that `#[fmu_macros::exports]` writes from the functions of [`fmi2`] and [`fmi3`]. Call it
+/// once, at the root of the model's one-line FMU crate (`crate-type = ["cdylib"]`):
+/// `fmu::export_fmu!(my_model::MyModel);`. Only that crate calls it, so the model crate stays
+/// a plain library that any binary can link beside other models.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::__fmi2_exports!($model);
+        $crate::__fmi3_exports!($model);
+    };
+}

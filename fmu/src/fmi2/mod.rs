@@ -30,7 +30,6 @@ pub mod state;
 
 mod common;
 mod cosim;
-mod functions;
 mod values;
 
 pub use functions::*;
@@ -155,4 +154,661 @@ unsafe fn guard_or<M: Model>(
 /// `c` is NULL or a live instance of this FMU (the module's pointer rules).
 pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
     unsafe { guard::instance::<M, Fmi2>(c) }.map(|inst| inst.sim.state)
+}
+
+#[fmu_macros::exports(fmi2)]
+mod functions {
+    //! The FMI 2.0 C functions (FMI 2.0.5 `fmi2FunctionTypes.h`), generic over the model, with
+    //! exactly the C signatures; [`export_fmu!`](crate::export_fmu) exports each under its name.
+    //! Every function with an instance runs in the [`guard`] with its entry of the state table.
+    #![allow(clippy::too_many_arguments)]
+
+    use super::c::*;
+    use super::{common, cosim, guard, guard_or, state, values, Instance};
+    use crate::core::instance::get_as;
+    use crate::core::ptr::{out, slice, slice_mut};
+    use crate::core::state::State;
+    use crate::core::{fmu_state, me};
+    use crate::model::Model;
+    use crate::status::error;
+    use std::os::raw::c_char;
+
+    pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+        common::get_types_platform()
+    }
+
+    pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
+        common::get_version()
+    }
+
+    pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
+        instance_name: fmi2String,
+        fmu_type: fmi2Type,
+        fmu_guid: fmi2String,
+        fmu_resource_location: fmi2String,
+        functions: *const fmi2CallbackFunctions,
+        visible: fmi2Boolean,
+        logging_on: fmi2Boolean,
+    ) -> fmi2Component {
+        unsafe {
+            common::instantiate::<M>(
+                instance_name,
+                fmu_type,
+                fmu_guid,
+                fmu_resource_location,
+                functions,
+                visible,
+                logging_on,
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
+        unsafe { common::free_instance::<M>(c) }
+    }
+
+    /// `fmi2GetReal` (section 2.1.7): the cheap accept test first, the full checks for the rest.
+    pub unsafe extern "C" fn fmi2GetReal<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        let accept =
+            move |inst: &mut Instance<M>| unsafe { inst.get_reals_at_once(vr, nvr, value) };
+        let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
+        let values = move || unsafe { slice_mut(value, nvr, "value[]") };
+        unsafe {
+            guard_or::<M>(c, &state::GET_REAL, accept, move |inst| {
+                inst.get_real(vrs()?, values()?)
+            })
+        }
+    }
+
+    /// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range value, or a
+    /// variable that may not be set in this state, refuses the whole call (`fmi2Error`) and
+    /// stores nothing. The cheap accept test first, the full checks for the rest.
+    pub unsafe extern "C" fn fmi2SetReal<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Real,
+    ) -> fmi2Status {
+        let accept =
+            move |inst: &mut Instance<M>| unsafe { inst.set_reals_at_once(vr, nvr, value) };
+        let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
+        let values = move || unsafe { slice(value, nvr, "value[]") };
+        unsafe {
+            guard_or::<M>(c, &state::SET_REAL, accept, move |inst| {
+                inst.set_real(vrs()?, values()?)
+            })
+        }
+    }
+
+    /// `fmi2DoStep` (section 4.2.2; the rules: `Instance::do_step`).
+    /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies,
+    /// nothing is saved by knowing it). `fmi2Discard` moves to stepFailed; the step
+    /// never returns `fmi2Pending`.
+    pub unsafe extern "C" fn fmi2DoStep<M: Model>(
+        c: fmi2Component,
+        current_communication_point: fmi2Real,
+        communication_step_size: fmi2Real,
+        _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::DO_STEP, move |inst| {
+                inst.do_step(current_communication_point, communication_step_size)
+            })
+        }
+    }
+
+    /// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every
+    /// category; an unknown category is `fmi2Error` and changes nothing.
+    pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
+        c: fmi2Component,
+        logging_on: fmi2Boolean,
+        n_categories: usize,
+        categories: *const fmi2String,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_DEBUG_LOGGING, move |inst| {
+                crate::core::instance::set_debug_logging(
+                    inst,
+                    logging_on != fmi2False,
+                    slice(categories, n_categories, "categories")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
+    /// time optional.
+    pub unsafe extern "C" fn fmi2SetupExperiment<M: Model>(
+        c: fmi2Component,
+        tolerance_defined: fmi2Boolean,
+        tolerance: fmi2Real,
+        start_time: fmi2Real,
+        stop_time_defined: fmi2Boolean,
+        stop_time: fmi2Real,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SETUP_EXPERIMENT, move |inst| {
+                inst.setup_experiment(
+                    (tolerance_defined != fmi2False).then_some(tolerance),
+                    start_time,
+                    (stop_time_defined != fmi2False).then_some(stop_time),
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::ENTER_INITIALIZATION_MODE, move |inst| {
+                inst.enter_initialization_mode()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::EXIT_INITIALIZATION_MODE, move |inst| {
+                inst.exit_initialization_mode()
+            })
+        }
+    }
+
+    /// `fmi2Terminate`: allowed in stepComplete and stepFailed only, so refused
+    /// after an error.
+    pub unsafe extern "C" fn fmi2Terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe { guard::<M>(c, &state::TERMINATE, move |inst| inst.terminate()) }
+    }
+
+    /// `fmi2Reset`: back to freshly instantiated (see `Instance::reset`).
+    pub unsafe extern "C" fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe { guard::<M>(c, &state::RESET, move |inst| inst.reset()) }
+    }
+
+    /// Integers and enumerations.
+    pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Integer,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_INTEGER, move |inst| {
+                inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?)
+            })
+        }
+    }
+
+    /// Booleans are `fmi2True` (1) or `fmi2False` (0).
+    pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_BOOLEAN, move |inst| {
+                get_as(
+                    inst,
+                    (slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?),
+                    Instance::get_boolean,
+                )
+            })
+        }
+    }
+
+    /// The layer's models have no String variables: any value reference is
+    /// refused.
+    pub unsafe extern "C" fn fmi2GetString<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2String,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_STRING, move |inst| {
+                values::strings(
+                    inst,
+                    slice(vr, nvr, "vr[]")?,
+                    slice_mut(value, nvr, "value[]")?,
+                )
+            })
+        }
+    }
+
+    /// Sets integers and enumerations (an enumeration value must be one of its
+    /// type's items), all or none.
+    pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Integer,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_INTEGER, move |inst| {
+                inst.set_integer(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+            })
+        }
+    }
+
+    /// Any non-zero `fmi2Boolean` is true, as in C; it is stored as 1.
+    pub unsafe extern "C" fn fmi2SetBoolean<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Boolean,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_BOOLEAN, move |inst| {
+                values::set_boolean(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+            })
+        }
+    }
+
+    /// See `fmi2GetString`.
+    pub unsafe extern "C" fn fmi2SetString<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2String,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_STRING, move |inst| {
+                values::strings(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+            })
+        }
+    }
+
+    /// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites
+    /// the one there.
+    pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
+        c: fmi2Component,
+        fmu_state: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_FMU_STATE, move |inst| {
+                fmu_state::get(inst, out(fmu_state, "FMUstate")?)
+            })
+        }
+    }
+
+    /// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state
+    /// was taken (values, model, time, state-machine state, input derivatives,
+    /// last successful time).
+    pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
+        c: fmi2Component,
+        fmu_state: fmi2FMUstate,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_FMU_STATE, move |inst| {
+                fmu_state::set(inst, fmu_state)
+            })
+        }
+    }
+
+    /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL
+    /// `*FMUstate` is fine.
+    pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
+        c: fmi2Component,
+        fmu_state: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::FREE_FMU_STATE, move |inst| {
+                fmu_state::free(inst, out(fmu_state, "FMUstate")?)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
+        c: fmi2Component,
+        fmu_state: fmi2FMUstate,
+        size: *mut usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
+                fmu_state::size(inst, out(size, "size")?, fmu_state)
+            })
+        }
+    }
+
+    /// Writes the serialized state to `serializedState[0..size]`; `size` must be at
+    /// least what `fmi2SerializedFMUstateSize` answered (bytes past it are zeroed).
+    pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
+        c: fmi2Component,
+        fmu_state: fmi2FMUstate,
+        serialized_state: *mut fmi2Byte,
+        size: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SERIALIZE_FMU_STATE, move |inst| {
+                fmu_state::serialize_to(inst, fmu_state, serialized_state.cast(), size)
+            })
+        }
+    }
+
+    /// Reads a serialized state into `*FMUstate` (a new one if NULL, else
+    /// overwritten). A truncated, corrupt or foreign blob is `fmi2Error` and leaves
+    /// `*FMUstate` unchanged.
+    pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
+        c: fmi2Component,
+        serialized_state: *const fmi2Byte,
+        size: usize,
+        fmu_state: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::DESERIALIZE_FMU_STATE, move |inst| {
+                fmu_state::deserialize_to(
+                    inst,
+                    out(fmu_state, "FMUstate")?,
+                    slice(serialized_state.cast(), size, "serializedState")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` from the model's
+    /// partial derivatives; `fmi2Error` unless the model provides directional
+    /// derivatives.
+    pub unsafe extern "C" fn fmi2GetDirectionalDerivative<M: Model>(
+        c: fmi2Component,
+        v_unknown_ref: *const fmi2ValueReference,
+        n_unknown: usize,
+        v_known_ref: *const fmi2ValueReference,
+        n_known: usize,
+        dv_known: *const fmi2Real,
+        dv_unknown: *mut fmi2Real,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
+                inst.get_directional_derivative(
+                    slice(v_unknown_ref, n_unknown, "vUnknown_ref[]")?,
+                    slice(v_known_ref, n_known, "vKnown_ref[]")?,
+                    slice(dv_known, n_known, "dvKnown[]")?,
+                    slice_mut(dv_unknown, n_unknown, "dvUnknown[]")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *const fmi2Real,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_REAL_INPUT_DERIVATIVES, move |inst| {
+                inst.set_input_derivatives(
+                    slice(vr, nvr, "vr[]")?,
+                    slice(order, nvr, "order[]")?,
+                    slice(value, nvr, "value[]")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_REAL_OUTPUT_DERIVATIVES, move |inst| {
+                inst.get_output_derivatives(
+                    slice(vr, nvr, "vr[]")?,
+                    slice(order, nvr, "order[]")?,
+                    slice_mut(value, nvr, "value[]")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2CancelStep`: only allowed in stepInProgress, which this FMU never
+    /// enters (it never returns `fmi2Pending`), so the state table always refuses
+    /// it.
+    pub unsafe extern "C" fn fmi2CancelStep<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::CANCEL_STEP, move |_inst| {
+                error!("no asynchronous step to cancel (fmi2DoStep never returns fmi2Pending)")
+            })
+        }
+    }
+
+    /// `fmi2GetStatus`: no kind has a value, since no step is ever pending.
+    pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Status,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_STATUS, move |_inst| {
+                out(value, "value")?;
+                cosim::no_status(s, "fmi2Status")
+            })
+        }
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed
+    /// step.
+    pub unsafe extern "C" fn fmi2GetRealStatus<M: Model>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_REAL_STATUS, move |inst| {
+                cosim::status(
+                    s,
+                    out(value, "value")?,
+                    (fmi2StatusKind_fmi2LastSuccessfulTime, "Real"),
+                    || inst.sim.last_successful_time,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Integer,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_INTEGER_STATUS, move |_inst| {
+                out(value, "value")?;
+                cosim::no_status(s, "Integer")
+            })
+        }
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a discarded step
+    /// (section 4.2.3: the slave wants to end the simulation at
+    /// `fmi2LastSuccessfulTime`), since a model discards only when it cannot go on
+    /// from there; false otherwise.
+    pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_BOOLEAN_STATUS, move |inst| {
+                cosim::status(
+                    s,
+                    out(value, "value")?,
+                    (fmi2StatusKind_fmi2Terminated, "Boolean"),
+                    || {
+                        if inst.sim.state == State::StepDiscarded {
+                            fmi2True
+                        } else {
+                            fmi2False
+                        }
+                    },
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2String,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_STRING_STATUS, move |_inst| {
+                out(value, "value")?;
+                cosim::no_status(s, "String")
+            })
+        }
+    }
+
+    // Model Exchange (section 3.2): the semantics are `me`'s.
+    /// `fmi2EnterEventMode` (section 3.2.2).
+    pub unsafe extern "C" fn fmi2EnterEventMode<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::ENTER_EVENT_MODE, move |inst| {
+                me::enter_mode(inst, State::EventMode)
+            })
+        }
+    }
+
+    /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
+    pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
+        c: fmi2Component,
+        event_info: *mut fmi2EventInfo,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::NEW_DISCRETE_STATES, move |inst| {
+                let info = out(event_info, "fmi2eventInfo")?;
+                let flags = [
+                    &mut info.newDiscreteStatesNeeded,
+                    &mut info.terminateSimulation,
+                    &mut info.nominalsOfContinuousStatesChanged,
+                    &mut info.valuesOfContinuousStatesChanged,
+                    &mut info.nextEventTimeDefined,
+                ];
+                me::update_discrete_states(inst, (flags, &mut info.nextEventTime))
+            })
+        }
+    }
+
+    /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
+    pub unsafe extern "C" fn fmi2EnterContinuousTimeMode<M: Model>(c: fmi2Component) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
+                me::enter_mode(inst, State::ContinuousTimeMode)
+            })
+        }
+    }
+
+    /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
+    /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
+    pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
+        c: fmi2Component,
+        no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+        enter_event_mode: *mut fmi2Boolean,
+        terminate_simulation: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
+                let _ = no_set_fmu_state_prior_to_current_point;
+                me::completed_integrator_step(
+                    inst,
+                    out(enter_event_mode, "enterEventMode")?,
+                    out(terminate_simulation, "terminateSimulation")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2SetTime` (section 3.2.1): a finite time.
+    pub unsafe extern "C" fn fmi2SetTime<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+        unsafe { guard::<M>(c, &state::SET_TIME, move |inst| me::set_time(inst, time)) }
+    }
+
+    /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
+    /// or none stored.
+    pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
+        c: fmi2Component,
+        x: *const fmi2Real,
+        nx: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::SET_CONTINUOUS_STATES, move |inst| {
+                me::set_continuous_states(inst, nx, slice(x, nx, "x[]")?)
+            })
+        }
+    }
+
+    /// `fmi2GetDerivatives` (section 3.2.2).
+    pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
+        c: fmi2Component,
+        derivatives: *mut fmi2Real,
+        nx: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_DERIVATIVES, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::Derivatives,
+                    nx,
+                    slice_mut(derivatives, nx, "derivatives[]")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2GetEventIndicators` (section 3.2.2): the models have none (`ni = 0`).
+    pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
+        c: fmi2Component,
+        event_indicators: *mut fmi2Real,
+        ni: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_EVENT_INDICATORS, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::EventIndicators,
+                    ni,
+                    slice_mut(event_indicators, ni, "eventIndicators[]")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi2GetContinuousStates` (section 3.2.2).
+    pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
+        c: fmi2Component,
+        x: *mut fmi2Real,
+        nx: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_CONTINUOUS_STATES, move |inst| {
+                me::get(inst, me::Vector::States, nx, slice_mut(x, nx, "x[]")?)
+            })
+        }
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
+    pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
+        c: fmi2Component,
+        x_nominal: *mut fmi2Real,
+        nx: usize,
+    ) -> fmi2Status {
+        unsafe {
+            guard::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::Nominals,
+                    nx,
+                    slice_mut(x_nominal, nx, "x_nominal[]")?,
+                )
+            })
+        }
+    }
 }

@@ -25,7 +25,6 @@
 pub mod c;
 pub mod state;
 
-mod functions;
 mod imp;
 
 pub use functions::*;
@@ -161,4 +160,1221 @@ unsafe fn guard_or<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
     unsafe { guard::guard_or(c, call, accept, body) }
+}
+
+#[fmu_macros::exports(fmi3)]
+mod functions {
+    //! The FMI 3.0 C functions (FMI 3.0.2 section 2.3, `fmi3FunctionTypes.h`), generic over the
+    //! model, with exactly the C signatures; [`export_fmu!`](crate::export_fmu) exports each under
+    //! its name. Every function with an instance runs in the guard with its entry of the state
+    //! table.
+    #![allow(clippy::too_many_arguments)]
+
+    use super::c::*;
+    use super::{guard, guard_or, imp, state, states, Instance};
+    use crate::core::me;
+    use crate::core::ptr::{out, slice, slice_mut};
+    use crate::core::state::State;
+    use crate::model::Model;
+    use std::os::raw::c_char;
+
+    pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
+        imp::get_version()
+    }
+
+    pub unsafe extern "C" fn fmi3InstantiateModelExchange<M: Model>(
+        instance_name: fmi3String,
+        instantiation_token: fmi3String,
+        resource_path: fmi3String,
+        visible: fmi3Boolean,
+        logging_on: fmi3Boolean,
+        instance_environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback,
+    ) -> fmi3Instance {
+        unsafe {
+            imp::instantiate_model_exchange::<M>(
+                instance_name,
+                instantiation_token,
+                resource_path,
+                visible,
+                logging_on,
+                instance_environment,
+                log_message,
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3InstantiateCoSimulation<M: Model>(
+        instance_name: fmi3String,
+        instantiation_token: fmi3String,
+        resource_path: fmi3String,
+        visible: fmi3Boolean,
+        logging_on: fmi3Boolean,
+        event_mode_used: fmi3Boolean,
+        early_return_allowed: fmi3Boolean,
+        required_intermediate_variables: *const fmi3ValueReference,
+        n_required_intermediate_variables: usize,
+        instance_environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback,
+        intermediate_update: fmi3IntermediateUpdateCallback,
+    ) -> fmi3Instance {
+        unsafe {
+            imp::instantiate_co_simulation::<M>(
+                instance_name,
+                instantiation_token,
+                resource_path,
+                visible,
+                logging_on,
+                event_mode_used,
+                early_return_allowed,
+                required_intermediate_variables,
+                n_required_intermediate_variables,
+                instance_environment,
+                log_message,
+                intermediate_update,
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3InstantiateScheduledExecution<M: Model>(
+        instance_name: fmi3String,
+        instantiation_token: fmi3String,
+        resource_path: fmi3String,
+        visible: fmi3Boolean,
+        logging_on: fmi3Boolean,
+        instance_environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback,
+        clock_update: fmi3ClockUpdateCallback,
+        lock_preemption: fmi3LockPreemptionCallback,
+        unlock_preemption: fmi3UnlockPreemptionCallback,
+    ) -> fmi3Instance {
+        unsafe {
+            imp::instantiate_scheduled_execution::<M>(
+                instance_name,
+                instantiation_token,
+                resource_path,
+                visible,
+                logging_on,
+                instance_environment,
+                log_message,
+                clock_update,
+                lock_preemption,
+                unlock_preemption,
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3FreeInstance<M: Model>(instance: fmi3Instance) {
+        unsafe { imp::free_instance::<M>(instance) }
+    }
+
+    /// `fmi3SetDebugLogging` (section 2.3.2): `nCategories == 0` means every category.
+    pub unsafe extern "C" fn fmi3SetDebugLogging<M: Model>(
+        instance: fmi3Instance,
+        logging_on: fmi3Boolean,
+        n_categories: usize,
+        categories: *const fmi3String,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_DEBUG_LOGGING, move |inst| {
+                imp::set_debug_logging(
+                    inst,
+                    logging_on,
+                    slice(categories, n_categories, "categories[]")?,
+                )
+            })
+        }
+    }
+
+    /// `fmi3EnterInitializationMode` (section 2.3.4) with the experiment: the
+    /// tolerance, start and (optional) stop time.
+    pub unsafe extern "C" fn fmi3EnterInitializationMode<M: Model>(
+        instance: fmi3Instance,
+        tolerance_defined: fmi3Boolean,
+        tolerance: fmi3Float64,
+        start_time: fmi3Float64,
+        stop_time_defined: fmi3Boolean,
+        stop_time: fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ENTER_INITIALIZATION_MODE, move |inst| {
+                imp::enter_initialization_mode(
+                    inst,
+                    tolerance_defined.then_some(tolerance),
+                    start_time,
+                    stop_time_defined.then_some(stop_time),
+                )
+            })
+        }
+    }
+
+    /// Leaves for Step Mode (Co-Simulation: no Event Mode) or Event Mode (Model Exchange).
+    pub unsafe extern "C" fn fmi3ExitInitializationMode<M: Model>(
+        instance: fmi3Instance,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::EXIT_INITIALIZATION_MODE, move |inst| {
+                inst.exit_initialization_mode()
+            })
+        }
+    }
+
+    /// From Continuous-Time Mode (Model Exchange).
+    pub unsafe extern "C" fn fmi3EnterEventMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ENTER_EVENT_MODE, move |inst| {
+                me::enter_mode(inst, State::EventMode)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3Terminate<M: Model>(instance: fmi3Instance) -> fmi3Status {
+        unsafe { guard::<M>(instance, &state::TERMINATE, move |inst| inst.terminate()) }
+    }
+
+    /// Back to Instantiated, as after instantiation.
+    pub unsafe extern "C" fn fmi3Reset<M: Model>(instance: fmi3Instance) -> fmi3Status {
+        unsafe { guard::<M>(instance, &state::RESET, move |inst| inst.reset()) }
+    }
+
+    pub unsafe extern "C" fn fmi3GetFloat32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3Float32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_FLOAT32, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
+            })
+        }
+    }
+
+    /// Float64 variables and `time`.
+    pub unsafe extern "C" fn fmi3GetFloat64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *mut fmi3Float64,
+        n_values: usize,
+    ) -> fmi3Status {
+        let accept = move |inst: &mut Instance<M>| {
+            n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
+        };
+        unsafe {
+            guard_or::<M>(instance, &state::GET_FLOAT64, accept, move |inst| {
+                imp::get_float64(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values_mut(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetInt8<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3Int8,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INT8, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3UInt8,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_UINT8, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3Int16,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INT16, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3UInt16,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_UINT16, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
+            })
+        }
+    }
+
+    /// Integer variables (FMI 2.0's Integer is FMI 3.0's Int32).
+    pub unsafe extern "C" fn fmi3GetInt32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *mut fmi3Int32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INT32, move |inst| {
+                imp::get_int32(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values_mut(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetUInt32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3UInt32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_UINT32, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
+            })
+        }
+    }
+
+    /// Enumerations (section 2.4.7.5: their values are Int64).
+    pub unsafe extern "C" fn fmi3GetInt64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *mut fmi3Int64,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INT64, move |inst| {
+                imp::get_int64(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values_mut(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetUInt64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3UInt64,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_UINT64, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *mut fmi3Boolean,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_BOOLEAN, move |inst| {
+                imp::get_boolean(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values_mut(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetString<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *mut fmi3String,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_STRING, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _value_sizes: *mut usize,
+        _values: *mut fmi3Binary,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_BINARY, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetClock<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _values: *mut fmi3Clock,
+    ) -> fmi3Status {
+        unsafe { guard::<M>(instance, &state::GET_CLOCK, move |_inst| imp::unreachable()) }
+    }
+
+    pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3Float32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_FLOAT32, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
+            })
+        }
+    }
+
+    /// All or none, with the checks of `fmi2SetReal`; `time` is never settable; in
+    /// Continuous-Time Mode continuous states too.
+    pub unsafe extern "C" fn fmi3SetFloat64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *const fmi3Float64,
+        n_values: usize,
+    ) -> fmi3Status {
+        let accept = move |inst: &mut Instance<M>| {
+            n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
+        };
+        unsafe {
+            guard_or::<M>(instance, &state::SET_FLOAT64, accept, move |inst| {
+                imp::set_float64(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetInt8<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3Int8,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INT8, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3UInt8,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_UINT8, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3Int16,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INT16, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3UInt16,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_UINT16, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *const fmi3Int32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INT32, move |inst| {
+                imp::set_int32(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetUInt32<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3UInt32,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_UINT32, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
+            })
+        }
+    }
+
+    /// Enumerations: a value must be one of the type's items.
+    pub unsafe extern "C" fn fmi3SetInt64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *const fmi3Int64,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INT64, move |inst| {
+                imp::set_int64(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetUInt64<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3UInt64,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_UINT64, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        values: *const fmi3Boolean,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_BOOLEAN, move |inst| {
+                imp::set_boolean(
+                    inst,
+                    slice(vr, nvr, "valueReferences[]")?,
+                    imp::values(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetString<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _values: *const fmi3String,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_STRING, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _value_sizes: *const usize,
+        _values: *const fmi3Binary,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_BINARY, move |_inst| {
+                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetClock<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _values: *const fmi3Clock,
+    ) -> fmi3Status {
+        unsafe { guard::<M>(instance, &state::SET_CLOCK, move |_inst| imp::unreachable()) }
+    }
+
+    /// The dependencies of an unknown in the current state (section 2.3.9): the
+    /// model description's `InitialUnknown` in Instantiated and Initialization
+    /// Mode, its `Output` or `ContinuousStateDerivative` after.
+    pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies<M: Model>(
+        instance: fmi3Instance,
+        value_reference: fmi3ValueReference,
+        n_dependencies: *mut usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(
+                instance,
+                &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES,
+                move |inst| {
+                    imp::number_of_dependencies(
+                        inst,
+                        value_reference,
+                        out(n_dependencies, "nDependencies")?,
+                    )
+                },
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetVariableDependencies<M: Model>(
+        instance: fmi3Instance,
+        dependent: fmi3ValueReference,
+        element_indices_of_dependent: *mut usize,
+        independents: *mut fmi3ValueReference,
+        element_indices_of_independents: *mut usize,
+        dependency_kinds: *mut fmi3DependencyKind,
+        n_dependencies: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_VARIABLE_DEPENDENCIES, move |inst| {
+                imp::dependencies(
+                    inst,
+                    dependent,
+                    (
+                        slice_mut(
+                            element_indices_of_dependent,
+                            n_dependencies,
+                            "elementIndicesOfDependent[]",
+                        )?,
+                        slice_mut(independents, n_dependencies, "independents[]")?,
+                        slice_mut(
+                            element_indices_of_independents,
+                            n_dependencies,
+                            "elementIndicesOfIndependents[]",
+                        )?,
+                        slice_mut(dependency_kinds, n_dependencies, "dependencyKinds[]")?,
+                    ),
+                )
+            })
+        }
+    }
+
+    /// FMU states (section 2.3.6): as for FMI 2.0, tagged with the instantiation
+    /// token, so that a state of one version is refused by the other.
+    pub unsafe extern "C" fn fmi3GetFMUState<M: Model>(
+        instance: fmi3Instance,
+        fmu_state: *mut fmi3FMUState,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_FMU_STATE, move |inst| {
+                states::get(inst, out(fmu_state, "FMUState")?)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetFMUState<M: Model>(
+        instance: fmi3Instance,
+        fmu_state: fmi3FMUState,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_FMU_STATE, move |inst| {
+                states::set(inst, fmu_state)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3FreeFMUState<M: Model>(
+        instance: fmi3Instance,
+        fmu_state: *mut fmi3FMUState,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::FREE_FMU_STATE, move |inst| {
+                states::free(inst, out(fmu_state, "FMUState")?)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SerializedFMUStateSize<M: Model>(
+        instance: fmi3Instance,
+        fmu_state: fmi3FMUState,
+        size: *mut usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
+                states::size(inst, out(size, "size")?, fmu_state)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SerializeFMUState<M: Model>(
+        instance: fmi3Instance,
+        fmu_state: fmi3FMUState,
+        serialized_state: *mut fmi3Byte,
+        size: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SERIALIZE_FMU_STATE, move |inst| {
+                states::serialize_to(inst, fmu_state, serialized_state, size)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3DeserializeFMUState<M: Model>(
+        instance: fmi3Instance,
+        serialized_state: *const fmi3Byte,
+        size: usize,
+        fmu_state: *mut fmi3FMUState,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::DESERIALIZE_FMU_STATE, move |inst| {
+                states::deserialize_to(
+                    inst,
+                    out(fmu_state, "FMUState")?,
+                    slice(serialized_state, size, "serializedState[]")?,
+                )
+            })
+        }
+    }
+
+    /// `sensitivity = J seed` (section 2.3.11); `nSeed` is `nKnowns`,
+    /// `nSensitivity` is `nUnknowns`.
+    pub unsafe extern "C" fn fmi3GetDirectionalDerivative<M: Model>(
+        instance: fmi3Instance,
+        unknowns: *const fmi3ValueReference,
+        n_unknowns: usize,
+        knowns: *const fmi3ValueReference,
+        n_knowns: usize,
+        seed: *const fmi3Float64,
+        n_seed: usize,
+        sensitivity: *mut fmi3Float64,
+        n_sensitivity: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
+                imp::partial_derivatives(
+                    inst,
+                    (
+                        slice(unknowns, n_unknowns, "unknowns[]")?,
+                        slice(knowns, n_knowns, "knowns[]")?,
+                    ),
+                    (
+                        imp::values(seed, n_knowns, n_seed)?,
+                        imp::values_mut(sensitivity, n_unknowns, n_sensitivity)?,
+                    ),
+                    false,
+                )
+            })
+        }
+    }
+
+    /// `sensitivity = seed^T J`; `nSeed` is `nUnknowns`, `nSensitivity` is `nKnowns`.
+    pub unsafe extern "C" fn fmi3GetAdjointDerivative<M: Model>(
+        instance: fmi3Instance,
+        unknowns: *const fmi3ValueReference,
+        n_unknowns: usize,
+        knowns: *const fmi3ValueReference,
+        n_knowns: usize,
+        seed: *const fmi3Float64,
+        n_seed: usize,
+        sensitivity: *mut fmi3Float64,
+        n_sensitivity: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_ADJOINT_DERIVATIVE, move |inst| {
+                imp::partial_derivatives(
+                    inst,
+                    (
+                        slice(unknowns, n_unknowns, "unknowns[]")?,
+                        slice(knowns, n_knowns, "knowns[]")?,
+                    ),
+                    (
+                        imp::values(seed, n_unknowns, n_seed)?,
+                        imp::values_mut(sensitivity, n_knowns, n_sensitivity)?,
+                    ),
+                    true,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
+        instance: fmi3Instance,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ENTER_CONFIGURATION_MODE, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3ExitConfigurationMode<M: Model>(
+        instance: fmi3Instance,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::EXIT_CONFIGURATION_MODE, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetIntervalDecimal<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _intervals: *mut fmi3Float64,
+        _qualifiers: *mut fmi3IntervalQualifier,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INTERVAL_DECIMAL, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetIntervalFraction<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *mut fmi3UInt64,
+        _resolutions: *mut fmi3UInt64,
+        _qualifiers: *mut fmi3IntervalQualifier,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_INTERVAL_FRACTION, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetShiftDecimal<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _shifts: *mut fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_SHIFT_DECIMAL, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetShiftFraction<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *mut fmi3UInt64,
+        _resolutions: *mut fmi3UInt64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_SHIFT_FRACTION, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetIntervalDecimal<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _intervals: *const fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INTERVAL_DECIMAL, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetIntervalFraction<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *const fmi3UInt64,
+        _resolutions: *const fmi3UInt64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_INTERVAL_FRACTION, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetShiftDecimal<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _shifts: *const fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_SHIFT_DECIMAL, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetShiftFraction<M: Model>(
+        instance: fmi3Instance,
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *const fmi3UInt64,
+        _resolutions: *const fmi3UInt64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_SHIFT_FRACTION, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3EvaluateDiscreteStates<M: Model>(
+        instance: fmi3Instance,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::EVALUATE_DISCRETE_STATES, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    /// Section 2.3.5: nothing to update, no next event (the models have no events).
+    pub unsafe extern "C" fn fmi3UpdateDiscreteStates<M: Model>(
+        instance: fmi3Instance,
+        discrete_states_need_update: *mut fmi3Boolean,
+        terminate_simulation: *mut fmi3Boolean,
+        nominals_of_continuous_states_changed: *mut fmi3Boolean,
+        values_of_continuous_states_changed: *mut fmi3Boolean,
+        next_event_time_defined: *mut fmi3Boolean,
+        next_event_time: *mut fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::UPDATE_DISCRETE_STATES, move |inst| {
+                me::update_discrete_states(
+                    inst,
+                    (
+                        [
+                            out(discrete_states_need_update, "discreteStatesNeedUpdate")?,
+                            out(terminate_simulation, "terminateSimulation")?,
+                            out(
+                                nominals_of_continuous_states_changed,
+                                "nominalsOfContinuousStatesChanged",
+                            )?,
+                            out(
+                                values_of_continuous_states_changed,
+                                "valuesOfContinuousStatesChanged",
+                            )?,
+                            out(next_event_time_defined, "nextEventTimeDefined")?,
+                        ],
+                        out(next_event_time, "nextEventTime")?,
+                    ),
+                )
+            })
+        }
+    }
+
+    /// Model Exchange (section 3.2): the core's semantics (`core::me`),
+    /// with FMI 3.0's names and types; `nContinuousStates` and `nEventIndicators` must
+    /// be the model's numbers, states and time finite.
+    pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(
+        instance: fmi3Instance,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
+                me::enter_mode(inst, State::ContinuousTimeMode)
+            })
+        }
+    }
+
+    /// No step event, no end; `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states
+    /// are full copies).
+    pub unsafe extern "C" fn fmi3CompletedIntegratorStep<M: Model>(
+        instance: fmi3Instance,
+        _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+        enter_event_mode: *mut fmi3Boolean,
+        terminate_simulation: *mut fmi3Boolean,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
+                me::completed_integrator_step(
+                    inst,
+                    out(enter_event_mode, "enterEventMode")?,
+                    out(terminate_simulation, "terminateSimulation")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetTime<M: Model>(
+        instance: fmi3Instance,
+        time: fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_TIME, move |inst| {
+                me::set_time(inst, time)
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
+        instance: fmi3Instance,
+        continuous_states: *const fmi3Float64,
+        n_continuous_states: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::SET_CONTINUOUS_STATES, move |inst| {
+                me::set_continuous_states(
+                    inst,
+                    n_continuous_states,
+                    slice(continuous_states, n_continuous_states, "continuousStates[]")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives<M: Model>(
+        instance: fmi3Instance,
+        derivatives: *mut fmi3Float64,
+        n_continuous_states: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(
+                instance,
+                &state::GET_CONTINUOUS_STATE_DERIVATIVES,
+                move |inst| {
+                    me::get(
+                        inst,
+                        me::Vector::Derivatives,
+                        n_continuous_states,
+                        slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
+                    )
+                },
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetEventIndicators<M: Model>(
+        instance: fmi3Instance,
+        event_indicators: *mut fmi3Float64,
+        n_event_indicators: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_EVENT_INDICATORS, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::EventIndicators,
+                    n_event_indicators,
+                    slice_mut(event_indicators, n_event_indicators, "eventIndicators[]")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetContinuousStates<M: Model>(
+        instance: fmi3Instance,
+        continuous_states: *mut fmi3Float64,
+        n_continuous_states: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_CONTINUOUS_STATES, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::States,
+                    n_continuous_states,
+                    slice_mut(continuous_states, n_continuous_states, "continuousStates[]")?,
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates<M: Model>(
+        instance: fmi3Instance,
+        nominals: *mut fmi3Float64,
+        n_continuous_states: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(
+                instance,
+                &state::GET_NOMINALS_OF_CONTINUOUS_STATES,
+                move |inst| {
+                    me::get(
+                        inst,
+                        me::Vector::Nominals,
+                        n_continuous_states,
+                        slice_mut(nominals, n_continuous_states, "nominals[]")?,
+                    )
+                },
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators<M: Model>(
+        instance: fmi3Instance,
+        n_event_indicators: *mut usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(
+                instance,
+                &state::GET_NUMBER_OF_EVENT_INDICATORS,
+                move |inst| {
+                    me::number_of(
+                        inst,
+                        me::Vector::EventIndicators,
+                        out(n_event_indicators, "nEventIndicators")?,
+                    )
+                },
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates<M: Model>(
+        instance: fmi3Instance,
+        n_continuous_states: *mut usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(
+                instance,
+                &state::GET_NUMBER_OF_CONTINUOUS_STATES,
+                move |inst| {
+                    me::number_of(
+                        inst,
+                        me::Vector::States,
+                        out(n_continuous_states, "nContinuousStates")?,
+                    )
+                },
+            )
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3EnterStepMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ENTER_STEP_MODE, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
+
+    /// Outputs only, orders 1 to `maxOutputDerivativeOrder`; `nValues` is
+    /// `nValueReferences`.
+    pub unsafe extern "C" fn fmi3GetOutputDerivatives<M: Model>(
+        instance: fmi3Instance,
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        orders: *const fmi3Int32,
+        values: *mut fmi3Float64,
+        n_values: usize,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::GET_OUTPUT_DERIVATIVES, move |inst| {
+                inst.get_output_derivatives(
+                    slice(vr, nvr, "valueReferences[]")?,
+                    slice(orders, nvr, "orders[]")?,
+                    imp::values_mut(values, nvr, n_values)?,
+                )
+            })
+        }
+    }
+
+    /// `fmi3DoStep` (section 4.2.1): the step of `fmi2DoStep`, and its
+    /// out-arguments: never an event or an early return; `terminateSimulation` with
+    /// `fmi3Discard` (the model cannot go on past `lastSuccessfulTime`).
+    pub unsafe extern "C" fn fmi3DoStep<M: Model>(
+        instance: fmi3Instance,
+        current_communication_point: fmi3Float64,
+        communication_step_size: fmi3Float64,
+        _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+        event_handling_needed: *mut fmi3Boolean,
+        terminate_simulation: *mut fmi3Boolean,
+        early_return: *mut fmi3Boolean,
+        last_successful_time: *mut fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::DO_STEP, move |inst| {
+                imp::do_step(
+                    inst,
+                    current_communication_point,
+                    communication_step_size,
+                    (
+                        out(event_handling_needed, "eventHandlingNeeded")?,
+                        out(terminate_simulation, "terminateSimulation")?,
+                        out(early_return, "earlyReturn")?,
+                        out(last_successful_time, "lastSuccessfulTime")?,
+                    ),
+                )
+            })
+        }
+    }
+
+    pub unsafe extern "C" fn fmi3ActivateModelPartition<M: Model>(
+        instance: fmi3Instance,
+        _clock_reference: fmi3ValueReference,
+        _activation_time: fmi3Float64,
+    ) -> fmi3Status {
+        unsafe {
+            guard::<M>(instance, &state::ACTIVATE_MODEL_PARTITION, move |_inst| {
+                imp::unreachable()
+            })
+        }
+    }
 }
