@@ -18,6 +18,13 @@ pub trait Api: 'static {
     /// `CompletedIntegratorStep` to the second last (FMI 3.0.2 section 3.2.1), or not over the
     /// last (FMI 2.0.5 section 3.2.2).
     const SET_TIME_TO_SECOND_LAST_STEP: bool;
+    /// The instantiation argument that names the model description, and what it holds
+    /// (`fmuGUID`, the GUID).
+    const IDENTITY: (&'static str, &'static str);
+
+    /// What this version's model description of `M` identifies it by (the GUID, the
+    /// instantiation token).
+    fn identity<M: Model>() -> String;
 
     /// What this version calls `name`.
     fn name(name: Name) -> &'static str;

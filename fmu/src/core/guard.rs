@@ -9,11 +9,13 @@
 
 use super::api::{instance_tag, Api};
 use super::instance::Instance;
+use super::state::Interface;
 use super::state::{Call, State};
-use crate::logging::Category;
+use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{Fail, FmiResult, Status, ERROR, FATAL, OK};
-use std::ffi::c_void;
+use std::ffi::{c_void, CStr};
+use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The instance behind `c`, if `c` is non-null, aligned and starts with the tag of `M` and `V`.
@@ -197,4 +199,79 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     } else {
         "unknown panic payload".into()
     }
+}
+
+/// A new instance of `interface` (or why the host's arguments ask for none), boxed for the host,
+/// or NULL after logging why through the logger `logger` makes (with whether the host named the
+/// instance): the name must be given, `interface` be one, `given` (the argument
+/// [`Api::IDENTITY`]) be this model's and `option` refuse nothing. The instance's first log line
+/// ends in `details`. No panic leaves it.
+pub(crate) unsafe fn instantiate<M: Model, V: Api>(
+    function: &str,
+    logger: impl FnOnce() -> (Logger, bool),
+    interface: Result<Interface, String>,
+    given: *const c_char,
+    option: Option<String>,
+    details: impl FnOnce() -> String,
+) -> *mut c_void {
+    let make = || {
+        let (logger, named) = logger();
+        let refuse = |why: &str| {
+            logger.log(Category::StatusError, || format!("{function}: {why}"));
+            std::ptr::null_mut()
+        };
+        let created = catch_unwind(AssertUnwindSafe(|| {
+            let interface = match (named, interface) {
+                (false, _) => return refuse("instanceName is NULL"),
+                (true, Err(why)) => return refuse(&why),
+                (true, Ok(interface)) => interface,
+            };
+            let identity = V::identity::<M>();
+            // SAFETY: non-null, NUL-terminated by the host.
+            let given = (!given.is_null()).then(|| unsafe { CStr::from_ptr(given) });
+            let (argument, what) = V::IDENTITY;
+            let mismatch = match given {
+                None => Some(format!("{argument} is NULL")),
+                Some(g) if g.to_bytes() != identity.as_bytes() => Some(format!(
+                    "expected {what} {identity} but was {} (the modelDescription.xml does not belong to this binary)",
+                    g.to_string_lossy()
+                )),
+                Some(_) => option,
+            };
+            if let Some(why) = mismatch {
+                return refuse(&why);
+            }
+            let inst = Instance::<M, V>::new(logger.clone(), identity, interface);
+            inst.log(Category::Events, || {
+                format!("instantiated {} {}", M::INFO.model_identifier, details())
+            });
+            Box::into_raw(Box::new(inst)).cast::<c_void>()
+        }));
+        created.unwrap_or_else(|payload| {
+            refuse(&format!(
+                "internal error (panic: {})",
+                panic_message(&*payload)
+            ))
+        })
+    };
+    catch_unwind(AssertUnwindSafe(make)).unwrap_or(std::ptr::null_mut())
+}
+
+/// `FreeInstance`: allowed in every state, fatal included; NULL is ignored. Frees the FMU
+/// states the host did not free (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
+/// functions allocated).
+pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
+    let _ = catch_unwind(|| {
+        // SAFETY: see the module's pointer rules.
+        if let Some(inst) = unsafe { instance::<M, V>(c) } {
+            inst.log(Category::Events, || "freed".into());
+            // Untag first, so that a later call with the dangling pointer is more likely to
+            // be refused than to use freed memory.
+            inst.tag = 0;
+            // SAFETY: the FMU states this instance made and that are not freed.
+            unsafe { super::fmu_state::free_all::<M>(&inst.fmu_states) };
+            // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed once.
+            drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
+        }
+    });
 }

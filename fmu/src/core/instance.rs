@@ -350,27 +350,6 @@ pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
     inst.set_debug_logging(logging_on, &names)
 }
 
-/// Why the host's `given` identity of the model description (the argument `name.0`, NULL or
-/// NUL-terminated) is not `expected` (its `name.1`), if it is not.
-pub(crate) unsafe fn identity_mismatch(
-    name: (&str, &str),
-    expected: &str,
-    given: *const c_char,
-) -> Option<String> {
-    if given.is_null() {
-        return Some(format!("{} is NULL", name.0));
-    }
-    // SAFETY: non-null, NUL-terminated by the host.
-    let given = unsafe { CStr::from_ptr(given) };
-    (given.to_bytes() != expected.as_bytes()).then(|| {
-        format!(
-            "expected {} {expected} but was {} (the modelDescription.xml does not belong to this binary)",
-            name.1,
-            given.to_string_lossy()
-        )
-    })
-}
-
 impl<M: Model, V: Api> Instance<M, V> {
     #[must_use]
     pub(crate) fn new(logger: Logger, guid: String, interface: Interface) -> Self {

@@ -28,18 +28,15 @@
 pub mod c;
 pub mod state;
 
-mod common;
-mod cosim;
-mod values;
-
 pub use functions::*;
 
 use crate::core::guard;
 use crate::core::state::{Call, Interface, State};
 use crate::core::{Api, Name};
 use crate::model::Model;
+use crate::status::{error, Res};
 use crate::status::{Fail, FmiResult};
-use c::{fmi2Component, fmi2Status};
+use c::*;
 
 /// FMI 2.0, for the core.
 pub enum Fmi2 {}
@@ -68,6 +65,11 @@ impl Api for Fmi2 {
         State::ContinuousTimeMode,
     ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = false;
+    const IDENTITY: (&'static str, &'static str) = ("fmuGUID", "GUID");
+
+    fn identity<M: Model>() -> String {
+        crate::description::guid::<M>()
+    }
 
     fn name(name: Name) -> &'static str {
         match name {
@@ -156,6 +158,45 @@ pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
     unsafe { guard::instance::<M, Fmi2>(c) }.map(|inst| inst.sim.state)
 }
 
+// Co-simulation's status queries (section 4.2.3).
+#[allow(non_upper_case_globals)] // The C names of the kinds.
+fn status_kind_name(kind: fmi2StatusKind) -> Option<&'static str> {
+    match kind {
+        fmi2StatusKind_fmi2DoStepStatus => Some("fmi2DoStepStatus"),
+        fmi2StatusKind_fmi2PendingStatus => Some("fmi2PendingStatus"),
+        fmi2StatusKind_fmi2LastSuccessfulTime => Some("fmi2LastSuccessfulTime"),
+        fmi2StatusKind_fmi2Terminated => Some("fmi2Terminated"),
+        _ => None,
+    }
+}
+
+/// `fmi2Discard` for a status this FMU cannot give (section 2.1.3: "fmi2Discard is returned
+/// also if the slave is not able to return the required status information"; section 4.2.3);
+/// `fmi2Error` for a kind that does not exist.
+fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
+    match status_kind_name(kind) {
+        Some(name) => Err(Fail::Discard(format!(
+            "{name} has no {of_type} value for this FMU (fmi2DoStep never returns fmi2Pending)"
+        ))),
+        None => error!("unknown fmi2StatusKind {kind} (expected 0 to 3)"),
+    }
+}
+
+/// A status query of kind `s` into `value`: `get()` if `s` is the one `kind` that has a value
+/// of this type (`of_type`), else [`no_status`].
+fn status<T>(
+    s: fmi2StatusKind,
+    value: &mut T,
+    (kind, of_type): (fmi2StatusKind, &str),
+    get: impl FnOnce() -> T,
+) -> FmiResult {
+    if s != kind {
+        return no_status(s, of_type);
+    }
+    *value = get();
+    Ok(Res::Ok)
+}
+
 #[fmu_macros::exports(fmi2)]
 mod functions {
     //! The FMI 2.0 C functions (FMI 2.0.5 `fmi2FunctionTypes.h`), generic over the model, with
@@ -163,48 +204,85 @@ mod functions {
     //! Every function with an instance runs in the [`guard`] with its entry of the state table.
     #![allow(clippy::too_many_arguments)]
 
-    use super::c::*;
-    use super::{common, cosim, guard, guard_or, state, values, Instance};
+    use super::*;
     use crate::core::instance::get_as;
     use crate::core::ptr::{out, slice, slice_mut};
-    use crate::core::state::State;
     use crate::core::{fmu_state, me};
-    use crate::model::Model;
-    use crate::status::error;
+    use crate::logging::Logger;
+    use std::ffi::CStr;
     use std::os::raw::c_char;
 
+    /// `"default"`, static.
     pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-        common::get_types_platform()
+        c"default".as_ptr()
     }
 
+    /// `"2.0"`, static.
     pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
-        common::get_version()
+        c"2.0".as_ptr()
     }
 
+    /// `fmi2Instantiate` (section 2.1.5): NULL, after logging why, unless `fmuType` is
+    /// `fmi2CoSimulation` or, for a model that offers it, `fmi2ModelExchange`, the GUID is this
+    /// model's and `instanceName` and `functions` are given. `functions` is copied;
+    /// `functions->logger` may be NULL (no logging). The instance name is copied, and the logger
+    /// always receives the copy. `visible` has no effect (the FMU has no user interface);
+    /// `loggingOn` switches debug logging (every category). The models need no resources.
+    #[allow(non_upper_case_globals)] // The C names of the types.
     pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
         instance_name: fmi2String,
         fmu_type: fmi2Type,
         fmu_guid: fmi2String,
-        fmu_resource_location: fmi2String,
+        _fmu_resource_location: fmi2String,
         functions: *const fmi2CallbackFunctions,
         visible: fmi2Boolean,
         logging_on: fmi2Boolean,
     ) -> fmi2Component {
+        // SAFETY: the host promises a valid pointer when non-null; it is copied at once.
+        let Some(&callbacks) = (unsafe { functions.as_ref() }) else {
+            return std::ptr::null_mut();
+        };
+        let logger = || {
+            // SAFETY: non-null, NUL-terminated by the host; copied here.
+            let name = (!instance_name.is_null())
+                .then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
+            let (env, on) = (callbacks.componentEnvironment, logging_on != fmi2False);
+            let named = name.is_some();
+            let name = name.unwrap_or_else(|| c"(null)".to_owned());
+            (Logger::new(callbacks.logger, env, name, on), named)
+        };
+        let interface = match fmu_type {
+            fmi2Type_fmi2CoSimulation => Ok(Interface::CoSimulation),
+            fmi2Type_fmi2ModelExchange if M::INFO.capabilities.model_exchange => {
+                Ok(Interface::ModelExchange)
+            }
+            fmi2Type_fmi2ModelExchange => Err(format!(
+                "expected fmuType fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type} (fmi2ModelExchange: this FMU supports co-simulation only)"
+            )),
+            _ => Err(format!(
+                "expected fmuType fmi2ModelExchange ({fmi2Type_fmi2ModelExchange}) or fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type}"
+            )),
+        };
+        let details = || {
+            let as_ = Fmi2::instance_of(interface.clone().unwrap_or(Interface::CoSimulation));
+            let (visible, on) = (visible != fmi2False, logging_on != fmi2False);
+            format!("as {as_} (visible = {visible}, loggingOn = {on})")
+        };
+        let function = "fmi2Instantiate";
         unsafe {
-            common::instantiate::<M>(
-                instance_name,
-                fmu_type,
+            guard::instantiate::<M, Fmi2>(
+                function,
+                logger,
+                interface.clone(),
                 fmu_guid,
-                fmu_resource_location,
-                functions,
-                visible,
-                logging_on,
+                None,
+                details,
             )
         }
     }
 
     pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
-        unsafe { common::free_instance::<M>(c) }
+        unsafe { guard::free_instance::<M, Fmi2>(c) }
     }
 
     /// `fmi2GetReal` (section 2.1.7): the cheap accept test first, the full checks for the rest.
@@ -370,12 +448,9 @@ mod functions {
         value: *mut fmi2String,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::GET_STRING, move |inst| {
-                values::strings(
-                    inst,
-                    slice(vr, nvr, "vr[]")?,
-                    slice_mut(value, nvr, "value[]")?,
-                )
+            guard::<M>(c, &state::GET_STRING, move |_| {
+                let _ = value;
+                Instance::<M>::check_strings(slice(vr, nvr, "vr[]")?)
             })
         }
     }
@@ -404,7 +479,11 @@ mod functions {
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SET_BOOLEAN, move |inst| {
-                values::set_boolean(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+                let flags: Vec<bool> = slice(value, nvr, "value[]")?
+                    .iter()
+                    .map(|&b| b != fmi2False)
+                    .collect();
+                inst.set_boolean(slice(vr, nvr, "vr[]")?, &flags)
             })
         }
     }
@@ -417,8 +496,9 @@ mod functions {
         value: *const fmi2String,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::SET_STRING, move |inst| {
-                values::strings(inst, slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
+            guard::<M>(c, &state::SET_STRING, move |_| {
+                let _ = value;
+                Instance::<M>::check_strings(slice(vr, nvr, "vr[]")?)
             })
         }
     }
@@ -590,7 +670,7 @@ mod functions {
         unsafe {
             guard::<M>(c, &state::GET_STATUS, move |_inst| {
                 out(value, "value")?;
-                cosim::no_status(s, "fmi2Status")
+                no_status(s, "fmi2Status")
             })
         }
     }
@@ -604,7 +684,7 @@ mod functions {
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_REAL_STATUS, move |inst| {
-                cosim::status(
+                status(
                     s,
                     out(value, "value")?,
                     (fmi2StatusKind_fmi2LastSuccessfulTime, "Real"),
@@ -622,7 +702,7 @@ mod functions {
         unsafe {
             guard::<M>(c, &state::GET_INTEGER_STATUS, move |_inst| {
                 out(value, "value")?;
-                cosim::no_status(s, "Integer")
+                no_status(s, "Integer")
             })
         }
     }
@@ -638,7 +718,7 @@ mod functions {
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_BOOLEAN_STATUS, move |inst| {
-                cosim::status(
+                status(
                     s,
                     out(value, "value")?,
                     (fmi2StatusKind_fmi2Terminated, "Boolean"),
@@ -662,7 +742,7 @@ mod functions {
         unsafe {
             guard::<M>(c, &state::GET_STRING_STATUS, move |_inst| {
                 out(value, "value")?;
-                cosim::no_status(s, "String")
+                no_status(s, "String")
             })
         }
     }

@@ -31,11 +31,14 @@ pub use functions::*;
 
 use crate::core::fmu_state as states;
 use crate::core::guard;
+use crate::core::ptr::slice;
 use crate::core::state::{Call, Interface, State};
 use crate::core::{Api, Name};
+use crate::logging::Logger;
 use crate::model::Model;
 use crate::status::{Fail, FmiResult};
 use c::*;
+use std::ffi::CStr;
 
 /// FMI 3.0, for the core.
 pub enum Fmi3 {}
@@ -65,6 +68,11 @@ impl Api for Fmi3 {
         State::Fatal,
     ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = true;
+    const IDENTITY: (&'static str, &'static str) = ("instantiationToken", "instantiationToken");
+
+    fn identity<M: Model>() -> String {
+        crate::description::instantiation_token::<M>()
+    }
 
     fn name(name: Name) -> &'static str {
         match name {
@@ -162,6 +170,72 @@ unsafe fn guard_or<M: Model>(
     unsafe { guard::guard_or(c, call, accept, body) }
 }
 
+/// The logger of a new instance, and whether the host named it.
+unsafe fn logger(
+    instance_name: fmi3String,
+    environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    logging_on: bool,
+) -> (Logger, bool) {
+    // SAFETY: non-null, NUL-terminated by the host; copied here.
+    let name =
+        (!instance_name.is_null()).then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
+    let named = name.is_some();
+    let name = name.unwrap_or_else(|| c"(null)".to_owned());
+    (
+        Logger::new_fmi3(log_message, environment, name, logging_on),
+        named,
+    )
+}
+
+/// A Get or Set function of a type no variable of the layer has (its name after `fmi3Get` or
+/// `fmi3Set`): every value reference is refused, naming its type.
+unsafe fn no_variables<M: Model>(
+    c: fmi3Instance,
+    call: &'static Call,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    n_values: usize,
+) -> fmi3Status {
+    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
+    unsafe {
+        guard::<M>(c, call, move |_| {
+            imp::no_variables::<M>(vrs()?, n_values, &call.name[7..])
+        })
+    }
+}
+
+/// A function of what the FMU does not offer: its state-table entry refuses it in every state.
+unsafe fn absent<M: Model>(c: fmi3Instance, call: &'static Call) -> fmi3Status {
+    unsafe { guard::<M>(c, call, |_| imp::unreachable()) }
+}
+
+/// A Get function of a type the layer's variables have, by `get`.
+unsafe fn get<M: Model, T>(
+    c: fmi3Instance,
+    call: &'static Call,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*mut T, usize),
+    get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
+) -> fmi3Status {
+    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
+    let values = move || unsafe { imp::values_mut(values, nvr, n_values) };
+    unsafe { guard::<M>(c, call, move |inst| get(inst, vrs()?, values()?)) }
+}
+
+/// A Set function of a type the layer's variables have, by `set`.
+unsafe fn set<M: Model, T>(
+    c: fmi3Instance,
+    call: &'static Call,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*const T, usize),
+    set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
+) -> fmi3Status {
+    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
+    let values = move || unsafe { imp::values(values, nvr, n_values) };
+    unsafe { guard::<M>(c, call, move |inst| set(inst, vrs()?, values()?)) }
+}
+
 #[fmu_macros::exports(fmi3)]
 mod functions {
     //! The FMI 3.0 C functions (FMI 3.0.2 section 2.3, `fmi3FunctionTypes.h`), generic over the
@@ -170,102 +244,133 @@ mod functions {
     //! table.
     #![allow(clippy::too_many_arguments)]
 
-    use super::c::*;
-    use super::{guard, guard_or, imp, state, states, Instance};
+    use super::*;
     use crate::core::me;
-    use crate::core::ptr::{out, slice, slice_mut};
-    use crate::core::state::State;
-    use crate::model::Model;
+    use crate::core::ptr::{out, slice_mut};
     use std::os::raw::c_char;
 
+    /// `"3.0"`, static.
     pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
-        imp::get_version()
+        c"3.0".as_ptr()
     }
 
+    /// `fmi3InstantiateModelExchange` (section 3.2): NULL, after logging why, unless the
+    /// model offers Model Exchange (`<ModelExchange>` in its description), the instance name
+    /// is given and the token is this model's. `visible` has no effect; `resourcePath` is not
+    /// needed.
     pub unsafe extern "C" fn fmi3InstantiateModelExchange<M: Model>(
         instance_name: fmi3String,
         instantiation_token: fmi3String,
-        resource_path: fmi3String,
+        _resource_path: fmi3String,
         visible: fmi3Boolean,
         logging_on: fmi3Boolean,
         instance_environment: fmi3InstanceEnvironment,
         log_message: fmi3LogMessageCallback,
     ) -> fmi3Instance {
+        let interface = match M::INFO.capabilities.model_exchange {
+            true => Ok(Interface::ModelExchange),
+            false => {
+                Err("this FMI 3.0 FMU offers Co-Simulation only (see the model description)".into())
+            }
+        };
+        let logger =
+            || unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        let details = || {
+            format!(
+                "by fmi3InstantiateModelExchange (visible = {visible}, loggingOn = {logging_on})"
+            )
+        };
+        let function = "fmi3InstantiateModelExchange";
         unsafe {
-            imp::instantiate_model_exchange::<M>(
-                instance_name,
+            guard::instantiate::<M, Fmi3>(
+                function,
+                logger,
+                interface,
                 instantiation_token,
-                resource_path,
-                visible,
-                logging_on,
-                instance_environment,
-                log_message,
+                None,
+                details,
             )
         }
     }
 
+    /// `fmi3InstantiateCoSimulation` (section 4.2.1): NULL, after logging why, unless the
+    /// instance name is given, the token is this model's, `eventModeUsed` is false (the FMU has
+    /// no Event Mode) and no intermediate variables are required (it has none). The logger may
+    /// be NULL. `visible`, `earlyReturnAllowed` (the FMU never returns early) and
+    /// `intermediateUpdate` (it has no intermediate updates) have no effect; `resourcePath` is
+    /// not needed.
     pub unsafe extern "C" fn fmi3InstantiateCoSimulation<M: Model>(
         instance_name: fmi3String,
         instantiation_token: fmi3String,
-        resource_path: fmi3String,
+        _resource_path: fmi3String,
         visible: fmi3Boolean,
         logging_on: fmi3Boolean,
         event_mode_used: fmi3Boolean,
         early_return_allowed: fmi3Boolean,
-        required_intermediate_variables: *const fmi3ValueReference,
+        _required_intermediate_variables: *const fmi3ValueReference,
         n_required_intermediate_variables: usize,
         instance_environment: fmi3InstanceEnvironment,
         log_message: fmi3LogMessageCallback,
-        intermediate_update: fmi3IntermediateUpdateCallback,
+        _intermediate_update: fmi3IntermediateUpdateCallback,
     ) -> fmi3Instance {
+        let n = n_required_intermediate_variables;
+        let option = if event_mode_used {
+            Some(
+                "eventModeUsed is true but the FMU has no Event Mode (hasEventMode=\"false\")"
+                    .into(),
+            )
+        } else {
+            (n != 0).then(|| format!("{n} required intermediate variables given, but the FMU has none (no variable has intermediateUpdate=\"true\")"))
+        };
+        let logger =
+            || unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        let details = || {
+            format!("by fmi3InstantiateCoSimulation (visible = {visible}, loggingOn = {logging_on}, earlyReturnAllowed = {early_return_allowed})")
+        };
+        let (function, interface) = ("fmi3InstantiateCoSimulation", Ok(Interface::CoSimulation));
         unsafe {
-            imp::instantiate_co_simulation::<M>(
-                instance_name,
+            guard::instantiate::<M, Fmi3>(
+                function,
+                logger,
+                interface,
                 instantiation_token,
-                resource_path,
-                visible,
-                logging_on,
-                event_mode_used,
-                early_return_allowed,
-                required_intermediate_variables,
-                n_required_intermediate_variables,
-                instance_environment,
-                log_message,
-                intermediate_update,
+                option,
+                details,
             )
         }
     }
 
+    /// `fmi3InstantiateScheduledExecution`: NULL, after logging why.
     pub unsafe extern "C" fn fmi3InstantiateScheduledExecution<M: Model>(
         instance_name: fmi3String,
         instantiation_token: fmi3String,
-        resource_path: fmi3String,
-        visible: fmi3Boolean,
+        _resource_path: fmi3String,
+        _visible: fmi3Boolean,
         logging_on: fmi3Boolean,
         instance_environment: fmi3InstanceEnvironment,
         log_message: fmi3LogMessageCallback,
-        clock_update: fmi3ClockUpdateCallback,
-        lock_preemption: fmi3LockPreemptionCallback,
-        unlock_preemption: fmi3UnlockPreemptionCallback,
+        _clock_update: fmi3ClockUpdateCallback,
+        _lock_preemption: fmi3LockPreemptionCallback,
+        _unlock_preemption: fmi3UnlockPreemptionCallback,
     ) -> fmi3Instance {
+        let interface = Err("this FMU does not offer Scheduled Execution".into());
+        let logger =
+            || unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+        let function = "fmi3InstantiateScheduledExecution";
         unsafe {
-            imp::instantiate_scheduled_execution::<M>(
-                instance_name,
+            guard::instantiate::<M, Fmi3>(
+                function,
+                logger,
+                interface,
                 instantiation_token,
-                resource_path,
-                visible,
-                logging_on,
-                instance_environment,
-                log_message,
-                clock_update,
-                lock_preemption,
-                unlock_preemption,
+                None,
+                String::new,
             )
         }
     }
 
     pub unsafe extern "C" fn fmi3FreeInstance<M: Model>(instance: fmi3Instance) {
-        unsafe { imp::free_instance::<M>(instance) }
+        unsafe { guard::free_instance::<M, Fmi3>(instance) }
     }
 
     /// `fmi3SetDebugLogging` (section 2.3.2): `nCategories == 0` means every category.
@@ -344,11 +449,7 @@ mod functions {
         _values: *mut fmi3Float32,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_FLOAT32, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_FLOAT32, vr, nvr, n_values) }
     }
 
     /// Float64 variables and `time`.
@@ -380,11 +481,7 @@ mod functions {
         _values: *mut fmi3Int8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_INT8, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_INT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
@@ -394,11 +491,7 @@ mod functions {
         _values: *mut fmi3UInt8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_UINT8, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_UINT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
@@ -408,11 +501,7 @@ mod functions {
         _values: *mut fmi3Int16,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_INT16, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_INT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
@@ -422,11 +511,7 @@ mod functions {
         _values: *mut fmi3UInt16,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_UINT16, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_UINT16, vr, nvr, n_values) }
     }
 
     /// Integer variables (FMI 2.0's Integer is FMI 3.0's Int32).
@@ -438,13 +523,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::GET_INT32, move |inst| {
-                imp::get_int32(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values_mut(values, nvr, n_values)?,
-                )
-            })
+            get::<M, _>(
+                instance,
+                &state::GET_INT32,
+                (vr, nvr),
+                (values, n_values),
+                imp::get_int32,
+            )
         }
     }
 
@@ -455,11 +540,7 @@ mod functions {
         _values: *mut fmi3UInt32,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_UINT32, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_UINT32, vr, nvr, n_values) }
     }
 
     /// Enumerations (section 2.4.7.5: their values are Int64).
@@ -471,13 +552,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::GET_INT64, move |inst| {
-                imp::get_int64(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values_mut(values, nvr, n_values)?,
-                )
-            })
+            get::<M, _>(
+                instance,
+                &state::GET_INT64,
+                (vr, nvr),
+                (values, n_values),
+                imp::get_int64,
+            )
         }
     }
 
@@ -488,11 +569,7 @@ mod functions {
         _values: *mut fmi3UInt64,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_UINT64, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_UINT64, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
@@ -503,13 +580,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::GET_BOOLEAN, move |inst| {
-                imp::get_boolean(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values_mut(values, nvr, n_values)?,
-                )
-            })
+            get::<M, _>(
+                instance,
+                &state::GET_BOOLEAN,
+                (vr, nvr),
+                (values, n_values),
+                imp::get_boolean,
+            )
         }
     }
 
@@ -520,11 +597,7 @@ mod functions {
         _values: *mut fmi3String,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_STRING, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_STRING, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
@@ -535,11 +608,7 @@ mod functions {
         _values: *mut fmi3Binary,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_BINARY, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::GET_BINARY, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetClock<M: Model>(
@@ -548,7 +617,7 @@ mod functions {
         _nvr: usize,
         _values: *mut fmi3Clock,
     ) -> fmi3Status {
-        unsafe { guard::<M>(instance, &state::GET_CLOCK, move |_inst| imp::unreachable()) }
+        unsafe { absent::<M>(instance, &state::GET_CLOCK) }
     }
 
     pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
@@ -558,11 +627,7 @@ mod functions {
         _values: *const fmi3Float32,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_FLOAT32, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Float32")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_FLOAT32, vr, nvr, n_values) }
     }
 
     /// All or none, with the checks of `fmi2SetReal`; `time` is never settable; in
@@ -595,11 +660,7 @@ mod functions {
         _values: *const fmi3Int8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_INT8, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int8")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_INT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
@@ -609,11 +670,7 @@ mod functions {
         _values: *const fmi3UInt8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_UINT8, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt8")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_UINT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
@@ -623,11 +680,7 @@ mod functions {
         _values: *const fmi3Int16,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_INT16, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Int16")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_INT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
@@ -637,11 +690,7 @@ mod functions {
         _values: *const fmi3UInt16,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_UINT16, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt16")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_UINT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
@@ -652,13 +701,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::SET_INT32, move |inst| {
-                imp::set_int32(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values(values, nvr, n_values)?,
-                )
-            })
+            set::<M, _>(
+                instance,
+                &state::SET_INT32,
+                (vr, nvr),
+                (values, n_values),
+                imp::set_int32,
+            )
         }
     }
 
@@ -669,11 +718,7 @@ mod functions {
         _values: *const fmi3UInt32,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_UINT32, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt32")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_UINT32, vr, nvr, n_values) }
     }
 
     /// Enumerations: a value must be one of the type's items.
@@ -685,13 +730,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::SET_INT64, move |inst| {
-                imp::set_int64(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values(values, nvr, n_values)?,
-                )
-            })
+            set::<M, _>(
+                instance,
+                &state::SET_INT64,
+                (vr, nvr),
+                (values, n_values),
+                imp::set_int64,
+            )
         }
     }
 
@@ -702,11 +747,7 @@ mod functions {
         _values: *const fmi3UInt64,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_UINT64, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "UInt64")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_UINT64, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
@@ -717,13 +758,13 @@ mod functions {
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::SET_BOOLEAN, move |inst| {
-                imp::set_boolean(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values(values, nvr, n_values)?,
-                )
-            })
+            set::<M, _>(
+                instance,
+                &state::SET_BOOLEAN,
+                (vr, nvr),
+                (values, n_values),
+                imp::set_boolean,
+            )
         }
     }
 
@@ -734,11 +775,7 @@ mod functions {
         _values: *const fmi3String,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_STRING, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "String")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_STRING, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
@@ -749,11 +786,7 @@ mod functions {
         _values: *const fmi3Binary,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_BINARY, move |_inst| {
-                imp::no_variables::<M>(slice(vr, nvr, "valueReferences[]")?, n_values, "Binary")
-            })
-        }
+        unsafe { no_variables::<M>(instance, &state::SET_BINARY, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetClock<M: Model>(
@@ -762,7 +795,7 @@ mod functions {
         _nvr: usize,
         _values: *const fmi3Clock,
     ) -> fmi3Status {
-        unsafe { guard::<M>(instance, &state::SET_CLOCK, move |_inst| imp::unreachable()) }
+        unsafe { absent::<M>(instance, &state::SET_CLOCK) }
     }
 
     /// The dependencies of an unknown in the current state (section 2.3.9): the
@@ -962,21 +995,13 @@ mod functions {
     pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
         instance: fmi3Instance,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::ENTER_CONFIGURATION_MODE, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::ENTER_CONFIGURATION_MODE) }
     }
 
     pub unsafe extern "C" fn fmi3ExitConfigurationMode<M: Model>(
         instance: fmi3Instance,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::EXIT_CONFIGURATION_MODE, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::EXIT_CONFIGURATION_MODE) }
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalDecimal<M: Model>(
@@ -986,11 +1011,7 @@ mod functions {
         _intervals: *mut fmi3Float64,
         _qualifiers: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_INTERVAL_DECIMAL, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::GET_INTERVAL_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalFraction<M: Model>(
@@ -1001,11 +1022,7 @@ mod functions {
         _resolutions: *mut fmi3UInt64,
         _qualifiers: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_INTERVAL_FRACTION, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::GET_INTERVAL_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3GetShiftDecimal<M: Model>(
@@ -1014,11 +1031,7 @@ mod functions {
         _nvr: usize,
         _shifts: *mut fmi3Float64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_SHIFT_DECIMAL, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::GET_SHIFT_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3GetShiftFraction<M: Model>(
@@ -1028,11 +1041,7 @@ mod functions {
         _counters: *mut fmi3UInt64,
         _resolutions: *mut fmi3UInt64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_SHIFT_FRACTION, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::GET_SHIFT_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalDecimal<M: Model>(
@@ -1041,11 +1050,7 @@ mod functions {
         _nvr: usize,
         _intervals: *const fmi3Float64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_INTERVAL_DECIMAL, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::SET_INTERVAL_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalFraction<M: Model>(
@@ -1055,11 +1060,7 @@ mod functions {
         _counters: *const fmi3UInt64,
         _resolutions: *const fmi3UInt64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_INTERVAL_FRACTION, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::SET_INTERVAL_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3SetShiftDecimal<M: Model>(
@@ -1068,11 +1069,7 @@ mod functions {
         _nvr: usize,
         _shifts: *const fmi3Float64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_SHIFT_DECIMAL, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::SET_SHIFT_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3SetShiftFraction<M: Model>(
@@ -1082,21 +1079,13 @@ mod functions {
         _counters: *const fmi3UInt64,
         _resolutions: *const fmi3UInt64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_SHIFT_FRACTION, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::SET_SHIFT_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3EvaluateDiscreteStates<M: Model>(
         instance: fmi3Instance,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::EVALUATE_DISCRETE_STATES, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::EVALUATE_DISCRETE_STATES) }
     }
 
     /// Section 2.3.5: nothing to update, no next event (the models have no events).
@@ -1308,11 +1297,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3EnterStepMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::ENTER_STEP_MODE, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::ENTER_STEP_MODE) }
     }
 
     /// Outputs only, orders 1 to `maxOutputDerivativeOrder`; `nValues` is
@@ -1371,10 +1356,6 @@ mod functions {
         _clock_reference: fmi3ValueReference,
         _activation_time: fmi3Float64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::ACTIVATE_MODEL_PARTITION, move |_inst| {
-                imp::unreachable()
-            })
-        }
+        unsafe { absent::<M>(instance, &state::ACTIVATE_MODEL_PARTITION) }
     }
 }
