@@ -198,11 +198,6 @@ impl Logger {
         }
     }
 
-    #[must_use]
-    pub fn instance_name(&self) -> &CStr {
-        &self.instance_name
-    }
-
     /// Sends the message `message()` builds, if `category` is sent; `message` is not called
     /// otherwise.
     #[inline]

@@ -44,12 +44,6 @@ pub enum Fmi2 {}
 /// An instance made by `fmi2Instantiate`.
 pub type Instance<M> = crate::core::Instance<M, Fmi2>;
 
-/// The tag of an FMI 2.0 instance of `M`.
-#[must_use]
-pub const fn instance_tag<M: Model>() -> u64 {
-    crate::core::instance_tag::<M, Fmi2>()
-}
-
 impl Api for Fmi2 {
     const TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
     const STATE_MAGIC: [u8; 8] = *b"FMI2STAT";

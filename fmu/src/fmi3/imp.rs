@@ -6,7 +6,6 @@ use crate::core::instance::get_as;
 use crate::core::ptr::{slice, slice_mut};
 use crate::core::state::State;
 use crate::description::effective_initial;
-use crate::logging::Category;
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Initial, Kind, Variable};
@@ -140,26 +139,15 @@ pub(super) fn no_variables<M: Model>(
 
 pub(super) use crate::core::instance::set_debug_logging;
 
-/// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then Initialization
-/// Mode. A tolerance that is not finite and positive is ignored with a warning, as for FMI 2.0.
+/// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment` (a tolerance that
+/// is not finite and positive ignored with a warning), then Initialization Mode.
 pub(super) fn enter_initialization_mode<M: Model>(
     inst: &mut Instance<M>,
     tolerance: Option<f64>,
     start_time: f64,
     stop_time: Option<f64>,
 ) -> FmiResult {
-    let mut res = Res::Ok;
-    let tolerance = match tolerance {
-        Some(tol) if !(tol.is_finite() && tol > 0.0) => {
-            inst.log(Category::StatusWarning, || {
-                format!("fmi3EnterInitializationMode: expected a finite tolerance > 0 but was {tol}; ignored")
-            });
-            res = Res::Warning;
-            None
-        }
-        t => t,
-    };
-    inst.setup_experiment(tolerance, start_time, stop_time)?;
+    let res = inst.setup_experiment(tolerance, start_time, stop_time)?;
     inst.enter_initialization_mode()?;
     Ok(res)
 }

@@ -46,12 +46,6 @@ pub enum Fmi3 {}
 /// An instance made by one of the `fmi3Instantiate*` functions.
 pub type Instance<M> = crate::core::Instance<M, Fmi3>;
 
-/// The tag of an FMI 3.0 instance of `M`.
-#[must_use]
-pub const fn instance_tag<M: Model>() -> u64 {
-    crate::core::instance_tag::<M, Fmi3>()
-}
-
 impl Api for Fmi3 {
     // "FMI2INST" with "FMI3" mixed into its high half.
     const TAG: u64 = 0x464d_4932_494e_5354 ^ 0x464d_4933_0000_0000;

@@ -13,7 +13,9 @@
 //! Co-Simulation) and a reason.
 
 use super::Fmi3;
+use crate::core::state::READY as STEP;
 use crate::core::state::{Call, Interface, State};
+use crate::core::state::{CONTINUOUS, DISCARDED, ERROR, EVENT, INIT, INSTANTIATED, TERMINATED};
 use crate::core::Api;
 
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
@@ -25,15 +27,6 @@ pub fn states(interface: Interface) -> Vec<State> {
         .filter(|s| s.belongs_to(interface))
         .collect()
 }
-
-const INSTANTIATED: u16 = State::Instantiated.bit();
-const INIT: u16 = State::InitializationMode.bit();
-const STEP: u16 = State::ReadyToStep.bit();
-const DISCARDED: u16 = State::StepDiscarded.bit();
-const EVENT: u16 = State::EventMode.bit();
-const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
-const TERMINATED: u16 = State::Terminated.bit();
-const ERROR: u16 = State::Error.bit();
 
 const CS: Interface = Interface::CoSimulation;
 const ME: Interface = Interface::ModelExchange;
