@@ -45,10 +45,7 @@ pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
 /// The interfaces an FMU of `info` offers, in the order of its model description.
 fn interfaces(info: &ModelInfo) -> Vec<Interface> {
     let me = info.capabilities.model_exchange;
-    let all = [
-        (me, Interface::ModelExchange),
-        (true, Interface::CoSimulation),
-    ];
+    let all = [(me, Interface::ModelExchange), (true, Interface::CoSimulation)];
     all.into_iter().filter(|p| p.0).map(|p| p.1).collect()
 }
 
@@ -65,9 +62,7 @@ fn html_id(s: &str) -> String {
 
 /// `s` as one Markdown table cell: pipes escaped, line breaks as spaces.
 fn md(s: &str) -> String {
-    s.replace('\\', "\\\\")
-        .replace('|', "\\|")
-        .replace(['\r', '\n'], " ")
+    s.replace('\\', "\\\\").replace('|', "\\|").replace(['\r', '\n'], " ")
 }
 
 /// The start value as a reader wants it: enumeration starts with their item name.
@@ -75,11 +70,7 @@ fn start_shown(v: &Variable, types: &[EnumType]) -> String {
     let Some(text) = xml::start_text(&v.kind) else {
         return String::new();
     };
-    if let Kind::Enumeration {
-        type_name,
-        start: Some(s),
-    } = v.kind
-    {
+    if let Kind::Enumeration { type_name, start: Some(s) } = v.kind {
         let item = types
             .iter()
             .find(|t| t.name == type_name)
@@ -124,11 +115,7 @@ fn description_shown(v: &Variable) -> String {
 /// (FMI 2.0) or instantiation token (FMI 3.0) `identity` with binaries for `platforms`.
 #[must_use]
 pub fn html_of(
-    info: &ModelInfo,
-    variables: &[Variable],
-    fmi: Fmi,
-    identity: &str,
-    platforms: &[String],
+    info: &ModelInfo, variables: &[Variable], fmi: Fmi, identity: &str, platforms: &[String],
 ) -> String {
     let id = escape(info.model_identifier);
     let titles: Vec<&str> = interfaces(info).into_iter().map(Interface::title).collect();
@@ -166,10 +153,7 @@ pub fn html_of(
         ("Version", info.version.to_owned()),
         ("Author", info.author.to_owned()),
         ("License", info.license.to_owned()),
-        (
-            "Interpolates inputs (Co-Simulation)",
-            yes_no(caps.can_interpolate_inputs).to_owned(),
-        ),
+        ("Interpolates inputs (Co-Simulation)", yes_no(caps.can_interpolate_inputs).to_owned()),
         (
             "Output derivatives up to order (Co-Simulation)",
             caps.max_output_derivative_order.to_string(),
@@ -182,16 +166,9 @@ pub fn html_of(
             yes_no(caps.provides_directional_derivative).to_owned(),
         ),
         ("FMU state", "get, set and serialize".to_owned()),
-        (
-            "Communication step size",
-            "variable (Co-Simulation)".to_owned(),
-        ),
+        ("Communication step size", "variable (Co-Simulation)".to_owned()),
     ] {
-        let _ = writeln!(
-            o,
-            "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>",
-            escape(&v)
-        );
+        let _ = writeln!(o, "<tr><th scope=\"row\">{k}</th><td>{}</td></tr>", escape(&v));
     }
     o.push_str("</tbody>\n</table>\n");
 
@@ -206,11 +183,8 @@ pub fn html_of(
         rows.push(("Tolerance", xml::real(t)));
     }
     for (k, v) in rows {
-        let _ = writeln!(
-            o,
-            "<tr><th scope=\"row\">{k}</th><td class=\"num\">{}</td></tr>",
-            escape(&v)
-        );
+        let _ =
+            writeln!(o, "<tr><th scope=\"row\">{k}</th><td class=\"num\">{}</td></tr>", escape(&v));
     }
     o.push_str("</tbody>\n</table>\n");
 
@@ -250,12 +224,7 @@ pub fn html_of(
     if !info.types.is_empty() {
         o.push_str("<h2>Enumeration types</h2>\n");
         for t in info.types {
-            let _ = writeln!(
-                o,
-                "<h3 id=\"type-{}\">{}</h3>",
-                html_id(t.name),
-                escape(t.name)
-            );
+            let _ = writeln!(o, "<h3 id=\"type-{}\">{}</h3>", html_id(t.name), escape(t.name));
             if !t.description.is_empty() {
                 let _ = writeln!(o, "<p>{}</p>", escape(t.description));
             }
@@ -307,11 +276,8 @@ pub fn markdown_table_of(info: &ModelInfo, variables: &[Variable]) -> String {
         );
     }
     for t in info.types {
-        let items: Vec<String> = t
-            .items
-            .iter()
-            .map(|(name, value, _)| format!("{value} = `{}`", md(name)))
-            .collect();
+        let items: Vec<String> =
+            t.items.iter().map(|(name, value, _)| format!("{value} = `{}`", md(name))).collect();
         let _ = write!(o, "\nEnumeration `{}`: {}.\n", md(t.name), items.join(", "));
     }
     o

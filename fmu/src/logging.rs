@@ -24,30 +24,15 @@ use std::ffi::{CStr, CString};
 /// version's statuses (`fmi2`, `fmi3`: [`crate::Fmi::prefix`]), which each version's model
 /// description writes out.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusWarning",
-        "Messages of calls that return {fmi}Warning",
-    ),
-    (
-        "logStatusDiscard",
-        "Messages of calls that return {fmi}Discard",
-    ),
-    (
-        "logStatusError",
-        "Messages of calls that return {fmi}Error (always reported)",
-    ),
-    (
-        "logStatusFatal",
-        "Messages of calls that return {fmi}Fatal (always reported)",
-    ),
+    ("logStatusWarning", "Messages of calls that return {fmi}Warning"),
+    ("logStatusDiscard", "Messages of calls that return {fmi}Discard"),
+    ("logStatusError", "Messages of calls that return {fmi}Error (always reported)"),
+    ("logStatusFatal", "Messages of calls that return {fmi}Fatal (always reported)"),
     (
         "logEvents",
         "State-machine transitions: initialization, steps, termination, reset, FMU states",
     ),
-    (
-        "logAll",
-        "A trace of every FMI function call; enabling it enables every category",
-    ),
+    ("logAll", "A trace of every FMI function call; enabling it enables every category"),
 ];
 
 /// A category of [`LOG_CATEGORIES`], by position.
@@ -90,11 +75,7 @@ impl LogSettings {
     /// `loggingOn` of `fmi2Instantiate`: every category, on or off.
     #[must_use]
     pub const fn new(logging_on: bool) -> Self {
-        Self {
-            logging_on,
-            enabled: [true; CATEGORY_COUNT],
-            traces: logging_on,
-        }
+        Self { logging_on, enabled: [true; CATEGORY_COUNT], traces: logging_on }
     }
 
     /// `fmi2SetDebugLogging(loggingOn, categories)`: an empty list means every category.
@@ -102,10 +83,7 @@ impl LogSettings {
     pub fn set(&mut self, logging_on: bool, categories: &[&[u8]]) -> Result<(), String> {
         let mut enabled = [categories.is_empty(); CATEGORY_COUNT];
         for name in categories {
-            match LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n.as_bytes() == *name)
-            {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n.as_bytes() == *name) {
                 Some(i) => enabled[i] = true,
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
@@ -120,11 +98,7 @@ impl LogSettings {
         if enabled[Category::All as usize] {
             enabled = [true; CATEGORY_COUNT];
         }
-        *self = Self {
-            logging_on,
-            enabled,
-            traces: logging_on && enabled[Category::All as usize],
-        };
+        *self = Self { logging_on, enabled, traces: logging_on && enabled[Category::All as usize] };
         Ok(())
     }
 
@@ -169,10 +143,8 @@ unsafe impl Send for Logger {}
 impl Logger {
     #[must_use]
     pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: CString,
-        logging_on: bool,
+        callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment,
+        instance_name: CString, logging_on: bool,
     ) -> Self {
         Self {
             callback: Callback::Fmi2(callback),
@@ -186,8 +158,7 @@ impl Logger {
     #[must_use]
     pub fn new_fmi3(
         callback: crate::fmi3::c::fmi3LogMessageCallback,
-        environment: crate::fmi3::c::fmi3InstanceEnvironment,
-        instance_name: CString,
+        environment: crate::fmi3::c::fmi3InstanceEnvironment, instance_name: CString,
         logging_on: bool,
     ) -> Self {
         Self {

@@ -20,12 +20,7 @@ impl DefaultExperiment {
     /// tolerance.
     #[must_use]
     pub const fn new(start_time: f64, stop_time: f64, step_size: f64) -> Self {
-        Self {
-            start_time,
-            stop_time,
-            step_size,
-            tolerance: None,
-        }
+        Self { start_time, stop_time, step_size, tolerance: None }
     }
 
     #[must_use]
@@ -73,8 +68,7 @@ impl ModelInfo {
     /// description) and none of the optional capabilities.
     #[must_use]
     pub const fn new(
-        model_identifier: &'static str,
-        description: &'static str,
+        model_identifier: &'static str, description: &'static str,
         default_experiment: DefaultExperiment,
     ) -> Self {
         Self {
@@ -156,10 +150,8 @@ impl Values {
     /// The start values of `variables`; variables without a start are 0.
     #[must_use]
     pub fn from_start(variables: &[Variable]) -> Self {
-        let mut values = Self {
-            reals: vec![0.0; variables.len()],
-            integers: vec![0; variables.len()],
-        };
+        let mut values =
+            Self { reals: vec![0.0; variables.len()], integers: vec![0; variables.len()] };
         for (i, v) in variables.iter().enumerate() {
             match v.kind {
                 Kind::Real { start } => values.reals[i] = start.unwrap_or(0.0),
@@ -254,11 +246,7 @@ impl InputDerivatives {
 
     #[must_use]
     pub fn new(len: usize) -> Self {
-        Self {
-            first: vec![0.0; len],
-            second: vec![0.0; len],
-            given: false,
-        }
+        Self { first: vec![0.0; len], second: vec![0.0; len], given: false }
     }
 
     /// Whether any derivative was given for the coming step.
@@ -329,10 +317,7 @@ pub enum ModelError {
     /// `fmi2Discard`: the step could not be completed and the model cannot go on past
     /// `last_successful_time`, where it is left; `fmi2GetBooleanStatus(fmi2Terminated)` then
     /// answers true. The master may still restore an FMU state or reset.
-    Discard {
-        message: String,
-        last_successful_time: f64,
-    },
+    Discard { message: String, last_successful_time: f64 },
     /// `fmi2Error`: invalid parameters or inputs, or a failed computation.
     Error(String),
 }
@@ -381,9 +366,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// (1 <= order <= `max_output_derivative_order`, `vr` an output: the layer checks both).
     fn output_derivative(&self, values: &Values, vr: u32, order: u32) -> ModelResult<f64> {
         let _ = (values, vr, order);
-        Err(ModelError::Error(
-            "output derivatives are not provided by this model".into(),
-        ))
+        Err(ModelError::Error("output derivatives are not provided by this model".into()))
     }
 
     /// Model Exchange (FMI 2.0.5 and FMI 3.0.2 chapter 3): from the continuous states, inputs
@@ -393,17 +376,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// read that follows a change of time, states or inputs.
     fn evaluate(&mut self, values: &mut Values, t: f64) -> ModelResult {
         let _ = (values, t);
-        Err(ModelError::Error(
-            "Model Exchange is not provided by this model".into(),
-        ))
+        Err(ModelError::Error("Model Exchange is not provided by this model".into()))
     }
 
     /// The partial derivative of `unknown` with respect to `known` at the current point
     /// (both declared value references, checked by the layer).
     fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> ModelResult<f64> {
         let _ = (values, unknown, known);
-        Err(ModelError::Error(
-            "directional derivatives are not provided by this model".into(),
-        ))
+        Err(ModelError::Error("directional derivatives are not provided by this model".into()))
     }
 }

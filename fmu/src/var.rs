@@ -122,11 +122,7 @@ impl Variable {
 
     /// A continuous real input with its start value.
     pub const fn real_input(start: f64) -> Self {
-        Self::new(
-            Kind::Real { start: Some(start) },
-            Causality::Input,
-            Variability::Continuous,
-        )
+        Self::new(Kind::Real { start: Some(start) }, Causality::Input, Variability::Continuous)
     }
 
     /// A continuous real output; give it `initial` and, for exact/approx, a start.
@@ -156,10 +152,7 @@ impl Variable {
 
     /// A fixed enumeration parameter of the model's enumeration type `type_name`.
     pub const fn enum_parameter(type_name: &'static str, start: i32) -> Self {
-        Self::parameter(Kind::Enumeration {
-            type_name,
-            start: Some(start),
-        })
+        Self::parameter(Kind::Enumeration { type_name, start: Some(start) })
     }
 
     /// Makes a parameter tunable (a master may change it between steps).

@@ -48,10 +48,7 @@ pub fn state_tag(guid: &str) -> u64 {
 }
 
 fn options(limit: u64) -> impl Options {
-    bincode::DefaultOptions::new()
-        .with_fixint_encoding()
-        .with_little_endian()
-        .with_limit(limit)
+    bincode::DefaultOptions::new().with_fixint_encoding().with_little_endian().with_limit(limit)
 }
 
 /// The serialized form of `snapshot`.
@@ -79,10 +76,7 @@ pub fn serialize<M: Model, V: Api>(snapshot: &Snapshot<M>, guid: &str) -> FmiRes
 pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> {
     let limit = blob.len() as u64;
     let mut rest = blob;
-    let header: Header = match options(limit)
-        .allow_trailing_bytes()
-        .deserialize_from(&mut rest)
-    {
+    let header: Header = match options(limit).allow_trailing_bytes().deserialize_from(&mut rest) {
         Ok(h) => h,
         Err(e) => {
             return error!(
@@ -105,10 +99,7 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
         );
     }
     if header.guid != guid {
-        return error!(
-            "expected an FMU state of GUID {guid} but was one of GUID {}",
-            header.guid
-        );
+        return error!("expected an FMU state of GUID {guid} but was one of GUID {}", header.guid);
     }
     // A buffer larger than the state (as `fmi2SerializeFMUstate` fills it, zero-padded) is
     // fine; anything else after the payload is not.
@@ -136,8 +127,7 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
 
 /// The FMU state behind `p`, if it is tagged as one of this model's.
 unsafe fn fmu_state_mut<'a, M: Model, V: Api>(
-    p: *mut c_void,
-    tag: u64,
+    p: *mut c_void, tag: u64,
 ) -> FmiResult<&'a mut FmuState<M>> {
     let word = V::name(Name::FmuState);
     if p.is_null() {
@@ -181,8 +171,7 @@ pub(crate) unsafe fn free_all<M: Model>(addresses: &[usize]) {
 
 /// `fmi2GetFMUstate` into `slot`.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    slot: &mut *mut c_void,
+    inst: &mut Instance<M, V>, slot: &mut *mut c_void,
 ) -> FmiResult {
     let tag = state_tag(&inst.guid);
     if slot.is_null() {
@@ -220,8 +209,7 @@ pub(crate) unsafe fn set<M: Model, V: Api>(inst: &mut Instance<M, V>, p: *mut c_
 
 /// `fmi2FreeFMUstate` of `slot`.
 pub(crate) unsafe fn free<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    slot: &mut *mut c_void,
+    inst: &mut Instance<M, V>, slot: &mut *mut c_void,
 ) -> FmiResult {
     if slot.is_null() {
         return Ok(Res::Ok);
@@ -245,9 +233,7 @@ pub(crate) unsafe fn free<M: Model, V: Api>(
 
 /// `fmi2SerializedFMUstateSize` of `p` into `size`: the length of [`serialize`]'s form.
 pub(crate) unsafe fn size<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    size: &mut usize,
-    p: *mut c_void,
+    inst: &mut Instance<M, V>, size: &mut usize, p: *mut c_void,
 ) -> FmiResult {
     let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
     *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
@@ -256,10 +242,7 @@ pub(crate) unsafe fn size<M: Model, V: Api>(
 
 /// `fmi2SerializeFMUstate` of `p` into `buffer[0..size]`.
 pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    p: *mut c_void,
-    buffer: *mut u8,
-    size: usize,
+    inst: &mut Instance<M, V>, p: *mut c_void, buffer: *mut u8, size: usize,
 ) -> FmiResult {
     let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
     let bytes = serialize::<M, V>(&stored.snapshot, &inst.guid)?;
@@ -279,17 +262,12 @@ pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
 
 /// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
 pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    slot: &mut *mut c_void,
-    bytes: &[u8],
+    inst: &mut Instance<M, V>, slot: &mut *mut c_void, bytes: &[u8],
 ) -> FmiResult {
     let tag = state_tag(&inst.guid);
     // Check an existing target before decoding, so that nothing changes on error.
-    let target = if slot.is_null() {
-        None
-    } else {
-        Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?)
-    };
+    let target =
+        if slot.is_null() { None } else { Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?) };
     let snapshot = deserialize::<M, V>(bytes, &inst.guid)?;
     match target {
         Some(existing) => existing.snapshot = snapshot,

@@ -39,9 +39,7 @@ pub(crate) unsafe fn instance<'a, M: Model, V: Api>(
 /// (FMI 2.0's and FMI 3.0's have the same values): the one place where statuses are made.
 #[inline(always)]
 pub(crate) unsafe fn guard<M: Model, V: Api>(
-    c: *mut c_void,
-    call: &'static Call,
-    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+    c: *mut c_void, call: &'static Call, body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     unsafe { guard_or(c, call, |_| false, body) }
 }
@@ -57,9 +55,7 @@ pub(crate) unsafe fn guard<M: Model, V: Api>(
 /// under its own `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn guard_or<M: Model, V: Api>(
-    c: *mut c_void,
-    call: &'static Call,
-    accept: impl FnOnce(&mut Instance<M, V>) -> bool,
+    c: *mut c_void, call: &'static Call, accept: impl FnOnce(&mut Instance<M, V>) -> bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     // SAFETY: see the module's pointer rules.
@@ -83,8 +79,7 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
 /// inside would go through memory); `failed` catches its own panics.
 #[inline(never)]
 fn run<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &'static Call,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let this = &mut *inst;
@@ -102,8 +97,7 @@ fn run<M: Model, V: Api>(
 #[cold]
 #[inline(never)]
 fn traced<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &'static Call,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let logged = catch_unwind(AssertUnwindSafe(|| {
@@ -139,9 +133,7 @@ fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call, fail: Fail) 
 #[cold]
 #[inline(never)]
 fn panicked<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &Call,
-    payload: Box<dyn std::any::Any + Send>,
+    inst: &mut Instance<M, V>, call: &Call, payload: Box<dyn std::any::Any + Send>,
 ) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
         let fatal = call.restores;
@@ -168,9 +160,7 @@ pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> F
 /// FMI 3.0.2 section 2.2.3). A discard changes no state here; the step functions move to
 /// their failed state themselves.
 pub(crate) fn report<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    function: &str,
-    fail: &Fail,
+    inst: &mut Instance<M, V>, function: &str, fail: &Fail,
 ) -> Status {
     let category = match fail {
         Fail::Discard(_) => Category::StatusDiscard,
@@ -207,12 +197,8 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// [`Api::IDENTITY`]) be this model's and `option` refuse nothing. The instance's first log line
 /// ends in `details`. No panic leaves it.
 pub(crate) unsafe fn instantiate<M: Model, V: Api>(
-    function: &str,
-    logger: impl FnOnce() -> (Logger, bool),
-    interface: Result<Interface, String>,
-    given: *const c_char,
-    option: Option<String>,
-    details: impl FnOnce() -> String,
+    function: &str, logger: impl FnOnce() -> (Logger, bool), interface: Result<Interface, String>,
+    given: *const c_char, option: Option<String>, details: impl FnOnce() -> String,
 ) -> *mut c_void {
     let make = || {
         let (logger, named) = logger();
@@ -248,10 +234,7 @@ pub(crate) unsafe fn instantiate<M: Model, V: Api>(
             Box::into_raw(Box::new(inst)).cast::<c_void>()
         }));
         created.unwrap_or_else(|payload| {
-            refuse(&format!(
-                "internal error (panic: {})",
-                panic_message(&*payload)
-            ))
+            refuse(&format!("internal error (panic: {})", panic_message(&*payload)))
         })
     };
     catch_unwind(AssertUnwindSafe(make)).unwrap_or(std::ptr::null_mut())

@@ -134,10 +134,7 @@ impl Access {
         matches!(
             (self, kind),
             (Self::Real, Kind::Real { .. })
-                | (
-                    Self::Integer,
-                    Kind::Integer { .. } | Kind::Enumeration { .. }
-                )
+                | (Self::Integer, Kind::Integer { .. } | Kind::Enumeration { .. })
                 | (Self::Boolean, Kind::Boolean { .. })
         )
     }
@@ -166,19 +163,13 @@ fn variable<M: Model>(vr: u32) -> FmiResult<&'static Variable> {
 
 /// Variable `vr`, a Real of `causality`, which `what` names ("an input").
 fn real_of_causality<M: Model>(
-    vr: u32,
-    causality: Causality,
-    what: &str,
+    vr: u32, causality: Causality, what: &str,
 ) -> FmiResult<&'static Variable> {
     let v = typed::<M>(vr, Access::Real)?;
     if v.causality == causality {
         Ok(v)
     } else {
-        error!(
-            "'{}' is not {what} (causality {})",
-            v.name,
-            causality_name(v.causality)
-        )
+        error!("'{}' is not {what} (causality {})", v.name, causality_name(v.causality))
     }
 }
 
@@ -232,9 +223,7 @@ const TIME_RELATIVE_TOLERANCE: f64 = 1e-9;
 /// less than a few ulps.
 fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
     let scale = a.abs().max(b.abs());
-    (TIME_RELATIVE_TOLERANCE * scale)
-        .min(0.01 * h)
-        .max(4.0 * f64::EPSILON * scale)
+    (TIME_RELATIVE_TOLERANCE * scale).min(0.01 * h).max(4.0 * f64::EPSILON * scale)
 }
 
 /// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
@@ -261,20 +250,13 @@ pub(crate) fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bo
 /// instance builds it once.
 fn real_input_bounds<M: Model>() -> Box<[f64]> {
     let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
-    ranges
-        .iter()
-        .map(|r| r.0)
-        .chain(ranges.iter().map(|r| r.1))
-        .collect()
+    ranges.iter().map(|r| r.0).chain(ranges.iter().map(|r| r.1)).collect()
 }
 
 /// The `real_input_bounds` entries `(lo, hi)` of a variable.
 fn real_input_range(v: &Variable) -> (f64, f64) {
     if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
-        (
-            v.min.unwrap_or(f64::MIN).max(f64::MIN),
-            v.max.unwrap_or(f64::MAX).min(f64::MAX),
-        )
+        (v.min.unwrap_or(f64::MIN).max(f64::MIN), v.max.unwrap_or(f64::MAX).min(f64::MAX))
     } else {
         (f64::INFINITY, f64::NEG_INFINITY)
     }
@@ -284,19 +266,13 @@ fn real_input_range(v: &Variable) -> (f64, f64) {
 pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
     let fail = |m: String| Some(Fail::Error(m));
     if !(h.is_finite() && h > 0.0) {
-        return fail(format!(
-            "expected a finite communicationStepSize > 0 but was {h}"
-        ));
+        return fail(format!("expected a finite communicationStepSize > 0 but was {h}"));
     }
     if !tc.is_finite() {
-        return fail(format!(
-            "expected a finite currentCommunicationPoint but was {tc}"
-        ));
+        return fail(format!("expected a finite currentCommunicationPoint but was {tc}"));
     }
     if (tc - time).abs() > time_tolerance(tc, time, h) {
-        return fail(format!(
-            "expected currentCommunicationPoint = {time} but was {tc}"
-        ));
+        return fail(format!("expected currentCommunicationPoint = {time} but was {tc}"));
     }
     let end = tc + h;
     if !(end.is_finite() && end > tc) {
@@ -306,9 +282,7 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
     }
     if let Some(stop) = stop {
         if end - stop > time_tolerance(end, stop, h) {
-            return fail(format!(
-                "the step would end at {end}, past the stop time {stop}"
-            ));
+            return fail(format!("the step would end at {end}, past the stop time {stop}"));
         }
     }
     None
@@ -320,9 +294,7 @@ pub(crate) type Getter<M, V, T> = fn(&mut Instance<M, V>, &[u32], &mut [T]) -> F
 /// Gets `vrs` by `get` into `out`, each value converted (to `fmi2True`/`fmi2False`, to FMI 3.0's
 /// Int64).
 pub(crate) fn get_as<M: Model, V: Api, T: Copy + Default, U: From<T>>(
-    inst: &mut Instance<M, V>,
-    (vrs, out): (&[u32], &mut [U]),
-    get: Getter<M, V, T>,
+    inst: &mut Instance<M, V>, (vrs, out): (&[u32], &mut [U]), get: Getter<M, V, T>,
 ) -> FmiResult {
     let mut values = vec![T::default(); vrs.len()];
     let res = get(inst, vrs, &mut values)?;
@@ -335,9 +307,7 @@ pub(crate) fn get_as<M: Model, V: Api, T: Copy + Default, U: From<T>>(
 /// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
 /// 2.1.5, FMI 3.0 section 2.3.2).
 pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    logging_on: bool,
-    categories: &[*const c_char],
+    inst: &mut Instance<M, V>, logging_on: bool, categories: &[*const c_char],
 ) -> FmiResult {
     let mut names = Vec::with_capacity(categories.len());
     for (i, &p) in categories.iter().enumerate() {
@@ -381,23 +351,15 @@ impl<M: Model, V: Api> Instance<M, V> {
 
     /// `fmi2SetDebugLogging` (FMI 2.0.5 section 2.1.5).
     pub(crate) fn set_debug_logging(
-        &mut self,
-        logging_on: bool,
-        categories: &[&[u8]],
+        &mut self, logging_on: bool, categories: &[&[u8]],
     ) -> FmiResult {
-        self.logger
-            .settings
-            .set(logging_on, categories)
-            .map_err(Fail::Error)?;
+        self.logger.settings.set(logging_on, categories).map_err(Fail::Error)?;
         Ok(Res::Ok)
     }
 
     /// `fmi2SetupExperiment` (FMI 2.0.5 section 2.1.6).
     pub(crate) fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
+        &mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
     ) -> FmiResult {
         if !start_time.is_finite() {
             return error!("expected a finite startTime but was {start_time}");
@@ -454,9 +416,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// model for Model Exchange is in eventMode).
     pub(crate) fn exit_initialization_mode(&mut self) -> FmiResult {
         let sim = &mut self.sim;
-        sim.model
-            .initialize(&mut sim.values, sim.start_time)
-            .map_err(error_only)?;
+        sim.model.initialize(&mut sim.values, sim.start_time).map_err(error_only)?;
         sim.dirty = false;
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
@@ -503,17 +463,14 @@ impl<M: Model, V: Api> Instance<M, V> {
     fn refresh_now(&mut self) -> FmiResult<()> {
         let sim = &mut self.sim;
         match sim.state {
-            State::InitializationMode => sim
-                .model
-                .initialize(&mut sim.values, sim.start_time)
-                .map_err(error_only)?,
+            State::InitializationMode => {
+                sim.model.initialize(&mut sim.values, sim.start_time).map_err(error_only)?
+            }
             State::EventMode | State::ContinuousTimeMode => {
                 if sim.needs_validate {
                     Self::validate(sim)?;
                 }
-                sim.model
-                    .evaluate(&mut sim.values, sim.time)
-                    .map_err(error_only)?;
+                sim.model.evaluate(&mut sim.values, sim.time).map_err(error_only)?;
             }
             _ => return Ok(()),
         }
@@ -524,10 +481,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// Gets the values of `vrs`, each checked to be of a type `access` handles; in
     /// Initialization Mode after the initial unknowns are computed.
     fn get<T>(
-        &mut self,
-        (vrs, out): (&[u32], &mut [T]),
-        access: Access,
-        read: impl Fn(&Values, u32) -> T,
+        &mut self, (vrs, out): (&[u32], &mut [T]), access: Access, read: impl Fn(&Values, u32) -> T,
     ) -> FmiResult {
         if !vrs.is_empty() {
             self.refresh()?;
@@ -554,21 +508,14 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// and not aliasing `vrs`.
     #[inline(always)]
     pub(crate) unsafe fn get_reals_at_once(
-        &self,
-        vrs: *const u32,
-        n: usize,
-        out: *mut f64,
+        &self, vrs: *const u32, n: usize, out: *mut f64,
     ) -> bool {
         if self.sim.dirty || vrs.is_null() || out.is_null() || n > max_len::<u32, f64>() {
             return false;
         }
         // SAFETY: non-null, of a possible length; the caller's promise.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts_mut(out, n),
-            )
-        };
+        let (vrs, out) =
+            unsafe { (std::slice::from_raw_parts(vrs, n), std::slice::from_raw_parts_mut(out, n)) };
         let variables = M::variables();
         // As long as the declaration (always, but the compiler does not know), so that one
         // test per value covers both.
@@ -577,13 +524,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         };
         for (&vr, o) in vrs.iter().zip(out) {
             match (variables.get(vr as usize), reals.get(vr as usize)) {
-                (
-                    Some(Variable {
-                        kind: Kind::Real { .. },
-                        ..
-                    }),
-                    Some(&x),
-                ) => *o = x,
+                (Some(Variable { kind: Kind::Real { .. }, .. }), Some(&x)) => *o = x,
                 _ => return false,
             }
         }
@@ -655,10 +596,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// `vrs` and `values` have `n` elements.
     #[inline(always)]
     pub(crate) unsafe fn set_reals_at_once(
-        &mut self,
-        vrs: *const u32,
-        n: usize,
-        values: *const f64,
+        &mut self, vrs: *const u32, n: usize, values: *const f64,
     ) -> bool {
         if self.sim.state != State::ReadyToStep
             || vrs.is_null()
@@ -668,19 +606,13 @@ impl<M: Model, V: Api> Instance<M, V> {
             return false;
         }
         // SAFETY: non-null, of a possible length; the caller's promise.
-        let (vrs, values) = unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts(values, n),
-            )
-        };
+        let (vrs, values) =
+            unsafe { (std::slice::from_raw_parts(vrs, n), std::slice::from_raw_parts(values, n)) };
         let len = M::variables().len();
         // All three as long as the declaration (always, but the compiler does not know), so
         // that one test per value proves every index in bounds.
         let (Some((lo, hi)), Some(reals)) = (
-            self.real_input_bounds
-                .get(..2 * len)
-                .map(|b| b.split_at(len)),
+            self.real_input_bounds.get(..2 * len).map(|b| b.split_at(len)),
             self.sim.values.reals_mut().get_mut(..len),
         ) else {
             return false;
@@ -703,10 +635,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, Access::Real)?;
             if !x.is_finite() {
-                return error!(
-                    "cannot set '{}': expected a finite value but was {x}",
-                    v.name
-                );
+                return error!("cannot set '{}': expected a finite value but was {x}", v.name);
             }
             check_range(v, x)?;
         }
@@ -766,10 +695,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
     /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
     pub(crate) fn set_input_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &[f64],
+        &mut self, vrs: &[u32], orders: &[i32], values: &[f64],
     ) -> FmiResult {
         if !M::INFO.capabilities.can_interpolate_inputs {
             return error!("not supported by this model (canInterpolateInputs is false)");
@@ -784,10 +710,7 @@ impl<M: Model, V: Api> Instance<M, V> {
                 );
             }
             if !x.is_finite() {
-                return error!(
-                    "derivative of '{}': expected a finite value but was {x}",
-                    v.name
-                );
+                return error!("derivative of '{}': expected a finite value but was {x}", v.name);
             }
         }
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
@@ -800,10 +723,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only, orders 1 to
     /// `maxOutputDerivativeOrder`.
     pub(crate) fn get_output_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        out: &mut [f64],
+        &mut self, vrs: &[u32], orders: &[i32], out: &mut [f64],
     ) -> FmiResult {
         let max = M::INFO.capabilities.max_output_derivative_order;
         if max == 0 {
@@ -829,11 +749,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// `fmi2GetDirectionalDerivative` (FMI 2.0.5 section 2.1.9):
     /// `dvUnknown_i = sum_j (d unknown_i / d known_j) dvKnown_j`.
     pub(crate) fn get_directional_derivative(
-        &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        dv_known: &[f64],
-        dv_unknown: &mut [f64],
+        &mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64],
     ) -> FmiResult {
         if !M::INFO.capabilities.provides_directional_derivative {
             return error!("not supported by this model (providesDirectionalDerivative is false)");
@@ -891,11 +807,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     #[inline]
     fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
-        let step = Step {
-            time: tc,
-            step_size: h,
-            input_derivatives: &sim.input_derivatives,
-        };
+        let step = Step { time: tc, step_size: h, input_derivatives: &sim.input_derivatives };
         sim.model.do_step(&mut sim.values, &step)
     }
 
@@ -925,10 +837,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         let sim = &mut self.sim;
         sim.input_derivatives.clear();
         match e {
-            ModelError::Discard {
-                message,
-                last_successful_time,
-            } => {
+            ModelError::Discard { message, last_successful_time } => {
                 sim.state = State::StepDiscarded;
                 sim.time = last_successful_time;
                 sim.last_successful_time = last_successful_time;
@@ -948,45 +857,13 @@ mod tests {
     fn fast_step_test_is_stricter() {
         let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
         let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
-        times.extend([
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-        ]);
-        let steps = [
-            1e-4,
-            1e-3,
-            0.5,
-            1.0,
-            1e-300,
-            5e-324,
-            0.0,
-            -1e-4,
-            f64::NAN,
-            f64::INFINITY,
-            f64::MAX,
-        ];
+        times.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN_POSITIVE]);
+        let steps =
+            [1e-4, 1e-3, 0.5, 1.0, 1e-300, 5e-324, 0.0, -1e-4, f64::NAN, f64::INFINITY, f64::MAX];
         let (mut checked, mut accepted, mut near) = (0, 0, 0);
         for &time in &times {
             let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
-            for n in [
-                -100_000,
-                -9,
-                -5,
-                -4,
-                -3,
-                -1,
-                1,
-                2,
-                3,
-                4,
-                5,
-                9,
-                100_000,
-                1 << 40,
-            ] {
+            for n in [-100_000, -9, -5, -4, -3, -1, 1, 2, 3, 4, 5, 9, 100_000, 1 << 40] {
                 starts.push(ulps(time, n));
             }
             for &h in &steps {
@@ -1011,10 +888,7 @@ mod tests {
                 }
             }
         }
-        assert!(
-            checked > 10_000 && accepted > 1_000 && near > 500,
-            "{checked} {accepted} {near}"
-        );
+        assert!(checked > 10_000 && accepted > 1_000 && near > 500, "{checked} {accepted} {near}");
         // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
         // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
         // last step that ends a few ulps past the stop time takes the full checks.
@@ -1043,20 +917,9 @@ mod tests {
     #[test]
     fn real_input_ranges() {
         let input = Variable::real_input(0.0);
-        let bounded = Variable {
-            min: Some(-1.0),
-            max: Some(2.0),
-            ..input
-        };
-        let wide = Variable {
-            min: Some(f64::NEG_INFINITY),
-            max: Some(f64::INFINITY),
-            ..input
-        };
-        let output = Variable {
-            causality: Causality::Output,
-            ..input
-        };
+        let bounded = Variable { min: Some(-1.0), max: Some(2.0), ..input };
+        let wide = Variable { min: Some(f64::NEG_INFINITY), max: Some(f64::INFINITY), ..input };
+        let output = Variable { causality: Causality::Output, ..input };
         let accepts = |v: &Variable, x: f64| {
             let (lo, hi) = real_input_range(v);
             x >= lo && x <= hi

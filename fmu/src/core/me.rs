@@ -27,9 +27,7 @@ pub(crate) fn enter_mode<M: Model, V: Api>(inst: &mut Instance<M, V>, state: Sta
     if state == State::EventMode {
         inst.sim.event_time = Some(inst.sim.time);
     }
-    inst.log(Category::Events, || {
-        format!("entered {}", V::state_name(state))
-    });
+    inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
     Ok(Res::Ok)
 }
 
@@ -43,8 +41,7 @@ pub(crate) type EventUpdate<'a, B> = ([&'a mut B; 5], &'a mut f64);
 /// The event iteration: nothing is discrete and the prescribed signals are functions of time,
 /// so there is nothing to update and no next event.
 pub(crate) fn update_discrete_states<M: Model, V: Api, B: From<bool>>(
-    inst: &mut Instance<M, V>,
-    (flags, next_event_time): EventUpdate<B>,
+    inst: &mut Instance<M, V>, (flags, next_event_time): EventUpdate<B>,
 ) -> FmiResult {
     let _ = inst;
     for flag in flags {
@@ -56,9 +53,7 @@ pub(crate) fn update_discrete_states<M: Model, V: Api, B: From<bool>>(
 
 /// No step event, no end (either version's booleans).
 pub(crate) fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
-    inst: &mut Instance<M, V>,
-    enter_event_mode: &mut B,
-    terminate_simulation: &mut B,
+    inst: &mut Instance<M, V>, enter_event_mode: &mut B, terminate_simulation: &mut B,
 ) -> FmiResult {
     let sim = &mut inst.sim;
     sim.integrator_steps = [Some(sim.time), sim.integrator_steps[0]];
@@ -74,10 +69,7 @@ pub(crate) fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
 fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String)> {
     let sim = &inst.sim;
     let (start, step) = if V::SET_TIME_TO_SECOND_LAST_STEP {
-        (
-            Some(sim.start_time),
-            sim.integrator_steps[1].map(|t| (t, "the second last")),
-        )
+        (Some(sim.start_time), sim.integrator_steps[1].map(|t| (t, "the second last")))
     } else {
         (None, sim.integrator_steps[0].map(|t| (t, "the last")))
     };
@@ -86,13 +78,9 @@ fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String
     let bounds = [
         start.map(|t| (t, "startTime".to_owned())),
         step.map(|(t, which)| (t, format!("the time of {which} {completed}"))),
-        sim.event_time
-            .map(|t| (t, format!("the time of the last {enter_event_mode}"))),
+        sim.event_time.map(|t| (t, format!("the time of the last {enter_event_mode}"))),
     ];
-    bounds
-        .into_iter()
-        .flatten()
-        .max_by(|a, b| a.0.total_cmp(&b.0))
+    bounds.into_iter().flatten().max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 pub(crate) fn set_time<M: Model, V: Api>(inst: &mut Instance<M, V>, time: f64) -> FmiResult {
@@ -110,9 +98,7 @@ pub(crate) fn set_time<M: Model, V: Api>(inst: &mut Instance<M, V>, time: f64) -
 }
 
 pub(crate) fn set_continuous_states<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    nx: usize,
-    x: &[f64],
+    inst: &mut Instance<M, V>, nx: usize, x: &[f64],
 ) -> FmiResult {
     let names = V::name;
     check_count(names(Name::StateCount), inst.continuous.len(), nx)?;
@@ -153,10 +139,7 @@ impl Vector {
 
 /// Reads `vector` into `out` of length `n`, after the model has evaluated what changed.
 pub(crate) fn get<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    vector: Vector,
-    n: usize,
-    out: &mut [f64],
+    inst: &mut Instance<M, V>, vector: Vector, n: usize, out: &mut [f64],
 ) -> FmiResult {
     let (name, expected) = vector.length(inst);
     check_count(name, expected, n)?;
@@ -179,9 +162,7 @@ pub(crate) fn get<M: Model, V: Api>(
 /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`: the length of
 /// `vector`.
 pub(crate) fn number_of<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    vector: Vector,
-    n: &mut usize,
+    inst: &mut Instance<M, V>, vector: Vector, n: &mut usize,
 ) -> FmiResult {
     *n = vector.length(inst).1;
     Ok(Res::Ok)

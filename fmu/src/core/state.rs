@@ -122,21 +122,12 @@ impl Call {
     }
 
     const fn for_interfaces(interfaces: u8, name: &'static str, allowed: u16) -> Self {
-        Self {
-            name,
-            allowed,
-            interfaces,
-            absent: None,
-            restores: false,
-        }
+        Self { name, allowed, interfaces, absent: None, restores: false }
     }
 
     /// This function, which replaces the instance's data (`Reset`, `SetFMUstate`).
     pub(crate) const fn restoring(self) -> Self {
-        Self {
-            restores: true,
-            ..self
-        }
+        Self { restores: true, ..self }
     }
 
     /// A function of nothing the FMU offers: allowed nowhere, refused with `why`.
@@ -146,10 +137,7 @@ impl Call {
 
     /// This function, refused with `why` where its interfaces do not serve.
     pub(crate) const fn because(self, why: &'static str) -> Self {
-        Self {
-            absent: Some(why),
-            ..self
-        }
+        Self { absent: Some(why), ..self }
     }
 
     /// Whether an instance of `interface` may call this function at all.
@@ -189,11 +177,7 @@ pub fn settable_in(v: &Variable) -> Result<u16, String> {
         return Err("variability constant".into());
     }
     if v.causality == Causality::Input {
-        let continuous = if v.variability == Variability::Continuous {
-            CONTINUOUS
-        } else {
-            0
-        };
+        let continuous = if v.variability == Variability::Continuous { CONTINUOUS } else { 0 };
         return Ok(INSTANTIATED | INIT | READY | EVENT | continuous);
     }
     let mut mask = match effective_initial(v) {

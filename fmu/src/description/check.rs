@@ -39,9 +39,7 @@ fn check_string(what: &str, s: &str, p: &mut Vec<String>) {
 pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     let id = info.model_identifier;
     let mut chars = id.chars();
-    let c_identifier = chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    let c_identifier = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
     if !c_identifier {
         p.push(format!(
@@ -56,12 +54,7 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     ] {
         check_string(&format!("model {what}"), s, p);
     }
-    let DefaultExperiment {
-        start_time,
-        stop_time,
-        step_size,
-        tolerance,
-    } = info.default_experiment;
+    let DefaultExperiment { start_time, stop_time, step_size, tolerance } = info.default_experiment;
     if !(start_time.is_finite() && stop_time.is_finite() && start_time < stop_time) {
         p.push(format!(
             "default experiment: expected finite start time < stop time but was {start_time} and {stop_time}"
@@ -74,9 +67,7 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     }
     if let Some(t) = tolerance {
         if !(t.is_finite() && t > 0.0) {
-            p.push(format!(
-                "default experiment: expected a positive tolerance but was {t}"
-            ));
+            p.push(format!("default experiment: expected a positive tolerance but was {t}"));
         }
     }
 }
@@ -90,11 +81,7 @@ pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
             p.push(format!("enumeration type {} is declared twice", t.name));
         }
         check_string(&format!("enumeration type {}", t.name), t.name, p);
-        check_string(
-            &format!("description of enumeration type {}", t.name),
-            t.description,
-            p,
-        );
+        check_string(&format!("description of enumeration type {}", t.name), t.description, p);
         if t.items.is_empty() {
             p.push(format!("enumeration type {} has no items", t.name));
         }
@@ -103,10 +90,7 @@ pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
                 p.push(format!("enumeration type {}: an item has no name", t.name));
             }
             if t.items[..j].iter().any(|o| o.0 == *name) {
-                p.push(format!(
-                    "enumeration type {}: item name {name} is declared twice",
-                    t.name
-                ));
+                p.push(format!("enumeration type {}: item name {name} is declared twice", t.name));
             }
             if t.items[..j].iter().any(|o| o.1 == *value) {
                 p.push(format!(
@@ -115,11 +99,7 @@ pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
                 ));
             }
             check_string(&format!("enumeration type {}: item", t.name), name, p);
-            check_string(
-                &format!("enumeration type {}: item {name}", t.name),
-                description,
-                p,
-            );
+            check_string(&format!("enumeration type {}: item {name}", t.name), description, p);
         }
     }
 }
@@ -130,23 +110,16 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         p.push("a variable has an empty name".into());
     }
     if name.contains(['\r', '\n', '\t']) {
-        p.push(format!(
-            "variable {name:?}: flat names cannot contain CR, LF or TAB"
-        ));
+        p.push(format!("variable {name:?}: flat names cannot contain CR, LF or TAB"));
     }
     check_string(&format!("variable name {name:?}"), name, p);
     check_string(&format!("description of variable {name}"), v.description, p);
 
     let (c, var) = (v.causality, v.variability);
-    let combination = format!(
-        "causality {} with variability {}",
-        causality_name(c),
-        variability_name(var)
-    );
+    let combination =
+        format!("causality {} with variability {}", causality_name(c), variability_name(var));
     if !combination_allowed(c, var) {
-        p.push(format!(
-            "variable {name}: {combination} is not allowed (FMI 2.0.5 section 2.2.7)"
-        ));
+        p.push(format!("variable {name}: {combination} is not allowed (FMI 2.0.5 section 2.2.7)"));
     } else if let Some(i) = v.initial {
         let allowed = allowed_initials(c, var);
         if allowed.is_empty() {
@@ -204,9 +177,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
             (Some(x), Kind::Integer { .. } | Kind::Enumeration { .. })
                 if x.fract() != 0.0 || x < f64::from(i32::MIN) || x > f64::from(i32::MAX) =>
             {
-                p.push(format!(
-                    "variable {name}: {what} {x} is not a 32-bit integer"
-                ));
+                p.push(format!("variable {name}: {what} {x} is not a 32-bit integer"));
             }
             _ => {}
         }
@@ -220,9 +191,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         Kind::Real { start } => {
             if let Some(s) = start {
                 if !s.is_finite() {
-                    p.push(format!(
-                        "variable {name}: expected a finite start value but was {s}"
-                    ));
+                    p.push(format!("variable {name}: expected a finite start value but was {s}"));
                 }
             }
             start
@@ -232,17 +201,11 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
     };
     if let Some(s) = start {
         if s < lo || s > hi {
-            p.push(format!(
-                "variable {name}: start {s} is outside [{}, {}]",
-                real(lo),
-                real(hi)
-            ));
+            p.push(format!("variable {name}: start {s} is outside [{}, {}]", real(lo), real(hi)));
         }
     }
     if v.unit.is_some() && !matches!(v.kind, Kind::Real { .. }) {
-        p.push(format!(
-            "variable {name}: only Real variables have a unit in FMI 2.0"
-        ));
+        p.push(format!("variable {name}: only Real variables have a unit in FMI 2.0"));
     }
     if let Kind::Enumeration { type_name, start } = v.kind {
         match types.iter().find(|t| t.name == type_name) {
@@ -252,11 +215,8 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
             Some(t) => {
                 if let Some(s) = start {
                     if !t.items.iter().any(|i| i.1 == s) {
-                        let values: Vec<String> = t
-                            .items
-                            .iter()
-                            .map(|i| format!("{} ({})", i.1, i.0))
-                            .collect();
+                        let values: Vec<String> =
+                            t.items.iter().map(|i| format!("{} ({})", i.1, i.0)).collect();
                         p.push(format!(
                             "variable {name}: start {s} is not an item of {type_name}, expected one of {}",
                             values.join(", ")

@@ -76,10 +76,7 @@ fn render(s: &Structure, token: &str) -> String {
             ("modelName", info.model_identifier),
             ("instantiationToken", token),
         ],
-        &[
-            ("generationTool", GENERATION_TOOL_FMI3),
-            ("variableNamingConvention", "flat"),
-        ],
+        &[("generationTool", GENERATION_TOOL_FMI3), ("variableNamingConvention", "flat")],
     );
 
     let derivatives = flag(caps.provides_directional_derivative);

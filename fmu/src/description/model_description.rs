@@ -72,11 +72,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
         &mut o,
         info,
         "\n ",
-        [
-            ("fmiVersion", "2.0"),
-            ("modelName", info.model_identifier),
-            ("guid", guid),
-        ],
+        [("fmiVersion", "2.0"), ("modelName", info.model_identifier), ("guid", guid)],
         &[
             ("generationTool", GENERATION_TOOL),
             ("variableNamingConvention", "flat"),
@@ -91,15 +87,9 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
         ("canNotUseMemoryManagementFunctions", "true"),
         ("canGetAndSetFMUstate", "true"),
         ("canSerializeFMUstate", "true"),
-        (
-            "providesDirectionalDerivative",
-            flag(caps.provides_directional_derivative),
-        ),
+        ("providesDirectionalDerivative", flag(caps.provides_directional_derivative)),
     ];
-    let head = [
-        ("modelIdentifier", info.model_identifier),
-        ("needsExecutionTool", "false"),
-    ];
+    let head = [("modelIdentifier", info.model_identifier), ("needsExecutionTool", "false")];
     let mut interface = |tag: &str, own: &[(&str, &str)]| {
         let attributes = head.iter().chain(own).chain(&shared);
         interface_element(&mut o, tag, "\n   ", attributes);
@@ -107,10 +97,7 @@ pub(super) fn render(s: &Structure, guid: &str) -> String {
     if caps.model_exchange {
         // The same library: `modelIdentifier` as for co-simulation. fmi2CompletedIntegratorStep
         // does nothing: the models have no step events.
-        interface(
-            "ModelExchange",
-            &[("completedIntegratorStepNotNeeded", "true")],
-        );
+        interface("ModelExchange", &[("completedIntegratorStepNotNeeded", "true")]);
     }
     let order = caps.max_output_derivative_order.to_string();
     interface(

@@ -30,10 +30,7 @@ pub const fn combination_allowed(causality: Causality, variability: Variability)
     matches!(
         (causality, variability),
         (C::Output | C::Local, V::Constant)
-            | (
-                C::Parameter | C::CalculatedParameter | C::Local,
-                V::Fixed | V::Tunable
-            )
+            | (C::Parameter | C::CalculatedParameter | C::Local, V::Fixed | V::Tunable)
             | (C::Input | C::Output | C::Local, V::Discrete | V::Continuous)
             | (C::Independent, V::Continuous)
     )
@@ -42,8 +39,7 @@ pub const fn combination_allowed(causality: Causality, variability: Variability)
 /// The `initial` values section 2.2.7 allows for a valid combination (the default first).
 #[must_use]
 pub const fn allowed_initials(
-    causality: Causality,
-    variability: Variability,
+    causality: Causality, variability: Variability,
 ) -> &'static [Initial] {
     use Causality as C;
     use Initial as I;

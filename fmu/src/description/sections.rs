@@ -14,10 +14,7 @@ use std::fmt::Write as _;
 /// `fmiModelDescription`: the `identity` attributes, the model's optional ones that are not
 /// empty and the `tool` ones, each on a line of its own that starts with `indent`.
 pub(super) fn open_root(
-    o: &mut String,
-    info: &ModelInfo,
-    indent: &str,
-    identity: [(&str, &str); 3],
+    o: &mut String, info: &ModelInfo, indent: &str, identity: [(&str, &str); 3],
     tool: &[(&str, &str)],
 ) {
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -33,11 +30,7 @@ pub(super) fn open_root(
         ("license", info.license),
     ];
     let present = optional.into_iter().filter(|(_, value)| !value.is_empty());
-    for (name, value) in identity
-        .into_iter()
-        .chain(present)
-        .chain(tool.iter().copied())
-    {
+    for (name, value) in identity.into_iter().chain(present).chain(tool.iter().copied()) {
         o.push_str(indent);
         attr(o, name, value);
     }
@@ -47,9 +40,7 @@ pub(super) fn open_root(
 /// An interface element (`ModelExchange`, `CoSimulation`): its start tag with `attributes`, each
 /// on a line of its own that starts with `indent`, closed at once.
 pub(super) fn interface_element<'a>(
-    o: &mut String,
-    tag: &str,
-    indent: &str,
+    o: &mut String, tag: &str, indent: &str,
     attributes: impl IntoIterator<Item = &'a (&'a str, &'a str)>,
 ) {
     o.push_str("  <");
@@ -87,11 +78,7 @@ pub(super) fn enumeration_type(o: &mut String, t: &EnumType, element: &str, inne
     if let Some(inner) = inner {
         let _ = writeln!(o, "      <{inner}>");
     }
-    let indent = if inner.is_some() {
-        "        "
-    } else {
-        "      "
-    };
+    let indent = if inner.is_some() { "        " } else { "      " };
     for (name, value, description) in t.items {
         o.push_str(indent);
         o.push_str("<Item");
@@ -125,11 +112,7 @@ pub(super) fn log_categories_and_experiment(o: &mut String, s: &Structure, fmi: 
     for (name, description) in LOG_CATEGORIES {
         o.push_str("    <Category");
         attr(o, "name", name);
-        attr_opt(
-            o,
-            "description",
-            &description.replace("{fmi}", fmi.prefix()),
-        );
+        attr_opt(o, "description", &description.replace("{fmi}", fmi.prefix()));
         o.push_str("/>\n");
     }
     o.push_str("  </LogCategories>\n");

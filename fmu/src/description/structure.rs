@@ -59,8 +59,7 @@ pub fn model_structure<M: Model>() -> Result<ModelStructure, DeclarationError> {
 
 impl<'a> Structure<'a> {
     pub(super) fn check(
-        info: &'a ModelInfo,
-        variables: &'a [Variable],
+        info: &'a ModelInfo, variables: &'a [Variable],
     ) -> Result<Self, DeclarationError> {
         let mut p = Vec::new();
         check_info(info, &mut p);
@@ -95,10 +94,7 @@ impl<'a> Structure<'a> {
                         v.name
                     )),
                     Some(&t) if t == i + 1 => {
-                        p.push(format!(
-                            "variable {}: is declared its own derivative",
-                            v.name
-                        ));
+                        p.push(format!("variable {}: is declared its own derivative", v.name));
                     }
                     Some(&t) => {
                         let state = &variables[t - 1];
@@ -124,9 +120,8 @@ impl<'a> Structure<'a> {
             }
         }
 
-        let is_state: Vec<bool> = (1..=variables.len())
-            .map(|i| derivative.contains(&Some(i)))
-            .collect();
+        let is_state: Vec<bool> =
+            (1..=variables.len()).map(|i| derivative.contains(&Some(i))).collect();
         let is_known = |j: usize, knowns: Knowns| {
             let v = &variables[j - 1];
             matches!(v.causality, Causality::Input | Causality::Independent)
@@ -176,10 +171,8 @@ impl<'a> Structure<'a> {
         let mut derivatives = Vec::new();
         let mut initial = BTreeSet::new();
         for (i, v) in variables.iter().enumerate() {
-            let approx_or_calculated = matches!(
-                effective_initial(v),
-                Some(Initial::Approx | Initial::Calculated)
-            );
+            let approx_or_calculated =
+                matches!(effective_initial(v), Some(Initial::Approx | Initial::Calculated));
             let is_output = v.causality == Causality::Output;
             if is_output && approx_or_calculated || v.causality == Causality::CalculatedParameter {
                 initial.insert(i + 1);
@@ -199,16 +192,9 @@ impl<'a> Structure<'a> {
             }
             let at_points = is_output || derivative[i].is_some();
             if at_points {
-                let dependencies = resolve(
-                    v,
-                    v.output_dependencies,
-                    Knowns::AtCommunicationPoint,
-                    &mut p,
-                );
-                let u = Unknown {
-                    index: i + 1,
-                    dependencies: dependencies.clone(),
-                };
+                let dependencies =
+                    resolve(v, v.output_dependencies, Knowns::AtCommunicationPoint, &mut p);
+                let u = Unknown { index: i + 1, dependencies: dependencies.clone() };
                 if is_output {
                     outputs.push(u.clone());
                 }
@@ -245,20 +231,9 @@ impl<'a> Structure<'a> {
         }
 
         if p.is_empty() {
-            Ok(Self {
-                info,
-                variables,
-                derivative,
-                units,
-                outputs,
-                derivatives,
-                initial_unknowns,
-            })
+            Ok(Self { info, variables, derivative, units, outputs, derivatives, initial_unknowns })
         } else {
-            Err(DeclarationError {
-                model: info.model_identifier.to_owned(),
-                problems: p,
-            })
+            Err(DeclarationError { model: info.model_identifier.to_owned(), problems: p })
         }
     }
 }

@@ -20,28 +20,12 @@ pub struct BaseUnit {
 }
 
 impl BaseUnit {
-    const ONE: Self = Self {
-        kg: 0,
-        m: 0,
-        s: 0,
-        a: 0,
-        k: 0,
-        mol: 0,
-        cd: 0,
-        rad: 0,
-        factor: 1.0,
-        offset: 0.0,
-    };
+    const ONE: Self =
+        Self { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 };
 
     /// `kg^kg m^m s^s rad^rad`, the only base units this project's mechanics needs.
     const fn si(kg: i8, m: i8, s: i8, rad: i8) -> Self {
-        Self {
-            kg,
-            m,
-            s,
-            rad,
-            ..Self::ONE
-        }
+        Self { kg, m, s, rad, ..Self::ONE }
     }
 }
 
@@ -51,13 +35,7 @@ pub const UNITS: &[(&str, BaseUnit)] = &[
     ("1", BaseUnit::ONE),
     ("1/s", BaseUnit::si(0, 0, -1, 0)),
     ("1/s2", BaseUnit::si(0, 0, -2, 0)),
-    (
-        "deg",
-        BaseUnit {
-            factor: std::f64::consts::PI / 180.0,
-            ..BaseUnit::si(0, 0, 0, 1)
-        },
-    ),
+    ("deg", BaseUnit { factor: std::f64::consts::PI / 180.0, ..BaseUnit::si(0, 0, 0, 1) }),
     ("kg", BaseUnit::si(1, 0, 0, 0)),
     ("kg.m2", BaseUnit::si(1, 2, 0, 0)),
     ("kg/s", BaseUnit::si(1, 0, -1, 0)),

@@ -116,19 +116,14 @@ impl Api for Fmi2 {
             Some(why) if call.allowed == 0 => why.to_owned(),
             _ => format!("expected one of: {}", Self::state_names(call.allowed)),
         };
-        Fail::Error(format!(
-            "not allowed in state {} ({allowed})",
-            Self::state_name(state)
-        ))
+        Fail::Error(format!("not allowed in state {} ({allowed})", Self::state_name(state)))
     }
 }
 
 /// The one guard (`core::guard`), for FMI 2.0.
 #[inline(always)]
 unsafe fn guard<M: Model>(
-    c: fmi2Component,
-    call: &'static Call,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+    c: fmi2Component, call: &'static Call, body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
     unsafe { guard::guard(c, call, body) }
 }
@@ -136,9 +131,7 @@ unsafe fn guard<M: Model>(
 /// The one guard with a cheap accept test (`core::guard::guard_or`), for FMI 2.0.
 #[inline(always)]
 unsafe fn guard_or<M: Model>(
-    c: fmi2Component,
-    call: &'static Call,
-    accept: impl FnOnce(&mut Instance<M>) -> bool,
+    c: fmi2Component, call: &'static Call, accept: impl FnOnce(&mut Instance<M>) -> bool,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
     unsafe { guard::guard_or(c, call, accept, body) }
@@ -179,9 +172,7 @@ fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
 /// A status query of kind `s` into `value`: `get()` if `s` is the one `kind` that has a value
 /// of this type (`of_type`), else [`no_status`].
 fn status<T>(
-    s: fmi2StatusKind,
-    value: &mut T,
-    (kind, of_type): (fmi2StatusKind, &str),
+    s: fmi2StatusKind, value: &mut T, (kind, of_type): (fmi2StatusKind, &str),
     get: impl FnOnce() -> T,
 ) -> FmiResult {
     if s != kind {
@@ -224,13 +215,9 @@ mod functions {
     /// `loggingOn` switches debug logging (every category). The models need no resources.
     #[allow(non_upper_case_globals)] // The C names of the types.
     pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
-        instance_name: fmi2String,
-        fmu_type: fmi2Type,
-        fmu_guid: fmi2String,
-        _fmu_resource_location: fmi2String,
-        functions: *const fmi2CallbackFunctions,
-        visible: fmi2Boolean,
-        logging_on: fmi2Boolean,
+        instance_name: fmi2String, fmu_type: fmi2Type, fmu_guid: fmi2String,
+        _fmu_resource_location: fmi2String, functions: *const fmi2CallbackFunctions,
+        visible: fmi2Boolean, logging_on: fmi2Boolean,
     ) -> fmi2Component {
         // SAFETY: the host promises a valid pointer when non-null; it is copied at once.
         let Some(&callbacks) = (unsafe { functions.as_ref() }) else {
@@ -281,19 +268,14 @@ mod functions {
 
     /// `fmi2GetReal` (section 2.1.7): the cheap accept test first, the full checks for the rest.
     pub unsafe extern "C" fn fmi2GetReal<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *mut fmi2Real,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real,
     ) -> fmi2Status {
         let accept =
             move |inst: &mut Instance<M>| unsafe { inst.get_reals_at_once(vr, nvr, value) };
         let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
         let values = move || unsafe { slice_mut(value, nvr, "value[]") };
         unsafe {
-            guard_or::<M>(c, &state::GET_REAL, accept, move |inst| {
-                inst.get_real(vrs()?, values()?)
-            })
+            guard_or::<M>(c, &state::GET_REAL, accept, move |inst| inst.get_real(vrs()?, values()?))
         }
     }
 
@@ -301,19 +283,14 @@ mod functions {
     /// variable that may not be set in this state, refuses the whole call (`fmi2Error`) and
     /// stores nothing. The cheap accept test first, the full checks for the rest.
     pub unsafe extern "C" fn fmi2SetReal<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *const fmi2Real,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real,
     ) -> fmi2Status {
         let accept =
             move |inst: &mut Instance<M>| unsafe { inst.set_reals_at_once(vr, nvr, value) };
         let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
         let values = move || unsafe { slice(value, nvr, "value[]") };
         unsafe {
-            guard_or::<M>(c, &state::SET_REAL, accept, move |inst| {
-                inst.set_real(vrs()?, values()?)
-            })
+            guard_or::<M>(c, &state::SET_REAL, accept, move |inst| inst.set_real(vrs()?, values()?))
         }
     }
 
@@ -322,9 +299,7 @@ mod functions {
     /// nothing is saved by knowing it). `fmi2Discard` moves to stepFailed; the step
     /// never returns `fmi2Pending`.
     pub unsafe extern "C" fn fmi2DoStep<M: Model>(
-        c: fmi2Component,
-        current_communication_point: fmi2Real,
-        communication_step_size: fmi2Real,
+        c: fmi2Component, current_communication_point: fmi2Real, communication_step_size: fmi2Real,
         _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
@@ -337,9 +312,7 @@ mod functions {
     /// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every
     /// category; an unknown category is `fmi2Error` and changes nothing.
     pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
-        c: fmi2Component,
-        logging_on: fmi2Boolean,
-        n_categories: usize,
+        c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize,
         categories: *const fmi2String,
     ) -> fmi2Status {
         unsafe {
@@ -356,12 +329,8 @@ mod functions {
     /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
     /// time optional.
     pub unsafe extern "C" fn fmi2SetupExperiment<M: Model>(
-        c: fmi2Component,
-        tolerance_defined: fmi2Boolean,
-        tolerance: fmi2Real,
-        start_time: fmi2Real,
-        stop_time_defined: fmi2Boolean,
-        stop_time: fmi2Real,
+        c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real,
+        start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SETUP_EXPERIMENT, move |inst| {
@@ -403,10 +372,7 @@ mod functions {
 
     /// Integers and enumerations.
     pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *mut fmi2Integer,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_INTEGER, move |inst| {
@@ -417,10 +383,7 @@ mod functions {
 
     /// Booleans are `fmi2True` (1) or `fmi2False` (0).
     pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *mut fmi2Boolean,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_BOOLEAN, move |inst| {
@@ -436,10 +399,7 @@ mod functions {
     /// The layer's models have no String variables: any value reference is
     /// refused.
     pub unsafe extern "C" fn fmi2GetString<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *mut fmi2String,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_STRING, move |_| {
@@ -452,10 +412,7 @@ mod functions {
     /// Sets integers and enumerations (an enumeration value must be one of its
     /// type's items), all or none.
     pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *const fmi2Integer,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SET_INTEGER, move |inst| {
@@ -466,17 +423,12 @@ mod functions {
 
     /// Any non-zero `fmi2Boolean` is true, as in C; it is stored as 1.
     pub unsafe extern "C" fn fmi2SetBoolean<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *const fmi2Boolean,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SET_BOOLEAN, move |inst| {
-                let flags: Vec<bool> = slice(value, nvr, "value[]")?
-                    .iter()
-                    .map(|&b| b != fmi2False)
-                    .collect();
+                let flags: Vec<bool> =
+                    slice(value, nvr, "value[]")?.iter().map(|&b| b != fmi2False).collect();
                 inst.set_boolean(slice(vr, nvr, "vr[]")?, &flags)
             })
         }
@@ -484,10 +436,7 @@ mod functions {
 
     /// See `fmi2GetString`.
     pub unsafe extern "C" fn fmi2SetString<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        value: *const fmi2String,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SET_STRING, move |_| {
@@ -500,8 +449,7 @@ mod functions {
     /// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites
     /// the one there.
     pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
-        c: fmi2Component,
-        fmu_state: *mut fmi2FMUstate,
+        c: fmi2Component, fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_FMU_STATE, move |inst| {
@@ -514,21 +462,15 @@ mod functions {
     /// was taken (values, model, time, state-machine state, input derivatives,
     /// last successful time).
     pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
-        c: fmi2Component,
-        fmu_state: fmi2FMUstate,
+        c: fmi2Component, fmu_state: fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SET_FMU_STATE, move |inst| {
-                fmu_state::set(inst, fmu_state)
-            })
-        }
+        unsafe { guard::<M>(c, &state::SET_FMU_STATE, move |inst| fmu_state::set(inst, fmu_state)) }
     }
 
     /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL
     /// `*FMUstate` is fine.
     pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
-        c: fmi2Component,
-        fmu_state: *mut fmi2FMUstate,
+        c: fmi2Component, fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::FREE_FMU_STATE, move |inst| {
@@ -538,9 +480,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
-        c: fmi2Component,
-        fmu_state: fmi2FMUstate,
-        size: *mut usize,
+        c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
@@ -552,10 +492,7 @@ mod functions {
     /// Writes the serialized state to `serializedState[0..size]`; `size` must be at
     /// least what `fmi2SerializedFMUstateSize` answered (bytes past it are zeroed).
     pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
-        c: fmi2Component,
-        fmu_state: fmi2FMUstate,
-        serialized_state: *mut fmi2Byte,
-        size: usize,
+        c: fmi2Component, fmu_state: fmi2FMUstate, serialized_state: *mut fmi2Byte, size: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SERIALIZE_FMU_STATE, move |inst| {
@@ -568,9 +505,7 @@ mod functions {
     /// overwritten). A truncated, corrupt or foreign blob is `fmi2Error` and leaves
     /// `*FMUstate` unchanged.
     pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
-        c: fmi2Component,
-        serialized_state: *const fmi2Byte,
-        size: usize,
+        c: fmi2Component, serialized_state: *const fmi2Byte, size: usize,
         fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
         unsafe {
@@ -588,12 +523,8 @@ mod functions {
     /// partial derivatives; `fmi2Error` unless the model provides directional
     /// derivatives.
     pub unsafe extern "C" fn fmi2GetDirectionalDerivative<M: Model>(
-        c: fmi2Component,
-        v_unknown_ref: *const fmi2ValueReference,
-        n_unknown: usize,
-        v_known_ref: *const fmi2ValueReference,
-        n_known: usize,
-        dv_known: *const fmi2Real,
+        c: fmi2Component, v_unknown_ref: *const fmi2ValueReference, n_unknown: usize,
+        v_known_ref: *const fmi2ValueReference, n_known: usize, dv_known: *const fmi2Real,
         dv_unknown: *mut fmi2Real,
     ) -> fmi2Status {
         unsafe {
@@ -609,10 +540,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        order: *const fmi2Integer,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
         value: *const fmi2Real,
     ) -> fmi2Status {
         unsafe {
@@ -627,10 +555,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        nvr: usize,
-        order: *const fmi2Integer,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
         value: *mut fmi2Real,
     ) -> fmi2Status {
         unsafe {
@@ -657,9 +582,7 @@ mod functions {
 
     /// `fmi2GetStatus`: no kind has a value, since no step is ever pending.
     pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
-        c: fmi2Component,
-        s: fmi2StatusKind,
-        value: *mut fmi2Status,
+        c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_STATUS, move |_inst| {
@@ -672,9 +595,7 @@ mod functions {
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed
     /// step.
     pub unsafe extern "C" fn fmi2GetRealStatus<M: Model>(
-        c: fmi2Component,
-        s: fmi2StatusKind,
-        value: *mut fmi2Real,
+        c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_REAL_STATUS, move |inst| {
@@ -689,9 +610,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
-        c: fmi2Component,
-        s: fmi2StatusKind,
-        value: *mut fmi2Integer,
+        c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_INTEGER_STATUS, move |_inst| {
@@ -706,32 +625,23 @@ mod functions {
     /// `fmi2LastSuccessfulTime`), since a model discards only when it cannot go on
     /// from there; false otherwise.
     pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
-        c: fmi2Component,
-        s: fmi2StatusKind,
-        value: *mut fmi2Boolean,
+        c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_BOOLEAN_STATUS, move |inst| {
-                status(
-                    s,
-                    out(value, "value")?,
-                    (fmi2StatusKind_fmi2Terminated, "Boolean"),
-                    || {
-                        if inst.sim.state == State::StepDiscarded {
-                            fmi2True
-                        } else {
-                            fmi2False
-                        }
-                    },
-                )
+                status(s, out(value, "value")?, (fmi2StatusKind_fmi2Terminated, "Boolean"), || {
+                    if inst.sim.state == State::StepDiscarded {
+                        fmi2True
+                    } else {
+                        fmi2False
+                    }
+                })
             })
         }
     }
 
     pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
-        c: fmi2Component,
-        s: fmi2StatusKind,
-        value: *mut fmi2String,
+        c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_STRING_STATUS, move |_inst| {
@@ -753,8 +663,7 @@ mod functions {
 
     /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
     pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
-        c: fmi2Component,
-        event_info: *mut fmi2EventInfo,
+        c: fmi2Component, event_info: *mut fmi2EventInfo,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::NEW_DISCRETE_STATES, move |inst| {
@@ -783,10 +692,8 @@ mod functions {
     /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
     /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
     pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
-        c: fmi2Component,
-        no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-        enter_event_mode: *mut fmi2Boolean,
-        terminate_simulation: *mut fmi2Boolean,
+        c: fmi2Component, no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+        enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
@@ -808,9 +715,7 @@ mod functions {
     /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
     /// or none stored.
     pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
-        c: fmi2Component,
-        x: *const fmi2Real,
-        nx: usize,
+        c: fmi2Component, x: *const fmi2Real, nx: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::SET_CONTINUOUS_STATES, move |inst| {
@@ -821,9 +726,7 @@ mod functions {
 
     /// `fmi2GetDerivatives` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
-        c: fmi2Component,
-        derivatives: *mut fmi2Real,
-        nx: usize,
+        c: fmi2Component, derivatives: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_DERIVATIVES, move |inst| {
@@ -839,9 +742,7 @@ mod functions {
 
     /// `fmi2GetEventIndicators` (section 3.2.2): the models have none (`ni = 0`).
     pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
-        c: fmi2Component,
-        event_indicators: *mut fmi2Real,
-        ni: usize,
+        c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_EVENT_INDICATORS, move |inst| {
@@ -857,9 +758,7 @@ mod functions {
 
     /// `fmi2GetContinuousStates` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
-        c: fmi2Component,
-        x: *mut fmi2Real,
-        nx: usize,
+        c: fmi2Component, x: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_CONTINUOUS_STATES, move |inst| {
@@ -870,18 +769,11 @@ mod functions {
 
     /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
     pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
-        c: fmi2Component,
-        x_nominal: *mut fmi2Real,
-        nx: usize,
+        c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
         unsafe {
             guard::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::Nominals,
-                    nx,
-                    slice_mut(x_nominal, nx, "x_nominal[]")?,
-                )
+                me::get(inst, me::Vector::Nominals, nx, slice_mut(x_nominal, nx, "x_nominal[]")?)
             })
         }
     }

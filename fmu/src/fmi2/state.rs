@@ -46,16 +46,10 @@ pub const SERIALIZE_FMU_STATE: Call = Call::new("fmi2SerializeFMUstate", ANY_BUT
 pub const DESERIALIZE_FMU_STATE: Call = Call::new("fmi2DeSerializeFMUstate", ANY_BUT_BUSY);
 pub const GET_DIRECTIONAL_DERIVATIVE: Call = Call::new("fmi2GetDirectionalDerivative", GETTABLE);
 // The functions of co-simulation alone.
-pub const SET_REAL_INPUT_DERIVATIVES: Call = Call::of(
-    CS,
-    "fmi2SetRealInputDerivatives",
-    INSTANTIATED | INIT | READY,
-);
-pub const GET_REAL_OUTPUT_DERIVATIVES: Call = Call::of(
-    CS,
-    "fmi2GetRealOutputDerivatives",
-    READY | DISCARDED | TERMINATED | ERROR,
-);
+pub const SET_REAL_INPUT_DERIVATIVES: Call =
+    Call::of(CS, "fmi2SetRealInputDerivatives", INSTANTIATED | INIT | READY);
+pub const GET_REAL_OUTPUT_DERIVATIVES: Call =
+    Call::of(CS, "fmi2GetRealOutputDerivatives", READY | DISCARDED | TERMINATED | ERROR);
 pub const DO_STEP: Call = Call::of(CS, "fmi2DoStep", READY);
 /// Only in stepInProgress, which this FMU never enters.
 pub const CANCEL_STEP: Call = Call::of(CS, "fmi2CancelStep", 0).because(NO_ASYNCHRONOUS_STEP);
@@ -81,11 +75,8 @@ pub const SET_TIME: Call = Call::of(ME, "fmi2SetTime", EVENT | CONTINUOUS);
 pub const SET_CONTINUOUS_STATES: Call = Call::of(ME, "fmi2SetContinuousStates", CONTINUOUS);
 pub const GET_EVENT_INDICATORS: Call = Call::of(ME, "fmi2GetEventIndicators", READABLE);
 pub const GET_CONTINUOUS_STATES: Call = Call::of(ME, "fmi2GetContinuousStates", READABLE);
-pub const GET_DERIVATIVES: Call = Call::of(
-    ME,
-    "fmi2GetDerivatives",
-    EVENT | CONTINUOUS | TERMINATED | ERROR,
-);
+pub const GET_DERIVATIVES: Call =
+    Call::of(ME, "fmi2GetDerivatives", EVENT | CONTINUOUS | TERMINATED | ERROR);
 pub const GET_NOMINALS_OF_CONTINUOUS_STATES: Call = Call::of(
     ME,
     "fmi2GetNominalsOfContinuousStates",

@@ -25,9 +25,7 @@ pub(super) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> 
 
 #[inline(always)]
 pub(super) unsafe fn values_mut<'a, T>(
-    ptr: *mut T,
-    n: usize,
-    n_values: usize,
+    ptr: *mut T, n: usize, n_values: usize,
 ) -> FmiResult<&'a mut [T]> {
     check_n_values(n, n_values)?;
     unsafe { slice_mut(ptr, n, "values[]") }
@@ -56,10 +54,7 @@ fn variable<M: Model>(vr: u32) -> FmiResult<Option<&'static Variable>> {
     }
     match M::variables().get(vr as usize) {
         Some(v) => Ok(Some(v)),
-        None => error!(
-            "unknown value reference {vr} (expected 0 to {})",
-            time_vr::<M>()
-        ),
+        None => error!("unknown value reference {vr} (expected 0 to {})", time_vr::<M>()),
     }
 }
 
@@ -128,9 +123,7 @@ fn typed<M: Model>(vrs: &[u32], wanted: Type) -> FmiResult<()> {
 /// The get and set functions of the types `wanted` that the models never declare: every value
 /// reference is refused, naming its type.
 pub(super) fn no_variables<M: Model>(
-    vrs: &[u32],
-    n_values: usize,
-    wanted: &'static str,
+    vrs: &[u32], n_values: usize, wanted: &'static str,
 ) -> FmiResult {
     check_n_values(vrs.len(), n_values)?;
     typed::<M>(vrs, Type::Undeclared(wanted))?;
@@ -142,10 +135,7 @@ pub(super) use crate::core::instance::set_debug_logging;
 /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment` (a tolerance that
 /// is not finite and positive ignored with a warning), then Initialization Mode.
 pub(super) fn enter_initialization_mode<M: Model>(
-    inst: &mut Instance<M>,
-    tolerance: Option<f64>,
-    start_time: f64,
-    stop_time: Option<f64>,
+    inst: &mut Instance<M>, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
 ) -> FmiResult {
     let res = inst.setup_experiment(tolerance, start_time, stop_time)?;
     inst.enter_initialization_mode()?;
@@ -154,9 +144,7 @@ pub(super) fn enter_initialization_mode<M: Model>(
 
 /// `fmi3GetFloat64`: the Float64 variables, and `time` (the current time).
 pub(super) fn get_float64<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    out: &mut [f64],
+    inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64],
 ) -> FmiResult {
     typed::<M>(vrs, Type::Float64)?;
     let time = time_vr::<M>();
@@ -190,9 +178,7 @@ macro_rules! typed_access {
 /// `fmi3SetFloat64`: Float64 variables, not `time`; in Continuous-Time Mode continuous states
 /// too.
 pub(super) fn set_float64<M: Model>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    values: &[f64],
+    inst: &mut Instance<M>, vrs: &[u32], values: &[f64],
 ) -> FmiResult {
     typed::<M>(vrs, Type::Float64)?;
     if vrs.contains(&time_vr::<M>()) {
@@ -256,11 +242,7 @@ fn enumeration_values<M: Model>(vrs: &[u32], values: &[i64]) -> FmiResult<Vec<i3
 fn partials<M: Model>(unknowns: &[u32], knowns: &[u32]) -> FmiResult {
     typed::<M>(unknowns, Type::Float64)?;
     typed::<M>(knowns, Type::Float64)?;
-    if unknowns
-        .iter()
-        .chain(knowns)
-        .any(|&vr| vr == time_vr::<M>())
-    {
+    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
         return error!("no partial derivatives of or with respect to 'time'");
     }
     Ok(Res::Ok)
@@ -270,10 +252,8 @@ fn partials<M: Model>(unknowns: &[u32], knowns: &[u32]) -> FmiResult {
 /// and, `adjoint`, `fmi3GetAdjointDerivative` (`sensitivity_j = sum_i seed_i d unknown_i / d
 /// known_j`, from the same partial derivatives).
 pub(super) fn partial_derivatives<M: Model>(
-    inst: &mut Instance<M>,
-    (unknowns, knowns): (&[u32], &[u32]),
-    (seed, sensitivity): (&[f64], &mut [f64]),
-    adjoint: bool,
+    inst: &mut Instance<M>, (unknowns, knowns): (&[u32], &[u32]),
+    (seed, sensitivity): (&[f64], &mut [f64]), adjoint: bool,
 ) -> FmiResult {
     partials::<M>(unknowns, knowns)?;
     if !adjoint {
@@ -299,10 +279,7 @@ pub(super) fn partial_derivatives<M: Model>(
 /// Whether `inst` is before `fmi3ExitInitializationMode`, where the dependencies are the
 /// initial ones (FMI 3.0.2 section 2.2.10).
 fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
-    matches!(
-        inst.sim.state,
-        State::Instantiated | State::InitializationMode
-    )
+    matches!(inst.sim.state, State::Instantiated | State::InitializationMode)
 }
 
 /// The knowns (FMI 3.0.2 section 2.4.8, `dependencies`), in value-reference order: inputs,
@@ -310,10 +287,7 @@ fn before_exit_initialization<M: Model>(inst: &Instance<M>) -> bool {
 /// variables with initial exact and the independent variable before. An unknown without a
 /// dependency list depends on all of them.
 fn knowns<M: Model>(initial: bool) -> Vec<u32> {
-    let states: Vec<u32> = crate::core::continuous_states::<M>()
-        .into_iter()
-        .map(|p| p.0)
-        .collect();
+    let states: Vec<u32> = crate::core::continuous_states::<M>().into_iter().map(|p| p.0).collect();
     let vr = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
     let known = |(i, v): &(usize, &Variable)| {
         v.causality == Causality::Input
@@ -337,21 +311,12 @@ fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>
         Err(e) => return error!("{e}"),
     };
     let initial = before_exit_initialization(inst);
-    let lists = if initial {
-        vec![s.initial_unknowns]
-    } else {
-        vec![s.outputs, s.derivatives]
-    };
+    let lists = if initial { vec![s.initial_unknowns] } else { vec![s.outputs, s.derivatives] };
     let to_vr = |index: usize| u32::try_from(index - 1).unwrap_or(u32::MAX);
     Ok(lists
         .into_iter()
         .flatten()
-        .map(|u| {
-            (
-                to_vr(u.index),
-                u.dependencies.map(|d| d.into_iter().map(to_vr).collect()),
-            )
-        })
+        .map(|u| (to_vr(u.index), u.dependencies.map(|d| d.into_iter().map(to_vr).collect())))
         .collect())
 }
 
@@ -371,9 +336,7 @@ fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>>
 }
 
 pub(super) fn number_of_dependencies<M: Model>(
-    inst: &mut Instance<M>,
-    vr: u32,
-    n: &mut usize,
+    inst: &mut Instance<M>, vr: u32, n: &mut usize,
 ) -> FmiResult {
     *n = dependencies_of(inst, vr)?.len();
     Ok(Res::Ok)
@@ -383,8 +346,7 @@ pub(super) fn number_of_dependencies<M: Model>(
 /// `fmi3GetNumberOfVariableDependencies` answered; every element index is 0 (scalars) and
 /// every kind `fmi3Dependent` (the model description gives no `dependenciesKind`).
 pub(super) fn dependencies<M: Model>(
-    inst: &mut Instance<M>,
-    dependent: u32,
+    inst: &mut Instance<M>, dependent: u32,
     (element_of_dependent, independents, element_of_independents, kinds): (
         &mut [usize],
         &mut [u32],
@@ -414,10 +376,7 @@ pub(super) type StepOut<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut
 
 /// `fmi3DoStep`: the shared step, then its out-arguments ([`step_out`]).
 pub(super) fn do_step<M: Model>(
-    inst: &mut Instance<M>,
-    tc: f64,
-    h: f64,
-    out: StepOut<'_>,
+    inst: &mut Instance<M>, tc: f64, h: f64, out: StepOut<'_>,
 ) -> FmiResult {
     let outcome = inst.do_step(tc, h);
     let discarded = matches!(outcome, Err(Fail::Discard(_)));
@@ -432,8 +391,7 @@ pub(super) fn do_step<M: Model>(
 #[inline]
 pub(super) fn step_out(
     (event_handling_needed, terminate_simulation, early_return, last_successful_time): StepOut<'_>,
-    discarded: bool,
-    last: f64,
+    discarded: bool, last: f64,
 ) {
     *event_handling_needed = false;
     *early_return = false;

@@ -146,9 +146,7 @@ pub unsafe fn instance_state<M: Model>(c: fmi3Instance) -> Option<State> {
 /// The one guard (`core::guard`), for FMI 3.0.
 #[inline(always)]
 unsafe fn guard<M: Model>(
-    c: fmi3Instance,
-    call: &'static Call,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+    c: fmi3Instance, call: &'static Call, body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
     unsafe { guard::guard(c, call, body) }
 }
@@ -156,9 +154,7 @@ unsafe fn guard<M: Model>(
 /// The one guard with a cheap accept test (`core::guard::guard_or`), for FMI 3.0.
 #[inline(always)]
 unsafe fn guard_or<M: Model>(
-    c: fmi3Instance,
-    call: &'static Call,
-    accept: impl FnOnce(&mut Instance<M>) -> bool,
+    c: fmi3Instance, call: &'static Call, accept: impl FnOnce(&mut Instance<M>) -> bool,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi3Status {
     unsafe { guard::guard_or(c, call, accept, body) }
@@ -166,36 +162,26 @@ unsafe fn guard_or<M: Model>(
 
 /// The logger of a new instance, and whether the host named it.
 unsafe fn logger(
-    instance_name: fmi3String,
-    environment: fmi3InstanceEnvironment,
-    log_message: fmi3LogMessageCallback,
-    logging_on: bool,
+    instance_name: fmi3String, environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback, logging_on: bool,
 ) -> (Logger, bool) {
     // SAFETY: non-null, NUL-terminated by the host; copied here.
     let name =
         (!instance_name.is_null()).then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
     let named = name.is_some();
     let name = name.unwrap_or_else(|| c"(null)".to_owned());
-    (
-        Logger::new_fmi3(log_message, environment, name, logging_on),
-        named,
-    )
+    (Logger::new_fmi3(log_message, environment, name, logging_on), named)
 }
 
 /// A Get or Set function of a type no variable of the layer has (its name after `fmi3Get` or
 /// `fmi3Set`): every value reference is refused, naming its type.
 unsafe fn no_variables<M: Model>(
-    c: fmi3Instance,
-    call: &'static Call,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
+    c: fmi3Instance, call: &'static Call, vr: *const fmi3ValueReference, nvr: usize,
     n_values: usize,
 ) -> fmi3Status {
     let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
     unsafe {
-        guard::<M>(c, call, move |_| {
-            imp::no_variables::<M>(vrs()?, n_values, &call.name[7..])
-        })
+        guard::<M>(c, call, move |_| imp::no_variables::<M>(vrs()?, n_values, &call.name[7..]))
     }
 }
 
@@ -206,11 +192,8 @@ unsafe fn absent<M: Model>(c: fmi3Instance, call: &'static Call) -> fmi3Status {
 
 /// A Get function of a type the layer's variables have, by `get`.
 unsafe fn get<M: Model, T>(
-    c: fmi3Instance,
-    call: &'static Call,
-    (vr, nvr): (*const fmi3ValueReference, usize),
-    (values, n_values): (*mut T, usize),
-    get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
+    c: fmi3Instance, call: &'static Call, (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*mut T, usize), get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
 ) -> fmi3Status {
     let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
     let values = move || unsafe { imp::values_mut(values, nvr, n_values) };
@@ -219,11 +202,8 @@ unsafe fn get<M: Model, T>(
 
 /// A Set function of a type the layer's variables have, by `set`.
 unsafe fn set<M: Model, T>(
-    c: fmi3Instance,
-    call: &'static Call,
-    (vr, nvr): (*const fmi3ValueReference, usize),
-    (values, n_values): (*const T, usize),
-    set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
+    c: fmi3Instance, call: &'static Call, (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*const T, usize), set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
 ) -> fmi3Status {
     let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
     let values = move || unsafe { imp::values(values, nvr, n_values) };
@@ -253,13 +233,9 @@ mod functions {
     /// is given and the token is this model's. `visible` has no effect; `resourcePath` is not
     /// needed.
     pub unsafe extern "C" fn fmi3InstantiateModelExchange<M: Model>(
-        instance_name: fmi3String,
-        instantiation_token: fmi3String,
-        _resource_path: fmi3String,
-        visible: fmi3Boolean,
-        logging_on: fmi3Boolean,
-        instance_environment: fmi3InstanceEnvironment,
-        log_message: fmi3LogMessageCallback,
+        instance_name: fmi3String, instantiation_token: fmi3String, _resource_path: fmi3String,
+        visible: fmi3Boolean, logging_on: fmi3Boolean,
+        instance_environment: fmi3InstanceEnvironment, log_message: fmi3LogMessageCallback,
     ) -> fmi3Instance {
         let interface = match M::INFO.capabilities.model_exchange {
             true => Ok(Interface::ModelExchange),
@@ -294,18 +270,12 @@ mod functions {
     /// `intermediateUpdate` (it has no intermediate updates) have no effect; `resourcePath` is
     /// not needed.
     pub unsafe extern "C" fn fmi3InstantiateCoSimulation<M: Model>(
-        instance_name: fmi3String,
-        instantiation_token: fmi3String,
-        _resource_path: fmi3String,
-        visible: fmi3Boolean,
-        logging_on: fmi3Boolean,
-        event_mode_used: fmi3Boolean,
+        instance_name: fmi3String, instantiation_token: fmi3String, _resource_path: fmi3String,
+        visible: fmi3Boolean, logging_on: fmi3Boolean, event_mode_used: fmi3Boolean,
         early_return_allowed: fmi3Boolean,
         _required_intermediate_variables: *const fmi3ValueReference,
-        n_required_intermediate_variables: usize,
-        instance_environment: fmi3InstanceEnvironment,
-        log_message: fmi3LogMessageCallback,
-        _intermediate_update: fmi3IntermediateUpdateCallback,
+        n_required_intermediate_variables: usize, instance_environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback, _intermediate_update: fmi3IntermediateUpdateCallback,
     ) -> fmi3Instance {
         let n = n_required_intermediate_variables;
         let option = if event_mode_used {
@@ -336,15 +306,10 @@ mod functions {
 
     /// `fmi3InstantiateScheduledExecution`: NULL, after logging why.
     pub unsafe extern "C" fn fmi3InstantiateScheduledExecution<M: Model>(
-        instance_name: fmi3String,
-        instantiation_token: fmi3String,
-        _resource_path: fmi3String,
-        _visible: fmi3Boolean,
-        logging_on: fmi3Boolean,
-        instance_environment: fmi3InstanceEnvironment,
-        log_message: fmi3LogMessageCallback,
-        _clock_update: fmi3ClockUpdateCallback,
-        _lock_preemption: fmi3LockPreemptionCallback,
+        instance_name: fmi3String, instantiation_token: fmi3String, _resource_path: fmi3String,
+        _visible: fmi3Boolean, logging_on: fmi3Boolean,
+        instance_environment: fmi3InstanceEnvironment, log_message: fmi3LogMessageCallback,
+        _clock_update: fmi3ClockUpdateCallback, _lock_preemption: fmi3LockPreemptionCallback,
         _unlock_preemption: fmi3UnlockPreemptionCallback,
     ) -> fmi3Instance {
         let interface = Err("this FMU does not offer Scheduled Execution".into());
@@ -369,9 +334,7 @@ mod functions {
 
     /// `fmi3SetDebugLogging` (section 2.3.2): `nCategories == 0` means every category.
     pub unsafe extern "C" fn fmi3SetDebugLogging<M: Model>(
-        instance: fmi3Instance,
-        logging_on: fmi3Boolean,
-        n_categories: usize,
+        instance: fmi3Instance, logging_on: fmi3Boolean, n_categories: usize,
         categories: *const fmi3String,
     ) -> fmi3Status {
         unsafe {
@@ -388,12 +351,8 @@ mod functions {
     /// `fmi3EnterInitializationMode` (section 2.3.4) with the experiment: the
     /// tolerance, start and (optional) stop time.
     pub unsafe extern "C" fn fmi3EnterInitializationMode<M: Model>(
-        instance: fmi3Instance,
-        tolerance_defined: fmi3Boolean,
-        tolerance: fmi3Float64,
-        start_time: fmi3Float64,
-        stop_time_defined: fmi3Boolean,
-        stop_time: fmi3Float64,
+        instance: fmi3Instance, tolerance_defined: fmi3Boolean, tolerance: fmi3Float64,
+        start_time: fmi3Float64, stop_time_defined: fmi3Boolean, stop_time: fmi3Float64,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::ENTER_INITIALIZATION_MODE, move |inst| {
@@ -437,22 +396,16 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetFloat32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3Float32,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *mut fmi3Float32, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_FLOAT32, vr, nvr, n_values) }
     }
 
     /// Float64 variables and `time`.
     pub unsafe extern "C" fn fmi3GetFloat64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *mut fmi3Float64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *mut fmi3Float64, n_values: usize,
     ) -> fmi3Status {
         let accept = move |inst: &mut Instance<M>| {
             n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
@@ -469,109 +422,70 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetInt8<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3Int8,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Int8,
         n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_INT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3UInt8,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3UInt8,
         n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_UINT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3Int16,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Int16,
         n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_INT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3UInt16,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *mut fmi3UInt16, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_UINT16, vr, nvr, n_values) }
     }
 
     /// Integer variables (FMI 2.0's Integer is FMI 3.0's Int32).
     pub unsafe extern "C" fn fmi3GetInt32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *mut fmi3Int32,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int32,
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            get::<M, _>(
-                instance,
-                &state::GET_INT32,
-                (vr, nvr),
-                (values, n_values),
-                imp::get_int32,
-            )
+            get::<M, _>(instance, &state::GET_INT32, (vr, nvr), (values, n_values), imp::get_int32)
         }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3UInt32,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *mut fmi3UInt32, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_UINT32, vr, nvr, n_values) }
     }
 
     /// Enumerations (section 2.4.7.5: their values are Int64).
     pub unsafe extern "C" fn fmi3GetInt64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *mut fmi3Int64,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int64,
         n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            get::<M, _>(
-                instance,
-                &state::GET_INT64,
-                (vr, nvr),
-                (values, n_values),
-                imp::get_int64,
-            )
+            get::<M, _>(instance, &state::GET_INT64, (vr, nvr), (values, n_values), imp::get_int64)
         }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3UInt64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *mut fmi3UInt64, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_UINT64, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *mut fmi3Boolean,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *mut fmi3Boolean, n_values: usize,
     ) -> fmi3Status {
         unsafe {
             get::<M, _>(
@@ -585,41 +499,29 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetString<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *mut fmi3String,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *mut fmi3String, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_STRING, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _value_sizes: *mut usize,
-        _values: *mut fmi3Binary,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _value_sizes: *mut usize, _values: *mut fmi3Binary, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::GET_BINARY, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetClock<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
         _values: *mut fmi3Clock,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::GET_CLOCK) }
     }
 
     pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3Float32,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3Float32, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_FLOAT32, vr, nvr, n_values) }
     }
@@ -627,11 +529,8 @@ mod functions {
     /// All or none, with the checks of `fmi2SetReal`; `time` is never settable; in
     /// Continuous-Time Mode continuous states too.
     pub unsafe extern "C" fn fmi3SetFloat64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *const fmi3Float64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *const fmi3Float64, n_values: usize,
     ) -> fmi3Status {
         let accept = move |inst: &mut Instance<M>| {
             n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
@@ -648,108 +547,69 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SetInt8<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3Int8,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3Int8, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_INT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3UInt8,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3UInt8, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_UINT8, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3Int16,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3Int16, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_INT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3UInt16,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3UInt16, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_UINT16, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *const fmi3Int32,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *const fmi3Int32, n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            set::<M, _>(
-                instance,
-                &state::SET_INT32,
-                (vr, nvr),
-                (values, n_values),
-                imp::set_int32,
-            )
+            set::<M, _>(instance, &state::SET_INT32, (vr, nvr), (values, n_values), imp::set_int32)
         }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt32<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3UInt32,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3UInt32, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_UINT32, vr, nvr, n_values) }
     }
 
     /// Enumerations: a value must be one of the type's items.
     pub unsafe extern "C" fn fmi3SetInt64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *const fmi3Int64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *const fmi3Int64, n_values: usize,
     ) -> fmi3Status {
         unsafe {
-            set::<M, _>(
-                instance,
-                &state::SET_INT64,
-                (vr, nvr),
-                (values, n_values),
-                imp::set_int64,
-            )
+            set::<M, _>(instance, &state::SET_INT64, (vr, nvr), (values, n_values), imp::set_int64)
         }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt64<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3UInt64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3UInt64, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_UINT64, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        values: *const fmi3Boolean,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        values: *const fmi3Boolean, n_values: usize,
     ) -> fmi3Status {
         unsafe {
             set::<M, _>(
@@ -763,30 +623,21 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SetString<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _values: *const fmi3String,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _values: *const fmi3String, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_STRING, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        _value_sizes: *const usize,
-        _values: *const fmi3Binary,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        _value_sizes: *const usize, _values: *const fmi3Binary, n_values: usize,
     ) -> fmi3Status {
         unsafe { no_variables::<M>(instance, &state::SET_BINARY, vr, nvr, n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetClock<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
         _values: *const fmi3Clock,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::SET_CLOCK) }
@@ -796,32 +647,23 @@ mod functions {
     /// model description's `InitialUnknown` in Instantiated and Initialization
     /// Mode, its `Output` or `ContinuousStateDerivative` after.
     pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies<M: Model>(
-        instance: fmi3Instance,
-        value_reference: fmi3ValueReference,
-        n_dependencies: *mut usize,
+        instance: fmi3Instance, value_reference: fmi3ValueReference, n_dependencies: *mut usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(
-                instance,
-                &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES,
-                move |inst| {
-                    imp::number_of_dependencies(
-                        inst,
-                        value_reference,
-                        out(n_dependencies, "nDependencies")?,
-                    )
-                },
-            )
+            guard::<M>(instance, &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES, move |inst| {
+                imp::number_of_dependencies(
+                    inst,
+                    value_reference,
+                    out(n_dependencies, "nDependencies")?,
+                )
+            })
         }
     }
 
     pub unsafe extern "C" fn fmi3GetVariableDependencies<M: Model>(
-        instance: fmi3Instance,
-        dependent: fmi3ValueReference,
-        element_indices_of_dependent: *mut usize,
-        independents: *mut fmi3ValueReference,
-        element_indices_of_independents: *mut usize,
-        dependency_kinds: *mut fmi3DependencyKind,
+        instance: fmi3Instance, dependent: fmi3ValueReference,
+        element_indices_of_dependent: *mut usize, independents: *mut fmi3ValueReference,
+        element_indices_of_independents: *mut usize, dependency_kinds: *mut fmi3DependencyKind,
         n_dependencies: usize,
     ) -> fmi3Status {
         unsafe {
@@ -851,8 +693,7 @@ mod functions {
     /// FMU states (section 2.3.6): as for FMI 2.0, tagged with the instantiation
     /// token, so that a state of one version is refused by the other.
     pub unsafe extern "C" fn fmi3GetFMUState<M: Model>(
-        instance: fmi3Instance,
-        fmu_state: *mut fmi3FMUState,
+        instance: fmi3Instance, fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_FMU_STATE, move |inst| {
@@ -862,19 +703,15 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SetFMUState<M: Model>(
-        instance: fmi3Instance,
-        fmu_state: fmi3FMUState,
+        instance: fmi3Instance, fmu_state: fmi3FMUState,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::SET_FMU_STATE, move |inst| {
-                states::set(inst, fmu_state)
-            })
+            guard::<M>(instance, &state::SET_FMU_STATE, move |inst| states::set(inst, fmu_state))
         }
     }
 
     pub unsafe extern "C" fn fmi3FreeFMUState<M: Model>(
-        instance: fmi3Instance,
-        fmu_state: *mut fmi3FMUState,
+        instance: fmi3Instance, fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::FREE_FMU_STATE, move |inst| {
@@ -884,9 +721,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SerializedFMUStateSize<M: Model>(
-        instance: fmi3Instance,
-        fmu_state: fmi3FMUState,
-        size: *mut usize,
+        instance: fmi3Instance, fmu_state: fmi3FMUState, size: *mut usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
@@ -896,9 +731,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SerializeFMUState<M: Model>(
-        instance: fmi3Instance,
-        fmu_state: fmi3FMUState,
-        serialized_state: *mut fmi3Byte,
+        instance: fmi3Instance, fmu_state: fmi3FMUState, serialized_state: *mut fmi3Byte,
         size: usize,
     ) -> fmi3Status {
         unsafe {
@@ -909,9 +742,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3DeserializeFMUState<M: Model>(
-        instance: fmi3Instance,
-        serialized_state: *const fmi3Byte,
-        size: usize,
+        instance: fmi3Instance, serialized_state: *const fmi3Byte, size: usize,
         fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
         unsafe {
@@ -928,15 +759,9 @@ mod functions {
     /// `sensitivity = J seed` (section 2.3.11); `nSeed` is `nKnowns`,
     /// `nSensitivity` is `nUnknowns`.
     pub unsafe extern "C" fn fmi3GetDirectionalDerivative<M: Model>(
-        instance: fmi3Instance,
-        unknowns: *const fmi3ValueReference,
-        n_unknowns: usize,
-        knowns: *const fmi3ValueReference,
-        n_knowns: usize,
-        seed: *const fmi3Float64,
-        n_seed: usize,
-        sensitivity: *mut fmi3Float64,
-        n_sensitivity: usize,
+        instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize,
+        knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+        n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
@@ -958,15 +783,9 @@ mod functions {
 
     /// `sensitivity = seed^T J`; `nSeed` is `nUnknowns`, `nSensitivity` is `nKnowns`.
     pub unsafe extern "C" fn fmi3GetAdjointDerivative<M: Model>(
-        instance: fmi3Instance,
-        unknowns: *const fmi3ValueReference,
-        n_unknowns: usize,
-        knowns: *const fmi3ValueReference,
-        n_knowns: usize,
-        seed: *const fmi3Float64,
-        n_seed: usize,
-        sensitivity: *mut fmi3Float64,
-        n_sensitivity: usize,
+        instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize,
+        knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+        n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_ADJOINT_DERIVATIVE, move |inst| {
@@ -999,79 +818,58 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalDecimal<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _intervals: *mut fmi3Float64,
-        _qualifiers: *mut fmi3IntervalQualifier,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
+        _intervals: *mut fmi3Float64, _qualifiers: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::GET_INTERVAL_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalFraction<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *mut fmi3UInt64,
-        _resolutions: *mut fmi3UInt64,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
+        _counters: *mut fmi3UInt64, _resolutions: *mut fmi3UInt64,
         _qualifiers: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::GET_INTERVAL_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3GetShiftDecimal<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
         _shifts: *mut fmi3Float64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::GET_SHIFT_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3GetShiftFraction<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *mut fmi3UInt64,
-        _resolutions: *mut fmi3UInt64,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
+        _counters: *mut fmi3UInt64, _resolutions: *mut fmi3UInt64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::GET_SHIFT_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalDecimal<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
         _intervals: *const fmi3Float64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::SET_INTERVAL_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalFraction<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *const fmi3UInt64,
-        _resolutions: *const fmi3UInt64,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
+        _counters: *const fmi3UInt64, _resolutions: *const fmi3UInt64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::SET_INTERVAL_FRACTION) }
     }
 
     pub unsafe extern "C" fn fmi3SetShiftDecimal<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
         _shifts: *const fmi3Float64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::SET_SHIFT_DECIMAL) }
     }
 
     pub unsafe extern "C" fn fmi3SetShiftFraction<M: Model>(
-        instance: fmi3Instance,
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *const fmi3UInt64,
-        _resolutions: *const fmi3UInt64,
+        instance: fmi3Instance, _vr: *const fmi3ValueReference, _nvr: usize,
+        _counters: *const fmi3UInt64, _resolutions: *const fmi3UInt64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::SET_SHIFT_FRACTION) }
     }
@@ -1084,13 +882,11 @@ mod functions {
 
     /// Section 2.3.5: nothing to update, no next event (the models have no events).
     pub unsafe extern "C" fn fmi3UpdateDiscreteStates<M: Model>(
-        instance: fmi3Instance,
-        discrete_states_need_update: *mut fmi3Boolean,
+        instance: fmi3Instance, discrete_states_need_update: *mut fmi3Boolean,
         terminate_simulation: *mut fmi3Boolean,
         nominals_of_continuous_states_changed: *mut fmi3Boolean,
         values_of_continuous_states_changed: *mut fmi3Boolean,
-        next_event_time_defined: *mut fmi3Boolean,
-        next_event_time: *mut fmi3Float64,
+        next_event_time_defined: *mut fmi3Boolean, next_event_time: *mut fmi3Float64,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::UPDATE_DISCRETE_STATES, move |inst| {
@@ -1133,10 +929,8 @@ mod functions {
     /// No step event, no end; `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states
     /// are full copies).
     pub unsafe extern "C" fn fmi3CompletedIntegratorStep<M: Model>(
-        instance: fmi3Instance,
-        _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-        enter_event_mode: *mut fmi3Boolean,
-        terminate_simulation: *mut fmi3Boolean,
+        instance: fmi3Instance, _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+        enter_event_mode: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
@@ -1150,20 +944,13 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3SetTime<M: Model>(
-        instance: fmi3Instance,
-        time: fmi3Float64,
+        instance: fmi3Instance, time: fmi3Float64,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_TIME, move |inst| {
-                me::set_time(inst, time)
-            })
-        }
+        unsafe { guard::<M>(instance, &state::SET_TIME, move |inst| me::set_time(inst, time)) }
     }
 
     pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
-        instance: fmi3Instance,
-        continuous_states: *const fmi3Float64,
-        n_continuous_states: usize,
+        instance: fmi3Instance, continuous_states: *const fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::SET_CONTINUOUS_STATES, move |inst| {
@@ -1177,30 +964,22 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives<M: Model>(
-        instance: fmi3Instance,
-        derivatives: *mut fmi3Float64,
-        n_continuous_states: usize,
+        instance: fmi3Instance, derivatives: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(
-                instance,
-                &state::GET_CONTINUOUS_STATE_DERIVATIVES,
-                move |inst| {
-                    me::get(
-                        inst,
-                        me::Vector::Derivatives,
-                        n_continuous_states,
-                        slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
-                    )
-                },
-            )
+            guard::<M>(instance, &state::GET_CONTINUOUS_STATE_DERIVATIVES, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::Derivatives,
+                    n_continuous_states,
+                    slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
+                )
+            })
         }
     }
 
     pub unsafe extern "C" fn fmi3GetEventIndicators<M: Model>(
-        instance: fmi3Instance,
-        event_indicators: *mut fmi3Float64,
-        n_event_indicators: usize,
+        instance: fmi3Instance, event_indicators: *mut fmi3Float64, n_event_indicators: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_EVENT_INDICATORS, move |inst| {
@@ -1215,9 +994,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStates<M: Model>(
-        instance: fmi3Instance,
-        continuous_states: *mut fmi3Float64,
-        n_continuous_states: usize,
+        instance: fmi3Instance, continuous_states: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_CONTINUOUS_STATES, move |inst| {
@@ -1232,61 +1009,45 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates<M: Model>(
-        instance: fmi3Instance,
-        nominals: *mut fmi3Float64,
-        n_continuous_states: usize,
+        instance: fmi3Instance, nominals: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(
-                instance,
-                &state::GET_NOMINALS_OF_CONTINUOUS_STATES,
-                move |inst| {
-                    me::get(
-                        inst,
-                        me::Vector::Nominals,
-                        n_continuous_states,
-                        slice_mut(nominals, n_continuous_states, "nominals[]")?,
-                    )
-                },
-            )
+            guard::<M>(instance, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
+                me::get(
+                    inst,
+                    me::Vector::Nominals,
+                    n_continuous_states,
+                    slice_mut(nominals, n_continuous_states, "nominals[]")?,
+                )
+            })
         }
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators<M: Model>(
-        instance: fmi3Instance,
-        n_event_indicators: *mut usize,
+        instance: fmi3Instance, n_event_indicators: *mut usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(
-                instance,
-                &state::GET_NUMBER_OF_EVENT_INDICATORS,
-                move |inst| {
-                    me::number_of(
-                        inst,
-                        me::Vector::EventIndicators,
-                        out(n_event_indicators, "nEventIndicators")?,
-                    )
-                },
-            )
+            guard::<M>(instance, &state::GET_NUMBER_OF_EVENT_INDICATORS, move |inst| {
+                me::number_of(
+                    inst,
+                    me::Vector::EventIndicators,
+                    out(n_event_indicators, "nEventIndicators")?,
+                )
+            })
         }
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates<M: Model>(
-        instance: fmi3Instance,
-        n_continuous_states: *mut usize,
+        instance: fmi3Instance, n_continuous_states: *mut usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(
-                instance,
-                &state::GET_NUMBER_OF_CONTINUOUS_STATES,
-                move |inst| {
-                    me::number_of(
-                        inst,
-                        me::Vector::States,
-                        out(n_continuous_states, "nContinuousStates")?,
-                    )
-                },
-            )
+            guard::<M>(instance, &state::GET_NUMBER_OF_CONTINUOUS_STATES, move |inst| {
+                me::number_of(
+                    inst,
+                    me::Vector::States,
+                    out(n_continuous_states, "nContinuousStates")?,
+                )
+            })
         }
     }
 
@@ -1297,12 +1058,8 @@ mod functions {
     /// Outputs only, orders 1 to `maxOutputDerivativeOrder`; `nValues` is
     /// `nValueReferences`.
     pub unsafe extern "C" fn fmi3GetOutputDerivatives<M: Model>(
-        instance: fmi3Instance,
-        vr: *const fmi3ValueReference,
-        nvr: usize,
-        orders: *const fmi3Int32,
-        values: *mut fmi3Float64,
-        n_values: usize,
+        instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
+        orders: *const fmi3Int32, values: *mut fmi3Float64, n_values: usize,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::GET_OUTPUT_DERIVATIVES, move |inst| {
@@ -1319,14 +1076,11 @@ mod functions {
     /// out-arguments: never an event or an early return; `terminateSimulation` with
     /// `fmi3Discard` (the model cannot go on past `lastSuccessfulTime`).
     pub unsafe extern "C" fn fmi3DoStep<M: Model>(
-        instance: fmi3Instance,
-        current_communication_point: fmi3Float64,
+        instance: fmi3Instance, current_communication_point: fmi3Float64,
         communication_step_size: fmi3Float64,
         _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-        event_handling_needed: *mut fmi3Boolean,
-        terminate_simulation: *mut fmi3Boolean,
-        early_return: *mut fmi3Boolean,
-        last_successful_time: *mut fmi3Float64,
+        event_handling_needed: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
+        early_return: *mut fmi3Boolean, last_successful_time: *mut fmi3Float64,
     ) -> fmi3Status {
         unsafe {
             guard::<M>(instance, &state::DO_STEP, move |inst| {
@@ -1346,9 +1100,7 @@ mod functions {
     }
 
     pub unsafe extern "C" fn fmi3ActivateModelPartition<M: Model>(
-        instance: fmi3Instance,
-        _clock_reference: fmi3ValueReference,
-        _activation_time: fmi3Float64,
+        instance: fmi3Instance, _clock_reference: fmi3ValueReference, _activation_time: fmi3Float64,
     ) -> fmi3Status {
         unsafe { absent::<M>(instance, &state::ACTIVATE_MODEL_PARTITION) }
     }

@@ -21,11 +21,7 @@ use crate::core::Api;
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
 #[must_use]
 pub fn states(interface: Interface) -> Vec<State> {
-    Fmi3::STATES
-        .iter()
-        .copied()
-        .filter(|s| s.belongs_to(interface))
-        .collect()
+    Fmi3::STATES.iter().copied().filter(|s| s.belongs_to(interface)).collect()
 }
 
 const CS: Interface = Interface::CoSimulation;
@@ -125,12 +121,9 @@ calls! {
 /// Step Mode follows `fmi3ExitInitializationMode` directly (section 4.3.1 without Event
 /// Mode), so there is no Event Mode to leave.
 pub const ENTER_STEP_MODE: Call = Call::absent("fmi3EnterStepMode", NO_EVENT_MODE);
-pub const GET_OUTPUT_DERIVATIVES: Call = Call::of(
-    CS,
-    "fmi3GetOutputDerivatives",
-    STEP | DISCARDED | TERMINATED | ERROR,
-)
-.because(CS_ONLY);
+pub const GET_OUTPUT_DERIVATIVES: Call =
+    Call::of(CS, "fmi3GetOutputDerivatives", STEP | DISCARDED | TERMINATED | ERROR)
+        .because(CS_ONLY);
 pub const DO_STEP: Call = Call::of(CS, "fmi3DoStep", STEP).because(CS_ONLY);
 
 pub const ACTIVATE_MODEL_PARTITION: Call = Call::absent("fmi3ActivateModelPartition", NO_SE);
