@@ -5,6 +5,7 @@
 use super::state::{Call, Interface, State};
 use crate::model::Model;
 use crate::status::Fail;
+use crate::var::Kind;
 
 /// One FMI version, as the core needs to know it.
 pub trait Api: 'static {
@@ -21,6 +22,10 @@ pub trait Api: 'static {
     /// The instantiation argument that names the model description, and what it holds
     /// (`fmuGUID`, the GUID).
     const IDENTITY: (&'static str, &'static str);
+    /// FMI 3.0: the value reference after the model's variables is the independent variable
+    /// `time` (a Float64 that Get reads and Set refuses), and Set of a Float64 sets continuous
+    /// states too in Continuous-Time Mode.
+    const TIME: bool;
 
     /// What this version's model description of `M` identifies it by (the GUID, the
     /// instantiation token).
@@ -28,6 +33,12 @@ pub trait Api: 'static {
 
     /// What this version calls `name`.
     fn name(name: Name) -> &'static str;
+
+    /// This version's name of the type of a variable of `kind` (`None`: `time`).
+    fn kind_name(kind: Option<&Kind>) -> &'static str;
+
+    /// This version's name of what a Get or Set function of `ty` handles.
+    fn type_name(ty: Type) -> &'static str;
 
     /// `state` as this version's text writes it.
     fn state_name(state: State) -> &'static str;
@@ -68,6 +79,9 @@ pub enum Name {
     StateCount,
     /// The number of event indicators, as `GetEventIndicators`' argument.
     IndicatorCount,
+    /// The arrays of the Get and Set functions.
+    ValueReferences,
+    Values,
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that
@@ -94,4 +108,34 @@ pub const fn fnv1a(bytes: &[u8]) -> u64 {
         i += 1;
     }
     h
+}
+
+/// What a Get or Set function handles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Type {
+    /// Reals (FMI 2.0's Real, FMI 3.0's Float64, with `time`).
+    Real,
+    /// FMI 2.0's Integer: integers and enumerations (section 2.1.7).
+    Integer,
+    /// FMI 3.0's Int32: integers only.
+    Int32,
+    /// FMI 3.0's Int64: enumerations (section 2.4.7.5).
+    Enumeration,
+    Boolean,
+    /// A type no variable of the layer has (String, Int8, ...), by the function's name.
+    Other(&'static str),
+}
+
+impl Type {
+    /// Whether a variable of `kind` (`None`: FMI 3.0's `time`) is of this type.
+    pub(crate) const fn accepts(self, kind: Option<&Kind>) -> bool {
+        matches!(
+            (self, kind),
+            (Self::Real, None | Some(Kind::Real { .. }))
+                | (Self::Integer, Some(Kind::Integer { .. } | Kind::Enumeration { .. }))
+                | (Self::Int32, Some(Kind::Integer { .. }))
+                | (Self::Enumeration, Some(Kind::Enumeration { .. }))
+                | (Self::Boolean, Some(Kind::Boolean { .. }))
+        )
+    }
 }

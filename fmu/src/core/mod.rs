@@ -21,6 +21,7 @@ pub mod instance;
 pub mod me;
 pub(crate) mod ptr;
 pub mod state;
+pub mod values;
 
-pub use api::{fnv1a, instance_tag, Api, Name};
+pub use api::{fnv1a, instance_tag, Api, Name, Type};
 pub use instance::{continuous_states, Instance};

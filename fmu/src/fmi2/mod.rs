@@ -32,10 +32,11 @@ pub use functions::*;
 
 use crate::core::guard;
 use crate::core::state::{Call, Interface, State};
-use crate::core::{Api, Name};
+use crate::core::{Api, Name, Type};
 use crate::model::Model;
 use crate::status::{error, Res};
 use crate::status::{Fail, FmiResult};
+use crate::var::Kind;
 use c::*;
 
 /// FMI 2.0, for the core.
@@ -60,6 +61,7 @@ impl Api for Fmi2 {
     ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = false;
     const IDENTITY: (&'static str, &'static str) = ("fmuGUID", "GUID");
+    const TIME: bool = false;
 
     fn identity<M: Model>() -> String {
         crate::description::guid::<M>()
@@ -77,6 +79,23 @@ impl Api for Fmi2 {
             Name::States => "x",
             Name::StateCount => "nx",
             Name::IndicatorCount => "ni",
+            Name::ValueReferences => "vr[]",
+            Name::Values => "value[]",
+        }
+    }
+
+    fn kind_name(kind: Option<&Kind>) -> &'static str {
+        kind.map_or("Real", crate::description::type_name)
+    }
+
+    fn type_name(ty: Type) -> &'static str {
+        match ty {
+            Type::Real => "Real",
+            Type::Integer => "Integer or Enumeration",
+            Type::Int32 => "Integer",
+            Type::Enumeration => "Enumeration",
+            Type::Boolean => "Boolean",
+            Type::Other(name) => name,
         }
     }
 
@@ -126,15 +145,6 @@ unsafe fn guard<M: Model>(
     c: fmi2Component, call: &'static Call, body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
     unsafe { guard::guard(c, call, body) }
-}
-
-/// The one guard with a cheap accept test (`core::guard::guard_or`), for FMI 2.0.
-#[inline(always)]
-unsafe fn guard_or<M: Model>(
-    c: fmi2Component, call: &'static Call, accept: impl FnOnce(&mut Instance<M>) -> bool,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
-) -> fmi2Status {
-    unsafe { guard::guard_or(c, call, accept, body) }
 }
 
 /// The state an instance is in, for tests and diagnostics; `None` for a null or foreign `c`.
@@ -190,8 +200,9 @@ mod functions {
     #![allow(clippy::too_many_arguments)]
 
     use super::*;
-    use crate::core::instance::get_as;
     use crate::core::ptr::{out, slice, slice_mut};
+    use crate::core::values;
+    use crate::core::Type::*;
     use crate::core::{fmu_state, me};
     use crate::logging::Logger;
     use std::ffi::CStr;
@@ -270,13 +281,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetReal<M: Model>(
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real,
     ) -> fmi2Status {
-        let accept =
-            move |inst: &mut Instance<M>| unsafe { inst.get_reals_at_once(vr, nvr, value) };
-        let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
-        let values = move || unsafe { slice_mut(value, nvr, "value[]") };
-        unsafe {
-            guard_or::<M>(c, &state::GET_REAL, accept, move |inst| inst.get_real(vrs()?, values()?))
-        }
+        unsafe { values::get_reals::<M, Fmi2>(c, &state::GET_REAL, (vr, nvr), (value, nvr)) }
     }
 
     /// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range value, or a
@@ -285,13 +290,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetReal<M: Model>(
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real,
     ) -> fmi2Status {
-        let accept =
-            move |inst: &mut Instance<M>| unsafe { inst.set_reals_at_once(vr, nvr, value) };
-        let vrs = move || unsafe { slice(vr, nvr, "vr[]") };
-        let values = move || unsafe { slice(value, nvr, "value[]") };
-        unsafe {
-            guard_or::<M>(c, &state::SET_REAL, accept, move |inst| inst.set_real(vrs()?, values()?))
-        }
+        unsafe { values::set_reals::<M, Fmi2>(c, &state::SET_REAL, (vr, nvr), (value, nvr)) }
     }
 
     /// `fmi2DoStep` (section 4.2.2; the rules: `Instance::do_step`).
@@ -375,9 +374,7 @@ mod functions {
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::GET_INTEGER, move |inst| {
-                inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?)
-            })
+            values::get::<M, Fmi2, _>(c, &state::GET_INTEGER, (vr, nvr), (value, nvr), Integer)
         }
     }
 
@@ -386,27 +383,16 @@ mod functions {
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::GET_BOOLEAN, move |inst| {
-                get_as(
-                    inst,
-                    (slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?),
-                    Instance::get_boolean,
-                )
-            })
+            values::get::<M, Fmi2, _>(c, &state::GET_BOOLEAN, (vr, nvr), (value, nvr), Boolean)
         }
     }
 
     /// The layer's models have no String variables: any value reference is
     /// refused.
     pub unsafe extern "C" fn fmi2GetString<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2String,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_STRING, move |_| {
-                let _ = value;
-                Instance::<M>::check_strings(slice(vr, nvr, "vr[]")?)
-            })
-        }
+        unsafe { values::none::<M, Fmi2>(c, &state::GET_STRING, (vr, nvr), nvr) }
     }
 
     /// Sets integers and enumerations (an enumeration value must be one of its
@@ -415,9 +401,7 @@ mod functions {
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::SET_INTEGER, move |inst| {
-                inst.set_integer(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?)
-            })
+            values::set::<M, Fmi2, _>(c, &state::SET_INTEGER, (vr, nvr), (value, nvr), Integer)
         }
     }
 
@@ -426,24 +410,15 @@ mod functions {
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::SET_BOOLEAN, move |inst| {
-                let flags: Vec<bool> =
-                    slice(value, nvr, "value[]")?.iter().map(|&b| b != fmi2False).collect();
-                inst.set_boolean(slice(vr, nvr, "vr[]")?, &flags)
-            })
+            values::set::<M, Fmi2, _>(c, &state::SET_BOOLEAN, (vr, nvr), (value, nvr), Boolean)
         }
     }
 
     /// See `fmi2GetString`.
     pub unsafe extern "C" fn fmi2SetString<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String,
+        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2String,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SET_STRING, move |_| {
-                let _ = value;
-                Instance::<M>::check_strings(slice(vr, nvr, "vr[]")?)
-            })
-        }
+        unsafe { values::none::<M, Fmi2>(c, &state::SET_STRING, (vr, nvr), nvr) }
     }
 
     /// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites

@@ -1,133 +1,17 @@
 //! The bodies of the FMI 3.0 functions beyond a call of the core.
 
 use super::c::*;
-use super::{time_vr, Instance};
-use crate::core::instance::get_as;
-use crate::core::ptr::{slice, slice_mut};
+use super::{time_vr, Fmi3, Instance};
 use crate::core::state::State;
+use crate::core::values::{check_partials, variable};
 use crate::description::effective_initial;
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult, Res};
-use crate::var::{Causality, Initial, Kind, Variable};
+use crate::var::{Causality, Initial, Variable};
 
 /// A body the state table never runs (its mask is empty: the refusal names the reason).
 pub(super) fn unreachable() -> FmiResult {
     error!("not offered by this FMU")
-}
-
-/// The array `ptr[0..n]` of an array function, whose `nValues` must be `n` (every variable
-/// is a scalar).
-#[inline(always)]
-pub(super) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> FmiResult<&'a [T]> {
-    check_n_values(n, n_values)?;
-    unsafe { slice(ptr, n, "values[]") }
-}
-
-#[inline(always)]
-pub(super) unsafe fn values_mut<'a, T>(
-    ptr: *mut T, n: usize, n_values: usize,
-) -> FmiResult<&'a mut [T]> {
-    check_n_values(n, n_values)?;
-    unsafe { slice_mut(ptr, n, "values[]") }
-}
-
-#[inline(always)]
-fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
-    if n == n_values {
-        return Ok(());
-    }
-    Err(n_values_mismatch(n, n_values))
-}
-
-#[cold]
-#[inline(never)]
-fn n_values_mismatch(n: usize, n_values: usize) -> Fail {
-    Fail::Error(format!(
-        "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
-    ))
-}
-
-/// The variable of `vr`, `None` for `time`, or an error naming the number.
-fn variable<M: Model>(vr: u32) -> FmiResult<Option<&'static Variable>> {
-    if vr == time_vr::<M>() {
-        return Ok(None);
-    }
-    match M::variables().get(vr as usize) {
-        Some(v) => Ok(Some(v)),
-        None => error!("unknown value reference {vr} (expected 0 to {})", time_vr::<M>()),
-    }
-}
-
-/// FMI 3.0's name of a variable's type.
-fn type_name(v: Option<&Variable>) -> &'static str {
-    match v.map(|v| v.kind) {
-        None | Some(Kind::Real { .. }) => "Float64",
-        Some(Kind::Integer { .. }) => "Int32",
-        Some(Kind::Boolean { .. }) => "Boolean",
-        Some(Kind::Enumeration { .. }) => "Enumeration (Int64)",
-    }
-}
-
-/// The FMI 3.0 type a get or set function wants: that of one of the layer's kinds of
-/// variables, or, by its name, one that no variable of the layer has.
-#[derive(Clone, Copy)]
-enum Type {
-    Float64,
-    Int32,
-    Boolean,
-    /// Enumerations, whose values are Int64 (section 2.4.7.5).
-    Int64,
-    Undeclared(&'static str),
-}
-
-impl Type {
-    /// Whether a variable of `kind` (`None`: `time`) is of this type: kinds compared, not
-    /// names.
-    const fn accepts(self, kind: Option<&Kind>) -> bool {
-        matches!(
-            (self, kind),
-            (Self::Float64, None | Some(Kind::Real { .. }))
-                | (Self::Int32, Some(Kind::Integer { .. }))
-                | (Self::Boolean, Some(Kind::Boolean { .. }))
-                | (Self::Int64, Some(Kind::Enumeration { .. }))
-        )
-    }
-
-    const fn name(self) -> &'static str {
-        match self {
-            Self::Float64 => "Float64",
-            Self::Int32 => "Int32",
-            Self::Boolean => "Boolean",
-            Self::Int64 => "Int64",
-            Self::Undeclared(name) => name,
-        }
-    }
-}
-
-/// Checks that every variable of `vrs` is of FMI 3.0 type `wanted`.
-fn typed<M: Model>(vrs: &[u32], wanted: Type) -> FmiResult<()> {
-    for &vr in vrs {
-        let v = variable::<M>(vr)?;
-        if !wanted.accepts(v.map(|v| &v.kind)) {
-            return error!(
-                "'{}' (value reference {vr}) is of type {}, expected {}",
-                v.map_or("time", |v| v.name),
-                type_name(v),
-                wanted.name()
-            );
-        }
-    }
-    Ok(())
-}
-
-/// The get and set functions of the types `wanted` that the models never declare: every value
-/// reference is refused, naming its type.
-pub(super) fn no_variables<M: Model>(
-    vrs: &[u32], n_values: usize, wanted: &'static str,
-) -> FmiResult {
-    check_n_values(vrs.len(), n_values)?;
-    typed::<M>(vrs, Type::Undeclared(wanted))?;
-    Ok(Res::Ok)
 }
 
 pub(super) use crate::core::instance::set_debug_logging;
@@ -142,112 +26,6 @@ pub(super) fn enter_initialization_mode<M: Model>(
     Ok(res)
 }
 
-/// `fmi3GetFloat64`: the Float64 variables, and `time` (the current time).
-pub(super) fn get_float64<M: Model>(
-    inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64],
-) -> FmiResult {
-    typed::<M>(vrs, Type::Float64)?;
-    let time = time_vr::<M>();
-    if !vrs.contains(&time) {
-        return inst.get_real(vrs, out);
-    }
-    for (i, &vr) in vrs.iter().enumerate() {
-        if vr == time {
-            out[i] = inst.sim.time;
-        } else {
-            inst.get_real(&vrs[i..=i], &mut out[i..=i])?;
-        }
-    }
-    Ok(Res::Ok)
-}
-
-/// The value accessors that check the variables' type before they go to the instance.
-macro_rules! typed_access {
-    ($($name:ident($fmi_type:ident, $values:ty) = $access:expr;)*) => {$(
-        pub(super) fn $name<M: Model>(
-            inst: &mut Instance<M>,
-            vrs: &[u32],
-            values: $values,
-        ) -> FmiResult {
-            typed::<M>(vrs, Type::$fmi_type)?;
-            ($access)(inst, vrs, values)
-        }
-    )*};
-}
-
-/// `fmi3SetFloat64`: Float64 variables, not `time`; in Continuous-Time Mode continuous states
-/// too.
-pub(super) fn set_float64<M: Model>(
-    inst: &mut Instance<M>, vrs: &[u32], values: &[f64],
-) -> FmiResult {
-    typed::<M>(vrs, Type::Float64)?;
-    if vrs.contains(&time_vr::<M>()) {
-        return error!("cannot set 'time' (causality independent)");
-    }
-    if inst.sim.state == State::ContinuousTimeMode {
-        return set_with_states(inst, vrs, values);
-    }
-    inst.set_real(vrs, values)
-}
-
-typed_access! {
-    get_int32(Int32, &mut [i32]) = Instance::get_integer;
-    set_int32(Int32, &[i32]) = Instance::set_integer;
-    get_boolean(Boolean, &mut [bool]) = Instance::get_boolean;
-    set_boolean(Boolean, &[bool]) = Instance::set_boolean;
-    // Enumerations, whose FMI 3.0 values are Int64.
-    get_int64(Int64, &mut [i64]) = |inst, vrs, out| get_as(inst, (vrs, out), Instance::get_integer);
-    set_int64(Int64, &[i64]) = |inst: &mut Instance<M>, vrs, values| {
-        inst.set_integer(vrs, &enumeration_values::<M>(vrs, values)?)
-    };
-}
-
-/// `fmi3SetFloat64` in Continuous-Time Mode, where continuous states may be set too (FMI
-/// 3.0.2 section 3.2.1), all or none: the states must be finite, the others settable.
-fn set_with_states<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[f64]) -> FmiResult {
-    let is_state = |vr: &u32| inst.continuous.iter().any(|&(state, _)| state == *vr);
-    let (states, others): (Vec<_>, Vec<_>) =
-        vrs.iter().zip(values).partition(|(vr, _)| is_state(vr));
-    for &(&vr, &x) in &states {
-        if !x.is_finite() {
-            let name = M::variables()[vr as usize].name;
-            return error!("cannot set '{name}': expected a finite state but was {x}");
-        }
-    }
-    let (vrs, values): (Vec<u32>, Vec<f64>) = others.into_iter().unzip();
-    let res = inst.set_real(&vrs, &values)?;
-    for (&vr, &x) in states {
-        inst.sim.values.set_real(vr, x);
-    }
-    inst.sim.dirty = true;
-    Ok(res)
-}
-
-/// Enumeration values as `i32`, all or none: one outside `i32` is no item of any type.
-fn enumeration_values<M: Model>(vrs: &[u32], values: &[i64]) -> FmiResult<Vec<i32>> {
-    let mut ints = Vec::with_capacity(values.len());
-    for (&vr, &x) in vrs.iter().zip(values) {
-        match i32::try_from(x) {
-            Ok(x) => ints.push(x),
-            Err(_) => {
-                let name = variable::<M>(vr)?.map_or("time", |v| v.name);
-                return error!("cannot set '{name}': {x} is no item of its enumeration");
-            }
-        }
-    }
-    Ok(ints)
-}
-
-/// Refuses partial derivatives of anything but Float64 variables, `time` included.
-fn partials<M: Model>(unknowns: &[u32], knowns: &[u32]) -> FmiResult {
-    typed::<M>(unknowns, Type::Float64)?;
-    typed::<M>(knowns, Type::Float64)?;
-    if unknowns.iter().chain(knowns).any(|&vr| vr == time_vr::<M>()) {
-        return error!("no partial derivatives of or with respect to 'time'");
-    }
-    Ok(Res::Ok)
-}
-
 /// `fmi3GetDirectionalDerivative` (`sensitivity = J seed`, as `fmi2GetDirectionalDerivative`)
 /// and, `adjoint`, `fmi3GetAdjointDerivative` (`sensitivity_j = sum_i seed_i d unknown_i / d
 /// known_j`, from the same partial derivatives).
@@ -255,7 +33,7 @@ pub(super) fn partial_derivatives<M: Model>(
     inst: &mut Instance<M>, (unknowns, knowns): (&[u32], &[u32]),
     (seed, sensitivity): (&[f64], &mut [f64]), adjoint: bool,
 ) -> FmiResult {
-    partials::<M>(unknowns, knowns)?;
+    check_partials::<M, Fmi3>(unknowns, knowns)?;
     if !adjoint {
         return inst.get_directional_derivative(unknowns, knowns, seed, sensitivity);
     }
@@ -324,12 +102,12 @@ fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>
 /// every known where it lists none (section 2.4.8: "If dependencies is not present, it must be
 /// assumed that the unknown depends on all knowns").
 fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
-    variable::<M>(vr)?;
+    variable::<M, Fmi3>(vr)?;
     match unknowns(inst)?.into_iter().find(|(u, _)| *u == vr) {
         Some((_, Some(d))) => Ok(d),
         Some((_, None)) => Ok(knowns::<M>(before_exit_initialization(inst))),
         None => {
-            let name = variable::<M>(vr)?.map_or("time", |v| v.name);
+            let name = variable::<M, Fmi3>(vr)?.map_or("time", |v| v.name);
             error!("'{name}' (value reference {vr}) is no unknown of the model structure in this state")
         }
     }

@@ -33,10 +33,11 @@ use crate::core::fmu_state as states;
 use crate::core::guard;
 use crate::core::ptr::slice;
 use crate::core::state::{Call, Interface, State};
-use crate::core::{Api, Name};
+use crate::core::{Api, Name, Type};
 use crate::logging::Logger;
 use crate::model::Model;
 use crate::status::{Fail, FmiResult};
+use crate::var::Kind;
 use c::*;
 use std::ffi::CStr;
 
@@ -63,6 +64,7 @@ impl Api for Fmi3 {
     ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = true;
     const IDENTITY: (&'static str, &'static str) = ("instantiationToken", "instantiationToken");
+    const TIME: bool = true;
 
     fn identity<M: Model>() -> String {
         crate::description::instantiation_token::<M>()
@@ -80,6 +82,27 @@ impl Api for Fmi3 {
             Name::States => "continuousStates",
             Name::StateCount => "nContinuousStates",
             Name::IndicatorCount => "nEventIndicators",
+            Name::ValueReferences => "valueReferences[]",
+            Name::Values => "values[]",
+        }
+    }
+
+    fn kind_name(kind: Option<&Kind>) -> &'static str {
+        match kind {
+            None | Some(Kind::Real { .. }) => "Float64",
+            Some(Kind::Integer { .. }) => "Int32",
+            Some(Kind::Boolean { .. }) => "Boolean",
+            Some(Kind::Enumeration { .. }) => "Enumeration (Int64)",
+        }
+    }
+
+    fn type_name(ty: Type) -> &'static str {
+        match ty {
+            Type::Real => "Float64",
+            Type::Integer | Type::Int32 => "Int32",
+            Type::Enumeration => "Int64",
+            Type::Boolean => "Boolean",
+            Type::Other(name) => name,
         }
     }
 
@@ -151,15 +174,6 @@ unsafe fn guard<M: Model>(
     unsafe { guard::guard(c, call, body) }
 }
 
-/// The one guard with a cheap accept test (`core::guard::guard_or`), for FMI 3.0.
-#[inline(always)]
-unsafe fn guard_or<M: Model>(
-    c: fmi3Instance, call: &'static Call, accept: impl FnOnce(&mut Instance<M>) -> bool,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
-) -> fmi3Status {
-    unsafe { guard::guard_or(c, call, accept, body) }
-}
-
 /// The logger of a new instance, and whether the host named it.
 unsafe fn logger(
     instance_name: fmi3String, environment: fmi3InstanceEnvironment,
@@ -173,41 +187,9 @@ unsafe fn logger(
     (Logger::new_fmi3(log_message, environment, name, logging_on), named)
 }
 
-/// A Get or Set function of a type no variable of the layer has (its name after `fmi3Get` or
-/// `fmi3Set`): every value reference is refused, naming its type.
-unsafe fn no_variables<M: Model>(
-    c: fmi3Instance, call: &'static Call, vr: *const fmi3ValueReference, nvr: usize,
-    n_values: usize,
-) -> fmi3Status {
-    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
-    unsafe {
-        guard::<M>(c, call, move |_| imp::no_variables::<M>(vrs()?, n_values, &call.name[7..]))
-    }
-}
-
 /// A function of what the FMU does not offer: its state-table entry refuses it in every state.
 unsafe fn absent<M: Model>(c: fmi3Instance, call: &'static Call) -> fmi3Status {
     unsafe { guard::<M>(c, call, |_| imp::unreachable()) }
-}
-
-/// A Get function of a type the layer's variables have, by `get`.
-unsafe fn get<M: Model, T>(
-    c: fmi3Instance, call: &'static Call, (vr, nvr): (*const fmi3ValueReference, usize),
-    (values, n_values): (*mut T, usize), get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
-) -> fmi3Status {
-    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
-    let values = move || unsafe { imp::values_mut(values, nvr, n_values) };
-    unsafe { guard::<M>(c, call, move |inst| get(inst, vrs()?, values()?)) }
-}
-
-/// A Set function of a type the layer's variables have, by `set`.
-unsafe fn set<M: Model, T>(
-    c: fmi3Instance, call: &'static Call, (vr, nvr): (*const fmi3ValueReference, usize),
-    (values, n_values): (*const T, usize), set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
-) -> fmi3Status {
-    let vrs = move || unsafe { slice(vr, nvr, "valueReferences[]") };
-    let values = move || unsafe { imp::values(values, nvr, n_values) };
-    unsafe { guard::<M>(c, call, move |inst| set(inst, vrs()?, values()?)) }
 }
 
 #[fmu_macros::exports(fmi3)]
@@ -221,6 +203,8 @@ mod functions {
     use super::*;
     use crate::core::me;
     use crate::core::ptr::{out, slice_mut};
+    use crate::core::values;
+    use crate::core::Type::*;
     use std::os::raw::c_char;
 
     /// `"3.0"`, static.
@@ -399,7 +383,7 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *mut fmi3Float32, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_FLOAT32, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_FLOAT32, (vr, nvr), n_values) }
     }
 
     /// Float64 variables and `time`.
@@ -407,17 +391,13 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *mut fmi3Float64, n_values: usize,
     ) -> fmi3Status {
-        let accept = move |inst: &mut Instance<M>| {
-            n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
-        };
         unsafe {
-            guard_or::<M>(instance, &state::GET_FLOAT64, accept, move |inst| {
-                imp::get_float64(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values_mut(values, nvr, n_values)?,
-                )
-            })
+            values::get_reals::<M, Fmi3>(
+                instance,
+                &state::GET_FLOAT64,
+                (vr, nvr),
+                (values, n_values),
+            )
         }
     }
 
@@ -425,28 +405,28 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Int8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_INT8, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_INT8, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3UInt8,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_UINT8, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_UINT8, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Int16,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_INT16, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_INT16, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *mut fmi3UInt16, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_UINT16, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_UINT16, (vr, nvr), n_values) }
     }
 
     /// Integer variables (FMI 2.0's Integer is FMI 3.0's Int32).
@@ -454,16 +434,15 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int32,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            get::<M, _>(instance, &state::GET_INT32, (vr, nvr), (values, n_values), imp::get_int32)
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::get::<M, Fmi3, _>(instance, &state::GET_INT32, vrs, values, Int32) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt32<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *mut fmi3UInt32, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_UINT32, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_UINT32, (vr, nvr), n_values) }
     }
 
     /// Enumerations (section 2.4.7.5: their values are Int64).
@@ -471,45 +450,37 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int64,
         n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            get::<M, _>(instance, &state::GET_INT64, (vr, nvr), (values, n_values), imp::get_int64)
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::get::<M, Fmi3, _>(instance, &state::GET_INT64, vrs, values, Enumeration) }
     }
 
     pub unsafe extern "C" fn fmi3GetUInt64<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *mut fmi3UInt64, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_UINT64, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_UINT64, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *mut fmi3Boolean, n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            get::<M, _>(
-                instance,
-                &state::GET_BOOLEAN,
-                (vr, nvr),
-                (values, n_values),
-                imp::get_boolean,
-            )
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::get::<M, Fmi3, _>(instance, &state::GET_BOOLEAN, vrs, values, Boolean) }
     }
 
     pub unsafe extern "C" fn fmi3GetString<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *mut fmi3String, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_STRING, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_STRING, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _value_sizes: *mut usize, _values: *mut fmi3Binary, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::GET_BINARY, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::GET_BINARY, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3GetClock<M: Model>(
@@ -523,7 +494,7 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3Float32, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_FLOAT32, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_FLOAT32, (vr, nvr), n_values) }
     }
 
     /// All or none, with the checks of `fmi2SetReal`; `time` is never settable; in
@@ -532,17 +503,13 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *const fmi3Float64, n_values: usize,
     ) -> fmi3Status {
-        let accept = move |inst: &mut Instance<M>| {
-            n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
-        };
         unsafe {
-            guard_or::<M>(instance, &state::SET_FLOAT64, accept, move |inst| {
-                imp::set_float64(
-                    inst,
-                    slice(vr, nvr, "valueReferences[]")?,
-                    imp::values(values, nvr, n_values)?,
-                )
-            })
+            values::set_reals::<M, Fmi3>(
+                instance,
+                &state::SET_FLOAT64,
+                (vr, nvr),
+                (values, n_values),
+            )
         }
     }
 
@@ -550,44 +517,43 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3Int8, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_INT8, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_INT8, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3UInt8, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_UINT8, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_UINT8, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3Int16, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_INT16, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_INT16, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3UInt16, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_UINT16, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_UINT16, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *const fmi3Int32, n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            set::<M, _>(instance, &state::SET_INT32, (vr, nvr), (values, n_values), imp::set_int32)
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::set::<M, Fmi3, _>(instance, &state::SET_INT32, vrs, values, Int32) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt32<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3UInt32, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_UINT32, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_UINT32, (vr, nvr), n_values) }
     }
 
     /// Enumerations: a value must be one of the type's items.
@@ -595,45 +561,37 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *const fmi3Int64, n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            set::<M, _>(instance, &state::SET_INT64, (vr, nvr), (values, n_values), imp::set_int64)
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::set::<M, Fmi3, _>(instance, &state::SET_INT64, vrs, values, Enumeration) }
     }
 
     pub unsafe extern "C" fn fmi3SetUInt64<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3UInt64, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_UINT64, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_UINT64, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         values: *const fmi3Boolean, n_values: usize,
     ) -> fmi3Status {
-        unsafe {
-            set::<M, _>(
-                instance,
-                &state::SET_BOOLEAN,
-                (vr, nvr),
-                (values, n_values),
-                imp::set_boolean,
-            )
-        }
+        let (vrs, values) = ((vr, nvr), (values, n_values));
+        unsafe { values::set::<M, Fmi3, _>(instance, &state::SET_BOOLEAN, vrs, values, Boolean) }
     }
 
     pub unsafe extern "C" fn fmi3SetString<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _values: *const fmi3String, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_STRING, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_STRING, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         _value_sizes: *const usize, _values: *const fmi3Binary, n_values: usize,
     ) -> fmi3Status {
-        unsafe { no_variables::<M>(instance, &state::SET_BINARY, vr, nvr, n_values) }
+        unsafe { values::none::<M, Fmi3>(instance, &state::SET_BINARY, (vr, nvr), n_values) }
     }
 
     pub unsafe extern "C" fn fmi3SetClock<M: Model>(
@@ -772,8 +730,8 @@ mod functions {
                         slice(knowns, n_knowns, "knowns[]")?,
                     ),
                     (
-                        imp::values(seed, n_knowns, n_seed)?,
-                        imp::values_mut(sensitivity, n_unknowns, n_sensitivity)?,
+                        values::values(seed, n_knowns, n_seed)?,
+                        values::values_mut(sensitivity, n_unknowns, n_sensitivity)?,
                     ),
                     false,
                 )
@@ -796,8 +754,8 @@ mod functions {
                         slice(knowns, n_knowns, "knowns[]")?,
                     ),
                     (
-                        imp::values(seed, n_unknowns, n_seed)?,
-                        imp::values_mut(sensitivity, n_knowns, n_sensitivity)?,
+                        values::values(seed, n_unknowns, n_seed)?,
+                        values::values_mut(sensitivity, n_knowns, n_sensitivity)?,
                     ),
                     true,
                 )
@@ -1066,7 +1024,7 @@ mod functions {
                 inst.get_output_derivatives(
                     slice(vr, nvr, "valueReferences[]")?,
                     slice(orders, nvr, "orders[]")?,
-                    imp::values_mut(values, nvr, n_values)?,
+                    values::values_mut(values, nvr, n_values)?,
                 )
             })
         }
