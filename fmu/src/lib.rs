@@ -14,7 +14,8 @@
 //! - [`fmi2`], [`fmi3`]: the adapters, each with its C types, its state table, its C functions
 //!   (plain generic functions, `fmu::fmi2::fmi2DoStep::<M>`) and its words for the core;
 //!   `fmi2`'s C types are [`c`]. Neither imports the other; the core imports neither.
-//! - `export`: [`export_fmu!`], the `#[no_mangle]` one-line forwards of both versions.
+//! - [`export_fmu!`]: the `#[no_mangle]` one-line forwards of both versions, which the
+//!   attribute `#[fmu_macros::exports]` writes from the C functions' own signatures.
 //! - [`description`] (also [`xml`]): `modelDescription.xml` from a declaration, the checks of
 //!   the declaration, the rules of section 2.2.7, units, the GUID and the one XML writer.
 //! - [`docs`]: the HTML documentation and the README's variable tables.

@@ -1,14 +1,15 @@
 //! FMI 2.0 co-simulation and Model Exchange (FMI 2.0.5 chapters 2, 4 and 3): the C functions and
 //! the instance behind them.
 //!
-//! Every C function is a plain generic function of `functions` (`fmu::fmi2::fmi2DoStep::<M>`,
-//! with exactly the C signature of `fmi2Functions.h`, which Rust tests call directly);
-//! [`export_fmu!`](crate::export_fmu) exports each under its name for one model.
+//! Every C function is a plain generic function of the inline module `functions`
+//! (`fmu::fmi2::fmi2DoStep::<M>`, with exactly the C signature of `fmi2Functions.h`, which Rust
+//! tests call directly), each a call into the core; `#[fmu_macros::exports]` on the module
+//! writes the forwards [`export_fmu!`](crate::export_fmu) exports under their names for one
+//! model.
 //!
 //! The adapter on the core ([`crate::core`]): `c` (the C types), [`state`] (the state table
-//! of sections 4.2.4 and 3.2.3), `functions` (the C functions), `common` (section 2.1:
-//! versions, instantiation), `values` (section 2.1.7: C Booleans, Strings) and `cosim`
-//! (section 4.2.3: status), and [`Fmi2`], FMI 2.0's words for the core.
+//! of sections 4.2.4 and 3.2.3), the C functions, the status queries of section 4.2.3, and
+//! [`Fmi2`], FMI 2.0's words for the core.
 //!
 //! A panic (a bug of the layer or the model) is reported as `fmi2Error`: it concerns this
 //! instance only (there is no shared state), and every way out of the error state (`fmi2Reset`,

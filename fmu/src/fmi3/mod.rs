@@ -1,8 +1,8 @@
 //! FMI 3.0 Co-Simulation and Model Exchange (FMI 3.0.2 chapters 2, 4 and 3): the adapter of the
 //! C functions on the core ([`crate::core`]), beside the FMI 2.0 one, for the same model.
 //!
-//! Every FMI 3.0 function exists (section 2.3 lists them), as a plain generic function of
-//! `functions` with its state-table entry ([`state`]). The semantics of values, steps, derivatives,
+//! Every FMI 3.0 function exists (section 2.3 lists them), as a plain generic function of the
+//! inline module `functions` with its state-table entry ([`state`]). The semantics of values, steps, derivatives,
 //! Model Exchange and FMU states are the core's, so both versions of an FMU compute the same
 //! numbers; this module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the
 //! array functions, the types (Float64, Int32 for integers, Int64 for enumerations, C `bool`), the
@@ -15,7 +15,7 @@
 //! (`Capabilities::model_exchange`) and refuses any other.
 //!
 //! An FMI 3.0 instance is the core's instance of [`Fmi3`], tagged apart from an FMI 2.0 one
-//! ([`instance_tag`]), so that a library exporting both refuses an instance of one version
+//! (`core::instance_tag`), so that a library exporting both refuses an instance of one version
 //! passed to the other's functions. Every function with an instance runs in the core's guard,
 //! with FMI 3.0's words for a refusal.
 //!
