@@ -82,6 +82,8 @@ pub enum Name {
     /// The arrays of the Get and Set functions.
     ValueReferences,
     Values,
+    /// The bytes of `DeSerializeFMUstate`.
+    SerializedState,
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that

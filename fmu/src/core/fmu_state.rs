@@ -11,11 +11,13 @@
 
 pub use super::api::fnv1a;
 use super::api::{Api, Name};
+use super::guard::guard;
 use super::instance::{Instance, Snapshot};
-use super::ptr::slice_mut;
+use super::ptr::{out, slice, slice_mut};
+use super::state::Call;
 use crate::logging::Category;
 use crate::model::Model;
-use crate::status::{error, FmiResult, Res};
+use crate::status::{error, FmiResult, Res, Status};
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 use std::ffi::c_void;
@@ -152,129 +154,150 @@ fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> *mut c_void {
     Box::into_raw(Box::new(FmuState { tag, snapshot })).cast::<std::os::raw::c_void>()
 }
 
-/// Frees the FMU states at `addresses` (those an instance handed out and that are not freed
-/// yet: `fmi2FreeInstance` frees them, FMI 2.0.5 section 2.1.5).
-///
-/// # Safety
-/// Each address was registered by `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` from
-/// `Box::into_raw`, and removed from the list when `fmi2FreeFMUstate` freed it.
-pub(crate) unsafe fn free_all<M: Model>(addresses: &[usize]) {
-    for &address in addresses {
-        let p = address as *mut FmuState<M>;
-        // SAFETY: see the function's contract.
-        unsafe {
-            (*p).tag = 0;
-            drop(Box::from_raw(p));
+impl<M: Model, V: Api> Instance<M, V> {
+    /// Frees the FMU states this instance handed out and that are not freed yet
+    /// (`FreeInstance` frees them, FMI 2.0.5 section 2.1.5).
+    ///
+    /// # Safety
+    /// Each address was registered by `GetFMUstate`/`DeSerializeFMUstate` from `Box::into_raw`,
+    /// and removed from the list when `FreeFMUstate` freed it.
+    pub(crate) unsafe fn free_fmu_states(&mut self) {
+        for &address in &self.fmu_states {
+            let p = address as *mut FmuState<M>;
+            // SAFETY: see the function's contract.
+            unsafe {
+                (*p).tag = 0;
+                drop(Box::from_raw(p));
+            }
         }
     }
 }
 
-/// `fmi2GetFMUstate` into `slot`.
+/// `GetFMUstate` into `*slot`: a new FMU state if it is NULL, else overwrites the one there.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, slot: &mut *mut c_void,
-) -> FmiResult {
-    let tag = state_tag(&inst.guid);
-    if slot.is_null() {
-        *slot = boxed_state(tag, inst.sim.clone());
-        inst.fmu_states.push(*slot as usize);
-    } else {
-        unsafe { fmu_state_mut::<M, V>(*slot, tag) }?.snapshot = inst.sim.clone();
-    }
-    inst.log(Category::Events, || "FMU state stored".into());
-    Ok(Res::Ok)
-}
-
-/// `fmi2SetFMUstate` from `p`.
-pub(crate) unsafe fn set<M: Model, V: Api>(inst: &mut Instance<M, V>, p: *mut c_void) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
-    let state = stored.snapshot.state;
-    if !state.belongs_to(inst.interface) {
-        return error!(
-            "the {} is in state {}, which an instance of {} cannot be in",
-            V::name(Name::FmuState),
-            V::state_name(state),
-            V::instance_of(inst.interface)
-        );
-    }
-    inst.sim = stored.snapshot.clone();
-    inst.log(Category::Events, || {
-        format!(
-            "FMU state restored (state {}, time {})",
-            V::state_name(inst.sim.state),
-            inst.sim.time
-        )
-    });
-    Ok(Res::Ok)
-}
-
-/// `fmi2FreeFMUstate` of `slot`.
-pub(crate) unsafe fn free<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, slot: &mut *mut c_void,
-) -> FmiResult {
-    if slot.is_null() {
-        return Ok(Res::Ok);
-    }
-    // Only the instance that made a state frees it: its fmi2FreeInstance would free it again
-    // otherwise.
-    let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
-        return error!(
-            "the {} was not made by this instance (or is already freed)",
-            V::name(Name::FmuState)
-        );
-    };
-    let stored = unsafe { fmu_state_mut::<M, V>(*slot, state_tag(&inst.guid)) }?;
-    stored.tag = 0;
-    // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
-    drop(unsafe { Box::from_raw((*slot).cast::<FmuState<M>>()) });
-    inst.fmu_states.swap_remove(i);
-    *slot = std::ptr::null_mut();
-    Ok(Res::Ok)
-}
-
-/// `fmi2SerializedFMUstateSize` of `p` into `size`: the length of [`serialize`]'s form.
-pub(crate) unsafe fn size<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, size: &mut usize, p: *mut c_void,
-) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
-    *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
-    Ok(Res::Ok)
-}
-
-/// `fmi2SerializeFMUstate` of `p` into `buffer[0..size]`.
-pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, p: *mut c_void, buffer: *mut u8, size: usize,
-) -> FmiResult {
-    let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
-    let bytes = serialize::<M, V>(&stored.snapshot, &inst.guid)?;
-    if size < bytes.len() {
-        return error!(
-            "expected a size >= {} ({}) but was {size}",
-            bytes.len(),
-            V::name(Name::SerializedFmuStateSize)
-        );
-    }
-    let buffer = unsafe { slice_mut(buffer, size, "serializedState") }?;
-    let (head, tail) = buffer.split_at_mut(bytes.len());
-    head.copy_from_slice(&bytes);
-    tail.fill(0);
-    Ok(Res::Ok)
-}
-
-/// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
-pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, slot: &mut *mut c_void, bytes: &[u8],
-) -> FmiResult {
-    let tag = state_tag(&inst.guid);
-    // Check an existing target before decoding, so that nothing changes on error.
-    let target =
-        if slot.is_null() { None } else { Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?) };
-    let snapshot = deserialize::<M, V>(bytes, &inst.guid)?;
-    match target {
-        Some(existing) => existing.snapshot = snapshot,
-        None => {
-            *slot = boxed_state(tag, snapshot);
+    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
+        let tag = state_tag(&inst.guid);
+        if slot.is_null() {
+            *slot = boxed_state(tag, inst.sim.clone());
             inst.fmu_states.push(*slot as usize);
+        } else {
+            unsafe { fmu_state_mut::<M, V>(*slot, tag) }?.snapshot = inst.sim.clone();
         }
-    }
-    Ok(Res::Ok)
+        inst.log(Category::Events, || "FMU state stored".into());
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
+/// `SetFMUstate` from `p`: the instance becomes exactly what it was when the state was taken.
+pub(crate) unsafe fn set<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, p: *mut c_void,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
+        let state = stored.snapshot.state;
+        if !state.belongs_to(inst.interface) {
+            return error!(
+                "the {} is in state {}, which an instance of {} cannot be in",
+                V::name(Name::FmuState),
+                V::state_name(state),
+                V::instance_of(inst.interface)
+            );
+        }
+        inst.sim = stored.snapshot.clone();
+        let (state, time) = (V::state_name(inst.sim.state), inst.sim.time);
+        inst.log(Category::Events, || format!("FMU state restored (state {state}, time {time})"));
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
+/// `FreeFMUstate` of `*slot`, then NULL there; a NULL `*slot` is fine.
+pub(crate) unsafe fn free<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
+        if slot.is_null() {
+            return Ok(Res::Ok);
+        }
+        // Only the instance that made a state frees it: its FreeInstance would free it again
+        // otherwise.
+        let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
+            let word = V::name(Name::FmuState);
+            return error!("the {word} was not made by this instance (or is already freed)");
+        };
+        let stored = unsafe { fmu_state_mut::<M, V>(*slot, state_tag(&inst.guid)) }?;
+        stored.tag = 0;
+        // SAFETY: tagged as a live `FmuState<M>` made by `Box::into_raw` here.
+        drop(unsafe { Box::from_raw((*slot).cast::<FmuState<M>>()) });
+        inst.fmu_states.swap_remove(i);
+        *slot = std::ptr::null_mut();
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
+/// `SerializedFMUstateSize` of `p` into `*size`: the length of [`serialize`]'s form.
+pub(crate) unsafe fn size<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, p: *mut c_void, size: *mut usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let size = unsafe { out(size, "size") }?;
+        let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
+        *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
+/// `SerializeFMUstate` of `p` into `buffer[0..size]`; `size` must be at least what
+/// `SerializedFMUstateSize` answered (bytes past it are zeroed).
+pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, p: *mut c_void, buffer: *mut u8, size: usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
+        let bytes = serialize::<M, V>(&stored.snapshot, &inst.guid)?;
+        if size < bytes.len() {
+            let (n, function) = (bytes.len(), V::name(Name::SerializedFmuStateSize));
+            return error!("expected a size >= {n} ({function}) but was {size}");
+        }
+        let buffer = unsafe { slice_mut(buffer, size, "serializedState") }?;
+        let (head, tail) = buffer.split_at_mut(bytes.len());
+        head.copy_from_slice(&bytes);
+        tail.fill(0);
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
+/// `DeSerializeFMUstate` of `bytes[0..size]` into `*slot` (a new FMU state if NULL, else
+/// overwritten). A truncated, corrupt or foreign blob is refused and leaves `*slot` unchanged.
+pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, bytes: *const u8, size: usize, slot: *mut *mut c_void,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
+        let bytes = unsafe { slice(bytes, size, V::name(Name::SerializedState)) }?;
+        let tag = state_tag(&inst.guid);
+        // Check an existing target before decoding, so that nothing changes on error.
+        let target = match slot.is_null() {
+            true => None,
+            false => Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?),
+        };
+        let snapshot = deserialize::<M, V>(bytes, &inst.guid)?;
+        match target {
+            Some(existing) => existing.snapshot = snapshot,
+            None => {
+                *slot = boxed_state(tag, snapshot);
+                inst.fmu_states.push(*slot as usize);
+            }
+        }
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }

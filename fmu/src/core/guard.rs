@@ -252,7 +252,7 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
             // be refused than to use freed memory.
             inst.tag = 0;
             // SAFETY: the FMU states this instance made and that are not freed.
-            unsafe { super::fmu_state::free_all::<M>(&inst.fmu_states) };
+            unsafe { inst.free_fmu_states() };
             // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed once.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
         }

@@ -82,6 +82,7 @@ impl Api for Fmi2 {
             Name::IndicatorCount => "ni",
             Name::ValueReferences => "vr[]",
             Name::Values => "value[]",
+            Name::SerializedState => "serializedState",
         }
     }
 
@@ -427,11 +428,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
         c: fmi2Component, fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_FMU_STATE, move |inst| {
-                fmu_state::get(inst, out(fmu_state, "FMUstate")?)
-            })
-        }
+        unsafe { fmu_state::get::<M, Fmi2>(c, &state::GET_FMU_STATE, fmu_state) }
     }
 
     /// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state
@@ -440,7 +437,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
         c: fmi2Component, fmu_state: fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe { guard::<M>(c, &state::SET_FMU_STATE, move |inst| fmu_state::set(inst, fmu_state)) }
+        unsafe { fmu_state::set::<M, Fmi2>(c, &state::SET_FMU_STATE, fmu_state) }
     }
 
     /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL
@@ -448,21 +445,13 @@ mod functions {
     pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
         c: fmi2Component, fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::FREE_FMU_STATE, move |inst| {
-                fmu_state::free(inst, out(fmu_state, "FMUstate")?)
-            })
-        }
+        unsafe { fmu_state::free::<M, Fmi2>(c, &state::FREE_FMU_STATE, fmu_state) }
     }
 
     pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
         c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
-                fmu_state::size(inst, out(size, "size")?, fmu_state)
-            })
-        }
+        unsafe { fmu_state::size::<M, Fmi2>(c, &state::SERIALIZED_FMU_STATE_SIZE, fmu_state, size) }
     }
 
     /// Writes the serialized state to `serializedState[0..size]`; `size` must be at
@@ -470,11 +459,8 @@ mod functions {
     pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
         c: fmi2Component, fmu_state: fmi2FMUstate, serialized_state: *mut fmi2Byte, size: usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SERIALIZE_FMU_STATE, move |inst| {
-                fmu_state::serialize_to(inst, fmu_state, serialized_state.cast(), size)
-            })
-        }
+        let (call, bytes) = (&state::SERIALIZE_FMU_STATE, serialized_state.cast());
+        unsafe { fmu_state::serialize_to::<M, Fmi2>(c, call, fmu_state, bytes, size) }
     }
 
     /// Reads a serialized state into `*FMUstate` (a new one if NULL, else
@@ -484,15 +470,8 @@ mod functions {
         c: fmi2Component, serialized_state: *const fmi2Byte, size: usize,
         fmu_state: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::DESERIALIZE_FMU_STATE, move |inst| {
-                fmu_state::deserialize_to(
-                    inst,
-                    out(fmu_state, "FMUstate")?,
-                    slice(serialized_state.cast(), size, "serializedState")?,
-                )
-            })
-        }
+        let (call, bytes) = (&state::DESERIALIZE_FMU_STATE, serialized_state.cast());
+        unsafe { fmu_state::deserialize_to::<M, Fmi2>(c, call, bytes, size, fmu_state) }
     }
 
     /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` from the model's

@@ -2,16 +2,16 @@
 //! C functions on the core ([`crate::core`]), beside the FMI 2.0 one, for the same model.
 //!
 //! Every FMI 3.0 function exists (section 2.3 lists them), as a plain generic function of the
-//! inline module `functions` with its state-table entry ([`state`]). The semantics of values, steps, derivatives,
-//! Model Exchange and FMU states are the core's, so both versions of an FMU compute the same
-//! numbers; this module adds what FMI 3.0 changes: the instantiation token, the `nValues` of the
-//! array functions, the types (Float64, Int32 for integers, Int64 for enumerations, C `bool`), the
-//! out-arguments of `fmi3DoStep` and `fmi3UpdateDiscreteStates`, the independent variable `time`
-//! (value reference [`time_vr`]), the adjoint derivatives, the variable dependencies and FMI 3.0's
-//! state tables. A function of a state this FMU never enters (Co-Simulation's Event Mode, clocks,
-//! Configuration Mode, Scheduled Execution) or of the other interface than the instance's is
-//! refused with its reason: `fmi3Error` (`fmi3Fatal` in the fatal state).
-//! `fmi3InstantiateModelExchange` makes an instance of a model that offers Model Exchange
+//! inline module `functions` with its state-table entry ([`state`]). The semantics of values,
+//! steps, derivatives, Model Exchange and FMU states are the core's, so both versions of an FMU
+//! compute the same numbers; this module adds what FMI 3.0 changes: the instantiation token, the
+//! `nValues` of the array functions, the types (Float64, Int32 for integers, Int64 for
+//! enumerations, C `bool`), the out-arguments of `fmi3DoStep` and `fmi3UpdateDiscreteStates`, the
+//! independent variable `time` (value reference [`time_vr`]), the adjoint derivatives, the variable
+//! dependencies and FMI 3.0's state tables. A function of a state this FMU never enters
+//! (Co-Simulation's Event Mode, clocks, Configuration Mode, Scheduled Execution) or of the other
+//! interface than the instance's is refused with its reason: `fmi3Error` (`fmi3Fatal` in the fatal
+//! state). `fmi3InstantiateModelExchange` makes an instance of a model that offers Model Exchange
 //! (`Capabilities::model_exchange`) and refuses any other.
 //!
 //! An FMI 3.0 instance is the core's instance of [`Fmi3`], tagged apart from an FMI 2.0 one
@@ -84,6 +84,7 @@ impl Api for Fmi3 {
             Name::IndicatorCount => "nEventIndicators",
             Name::ValueReferences => "valueReferences[]",
             Name::Values => "values[]",
+            Name::SerializedState => "serializedState[]",
         }
     }
 
@@ -653,38 +654,26 @@ mod functions {
     pub unsafe extern "C" fn fmi3GetFMUState<M: Model>(
         instance: fmi3Instance, fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_FMU_STATE, move |inst| {
-                states::get(inst, out(fmu_state, "FMUState")?)
-            })
-        }
+        unsafe { states::get::<M, Fmi3>(instance, &state::GET_FMU_STATE, fmu_state) }
     }
 
     pub unsafe extern "C" fn fmi3SetFMUState<M: Model>(
         instance: fmi3Instance, fmu_state: fmi3FMUState,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_FMU_STATE, move |inst| states::set(inst, fmu_state))
-        }
+        unsafe { states::set::<M, Fmi3>(instance, &state::SET_FMU_STATE, fmu_state) }
     }
 
     pub unsafe extern "C" fn fmi3FreeFMUState<M: Model>(
         instance: fmi3Instance, fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::FREE_FMU_STATE, move |inst| {
-                states::free(inst, out(fmu_state, "FMUState")?)
-            })
-        }
+        unsafe { states::free::<M, Fmi3>(instance, &state::FREE_FMU_STATE, fmu_state) }
     }
 
     pub unsafe extern "C" fn fmi3SerializedFMUStateSize<M: Model>(
         instance: fmi3Instance, fmu_state: fmi3FMUState, size: *mut usize,
     ) -> fmi3Status {
         unsafe {
-            guard::<M>(instance, &state::SERIALIZED_FMU_STATE_SIZE, move |inst| {
-                states::size(inst, out(size, "size")?, fmu_state)
-            })
+            states::size::<M, Fmi3>(instance, &state::SERIALIZED_FMU_STATE_SIZE, fmu_state, size)
         }
     }
 
@@ -692,26 +681,16 @@ mod functions {
         instance: fmi3Instance, fmu_state: fmi3FMUState, serialized_state: *mut fmi3Byte,
         size: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SERIALIZE_FMU_STATE, move |inst| {
-                states::serialize_to(inst, fmu_state, serialized_state, size)
-            })
-        }
+        let (call, bytes) = (&state::SERIALIZE_FMU_STATE, serialized_state.cast());
+        unsafe { states::serialize_to::<M, Fmi3>(instance, call, fmu_state, bytes, size) }
     }
 
     pub unsafe extern "C" fn fmi3DeserializeFMUState<M: Model>(
         instance: fmi3Instance, serialized_state: *const fmi3Byte, size: usize,
         fmu_state: *mut fmi3FMUState,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::DESERIALIZE_FMU_STATE, move |inst| {
-                states::deserialize_to(
-                    inst,
-                    out(fmu_state, "FMUState")?,
-                    slice(serialized_state, size, "serializedState[]")?,
-                )
-            })
-        }
+        let (call, bytes) = (&state::DESERIALIZE_FMU_STATE, serialized_state.cast());
+        unsafe { states::deserialize_to::<M, Fmi3>(instance, call, bytes, size, fmu_state) }
     }
 
     /// `sensitivity = J seed` (section 2.3.11); `nSeed` is `nKnowns`,
