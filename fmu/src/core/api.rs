@@ -84,6 +84,9 @@ pub enum Name {
     Values,
     /// The bytes of `DeSerializeFMUstate`.
     SerializedState,
+    /// The arrays of `Get/SetContinuousStates` and `GetNominalsOfContinuousStates`.
+    StatesArray,
+    Nominals,
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that

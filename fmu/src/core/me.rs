@@ -8,11 +8,14 @@
 //! layer's models have no events: the event functions report nothing to do.
 
 use super::api::{Api, Name};
+use super::guard::guard;
 use super::instance::Instance;
-use super::state::State;
+use super::ptr::{out, slice, slice_mut};
+use super::state::{Call, State};
 use crate::logging::Category;
 use crate::model::Model;
-use crate::status::{error, FmiResult, Res};
+use crate::status::{error, FmiResult, Res, Status};
+use std::ffi::c_void;
 
 /// Refuses an array length other than the model's number (`what`: the argument's name).
 fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
@@ -22,13 +25,19 @@ fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
     Ok(())
 }
 
-pub(crate) fn enter_mode<M: Model, V: Api>(inst: &mut Instance<M, V>, state: State) -> FmiResult {
-    inst.sim.state = state;
-    if state == State::EventMode {
-        inst.sim.event_time = Some(inst.sim.time);
-    }
-    inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
-    Ok(Res::Ok)
+/// `EnterEventMode`, `EnterContinuousTimeMode`: to `state`.
+pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, state: State,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        inst.sim.state = state;
+        if state == State::EventMode {
+            inst.sim.event_time = Some(inst.sim.time);
+        }
+        inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }
 
 /// The out-arguments of an event iteration, as FMI 3.0's `fmi3UpdateDiscreteStates` orders
@@ -51,15 +60,21 @@ pub(crate) fn update_discrete_states<M: Model, V: Api, B: From<bool>>(
     Ok(Res::Ok)
 }
 
-/// No step event, no end (either version's booleans).
-pub(crate) fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
-    inst: &mut Instance<M, V>, enter_event_mode: &mut B, terminate_simulation: &mut B,
-) -> FmiResult {
-    let sim = &mut inst.sim;
-    sim.integrator_steps = [Some(sim.time), sim.integrator_steps[0]];
-    *enter_event_mode = false.into();
-    *terminate_simulation = false.into();
-    Ok(Res::Ok)
+/// `CompletedIntegratorStep`: no step event, no end (either version's booleans).
+/// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
+pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
+    c: *mut c_void, call: &'static Call, enter_event_mode: *mut B, terminate_simulation: *mut B,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let enter_event_mode = unsafe { out(enter_event_mode, "enterEventMode") }?;
+        let terminate_simulation = unsafe { out(terminate_simulation, "terminateSimulation") }?;
+        let sim = &mut inst.sim;
+        sim.integrator_steps = [Some(sim.time), sim.integrator_steps[0]];
+        *enter_event_mode = false.into();
+        *terminate_simulation = false.into();
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }
 
 /// The earliest time `SetTime` may set, and what sets it: FMI 3.0.2 section 3.2.1 lists
@@ -83,37 +98,47 @@ fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String
     bounds.into_iter().flatten().max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
-pub(crate) fn set_time<M: Model, V: Api>(inst: &mut Instance<M, V>, time: f64) -> FmiResult {
-    if !time.is_finite() {
-        return error!("expected a finite time but was {time}");
-    }
-    if let Some((earliest, what)) = earliest_time(inst) {
-        if time < earliest {
-            return error!("expected a time >= {earliest} ({what}) but was {time}");
+/// `SetTime`: a finite time, not before [`earliest_time`].
+pub(crate) unsafe fn set_time<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, time: f64,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        if !time.is_finite() {
+            return error!("expected a finite time but was {time}");
         }
-    }
-    inst.sim.time = time;
-    inst.sim.dirty = true;
-    Ok(Res::Ok)
+        if let Some((earliest, what)) = earliest_time(inst) {
+            if time < earliest {
+                return error!("expected a time >= {earliest} ({what}) but was {time}");
+            }
+        }
+        inst.sim.time = time;
+        inst.sim.dirty = true;
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }
 
-pub(crate) fn set_continuous_states<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, nx: usize, x: &[f64],
-) -> FmiResult {
-    let names = V::name;
-    check_count(names(Name::StateCount), inst.continuous.len(), nx)?;
-    for (i, (&value, &(state, _))) in x.iter().zip(inst.continuous.iter()).enumerate() {
-        if !value.is_finite() {
-            let name = M::variables()[state as usize].name;
-            let x = names(Name::States);
-            return error!("expected finite states but {x}[{i}] ('{name}') was {value}");
+/// `SetContinuousStates`: `x[0..nx]`, `nx` the model's number, all finite, all or none stored.
+pub(crate) unsafe fn set_continuous_states<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, x: *const f64, nx: usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let x = unsafe { slice(x, nx, V::name(Name::StatesArray)) }?;
+        check_count(V::name(Name::StateCount), inst.continuous.len(), nx)?;
+        for (i, (&value, &(state, _))) in x.iter().zip(inst.continuous.iter()).enumerate() {
+            if !value.is_finite() {
+                let name = M::variables()[state as usize].name;
+                let x = V::name(Name::States);
+                return error!("expected finite states but {x}[{i}] ('{name}') was {value}");
+            }
         }
-    }
-    for (&value, &(state, _)) in x.iter().zip(inst.continuous.iter()) {
-        inst.sim.values.set_real(state, value);
-    }
-    inst.sim.dirty = true;
-    Ok(Res::Ok)
+        for (&value, &(state, _)) in x.iter().zip(inst.continuous.iter()) {
+            inst.sim.values.set_real(state, value);
+        }
+        inst.sim.dirty = true;
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }
 
 /// The vectors the Model Exchange get functions read: of one element per continuous state
@@ -137,33 +162,47 @@ impl Vector {
     }
 }
 
-/// Reads `vector` into `out` of length `n`, after the model has evaluated what changed.
-pub(crate) fn get<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, vector: Vector, n: usize, out: &mut [f64],
-) -> FmiResult {
-    let (name, expected) = vector.length(inst);
-    check_count(name, expected, n)?;
-    let pick = match vector {
-        Vector::Nominals => {
-            out.fill(1.0);
-            return Ok(Res::Ok);
+/// Reads `vector` into `values[0..n]`, after the model has evaluated what changed.
+pub(crate) unsafe fn get<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, vector: Vector, (values, n): (*mut f64, usize),
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let array = match vector {
+            Vector::States => V::name(Name::StatesArray),
+            Vector::Derivatives => "derivatives[]",
+            Vector::Nominals => V::name(Name::Nominals),
+            Vector::EventIndicators => "eventIndicators[]",
+        };
+        let out = unsafe { slice_mut(values, n, array) }?;
+        let (name, expected) = vector.length(inst);
+        check_count(name, expected, n)?;
+        let pick = match vector {
+            Vector::Nominals => {
+                out.fill(1.0);
+                return Ok(Res::Ok);
+            }
+            Vector::EventIndicators => return Ok(Res::Ok),
+            Vector::States => |&(state, _): &(u32, u32)| state,
+            Vector::Derivatives => |&(_, derivative): &(u32, u32)| derivative,
+        };
+        inst.refresh()?;
+        for (o, pair) in out.iter_mut().zip(inst.continuous.iter()) {
+            *o = inst.sim.values.real(pick(pair));
         }
-        Vector::EventIndicators => return Ok(Res::Ok),
-        Vector::States => |&(state, _): &(u32, u32)| state,
-        Vector::Derivatives => |&(_, derivative): &(u32, u32)| derivative,
+        Ok(Res::Ok)
     };
-    inst.refresh()?;
-    for (o, pair) in out.iter_mut().zip(inst.continuous.iter()) {
-        *o = inst.sim.values.real(pick(pair));
-    }
-    Ok(Res::Ok)
+    unsafe { guard(c, call, body) }
 }
 
 /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`: the length of
-/// `vector`.
-pub(crate) fn number_of<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, vector: Vector, n: &mut usize,
-) -> FmiResult {
-    *n = vector.length(inst).1;
-    Ok(Res::Ok)
+/// `vector` into `*n`.
+pub(crate) unsafe fn number_of<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, vector: Vector, n: *mut usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let name = vector.length(inst).0;
+        *unsafe { out(n, name) }? = vector.length(inst).1;
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
 }

@@ -83,6 +83,8 @@ impl Api for Fmi2 {
             Name::ValueReferences => "vr[]",
             Name::Values => "value[]",
             Name::SerializedState => "serializedState",
+            Name::StatesArray => "x[]",
+            Name::Nominals => "x_nominal[]",
         }
     }
 
@@ -202,10 +204,11 @@ mod functions {
     #![allow(clippy::too_many_arguments)]
 
     use super::*;
+    use crate::core::fmu_state;
+    use crate::core::me::{self, Vector};
     use crate::core::ptr::{out, slice, slice_mut};
     use crate::core::values;
     use crate::core::Type::*;
-    use crate::core::{fmu_state, me};
     use crate::logging::Logger;
     use std::ffi::CStr;
     use std::os::raw::c_char;
@@ -609,11 +612,7 @@ mod functions {
     // Model Exchange (section 3.2): the semantics are `me`'s.
     /// `fmi2EnterEventMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterEventMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::ENTER_EVENT_MODE, move |inst| {
-                me::enter_mode(inst, State::EventMode)
-            })
-        }
+        unsafe { me::enter_mode::<M, Fmi2>(c, &state::ENTER_EVENT_MODE, State::EventMode) }
     }
 
     /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
@@ -637,34 +636,24 @@ mod functions {
 
     /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterContinuousTimeMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
-                me::enter_mode(inst, State::ContinuousTimeMode)
-            })
-        }
+        let call = &state::ENTER_CONTINUOUS_TIME_MODE;
+        unsafe { me::enter_mode::<M, Fmi2>(c, call, State::ContinuousTimeMode) }
     }
 
     /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
     /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
     pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
-        c: fmi2Component, no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+        c: fmi2Component, _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
         enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
-                let _ = no_set_fmu_state_prior_to_current_point;
-                me::completed_integrator_step(
-                    inst,
-                    out(enter_event_mode, "enterEventMode")?,
-                    out(terminate_simulation, "terminateSimulation")?,
-                )
-            })
-        }
+        let (call, flags) =
+            (&state::COMPLETED_INTEGRATOR_STEP, (enter_event_mode, terminate_simulation));
+        unsafe { me::completed_integrator_step::<M, Fmi2, _>(c, call, flags.0, flags.1) }
     }
 
     /// `fmi2SetTime` (section 3.2.1): a finite time.
     pub unsafe extern "C" fn fmi2SetTime<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-        unsafe { guard::<M>(c, &state::SET_TIME, move |inst| me::set_time(inst, time)) }
+        unsafe { me::set_time::<M, Fmi2>(c, &state::SET_TIME, time) }
     }
 
     /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
@@ -672,11 +661,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
         c: fmi2Component, x: *const fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SET_CONTINUOUS_STATES, move |inst| {
-                me::set_continuous_states(inst, nx, slice(x, nx, "x[]")?)
-            })
-        }
+        unsafe { me::set_continuous_states::<M, Fmi2>(c, &state::SET_CONTINUOUS_STATES, x, nx) }
     }
 
     /// `fmi2GetDerivatives` (section 3.2.2).
@@ -684,14 +669,7 @@ mod functions {
         c: fmi2Component, derivatives: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
         unsafe {
-            guard::<M>(c, &state::GET_DERIVATIVES, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::Derivatives,
-                    nx,
-                    slice_mut(derivatives, nx, "derivatives[]")?,
-                )
-            })
+            me::get::<M, Fmi2>(c, &state::GET_DERIVATIVES, Vector::Derivatives, (derivatives, nx))
         }
     }
 
@@ -699,37 +677,22 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
         c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_EVENT_INDICATORS, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::EventIndicators,
-                    ni,
-                    slice_mut(event_indicators, ni, "eventIndicators[]")?,
-                )
-            })
-        }
+        let (call, vector) = (&state::GET_EVENT_INDICATORS, Vector::EventIndicators);
+        unsafe { me::get::<M, Fmi2>(c, call, vector, (event_indicators, ni)) }
     }
 
     /// `fmi2GetContinuousStates` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
         c: fmi2Component, x: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_CONTINUOUS_STATES, move |inst| {
-                me::get(inst, me::Vector::States, nx, slice_mut(x, nx, "x[]")?)
-            })
-        }
+        unsafe { me::get::<M, Fmi2>(c, &state::GET_CONTINUOUS_STATES, Vector::States, (x, nx)) }
     }
 
     /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
     pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
         c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
-                me::get(inst, me::Vector::Nominals, nx, slice_mut(x_nominal, nx, "x_nominal[]")?)
-            })
-        }
+        let (call, vector) = (&state::GET_NOMINALS_OF_CONTINUOUS_STATES, Vector::Nominals);
+        unsafe { me::get::<M, Fmi2>(c, call, vector, (x_nominal, nx)) }
     }
 }

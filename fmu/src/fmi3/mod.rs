@@ -85,6 +85,8 @@ impl Api for Fmi3 {
             Name::ValueReferences => "valueReferences[]",
             Name::Values => "values[]",
             Name::SerializedState => "serializedState[]",
+            Name::StatesArray => "continuousStates[]",
+            Name::Nominals => "nominals[]",
         }
     }
 
@@ -202,7 +204,7 @@ mod functions {
     #![allow(clippy::too_many_arguments)]
 
     use super::*;
-    use crate::core::me;
+    use crate::core::me::{self, Vector};
     use crate::core::ptr::{out, slice_mut};
     use crate::core::values;
     use crate::core::Type::*;
@@ -364,11 +366,7 @@ mod functions {
 
     /// From Continuous-Time Mode (Model Exchange).
     pub unsafe extern "C" fn fmi3EnterEventMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::ENTER_EVENT_MODE, move |inst| {
-                me::enter_mode(inst, State::EventMode)
-            })
-        }
+        unsafe { me::enter_mode::<M, Fmi3>(instance, &state::ENTER_EVENT_MODE, State::EventMode) }
     }
 
     pub unsafe extern "C" fn fmi3Terminate<M: Model>(instance: fmi3Instance) -> fmi3Status {
@@ -856,11 +854,8 @@ mod functions {
     pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(
         instance: fmi3Instance,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::ENTER_CONTINUOUS_TIME_MODE, move |inst| {
-                me::enter_mode(inst, State::ContinuousTimeMode)
-            })
-        }
+        let call = &state::ENTER_CONTINUOUS_TIME_MODE;
+        unsafe { me::enter_mode::<M, Fmi3>(instance, call, State::ContinuousTimeMode) }
     }
 
     /// No step event, no end; `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states
@@ -869,123 +864,68 @@ mod functions {
         instance: fmi3Instance, _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
         enter_event_mode: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::COMPLETED_INTEGRATOR_STEP, move |inst| {
-                me::completed_integrator_step(
-                    inst,
-                    out(enter_event_mode, "enterEventMode")?,
-                    out(terminate_simulation, "terminateSimulation")?,
-                )
-            })
-        }
+        let (call, flags) =
+            (&state::COMPLETED_INTEGRATOR_STEP, (enter_event_mode, terminate_simulation));
+        unsafe { me::completed_integrator_step::<M, Fmi3, _>(instance, call, flags.0, flags.1) }
     }
 
     pub unsafe extern "C" fn fmi3SetTime<M: Model>(
         instance: fmi3Instance, time: fmi3Float64,
     ) -> fmi3Status {
-        unsafe { guard::<M>(instance, &state::SET_TIME, move |inst| me::set_time(inst, time)) }
+        unsafe { me::set_time::<M, Fmi3>(instance, &state::SET_TIME, time) }
     }
 
     pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
         instance: fmi3Instance, continuous_states: *const fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::SET_CONTINUOUS_STATES, move |inst| {
-                me::set_continuous_states(
-                    inst,
-                    n_continuous_states,
-                    slice(continuous_states, n_continuous_states, "continuousStates[]")?,
-                )
-            })
-        }
+        let (call, x) = (&state::SET_CONTINUOUS_STATES, continuous_states);
+        unsafe { me::set_continuous_states::<M, Fmi3>(instance, call, x, n_continuous_states) }
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives<M: Model>(
         instance: fmi3Instance, derivatives: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_CONTINUOUS_STATE_DERIVATIVES, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::Derivatives,
-                    n_continuous_states,
-                    slice_mut(derivatives, n_continuous_states, "derivatives[]")?,
-                )
-            })
-        }
+        let (call, vector) = (&state::GET_CONTINUOUS_STATE_DERIVATIVES, Vector::Derivatives);
+        unsafe { me::get::<M, Fmi3>(instance, call, vector, (derivatives, n_continuous_states)) }
     }
 
     pub unsafe extern "C" fn fmi3GetEventIndicators<M: Model>(
         instance: fmi3Instance, event_indicators: *mut fmi3Float64, n_event_indicators: usize,
     ) -> fmi3Status {
+        let (call, vector) = (&state::GET_EVENT_INDICATORS, Vector::EventIndicators);
         unsafe {
-            guard::<M>(instance, &state::GET_EVENT_INDICATORS, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::EventIndicators,
-                    n_event_indicators,
-                    slice_mut(event_indicators, n_event_indicators, "eventIndicators[]")?,
-                )
-            })
+            me::get::<M, Fmi3>(instance, call, vector, (event_indicators, n_event_indicators))
         }
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStates<M: Model>(
         instance: fmi3Instance, continuous_states: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
+        let (call, vector) = (&state::GET_CONTINUOUS_STATES, Vector::States);
         unsafe {
-            guard::<M>(instance, &state::GET_CONTINUOUS_STATES, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::States,
-                    n_continuous_states,
-                    slice_mut(continuous_states, n_continuous_states, "continuousStates[]")?,
-                )
-            })
+            me::get::<M, Fmi3>(instance, call, vector, (continuous_states, n_continuous_states))
         }
     }
 
     pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates<M: Model>(
         instance: fmi3Instance, nominals: *mut fmi3Float64, n_continuous_states: usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, move |inst| {
-                me::get(
-                    inst,
-                    me::Vector::Nominals,
-                    n_continuous_states,
-                    slice_mut(nominals, n_continuous_states, "nominals[]")?,
-                )
-            })
-        }
+        let (call, vector) = (&state::GET_NOMINALS_OF_CONTINUOUS_STATES, Vector::Nominals);
+        unsafe { me::get::<M, Fmi3>(instance, call, vector, (nominals, n_continuous_states)) }
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators<M: Model>(
         instance: fmi3Instance, n_event_indicators: *mut usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_NUMBER_OF_EVENT_INDICATORS, move |inst| {
-                me::number_of(
-                    inst,
-                    me::Vector::EventIndicators,
-                    out(n_event_indicators, "nEventIndicators")?,
-                )
-            })
-        }
+        let (call, vector) = (&state::GET_NUMBER_OF_EVENT_INDICATORS, Vector::EventIndicators);
+        unsafe { me::number_of::<M, Fmi3>(instance, call, vector, n_event_indicators) }
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates<M: Model>(
         instance: fmi3Instance, n_continuous_states: *mut usize,
     ) -> fmi3Status {
-        unsafe {
-            guard::<M>(instance, &state::GET_NUMBER_OF_CONTINUOUS_STATES, move |inst| {
-                me::number_of(
-                    inst,
-                    me::Vector::States,
-                    out(n_continuous_states, "nContinuousStates")?,
-                )
-            })
-        }
+        let (call, vector) = (&state::GET_NUMBER_OF_CONTINUOUS_STATES, Vector::States);
+        unsafe { me::number_of::<M, Fmi3>(instance, call, vector, n_continuous_states) }
     }
 
     pub unsafe extern "C" fn fmi3EnterStepMode<M: Model>(instance: fmi3Instance) -> fmi3Status {
