@@ -17,7 +17,8 @@ use crate::c::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
     fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
-use std::ffi::{CStr, CString};
+use std::ffi::{c_void, CStr, CString};
+use std::os::raw::c_char;
 
 /// The log categories of every FMU of this layer, `(name, description)`, in the order of
 /// `modelDescription.xml`'s `LogCategories`. `{fmi}` in a description is the prefix of the
@@ -130,7 +131,7 @@ pub struct Logger {
 
 /// The host's logger, of the FMI version the instance was made by.
 #[derive(Clone, Copy, Debug)]
-enum Callback {
+pub(crate) enum Callback {
     Fmi2(fmi2CallbackLogger),
     Fmi3(crate::fmi3::c::fmi3LogMessageCallback),
 }
@@ -141,32 +142,20 @@ enum Callback {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    #[must_use]
-    pub fn new(
-        callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment,
-        instance_name: CString, logging_on: bool,
-    ) -> Self {
-        Self {
-            callback: Callback::Fmi2(callback),
-            environment,
-            instance_name,
-            settings: LogSettings::new(logging_on),
-        }
-    }
-
-    /// A logger for an FMI 3.0 instance: `logMessage` has no instance name and no format.
-    #[must_use]
-    pub fn new_fmi3(
-        callback: crate::fmi3::c::fmi3LogMessageCallback,
-        environment: crate::fmi3::c::fmi3InstanceEnvironment, instance_name: CString,
-        logging_on: bool,
-    ) -> Self {
-        Self {
-            callback: Callback::Fmi3(callback),
-            environment,
-            instance_name,
-            settings: LogSettings::new(logging_on),
-        }
+    /// A new instance's logger, with the FMU's own copy of the host's instance name (NULL:
+    /// `(null)`), and whether the host gave one.
+    ///
+    /// # Safety
+    /// `name` is NULL or NUL-terminated.
+    pub(crate) unsafe fn new(
+        callback: Callback, environment: *mut c_void, name: *const c_char, logging_on: bool,
+    ) -> (Self, bool) {
+        // SAFETY: non-null, NUL-terminated by the host; copied here.
+        let name = (!name.is_null()).then(|| unsafe { CStr::from_ptr(name) }.to_owned());
+        let named = name.is_some();
+        let instance_name = name.unwrap_or_else(|| c"(null)".to_owned());
+        let settings = LogSettings::new(logging_on);
+        (Self { callback, environment, instance_name, settings }, named)
     }
 
     /// Sends the message `message()` builds, if `category` is sent; `message` is not called

@@ -87,6 +87,8 @@ pub enum Name {
     /// The arrays of `Get/SetContinuousStates` and `GetNominalsOfContinuousStates`.
     StatesArray,
     Nominals,
+    /// The array of `SetDebugLogging`.
+    Categories,
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that

@@ -7,7 +7,7 @@
 //! call's cheap accept test runs inside it, first ([`guard_or`]); `DoStep`'s is in
 //! [`Instance::do_step`].
 
-use super::api::{instance_tag, Api};
+use super::api::{instance_tag, Api, Name};
 use super::instance::Instance;
 use super::state::Interface;
 use super::state::{Call, State};
@@ -136,23 +136,12 @@ fn panicked<M: Model, V: Api>(
     inst: &mut Instance<M, V>, call: &Call, payload: Box<dyn std::any::Any + Send>,
 ) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let fatal = call.restores;
-        let fail = panic_fail(&*payload, fatal);
+        let message = format!("internal error (panic: {})", panic_message(&*payload));
         drop(payload);
+        let fail = if call.restores { Fail::Fatal(message) } else { Fail::Error(message) };
         report(inst, call.name, &fail)
     }))
     .unwrap_or(FATAL)
-}
-
-/// The failure of a body that panicked: fatal where the instance may be half reset or half
-/// restored, an error elsewhere.
-pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> Fail {
-    let message = format!("internal error (panic: {})", panic_message(payload));
-    if fatal {
-        Fail::Fatal(message)
-    } else {
-        Fail::Error(message)
-    }
 }
 
 /// Turns a failed call of `function` into its status, the same for FMI 2.0 and FMI 3.0: logs
@@ -257,4 +246,25 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
             drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
         }
     });
+}
+
+/// `SetDebugLogging` with `categories[0..n]` (FMI 2.0.5 section 2.1.5, FMI 3.0.2 section
+/// 2.3.2): `n == 0` means every category; an unknown category changes nothing.
+pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, logging_on: bool,
+    (categories, n): (*const *const c_char, usize),
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let categories = unsafe { super::ptr::slice(categories, n, V::name(Name::Categories)) }?;
+        let mut names = Vec::with_capacity(categories.len());
+        for (i, &p) in categories.iter().enumerate() {
+            if p.is_null() {
+                return crate::status::error!("categories[{i}] is NULL");
+            }
+            // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+            names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
+        }
+        inst.set_debug_logging(logging_on, &names)
+    };
+    unsafe { guard(c, call, body) }
 }

@@ -10,9 +10,7 @@ use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
 use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Kind, Variable};
 use serde::{Deserialize, Serialize};
-use std::ffi::CStr;
 use std::marker::PhantomData;
-use std::os::raw::c_char;
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
 /// continuation of a run (FMI 2.0.5 section 2.1.8: "the complete internal state").
@@ -196,22 +194,6 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
         }
     }
     None
-}
-
-/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
-/// 2.1.5, FMI 3.0 section 2.3.2).
-pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, logging_on: bool, categories: &[*const c_char],
-) -> FmiResult {
-    let mut names = Vec::with_capacity(categories.len());
-    for (i, &p) in categories.iter().enumerate() {
-        if p.is_null() {
-            return error!("categories[{i}] is NULL");
-        }
-        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
-        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
-    }
-    inst.set_debug_logging(logging_on, &names)
 }
 
 impl<M: Model, V: Api> Instance<M, V> {

@@ -32,6 +32,7 @@ pub mod state;
 pub use functions::*;
 
 use crate::core::guard;
+use crate::core::ptr::{out, slice, slice_mut};
 use crate::core::state::{Call, Interface, State};
 use crate::core::{Api, Name, Type};
 use crate::model::Model;
@@ -85,6 +86,7 @@ impl Api for Fmi2 {
             Name::SerializedState => "serializedState",
             Name::StatesArray => "x[]",
             Name::Nominals => "x_nominal[]",
+            Name::Categories => "categories",
         }
     }
 
@@ -183,17 +185,22 @@ fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
     }
 }
 
-/// A status query of kind `s` into `value`: `get()` if `s` is the one `kind` that has a value
-/// of this type (`of_type`), else [`no_status`].
-fn status<T>(
-    s: fmi2StatusKind, value: &mut T, (kind, of_type): (fmi2StatusKind, &str),
-    get: impl FnOnce() -> T,
-) -> FmiResult {
-    if s != kind {
-        return no_status(s, of_type);
-    }
-    *value = get();
-    Ok(Res::Ok)
+/// A status query of kind `s` into `*value`: the value of `answer` if `s` is its kind (the one
+/// kind with a value of this type, `of_type`), else none.
+#[allow(clippy::type_complexity)]
+unsafe fn query<M: Model, T>(
+    c: fmi2Component, call: &'static Call, (s, value): (fmi2StatusKind, *mut T), of_type: &str,
+    answer: Option<(fmi2StatusKind, fn(&Instance<M>) -> T)>,
+) -> fmi2Status {
+    let body = |inst: &mut Instance<M>| {
+        let value = unsafe { out(value, "value") }?;
+        match answer {
+            Some((kind, get)) if s == kind => *value = get(inst),
+            _ => return no_status(s, of_type),
+        }
+        Ok(Res::Ok)
+    };
+    unsafe { guard::<M>(c, call, body) }
 }
 
 #[fmu_macros::exports(fmi2)]
@@ -206,11 +213,9 @@ mod functions {
     use super::*;
     use crate::core::fmu_state;
     use crate::core::me::{self, Vector};
-    use crate::core::ptr::{out, slice, slice_mut};
     use crate::core::values;
     use crate::core::Type::*;
-    use crate::logging::Logger;
-    use std::ffi::CStr;
+    use crate::logging::{Callback, Logger};
     use std::os::raw::c_char;
 
     /// `"default"`, static.
@@ -239,15 +244,9 @@ mod functions {
         let Some(&callbacks) = (unsafe { functions.as_ref() }) else {
             return std::ptr::null_mut();
         };
-        let logger = || {
-            // SAFETY: non-null, NUL-terminated by the host; copied here.
-            let name = (!instance_name.is_null())
-                .then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
-            let (env, on) = (callbacks.componentEnvironment, logging_on != fmi2False);
-            let named = name.is_some();
-            let name = name.unwrap_or_else(|| c"(null)".to_owned());
-            (Logger::new(callbacks.logger, env, name, on), named)
-        };
+        let (log, env, on) =
+            (callbacks.logger, callbacks.componentEnvironment, logging_on != fmi2False);
+        let logger = || unsafe { Logger::new(Callback::Fmi2(log), env, instance_name, on) };
         let interface = match fmu_type {
             fmi2Type_fmi2CoSimulation => Ok(Interface::CoSimulation),
             fmi2Type_fmi2ModelExchange if M::INFO.capabilities.model_exchange => {
@@ -319,15 +318,8 @@ mod functions {
         c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize,
         categories: *const fmi2String,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SET_DEBUG_LOGGING, move |inst| {
-                crate::core::instance::set_debug_logging(
-                    inst,
-                    logging_on != fmi2False,
-                    slice(categories, n_categories, "categories")?,
-                )
-            })
-        }
+        let (call, on) = (&state::SET_DEBUG_LOGGING, logging_on != fmi2False);
+        unsafe { guard::set_debug_logging::<M, Fmi2>(c, call, on, (categories, n_categories)) }
     }
 
     /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
@@ -542,12 +534,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_STATUS, move |_inst| {
-                out(value, "value")?;
-                no_status(s, "fmi2Status")
-            })
-        }
+        unsafe { query::<M, _>(c, &state::GET_STATUS, (s, value), "fmi2Status", None) }
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed
@@ -555,27 +542,15 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetRealStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_REAL_STATUS, move |inst| {
-                status(
-                    s,
-                    out(value, "value")?,
-                    (fmi2StatusKind_fmi2LastSuccessfulTime, "Real"),
-                    || inst.sim.last_successful_time,
-                )
-            })
-        }
+        let last: fn(&Instance<M>) -> f64 = |i| i.sim.last_successful_time;
+        let answer = Some((fmi2StatusKind_fmi2LastSuccessfulTime, last));
+        unsafe { query::<M, _>(c, &state::GET_REAL_STATUS, (s, value), "Real", answer) }
     }
 
     pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_INTEGER_STATUS, move |_inst| {
-                out(value, "value")?;
-                no_status(s, "Integer")
-            })
-        }
+        unsafe { query::<M, _>(c, &state::GET_INTEGER_STATUS, (s, value), "Integer", None) }
     }
 
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a discarded step
@@ -585,28 +560,15 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_BOOLEAN_STATUS, move |inst| {
-                status(s, out(value, "value")?, (fmi2StatusKind_fmi2Terminated, "Boolean"), || {
-                    if inst.sim.state == State::StepDiscarded {
-                        fmi2True
-                    } else {
-                        fmi2False
-                    }
-                })
-            })
-        }
+        let discarded: fn(&Instance<M>) -> _ = |i| (i.sim.state == State::StepDiscarded).into();
+        let answer = Some((fmi2StatusKind_fmi2Terminated, discarded));
+        unsafe { query::<M, _>(c, &state::GET_BOOLEAN_STATUS, (s, value), "Boolean", answer) }
     }
 
     pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_STRING_STATUS, move |_inst| {
-                out(value, "value")?;
-                no_status(s, "String")
-            })
-        }
+        unsafe { query::<M, _>(c, &state::GET_STRING_STATUS, (s, value), "String", None) }
     }
 
     // Model Exchange (section 3.2): the semantics are `me`'s.

@@ -14,8 +14,6 @@ pub(super) fn unreachable() -> FmiResult {
     error!("not offered by this FMU")
 }
 
-pub(super) use crate::core::instance::set_debug_logging;
-
 /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment` (a tolerance that
 /// is not finite and positive ignored with a warning), then Initialization Mode.
 pub(super) fn enter_initialization_mode<M: Model>(

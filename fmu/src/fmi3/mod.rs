@@ -34,12 +34,11 @@ use crate::core::guard;
 use crate::core::ptr::slice;
 use crate::core::state::{Call, Interface, State};
 use crate::core::{Api, Name, Type};
-use crate::logging::Logger;
+use crate::logging::{Callback, Logger};
 use crate::model::Model;
 use crate::status::{Fail, FmiResult};
 use crate::var::Kind;
 use c::*;
-use std::ffi::CStr;
 
 /// FMI 3.0, for the core.
 pub enum Fmi3 {}
@@ -87,6 +86,7 @@ impl Api for Fmi3 {
             Name::SerializedState => "serializedState[]",
             Name::StatesArray => "continuousStates[]",
             Name::Nominals => "nominals[]",
+            Name::Categories => "categories[]",
         }
     }
 
@@ -179,15 +179,9 @@ unsafe fn guard<M: Model>(
 
 /// The logger of a new instance, and whether the host named it.
 unsafe fn logger(
-    instance_name: fmi3String, environment: fmi3InstanceEnvironment,
-    log_message: fmi3LogMessageCallback, logging_on: bool,
+    name: fmi3String, environment: fmi3InstanceEnvironment, log: fmi3LogMessageCallback, on: bool,
 ) -> (Logger, bool) {
-    // SAFETY: non-null, NUL-terminated by the host; copied here.
-    let name =
-        (!instance_name.is_null()).then(|| unsafe { CStr::from_ptr(instance_name) }.to_owned());
-    let named = name.is_some();
-    let name = name.unwrap_or_else(|| c"(null)".to_owned());
-    (Logger::new_fmi3(log_message, environment, name, logging_on), named)
+    unsafe { Logger::new(Callback::Fmi3(log), environment, name, on) }
 }
 
 /// A function of what the FMU does not offer: its state-table entry refuses it in every state.
@@ -324,14 +318,9 @@ mod functions {
         instance: fmi3Instance, logging_on: fmi3Boolean, n_categories: usize,
         categories: *const fmi3String,
     ) -> fmi3Status {
+        let (call, on) = (&state::SET_DEBUG_LOGGING, logging_on);
         unsafe {
-            guard::<M>(instance, &state::SET_DEBUG_LOGGING, move |inst| {
-                imp::set_debug_logging(
-                    inst,
-                    logging_on,
-                    slice(categories, n_categories, "categories[]")?,
-                )
-            })
+            guard::set_debug_logging::<M, Fmi3>(instance, call, on, (categories, n_categories))
         }
     }
 
