@@ -186,8 +186,9 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// [`Api::IDENTITY`]) be this model's and `option` refuse nothing. The instance's first log line
 /// ends in `details`. No panic leaves it.
 pub(crate) unsafe fn instantiate<M: Model, V: Api>(
-    function: &str, logger: impl FnOnce() -> (Logger, bool), interface: Result<Interface, String>,
-    given: *const c_char, option: Option<String>, details: impl FnOnce() -> String,
+    function: &str, logger: impl FnOnce() -> (Logger, bool),
+    (interface, given, option): (Result<Interface, String>, *const c_char, Option<String>),
+    details: impl FnOnce() -> String,
 ) -> *mut c_void {
     let make = || {
         let (logger, named) = logger();

@@ -265,16 +265,8 @@ mod functions {
             format!("as {as_} (visible = {visible}, loggingOn = {on})")
         };
         let function = "fmi2Instantiate";
-        unsafe {
-            guard::instantiate::<M, Fmi2>(
-                function,
-                logger,
-                interface.clone(),
-                fmu_guid,
-                None,
-                details,
-            )
-        }
+        let checks = (interface.clone(), fmu_guid, None);
+        unsafe { guard::instantiate::<M, Fmi2>(function, logger, checks, details) }
     }
 
     pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {

@@ -232,16 +232,8 @@ mod functions {
             )
         };
         let function = "fmi3InstantiateModelExchange";
-        unsafe {
-            guard::instantiate::<M, Fmi3>(
-                function,
-                logger,
-                interface,
-                instantiation_token,
-                None,
-                details,
-            )
-        }
+        let checks = (interface, instantiation_token, None);
+        unsafe { guard::instantiate::<M, Fmi3>(function, logger, checks, details) }
     }
 
     /// `fmi3InstantiateCoSimulation` (section 4.2.1): NULL, after logging why, unless the
@@ -273,16 +265,8 @@ mod functions {
             format!("by fmi3InstantiateCoSimulation (visible = {visible}, loggingOn = {logging_on}, earlyReturnAllowed = {early_return_allowed})")
         };
         let (function, interface) = ("fmi3InstantiateCoSimulation", Ok(Interface::CoSimulation));
-        unsafe {
-            guard::instantiate::<M, Fmi3>(
-                function,
-                logger,
-                interface,
-                instantiation_token,
-                option,
-                details,
-            )
-        }
+        let checks = (interface, instantiation_token, option);
+        unsafe { guard::instantiate::<M, Fmi3>(function, logger, checks, details) }
     }
 
     /// `fmi3InstantiateScheduledExecution`: NULL, after logging why.
@@ -297,16 +281,8 @@ mod functions {
         let logger =
             || unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
         let function = "fmi3InstantiateScheduledExecution";
-        unsafe {
-            guard::instantiate::<M, Fmi3>(
-                function,
-                logger,
-                interface,
-                instantiation_token,
-                None,
-                String::new,
-            )
-        }
+        let checks = (interface, instantiation_token, None);
+        unsafe { guard::instantiate::<M, Fmi3>(function, logger, checks, String::new) }
     }
 
     pub unsafe extern "C" fn fmi3FreeInstance<M: Model>(instance: fmi3Instance) {
