@@ -6,22 +6,12 @@ use crate::core::state::State;
 use crate::core::values::{check_partials, variable};
 use crate::description::effective_initial;
 use crate::model::Model;
-use crate::status::{error, Fail, FmiResult, Res};
+use crate::status::{error, FmiResult, Res};
 use crate::var::{Causality, Initial, Variable};
 
 /// A body the state table never runs (its mask is empty: the refusal names the reason).
 pub(super) fn unreachable() -> FmiResult {
     error!("not offered by this FMU")
-}
-
-/// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment` (a tolerance that
-/// is not finite and positive ignored with a warning), then Initialization Mode.
-pub(super) fn enter_initialization_mode<M: Model>(
-    inst: &mut Instance<M>, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
-) -> FmiResult {
-    let res = inst.setup_experiment(tolerance, start_time, stop_time)?;
-    inst.enter_initialization_mode()?;
-    Ok(res)
 }
 
 /// `fmi3GetDirectionalDerivative` (`sensitivity = J seed`, as `fmi2GetDirectionalDerivative`)
@@ -99,7 +89,7 @@ fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>
 /// The dependencies of `vr` in the current state: those its `ModelStructure` entry lists, or
 /// every known where it lists none (section 2.4.8: "If dependencies is not present, it must be
 /// assumed that the unknown depends on all knowns").
-fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
+pub(super) fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
     variable::<M, Fmi3>(vr)?;
     match unknowns(inst)?.into_iter().find(|(u, _)| *u == vr) {
         Some((_, Some(d))) => Ok(d),
@@ -109,13 +99,6 @@ fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>>
             error!("'{name}' (value reference {vr}) is no unknown of the model structure in this state")
         }
     }
-}
-
-pub(super) fn number_of_dependencies<M: Model>(
-    inst: &mut Instance<M>, vr: u32, n: &mut usize,
-) -> FmiResult {
-    *n = dependencies_of(inst, vr)?.len();
-    Ok(Res::Ok)
 }
 
 /// `fmi3GetVariableDependencies`: `nDependencies` must be what
@@ -145,32 +128,4 @@ pub(super) fn dependencies<M: Model>(
         kinds[i] = fmi3DependencyKind_fmi3Dependent;
     }
     Ok(Res::Ok)
-}
-
-/// `fmi3DoStep`'s out-arguments.
-pub(super) type StepOut<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut f64);
-
-/// `fmi3DoStep`: the shared step, then its out-arguments ([`step_out`]).
-pub(super) fn do_step<M: Model>(
-    inst: &mut Instance<M>, tc: f64, h: f64, out: StepOut<'_>,
-) -> FmiResult {
-    let outcome = inst.do_step(tc, h);
-    let discarded = matches!(outcome, Err(Fail::Discard(_)));
-    step_out(out, discarded, inst.sim.last_successful_time);
-    outcome
-}
-
-/// The out-arguments of a step that returned (completed, failed or `discarded`): never an
-/// event or an early return. A discard leaves the instance in Step
-/// Mode after a discarded step, with `terminateSimulation` true: a model discards only when it
-/// cannot go on from `lastSuccessfulTime`.
-#[inline]
-pub(super) fn step_out(
-    (event_handling_needed, terminate_simulation, early_return, last_successful_time): StepOut<'_>,
-    discarded: bool, last: f64,
-) {
-    *event_handling_needed = false;
-    *early_return = false;
-    *terminate_simulation = discarded;
-    *last_successful_time = last;
 }

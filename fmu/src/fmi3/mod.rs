@@ -36,7 +36,7 @@ use crate::core::state::{Call, Interface, State};
 use crate::core::{Api, Name, Type};
 use crate::logging::{Callback, Logger};
 use crate::model::Model;
-use crate::status::{Fail, FmiResult};
+use crate::status::{Fail, FmiResult, Res};
 use crate::var::Kind;
 use c::*;
 
@@ -306,14 +306,14 @@ mod functions {
         instance: fmi3Instance, tolerance_defined: fmi3Boolean, tolerance: fmi3Float64,
         start_time: fmi3Float64, stop_time_defined: fmi3Boolean, stop_time: fmi3Float64,
     ) -> fmi3Status {
+        let (tolerance, stop_time) =
+            (tolerance_defined.then_some(tolerance), stop_time_defined.then_some(stop_time));
         unsafe {
             guard::<M>(instance, &state::ENTER_INITIALIZATION_MODE, move |inst| {
-                imp::enter_initialization_mode(
-                    inst,
-                    tolerance_defined.then_some(tolerance),
-                    start_time,
-                    stop_time_defined.then_some(stop_time),
-                )
+                // The experiment of `fmi2SetupExperiment`, then Initialization Mode.
+                let res = inst.setup_experiment(tolerance, start_time, stop_time)?;
+                inst.enter_initialization_mode()?;
+                Ok(res)
             })
         }
     }
@@ -571,13 +571,12 @@ mod functions {
     pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies<M: Model>(
         instance: fmi3Instance, value_reference: fmi3ValueReference, n_dependencies: *mut usize,
     ) -> fmi3Status {
+        let call = &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES;
         unsafe {
-            guard::<M>(instance, &state::GET_NUMBER_OF_VARIABLE_DEPENDENCIES, move |inst| {
-                imp::number_of_dependencies(
-                    inst,
-                    value_reference,
-                    out(n_dependencies, "nDependencies")?,
-                )
+            guard::<M>(instance, call, move |inst| {
+                *out(n_dependencies, "nDependencies")? =
+                    imp::dependencies_of(inst, value_reference)?.len();
+                Ok(Res::Ok)
             })
         }
     }
@@ -924,19 +923,20 @@ mod functions {
         event_handling_needed: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
         early_return: *mut fmi3Boolean, last_successful_time: *mut fmi3Float64,
     ) -> fmi3Status {
+        let (tc, h) = (current_communication_point, communication_step_size);
         unsafe {
             guard::<M>(instance, &state::DO_STEP, move |inst| {
-                imp::do_step(
-                    inst,
-                    current_communication_point,
-                    communication_step_size,
-                    (
-                        out(event_handling_needed, "eventHandlingNeeded")?,
-                        out(terminate_simulation, "terminateSimulation")?,
-                        out(early_return, "earlyReturn")?,
-                        out(last_successful_time, "lastSuccessfulTime")?,
-                    ),
-                )
+                let event_handling_needed = out(event_handling_needed, "eventHandlingNeeded")?;
+                let terminate_simulation = out(terminate_simulation, "terminateSimulation")?;
+                let early_return = out(early_return, "earlyReturn")?;
+                let last_successful_time = out(last_successful_time, "lastSuccessfulTime")?;
+                let outcome = inst.do_step(tc, h);
+                // Never an event or an early return; a discard leaves Step Mode with
+                // terminateSimulation: a model discards only when it cannot go on.
+                (*event_handling_needed, *early_return) = (false, false);
+                *terminate_simulation = matches!(outcome, Err(Fail::Discard(_)));
+                *last_successful_time = inst.sim.last_successful_time;
+                outcome
             })
         }
     }
