@@ -89,6 +89,8 @@ pub enum Name {
     Nominals,
     /// The array of `SetDebugLogging`.
     Categories,
+    /// The orders of `GetRealOutputDerivatives`.
+    Orders,
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that

@@ -215,6 +215,37 @@ pub(crate) unsafe fn set_reals<M: Model, V: Api>(
     unsafe { guard_or(c, call, accept, body) }
 }
 
+/// `GetRealOutputDerivatives`, `GetOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only,
+/// orders 1 to `maxOutputDerivativeOrder`.
+pub(crate) unsafe fn get_output_derivatives<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize), orders: *const i32,
+    (values, n_values): (*mut f64, usize),
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let vrs = unsafe { slice(vr, nvr, V::name(Name::ValueReferences)) }?;
+        let orders = unsafe { slice(orders, nvr, V::name(Name::Orders)) }?;
+        check_n_values(nvr, n_values)?;
+        let out = unsafe { slice_mut(values, nvr, V::name(Name::Values)) }?;
+        let max = M::INFO.capabilities.max_output_derivative_order;
+        if max == 0 {
+            return error!("not supported by this model (maxOutputDerivativeOrder is 0)");
+        }
+        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out) {
+            let v = real_of_causality::<M, V>(vr, Causality::Output, "an output")?;
+            if order < 1 || order.unsigned_abs() > max {
+                let name = v.name;
+                return error!(
+                    "derivative of '{name}': expected an order in 1..={max} but was {order}"
+                );
+            }
+            let (model, values) = (&inst.sim.model, &inst.sim.values);
+            *o = model.output_derivative(values, vr, order.unsigned_abs()).map_err(error_only)?;
+        }
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, call, body) }
+}
+
 impl<M: Model, V: Api> Instance<M, V> {
     /// Every type checked first, then (in Initialization Mode, Event Mode and Continuous-Time
     /// Mode, after a change) the model's values brought up to date, then the values read.
@@ -313,32 +344,6 @@ impl<M: Model, V: Api> Instance<M, V> {
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             // `order` was checked to be in 1..=MAX_ORDER above.
             self.sim.input_derivatives.set(vr, order.unsigned_abs(), x);
-        }
-        Ok(Res::Ok)
-    }
-
-    /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only, orders 1 to
-    /// `maxOutputDerivativeOrder`.
-    pub(crate) fn get_output_derivatives(
-        &mut self, vrs: &[u32], orders: &[i32], out: &mut [f64],
-    ) -> FmiResult {
-        let max = M::INFO.capabilities.max_output_derivative_order;
-        if max == 0 {
-            return error!("not supported by this model (maxOutputDerivativeOrder is 0)");
-        }
-        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out) {
-            let v = real_of_causality::<M, V>(vr, Causality::Output, "an output")?;
-            if order < 1 || order.unsigned_abs() > max {
-                return error!(
-                    "derivative of '{}': expected an order in 1..={max} but was {order}",
-                    v.name
-                );
-            }
-            *o = self
-                .sim
-                .model
-                .output_derivative(&self.sim.values, vr, order.unsigned_abs())
-                .map_err(error_only)?;
         }
         Ok(Res::Ok)
     }

@@ -87,6 +87,7 @@ impl Api for Fmi2 {
             Name::StatesArray => "x[]",
             Name::Nominals => "x_nominal[]",
             Name::Categories => "categories",
+            Name::Orders => "order[]",
         }
     }
 
@@ -500,15 +501,8 @@ mod functions {
         c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
         value: *mut fmi2Real,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_REAL_OUTPUT_DERIVATIVES, move |inst| {
-                inst.get_output_derivatives(
-                    slice(vr, nvr, "vr[]")?,
-                    slice(order, nvr, "order[]")?,
-                    slice_mut(value, nvr, "value[]")?,
-                )
-            })
-        }
+        let (call, values) = (&state::GET_REAL_OUTPUT_DERIVATIVES, (value, nvr));
+        unsafe { values::get_output_derivatives::<M, Fmi2>(c, call, (vr, nvr), order, values) }
     }
 
     /// `fmi2CancelStep`: only allowed in stepInProgress, which this FMU never

@@ -87,6 +87,7 @@ impl Api for Fmi3 {
             Name::StatesArray => "continuousStates[]",
             Name::Nominals => "nominals[]",
             Name::Categories => "categories[]",
+            Name::Orders => "orders[]",
         }
     }
 
@@ -902,14 +903,9 @@ mod functions {
         instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize,
         orders: *const fmi3Int32, values: *mut fmi3Float64, n_values: usize,
     ) -> fmi3Status {
+        let (call, values) = (&state::GET_OUTPUT_DERIVATIVES, (values, n_values));
         unsafe {
-            guard::<M>(instance, &state::GET_OUTPUT_DERIVATIVES, move |inst| {
-                inst.get_output_derivatives(
-                    slice(vr, nvr, "valueReferences[]")?,
-                    slice(orders, nvr, "orders[]")?,
-                    values::values_mut(values, nvr, n_values)?,
-                )
-            })
+            values::get_output_derivatives::<M, Fmi3>(instance, call, (vr, nvr), orders, values)
         }
     }
 
