@@ -48,9 +48,7 @@ fn html_id(s: &str) -> String {
 
 /// `s` as one Markdown table cell: pipes escaped, line breaks as spaces.
 fn md(s: &str) -> String {
-    s.replace('\\', "\\\\")
-        .replace('|', "\\|")
-        .replace(['\r', '\n'], " ")
+    s.replace('\\', "\\\\").replace('|', "\\|").replace(['\r', '\n'], " ")
 }
 
 /// `documentation/index.html` of `M`'s FMI `fmi` archive with binaries for `platforms` (as
@@ -66,11 +64,8 @@ pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
     let identity = xml::identity(fmi, info, variables).unwrap_or_else(|e| panic!("{e}"));
     let caps = &info.capabilities;
     let id = escape(info.model_identifier);
-    let interfaces = if caps.model_exchange {
-        "Model Exchange, Co-Simulation"
-    } else {
-        "Co-Simulation"
-    };
+    let interfaces =
+        if caps.model_exchange { "Model Exchange, Co-Simulation" } else { "Co-Simulation" };
     let version = fmi.number();
     let mut o = String::with_capacity(4096 + 400 * variables.len());
     o.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
@@ -122,10 +117,7 @@ pub fn html<M: Model>(fmi: Fmi, platforms: &[String]) -> String {
     o.push_str("</tbody>\n</table>\n<h2>Default experiment</h2>\n<table>\n<tbody>\n");
     for (k, v) in experiment.into_iter().flatten() {
         let v = escape(&real(v));
-        let _ = writeln!(
-            o,
-            "<tr><th scope=\"row\">{k}</th><td class=\"num\">{v}</td></tr>"
-        );
+        let _ = writeln!(o, "<tr><th scope=\"row\">{k}</th><td class=\"num\">{v}</td></tr>");
     }
     o.push_str("</tbody>\n</table>\n<h2>Variables</h2>\n<table>\n<thead>\n<tr>");
     let columns = "VR Name Causality Variability Initial Type Start Unit Min Max Description";
@@ -202,11 +194,8 @@ pub fn markdown_table<M: Model>() -> String {
         );
     }
     for t in types {
-        let items: Vec<String> = t
-            .items
-            .iter()
-            .map(|(name, value, _)| format!("{value} = `{}`", md(name)))
-            .collect();
+        let items: Vec<String> =
+            t.items.iter().map(|(name, value, _)| format!("{value} = `{}`", md(name))).collect();
         let _ = write!(o, "\nEnumeration `{}`: {}.\n", md(t.name), items.join(", "));
     }
     o

@@ -14,7 +14,8 @@
 //! - [`fmi2`], [`fmi3`]: the adapters, each with its C types, its state table, its C functions
 //!   (plain generic functions, `fmu::fmi2::fmi2DoStep::<M>`) and its words for the core;
 //!   `fmi2`'s C types are [`c`]. Neither imports the other; the core imports neither.
-//! - `export`: [`export_fmu!`], the `#[no_mangle]` one-line forwards of both versions.
+//! - [`export_fmu!`]: the `#[no_mangle]` one-line forwards of both versions, which the
+//!   attribute `#[fmu_macros::exports]` writes from the C functions' own signatures.
 //! - [`description`] (also [`xml`]): `modelDescription.xml` from a declaration, the checks of
 //!   the declaration, the rules of section 2.2.7, units, the GUID and the one XML writer.
 //! - [`docs`]: the HTML documentation and the README's variable tables.
@@ -39,7 +40,6 @@
 //!   `fmi2Instantiate` was given.
 //! - No global mutable state in this layer: instances are independent and `Send`.
 
-mod export;
 mod model;
 mod var;
 
@@ -64,3 +64,18 @@ pub use fmi2::c;
 
 pub use logging::LOG_CATEGORIES;
 pub use version::Fmi;
+
+/// Exports every FMI 2.0 function (co-simulation and Model Exchange: `fmi2Instantiate` refuses
+/// `fmi2ModelExchange` unless the model offers it) and every FMI 3.0 function for model type
+/// `$model`, with the standards' C names and signatures: the `#[no_mangle]` one-line forwards
+/// that `#[fmu_macros::exports]` writes from the functions of [`fmi2`] and [`fmi3`]. Call it
+/// once, at the root of the model's one-line FMU crate (`crate-type = ["cdylib"]`):
+/// `fmu::export_fmu!(my_model::MyModel);`. Only that crate calls it, so the model crate stays
+/// a plain library that any binary can link beside other models.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::__fmi2_exports!($model);
+        $crate::__fmi3_exports!($model);
+    };
+}

@@ -17,37 +17,23 @@ use crate::c::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
     fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
-use std::ffi::{CStr, CString};
+use std::ffi::{c_void, CStr, CString};
+use std::os::raw::c_char;
 
 /// The log categories of every FMU of this layer, `(name, description)`, in the order of
 /// `modelDescription.xml`'s `LogCategories`. `{fmi}` in a description is the prefix of the
 /// version's statuses (`fmi2`, `fmi3`: [`crate::Fmi::prefix`]), which each version's model
 /// description writes out.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusWarning",
-        "Messages of calls that return {fmi}Warning",
-    ),
-    (
-        "logStatusDiscard",
-        "Messages of calls that return {fmi}Discard",
-    ),
-    (
-        "logStatusError",
-        "Messages of calls that return {fmi}Error (always reported)",
-    ),
-    (
-        "logStatusFatal",
-        "Messages of calls that return {fmi}Fatal (always reported)",
-    ),
+    ("logStatusWarning", "Messages of calls that return {fmi}Warning"),
+    ("logStatusDiscard", "Messages of calls that return {fmi}Discard"),
+    ("logStatusError", "Messages of calls that return {fmi}Error (always reported)"),
+    ("logStatusFatal", "Messages of calls that return {fmi}Fatal (always reported)"),
     (
         "logEvents",
         "State-machine transitions: initialization, steps, termination, reset, FMU states",
     ),
-    (
-        "logAll",
-        "A trace of every FMI function call; enabling it enables every category",
-    ),
+    ("logAll", "A trace of every FMI function call; enabling it enables every category"),
 ];
 
 /// A category of [`LOG_CATEGORIES`], by position.
@@ -90,11 +76,7 @@ impl LogSettings {
     /// `loggingOn` of `fmi2Instantiate`: every category, on or off.
     #[must_use]
     pub const fn new(logging_on: bool) -> Self {
-        Self {
-            logging_on,
-            enabled: [true; CATEGORY_COUNT],
-            traces: logging_on,
-        }
+        Self { logging_on, enabled: [true; CATEGORY_COUNT], traces: logging_on }
     }
 
     /// `fmi2SetDebugLogging(loggingOn, categories)`: an empty list means every category.
@@ -102,10 +84,7 @@ impl LogSettings {
     pub fn set(&mut self, logging_on: bool, categories: &[&[u8]]) -> Result<(), String> {
         let mut enabled = [categories.is_empty(); CATEGORY_COUNT];
         for name in categories {
-            match LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n.as_bytes() == *name)
-            {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n.as_bytes() == *name) {
                 Some(i) => enabled[i] = true,
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
@@ -120,11 +99,7 @@ impl LogSettings {
         if enabled[Category::All as usize] {
             enabled = [true; CATEGORY_COUNT];
         }
-        *self = Self {
-            logging_on,
-            enabled,
-            traces: logging_on && enabled[Category::All as usize],
-        };
+        *self = Self { logging_on, enabled, traces: logging_on && enabled[Category::All as usize] };
         Ok(())
     }
 
@@ -156,7 +131,7 @@ pub struct Logger {
 
 /// The host's logger, of the FMI version the instance was made by.
 #[derive(Clone, Copy, Debug)]
-enum Callback {
+pub(crate) enum Callback {
     Fmi2(fmi2CallbackLogger),
     Fmi3(crate::fmi3::c::fmi3LogMessageCallback),
 }
@@ -167,40 +142,20 @@ enum Callback {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    #[must_use]
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: CString,
-        logging_on: bool,
-    ) -> Self {
-        Self {
-            callback: Callback::Fmi2(callback),
-            environment,
-            instance_name,
-            settings: LogSettings::new(logging_on),
-        }
-    }
-
-    /// A logger for an FMI 3.0 instance: `logMessage` has no instance name and no format.
-    #[must_use]
-    pub fn new_fmi3(
-        callback: crate::fmi3::c::fmi3LogMessageCallback,
-        environment: crate::fmi3::c::fmi3InstanceEnvironment,
-        instance_name: CString,
-        logging_on: bool,
-    ) -> Self {
-        Self {
-            callback: Callback::Fmi3(callback),
-            environment,
-            instance_name,
-            settings: LogSettings::new(logging_on),
-        }
-    }
-
-    #[must_use]
-    pub fn instance_name(&self) -> &CStr {
-        &self.instance_name
+    /// A new instance's logger, with the FMU's own copy of the host's instance name (NULL:
+    /// `(null)`), and whether the host gave one.
+    ///
+    /// # Safety
+    /// `name` is NULL or NUL-terminated.
+    pub(crate) unsafe fn new(
+        callback: Callback, environment: *mut c_void, name: *const c_char, logging_on: bool,
+    ) -> (Self, bool) {
+        // SAFETY: non-null, NUL-terminated by the host; copied here.
+        let name = (!name.is_null()).then(|| unsafe { CStr::from_ptr(name) }.to_owned());
+        let named = name.is_some();
+        let instance_name = name.unwrap_or_else(|| c"(null)".to_owned());
+        let settings = LogSettings::new(logging_on);
+        (Self { callback, environment, instance_name, settings }, named)
     }
 
     /// Sends the message `message()` builds, if `category` is sent; `message` is not called

@@ -19,9 +19,7 @@ pub struct DeclarationError {
 impl fmt::Display for DeclarationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "the declaration of model {} is invalid:", self.model)?;
-        self.problems
-            .iter()
-            .try_for_each(|p| write!(f, "\n  - {p}"))
+        self.problems.iter().try_for_each(|p| write!(f, "\n  - {p}"))
     }
 }
 
@@ -38,9 +36,7 @@ fn check_string(what: &str, s: &str, p: &mut Vec<String>) {
 pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     let id = info.model_identifier;
     let mut chars = id.chars();
-    let head = chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    let head = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
     if !(head && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')) {
         p.push(format!(
             "model_identifier {id:?} is not a C identifier (it names the shared library and the FMU)"
@@ -67,9 +63,7 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
         ));
     }
     if let Some(t) = e.tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
-        p.push(format!(
-            "default experiment: expected a positive tolerance but was {t}"
-        ));
+        p.push(format!("default experiment: expected a positive tolerance but was {t}"));
     }
 }
 
@@ -83,11 +77,7 @@ pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
             p.push(format!("enumeration type {ty} is declared twice"));
         }
         check_string(&format!("enumeration type {ty}"), ty, p);
-        check_string(
-            &format!("description of enumeration type {ty}"),
-            t.description,
-            p,
-        );
+        check_string(&format!("description of enumeration type {ty}"), t.description, p);
         if t.items.is_empty() {
             p.push(format!("enumeration type {ty} has no items"));
         }
@@ -97,21 +87,13 @@ pub(super) fn check_types(types: &[EnumType], p: &mut Vec<String>) {
                 p.push(format!("enumeration type {ty}: an item has no name"));
             }
             if before.iter().any(|o| o.0 == name) {
-                p.push(format!(
-                    "enumeration type {ty}: item name {name} is declared twice"
-                ));
+                p.push(format!("enumeration type {ty}: item name {name} is declared twice"));
             }
             if before.iter().any(|o| o.1 == value) {
-                p.push(format!(
-                    "enumeration type {ty}: item value {value} is declared twice"
-                ));
+                p.push(format!("enumeration type {ty}: item value {value} is declared twice"));
             }
             check_string(&format!("enumeration type {ty}: item"), name, p);
-            check_string(
-                &format!("enumeration type {ty}: item {name}"),
-                description,
-                p,
-            );
+            check_string(&format!("enumeration type {ty}: item {name}"), description, p);
         }
     }
 }
@@ -122,19 +104,14 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         p.push("a variable has an empty name".into());
     }
     if name.contains(['\r', '\n', '\t']) {
-        p.push(format!(
-            "variable {name:?}: flat names cannot contain CR, LF or TAB"
-        ));
+        p.push(format!("variable {name:?}: flat names cannot contain CR, LF or TAB"));
     }
     check_string(&format!("variable name {name:?}"), name, p);
     check_string(&format!("description of variable {name}"), v.description, p);
 
     let (c, var) = (v.causality, v.variability);
-    let combination = format!(
-        "causality {} with variability {}",
-        causality_name(c),
-        variability_name(var)
-    );
+    let combination =
+        format!("causality {} with variability {}", causality_name(c), variability_name(var));
     let allowed = allowed_initials(c, var);
     match v.initial {
         _ if !combination_allowed(c, var) => p.push(format!(
@@ -173,13 +150,9 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         p.push(format!("variable {name}: {what} needs a start value"));
     }
     if has_start && c == Causality::Independent {
-        p.push(format!(
-            "variable {name}: the independent variable cannot have a start value"
-        ));
+        p.push(format!("variable {name}: the independent variable cannot have a start value"));
     } else if has_start && combination_allowed(c, var) && initial == Some(Initial::Calculated) {
-        p.push(format!(
-            "variable {name}: initial calculated cannot have a start value"
-        ));
+        p.push(format!("variable {name}: initial calculated cannot have a start value"));
     }
 
     for (what, x) in [("min", v.min), ("max", v.max)] {
@@ -192,9 +165,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
             (Some(x), Kind::Integer { .. } | Kind::Enumeration { .. })
                 if x.fract() != 0.0 || x < f64::from(i32::MIN) || x > f64::from(i32::MAX) =>
             {
-                p.push(format!(
-                    "variable {name}: {what} {x} is not a 32-bit integer"
-                ));
+                p.push(format!("variable {name}: {what} {x} is not a 32-bit integer"));
             }
             _ => {}
         }
@@ -210,21 +181,13 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         Kind::Boolean { .. } => None,
     };
     if let Some(s) = start.filter(|s| !s.is_finite()) {
-        p.push(format!(
-            "variable {name}: expected a finite start value but was {s}"
-        ));
+        p.push(format!("variable {name}: expected a finite start value but was {s}"));
     }
     if let Some(s) = start.filter(|&s| s < lo || s > hi) {
-        p.push(format!(
-            "variable {name}: start {s} is outside [{}, {}]",
-            real(lo),
-            real(hi)
-        ));
+        p.push(format!("variable {name}: start {s} is outside [{}, {}]", real(lo), real(hi)));
     }
     if v.unit.is_some() && !matches!(v.kind, Kind::Real { .. }) {
-        p.push(format!(
-            "variable {name}: only Real variables have a unit in FMI 2.0"
-        ));
+        p.push(format!("variable {name}: only Real variables have a unit in FMI 2.0"));
     }
     let Kind::Enumeration { type_name, start } = v.kind else {
         return;
@@ -234,11 +197,8 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
             "variable {name}: enumeration type {type_name:?} is not in the model's types"
         )),
         (Some(t), Some(s)) if !t.items.iter().any(|i| i.1 == s) => {
-            let values: Vec<String> = t
-                .items
-                .iter()
-                .map(|i| format!("{} ({})", i.1, i.0))
-                .collect();
+            let values: Vec<String> =
+                t.items.iter().map(|i| format!("{} ({})", i.1, i.0)).collect();
             p.push(format!(
                 "variable {name}: start {s} is not an item of {type_name}, expected one of {}",
                 values.join(", ")

@@ -25,10 +25,8 @@ use std::fmt::Write as _;
 /// The `generationTool` attributes of FMI 2.0 and FMI 3.0. They carry no version on purpose:
 /// the identity hashes the whole description, and a new release of the tool alone must not
 /// change a model's GUID.
-const GENERATION_TOOL: [&str; 2] = [
-    "fmu (the FMI 2.0 layer of this workspace)",
-    "fmu (the FMI layer of this workspace, FMI 3.0)",
-];
+const GENERATION_TOOL: [&str; 2] =
+    ["fmu (the FMI 2.0 layer of this workspace)", "fmu (the FMI layer of this workspace, FMI 3.0)"];
 
 /// The `modelDescription.xml` of `M`.
 ///
@@ -101,9 +99,7 @@ pub fn instantiation_token<M: Model>() -> String {
 fn guid_of_text(text: &str) -> String {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
-    let h = text
-        .bytes()
-        .fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
+    let h = text.bytes().fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
     // RFC 9562 version 8 and variant bits, so the GUID is a well-formed UUID.
     let h = (h & !(0xf << 76) & !(0x3 << 62)) | (0x8 << 76) | (0x2 << 62);
     let x = format!("{h:032x}");
@@ -132,11 +128,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
          command; edit the declaration, not this file. -->\n",
     );
     let identity_name = if v2 { "guid" } else { "instantiationToken" };
-    let mut root = vec![
-        ("fmiVersion", fmi.number()),
-        ("modelName", id),
-        (identity_name, identity),
-    ];
+    let mut root = vec![("fmiVersion", fmi.number()), ("modelName", id), (identity_name, identity)];
     let optional = [
         ("description", info.description),
         ("author", info.author),
@@ -176,10 +168,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
             ("canSerializeFMUstate", "true"),
             ("providesDirectionalDerivative", directional),
         ];
-        (
-            [&head[..], &me, &shared].concat(),
-            [&head[..], &cs, &shared].concat(),
-        )
+        ([&head[..], &me, &shared].concat(), [&head[..], &cs, &shared].concat())
     } else {
         let head = [
             ("modelIdentifier", id),
@@ -317,11 +306,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         if let Some(d) = s.derivative[i] {
             attr(&mut o, "derivative", &number(d));
         }
-        o.push_str(if v2 {
-            "/>\n    </ScalarVariable>\n"
-        } else {
-            "/>\n"
-        });
+        o.push_str(if v2 { "/>\n    </ScalarVariable>\n" } else { "/>\n" });
     }
     if !v2 {
         let vr = s.variables.len();
@@ -337,10 +322,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
     let ms = &s.model_structure;
     for (names, list) in [
         (["Outputs", "Output"], &ms.outputs),
-        (
-            ["Derivatives", "ContinuousStateDerivative"],
-            &ms.derivatives,
-        ),
+        (["Derivatives", "ContinuousStateDerivative"], &ms.derivatives),
         (["InitialUnknowns", "InitialUnknown"], &ms.initial_unknowns),
     ] {
         // FMI 2.0 groups the unknowns; its schema wants at least one in each group present.

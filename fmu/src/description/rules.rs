@@ -21,8 +21,7 @@ pub const fn combination_allowed(causality: Causality, variability: Variability)
 /// The `initial` values section 2.2.7 allows for a valid combination (the default first).
 #[must_use]
 pub const fn allowed_initials(
-    causality: Causality,
-    variability: Variability,
+    causality: Causality, variability: Variability,
 ) -> &'static [Initial] {
     use Causality as C;
     use Initial as I;
@@ -42,9 +41,7 @@ pub const fn allowed_initials(
 /// allowed (inputs, the independent variable) or the combination itself is not.
 #[must_use]
 pub fn effective_initial(v: &Variable) -> Option<Initial> {
-    v.initial.or(allowed_initials(v.causality, v.variability)
-        .first()
-        .copied())
+    v.initial.or(allowed_initials(v.causality, v.variability).first().copied())
 }
 
 /// The `initial` attribute the model description writes for `v`: the effective one, where

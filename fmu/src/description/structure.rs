@@ -43,8 +43,7 @@ pub(super) struct Structure<'a> {
 
 impl<'a> Structure<'a> {
     pub(super) fn check(
-        info: &'a ModelInfo,
-        variables: &'a [Variable],
+        info: &'a ModelInfo, variables: &'a [Variable],
     ) -> Result<Self, DeclarationError> {
         let mut p = Vec::new();
         check_info(info, &mut p);
@@ -139,10 +138,7 @@ impl<'a> Structure<'a> {
                 out.sort_unstable();
                 out
             });
-            Unknown {
-                index: i + 1,
-                dependencies,
-            }
+            Unknown { index: i + 1, dependencies }
         };
 
         let computed = |v: &Variable| !matches!(effective_initial(v), None | Some(Initial::Exact));
@@ -194,17 +190,7 @@ impl<'a> Structure<'a> {
             let model = info.model_identifier.to_owned();
             return Err(DeclarationError { model, problems: p });
         }
-        let model_structure = ModelStructure {
-            outputs,
-            derivatives,
-            initial_unknowns,
-        };
-        Ok(Self {
-            info,
-            variables,
-            derivative,
-            units,
-            model_structure,
-        })
+        let model_structure = ModelStructure { outputs, derivatives, initial_unknowns };
+        Ok(Self { info, variables, derivative, units, model_structure })
     }
 }

@@ -13,27 +13,16 @@
 //! Co-Simulation) and a reason.
 
 use super::Fmi3;
+use crate::core::state::READY as STEP;
 use crate::core::state::{Call, Interface, State};
+use crate::core::state::{CONTINUOUS, DISCARDED, ERROR, EVENT, INIT, INSTANTIATED, TERMINATED};
 use crate::core::Api;
 
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
 #[must_use]
 pub fn states(interface: Interface) -> Vec<State> {
-    Fmi3::STATES
-        .iter()
-        .copied()
-        .filter(|s| s.belongs_to(interface))
-        .collect()
+    Fmi3::STATES.iter().copied().filter(|s| s.belongs_to(interface)).collect()
 }
-
-const INSTANTIATED: u16 = State::Instantiated.bit();
-const INIT: u16 = State::InitializationMode.bit();
-const STEP: u16 = State::ReadyToStep.bit();
-const DISCARDED: u16 = State::StepDiscarded.bit();
-const EVENT: u16 = State::EventMode.bit();
-const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
-const TERMINATED: u16 = State::Terminated.bit();
-const ERROR: u16 = State::Error.bit();
 
 const CS: Interface = Interface::CoSimulation;
 const ME: Interface = Interface::ModelExchange;
@@ -132,12 +121,9 @@ calls! {
 /// Step Mode follows `fmi3ExitInitializationMode` directly (section 4.3.1 without Event
 /// Mode), so there is no Event Mode to leave.
 pub const ENTER_STEP_MODE: Call = Call::absent("fmi3EnterStepMode", NO_EVENT_MODE);
-pub const GET_OUTPUT_DERIVATIVES: Call = Call::of(
-    CS,
-    "fmi3GetOutputDerivatives",
-    STEP | DISCARDED | TERMINATED | ERROR,
-)
-.because(CS_ONLY);
+pub const GET_OUTPUT_DERIVATIVES: Call =
+    Call::of(CS, "fmi3GetOutputDerivatives", STEP | DISCARDED | TERMINATED | ERROR)
+        .because(CS_ONLY);
 pub const DO_STEP: Call = Call::of(CS, "fmi3DoStep", STEP).because(CS_ONLY);
 
 pub const ACTIVATE_MODEL_PARTITION: Call = Call::absent("fmi3ActivateModelPartition", NO_SE);
