@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from tcipc.fmu import Slave
+from tcipc.fmi import Slave
 
 ROOT = Path(__file__).resolve().parents[1]
 DIST = Path(os.environ.get("TCIPC_DIST", ROOT / "dist"))

@@ -7,7 +7,7 @@ import math
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
 
-from tcipc.oracle import rhs
+from tcipc.sim.oracle import rhs
 
 #: Longest RK4 substep [s]: ten per 1e-3 s step; halving it changes no digit of the closed
 #: loop's CSV (12 significant digits) over the paper's first 2 s.

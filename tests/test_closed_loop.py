@@ -1,9 +1,9 @@
-"""Closed loop of the two FMUs (tcipc.master): the paper's scenario, the reaching bound of
+"""Closed loop of the two FMUs (tcipc.sim.master): the paper's scenario, the reaching bound of
 docs/model.md, the behaviour over initial-state scales, sine tracking, and the Jacobi order.
 
 The bounds asserted here were measured with ``scripts/experiment`` / ``scripts/cosim`` (the
 commands are in each comment) and agree with the independent Python closed loop of
-``tcipc.reference_model``; they pin what is true of the FMUs, not what the paper claims.
+``tcipc.sim.reference_model``; they pin what is true of the FMUs, not what the paper claims.
 """
 
 from __future__ import annotations
@@ -11,9 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tcipc import master
-from tcipc.master import Reference, Scenario, run_scenario
-from tcipc.metrics import compute_metrics, fixed_time_reaching_bound, reaching_bound, settle_time
+from tcipc.sim import scenario as master
+from tcipc.sim.master import run_scenario
+from tcipc.sim.metrics import compute_metrics, fixed_time_reaching_bound, reaching_bound, settle_time
+from tcipc.sim.scenario import Reference, Scenario
 
 H = 1e-3
 PAPER_X0 = np.array(master.PAPER_X0)

@@ -18,8 +18,10 @@ from pathlib import Path
 import pytest
 from dask.distributed import Client
 
-from tcipc import sweep
-from tcipc.cluster import ProcessCluster, workers_by_name
+from tcipc.dask.cluster import ProcessCluster, workers_by_name
+from tcipc.studies.sweep import aggregate as sweep_aggregate
+from tcipc.studies.sweep import design as sweep_design
+from tcipc.studies.sweep import run as sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = str(ROOT / "scripts" / "sweep")
@@ -41,7 +43,7 @@ def comparable(rows):
 
 def local_rows(samples, plant_fmu, controller_fmu):
     """The same rows computed in this process, without Dask."""
-    return sweep.run_batch(samples, sweep.LAWS, SMALL["stop"], SMALL["step"], SMALL["order"], SMALL["tail"],
+    return sweep.run_batch(samples, sweep_design.LAWS, SMALL["stop"], SMALL["step"], SMALL["order"], SMALL["tail"],
                            SMALL["success_bound"], Path(plant_fmu).read_bytes(), Path(controller_fmu).read_bytes())
 
 
@@ -84,7 +86,7 @@ def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plan
                                                                    env_with_the_wheel):
     """On the native engine (the default), the scheduler and workers running the installed wheel."""
     python, env = env_with_the_wheel
-    samples = sweep.make_samples(150, seed=9)
+    samples = sweep_design.make_samples(150, seed=9)
     out = tmp_path / "cluster.csv"
     with ProcessCluster(tmp_path / "cluster", dask=[python, "-m", "dask"], env=env) as cluster:
         address = cluster.start_scheduler()
@@ -115,8 +117,8 @@ def test_a_killed_worker_loses_no_row_and_a_new_worker_takes_work(tmp_path, plan
             wait_for(c_busy_or_done, 60, "a batch on worker c")
             assert took, "worker c never ran a batch: the scheduler did not hand it queued work"
             assert run.wait(timeout=120) == 0, cluster.log("sweep")
-    rows = sweep.read_csv(out)
-    assert [(r["sample"], r["law"]) for r in rows] == [(s["sample"], law) for s in samples for law in sweep.LAWS]
+    rows = sweep_aggregate.read_csv(out)
+    assert [(r["sample"], r["law"]) for r in rows] == [(s["sample"], law) for s in samples for law in sweep_design.LAWS]
     assert comparable(rows) == comparable(local_rows(samples, plant_fmu, controller_fmu))
 
 
@@ -133,7 +135,7 @@ def env_without_the_package(tmp_path):
 
 def test_ship_code_runs_on_a_cluster_without_the_package(tmp_path, plant_fmu, controller_fmu, env_without_the_package):
     python, env = env_without_the_package
-    samples = sweep.make_samples(3, seed=2)
+    samples = sweep_design.make_samples(3, seed=2)
     with ProcessCluster(tmp_path / "cluster", dask=[python, "-m", "dask"], env=env) as cluster:
         address = cluster.start_scheduler()
         cluster.start_worker("w")
@@ -150,4 +152,4 @@ def test_ship_code_runs_on_a_cluster_without_the_package(tmp_path, plant_fmu, co
             # tasks, whose code (and module globals) came by value with each
             pairs = monitor.run(lambda dask_worker: len(dask_worker.plugins["tcipc-fmu-cache"].cache))
         assert list(pairs.values()) == [1]
-    assert comparable(sweep.read_csv(tmp_path / "a.csv")) == comparable(local_rows(samples, plant_fmu, controller_fmu))
+    assert comparable(sweep_aggregate.read_csv(tmp_path / "a.csv")) == comparable(local_rows(samples, plant_fmu, controller_fmu))

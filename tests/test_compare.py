@@ -1,4 +1,4 @@
-"""tcipc.compare (scripts/compare): the Pareto-front extraction and the fronts at equal torque on
+"""tcipc.studies.compare (scripts/compare): the Pareto-front extraction and the fronts at equal torque on
 hand-made tables; a tiny grid end to end through the command line, with a row of its
 comparison.csv reproduced by scripts/cosim from the row's params."""
 
@@ -11,7 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from tcipc import compare
+from tcipc.studies.compare import aggregate as compare
+from tcipc.studies.compare import design as compare_design
+from tcipc.studies.compare import report as compare_report
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPARE = str(Path(sys.executable).parent / "tcipc-compare")
@@ -60,9 +62,9 @@ def test_the_report_section_replaces_its_previous_version(tmp_path):
     path = tmp_path / "REPORT.md"
     path.write_text("# Results\n\nbefore\n")
     for text in ("one", "two"):
-        compare.write_section(path, f"{compare.BEGIN}\n{text}\n{compare.END}\n")
+        compare_report.write_section(path, f"{compare_report.BEGIN}\n{text}\n{compare_report.END}\n")
     body = path.read_text()
-    assert body.count(compare.BEGIN) == 1 and "two" in body and "one" not in body and "before" in body
+    assert body.count(compare_report.BEGIN) == 1 and "two" in body and "one" not in body and "before" in body
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +78,7 @@ def tiny(tmp_path_factory, plant_fmu, controller_fmu):
 
 
 def test_a_tiny_grid_end_to_end(tiny):
-    grid = compare.GRIDS["tiny"]
+    grid = compare_design.GRIDS["tiny"]
     rows = compare.read_table(tiny / "comparison.csv")
     settings = len(grid.ftsmc_factors) * len(grid.ftsmc_zetas) + len(grid.csmc_lambdas) * len(grid.csmc_zetas)
     part1 = [r for r in rows if r["u_max"] == 0.0]
@@ -94,7 +96,7 @@ def test_a_tiny_grid_end_to_end(tiny):
     ft = compare.read_table(tiny / "fixed_time.csv")
     assert len(ft) == (1 + len(grid.candidates)) * len(grid.scales)
     report = (tiny / "REPORT.md").read_text()
-    assert compare.BEGIN in report and "scripts/compare --grid tiny" in report
+    assert compare_report.BEGIN in report and "scripts/compare --grid tiny" in report
     assert {p.name for p in tiny.glob("*.png")} == {"comparison_pareto.png", "comparison_saturation.png",
                                                   "fixed_time.png"}
 

@@ -18,7 +18,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from tcipc.fmu import log_callbacks
+from tcipc.fmi import log_callbacks
 
 REL = 1e-12
 

@@ -1,4 +1,4 @@
-"""The co-simulation master (tcipc.master, scripts/cosim) on the two FMUs: FMU state save/restore, reset
+"""The co-simulation master (tcipc.sim.master, scripts/cosim) on the two FMUs: FMU state save/restore, reset
 between runs, the communication grid, the CLI outputs, FMI error reporting, name mapping of a
 plant with other variable names, and agreement with an independent Python closed loop."""
 
@@ -12,9 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tcipc import metrics, reference_model
-from tcipc.fmu import FMI_ERROR, FMIError, Slave
-from tcipc.master import PAPER_X0, ClosedLoop, Scenario, run_scenario
+from tcipc.fmi import FMI_ERROR, FMIError, Slave
+from tcipc.sim import metrics, reference_model
+from tcipc.sim.master import ClosedLoop, run_scenario
+from tcipc.sim.scenario import PAPER_X0, Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -195,7 +196,7 @@ def test_cli_map_option(plant_fmu, tmp_path):
 @pytest.mark.parametrize("law", ["FTSMC", "CSMC"])
 def test_agrees_with_an_independent_python_closed_loop(slaves, law):
     """The FMU closed loop equals the same master running the pure-Python models of docs/model.md
-    (tcipc.reference_model: RK4 plant with 20 substeps, sampled controller with the
+    (tcipc.sim.reference_model: RK4 plant with 20 substeps, sampled controller with the
     trapezoid rule), over 1 s at h = 1e-3, for both laws. The Python plant's RK4 error is
     ~1e-14 (20 against 5 substeps); measured differences: states <= 1e-11, U <= 9e-9 (of
     ~190 N m), S <= 7e-12. The tolerances leave room for the FMU's integrator tolerances."""

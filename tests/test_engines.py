@@ -13,12 +13,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tcipc import cli
-from tcipc import compare as cmp
-from tcipc import sweep as sw
-from tcipc.fmu import FMIError, Slave
-from tcipc.master import Scenario
-from tcipc.native import NativePair
+from tcipc.cli import cosim
+from tcipc.fmi import FMIError, Slave
+from tcipc.sim.native import NativePair
+from tcipc.sim.scenario import Scenario
+from tcipc.studies.compare import run as cmp
+from tcipc.studies.sweep import design as sw_design
+from tcipc.studies.sweep import run as sw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,7 +36,7 @@ SCENARIOS = {
 
 
 def _run(engine: str, args: list[str], out: Path) -> tuple[int, bytes, dict]:
-    code = cli.cosim(["--engine", engine, "--quiet", "--out", str(out / f"{engine}.csv"),
+    code = cosim.main(["--engine", engine, "--quiet", "--out", str(out / f"{engine}.csv"),
                       "--metrics", str(out / f"{engine}.json"), *args])
     metrics = json.loads((out / f"{engine}.json").read_text())
     metrics.pop("wall_time_s")
@@ -79,8 +80,8 @@ def test_an_fmu_error_raises_with_the_fmus_message(plant_fmu, controller_fmu):
 
 
 def test_the_sweeps_disturbed_runs_give_the_same_rows(plant_fmu, controller_fmu):
-    samples = sw.make_samples(4, seed=3)
-    args = (sw.LAWS, 2.0, 1e-3, "gauss-seidel", 1.0, 1e-2, plant_fmu.read_bytes(), controller_fmu.read_bytes())
+    samples = sw_design.make_samples(4, seed=3)
+    args = (sw_design.LAWS, 2.0, 1e-3, "gauss-seidel", 1.0, 1e-2, plant_fmu.read_bytes(), controller_fmu.read_bytes())
     rows = {e: sw.run_batch(samples, *args, engine=e) for e in ("native", "fmpy")}
     for r in rows["native"] + rows["fmpy"]:
         r.pop("wall_s")

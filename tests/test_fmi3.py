@@ -5,12 +5,11 @@ FMI 3.0 FMUs name FMI 3.0's functions and statuses."""
 
 import numpy as np
 import pytest
+from conftest import DIST
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
-
-from conftest import DIST
 
 FMI3 = {"plant": DIST / "fmi3" / "TcipcPlant.fmu", "controller": DIST / "fmi3" / "FtsmcController.fmu"}
 FMI2 = {"plant": DIST / "TcipcPlant.fmu", "controller": DIST / "FtsmcController.fmu"}
@@ -73,10 +72,11 @@ def test_fmi3_closed_loop_equals_fmi2_bit_for_bit():
 
 
 def test_paper_scenario_through_the_master_is_the_same_in_every_version_mix():
-    """The paper's scenario (tcipc.master, both laws, 10 s at h = 1e-3) with FMI 3.0 FMUs
+    """The paper's scenario (tcipc.sim.master, both laws, 10 s at h = 1e-3) with FMI 3.0 FMUs
     (FMU3Slave) and in both mixes equals the FMI 2.0 run bit for bit."""
-    from tcipc.fmu import Slave
-    from tcipc.master import Scenario, run_scenario
+    from tcipc.fmi import Slave
+    from tcipc.sim.master import run_scenario
+    from tcipc.sim.scenario import Scenario
 
     for law in ("FTSMC", "CSMC"):
         scenario = Scenario(stop=10.0, step=1e-3, law=law, beta="consistent")
@@ -104,8 +104,9 @@ def test_paper_scenario_through_the_master_is_the_same_in_every_version_mix():
 def test_messages_about_fmi3_fmus_name_fmi3_functions_and_statuses():
     """A refused parameter and a diverging plant (the scenario of tests/test_cosim.py) through
     tcipc's wrappers of the FMI 3.0 FMUs: fmi3 names throughout, no FMI 2.0 name."""
-    from tcipc.fmu import FMIError, Slave
-    from tcipc.master import Scenario, run_scenario
+    from tcipc.fmi import FMIError, Slave
+    from tcipc.sim.master import run_scenario
+    from tcipc.sim.scenario import Scenario
 
     plant, ctrl = Slave(FMI3["plant"], "plant"), Slave(FMI3["controller"], "controller")
     try:

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tcipc.fmu import Slave
-from tcipc.master import PAPER_X0, Scenario, run_scenario
+from tcipc.fmi import Slave
+from tcipc.sim.master import run_scenario
+from tcipc.sim.scenario import PAPER_X0, Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 COSIM = str(ROOT / "scripts" / "cosim")

@@ -2,7 +2,7 @@
 (dist/fmi3/TcipcPlant.fmu), each the same archive and library as its co-simulation: the model
 descriptions, fmpy's CVode through it against the co-simulation interface and FMI 3.0 against
 FMI 2.0, the Jacobian against central differences of the derivatives, a BDF integration that
-uses it, the closed loop with the master integrating the plant (tcipc.model_exchange) against
+uses it, the closed loop with the master integrating the plant (tcipc.fmi.model_exchange) against
 the co-simulation closed loop in both versions, and the controller's refusal to be Model
 Exchange in both versions."""
 
@@ -16,16 +16,16 @@ from xml.etree import ElementTree
 
 import numpy as np
 import pytest
+from conftest import DIST
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Model
 from fmpy.fmi3 import FMU3Model
 from fmpy.validation import validate_fmu
 
-from conftest import DIST
-
-from tcipc.fmu import Slave, log_callbacks
-from tcipc.master import Scenario, run_scenario
-from tcipc.model_exchange import IntegratedPlant
+from tcipc.fmi import Slave, log_callbacks
+from tcipc.fmi.model_exchange import IntegratedPlant
+from tcipc.sim.master import run_scenario
+from tcipc.sim.scenario import Scenario
 
 STATES = ["theta1", "dtheta1", "theta2", "dtheta2"]
 DERIVATIVES = ["der_theta1", "der_dtheta1", "der_theta2", "der_dtheta2"]

@@ -9,10 +9,9 @@ from pathlib import Path
 import fmpy
 import numpy as np
 import pytest
+from conftest import DIST, ROOT
 from fmpy.validation import validate_fmu
 from lxml import etree
-
-from conftest import DIST, ROOT
 
 SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.xsd"
 MODELS = {"TcipcPlant": "plant", "FtsmcController": "controller"}

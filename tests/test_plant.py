@@ -1,5 +1,5 @@
 """The plant FMU (dist/TcipcPlant.fmu) through fmpy: it validates and simulates, its trajectory
-agrees with scipy on docs/model.md eq. (1) written independently (tcipc.oracle), FMU states
+agrees with scipy on docs/model.md eq. (1) written independently (tcipc.sim.oracle), FMU states
 restore exactly, input derivatives are followed, output and directional derivatives are right, and a diverging
 state ends the step with fmi2Discard at the last good time.
 
@@ -18,8 +18,8 @@ from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2LastSuccessfulTime
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
-from tcipc.fmu import log_callbacks
-from tcipc.oracle import PAPER, rhs
+from tcipc.fmi import log_callbacks
+from tcipc.sim.oracle import PAPER, rhs
 
 STATES = ["theta1", "dtheta1", "theta2", "dtheta2"]
 OUTPUTS = STATES + ["xi", "xt1", "xt2"]
@@ -32,7 +32,7 @@ REF_TOL = dict(method="DOP853", rtol=1e-12, atol=1e-12)
 
 # ---- log capture --------------------------------------------------------------------------------
 # fmpy's native proxy (which formats the FMU's variadic messages) has one process-global target;
-# tcipc.fmu.log_callbacks routes each instance's messages to its own receiver, whatever other test
+# tcipc.fmi.log.log_callbacks routes each instance's messages to its own receiver, whatever other test
 # modules register.
 
 LOG: list[str] = []

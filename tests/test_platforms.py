@@ -32,9 +32,8 @@ from typing import Iterator
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
-
 from conftest import DIST, ROOT
+from fmpy import read_model_description
 
 SOURCES = ROOT / "tests" / "master"
 STOP = 10.0

@@ -22,7 +22,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions
 
-from tcipc.fmu import log_callbacks
+from tcipc.fmi import log_callbacks
 
 PAGE = os.sysconf("SC_PAGE_SIZE")
 FMI2_LAST_SUCCESSFUL_TIME = 2

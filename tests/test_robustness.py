@@ -1,5 +1,5 @@
-"""The robustness study (tcipc.robustness): the metric functions on hand-made series,
-the master's noise, delay and disturbance hooks (tcipc.master.Scenario), one row of each effect
+"""The robustness study (tcipc.studies.robustness): the metric functions on hand-made series,
+the master's noise, delay and disturbance hooks (tcipc.sim.scenario.Scenario), one row of each effect
 recomputed by a loop written out here on the reference models of docs/model.md, and the study's
 CSV, plots and report section."""
 
@@ -13,11 +13,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tcipc import robustness as rb
-from tcipc import robustness_metrics as rm
-from tcipc import robustness_report as rep
-from tcipc.master import Disturbance, Scenario, run_scenario
-from tcipc.reference_model import PyController, PyPlant
+from tcipc import paths
+from tcipc.cli import robustness as rb_cli
+from tcipc.sim.master import run_scenario
+from tcipc.sim.reference_model import PyController, PyPlant
+from tcipc.sim.scenario import Disturbance, Scenario
+from tcipc.studies.robustness import design as rb_design
+from tcipc.studies.robustness import metrics as rm
+from tcipc.studies.robustness import report as rep
+from tcipc.studies.robustness import run as rb
 
 # --------------------------------------------------------------------------------------------
 # metrics on hand-made series
@@ -69,7 +73,7 @@ def _result(theta1, ok=True, message=""):
     data = np.zeros((n, len(cols)))
     data[:, 0] = np.arange(n) * H
     data[:, 1] = theta1
-    from tcipc.master import Result
+    from tcipc.sim.scenario import Result
     return Result(cols, data, ok, message, n - 1, Scenario(stop=10.0, step=H), {})
 
 
@@ -155,7 +159,7 @@ def test_the_effects_path_keeps_the_jacobi_order_too(slaves):
 def test_every_effect_at_once_is_the_same_on_the_fmi3_fmus(slaves, plant_fmu, controller_fmu):
     """The hooks use only the master's raw calls, which both FMI versions have: the FMI 3.0 FMUs
     (dist/fmi3/) give the FMI 2.0 run bit for bit."""
-    from tcipc.fmu import Slave
+    from tcipc.fmi import Slave
 
     sc = Scenario(law="FTSMC", noise_sigma=1e-4, noise_seed=5, input_delay=3, disturbance=Disturbance(),
                   plant_params={"k": 2.0}, **SHORT)
@@ -212,7 +216,7 @@ def test_noise_reaches_the_controller_only_and_the_disturbance_the_plant(slaves,
 # --------------------------------------------------------------------------------------------
 
 def independent_loop(sc: Scenario, substeps: int) -> rm.Row:
-    """The issue's loop on tcipc.reference_model's plant (RK4 of eq. (1)) and controller, without
+    """The issue's loop on tcipc.sim.reference_model's plant (RK4 of eq. (1)) and controller, without
     the master: Gauss-Seidel order, the noise added to what the controller reads, U delayed by
     the input delay (0 before the first command), d held over each step."""
     plant, ctrl = PyPlant(substeps=substeps), PyController()
@@ -271,7 +275,7 @@ def _pick(runs, law, lam, effect, level, seed=None):
 
 @pytest.fixture(scope="module")
 def design(controller_fmu, plant_fmu):
-    return rb.design(rb.start_values(controller_fmu, ("lambda",)), rb.start_values(plant_fmu, ("m", "M", "k")))
+    return rb_design.design(rb.start_values(controller_fmu, ("lambda",)), rb.start_values(plant_fmu, ("m", "M", "k")))
 
 
 # (law, lambda, effect, level, seed, RK4 substeps of the reference plant, tolerance on the errors)
@@ -310,7 +314,7 @@ ENGINE_ROWS = [
 
 @pytest.fixture(scope="module")
 def native_pair(plant_fmu, controller_fmu):
-    from tcipc.native import NativePair
+    from tcipc.sim.native import NativePair
 
     with NativePair(plant_fmu, controller_fmu) as pair:
         yield pair
@@ -346,9 +350,9 @@ def test_every_effect_at_once_in_jacobi_order_and_a_failing_run_alike_on_both_en
 def test_the_command_runs_on_the_native_engine_by_default_and_fmpy_on_request(monkeypatch):
     engines = []
     monkeypatch.setattr(rb, "study", lambda *a: engines.append(a[5]) or [])
-    fmu = str(rb.DEFAULT_PLANT)
-    assert rb.main(["--plant", fmu, "--controller", str(rb.DEFAULT_CONTROLLER), "--no-docs"]) == 0
-    assert rb.main(["--plant", fmu, "--controller", str(rb.DEFAULT_CONTROLLER), "--engine", "fmpy"]) == 0
+    fmu = str(paths.DEFAULT_PLANT)
+    assert rb_cli.main(["--plant", fmu, "--controller", str(paths.DEFAULT_CONTROLLER), "--no-docs"]) == 0
+    assert rb_cli.main(["--plant", fmu, "--controller", str(paths.DEFAULT_CONTROLLER), "--engine", "fmpy"]) == 0
     assert engines == ["native", "fmpy"]
 
 
@@ -440,8 +444,8 @@ def test_readme_and_docs_show_the_committed_plots():
 
 
 def test_the_command_refuses_a_missing_fmu(tmp_path, capsys):
-    from tcipc import cli
+    from tcipc.cli import robustness
 
-    assert cli.robustness(["--plant", str(tmp_path / "none.fmu"), "--results", str(tmp_path)]) == 2
+    assert robustness.main(["--plant", str(tmp_path / "none.fmu"), "--results", str(tmp_path)]) == 2
     assert "none.fmu: no such FMU" in capsys.readouterr().err
     assert not (tmp_path / "robustness.csv").exists()

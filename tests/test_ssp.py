@@ -1,6 +1,6 @@
 """dist/TcipcClosedLoop.ssp and dist/fmi3/TcipcClosedLoop.ssp, the same system over the FMI 2.0
 and the FMI 3.0 FMUs (scripts/package; tools/packager/src/ssp.rs): SSP 1.0 schema validity,
-contents, and fmpy's ``simulate_ssp`` against the project's master (tcipc.master).
+contents, and fmpy's ``simulate_ssp`` against the project's master (tcipc.sim.master).
 
 fmpy 0.3.32's ``simulate_ssp`` does not run FMI 3.0 components: ``instantiate_fmu`` in
 ``fmpy/ssp/simulation.py`` makes every component that is not FMI 1.0 an ``FMU2Slave``, which
@@ -38,9 +38,10 @@ import numpy as np
 import pytest
 from lxml import etree
 
-from tcipc import sweep
-from tcipc.fmu import FMI_OK, Slave
-from tcipc.master import ClosedLoop, Scenario
+from tcipc.fmi import FMI_OK, Slave
+from tcipc.sim.master import ClosedLoop
+from tcipc.sim.scenario import Scenario
+from tcipc.studies.sweep import run as sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -360,7 +361,7 @@ def test_system_inputs_carry_a_disturbance(ssp, parameter_set):
 
 
 def test_sweep_disturbances_match_simulate_ssp_with_system_inputs(ssp, parameter_set, slaves):
-    """tcipc.sweep's disturbed master against fmpy driving the SSP's system inputs d1, d2
+    """tcipc.studies.sweep's disturbed master against fmpy driving the SSP's system inputs d1, d2
     with the same sines. fmpy evaluates a system input at t_n but hands it on to the plant with
     the connections after the step, so the plant's step from t_n holds d(t_{n-1}) (0 first):
     the table given to our master is shifted by that step."""

@@ -1,12 +1,11 @@
-"""The Python side of the TCIPC/FTSMC FMUs: an fmpy co-simulation master, the paper's
-experiment, a Monte Carlo sweep on Dask, and an independent oracle of the plant.
+"""The Python side of the TCIPC/FTSMC FMUs: the closed loop on fmpy and on the native engine,
+the paper's experiment and the studies, Dask sweeps, and an independent oracle of the plant.
 
-Modules: :mod:`~tcipc.fmu` (one FMU instance on fmpy), :mod:`~tcipc.master` (the closed loop),
-:mod:`~tcipc.metrics`, :mod:`~tcipc.oracle` (eq. (1) of docs/model.md),
-:mod:`~tcipc.reference_model` (pure-Python plant and controller), :mod:`~tcipc.cache` (a
-process's FMU instances), :mod:`~tcipc.experiment`, :mod:`~tcipc.report`, :mod:`~tcipc.sweep`,
-:mod:`~tcipc.compare` (FTSMC against CSMC at equal effort, fixed time in fact),
-:mod:`~tcipc.cluster` (a Dask cluster of separate processes), :mod:`~tcipc.cli` (the
-commands), :mod:`~tcipc.paths` (default places of the FMUs and results),
-:mod:`~tcipc.bench_fmpy` and :mod:`~tcipc.work_precision` (benchmarks of ``scripts/bench``).
+Subpackages by role: :mod:`~tcipc.fmi` (the FMUs on fmpy: instances, statuses, log messages, a
+process's cache), :mod:`~tcipc.sim` (scenario and result, both masters, the metrics, the oracle
+of eq. (1) and the pure-Python models), :mod:`~tcipc.studies` (one subpackage per study, each with
+its design, runs, aggregation and report apart), :mod:`~tcipc.dask` (the cluster plumbing),
+:mod:`~tcipc.cli` (the commands) and :mod:`~tcipc.bench` (benchmarks and the cluster demo, not
+the library's API); :mod:`~tcipc.paths` (default places of the FMUs and results) and
+:mod:`~tcipc.plots` (the figures' common look).
 """

@@ -1,13 +1,13 @@
 """Types of the extension module ``tcipc._native`` (``engine/python/src/lib.rs``); the typed
-wrapper is :mod:`tcipc.native`."""
+wrapper is :mod:`tcipc.sim.native`."""
 
-from typing import Any
+from typing import Any, TypeAlias
 
 class FmiCallError(Exception):
     """``args``: ``(instance, function, status, messages)``."""
 
 #: ``(archive bytes, FMI 3.0?, instance name, log categories switched on)``
-Load = tuple[bytes, bool, str, list[str]]
+Load: TypeAlias = tuple[bytes, bool, str, list[str]]
 
 class Pair:
     def __init__(self, plant: Load, controller: Load) -> None: ...

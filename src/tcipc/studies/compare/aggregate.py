@@ -1,0 +1,167 @@
+"""The comparison's aggregation: per setting and state set the settling statistics, the Pareto
+fronts, the two laws' fronts at equal torque, the fixed-time summary per candidate; and its two
+CSV tables written and read back."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tcipc.studies.compare.design import LEVEL_SLOPE, Setting
+
+COLUMNS = ("law", "setting", "params", "u_max", "states", "n_states", "selection", "settled_1e-3",
+           "settle_1e-3_worst", "settle_1e-3_median", "settled_1e-2", "settle_1e-2_worst",
+           "settle_1e-2_median", "peak_abs_U", "failed", "stop", "step")
+#: Columns of results/fixed_time.csv.
+FT_COLUMNS = ("candidate", "beta_i2", "beta_i1", "B_factor", "params", "scale", "theta1_0", "dtheta1_0",
+              "theta2_0", "dtheta2_0", "ok", "settle_1e-3", "settle_1e-2", "peak_abs_U", "steps", "stop",
+              "step", "message")
+
+
+
+# --------------------------------------------------------------------------------------------
+# Tables: aggregation, Pareto fronts, the fronts at equal torque
+# --------------------------------------------------------------------------------------------
+
+def _settle_stats(values: list[float | None]) -> tuple[int, float | None, float | None]:
+    """(settled, worst, median) of settling times, ``None`` = not settled: the worst only when
+    every state settled, the median counting a state that did not as later than any."""
+    settled = sorted(v for v in values if v is not None)
+    n = len(values)
+    worst = settled[-1] if settled and len(settled) == n else None
+    full = settled + [math.inf] * (n - len(settled))
+    med = float(np.median(full)) if n else None
+    return len(settled), worst, (med if med is not None and math.isfinite(med) else None)
+
+
+def aggregate(runs: list[dict[str, Any]], setting: Setting, u_max: float, states: str,
+              selection: str = "") -> dict[str, Any]:
+    n1, w1, m1 = _settle_stats([r["settle_1e-3"] for r in runs])
+    n2, w2, m2 = _settle_stats([r["settle_1e-2"] for r in runs])
+    peaks = [r["peak_abs_U"] for r in runs if r["peak_abs_U"] is not None]
+    params = {**setting.params, **({"U_max": float(u_max)} if u_max else {})}
+    return {"law": setting.law, "setting": setting.label, "params": json.dumps(params, sort_keys=True),
+            "u_max": u_max, "states": states, "n_states": len(runs), "selection": selection,
+            "settled_1e-3": n1, "settle_1e-3_worst": w1, "settle_1e-3_median": m1,
+            "settled_1e-2": n2, "settle_1e-2_worst": w2, "settle_1e-2_median": m2,
+            "peak_abs_U": max(peaks) if peaks else None, "failed": sum(not r["ok"] for r in runs),
+            "stop": runs[0]["stop"], "step": runs[0]["step"]}
+
+
+def pareto_front(rows: list[dict[str, Any]], x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> list[dict[str, Any]]:
+    """The rows no other row beats in both ``x`` and ``y`` (lower is better; a row without
+    either is on no front), sorted by ``x``: along it, ``y`` falls strictly."""
+    pts = sorted((r for r in rows if r.get(x) is not None and r.get(y) is not None), key=lambda r: (r[x], r[y]))
+    front: list[dict[str, Any]] = []
+    for r in pts:
+        if not front or r[y] < front[-1][y]:
+            front.append(r)
+    return front
+
+
+def best_within(front: list[dict[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst"):
+    """The front's best ``y`` with ``x <= peak``, None when no point is within."""
+    within = [r[y] for r in front if r[x] <= peak]
+    return min(within) if within else None
+
+
+def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25,
+                 y: str = "settle_1e-3_worst") -> dict[str, Any] | None:
+    """The two laws' fronts (of ``y`` against peak torque) at equal peak torque, at ``n``
+    log-spaced torques over the range both fronts cover: at each, the best ``y`` of each law with
+    a peak within it."""
+    if any(len(f) == 0 for f in fronts.values()):
+        return None
+    lo = max(f[0]["peak_abs_U"] for f in fronts.values())
+    hi = min(f[-1]["peak_abs_U"] for f in fronts.values())
+    if not hi >= lo:
+        return None
+    grid = np.geomspace(lo, hi, n) if hi > lo else np.array([lo])
+    pts = []
+    for p in grid:
+        ft, cs = best_within(fronts["FTSMC"], p, y=y), best_within(fronts["CSMC"], p, y=y)
+        pts.append({"peak": float(p), "FTSMC": ft, "CSMC": cs})
+    ratio = [q["CSMC"] / q["FTSMC"] for q in pts]
+    diff = [q["CSMC"] - q["FTSMC"] for q in pts]
+    return {"lo": float(lo), "hi": float(hi), "points": pts, "ftsmc_faster": sum(d > 0 for d in diff),
+            "csmc_faster": sum(d < 0 for d in diff), "n": len(pts),
+            "ratio_min": min(ratio), "ratio_median": float(np.median(ratio)), "ratio_max": max(ratio),
+            "diff_min": min(diff), "diff_median": float(np.median(diff)), "diff_max": max(diff)}
+
+
+def growth(rows: list[dict[str, Any]], lo: float, hi: float) -> float | None:
+    """Least-squares slope [s/decade] of the 1e-3 settling time against log10(scale) over the
+    scales in [lo, hi]; None unless every one of them settled (and there are two)."""
+    pts = [(math.log10(r["scale"]), r["settle_1e-3"]) for r in rows if lo <= r["scale"] <= hi]
+    if len(pts) < 2 or any(y is None for _, y in pts):
+        return None
+    x, y = np.array(pts).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    out = []
+    for cand in dict.fromkeys(r["candidate"] for r in ft_rows):
+        rows = sorted((r for r in ft_rows if r["candidate"] == cand), key=lambda r: r["scale"])
+        big = [r for r in rows if r["scale"] >= 10]
+        top = max(r["scale"] for r in rows)
+        last = [r for r in rows if r["scale"] >= top / 10 - 1e-9]
+        s_big = growth(rows, 10, top)
+        s_last = growth(last, top / 10, top)
+        peaks = [r["peak_abs_U"] for r in rows if r["peak_abs_U"] is not None]
+        one = next((r for r in rows if r["scale"] == 1.0), None)
+        out.append({
+            "candidate": cand, "beta_i2": rows[0]["beta_i2"], "beta_i1": rows[0]["beta_i1"],
+            "B_factor": rows[0]["B_factor"], "params": rows[0]["params"],
+            "settled": sum(r["settle_1e-3"] is not None for r in rows), "n": len(rows),
+            "failed": sum(not r["ok"] for r in rows),
+            "settle_by_scale": {r["scale"]: r["settle_1e-3"] for r in rows},
+            "peak_by_scale": {r["scale"]: r["peak_abs_U"] for r in rows},
+            "slope_large": s_big, "slope_last_decade": s_last,
+            "max_settle": max((r["settle_1e-3"] for r in rows if r["settle_1e-3"] is not None), default=None),
+            "levels_off": s_last is not None and s_last <= LEVEL_SLOPE and all(r["settle_1e-3"] is not None for r in big),
+            "peak_max": max(peaks) if peaks else None, "peak_x1": one["peak_abs_U"] if one else None,
+        })
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Output: CSV, plots, report section
+# --------------------------------------------------------------------------------------------
+
+def _cell(x):
+    if x is None:
+        return ""
+    if isinstance(x, (bool, np.bool_)):
+        return "true" if x else "false"
+    if isinstance(x, (float, np.floating)):
+        return repr(float(x))
+    return x
+
+
+def write_table(rows: list[dict[str, Any]], columns: Sequence[str], path: Path):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([_cell(r.get(c)) for c in columns])
+
+
+def read_table(path: Path) -> list[dict[str, Any]]:
+    """The rows of :func:`write_table`, numbers as float, empty cells as None."""
+    text = {"law", "setting", "params", "states", "selection", "candidate", "message"}
+    rows = []
+    with open(path, newline="") as f:
+        for raw in csv.DictReader(f):
+            rows.append({k: (v if k in text else None if v == "" else v == "true" if v in ("true", "false")
+                             else float(v)) for k, v in raw.items()})
+    return rows
+
+

@@ -1,0 +1,199 @@
+"""The comparison's runs on Dask: a batch of run specs on a worker's FMU instances (either
+engine), the specs submitted in batches, and the three parts put together into rows."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tcipc.dask.client import batches, gather, ship_code, shipped
+from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_native_cache
+from tcipc.fmi.cache import source_key
+from tcipc.fmi.log import FMIError
+from tcipc.sim.master import ClosedLoop, run_scenario
+from tcipc.sim.metrics import run_metrics
+from tcipc.sim.scenario import PAPER_X0, Result, Scenario
+from tcipc.studies.compare.aggregate import aggregate, equal_torque, fixed_time_summary, pareto_front
+from tcipc.studies.compare.design import (
+    FALLEN,
+    LAWS,
+    THETA_BOX,
+    Grid,
+    Setting,
+    candidate_params,
+    controller_defaults,
+    gain_settings,
+    paper_setting,
+    random_states,
+)
+
+
+def run_until_fallen(plant, controller, sc: Scenario, fallen: float | None) -> Result:
+    """One run, ended as failed once an angle error exceeds ``fallen`` rad (checked every
+    0.25 s): a pendulum that far over is not caught again within the torque limits studied,
+    and the plant's own divergence check would take far longer to stop the run."""
+    if fallen is None:
+        return run_scenario(plant, controller, sc)
+    t_wall = time.perf_counter()
+    loop = ClosedLoop(plant, controller, sc)
+    loop.initialize()
+    cols = [loop.columns.index(n) for n in ("e1", "e2")]
+    chunk = max(1, round(0.25 / sc.step))
+    while loop.ok and loop.n < loop.N:
+        loop.advance(loop.n + chunk)
+        worst = float(np.max(np.abs(loop.data[max(0, loop.n - chunk):loop.n + 1, cols])))
+        if loop.ok and worst > fallen:
+            loop.ok = False
+            loop.message = f"fallen: an angle error beyond {fallen:g} rad by t = {loop.data[loop.n, 0]:.6g} s"
+    loop.finish()
+    return loop.result(wall_time=time.perf_counter() - t_wall)
+
+
+def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu: bytes,
+              engine: str = "native") -> list[dict[str, Any]]:
+    """Runs each spec (``params``, ``x0``, ``stop``, ``step``) on this worker's FMU instances (a
+    Dask task), on the ``native`` or the ``fmpy`` engine (the same rows); returns the spec with
+    the run's metrics."""
+    cache = worker_native_cache() if engine == "native" else worker_cache()
+    key = source_key(plant_fmu, controller_fmu)
+    out = []
+    for spec in specs:
+        pair = cache.get(plant_fmu, controller_fmu, key)
+        sc = Scenario(stop=spec["stop"], step=spec["step"], law=None, beta=None, x0=tuple(spec["x0"]),
+                      controller_params=dict(spec["params"]))
+        t_wall = time.perf_counter()
+        try:
+            res = (pair.run(sc, fallen=spec.get("fallen")) if engine == "native"
+                   else run_until_fallen(pair[0], pair[1], sc, spec.get("fallen")))
+            m = run_metrics(res, tail=0.5 * spec["stop"])
+        except FMIError as exc:
+            cache.drop(plant_fmu, controller_fmu, key)
+            m = {"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:300],
+                 "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None}
+        m.pop("ultimate_bound", None)
+        out.append({**spec, **m, "wall_s": time.perf_counter() - t_wall})
+    return out
+
+
+def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_bytes: bytes, fmus, label: str,
+              progress: bool, ship: bool, engine: str = "native") -> list[dict[str, Any]]:
+    """The specs on the Dask client, in batches; results in the order of ``specs``."""
+    threads = max(1, sum(client.nthreads().values()))
+    indexed = [{**s, "index": i} for i, s in enumerate(specs)]
+    # the longest runs first, so that the last batches are short ones
+    indexed.sort(key=lambda s: -s["stop"] / s["step"])
+    size = max(1, math.ceil(len(indexed) / (6 * threads)))
+    task = shipped(run_batch) if ship else run_batch
+    futures = [client.submit(task, b, fmus[0], fmus[1], engine, pure=False) for b in batches(indexed, size)]
+    got = gather(futures, len(specs), progress, desc=label)
+    got.sort(key=lambda r: r["index"])
+    if [r["index"] for r in got] != list(range(len(specs))):
+        raise RuntimeError(f"expected {len(specs)} runs but got {len(got)}")
+    return got
+
+
+def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progress: bool = False,
+                   ship: bool = False, engine: str = "native") -> dict[str, Any]:
+    """Parts 1-3 on the client, on the ``native`` or the ``fmpy`` engine (``ship`` needs
+    ``fmpy``: the native engine comes with the installed package); returns the rows, the
+    fronts and the timings."""
+    if ship and engine == "native":
+        raise ValueError("--ship-code sends the Python code only: it runs with --engine fmpy")
+    defaults = controller_defaults(controller)
+    settings = gain_settings(grid, defaults)
+    for law in LAWS:
+        if not any(s.paper and s.law == law for s in settings):
+            settings.append(paper_setting(law))
+    rnd = random_states(grid.n_random)
+    state_sets = {"paper": [tuple(PAPER_X0)], "random": rnd}
+
+    if ship:
+        ship_code()
+    client.register_plugin(FmuCachePlugin(), name=PLUGIN)
+    plant_bytes, ctrl_bytes = Path(plant).read_bytes(), Path(controller).read_bytes()
+    key = source_key(plant_bytes, ctrl_bytes)[:16]
+    fmus = [client.submit(bytes, data, key=f"tcipc-fmu-{name}-{key}")
+            for name, data in (("plant", plant_bytes), ("controller", ctrl_bytes))]
+
+    def spec(part, setting, u_max, states, i, x0, stop, step, **extra):
+        params = dict(setting.params)
+        if u_max:
+            params["U_max"] = float(u_max)
+        return {"part": part, "setting": setting.key(), "u_max": u_max, "states": states, "i": i,
+                "x0": list(x0), "params": params, "stop": stop, "step": step, **extra}
+
+    # part 1 and part 3 together (they are independent), then part 2 from part 1's rows
+    specs1 = [spec(1, s, 0.0, name, i, x0, grid.stop, grid.step, fallen=FALLEN)
+              for s in settings for name, xs in state_sets.items() for i, x0 in enumerate(xs)]
+    candidates = [("paper FTSMC", 21 / 20, 1.0, {})]
+    for b2, bf in grid.candidates:
+        candidates.append((f"beta_i2={b2:g}, B x{bf:g}, both extensions", b2, bf, candidate_params(b2, bf, defaults)))
+    cand_settings = {name: Setting("FTSMC", name, p) for name, _, _, p in candidates}
+    specs3 = [spec(3, cand_settings[name], 0.0, "scale", j, tuple(s * v for v in PAPER_X0), grid.ft_stop,
+                   grid.ft_step, candidate=name, beta_i2=b2, beta_i1=b2 / (2 - b2), B_factor=bf, scale=s)
+              for name, b2, bf, _ in candidates for j, s in enumerate(grid.scales)]
+    t0 = time.perf_counter()
+    runs13 = run_specs(specs1 + specs3, client, plant_bytes, ctrl_bytes, fmus, "parts 1 and 3", progress, ship, engine)
+    t1 = time.perf_counter()
+    runs1, runs3 = runs13[:len(specs1)], runs13[len(specs1):]
+
+    by_setting = {s.key(): s for s in settings}
+    rows = []
+    for s in settings:
+        for name in state_sets:
+            rs = [r for r in runs1 if r["setting"] == s.key() and r["states"] == name]
+            rows.append(aggregate(rs, s, 0.0, name, "paper gains" if s.paper else ""))
+    fronts = {name: {law: pareto_front([r for r in rows if r["law"] == law and r["states"] == name
+                                        and r["u_max"] == 0.0]) for law in LAWS} for name in state_sets}
+
+    # part 2: per limit and law, the best setting within it (random states) and the paper's gains
+    chosen: list[tuple[Setting, float, str]] = []
+    for u in grid.u_max:
+        for law in LAWS:
+            best = None
+            for r in fronts["random"][law]:
+                if r["peak_abs_U"] <= u and (best is None or r["settle_1e-3_worst"] < best["settle_1e-3_worst"]):
+                    best = r
+            if best is not None:
+                chosen.append((by_setting[best["params"]], u, f"best within U_max={u:g}"))
+            paper = next(s for s in settings if s.paper and s.law == law)
+            if best is None or by_setting[best["params"]] is not paper:
+                chosen.append((paper, u, "paper gains"))
+    specs2 = [spec(2, s, u, "random", i, x0, grid.stop, grid.step, selection=sel, fallen=FALLEN)
+              for s, u, sel in chosen for i, x0 in enumerate(rnd)]
+    t2 = time.perf_counter()
+    runs2 = run_specs(specs2, client, plant_bytes, ctrl_bytes, fmus, "part 2", progress, ship, engine) if specs2 else []
+    t3 = time.perf_counter()
+    for s, u, sel in chosen:
+        rs = [r for r in runs2 if r["setting"] == s.key() and r["u_max"] == u and r["selection"] == sel]
+        rows.append(aggregate(rs, s, u, "random", sel))
+
+    ft_rows = [{"candidate": r["candidate"], "beta_i2": r["beta_i2"], "beta_i1": r["beta_i1"],
+                "B_factor": r["B_factor"], "params": json.dumps(r["params"], sort_keys=True), "scale": r["scale"],
+                **dict(zip(("theta1_0", "dtheta1_0", "theta2_0", "dtheta2_0"), r["x0"])),
+                "ok": r["ok"], "settle_1e-3": r["settle_1e-3"], "settle_1e-2": r["settle_1e-2"],
+                "peak_abs_U": r["peak_abs_U"], "steps": r["steps"], "stop": r["stop"], "step": r["step"],
+                "message": r["message"]} for r in runs3]
+
+    def part_stats(runs):
+        return {"runs": len(runs), "steps": int(sum(r["steps"] for r in runs)),
+                "worker_s": float(sum(r["wall_s"] for r in runs))}
+
+    return {"rows": rows, "fronts": fronts, "runs1": runs1,
+            "gravity_torque": defaults["m"] * defaults["g"] * defaults["l"] * THETA_BOX, "runs2": runs2, "ft_rows": ft_rows,
+            "ft_summary": fixed_time_summary(ft_rows), "states": state_sets,
+            "equal_torque": {name: equal_torque(fronts[name]) for name in state_sets},
+            "equal_torque_median": {name: equal_torque({law: pareto_front(
+                [r for r in rows if r["law"] == law and r["states"] == name and r["u_max"] == 0.0],
+                y="settle_1e-3_median") for law in LAWS}, y="settle_1e-3_median") for name in state_sets},
+            "timing": {"parts 1+3 wall_s": t1 - t0, "part 2 wall_s": t3 - t2,
+                       "part 1": part_stats(runs1), "part 2": part_stats(runs2), "part 3": part_stats(runs3),
+                       "threads": max(1, sum(client.nthreads().values()))}}
+
+
