@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
-def log_axes(ax, xlabel: str, ylabel: str, *, log_y: bool = False) -> None:
+def log_axes(ax: Axes, xlabel: str, ylabel: str, *, log_y: bool = False) -> None:
     """Labels, a log-scaled x axis (and y axis with `log_y`) and a grid at every tick."""
     ax.set_xscale("log")
     if log_y:
@@ -15,7 +20,7 @@ def log_axes(ax, xlabel: str, ylabel: str, *, log_y: bool = False) -> None:
     ax.grid(True, which="both", alpha=0.3)
 
 
-def save(fig, path: Path) -> Path:
+def save(fig: Figure, path: Path) -> Path:
     """Lays `fig` out, writes it to `path` (creating its folder) and closes it."""
     import matplotlib.pyplot as plt
 

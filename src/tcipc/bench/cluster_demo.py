@@ -29,7 +29,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """``tcipc-sweep-cluster-demo``: the sweep on a scheduler and two worker processes, one of
     them killed ``--kill-after`` seconds into the sweep and a new one started; then the same sweep
     on a one-worker ``LocalCluster``; the two CSVs must agree in every column but ``wall_s``."""
-    ap = argparse.ArgumentParser(prog="tcipc-sweep-cluster-demo", description=main.__doc__.split(";")[0])
+    ap = argparse.ArgumentParser(prog="tcipc-sweep-cluster-demo", description=(main.__doc__ or "").split(";")[0])
     ap.add_argument("--samples", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--stop", type=float, default=10.0)

@@ -31,7 +31,9 @@ import json
 import statistics
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -43,7 +45,7 @@ MEASUREMENTS = ["theta1", "dtheta1", "theta2", "dtheta2"]
 class Fmu:
     """An extracted FMU and its value references by name."""
 
-    def __init__(self, path: str):
+    def __init__(self, path: str) -> None:
         self.md = read_model_description(path)
         self.dir = extract(path)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -58,7 +60,7 @@ class Fmu:
 class Loop:
     """One closed loop's two instances and the value references of its six calls."""
 
-    def __init__(self, plant: Fmu, controller: Fmu, null: bool, steps: int):
+    def __init__(self, plant: Fmu, controller: Fmu, null: bool, steps: int) -> None:
         if null:
             pv, cv = plant.vr, controller.vr
             self.meas_p = [pv[f"y{i}"] for i in range(4)]
@@ -105,17 +107,17 @@ class Loop:
             gc.enable()
         return elapsed, y
 
-    def close(self):
+    def close(self) -> None:
         for s in (self.plant, self.controller):
             s.terminate()
             s.freeInstance()
 
 
-def spread(xs: list[float]) -> dict:
+def spread(xs: list[float]) -> dict[str, Any]:
     return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "values": xs}
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--plant", required=True)
     ap.add_argument("--controller", required=True)

@@ -33,7 +33,9 @@ import json
 import math
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -47,7 +49,7 @@ X0 = list(PAPER_X0)
 BAR_RTOL = 1e-8
 
 
-def rhs(t, x, u1, u2):
+def rhs(t: float, x: Sequence[float], u1: float, u2: float) -> list[float]:
     """Eq. (1) (:mod:`tcipc.sim.oracle`), paper values, inputs U held, d = 0."""
     return oracle.rhs(t, x, (u1, u2, 0.0, 0.0))
 
@@ -102,7 +104,7 @@ def load_states(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return a[:, 0], a[:, 1:]
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--controller", required=True, help="FtsmcController.fmu")
     ap.add_argument("--dir", type=Path, default=Path("target/bench/work_precision"))
@@ -110,7 +112,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
 
-    results = {}
+    results: dict[str, list[dict[str, Any]]] = {}
     for hdir in sorted(args.dir.glob("h*")):
         with open(hdir / "runs.csv", newline="") as f:
             runs = list(csv.DictReader(f))
@@ -128,7 +130,7 @@ def main(argv=None) -> int:
             np.save(ref_path, ref)
             print(f"h={h:g}: DOP853 reference ({steps} steps) in {time.perf_counter() - start:.1f} s")
         scale = np.max(np.abs(ref), axis=0)
-        rows = []
+        rows: list[dict[str, Any]] = []
         for r in runs:
             _, x = load_states(hdir / f"states_{r['run']}.csv")
             err = float(np.max(np.abs(x - ref) / scale))
@@ -142,12 +144,12 @@ def main(argv=None) -> int:
 
     # the bar: rtol 1e-8 on the paper scenario (h = 1e-4), no more evaluations than RK4 needs
     paper = results.get("0.0001", [])
-    verdict = {}
+    verdict: dict[str, Any] = {}
     plant8 = next((r for r in paper if r["method"] == "plant" and r["rtol"] == BAR_RTOL), None)
     if plant8:
         # the cheapest RK4 whose errors (global and local) are no larger than the plant's,
         # or, if none is, no larger than the bar
-        def rk4_need(target_global, target_local):
+        def rk4_need(target_global: float, target_local: float) -> Any:
             ok = [r for r in paper if r["method"] == "rk4" and r["error"] <= target_global
                   and r["local_error"] <= target_local]
             return min((r["evals_per_step"] for r in ok), default=None)
@@ -162,8 +164,8 @@ def main(argv=None) -> int:
                    "no_more_than_rk4": need_bar is not None
                    and plant8["evals_per_step"] <= need_bar}
 
-    for h, rows in results.items():
-        print(f"h = {h}")
+    for h_label, rows in results.items():
+        print(f"h = {h_label}")
         print(f"  {'run':<18} {'RHS/step':>10} {'global err':>11} {'local err':>10}")
         for r in rows:
             print(f"  {r['run']:<18} {r['evals_per_step']:>10.5f} {r['error']:>11.2e} "
@@ -175,7 +177,7 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(2, len(results), figsize=(6.2 * len(results), 8.4), squeeze=False)
-    for col, (h, rows) in enumerate(results.items()):
+    for col, (h_label, rows) in enumerate(results.items()):
         for row, (key, what) in enumerate((("error", "global error over the 10 s"),
                                            ("local_error", "local error per communication step"))):
             ax = axes[row][col]
@@ -185,21 +187,21 @@ def main(argv=None) -> int:
                 xs = [max(r[key], 1e-17) for r in pts]
                 ax.plot(xs, [r["evals_per_step"] for r in pts], style, label=label)
                 # one label per group of runs that land on the same point
-                groups: list[list] = []
-                for r, x in zip(pts, xs):
-                    if groups and abs(math.log(x / groups[-1][0][1])) < 0.05 and \
+                groups: list[list[tuple[dict[str, Any], float]]] = []
+                for r, xpos in zip(pts, xs):
+                    if groups and abs(math.log(xpos / groups[-1][0][1])) < 0.05 and \
                             r["evals_per_step"] == groups[-1][0][0]["evals_per_step"]:
-                        groups[-1].append((r, x))
+                        groups[-1].append((r, xpos))
                     else:
-                        groups.append([(r, x)])
+                        groups.append([(r, xpos)])
                 for g in groups:
-                    r, x = g[0]
+                    r, xpos = g[0]
                     if method == "plant":
                         first, last = g[0][0]["rtol"], g[-1][0]["rtol"]
                         text = f"rtol {first:.0e}" + (f"..{last:.0e}" if len(g) > 1 else "")
                     else:
                         text = f"m={r['substeps']}"
-                    ax.annotate(text, (x, r["evals_per_step"]), fontsize=7,
+                    ax.annotate(text, (xpos, r["evals_per_step"]), fontsize=7,
                                 textcoords="offset points",
                                 xytext=(3, 5 if method == "plant" else -11))
             ax.axvline(BAR_RTOL, color="gray", lw=0.8, ls=":")
@@ -207,7 +209,7 @@ def main(argv=None) -> int:
             ax.set_yscale("log", base=2)
             ax.set_xlabel(f"{what} (vs DOP853 rtol 1e-13, relative to state magnitude)", fontsize=8)
             ax.set_ylabel("RHS evaluations per communication step")
-            ax.set_title(f"paper closed loop, h = {h} s" + (" (paper scenario)" if h == "0.0001" else "")
+            ax.set_title(f"paper closed loop, h = {h_label} s" + (" (paper scenario)" if h_label == "0.0001" else "")
                          + f": {what}", fontsize=9)
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=7, loc="upper left")

@@ -30,7 +30,7 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
-def add_arguments(ap: argparse.ArgumentParser, default_grid: str = "full"):
+def add_arguments(ap: argparse.ArgumentParser, default_grid: str = "full") -> None:
     ap.add_argument("--grid", choices=tuple(GRIDS), default=default_grid,
                     help="reduced: the grid of scripts/experiment (minutes); full: the study; tiny: a check of "
                          "the pipeline in seconds")
@@ -49,7 +49,7 @@ def add_arguments(ap: argparse.ArgumentParser, default_grid: str = "full"):
     ap.add_argument("--no-docs", action="store_true", help="do not copy the PNGs into docs/")
 
 
-def compare(args, command: str) -> int:
+def compare(args: argparse.Namespace, command: str) -> int:
     """Runs the comparison of ``args`` (see :func:`add_arguments`) and writes its outputs."""
     for path in (args.plant, args.controller):
         if not Path(path).is_file():

@@ -79,7 +79,7 @@ def cosim_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def scenario_from_args(args, sets: dict[str, dict[str, str]]) -> Scenario:
+def scenario_from_args(args: argparse.Namespace, sets: dict[str, dict[str, str]]) -> Scenario:
     return Scenario(
         start=args.start, stop=args.stop, step=args.step, law=args.law, beta=args.beta,
         x0=None if args.x0 is None else tuple(args.x0),
@@ -106,7 +106,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                             args.fmi_logging) as pair:
                 res = pair.run(sc)
         elif args.plant_interface == "me":
-            plant_fmu = IntegratedPlant(args.plant, "plant", maps["plant"], args.fmi_logging,
+            plant_fmu: Slave = IntegratedPlant(args.plant, "plant", maps["plant"], args.fmi_logging,
                                         method=args.plant_solver, rtol=args.plant_rtol, atol=args.plant_atol)
         else:
             plant_fmu = Slave(args.plant, "plant", maps["plant"], args.fmi_logging)
@@ -132,7 +132,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{sc.law or '-'} beta={sc.beta} h={sc.step:g} {sc.order} plant {args.plant_interface}: "
               f"{res.n_done} steps in "
               f"{res.wall_time:.2f} s, {status}")
-        def g(x, unit="s"):
+        def g(x: float | None, unit: str = "s") -> str:
             return "never" if x is None else f"{x:.6g} {unit}"
 
         for i, p in ((1, p1), (2, p2)):

@@ -128,7 +128,7 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"h={args.step:g}) on {n_workers}: {t_done - t_ready:.1f} s "
               f"(+{t_ready - t0:.1f} s cluster start); {out}")
         for law, s in aggregate.summary(rows, args.laws).items():
-            def f(x):
+            def f(x: float | None) -> str:
                 return "-" if x is None else f"{x:.3g}"
             print(f"  {law}: success {100 * s['success_rate']:.1f} %, settled to 1e-2 in {s['settled_1e-2']}, "
                   f"to 1e-3 in {s['settled_1e-3']} runs; settle 1e-2 median {f(s['settle_1e-2_median'])} s "

@@ -6,7 +6,13 @@ from __future__ import annotations
 
 import pickle
 import sys
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, TypeVar
+
+if TYPE_CHECKING:
+    from distributed import Client, Future, LocalCluster
+
+T = TypeVar("T")
 
 
 class shipped:
@@ -15,20 +21,20 @@ class shipped:
     package. The pickle is a call of ``pickle.loads`` on cloudpickle's bytes of ``fn``, so the
     task graph that holds it pickles with the standard pickler Dask uses for it."""
 
-    def __init__(self, fn):
+    def __init__(self, fn: Callable[..., Any]) -> None:
         self.fn = fn
         self.__name__ = fn.__name__
 
-    def __call__(self, *args, **kwargs):
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
         return self.fn(*args, **kwargs)
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Callable[[bytes], Any], tuple[bytes]]:
         import cloudpickle
 
         return pickle.loads, (cloudpickle.dumps(self.fn),)
 
 
-def ship_code():
+def ship_code() -> None:
     """Make cloudpickle pickle this package's functions and classes by value (for every later
     Dask call of this process: the worker plugin too)."""
     import cloudpickle
@@ -38,7 +44,7 @@ def ship_code():
             cloudpickle.register_pickle_by_value(module)
 
 
-def gather(futures, total: int, progress: bool, desc: str | None = None) -> list[dict[str, Any]]:
+def gather(futures: Sequence[Future[list[dict[str, Any]]]], total: int, progress: bool, desc: str | None = None) -> list[dict[str, Any]]:
     """The rows of every batch future, in the order they complete (a progress bar of ``total``
     runs on stderr if ``progress``); the caller sorts and checks them."""
     from dask.distributed import as_completed
@@ -61,11 +67,12 @@ def gather(futures, total: int, progress: bool, desc: str | None = None) -> list
     return rows
 
 
-def batches(samples: list, size: int) -> list[list]:
+def batches(samples: Sequence[T], size: int) -> list[list[T]]:
+    samples = list(samples)
     return [samples[i:i + size] for i in range(0, len(samples), size)]
 
 
-def open_client(scheduler: str | None, workers: int):
+def open_client(scheduler: str | None, workers: int) -> tuple[Client, LocalCluster | None]:
     """A client of the cluster at ``scheduler``, or of a new LocalCluster (one thread per worker:
     the step loop holds the GIL); returns (client, cluster or None)."""
     from dask.distributed import Client, LocalCluster

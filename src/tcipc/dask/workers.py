@@ -3,9 +3,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from tcipc.fmi.cache import PROCESS, FmuCache
+
+if TYPE_CHECKING:
+    from distributed import Worker
+
+    from tcipc.sim.native import NativeCache
 
 #: The name of the worker plugin that holds a worker's FMU instances.
 PLUGIN = "tcipc-fmu-cache"
@@ -16,11 +23,11 @@ class FmuCachePlugin(WorkerPlugin):
     where this package's code comes by value with each task, which gives each task fresh module
     globals) and frees the instances when the worker closes."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.cache = FmuCache()
-        self.native = None  # the native engine's pairs, made on the worker on first use
+        self.native: NativeCache | None = None  # the native engine's pairs, made on the worker on first use
 
-    def teardown(self, worker):
+    def teardown(self, worker: Worker) -> None:
         self.cache.clear()
         if self.native is not None:
             self.native.clear()
@@ -31,26 +38,27 @@ def worker_cache() -> FmuCache:
     from distributed import get_worker
 
     try:
-        plugin = get_worker().plugins.get(PLUGIN)
+        plugin: Any = get_worker().plugins.get(PLUGIN)  # an FmuCachePlugin, maybe of shipped code
     except ValueError:  # not in a Dask task
         plugin = None
     return plugin.cache if plugin is not None else PROCESS
 
 
-def worker_native_cache():
+def worker_native_cache() -> NativeCache:
     """The native engine's pairs of this Dask worker, or of this process outside Dask."""
     from distributed import get_worker
 
     from tcipc.sim import native
 
     try:
-        plugin = get_worker().plugins.get(PLUGIN)
+        plugin: Any = get_worker().plugins.get(PLUGIN)  # an FmuCachePlugin, maybe of shipped code
     except ValueError:  # not in a Dask task
         plugin = None
     if plugin is None:
         return native.PROCESS
     if plugin.native is None:
         plugin.native = native.NativeCache()
-    return plugin.native
+    pairs: NativeCache = plugin.native
+    return pairs
 
 

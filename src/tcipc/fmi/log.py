@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import ctypes
 import shutil
-from collections.abc import Callable, Sequence
+from collections import deque
+from collections.abc import Callable, MutableSequence, Sequence
 from pathlib import Path
+from typing import Any
 
 FMI_OK, FMI_WARNING, FMI_DISCARD, FMI_ERROR, FMI_FATAL, FMI_PENDING = range(6)
 STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
@@ -25,7 +27,7 @@ class FMIError(Exception):
     The message contains the FMU's own log messages collected by the logger callback.
     """
 
-    def __init__(self, instance: str, function: str, status: int, messages: Sequence[str]):
+    def __init__(self, instance: str, function: str, status: int, messages: Sequence[str]) -> None:
         self.instance = instance
         self.function = function
         self.status = status
@@ -51,15 +53,16 @@ class _ProcessLog:
     back to the logger). Pickles as a fresh one: ctypes objects stay in their process (a sweep
     that ships this package's code by value pickles the module's globals)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.sinks: dict[int, Callable[[int, str, str], None]] = {}
-        self.cfunc = None
-        self.proxy = None
+        self.cfunc: Any = None
+        self.proxy: Any = None
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[_ProcessLog], tuple[()]]:
         return (_ProcessLog, ())
 
-    def dispatch(self, env, instance, status, category, message):
+    def dispatch(self, env: int | None, instance: object, status: int, category: bytes | None,
+                 message: bytes | None) -> None:
         cat = category.decode("utf-8", "replace") if category else ""
         msg = message.decode("utf-8", "replace") if message else ""
         receive = self.sinks.get(env or 0)
@@ -69,14 +72,14 @@ class _ProcessLog:
             return
         receive(status, cat, msg)
 
-    def logger(self):
+    def logger(self) -> Any:
         if self.cfunc is None:
             from fmpy.fmi2 import fmi2CallbackLoggerTYPE
 
             self.cfunc = fmi2CallbackLoggerTYPE(self.dispatch)  # lives as long as the process
         return self.cfunc
 
-    def install_proxy(self, callbacks):
+    def install_proxy(self, callbacks: Any) -> None:
         """Replace ``callbacks.logger`` (our Python logger) by our private copy of fmpy's proxy."""
         if self.proxy is None:
             import tempfile
@@ -102,7 +105,7 @@ class _ProcessLog:
 _LOG = _ProcessLog()
 
 
-def log_callbacks(receive: Callable[[int, str, str], None]):
+def log_callbacks(receive: Callable[[int, str, str], None]) -> Any:
     """FMI 2.0 callbacks whose logger calls ``receive(status, category, message)`` with the
     formatted message of every instance instantiated with them. Keep the returned struct alive
     as long as the instance."""
@@ -120,11 +123,12 @@ def log_callbacks(receive: Callable[[int, str, str], None]):
     return callbacks
 
 
-def _append_labelled(sink, texts=None):
+def _append_labelled(sink: MutableSequence[str] | deque[str],
+                     texts: MutableSequence[str] | deque[str] | None = None) -> Callable[[int, str, str], None]:
     """A receiver that appends each message to ``sink`` with its status and category, and its
     text alone to ``texts`` (what a run's Discard message quotes, in both engines: rust-fmi
     hands the native master the text only)."""
-    def receive(status, category, message):
+    def receive(status: int, category: str, message: str) -> None:
         label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
         sink.append(f"[{label}] {category}: {message}" if category else f"[{label}] {message}")
         if texts is not None:

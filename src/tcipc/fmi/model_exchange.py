@@ -30,8 +30,10 @@ from __future__ import annotations
 import ctypes
 import math
 import os
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.integrate import solve_ivp
 
 from .log import FMI_DISCARD, FMI_ERROR, FMIError
@@ -54,35 +56,35 @@ class IntegratedPlant(Slave):
     INTERFACE_NAME = "Model Exchange"
     INSTANTIATE3 = "fmi3InstantiateModelExchange"
 
-    def __init__(self, path: str | os.PathLike, *args, method: str = "DOP853", rtol: float = 1e-10,
-                 atol: float = 1e-12, **kwargs):
+    def __init__(self, path: str | os.PathLike[str], *args: Any, method: str = "DOP853", rtol: float = 1e-10,
+                 atol: float = 1e-12, **kwargs: Any) -> None:
         self.method, self.rtol, self.atol = method, rtol, atol
         super().__init__(path, *args, **kwargs)
         derivatives = self.md.derivatives
         self.nx = len(derivatives)
         self.state_vrs = [d.variable.derivative.valueReference for d in derivatives]
         self.derivative_vrs = [d.variable.valueReference for d in derivatives]
-        self._x = np.zeros(self.nx)
-        self._dx = np.zeros(self.nx)
+        self._x: npt.NDArray[np.float64] = np.zeros(self.nx)
+        self._dx: npt.NDArray[np.float64] = np.zeros(self.nx)
         self._px = self._x.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
         self._pdx = self._dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
         self.evaluations = 0
         self._get_dx = self.fmu.getContinuousStateDerivatives if self.fmi3 else self.fmu.getDerivatives
 
     @staticmethod
-    def _fmpy_class(fmi3: bool):
+    def _fmpy_class(fmi3: bool) -> Any:
         from fmpy.fmi2 import FMU2Model
         from fmpy.fmi3 import FMU3Model
 
         return FMU3Model if fmi3 else FMU2Model
 
-    def _bind_fast_calls(self):
+    def _bind_fast_calls(self) -> None:
         super()._bind_fast_calls()
         # The master's step: the integration over the step.
         self.fast_do_step = self._step
-        self._end = None  # the time of the last CompletedIntegratorStep
+        self._end: float | None = None  # the time of the last CompletedIntegratorStep
 
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         super().exit_initialization_mode()
         self._end = None
         update = self.function("NewDiscreteStates")
@@ -98,7 +100,7 @@ class IntegratedPlant(Slave):
         self._call(self.function("EnterContinuousTimeMode"), self.fmu.enterContinuousTimeMode)
 
     # -- the right-hand side and its Jacobian ---------------------------------------------------
-    def derivatives(self, t: float, x) -> np.ndarray:
+    def derivatives(self, t: float, x: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """``der(x)`` at ``(t, x)`` and the inputs set: ``fmi2SetTime``,
         ``fmi2SetContinuousStates``, ``fmi2GetDerivatives``."""
         self.evaluations += 1
@@ -106,18 +108,20 @@ class IntegratedPlant(Slave):
         self.fmu.setTime(float(t))
         self.fmu.setContinuousStates(self._px, self.nx)
         self._get_dx(self._pdx, self.nx)
-        return self._dx.copy()
+        dx: npt.NDArray[np.float64] = self._dx.copy()
+        return dx
 
-    def jacobian(self, t: float, x) -> np.ndarray:
+    def jacobian(self, t: float, x: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """``d der(x) / dx`` at ``(t, x)``: one ``fmi2GetDirectionalDerivative`` per state."""
         self._x[:] = x
         self.fmu.setTime(float(t))
         self.fmu.setContinuousStates(self._px, self.nx)
         columns = [self.fmu.getDirectionalDerivative(self.derivative_vrs, [vr], [1.0])
                    for vr in self.state_vrs]
-        return np.array(columns).T
+        jac: npt.NDArray[np.float64] = np.array(columns, dtype=np.float64).T
+        return jac
 
-    def _step(self, component, t: float, h: float, no_prior: int) -> int:
+    def _step(self, component: object, t: float, h: float, no_prior: int) -> int:
         from fmpy.fmi1 import FMICallException
 
         start = t
@@ -143,7 +147,7 @@ class IntegratedPlant(Slave):
                                      "end, which this master does not handle")
                 return FMI_ERROR
         except FMICallException as exc:
-            return exc.status
+            return int(exc.status)
         return 0
 
     def last_successful_time(self) -> float | None:

@@ -9,28 +9,28 @@ import ctypes
 import math
 import os
 import shutil
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
+from .calls import DO_STEP2, DO_STEP3, FMI2_LAST_SUCCESSFUL_TIME, FMI3_RENAMED, GET_SET_FLOAT64, GET_SET_REAL2
 from .log import FMI_ERROR, FMIError, _append_labelled, log_callbacks
 
-FMI2_LAST_SUCCESSFUL_TIME = 2
-#: FMI 3.0's names of the FMI 2.0 functions it renamed (without the prefix); the others keep
-#: their name after ``fmi3``.
-FMI3_RENAMED = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetFMUstate": "GetFMUState",
-                "SetFMUstate": "SetFMUState", "FreeFMUstate": "FreeFMUState",
-                "NewDiscreteStates": "UpdateDiscreteStates",
-                "GetDerivatives": "GetContinuousStateDerivatives"}
+if TYPE_CHECKING:
+    from typing_extensions import Self
 
-_DoStep = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int])
-_GetSetReal = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p])
-# FMI 3.0: fmi3DoStep's four out-arguments, fmi3Get/SetFloat64's nValues.
-_DoStep3 = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_bool]
-            + [ctypes.c_void_p] * 4)
-_GetSetFloat64 = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p,
-                                 ctypes.c_size_t])
+class Names(Protocol):
+    """What the naming methods of :class:`Slave` use, which :class:`tcipc.sim.native.Description`
+    borrows: the instance's name, the mapping and the variables of its model description."""
 
+    name: str
+    mapping: dict[str, str]
+    variables: dict[str, Any]
+    md: Any
+
+    def resolve(self, name: str) -> str: ...
+
+    def var(self, name: str) -> Any: ...
 
 
 class Slave:
@@ -45,12 +45,12 @@ class Slave:
 
     def __init__(
         self,
-        path: str | os.PathLike,
+        path: str | os.PathLike[str],
         instance_name: str | None = None,
         mapping: Mapping[str, str] | None = None,
         logging_on: bool = False,
         max_messages: int = 200,
-    ):
+    ) -> None:
         from fmpy import extract, read_model_description
 
         self.path = Path(path)
@@ -79,7 +79,7 @@ class Slave:
         if self.fmi3:
             receive = _append_labelled(self.messages, self.texts)
 
-            def log_message(env, status, category, message):
+            def log_message(env: object, status: int, category: bytes | None, message: bytes | None) -> None:
                 receive(status, (category or b"").decode("utf-8", "replace"),
                         (message or b"").decode("utf-8", "replace"))
 
@@ -89,7 +89,7 @@ class Slave:
             callbacks = log_callbacks(_append_labelled(self.messages, self.texts))
             self._callbacks = callbacks  # keep alive as long as the instance
             self._call("fmi2Instantiate", self.fmu.instantiate, callbacks=callbacks, loggingOn=logging_on)
-        self._experiment = {}
+        self._experiment: dict[str, float | None] = {}
         self.component = self.fmu.component
         self._log_categories: list[str] = []
         if not logging_on:
@@ -108,16 +108,18 @@ class Slave:
     FMI_VERSIONS = ("2.0", "3.0")
     #: The FMI 3.0 instantiation function of the interface.
     INSTANTIATE3 = "fmi3InstantiateCoSimulation"
+    #: False for an adopted instance, which its owner frees
+    _owned = True
 
     @staticmethod
-    def _fmpy_class(fmi3: bool):
+    def _fmpy_class(fmi3: bool) -> Any:
         from fmpy.fmi2 import FMU2Slave
         from fmpy.fmi3 import FMU3Slave
 
         return FMU3Slave if fmi3 else FMU2Slave
 
     @classmethod
-    def adopt(cls, fmu, model_description, mapping: Mapping[str, str] | None = None,
+    def adopt(cls, fmu: Any, model_description: Any, mapping: Mapping[str, str] | None = None,
               name: str | None = None) -> Slave:
         """Wrap an fmpy ``FMU2Slave`` that is already instantiated (by its owner, with its own
         callbacks), e.g. in a sweep worker that instantiates once. The FMU's log messages then
@@ -141,31 +143,31 @@ class Slave:
         self._bind_fast_calls()
         return self
 
-    def _bind_fast_calls(self):
+    def _bind_fast_calls(self) -> None:
         lib = ctypes.CDLL(self.fmu.dll._name)  # own function objects: fmpy's keep their argtypes
 
-        def proto(fname, sig):
+        def proto(fname: str, sig: tuple[Any, list[Any]]) -> Any:
             f = getattr(lib, fname)
             f.restype, f.argtypes = sig[0], sig[1]
             return f
 
         self._lib = lib
         if not self.fmi3:
-            self.fast_do_step = proto("fmi2DoStep", _DoStep)
-            self.fast_get_real = proto("fmi2GetReal", _GetSetReal)
-            self.fast_set_real = proto("fmi2SetReal", _GetSetReal)
+            self.fast_do_step = proto("fmi2DoStep", DO_STEP2)
+            self.fast_get_real = proto("fmi2GetReal", GET_SET_REAL2)
+            self.fast_set_real = proto("fmi2SetReal", GET_SET_REAL2)
             return
         # The FMI 2.0 shapes of the calls, on the FMI 3.0 functions: every variable is a
         # scalar (nValues = nValueReferences); fmi3DoStep's out-arguments are kept.
-        do_step, get, put = (proto("fmi3DoStep", _DoStep3), proto("fmi3GetFloat64", _GetSetFloat64),
-                             proto("fmi3SetFloat64", _GetSetFloat64))
+        do_step, get, put = (proto("fmi3DoStep", DO_STEP3), proto("fmi3GetFloat64", GET_SET_FLOAT64),
+                             proto("fmi3SetFloat64", GET_SET_FLOAT64))
         self._step_out = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double(float("nan")))
         outs = [ctypes.addressof(o) for o in self._step_out]
         self.fast_do_step = lambda c, t, h, no_prior: do_step(c, t, h, bool(no_prior), *outs)
         self.fast_get_real = lambda c, vr, n, address: get(c, vr, n, address, n)
         self.fast_set_real = lambda c, vr, n, address: put(c, vr, n, address, n)
 
-    def _enable_status_logging(self):
+    def _enable_status_logging(self) -> None:
         """fmi2SetDebugLogging for the status categories (again after fmi2Reset, which returns
         an FMU to the state fmi2Instantiate left it in, logging settings included)."""
         if self._log_categories:
@@ -178,14 +180,14 @@ class Slave:
                 self.texts.clear()
 
     # -- names --------------------------------------------------------------------------------
-    def resolve(self, name: str) -> str:
+    def resolve(self: Names, name: str) -> str:
         """The FMU's name of a canonical name (identity unless mapped)."""
         return self.mapping.get(name, name)
 
-    def has(self, name: str) -> bool:
+    def has(self: Names, name: str) -> bool:
         return self.resolve(name) in self.variables
 
-    def var(self, name: str):
+    def var(self: Names, name: str) -> Any:
         actual = self.resolve(name)
         try:
             return self.variables[actual]
@@ -194,13 +196,13 @@ class Slave:
             shown = name if actual == name else f"{name} (mapped to {actual})"
             raise KeyError(f"{self.name}: no variable {shown}; the FMU has: {known}") from None
 
-    def vr(self, name: str) -> int:
-        return self.var(name).valueReference
+    def vr(self: Names, name: str) -> int:
+        return int(self.var(name).valueReference)
 
-    def names_with(self, causality: str) -> list[str]:
+    def names_with(self: Names, causality: str) -> list[str]:
         return [v.name for v in self.md.modelVariables if v.causality == causality]
 
-    def canonical(self, actual: str) -> str:
+    def canonical(self: Names, actual: str) -> str:
         """The canonical name of an FMU name (inverse of the mapping)."""
         for k, v in self.mapping.items():
             if v == actual:
@@ -215,7 +217,7 @@ class Slave:
     def fail(self, function: str, status: int) -> FMIError:
         return FMIError(self.name, function, status, list(self.messages))
 
-    def _call(self, function: str, method, *args, **kwargs):
+    def _call(self, function: str, method: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         from fmpy.fmi1 import FMICallException
 
         try:
@@ -228,34 +230,34 @@ class Slave:
             raise
         return result
 
-    def setup_experiment(self, start: float, stop: float | None, tolerance: float | None = None):
+    def setup_experiment(self, start: float, stop: float | None, tolerance: float | None = None) -> None:
         if self.fmi3:  # FMI 3.0 passes the experiment to fmi3EnterInitializationMode
             self._experiment = {"tolerance": tolerance, "startTime": start, "stopTime": stop}
             return
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, tolerance=tolerance, startTime=start, stopTime=stop)
 
-    def enter_initialization_mode(self):
+    def enter_initialization_mode(self) -> None:
         if self.fmi3:
             self._call("fmi3EnterInitializationMode", self.fmu.enterInitializationMode, **self._experiment)
             return
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
 
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         self._call(self.function("ExitInitializationMode"), self.fmu.exitInitializationMode)
 
-    def terminate(self):
+    def terminate(self) -> None:
         self._call(self.function("Terminate"), self.fmu.terminate)
 
-    def reset(self):
+    def reset(self) -> None:
         self._call(self.function("Reset"), self.fmu.reset)
         self._enable_status_logging()
         self.used = False
 
     def get_real(self, names: Iterable[str]) -> list[float]:
         get = self.fmu.getFloat64 if self.fmi3 else self.fmu.getReal
-        return self._call(self.function("GetReal"), get, [self.vr(n) for n in names])
+        return list(self._call(self.function("GetReal"), get, [self.vr(n) for n in names]))
 
-    def set_real(self, names: Iterable[str], values: Iterable[float]):
+    def set_real(self, names: Iterable[str], values: Iterable[float]) -> None:
         put = self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal
         self._call(self.function("SetReal"), put, [self.vr(n) for n in names], [float(v) for v in values])
 
@@ -278,7 +280,7 @@ class Slave:
             return self._call("fmi2GetString", self.fmu.getString, [v.valueReference])[0].decode()
         raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
 
-    def _get_value3(self, v) -> Any:
+    def _get_value3(self, v: Any) -> Any:
         vr = [v.valueReference]
         if v.type == "Float64":
             return self._call("fmi3GetFloat64", self.fmu.getFloat64, vr)[0]
@@ -294,7 +296,7 @@ class Slave:
             return bool(self._call("fmi3GetBoolean", self.fmu.getBoolean, vr)[0])
         raise TypeError(f"{self.name}.{v.name}: unsupported type {v.type}")
 
-    def set_value(self, name: str, value: Any):
+    def set_value(self, name: str, value: Any) -> None:
         """Set a variable by name; enumerations take an item name or its integer value,
         booleans true/false/1/0; strings from the command line are converted by type."""
         v = self.var(name)
@@ -325,7 +327,7 @@ class Slave:
         else:
             raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
 
-    def enum_value(self, name: str, value: Any) -> int:
+    def enum_value(self: Names, name: str, value: Any) -> int:
         v = self.var(name)
         items = v.declaredType.items if v.declaredType is not None else []
         if isinstance(value, str):
@@ -339,33 +341,35 @@ class Slave:
                 raise ValueError(f"{self.name}.{name}: no enumeration item {value!r}; items: {names}") from None
         return int(value)
 
-    def get_state(self):
+    def get_state(self) -> Any:
         if self.fmi3:
             return self._call("fmi3GetFMUState", self.fmu.getFMUState)
         return self._call("fmi2GetFMUstate", self.fmu.getFMUstate)
 
-    def set_state(self, state):
+    def set_state(self, state: Any) -> None:
         if self.fmi3:
-            return self._call("fmi3SetFMUState", self.fmu.setFMUState, state)
+            self._call("fmi3SetFMUState", self.fmu.setFMUState, state)
+            return
         self._call("fmi2SetFMUstate", self.fmu.setFMUstate, state)
 
-    def free_state(self, state):
+    def free_state(self, state: Any) -> None:
         if self.fmi3:
-            return self._call("fmi3FreeFMUState", self.fmu.freeFMUState, state)
+            self._call("fmi3FreeFMUState", self.fmu.freeFMUState, state)
+            return
         self._call("fmi2FreeFMUstate", self.fmu.freeFMUstate, state)
 
     def last_successful_time(self) -> float | None:
         if self.fmi3:  # fmi3DoStep's out-argument of the last step
             t = self._step_out[3].value
-            return None if math.isnan(t) else t
+            return None if math.isnan(t) else float(t)
         from fmpy.fmi1 import FMICallException
 
         try:
-            return self.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
+            return float(self.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME))
         except FMICallException:
             return None
 
-    def close(self):
+    def close(self) -> None:
         """Free the instance and delete the extracted files (not for adopted instances)."""
         if not getattr(self, "_owned", True):
             self.fmu = None
@@ -379,9 +383,9 @@ class Slave:
         if self._own_unzipdir:
             shutil.rmtree(self._unzipdir, ignore_errors=True)
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
 

@@ -70,7 +70,7 @@ class ClosedLoop:
     """
 
     def __init__(self, plant: Slave, controller: Slave, scenario: Scenario, rollback: bool = False,
-                 layout_only: bool = False):
+                 layout_only: bool = False) -> None:
         """``layout_only``: the name checks and the column layout, no data array (the native
         engine lays its array out itself)."""
         if scenario.order not in EXCHANGE_ORDERS:
@@ -151,7 +151,7 @@ class ClosedLoop:
     def _addr(self, row: int, col: int) -> int:
         return self._base + (row * self.ncol + col) * 8
 
-    def initialize(self):
+    def initialize(self) -> None:
         p, c, sc = self.plant, self.controller, self.sc
         for s in (p, c):
             s.messages.clear()
@@ -204,10 +204,10 @@ class ClosedLoop:
     def _measure(self, _component: Any, _vrs: Any, _count: int, row: int) -> int:
         """The controller's reading of ``row``: the plant's measurements plus the noise (a
         step call whose "address" is the row)."""
-        np.add(self.data[row, self.c_meas:self.c_ref], self.noise[row], out=self.cin[row, :4])
+        np.add(self.data[row, self.c_meas:self.c_ref], self.noise[row], out=self.cin[row, :4])  # type: ignore[index]  # only with noise
         return 0
 
-    def _add_effect_calls(self, calls: dict[str, list[tuple]]):
+    def _add_effect_calls(self, calls: dict[str, list[tuple[Any, ...]]]) -> None:
         """The nominal calls of one step changed for the scenario's effects, in place."""
         p, c = self.plant, self.controller
         if self.d_table is not None:  # d(t_n) held over the step from t_n
@@ -225,11 +225,11 @@ class ClosedLoop:
                                       p.function("SetReal"))]
 
     @staticmethod
-    def _check(slave: Slave, function: str, status: int):
+    def _check(slave: Slave, function: str, status: int) -> None:
         if status > FMI_WARNING:
             raise slave.fail(function, status)
 
-    def step_calls(self) -> list[tuple]:
+    def step_calls(self) -> list[tuple[Any, ...]]:
         """The FMI calls of one communication step, in the exchange order of the scenario.
 
         Each is ``(function, component, vrs, count, address, stride, slave, name)``: a
@@ -242,7 +242,7 @@ class ClosedLoop:
         # the exchange of step n reads and writes row n + 1
         base = self.data.ctypes.data + rowb
         a_meas, a_other, a_ctrl = base + 8 * self.c_meas, base + 8 * self.c_other, base + 8 * self.c_ctrl
-        calls = {
+        calls: dict[str, list[tuple[Any, ...]]] = {
             "plant.doStep": [(p.fast_do_step, pc, None, 0, 0, None, p, p.function("DoStep"))],
             "plant.outputs": [(p.fast_get_real, pc, self.vr_meas, 4, a_meas, rowb, p, p.function("GetReal"))]
             + ([(p.fast_get_real, pc, self.vr_other, self.n_other, a_other, rowb, p, p.function("GetReal"))]
@@ -256,7 +256,7 @@ class ClosedLoop:
             self._add_effect_calls(calls)
         return [call for name in EXCHANGE_ORDERS[self.sc.order] for call in calls[name]]
 
-    def advance(self, n_end: int | None = None, progress=None):
+    def advance(self, n_end: int | None = None, progress: Any = None) -> None:
         """Run steps ``self.n .. n_end-1`` (to the stop time by default).
 
         A Discard of either FMU (e.g. the plant's divergence check) ends the run: ``ok`` is
@@ -316,16 +316,16 @@ class ClosedLoop:
                 return
         self.n = n
 
-    def _clear_from(self, row: int):
+    def _clear_from(self, row: int) -> None:
         """NaN in every simulated column (not time, not the references) from ``row`` on."""
         self.data[row:, self.c_meas:self.c_ref] = np.nan
         self.data[row:, self.c_other:] = np.nan
 
-    def save_state(self):
+    def save_state(self) -> tuple[int, Any, Any]:
         """Both FMUs' states and the master's position."""
         return (self.n, self.plant.get_state(), self.controller.get_state())
 
-    def restore_state(self, saved):
+    def restore_state(self, saved: tuple[int, Any, Any]) -> None:
         n, ps, cs = saved
         self.plant.set_state(ps)
         self.controller.set_state(cs)
@@ -337,12 +337,12 @@ class ClosedLoop:
         self.plant.fast_set_real(self.plant.component, self.vr_u, 2, self._u_addr(n))
         self.controller.fast_set_real(self.controller.component, self.vr_cin, 10, self._cin_addr(n))
 
-    def free_state(self, saved):
+    def free_state(self, saved: tuple[int, Any, Any]) -> None:
         _, ps, cs = saved
         self.plant.free_state(ps)
         self.controller.free_state(cs)
 
-    def finish(self):
+    def finish(self) -> None:
         for s in (self.plant, self.controller):
             try:
                 s.terminate()
@@ -371,7 +371,7 @@ class ClosedLoop:
 
 
 class _StepStatus(Exception):
-    def __init__(self, slave, function, status, n):
+    def __init__(self, slave: Slave, function: str, status: int, n: int) -> None:
         self.slave, self.function, self.status, self.n = slave, function, status, n
 
 

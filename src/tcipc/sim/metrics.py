@@ -44,7 +44,8 @@ def fixed_time_reaching_bound(zeta: float, kappa: float, zeta2: float, kappa2: f
         return None
     rho = (kappa + 1.0) / 2.0
     rho2 = (kappa2 + 1.0) / 2.0
-    return 1.0 / (zeta * 2.0 ** rho * (1.0 - rho)) + 1.0 / (2.0 * zeta2 * (rho2 - 1.0))
+    bound: float = 1.0 / (zeta * 2.0 ** rho * (1.0 - rho)) + 1.0 / (2.0 * zeta2 * (rho2 - 1.0))
+    return bound
 
 
 def settle_time(t: np.ndarray, x: np.ndarray, tol: float) -> float | None:
@@ -64,9 +65,9 @@ def first_time(t: np.ndarray, x: np.ndarray, tol: float) -> float | None:
     return float(t[hit[0]]) if len(hit) else None
 
 
-def _f(x) -> float | None:
-    x = float(x)
-    return x if math.isfinite(x) else None
+def _f(x: Any) -> float | None:
+    v = float(x)
+    return v if math.isfinite(v) else None
 
 
 def compute_metrics(res: Result) -> dict[str, Any]:
@@ -93,7 +94,7 @@ def compute_metrics(res: Result) -> dict[str, Any]:
         }
     p1, p2 = m["pendulum1"], m["pendulum2"]
 
-    def both(key):
+    def both(key: str) -> Any:
         a, b = p1[key], p2[key]
         return None if a is None or b is None else max(a, b)
 
@@ -134,8 +135,8 @@ def run_metrics(res: Result, tail: float) -> dict[str, Any]:
     return out
 
 
-def to_json(obj) -> str:
-    def clean(o):
+def to_json(obj: object) -> str:
+    def clean(o: object) -> object:
         if isinstance(o, float):
             return o if math.isfinite(o) else None
         if isinstance(o, dict):

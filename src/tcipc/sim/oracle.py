@@ -27,7 +27,8 @@ def xi_terms(p: Mapping[str, float], t: float) -> tuple[float, float, float]:
     return xi, xt1, xt2
 
 
-def drift(p: Mapping[str, float], t: float, th1: float, dth1: float, th2: float, dth2: float):
+def drift(p: Mapping[str, float], t: float, th1: float, dth1: float, th2: float,
+          dth2: float) -> tuple[float, float, float]:
     """``(Xi_1, Xi_2, c)``: the right-hand side of eq. (1) without ``U_i`` and ``d_i`` (the
     controller's ``Xi_i``), and ``c``."""
     c = 1.0 - p["M"] / (p["m"] + p["M"])

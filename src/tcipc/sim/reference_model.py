@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+from collections.abc import Mapping, Sequence
 from types import SimpleNamespace
 from typing import Any, ClassVar
 
@@ -40,10 +41,10 @@ class PySlave:
     VARIABLES: ClassVar[list[tuple[str, str, str, Any]]] = []  # (name, causality, type, start)
     ENUMS: ClassVar[dict[str, list[str]]] = {}
 
-    def __init__(self, name: str = "pyslave", mapping=None):
+    def __init__(self, name: str = "pyslave", mapping: Mapping[str, str] | None = None) -> None:
         self.name = name
         self.mapping = dict(mapping or {})
-        self.variables = {}
+        self.variables: dict[str, Any] = {}
         for vr, (n, causality, typ, start) in enumerate(self.VARIABLES):
             self.variables[n] = SimpleNamespace(name=n, valueReference=vr, causality=causality,
                                                 type=typ, start=start, declaredType=None)
@@ -55,64 +56,65 @@ class PySlave:
         self.values: dict[str, Any] = {}
         self.reset()
 
-        def get_real(c, vrs, n, addr):
+        def get_real(c: object, vrs: Any, n: int, addr: int) -> int:
             self._prepare_outputs()
             buf = (ctypes.c_double * n).from_address(addr)
             for k in range(n):
                 buf[k] = float(self.values[self.names_by_vr[vrs[k]]])
             return FMI_OK
 
-        def set_real(c, vrs, n, addr):
+        def set_real(c: object, vrs: Any, n: int, addr: int) -> int:
             buf = (ctypes.c_double * n).from_address(addr)
             for k in range(n):
                 self.values[self.names_by_vr[vrs[k]]] = float(buf[k])
             self.inputs_changed()
             return FMI_OK
 
-        def do_step(c, t, h, flag):
+        def do_step(c: object, t: float, h: float, flag: object) -> int:
             return self.do_step(t, h)
 
         self.fast_get_real, self.fast_set_real, self.fast_do_step = get_real, set_real, do_step
 
     # names, as in tcipc.fmi.slave.Slave
-    def resolve(self, name):
+    def resolve(self, name: str) -> str:
         return self.mapping.get(name, name)
 
-    def has(self, name):
+    def has(self, name: str) -> bool:
         return self.resolve(name) in self.variables
 
-    def var(self, name):
+    def var(self, name: str) -> Any:
         return self.variables[self.resolve(name)]
 
-    def vr(self, name):
-        return self.var(name).valueReference
+    def vr(self, name: str) -> int:
+        vr: int = self.var(name).valueReference
+        return vr
 
-    def names_with(self, causality):
+    def names_with(self, causality: str) -> list[str]:
         return [n for n, c, _, _ in self.VARIABLES if c == causality]
 
-    def canonical(self, actual):
+    def canonical(self, actual: str) -> str:
         for k, v in self.mapping.items():
             if v == actual:
                 return k
         return actual
 
-    def function(self, name):
+    def function(self, name: str) -> str:
         """The name of an FMI 2.0 function, as :meth:`tcipc.fmi.slave.Slave.function` of an FMI 2.0 FMU."""
         return "fmi2" + name
 
-    def fail(self, function, status):
+    def fail(self, function: str, status: int) -> FMIError:
         return FMIError(self.name, function, status, self.messages)
 
     # life cycle
-    def reset(self):
+    def reset(self) -> None:
         self.values = {n: s for n, _, _, s in self.VARIABLES}
         self.mode = "instantiated"
         self.used = False
 
-    def setup_experiment(self, start, stop, tol=None):
+    def setup_experiment(self, start: float, stop: float | None, tol: float | None = None) -> None:
         self.t = float(start)
 
-    def set_value(self, name, value):
+    def set_value(self, name: str, value: Any) -> None:
         actual = self.resolve(name)
         if actual in self.ENUMS and isinstance(value, str):
             value = self.ENUMS[actual].index(value)
@@ -120,45 +122,54 @@ class PySlave:
             value = float(value)
         self.values[actual] = value
 
-    def get_value(self, name):
+    def get_value(self, name: str) -> Any:
         actual = self.resolve(name)
         v = self.values[actual]
         return self.ENUMS[actual][int(v)] if actual in self.ENUMS else v
 
-    def enter_initialization_mode(self):
+    def enter_initialization_mode(self) -> None:
         self.mode = "init"
         self.initialize()
 
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         self.mode = "step"
 
-    def terminate(self):
+    def terminate(self) -> None:
         self.mode = "terminated"
 
-    def last_successful_time(self):
+    def last_successful_time(self) -> float:
         return self.t
 
-    def get_state(self):
+    def get_state(self) -> Any:
         return self.snapshot()
 
-    def set_state(self, s):
+    def set_state(self, s: Any) -> None:
         self.restore(s)
 
-    def free_state(self, s):
+    def free_state(self, s: Any) -> None:
         pass
 
-    def close(self):
+    def close(self) -> None:
         pass
 
     # to implement
-    def initialize(self):
+    def initialize(self) -> None:
         pass
 
-    def inputs_changed(self):
+    def inputs_changed(self) -> None:
         pass
 
-    def _prepare_outputs(self):
+    def _prepare_outputs(self) -> None:
         pass
+
+    def do_step(self, t: float, h: float) -> int:
+        raise NotImplementedError
+
+    def snapshot(self) -> Any:
+        raise NotImplementedError
+
+    def restore(self, s: Any) -> None:
+        raise NotImplementedError
 
 
 PLANT_PARAMS = list(PAPER.items())
@@ -172,19 +183,20 @@ class PyPlant(PySlave):
                  + [("theta1_0", "parameter", "Real", 0.3), ("dtheta1_0", "parameter", "Real", -0.3),
                     ("theta2_0", "parameter", "Real", -0.5), ("dtheta2_0", "parameter", "Real", 0.5)])
 
-    def __init__(self, name="pyplant", mapping=None, substeps=10, bound=1e6):
+    def __init__(self, name: str = "pyplant", mapping: Mapping[str, str] | None = None, substeps: int = 10,
+                 bound: float = 1e6) -> None:
         self.substeps, self.bound = substeps, bound
         super().__init__(name, mapping)
 
-    def initialize(self):
+    def initialize(self) -> None:
         v = self.values
         self.x = [v["theta1_0"], v["dtheta1_0"], v["theta2_0"], v["dtheta2_0"]]
 
-    def f(self, t, x):
+    def f(self, t: float, x: Sequence[float]) -> list[float]:
         v = self.values
         return rhs(t, x, (v["U1"], v["U2"], v["d1"], v["d2"]), v)
 
-    def do_step(self, t, h):
+    def do_step(self, t: float, h: float) -> int:
         n = self.substeps
         dt = h / n
         x = self.x
@@ -203,15 +215,15 @@ class PyPlant(PySlave):
         self.t = t + h
         return FMI_OK
 
-    def _prepare_outputs(self):
+    def _prepare_outputs(self) -> None:
         v = self.values
         v["theta1"], v["dtheta1"], v["theta2"], v["dtheta2"] = self.x
         v["xi"], v["xt1"], v["xt2"] = xi_terms(v, self.t)
 
-    def snapshot(self):
+    def snapshot(self) -> Any:
         return (list(self.x), self.t, dict(self.values))
 
-    def restore(self, s):
+    def restore(self, s: Any) -> None:
         self.x, self.t, self.values = list(s[0]), s[1], dict(s[2])
 
 
@@ -234,27 +246,28 @@ class PyController(PySlave):
            for n, v in CONTROLLER_DEFAULTS])
     ENUMS: ClassVar[dict[str, list[str]]] = {"law": ["FTSMC", "CSMC"], "integral_start": ["zero", "on_manifold"]}
 
-    def initialize(self):
+    def initialize(self) -> None:
         self.I = [0.0, 0.0]
         self.phi_prev = [0.0, 0.0]
         self.dirty = True
 
-    def inputs_changed(self):
+    def inputs_changed(self) -> None:
         if self.mode == "init":
             self.dirty = True
 
-    def errors(self):
+    def errors(self) -> list[tuple[float, float, float]]:
         v = self.values
         return [(v["theta1"] - v["yr1"], v["dtheta1"] - v["dyr1"], v["ddyr1"]),
                 (v["theta2"] - v["yr2"], v["dtheta2"] - v["dyr2"], v["ddyr2"])]
 
-    def phi(self, i, e1, e2):
+    def phi(self, i: int, e1: float, e2: float) -> float:
         v = self.values
         j = f"{i + 1}"
-        return (v[f"C{j}1"] * sig(e1, v[f"alpha{j}1"]) + v[f"C{j}2"] * sig(e2, v[f"alpha{j}2"])
+        out: float = (v[f"C{j}1"] * sig(e1, v[f"alpha{j}1"]) + v[f"C{j}2"] * sig(e2, v[f"alpha{j}2"])
                 + v[f"B{j}1"] * sig(e1, v[f"beta{j}1"]) + v[f"B{j}2"] * sig(e2, v[f"beta{j}2"]))
+        return out
 
-    def compute(self, t):
+    def compute(self, t: float) -> None:
         v = self.values
         X1, X2, c = drift(v, t, v["theta1"], v["dtheta1"], v["theta2"], v["dtheta2"])
         K = 1.0 / (c * v["m"] * v["l"] ** 2)
@@ -270,7 +283,7 @@ class PyController(PySlave):
             n = f"{i + 1}"
             v[f"U{n}"], v[f"S{n}"], v[f"e{n}"], v[f"de{n}"] = U, S, e1, e2
 
-    def _prepare_outputs(self):
+    def _prepare_outputs(self) -> None:
         if self.mode == "init" and self.dirty:
             self.I = [0.0, 0.0]
             errs = self.errors()
@@ -280,7 +293,7 @@ class PyController(PySlave):
             self.compute(self.t)
             self.dirty = False
 
-    def do_step(self, t, h):
+    def do_step(self, t: float, h: float) -> int:
         errs = self.errors()
         phi_new = [self.phi(i, e[0], e[1]) for i, e in enumerate(errs)]
         self.I = [I + h * (a + b) / 2 for I, a, b in zip(self.I, self.phi_prev, phi_new)]
@@ -289,8 +302,8 @@ class PyController(PySlave):
         self.compute(self.t)
         return FMI_OK
 
-    def snapshot(self):
+    def snapshot(self) -> Any:
         return (list(self.I), list(self.phi_prev), self.t, dict(self.values))
 
-    def restore(self, s):
+    def restore(self, s: Any) -> None:
         self.I, self.phi_prev, self.t, self.values = list(s[0]), list(s[1]), s[2], dict(s[3])

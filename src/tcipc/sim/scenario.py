@@ -214,7 +214,7 @@ class Result:
     def csv_columns(self) -> list[str]:
         return self.columns
 
-    def write_csv(self, path: str | os.PathLike, every: int = 1):
+    def write_csv(self, path: str | os.PathLike[str], every: int = 1) -> None:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         rows = self.data[: self.n_done + 1 : max(1, every)]

@@ -65,7 +65,7 @@ def pareto_front(rows: list[dict[str, Any]], x: str = "peak_abs_U", y: str = "se
     return front
 
 
-def best_within(front: list[dict[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst"):
+def best_within(front: list[dict[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> Any:
     """The front's best ``y`` with ``x <= peak``, None when no point is within."""
     within = [r[y] for r in front if r[x] <= peak]
     return min(within) if within else None
@@ -135,7 +135,7 @@ def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 # Output: CSV, plots, report section
 # --------------------------------------------------------------------------------------------
 
-def _cell(x):
+def _cell(x: object) -> object:
     if x is None:
         return ""
     if isinstance(x, (bool, np.bool_)):
@@ -145,7 +145,7 @@ def _cell(x):
     return x
 
 
-def write_table(rows: list[dict[str, Any]], columns: Sequence[str], path: Path):
+def write_table(rows: list[dict[str, Any]], columns: Sequence[str], path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)

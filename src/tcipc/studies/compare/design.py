@@ -139,7 +139,7 @@ def random_states(n: int, seed: int = SEED) -> list[tuple[float, float, float, f
     """``n`` states from ``default_rng(seed)``: angles uniform in +-THETA_BOX, rates in +-DTHETA_BOX."""
     u = np.random.default_rng(seed).uniform(-1.0, 1.0, (n, 4))
     box = np.array([THETA_BOX, DTHETA_BOX, THETA_BOX, DTHETA_BOX])
-    return [tuple(float(v) for v in row * box) for row in u]
+    return [(float(a), float(b), float(c), float(d)) for a, b, c, d in u * box]
 
 
 def candidate_params(beta2: float, b_factor: float, defaults: dict[str, Any]) -> dict[str, Any]:

@@ -11,7 +11,7 @@ from tcipc.studies.compare.design import DTHETA_BOX, FALLEN, LAWS, LEVEL_SLOPE, 
 from tcipc.studies.experiment.design import KAPPA2, ZETA2
 
 
-def _f(x, nd=3):
+def _f(x: object, nd: int = 3) -> str:
     if x is None:
         return "—"
     if isinstance(x, float) and (abs(x) >= 1e5 or (0 < abs(x) < 1e-3)):
@@ -150,7 +150,7 @@ def answer_equal_torque(out: dict[str, Any]) -> str:
 
 
 def answer_saturation(out: dict[str, Any], grid: Grid) -> str:
-    def share(law, selection):
+    def share(law: str, selection: str) -> str:
         cells = []
         for u in grid.u_max:
             r = next((r for r in out["rows"] if r["u_max"] == u and r["law"] == law
@@ -201,7 +201,7 @@ def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
     return "".join(L) + "\n"
 
 
-def write_section(path: Path, section: str):
+def write_section(path: Path, section: str) -> None:
     """Puts ``section`` into the report at ``path``: in place of the previous one, else at the end."""
     text = path.read_text() if path.is_file() else "# Results\n\n"
     if BEGIN in text and END in text:

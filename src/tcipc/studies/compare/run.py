@@ -8,14 +8,17 @@ import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from distributed import Client, Future
+
 from tcipc.dask.client import batches, gather, ship_code, shipped
 from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_native_cache
+from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
-from tcipc.fmi.log import FMIError
 from tcipc.sim.master import ClosedLoop, run_scenario
 from tcipc.sim.metrics import run_metrics
 from tcipc.sim.scenario import PAPER_X0, Result, Scenario
@@ -34,7 +37,7 @@ from tcipc.studies.compare.design import (
 )
 
 
-def run_until_fallen(plant, controller, sc: Scenario, fallen: float | None) -> Result:
+def run_until_fallen(plant: Slave, controller: Slave, sc: Scenario, fallen: float | None) -> Result:
     """One run, ended as failed once an angle error exceeds ``fallen`` rad (checked every
     0.25 s): a pendulum that far over is not caught again within the torque limits studied,
     and the plant's own divergence check would take far longer to stop the run."""
@@ -60,7 +63,7 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
     """Runs each spec (``params``, ``x0``, ``stop``, ``step``) on this worker's FMU instances (a
     Dask task), on the ``native`` or the ``fmpy`` engine (the same rows); returns the spec with
     the run's metrics."""
-    cache = worker_native_cache() if engine == "native" else worker_cache()
+    cache: Any = worker_native_cache() if engine == "native" else worker_cache()
     key = source_key(plant_fmu, controller_fmu)
     out = []
     for spec in specs:
@@ -81,7 +84,8 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
     return out
 
 
-def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_bytes: bytes, fmus, label: str,
+def run_specs(specs: list[dict[str, Any]], client: Client, plant_bytes: bytes, ctrl_bytes: bytes,
+              fmus: list[Future[bytes]], label: str,
               progress: bool, ship: bool, engine: str = "native") -> list[dict[str, Any]]:
     """The specs on the Dask client, in batches; results in the order of ``specs``."""
     threads = max(1, sum(client.nthreads().values()))
@@ -98,7 +102,7 @@ def run_specs(specs: list[dict[str, Any]], client, plant_bytes: bytes, ctrl_byte
     return got
 
 
-def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progress: bool = False,
+def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path, progress: bool = False,
                    ship: bool = False, engine: str = "native") -> dict[str, Any]:
     """Parts 1-3 on the client, on the ``native`` or the ``fmpy`` engine (``ship`` needs
     ``fmpy``: the native engine comes with the installed package); returns the rows, the
@@ -111,7 +115,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
         if not any(s.paper and s.law == law for s in settings):
             settings.append(paper_setting(law))
     rnd = random_states(grid.n_random)
-    state_sets = {"paper": [tuple(PAPER_X0)], "random": rnd}
+    state_sets: dict[str, list[tuple[float, float, float, float]]] = {"paper": [PAPER_X0], "random": rnd}
 
     if ship:
         ship_code()
@@ -121,7 +125,8 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
     fmus = [client.submit(bytes, data, key=f"tcipc-fmu-{name}-{key}")
             for name, data in (("plant", plant_bytes), ("controller", ctrl_bytes))]
 
-    def spec(part, setting, u_max, states, i, x0, stop, step, **extra):
+    def spec(part: int, setting: Setting, u_max: float, states: str, i: int, x0: Sequence[float], stop: float,
+             step: float, **extra: Any) -> dict[str, Any]:
         params = dict(setting.params)
         if u_max:
             params["U_max"] = float(u_max)
@@ -131,7 +136,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
     # part 1 and part 3 together (they are independent), then part 2 from part 1's rows
     specs1 = [spec(1, s, 0.0, name, i, x0, grid.stop, grid.step, fallen=FALLEN)
               for s in settings for name, xs in state_sets.items() for i, x0 in enumerate(xs)]
-    candidates = [("paper FTSMC", 21 / 20, 1.0, {})]
+    candidates: list[tuple[str, float, float, dict[str, Any]]] = [("paper FTSMC", 21 / 20, 1.0, {})]
     for b2, bf in grid.candidates:
         candidates.append((f"beta_i2={b2:g}, B x{bf:g}, both extensions", b2, bf, candidate_params(b2, bf, defaults)))
     cand_settings = {name: Setting("FTSMC", name, p) for name, _, _, p in candidates}
@@ -181,7 +186,7 @@ def run_comparison(grid: Grid, *, client, plant: Path, controller: Path, progres
                 "peak_abs_U": r["peak_abs_U"], "steps": r["steps"], "stop": r["stop"], "step": r["step"],
                 "message": r["message"]} for r in runs3]
 
-    def part_stats(runs):
+    def part_stats(runs: list[dict[str, Any]]) -> dict[str, float]:
         return {"runs": len(runs), "steps": int(sum(r["steps"] for r in runs)),
                 "worker_s": float(sum(r["wall_s"] for r in runs))}
 

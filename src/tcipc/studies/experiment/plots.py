@@ -20,7 +20,7 @@ MARKERS = {"CSMC": "s", "FTSMC": "o", "FTSMC+fixed-time reaching": "^", "FTSMC+s
 # plots
 # ------------------------------------------------------------------------------------------
 
-def _col(r, name):
+def _col(r: dict[str, Any], name: str) -> Any:
     return r["data"][:, r["columns"].index(name)]
 
 

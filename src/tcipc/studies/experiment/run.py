@@ -25,7 +25,7 @@ _SOURCES: tuple[str, str] = (PYTHON_MODELS, PYTHON_MODELS)
 _ENGINE = "native"
 
 
-def _init_worker(plant: str, controller: str, engine: str = "native"):
+def _init_worker(plant: str, controller: str, engine: str = "native") -> None:
     global _SOURCES, _ENGINE
     _SOURCES = (plant, controller)
     # the pure-Python reference models run on the fmpy master's code only
@@ -36,7 +36,7 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
     sc: Scenario = task["scenario"]
     from tcipc.sim import native
 
-    cache = native.PROCESS if _ENGINE == "native" else PROCESS
+    cache: Any = native.PROCESS if _ENGINE == "native" else PROCESS
     pair = cache.get(*_SOURCES)
     out: dict[str, Any] = {"key": task["key"], "meta": task.get("meta", {})}
     try:

@@ -45,7 +45,7 @@ class Outcome:
     trace: np.ndarray | None = field(default=None, repr=False)  # (time, U1) columns
 
 
-def start_values(path: str | os.PathLike, names: Sequence[str]) -> dict[str, float]:
+def start_values(path: str | os.PathLike[str], names: Sequence[str]) -> dict[str, float]:
     """Start values of numeric variables from an FMU's model description (FMI 2.0 or 3.0)."""
     from fmpy import read_model_description
 

@@ -24,7 +24,7 @@ COLUMNS = (
 
 
 
-def write_csv(rows: list[dict[str, Any]], path: Path):
+def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
@@ -33,7 +33,7 @@ def write_csv(rows: list[dict[str, Any]], path: Path):
             w.writerow(["" if r.get(c) is None else _fmt(r.get(c)) for c in COLUMNS])
 
 
-def _fmt(x):
+def _fmt(x: Any) -> Any:
     if isinstance(x, (bool, np.bool_)):
         return "true" if x else "false"
     if isinstance(x, (float, np.floating)):
@@ -72,7 +72,7 @@ def summary(rows: list[dict[str, Any]], laws: Sequence[str] = LAWS) -> dict[str,
         if not rs:
             continue
 
-        def q(key, p, rs=rs):
+        def q(key: str, p: float, rs: list[dict[str, Any]] = rs) -> float | None:
             # over the completed runs: a diverged run's last values are no property of the law
             v = [r[key] for r in rs if r[key] is not None and r["ok"]]
             return float(np.percentile(v, p)) if v else None

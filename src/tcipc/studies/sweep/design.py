@@ -63,7 +63,7 @@ def make_samples(n: int, seed: int, ranges: Ranges = Ranges()) -> list[dict[str,
     return out
 
 
-def check_plant(plant: Path):
+def check_plant(plant: Path) -> None:
     """Raises a ``ValueError`` naming what is missing when the plant FMU lacks one of
     :data:`PLANT_VARIABLES`, before any worker runs it."""
     from fmpy import read_model_description

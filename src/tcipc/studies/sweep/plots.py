@@ -4,7 +4,7 @@ peak torques."""
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +45,8 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     dist_top = max([max(r["A1"], r["A2"]) for r in rows] + [1e-9])
-    for ax, key, top, label in (
+    measure: Callable[[dict[str, Any]], float]
+    for ax, measure, top, label in (
             (axes[0], lambda r: r["mismatch"], mismatch, "largest plant-parameter mismatch max|f - 1| of m, M, l, k [%]"),
             (axes[1], lambda r: max(r["A1"], r["A2"]), dist_top, "larger disturbance amplitude max(A1, A2) [rad/s^2]")):
         edges = np.linspace(0.0, top, 6)
@@ -54,7 +55,7 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
         for law in laws:
             rate = []
             for lo, hi in itertools.pairwise(edges):
-                rs = [r for r in rows if r["law"] == law and lo <= key(r) <= hi + 1e-12]
+                rs = [r for r in rows if r["law"] == law and lo <= measure(r) <= hi + 1e-12]
                 rate.append(sum(r["success"] for r in rs) / len(rs) if rs else np.nan)
             ax.plot(scale * centers, 100 * np.array(rate), "o-", color=colors.get(law), label=law)
         ax.set_xlabel(label)
@@ -77,7 +78,8 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
         bins = np.geomspace(min(flat), max(flat) * 1.0001, 40)
         for law, v in zip(laws, peaks):
             failed = sum(1 for r in rows if r["law"] == law and not r["ok"])
-            ax.hist(v, bins=bins, alpha=0.6, color=colors.get(law), label=f"{law} ({failed} runs failed, not shown)")
+            ax.hist(v, bins=bins, alpha=0.6, color=colors.get(law),  # type: ignore[arg-type]  # an array is fine
+                    label=f"{law} ({failed} runs failed, not shown)")
         ax.set_xscale("log")
     ax.set_xlabel("peak |U| over a completed run (both pendulums) [N.m]")
     ax.set_ylabel("runs")

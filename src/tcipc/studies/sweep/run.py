@@ -41,13 +41,16 @@ import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from distributed import Client
+
 from tcipc.dask.client import batches, gather, ship_code, shipped
 from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_native_cache
-from tcipc.fmi import FMIError
+from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
 from tcipc.sim.master import ClosedLoop
 from tcipc.sim.metrics import run_metrics
@@ -65,14 +68,14 @@ class DisturbedLoop(ClosedLoop):
     ``0..N``); the value at ``t_n`` is held over the step from ``t_n`` (zero-order hold).
     """
 
-    def __init__(self, plant, controller, scenario, table: np.ndarray):
+    def __init__(self, plant: Slave, controller: Slave, scenario: Scenario, table: np.ndarray) -> None:
         super().__init__(plant, controller, scenario)
         if table.shape != (self.N + 1, 2):
             raise ValueError(f"expected a disturbance table of shape {(self.N + 1, 2)} but was {table.shape}")
         self.table = np.ascontiguousarray(table, dtype=np.float64)
         self.vr_d = (ctypes.c_uint * 2)(plant.vr("d1"), plant.vr("d2"))
 
-    def step_calls(self) -> list[tuple]:
+    def step_calls(self) -> list[tuple[Any, ...]]:
         calls = super().step_calls()
         p = self.plant
         at = next(i for i, call in enumerate(calls) if call[6] is p and call[5] is None)  # plant's doStep
@@ -103,7 +106,7 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
               controller_fmu: bytes, engine: str = "native") -> list[dict[str, Any]]:
     """Runs every sample of the batch with every law in this process (a Dask task), on the
     ``native`` or the ``fmpy`` engine (the same rows)."""
-    cache = worker_native_cache() if engine == "native" else worker_cache()
+    cache: Any = worker_native_cache() if engine == "native" else worker_cache()  # the engine's pairs
     key = source_key(plant_fmu, controller_fmu)
     rows = []
     for sample in samples:
@@ -113,7 +116,7 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
             nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
-            row = dict(sample)
+            row: dict[str, Any] = dict(sample)
             row["law"] = law
             try:
                 table = disturbance_table(sample, grid(sc))
@@ -145,7 +148,7 @@ def grid(sc: Scenario) -> np.ndarray:
     return sc.start + np.arange(sc.n_steps() + 1) * sc.step
 
 
-def run_sweep(samples: list[dict[str, float]], *, client, plant: Path, controller: Path,
+def run_sweep(samples: list[dict[str, float]], *, client: Client, plant: Path, controller: Path,
               laws: Sequence[str] = LAWS, stop: float = 10.0, step: float = 1e-3,
               order: str = "gauss-seidel", tail: float = 5.0, success_bound: float = 1e-2,
               batch_size: int | None = None, progress: bool = False,
