@@ -43,8 +43,16 @@ def test_console_command_runs(command):
 
 def test_no_import_path_edits():
     edit = re.compile(r"sys\.path\.(insert|append|extend)|sys\.path\s*[+]?=")
-    files = [*ROOT.glob("scripts/*"), *ROOT.glob("tests/*.py"), *ROOT.glob("src/tcipc/*.py")]
+    files = [*ROOT.glob("scripts/*"), *ROOT.glob("tests/*.py"), *ROOT.glob("src/tcipc/**/*.py")]
     assert files
     offenders = [str(f.relative_to(ROOT)) for f in files
                  if f.is_file() and edit.search(f.read_text(errors="replace"))]
     assert offenders == []
+
+
+def test_every_module_is_short_and_the_package_typed():
+    modules = sorted((ROOT / "src" / "tcipc").rglob("*.py"))
+    assert len(modules) > 40
+    long = {str(m.relative_to(ROOT)): n for m in modules if (n := len(m.read_text().splitlines())) > 400}
+    assert long == {}
+    assert (ROOT / "src" / "tcipc" / "py.typed").is_file()

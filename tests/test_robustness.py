@@ -15,6 +15,7 @@ import pytest
 
 from tcipc import paths
 from tcipc.cli import robustness as rb_cli
+from tcipc.fmi.description import numeric_start_values
 from tcipc.sim.master import run_scenario
 from tcipc.sim.reference_model import PyController, PyPlant
 from tcipc.sim.scenario import Disturbance, Scenario
@@ -275,7 +276,7 @@ def _pick(runs, law, lam, effect, level, seed=None):
 
 @pytest.fixture(scope="module")
 def design(controller_fmu, plant_fmu):
-    return rb_design.design(rb.start_values(controller_fmu, ("lambda",)), rb.start_values(plant_fmu, ("m", "M", "k")))
+    return rb_design.design(numeric_start_values(controller_fmu, ("lambda",)), numeric_start_values(plant_fmu, ("m", "M", "k")))
 
 
 # (law, lambda, effect, level, seed, RK4 substeps of the reference plant, tolerance on the errors)

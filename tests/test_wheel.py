@@ -25,6 +25,8 @@ def the_wheel() -> Path:
 def test_the_wheel_holds_the_extension_and_the_four_fmus():
     names = set(zipfile.ZipFile(the_wheel()).namelist())
     assert any(n.startswith("tcipc/_native.") and n.endswith((".so", ".pyd")) for n in names), names
+    # the package by role, typed (PEP 561)
+    assert {"tcipc/py.typed", "tcipc/cli/cosim.py", "tcipc/studies/compare/run.py", "tcipc/fmi/slave.py"} <= names
     for fmu in ("TcipcPlant.fmu", "FtsmcController.fmu"):
         assert f"tcipc/fmus/{fmu}" in names and f"tcipc/fmus/fmi3/{fmu}" in names
         assert zipfile.ZipFile(the_wheel()).read(f"tcipc/fmus/{fmu}") == (ROOT / "dist" / fmu).read_bytes()

@@ -7,5 +7,6 @@ of eq. (1) and the pure-Python models), :mod:`~tcipc.studies` (one subpackage pe
 its design, runs, aggregation and report apart), :mod:`~tcipc.dask` (the cluster plumbing),
 :mod:`~tcipc.cli` (the commands) and :mod:`~tcipc.bench` (benchmarks and the cluster demo, not
 the library's API); :mod:`~tcipc.paths` (default places of the FMUs and results) and
-:mod:`~tcipc.plots` (the figures' common look).
+:mod:`~tcipc.plots` (the figures' common look), :mod:`~tcipc.table` (the CSV tables and the
+reports' numbers).
 """

@@ -16,11 +16,12 @@ from tcipc.dask.client import open_client
 from tcipc.paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
 from tcipc.sim.metrics import to_json
 from tcipc.studies import compare as study
-from tcipc.studies.compare.aggregate import COLUMNS, FT_COLUMNS, write_table
+from tcipc.studies.compare.aggregate import COLUMNS, FT_COLUMNS
 from tcipc.studies.compare.design import GRIDS
 from tcipc.studies.compare.plots import plot
 from tcipc.studies.compare.report import report_section, summary_json, write_section
 from tcipc.studies.compare.run import run_comparison
+from tcipc.table import write_csv
 
 
 def parser() -> argparse.ArgumentParser:
@@ -68,8 +69,8 @@ def compare(args: argparse.Namespace, command: str) -> int:
         if cluster is not None:
             cluster.close()
     runtime = time.perf_counter() - t0
-    write_table(out["rows"], COLUMNS, results / "comparison.csv")
-    write_table(out["ft_rows"], FT_COLUMNS, results / "fixed_time.csv")
+    write_csv(out["rows"], COLUMNS, results / "comparison.csv")
+    write_csv(out["ft_rows"], FT_COLUMNS, results / "fixed_time.csv")
     files = plot(out, grid, results)
     (results / "comparison.json").write_text(to_json(summary_json(out, args.grid, command, runtime)) + "\n")
     write_section(results / "REPORT.md", report_section(out, grid, args.grid, command, runtime))

@@ -14,6 +14,7 @@ from typing import Any
 
 from tcipc.cli import compare as cmp
 from tcipc.fmi.cache import PYTHON_MODELS
+from tcipc.fmi.description import start_values
 from tcipc.paths import DEFAULT_CONTROLLER, DEFAULT_PLANT, DOCS, RESULTS
 from tcipc.sim.metrics import fixed_time_reaching_bound, to_json
 from tcipc.sim.native import ENGINES
@@ -51,6 +52,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = Path(args.results)
 
     t_start = time.perf_counter()
+    controller = start_values(args.controller)  # its zeta and kappa: the V0-free reaching bound
+    ft_bound = fixed_time_reaching_bound(controller["zeta"], controller["kappa"], design.ZETA2, design.KAPPA2)
     results.mkdir(parents=True, exist_ok=True)
     steps = tuple(args.steps)
     paper = ex.run_all(design.paper_tasks(steps, results), args.jobs, args.plant, args.controller, "paper scenario", args.engine)
@@ -61,15 +64,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     summary: dict[str, Any] = {}
     if not args.no_study:
         study = ex.run_all(design.study_tasks(), args.jobs, args.plant, args.controller, "fixed-time study", args.engine)
-        files += plots.plot_study(study, results)
+        files += plots.plot_study(study, results, ft_bound)
         table = aggregate.study_table(study)
-        for v in design.VARIANTS:
-            rows = [r for r in table if r["variant"] == v]
-            scale_rows = [r for r in rows if r["init"].startswith("scale")]
-            peaks = [r["peak_abs_U"] for r in rows if r["peak_abs_U"] is not None]
-            reach = [r["reach_S_1e-3"] for r in rows if r["reach_S_1e-3"] is not None]
-            summary[v] = {"all": aggregate.growth(rows), "scales": aggregate.growth(scale_rows),
-                          "max_peak_U": max(peaks) if peaks else None, "max_reach": max(reach) if reach else None}
+        summary = aggregate.summary(table)
         extra = ex.run_all(design.extra_tasks(), args.jobs, args.plant, args.controller, "beyond the study", args.engine)
     else:
         extra = {}
@@ -78,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "paper_scenario": {k: v["metrics"] for k, v in paper.items()},
         "study": {"step": design.STUDY_STEP, "seed": design.SEED, "zeta2": design.ZETA2, "kappa2": design.KAPPA2,
                   "scales": list(design.SCALES), "table": table, "summary": summary,
-                  "fixed_time_reaching_bound": fixed_time_reaching_bound(5.0, 0.9, design.ZETA2, design.KAPPA2)},
+                  "fixed_time_reaching_bound": ft_bound},
         "beyond_the_study": [{**r["meta"], **{k: r["metrics"].get(k) for k in
                               ("ok", "message", "settle_1e-3", "reach_S_1e-3", "T_reach_bound", "peak_abs_U")}}
                              for r in extra.values()],
@@ -86,7 +83,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     }
     (results / "metrics.json").write_text(to_json(metrics) + "\n")
     if not args.no_study:
-        report.write_report(paper, table, summary, h_plot, runtime, results / "REPORT.md", extra)
+        report.write_report(paper, table, summary, h_plot, runtime, results / "REPORT.md", extra,
+                            ft_bound=ft_bound)
     if not args.reference_models:  # the robustness study: its CSV, plots, REPORT.md section
         robust.study(args.plant, args.controller, args.jobs, results, None if args.no_docs else DOCS, args.engine)
     if not args.no_docs and DOCS is not None:

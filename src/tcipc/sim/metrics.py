@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import json
 import math
-from typing import TYPE_CHECKING, Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
@@ -46,6 +47,14 @@ def fixed_time_reaching_bound(zeta: float, kappa: float, zeta2: float, kappa2: f
     rho2 = (kappa2 + 1.0) / 2.0
     bound: float = 1.0 / (zeta * 2.0 ** rho * (1.0 - rho)) + 1.0 / (2.0 * zeta2 * (rho2 - 1.0))
     return bound
+
+
+def slope_per_decade(x: Sequence[float], y: Sequence[float]) -> float:
+    """The least-squares slope of ``y`` against ``log10(x)`` (a time's growth per decade of
+    initial error or scale)."""
+    pts = [(math.log10(a), b) for a, b in zip(x, y)]
+    lx, ly = np.array(pts).T
+    return float(np.polyfit(lx, ly, 1)[0])
 
 
 def settle_time(t: np.ndarray, x: np.ndarray, tol: float) -> float | None:
@@ -118,21 +127,33 @@ def compute_metrics(res: Result) -> dict[str, Any]:
     return m
 
 
-def run_metrics(res: Result, tail: float) -> dict[str, Any]:
+#: The metrics of one run of a study (:func:`run_metrics`): settling times to 1e-2 and 1e-3 rad of
+#: both pendulums, the peak ``|U|`` and the ultimate bound (``max |e|`` over the tail window).
+RunMetrics = TypedDict("RunMetrics", {
+    "ok": bool, "steps": int, "message": str, "settle_1e-2": "float | None", "settle_1e-3": "float | None",
+    "peak_abs_U": "float | None", "ultimate_bound": "float | None"})
+
+
+def failed_run(message: str) -> RunMetrics:
+    """The metrics of a run that an FMI error ended before it stepped."""
+    return {"ok": False, "steps": 0, "message": message, "settle_1e-2": None, "settle_1e-3": None,
+            "peak_abs_U": None, "ultimate_bound": None}
+
+
+def run_metrics(res: Result, tail: float) -> RunMetrics:
     """The per-run metrics from a result (``None`` where undefined)."""
     n = res.n_done
     t = res.time[: n + 1]
     e = np.stack([res["e1"][: n + 1], res["e2"][: n + 1]])
     u = np.stack([res["U1"][: n + 1], res["U2"][: n + 1]])
     err = np.max(np.abs(e), axis=0)  # both pendulums
-    out: dict[str, Any] = {"ok": bool(res.ok), "steps": int(n), "message": res.message}
-    for tol in (1e-2, 1e-3):
-        out[f"settle_{tol:.0e}".replace("e-0", "e-")] = settle_time(t, err, tol) if res.ok else None
-    out["peak_abs_U"] = float(np.nanmax(np.abs(u))) if n >= 0 else None
     window = t >= t[-1] - tail - 1e-12
     bound = float(np.max(err[window])) if res.ok else None
-    out["ultimate_bound"] = bound if bound is None or math.isfinite(bound) else None
-    return out
+    return {"ok": bool(res.ok), "steps": int(n), "message": res.message,
+            "settle_1e-2": settle_time(t, err, 1e-2) if res.ok else None,
+            "settle_1e-3": settle_time(t, err, 1e-3) if res.ok else None,
+            "peak_abs_U": float(np.nanmax(np.abs(u))) if n >= 0 else None,
+            "ultimate_bound": bound if bound is None or math.isfinite(bound) else None}
 
 
 def to_json(obj: object) -> str:

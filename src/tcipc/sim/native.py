@@ -151,7 +151,7 @@ class NativePair:
         """One run. ``plant_inputs`` is ``(names, table)``: plant inputs set before every plant
         step, row ``n`` (of ``N + 1``) before the step from ``t_n`` (the sweep's ``d1, d2``).
         ``fallen``: the run ends as failed once an angle error exceeds it, checked every 0.25 s,
-        as :func:`tcipc.studies.compare.run_until_fallen` ends it (in the native loop: it stops there). A Discard gives ``ok=False``;
+        as :func:`tcipc.studies.compare.run.run_until_fallen` ends it (in the native loop: it stops there). A Discard gives ``ok=False``;
         fmi2Error/Fatal raise :class:`~tcipc.fmi.log.FMIError` with the FMU's messages."""
         t_wall = time.perf_counter()
         p, c = self.plant, self.controller

@@ -4,15 +4,15 @@ CSV tables written and read back."""
 
 from __future__ import annotations
 
-import csv
 import json
 import math
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from tcipc import table
+from tcipc.sim.metrics import slope_per_decade
 from tcipc.studies.compare.design import LEVEL_SLOPE, Setting
 
 COLUMNS = ("law", "setting", "params", "u_max", "states", "n_states", "selection", "settled_1e-3",
@@ -98,11 +98,10 @@ def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25,
 def growth(rows: list[dict[str, Any]], lo: float, hi: float) -> float | None:
     """Least-squares slope [s/decade] of the 1e-3 settling time against log10(scale) over the
     scales in [lo, hi]; None unless every one of them settled (and there are two)."""
-    pts = [(math.log10(r["scale"]), r["settle_1e-3"]) for r in rows if lo <= r["scale"] <= hi]
-    if len(pts) < 2 or any(y is None for _, y in pts):
+    within = [r for r in rows if lo <= r["scale"] <= hi]
+    if len(within) < 2 or any(r["settle_1e-3"] is None for r in within):
         return None
-    x, y = np.array(pts).T
-    return float(np.polyfit(x, y, 1)[0])
+    return slope_per_decade([r["scale"] for r in within], [r["settle_1e-3"] for r in within])
 
 
 def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -135,33 +134,9 @@ def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 # Output: CSV, plots, report section
 # --------------------------------------------------------------------------------------------
 
-def _cell(x: object) -> object:
-    if x is None:
-        return ""
-    if isinstance(x, (bool, np.bool_)):
-        return "true" if x else "false"
-    if isinstance(x, (float, np.floating)):
-        return repr(float(x))
-    return x
-
-
-def write_table(rows: list[dict[str, Any]], columns: Sequence[str], path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(columns)
-        for r in rows:
-            w.writerow([_cell(r.get(c)) for c in columns])
-
-
 def read_table(path: Path) -> list[dict[str, Any]]:
-    """The rows of :func:`write_table`, numbers as float, empty cells as None."""
-    text = {"law", "setting", "params", "states", "selection", "candidate", "message"}
-    rows = []
-    with open(path, newline="") as f:
-        for raw in csv.DictReader(f):
-            rows.append({k: (v if k in text else None if v == "" else v == "true" if v in ("true", "false")
-                             else float(v)) for k, v in raw.items()})
-    return rows
+    """The rows of results/comparison.csv or results/fixed_time.csv, numbers as float, empty
+    cells as None."""
+    return table.read_csv(path, text=("law", "setting", "params", "states", "selection", "candidate", "message"))
 
 

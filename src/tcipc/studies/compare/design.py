@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -75,18 +74,6 @@ GRIDS: dict[str, Grid] = {
 # --------------------------------------------------------------------------------------------
 # Settings, states, runs
 # --------------------------------------------------------------------------------------------
-
-def controller_defaults(controller: Path) -> dict[str, Any]:
-    """The controller's start values by name (Real as float, the rest as printed)."""
-    from fmpy import read_model_description
-
-    out: dict[str, Any] = {}
-    for v in read_model_description(str(controller)).modelVariables:
-        if v.start is None:
-            continue
-        out[v.name] = float(v.start) if v.type == "Real" else v.start
-    return out
-
 
 def differing(params: dict[str, Any], defaults: dict[str, Any]) -> dict[str, Any]:
     """``params`` without the entries equal to their default (to 1e-12 relative): what a row

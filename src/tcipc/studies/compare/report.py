@@ -9,15 +9,7 @@ from typing import Any
 from tcipc.sim.metrics import fixed_time_reaching_bound
 from tcipc.studies.compare.design import DTHETA_BOX, FALLEN, LAWS, LEVEL_SLOPE, SEED, THETA_BOX, Grid
 from tcipc.studies.experiment.design import KAPPA2, ZETA2
-
-
-def _f(x: object, nd: int = 3) -> str:
-    if x is None:
-        return "—"
-    if isinstance(x, float) and (abs(x) >= 1e5 or (0 < abs(x) < 1e-3)):
-        return f"{x:.{nd}g}"
-    return f"{x:.{nd}f}" if isinstance(x, float) and abs(x) < 10 else f"{x:.{max(0, nd - 2)}f}" if isinstance(x, float) else str(x)
-
+from tcipc.table import short
 
 BEGIN, END = "<!-- comparison: begin -->", "<!-- comparison: end -->"
 
@@ -55,14 +47,14 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
         w("|---|---|---|---|---|---|---|")
         for law in LAWS:
             for r in out["fronts"][name][law]:
-                w(f"| {law} | {r['setting']} | {_f(r['peak_abs_U'])} | {_f(r['settle_1e-3_worst'])} | "
-                  f"{_f(r['settle_1e-3_median'])} | {_f(r['settle_1e-2_worst'])} | {r['settled_1e-3']}/{r['n_states']} |")
+                w(f"| {law} | {r['setting']} | {short(r['peak_abs_U'])} | {short(r['settle_1e-3_worst'])} | "
+                  f"{short(r['settle_1e-3_median'])} | {short(r['settle_1e-2_worst'])} | {r['settled_1e-3']}/{r['n_states']} |")
         w("")
         for law in LAWS:
             p = next(r for r in out["rows"] if r["law"] == law and r["states"] == name and r["u_max"] == 0.0
                      and r["selection"] == "paper gains")
-            w(f"- {law} at the paper's gains: peak |U| {_f(p['peak_abs_U'])} N m, worst settling "
-              f"{_f(p['settle_1e-3_worst'])} s ({p['settled_1e-3']}/{p['n_states']} settled).")
+            w(f"- {law} at the paper's gains: peak |U| {short(p['peak_abs_U'])} N m, worst settling "
+              f"{short(p['settle_1e-3_worst'])} s ({p['settled_1e-3']}/{p['n_states']} settled).")
         w("")
     w("**At equal peak torque, which law settles faster?** At each of 25 log-spaced peak torques P over the range "
       "both fronts cover, the best worst-case settling time of each law among its settings with peak |U| <= P:\n")
@@ -77,9 +69,9 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
             if eq is None:
                 w(f"| {label} | the fronts do not overlap | | | | |")
                 continue
-            w(f"| {label} | {_f(eq['lo'])} .. {_f(eq['hi'])} | {eq['ftsmc_faster']}/{eq['n']} | "
-              f"{eq['csmc_faster']}/{eq['n']} | {_f(eq['ratio_min'], 2)}, {_f(eq['ratio_median'], 2)}, "
-              f"{_f(eq['ratio_max'], 2)} | {_f(eq['diff_min'])}, {_f(eq['diff_median'])}, {_f(eq['diff_max'])} |")
+            w(f"| {label} | {short(eq['lo'])} .. {short(eq['hi'])} | {eq['ftsmc_faster']}/{eq['n']} | "
+              f"{eq['csmc_faster']}/{eq['n']} | {short(eq['ratio_min'], 2)}, {short(eq['ratio_median'], 2)}, "
+              f"{short(eq['ratio_max'], 2)} | {short(eq['diff_min'])}, {short(eq['diff_median'])}, {short(eq['diff_max'])} |")
     w("")
     w(answer_equal_torque(out))
     w("")
@@ -94,7 +86,7 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
     for r in out["rows"]:
         if r["u_max"] > 0:
             w(f"| {r['u_max']:g} | {r['law']} | {r['selection']} | {r['setting']} | {r['settled_1e-3']}/{r['n_states']} | "
-              f"{_f(r['settle_1e-3_worst'])} | {_f(r['settle_1e-3_median'])} | {_f(r['peak_abs_U'])} | {r['failed']} |")
+              f"{short(r['settle_1e-3_worst'])} | {short(r['settle_1e-3_median'])} | {short(r['peak_abs_U'])} | {r['failed']} |")
     w("")
     w(answer_saturation(out, grid))
     w(f"Both laws cancel eq. (1)'s dynamics, and its gravity term alone, m g l theta, needs "
@@ -116,9 +108,9 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
     w("|---|" + "---|" * (len(grid.scales) + 5))
     for s in out["ft_summary"]:
         rs = {r["scale"]: r for r in out["ft_rows"] if r["candidate"] == s["candidate"]}
-        cells = [("failed" if not rs[x]["ok"] else _f(rs[x]["settle_1e-3"])) for x in grid.scales]
-        w(f"| {s['candidate']} | " + " | ".join(cells) + f" | {_f(s['slope_large'])} | {_f(s['slope_last_decade'])} | "
-          f"{'yes' if s['levels_off'] else 'no'} | {_f(s['peak_x1'])} | {_f(s['peak_max'])} |")
+        cells = [("failed" if not rs[x]["ok"] else short(rs[x]["settle_1e-3"])) for x in grid.scales]
+        w(f"| {s['candidate']} | " + " | ".join(cells) + f" | {short(s['slope_large'])} | {short(s['slope_last_decade'])} | "
+          f"{'yes' if s['levels_off'] else 'no'} | {short(s['peak_x1'])} | {short(s['peak_max'])} |")
     w("")
     fails = [r for r in out["ft_rows"] if not r["ok"]]
     if fails:
@@ -142,10 +134,10 @@ def answer_equal_torque(out: dict[str, Any]) -> str:
         else:
             verdict = (f"neither law wins everywhere (FTSMC faster at {eq['ftsmc_faster']}, CSMC at "
                        f"{eq['csmc_faster']} of {eq['n']} torques)")
-        parts.append(f"State set `{name}`, peak torques {_f(eq['lo'])} .. {_f(eq['hi'])} N m: {verdict}; CSMC's "
-                     f"worst settling time is {_f(eq['ratio_min'], 2)} .. {_f(eq['ratio_max'], 2)} times FTSMC's "
-                     f"(median {_f(eq['ratio_median'], 2)}), a difference CSMC - FTSMC of {_f(eq['diff_min'])} .. "
-                     f"{_f(eq['diff_max'])} s (median {_f(eq['diff_median'])} s).")
+        parts.append(f"State set `{name}`, peak torques {short(eq['lo'])} .. {short(eq['hi'])} N m: {verdict}; CSMC's "
+                     f"worst settling time is {short(eq['ratio_min'], 2)} .. {short(eq['ratio_max'], 2)} times FTSMC's "
+                     f"(median {short(eq['ratio_median'], 2)}), a difference CSMC - FTSMC of {short(eq['diff_min'])} .. "
+                     f"{short(eq['diff_max'])} s (median {short(eq['diff_median'])} s).")
     return "**Answer.** " + " ".join(parts)
 
 
@@ -170,17 +162,18 @@ def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
     summ = out["ft_summary"]
     fixed = [s for s in summ if s["levels_off"]]
     L = []
-    bound = fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2)
-    L.append(f"**Bounds from the theory.** Reaching, with fixed-time reaching: T_reach <= {_f(bound)} s whatever "
-             "V0 (docs/model.md, with zeta = 5, kappa = 0.9); with the start on the manifold S(0) = 0 and there is "
+    zeta, kappa = out["zeta"], out["kappa"]
+    bound = fixed_time_reaching_bound(zeta, kappa, ZETA2, KAPPA2)
+    L.append(f"**Bounds from the theory.** Reaching, with fixed-time reaching: T_reach <= {short(bound)} s whatever "
+             f"V0 (docs/model.md, with zeta = {zeta:g}, kappa = {kappa:g}); with the start on the manifold S(0) = 0 and there is "
              "no reaching phase. Sliding phase (eq. 8, a second-order system): the fixed-time argument for it is "
              "one of homogeneity (the high powers dominate far from the origin with a positive degree, "
              "beta_i2 - 1) and gives a bound's existence, no number; none is set beside the measured times.\n")
     if fixed:
         L.append("**Answer.** Fixed-time by the runs (settling time levels off over x10 .. x" + f"{max(grid.scales):g}): "
-                 + "; ".join(f"{s['candidate']} (at most {_f(s['max_settle'])} s, last decade "
-                             f"{_f(s['slope_last_decade'])} s/decade; peak |U| {_f(s['peak_x1'])} N m at x1, "
-                             f"{_f(s['peak_max'])} N m at worst)" for s in fixed) + ".")
+                 + "; ".join(f"{s['candidate']} (at most {short(s['max_settle'])} s, last decade "
+                             f"{short(s['slope_last_decade'])} s/decade; peak |U| {short(s['peak_x1'])} N m at x1, "
+                             f"{short(s['peak_max'])} N m at worst)" for s in fixed) + ".")
     else:
         L.append("**Answer.** No candidate is fixed-time within this range by the criterion above.")
     base = next((s for s in summ if s["candidate"] == "paper FTSMC"), None)
@@ -188,16 +181,16 @@ def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
                     key=lambda s: s["slope_last_decade"])
     if base and base["slope_last_decade"] and ranked:
         b = ranked[0]
-        L.append(f" The closest: {b['candidate']}, whose settling time grows by {_f(b['slope_last_decade'])} s "
-                 f"per decade over the last decade ({_f(b['slope_last_decade'] / base['slope_last_decade'], 2)} "
-                 f"of the paper FTSMC's {_f(base['slope_last_decade'])}), at most {_f(b['max_settle'])} s "
-                 f"over the scales, for a peak |U| of {_f(b['peak_x1'])} N m at x1 and {_f(b['peak_max'])} N m "
+        L.append(f" The closest: {b['candidate']}, whose settling time grows by {short(b['slope_last_decade'])} s "
+                 f"per decade over the last decade ({short(b['slope_last_decade'] / base['slope_last_decade'], 2)} "
+                 f"of the paper FTSMC's {short(base['slope_last_decade'])}), at most {short(b['max_settle'])} s "
+                 f"over the scales, for a peak |U| of {short(b['peak_x1'])} N m at x1 and {short(b['peak_max'])} N m "
                  "at the largest scale.")
     rest = [s for s in summ if not s["levels_off"]]
     if rest:
         L.append(" Not levelling off: " + "; ".join(
-            f"{s['candidate']} (slope {_f(s['slope_large'])} s/decade over x10 and up, last decade "
-            f"{_f(s['slope_last_decade'])}, {s['failed']} failed runs)" for s in rest) + ".")
+            f"{s['candidate']} (slope {short(s['slope_large'])} s/decade over x10 and up, last decade "
+            f"{short(s['slope_last_decade'])}, {s['failed']} failed runs)" for s in rest) + ".")
     return "".join(L) + "\n"
 
 

@@ -19,8 +19,9 @@ from tcipc.dask.client import batches, gather, ship_code, shipped
 from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_native_cache
 from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
+from tcipc.fmi.description import start_values
 from tcipc.sim.master import ClosedLoop, run_scenario
-from tcipc.sim.metrics import run_metrics
+from tcipc.sim.metrics import failed_run, run_metrics
 from tcipc.sim.scenario import PAPER_X0, Result, Scenario
 from tcipc.studies.compare.aggregate import aggregate, equal_torque, fixed_time_summary, pareto_front
 from tcipc.studies.compare.design import (
@@ -30,7 +31,6 @@ from tcipc.studies.compare.design import (
     Grid,
     Setting,
     candidate_params,
-    controller_defaults,
     gain_settings,
     paper_setting,
     random_states,
@@ -77,10 +77,9 @@ def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu:
             m = run_metrics(res, tail=0.5 * spec["stop"])
         except FMIError as exc:
             cache.drop(plant_fmu, controller_fmu, key)
-            m = {"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:300],
-                 "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None}
-        m.pop("ultimate_bound", None)
-        out.append({**spec, **m, "wall_s": time.perf_counter() - t_wall})
+            m = failed_run(str(exc).replace("\n", " ")[:300])
+        # the comparison judges settling, not the ultimate bound
+        out.append({**spec, **{k: v for k, v in m.items() if k != "ultimate_bound"}, "wall_s": time.perf_counter() - t_wall})
     return out
 
 
@@ -109,7 +108,7 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
     fronts and the timings."""
     if ship and engine == "native":
         raise ValueError("--ship-code sends the Python code only: it runs with --engine fmpy")
-    defaults = controller_defaults(controller)
+    defaults = start_values(controller)
     settings = gain_settings(grid, defaults)
     for law in LAWS:
         if not any(s.paper and s.law == law for s in settings):
@@ -136,7 +135,7 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
     # part 1 and part 3 together (they are independent), then part 2 from part 1's rows
     specs1 = [spec(1, s, 0.0, name, i, x0, grid.stop, grid.step, fallen=FALLEN)
               for s in settings for name, xs in state_sets.items() for i, x0 in enumerate(xs)]
-    candidates: list[tuple[str, float, float, dict[str, Any]]] = [("paper FTSMC", 21 / 20, 1.0, {})]
+    candidates: list[tuple[str, float, float, dict[str, Any]]] = [("paper FTSMC", defaults["beta12"], 1.0, {})]
     for b2, bf in grid.candidates:
         candidates.append((f"beta_i2={b2:g}, B x{bf:g}, both extensions", b2, bf, candidate_params(b2, bf, defaults)))
     cand_settings = {name: Setting("FTSMC", name, p) for name, _, _, p in candidates}
@@ -191,7 +190,8 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
                 "worker_s": float(sum(r["wall_s"] for r in runs))}
 
     return {"rows": rows, "fronts": fronts, "runs1": runs1,
-            "gravity_torque": defaults["m"] * defaults["g"] * defaults["l"] * THETA_BOX, "runs2": runs2, "ft_rows": ft_rows,
+            "gravity_torque": defaults["m"] * defaults["g"] * defaults["l"] * THETA_BOX,
+            "zeta": defaults["zeta"], "kappa": defaults["kappa"], "runs2": runs2, "ft_rows": ft_rows,
             "ft_summary": fixed_time_summary(ft_rows), "states": state_sets,
             "equal_torque": {name: equal_torque(fronts[name]) for name in state_sets},
             "equal_torque_median": {name: equal_torque({law: pareto_front(

@@ -3,11 +3,9 @@ error, from the runs' metrics."""
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-import numpy as np
-
+from tcipc.sim.metrics import slope_per_decade
 from tcipc.studies.experiment.design import VARIANTS
 
 
@@ -32,13 +30,24 @@ def study_table(study: dict[str, Any]) -> list[dict[str, Any]]:
 def growth(rows: list[dict[str, Any]], key: str = "settle_1e-3") -> dict[str, Any]:
     """Least-squares slope of a time against log10(initial error), in s per decade, over the
     runs that settled; and the range of the times."""
-    pts = [(math.log10(r["initial_error"]), r[key]) for r in rows if r[key] is not None]
-    failed = sum(1 for r in rows if r[key] is None)
-    if len(pts) < 2:
-        return {"slope_s_per_decade": None, "min": None, "max": None, "n": len(pts), "not_settled": failed}
-    x, y = np.array(pts).T
-    slope = float(np.polyfit(x, y, 1)[0])
-    return {"slope_s_per_decade": slope, "min": float(y.min()), "max": float(y.max()), "n": len(pts),
-            "not_settled": failed}
+    settled = [r for r in rows if r[key] is not None]
+    failed = len(rows) - len(settled)
+    if len(settled) < 2:
+        return {"slope_s_per_decade": None, "min": None, "max": None, "n": len(settled), "not_settled": failed}
+    times = [float(r[key]) for r in settled]
+    return {"slope_s_per_decade": slope_per_decade([r["initial_error"] for r in settled], times),
+            "min": min(times), "max": max(times), "n": len(settled), "not_settled": failed}
 
 
+def summary(table: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per variant: the growth over all initial states and over the scales, the largest peak
+    torque and the largest reaching time."""
+    out: dict[str, Any] = {}
+    for v in VARIANTS:
+        rows = [r for r in table if r["variant"] == v]
+        scale_rows = [r for r in rows if r["init"].startswith("scale")]
+        peaks = [r["peak_abs_U"] for r in rows if r["peak_abs_U"] is not None]
+        reach = [r["reach_S_1e-3"] for r in rows if r["reach_S_1e-3"] is not None]
+        out[v] = {"all": growth(rows), "scales": growth(scale_rows),
+                  "max_peak_U": max(peaks) if peaks else None, "max_reach": max(reach) if reach else None}
+    return out

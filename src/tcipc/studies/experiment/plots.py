@@ -9,8 +9,7 @@ from typing import Any
 import numpy as np
 
 from tcipc.plots import log_axes, save
-from tcipc.sim.metrics import fixed_time_reaching_bound
-from tcipc.studies.experiment.design import KAPPA2, STUDY_STEP, VARIANTS, ZETA2
+from tcipc.studies.experiment.design import STUDY_STEP, VARIANTS, ZETA2
 
 COLORS = {"CSMC": "tab:red", "FTSMC": "tab:blue", "FTSMC+fixed-time reaching": "tab:green",
           "FTSMC+start on manifold": "tab:purple"}
@@ -89,7 +88,8 @@ def plot_paper(paper: dict[str, Any], h: float, outdir: Path) -> list[Path]:
     return files
 
 
-def plot_study(study: dict[str, Any], outdir: Path) -> list[Path]:
+def plot_study(study: dict[str, Any], outdir: Path, ft_bound: float | None) -> list[Path]:
+    """``ft_bound``: the V0-free reaching bound at the controller's ``zeta``, ``kappa``."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -120,7 +120,7 @@ def plot_study(study: dict[str, Any], outdir: Path) -> list[Path]:
     files.append(save(fig, outdir / "study_settling_time.png"))
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5))
-    fx = fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2)
+    fx = ft_bound
     lim = 0.0
     for variant in VARIANTS:
         rows = [r for r in study.values() if r["meta"]["variant"] == variant]

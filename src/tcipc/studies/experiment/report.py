@@ -7,7 +7,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from tcipc.sim.metrics import fixed_time_reaching_bound
 from tcipc.studies.experiment.design import (
     EXTRA_SCALES,
     EXTRA_STEPS,
@@ -22,22 +21,13 @@ from tcipc.studies.experiment.design import (
     ZETA2,
     paper_tasks,
 )
-
-
-def _fmt(x: object, nd: int = 3) -> str:
-    if x is None:
-        return "—"
-    if isinstance(x, bool):
-        return "yes" if x else "no"
-    if isinstance(x, float):
-        if x != 0 and (abs(x) >= 1e4 or abs(x) < 1e-3):
-            return f"{x:.{nd}e}"
-        return f"{x:.{nd}f}"
-    return str(x)
+from tcipc.table import fixed
 
 
 def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: dict[str, Any], h_main: float,
-                 runtime: float, path: Path, extra: dict[str, Any] | None = None) -> None:
+                 runtime: float, path: Path, extra: dict[str, Any] | None = None, *,
+                 ft_bound: float | None = None) -> None:
+    """``ft_bound``: the V0-free reaching bound at the controller's ``zeta``, ``kappa``."""
     P = {t["key"]: paper[t["key"]]["metrics"] for t in paper_tasks(tuple(sorted(
         {v["meta"]["step"] for v in paper.values()}, reverse=True)))}
     L: list[str] = []
@@ -54,9 +44,9 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     for k, m in P.items():
         law, beta, hs = k.split("/")
-        w(f"| {law} | {beta} | {hs[2:]} | {_fmt(m['settle_1e-2'])} | {_fmt(m['settle_1e-3'])} | "
-          f"{_fmt(m['settle_by_tol'].get('1e-06'))} | {_fmt(m['reach_S_1e-3'])} | {_fmt(m['T_reach_bound'])} | "
-          f"{_fmt(m['pendulum1']['peak_abs_U'])} | {_fmt(m['pendulum2']['peak_abs_U'])} | {_fmt(m['floor_last_2s'])} |")
+        w(f"| {law} | {beta} | {hs[2:]} | {fixed(m['settle_1e-2'])} | {fixed(m['settle_1e-3'])} | "
+          f"{fixed(m['settle_by_tol'].get('1e-06'))} | {fixed(m['reach_S_1e-3'])} | {fixed(m['T_reach_bound'])} | "
+          f"{fixed(m['pendulum1']['peak_abs_U'])} | {fixed(m['pendulum2']['peak_abs_U'])} | {fixed(m['floor_last_2s'])} |")
     w("")
     ft = P[f"FTSMC/consistent/h={h_main:g}"]
     cs = P[f"CSMC/consistent/h={h_main:g}"]
@@ -64,7 +54,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("| tolerance [rad] | " + " | ".join(f"{t:g}" for t in TOLS) + " |")
     w("|---|" + "---|" * len(TOLS))
     for name, m in (("FTSMC", ft), ("CSMC", cs)):
-        w(f"| {name} | " + " | ".join(_fmt(m["settle_by_tol"].get(f"{t:g}")) for t in TOLS) + " |")
+        w(f"| {name} | " + " | ".join(fixed(m["settle_by_tol"].get(f"{t:g}")) for t in TOLS) + " |")
     w("")
 
     # --- answers
@@ -84,18 +74,18 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
          f"{', '.join(f'{d:.3f}' for d in sf)} s per decade, against {', '.join(f'{d:.3f}' for d in sc_)} s for CSMC "
          f"(an exponential with rate lambda = 3 needs ln(10)/3 = 0.768 s per decade). "
          if sf else "Its error does not reach the tolerances; ")
-      + f"The largest |e| over the last 2 s is {_fmt(ft['floor_last_2s'])} rad for FTSMC and "
-        f"{_fmt(cs['floor_last_2s'])} rad for CSMC. "
+      + f"The largest |e| over the last 2 s is {fixed(ft['floor_last_2s'])} rad for FTSMC and "
+        f"{fixed(cs['floor_last_2s'])} rad for CSMC. "
       + ("Shrinking gaps per decade are the signature of finite-time convergence (in the sampled "
          "loop it ends at the floor the sampling leaves)." if shrinking else
          "The gaps do not shrink: the numbers do not show finite-time convergence.") + "\n")
     faster = (ft["settle_1e-3"] is not None and (cs["settle_1e-3"] is None or ft["settle_1e-3"] < cs["settle_1e-3"]))
     w(f"**Faster than CSMC?** {'Yes' if faster else 'No'}: to 1e-3 rad FTSMC settles after "
-      f"{_fmt(ft['settle_1e-3'])} s, CSMC after {_fmt(cs['settle_1e-3'])} s (to 1e-2: "
-      f"{_fmt(ft['settle_1e-2'])} s against {_fmt(cs['settle_1e-2'])} s).\n")
-    w(f"**At what cost in peak torque?** Peak |U1|, |U2|: FTSMC {_fmt(ft['pendulum1']['peak_abs_U'])}, "
-      f"{_fmt(ft['pendulum2']['peak_abs_U'])} N m; CSMC {_fmt(cs['pendulum1']['peak_abs_U'])}, "
-      f"{_fmt(cs['pendulum2']['peak_abs_U'])} N m (ratio "
+      f"{fixed(ft['settle_1e-3'])} s, CSMC after {fixed(cs['settle_1e-3'])} s (to 1e-2: "
+      f"{fixed(ft['settle_1e-2'])} s against {fixed(cs['settle_1e-2'])} s).\n")
+    w(f"**At what cost in peak torque?** Peak |U1|, |U2|: FTSMC {fixed(ft['pendulum1']['peak_abs_U'])}, "
+      f"{fixed(ft['pendulum2']['peak_abs_U'])} N m; CSMC {fixed(cs['pendulum1']['peak_abs_U'])}, "
+      f"{fixed(cs['pendulum2']['peak_abs_U'])} N m (ratio "
       f"{ft['peak_abs_U'] / cs['peak_abs_U']:.2f}). Over the study, peak |U| against initial error is in "
       "`study_settling_time.png` (right) and in the table below.\n")
 
@@ -105,9 +95,9 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w("| variant | slope [s/decade] | scales only [s/decade] | min [s] | max [s] | not settled / failed | max peak abs U [N m] | max first abs S<1e-3 [s] |")
     w("|---|---|---|---|---|---|---|---|")
     for v, s in summary.items():
-        w(f"| {v} | {_fmt(s['all']['slope_s_per_decade'])} | {_fmt(s['scales']['slope_s_per_decade'])} | "
-          f"{_fmt(s['all']['min'])} | {_fmt(s['all']['max'])} | {s['all']['not_settled']} | "
-          f"{_fmt(s['max_peak_U'])} | {_fmt(s['max_reach'])} |")
+        w(f"| {v} | {fixed(s['all']['slope_s_per_decade'])} | {fixed(s['scales']['slope_s_per_decade'])} | "
+          f"{fixed(s['all']['min'])} | {fixed(s['all']['max'])} | {s['all']['not_settled']} | "
+          f"{fixed(s['max_peak_U'])} | {fixed(s['max_reach'])} |")
     w("")
 
     def at_scale(variant: str, scale: float) -> dict[str, Any]:
@@ -124,16 +114,16 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         w("")
 
     w("Settling time to 1e-3 rad [s] over the scales of the paper's initial state:\n")
-    by_scale(lambda r: _fmt(r["settle_1e-3"]) if r["ok"] else "failed")
+    by_scale(lambda r: fixed(r["settle_1e-3"]) if r["ok"] else "failed")
     w("Peak |U| [N m] over the scales:\n")
     ratios = []
     for s in SCALES:
         a, b = (at_scale(v, s)["peak_abs_U"] for v in ("FTSMC", "CSMC"))
-        ratios.append(_fmt(a / b, 2) if a and b else "—")
-    by_scale(lambda r: _fmt(r["peak_abs_U"]), "| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
+        ratios.append(fixed(a / b, 2) if a and b else "—")
+    by_scale(lambda r: fixed(r["peak_abs_U"]), "| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
     w(f"Reaching (first |S| < 1e-3) against the bounds [s] over the scales (bound: V0 form for FTSMC; "
       f"with zeta2 = {ZETA2:g} the min of it and the V0-free bound):\n")
-    by_scale(lambda r: f"{_fmt(r['reach_S_1e-3'])} / {_fmt(r['T_reach_bound'])}")
+    by_scale(lambda r: f"{fixed(r['reach_S_1e-3'])} / {fixed(r['T_reach_bound'])}")
     viol = [r for r in table if r["reach_S_1e-3"] is not None and r["T_reach_bound"] is not None
             and r["reach_S_1e-3"] > r["T_reach_bound"] + 1e-12]
     w(f"Runs whose S needed longer than the bound to reach |S| < 1e-3: {len(viol)}"
@@ -150,8 +140,8 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         w(f"Reaching against settling: with the start on the manifold there is no reaching phase at all "
           f"(S(0) = 0), yet its settling time still changes by {man['slope_s_per_decade']:+.3f} s per decade "
           f"of initial error; the fixed-time reaching extension caps the reaching time (at most "
-          f"{_fmt(fx.get('max_reach'))} s, V0-free bound {_fmt(fixed_time_reaching_bound(5.0, 0.9, ZETA2, KAPPA2))} s) "
-          f"but its settling time changes by {_fmt(fx.get('all', {}).get('slope_s_per_decade'))} s per decade. "
+          f"{fixed(fx.get('max_reach'))} s, V0-free bound {fixed(ft_bound)} s) "
+          f"but its settling time changes by {fixed(fx.get('all', {}).get('slope_s_per_decade'))} s per decade. "
           "Whatever part of the growth remains comes from the sliding phase (eq. 8), not from reaching.\n")
     # verdicts
     thr = 0.05
@@ -201,7 +191,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
                     if not m.get("ok"):
                         cells.append("failed")
                     else:
-                        cells.append(f"{_fmt(m['settle_1e-3'])} / {_fmt(m['reach_S_1e-3'])} / {_fmt(m['T_reach_bound'])}")
+                        cells.append(f"{fixed(m['settle_1e-3'])} / {fixed(m['reach_S_1e-3'])} / {fixed(m['T_reach_bound'])}")
                 w(f"| {v} | {h:g} | " + " | ".join(cells) + " |")
         w("")
         ex_viol = [(k, r["metrics"]) for k, r in extra.items() if r["metrics"].get("reach_S_1e-3") is not None

@@ -27,6 +27,7 @@ import numpy as np
 
 from tcipc.sim.metrics import settle_time
 from tcipc.sim.scenario import Result
+from tcipc.table import cell17
 
 #: |state| above which a run counts as diverged.
 DIVERGED = 50.0
@@ -129,21 +130,13 @@ def row_from_result(res: Result, law: str, lam: float | None, effect: str, level
     return row
 
 
-def _cell(v: object) -> str:
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return f"{v:.17g}"
-    return str(v)
-
-
 def write_csv(rows: Sequence[Row], path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(CSV_COLUMNS)
         for r in rows:
-            w.writerow([_cell(getattr(r, fl.name)) for fl in fields(Row)])
+            w.writerow([cell17(getattr(r, fl.name)) for fl in fields(Row)])
 
 
 def read_csv(path: Path) -> list[Row]:

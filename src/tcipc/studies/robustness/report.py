@@ -10,6 +10,7 @@ import numpy as np
 
 from tcipc.plots import log_axes, save
 from tcipc.studies.robustness.metrics import Row, finite
+from tcipc.table import significant
 
 #: The bars the study reads against: max_e below MAX_E_BAR rad and tv_u1 below TV_BAR N m/s.
 MAX_E_BAR = 1e-4
@@ -66,12 +67,6 @@ def lowest(rows: Sequence[Row], effect: str, level: str, metric: str) -> str:
     laws = law_labels(rows)
     vals = [worst(cell(rows, law, effect, level), metric) for law in laws]
     return laws[int(np.argmin(vals))]
-
-
-def g(x: float | None, digits: int = 2) -> str:
-    if x is None or not np.isfinite(x):
-        return "-"
-    return f"{x:.{digits}g}"
 
 
 # ------------------------------------------------------------------------------------------
@@ -139,7 +134,7 @@ def table(rows: Sequence[Row], metrics: Sequence[tuple[str, str]] = (("max_e", "
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for effect in EFFECTS:
         for level in levels(rows, effect):
-            vals = [g(worst(cell(rows, law, effect, level), m)) for law in laws for m, _ in metrics]
+            vals = [significant(worst(cell(rows, law, effect, level), m)) for law in laws for m, _ in metrics]
             out.append(f"| {effect} | {level} | " + " | ".join(vals) + " |")
     return out
 
@@ -174,9 +169,9 @@ def answers(rows: Sequence[Row]) -> list[str]:
         n = nominal[law][0]
         rejects = r.max_e is not None and r.max_e < MAX_E_BAR
         out.append(f"- {law}: {'rejects it' if rejects else 'does not reject it'}: the error left over 5..10 s "
-                   f"is rms {g(r.rms_e)} rad, max {g(r.max_e)} rad (undisturbed: max {g(n.max_e)} rad), "
-                   f"settled to 1e-3 rad {'at ' + g(r.settle, 3) + ' s' if r.settle is not None else 'never'}, "
-                   f"tv_u1 {g(r.tv_u1)} N m/s, peak |U| {g(r.peak_u, 3)} N m.")
+                   f"is rms {significant(r.rms_e)} rad, max {significant(r.max_e)} rad (undisturbed: max {significant(n.max_e)} rad), "
+                   f"settled to 1e-3 rad {'at ' + significant(r.settle, 3) + ' s' if r.settle is not None else 'never'}, "
+                   f"tv_u1 {significant(r.tv_u1)} N m/s, peak |U| {significant(r.peak_u, 3)} N m.")
     failed = [r for r in rows if r.status != "ok"]
     out += ["", f"Runs that did not end ok: {len(failed)}" + (": " + ", ".join(
         f"{label(r)} {r.effect} {r.level} ({r.status})" for r in failed) if failed else ".")]
@@ -184,7 +179,7 @@ def answers(rows: Sequence[Row]) -> list[str]:
 
 
 def _at(rows: Sequence[Row], law: str, effect: str, level: str, metric: str) -> str:
-    return g(worst(cell(rows, law, effect, level), metric))
+    return significant(worst(cell(rows, law, effect, level), metric))
 
 
 def reading(rows: Sequence[Row], csmc: Mapping[str, float]) -> list[str]:

@@ -13,7 +13,6 @@ pairs on the native engine, the default, or :mod:`tcipc.fmi.cache`'s slaves with
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 import shutil
 import sys
 import time
@@ -25,6 +24,7 @@ import numpy as np
 
 from tcipc.fmi import FMIError
 from tcipc.fmi.cache import PROCESS
+from tcipc.fmi.description import numeric_start_values
 from tcipc.paths import DEFAULT_CONTROLLER, DEFAULT_PLANT
 from tcipc.sim import native
 from tcipc.sim.master import run_scenario
@@ -43,18 +43,6 @@ class Outcome:
     seconds: float
     cpu_seconds: float
     trace: np.ndarray | None = field(default=None, repr=False)  # (time, U1) columns
-
-
-def start_values(path: str | os.PathLike[str], names: Sequence[str]) -> dict[str, float]:
-    """Start values of numeric variables from an FMU's model description (FMI 2.0 or 3.0)."""
-    from fmpy import read_model_description
-
-    md = read_model_description(str(path))
-    found = {v.name: v.start for v in md.modelVariables if v.name in names}
-    missing = [n for n in names if n not in found or found[n] is None]
-    if missing:
-        raise KeyError(f"{path}: no start value for {', '.join(missing)}")
-    return {n: float(found[n]) for n in names}
 
 
 # ------------------------------------------------------------------------------------------
@@ -130,8 +118,8 @@ def study(plant: str, controller: str, jobs: int, results: Path, docs: Path | No
     """The whole study: results/robustness.csv, its plots, its section of results/REPORT.md;
     the plots the README shows copied to ``docs`` (unless None). Returns the rows."""
     t0 = time.perf_counter()
-    ctrl = start_values(controller, ("lambda", "zeta", "phi"))
-    nominal = start_values(plant, ("m", "M", "k", "l"))
+    ctrl = numeric_start_values(controller, ("lambda", "zeta", "phi"))
+    nominal = numeric_start_values(plant, ("m", "M", "k", "l"))
     runs = design(ctrl, nominal)
     outcomes = run_study(runs, plant, controller, jobs, engine)
     rows = [o.row for o in outcomes]

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from tcipc import table
 from tcipc.studies.sweep.design import LAWS
 
 #: Result columns, in CSV order. ``wall_s`` is the only one that may differ between runs of
@@ -25,44 +25,13 @@ COLUMNS = (
 
 
 def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(COLUMNS)
-        for r in rows:
-            w.writerow(["" if r.get(c) is None else _fmt(r.get(c)) for c in COLUMNS])
-
-
-def _fmt(x: Any) -> Any:
-    if isinstance(x, (bool, np.bool_)):
-        return "true" if x else "false"
-    if isinstance(x, (float, np.floating)):
-        return repr(float(x))  # shortest round-trip digits: the CSV reads back bit for bit
-    return x
+    """results/sweep.csv."""
+    table.write_csv(rows, COLUMNS, path)
 
 
 def read_csv(path: Path) -> list[dict[str, Any]]:
     """The rows of :func:`write_csv`, typed back."""
-    ints = {"sample", "steps"}
-    bools = {"ok", "success"}
-    strs = {"law", "message"}
-    rows = []
-    with open(path, newline="") as f:
-        for raw in csv.DictReader(f):
-            r: dict[str, Any] = {}
-            for k, v in raw.items():
-                if k in strs:
-                    r[k] = v
-                elif v == "":
-                    r[k] = None
-                elif k in ints:
-                    r[k] = int(v)
-                elif k in bools:
-                    r[k] = v == "true"
-                else:
-                    r[k] = float(v)
-            rows.append(r)
-    return rows
+    return table.read_csv(path, text=("law", "message"), ints=("sample", "steps"))
 
 
 def summary(rows: list[dict[str, Any]], laws: Sequence[str] = LAWS) -> dict[str, dict[str, Any]]:

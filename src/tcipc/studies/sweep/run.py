@@ -53,7 +53,7 @@ from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_nati
 from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
 from tcipc.sim.master import ClosedLoop
-from tcipc.sim.metrics import run_metrics
+from tcipc.sim.metrics import failed_run, run_metrics
 from tcipc.sim.scenario import PLANT_X0, Scenario
 from tcipc.studies.sweep.design import LAWS, MISMATCHED, check_plant
 
@@ -133,9 +133,7 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run
                 cache.drop(plant_fmu, controller_fmu, key)
-                row.update({"ok": False, "steps": 0, "message": str(exc).replace("\n", " ")[:500],
-                            "settle_1e-2": None, "settle_1e-3": None, "peak_abs_U": None,
-                            "ultimate_bound": None})
+                row.update(failed_run(str(exc).replace("\n", " ")[:500]))
             b = row["ultimate_bound"]
             row["success"] = bool(row["ok"] and b is not None and b < success_bound)
             row["wall_s"] = round(time.perf_counter() - t_wall, 4)
