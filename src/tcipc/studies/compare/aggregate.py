@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict, TypeVar
 
 import numpy as np
 
@@ -15,13 +16,23 @@ from tcipc import table
 from tcipc.sim.metrics import slope_per_decade
 from tcipc.studies.compare.design import LEVEL_SLOPE, Setting
 
-COLUMNS = ("law", "setting", "params", "u_max", "states", "n_states", "selection", "settled_1e-3",
-           "settle_1e-3_worst", "settle_1e-3_median", "settled_1e-2", "settle_1e-2_worst",
-           "settle_1e-2_median", "peak_abs_U", "failed", "stop", "step")
-#: Columns of results/fixed_time.csv.
-FT_COLUMNS = ("candidate", "beta_i2", "beta_i1", "B_factor", "params", "scale", "theta1_0", "dtheta1_0",
-              "theta2_0", "dtheta2_0", "ok", "settle_1e-3", "settle_1e-2", "peak_abs_U", "steps", "stop",
-              "step", "message")
+#: A row of results/comparison.csv: one setting on one state set (under one actuator limit).
+ComparisonRow = TypedDict("ComparisonRow", {
+    "law": str, "setting": str, "params": str, "u_max": float, "states": str, "n_states": int, "selection": str,
+    "settled_1e-3": int, "settle_1e-3_worst": "float | None", "settle_1e-3_median": "float | None",
+    "settled_1e-2": int, "settle_1e-2_worst": "float | None", "settle_1e-2_median": "float | None",
+    "peak_abs_U": "float | None", "failed": int, "stop": float, "step": float})
+#: A row of results/fixed_time.csv: one part-3 candidate from one scale of the paper's x0.
+FixedTimeRow = TypedDict("FixedTimeRow", {
+    "candidate": str, "beta_i2": float, "beta_i1": float, "B_factor": float, "params": str, "scale": float,
+    "theta1_0": float, "dtheta1_0": float, "theta2_0": float, "dtheta2_0": float, "ok": bool,
+    "settle_1e-3": "float | None", "settle_1e-2": "float | None", "peak_abs_U": "float | None", "steps": int,
+    "stop": float, "step": float, "message": str})
+#: Columns of results/comparison.csv and results/fixed_time.csv, in order.
+COLUMNS = tuple(ComparisonRow.__annotations__)
+FT_COLUMNS = tuple(FixedTimeRow.__annotations__)
+
+Row = TypeVar("Row", bound=Mapping[str, Any])
 
 
 
@@ -41,7 +52,7 @@ def _settle_stats(values: list[float | None]) -> tuple[int, float | None, float 
 
 
 def aggregate(runs: list[dict[str, Any]], setting: Setting, u_max: float, states: str,
-              selection: str = "") -> dict[str, Any]:
+              selection: str = "") -> ComparisonRow:
     n1, w1, m1 = _settle_stats([r["settle_1e-3"] for r in runs])
     n2, w2, m2 = _settle_stats([r["settle_1e-2"] for r in runs])
     peaks = [r["peak_abs_U"] for r in runs if r["peak_abs_U"] is not None]
@@ -54,24 +65,24 @@ def aggregate(runs: list[dict[str, Any]], setting: Setting, u_max: float, states
             "stop": runs[0]["stop"], "step": runs[0]["step"]}
 
 
-def pareto_front(rows: list[dict[str, Any]], x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> list[dict[str, Any]]:
+def pareto_front(rows: Sequence[Row], x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> list[Row]:
     """The rows no other row beats in both ``x`` and ``y`` (lower is better; a row without
     either is on no front), sorted by ``x``: along it, ``y`` falls strictly."""
     pts = sorted((r for r in rows if r.get(x) is not None and r.get(y) is not None), key=lambda r: (r[x], r[y]))
-    front: list[dict[str, Any]] = []
+    front: list[Row] = []
     for r in pts:
         if not front or r[y] < front[-1][y]:
             front.append(r)
     return front
 
 
-def best_within(front: list[dict[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> Any:
+def best_within(front: Sequence[Mapping[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> Any:
     """The front's best ``y`` with ``x <= peak``, None when no point is within."""
     within = [r[y] for r in front if r[x] <= peak]
     return min(within) if within else None
 
 
-def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25,
+def equal_torque(fronts: Mapping[str, Sequence[Mapping[str, Any]]], n: int = 25,
                  y: str = "settle_1e-3_worst") -> dict[str, Any] | None:
     """The two laws' fronts (of ``y`` against peak torque) at equal peak torque, at ``n``
     log-spaced torques over the range both fronts cover: at each, the best ``y`` of each law with
@@ -95,16 +106,17 @@ def equal_torque(fronts: dict[str, list[dict[str, Any]]], n: int = 25,
             "diff_min": min(diff), "diff_median": float(np.median(diff)), "diff_max": max(diff)}
 
 
-def growth(rows: list[dict[str, Any]], lo: float, hi: float) -> float | None:
+def growth(rows: Sequence[FixedTimeRow], lo: float, hi: float) -> float | None:
     """Least-squares slope [s/decade] of the 1e-3 settling time against log10(scale) over the
     scales in [lo, hi]; None unless every one of them settled (and there are two)."""
     within = [r for r in rows if lo <= r["scale"] <= hi]
-    if len(within) < 2 or any(r["settle_1e-3"] is None for r in within):
+    times = [r["settle_1e-3"] for r in within]
+    if len(within) < 2 or any(t is None for t in times):
         return None
-    return slope_per_decade([r["scale"] for r in within], [r["settle_1e-3"] for r in within])
+    return slope_per_decade([r["scale"] for r in within], [t for t in times if t is not None])
 
 
-def fixed_time_summary(ft_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+def fixed_time_summary(ft_rows: Sequence[FixedTimeRow]) -> list[dict[str, Any]]:
     out = []
     for cand in dict.fromkeys(r["candidate"] for r in ft_rows):
         rows = sorted((r for r in ft_rows if r["candidate"] == cand), key=lambda r: r["scale"])

@@ -23,7 +23,7 @@ from tcipc.fmi.description import start_values
 from tcipc.sim.master import ClosedLoop, run_scenario
 from tcipc.sim.metrics import failed_run, run_metrics
 from tcipc.sim.scenario import PAPER_X0, Result, Scenario
-from tcipc.studies.compare.aggregate import aggregate, equal_torque, fixed_time_summary, pareto_front
+from tcipc.studies.compare.aggregate import FixedTimeRow, aggregate, equal_torque, fixed_time_summary, pareto_front
 from tcipc.studies.compare.design import (
     FALLEN,
     LAWS,
@@ -160,10 +160,12 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
     chosen: list[tuple[Setting, float, str]] = []
     for u in grid.u_max:
         for law in LAWS:
-            best = None
+            best, best_worst = None, math.inf
             for r in fronts["random"][law]:
-                if r["peak_abs_U"] <= u and (best is None or r["settle_1e-3_worst"] < best["settle_1e-3_worst"]):
-                    best = r
+                peak, worst = r["peak_abs_U"], r["settle_1e-3_worst"]
+                assert peak is not None and worst is not None  # a front's rows have both
+                if peak <= u and (best is None or worst < best_worst):
+                    best, best_worst = r, worst
             if best is not None:
                 chosen.append((by_setting[best["params"]], u, f"best within U_max={u:g}"))
             paper = next(s for s in settings if s.paper and s.law == law)
@@ -178,9 +180,10 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
         rs = [r for r in runs2 if r["setting"] == s.key() and r["u_max"] == u and r["selection"] == sel]
         rows.append(aggregate(rs, s, u, "random", sel))
 
-    ft_rows = [{"candidate": r["candidate"], "beta_i2": r["beta_i2"], "beta_i1": r["beta_i1"],
+    ft_rows: list[FixedTimeRow] = [
+               {"candidate": r["candidate"], "beta_i2": r["beta_i2"], "beta_i1": r["beta_i1"],
                 "B_factor": r["B_factor"], "params": json.dumps(r["params"], sort_keys=True), "scale": r["scale"],
-                **dict(zip(("theta1_0", "dtheta1_0", "theta2_0", "dtheta2_0"), r["x0"])),
+                "theta1_0": r["x0"][0], "dtheta1_0": r["x0"][1], "theta2_0": r["x0"][2], "dtheta2_0": r["x0"][3],
                 "ok": r["ok"], "settle_1e-3": r["settle_1e-3"], "settle_1e-2": r["settle_1e-2"],
                 "peak_abs_U": r["peak_abs_U"], "steps": r["steps"], "stop": r["stop"], "step": r["step"],
                 "message": r["message"]} for r in runs3]
