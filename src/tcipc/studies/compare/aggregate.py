@@ -1,0 +1,154 @@
+"""The comparison's aggregation: per setting and state set the settling statistics, the Pareto
+fronts, the two laws' fronts at equal torque, the fixed-time summary per candidate; and its two
+CSV tables written and read back."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, TypedDict, TypeVar
+
+import numpy as np
+
+from tcipc import table
+from tcipc.sim.metrics import slope_per_decade
+from tcipc.studies.compare.design import LEVEL_SLOPE, Setting
+
+#: A row of results/comparison.csv: one setting on one state set (under one actuator limit).
+ComparisonRow = TypedDict("ComparisonRow", {
+    "law": str, "setting": str, "params": str, "u_max": float, "states": str, "n_states": int, "selection": str,
+    "settled_1e-3": int, "settle_1e-3_worst": "float | None", "settle_1e-3_median": "float | None",
+    "settled_1e-2": int, "settle_1e-2_worst": "float | None", "settle_1e-2_median": "float | None",
+    "peak_abs_U": "float | None", "failed": int, "stop": float, "step": float})
+#: A row of results/fixed_time.csv: one part-3 candidate from one scale of the paper's x0.
+FixedTimeRow = TypedDict("FixedTimeRow", {
+    "candidate": str, "beta_i2": float, "beta_i1": float, "B_factor": float, "params": str, "scale": float,
+    "theta1_0": float, "dtheta1_0": float, "theta2_0": float, "dtheta2_0": float, "ok": bool,
+    "settle_1e-3": "float | None", "settle_1e-2": "float | None", "peak_abs_U": "float | None", "steps": int,
+    "stop": float, "step": float, "message": str})
+#: Columns of results/comparison.csv and results/fixed_time.csv, in order.
+COLUMNS = tuple(ComparisonRow.__annotations__)
+FT_COLUMNS = tuple(FixedTimeRow.__annotations__)
+
+Row = TypeVar("Row", bound=Mapping[str, Any])
+
+
+
+# --------------------------------------------------------------------------------------------
+# Tables: aggregation, Pareto fronts, the fronts at equal torque
+# --------------------------------------------------------------------------------------------
+
+def _settle_stats(values: list[float | None]) -> tuple[int, float | None, float | None]:
+    """(settled, worst, median) of settling times, ``None`` = not settled: the worst only when
+    every state settled, the median counting a state that did not as later than any."""
+    settled = sorted(v for v in values if v is not None)
+    n = len(values)
+    worst = settled[-1] if settled and len(settled) == n else None
+    full = settled + [math.inf] * (n - len(settled))
+    med = float(np.median(full)) if n else None
+    return len(settled), worst, (med if med is not None and math.isfinite(med) else None)
+
+
+def aggregate(runs: list[dict[str, Any]], setting: Setting, u_max: float, states: str,
+              selection: str = "") -> ComparisonRow:
+    n1, w1, m1 = _settle_stats([r["settle_1e-3"] for r in runs])
+    n2, w2, m2 = _settle_stats([r["settle_1e-2"] for r in runs])
+    peaks = [r["peak_abs_U"] for r in runs if r["peak_abs_U"] is not None]
+    params = {**setting.params, **({"U_max": float(u_max)} if u_max else {})}
+    return {"law": setting.law, "setting": setting.label, "params": json.dumps(params, sort_keys=True),
+            "u_max": u_max, "states": states, "n_states": len(runs), "selection": selection,
+            "settled_1e-3": n1, "settle_1e-3_worst": w1, "settle_1e-3_median": m1,
+            "settled_1e-2": n2, "settle_1e-2_worst": w2, "settle_1e-2_median": m2,
+            "peak_abs_U": max(peaks) if peaks else None, "failed": sum(not r["ok"] for r in runs),
+            "stop": runs[0]["stop"], "step": runs[0]["step"]}
+
+
+def pareto_front(rows: Sequence[Row], x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> list[Row]:
+    """The rows no other row beats in both ``x`` and ``y`` (lower is better; a row without
+    either is on no front), sorted by ``x``: along it, ``y`` falls strictly."""
+    pts = sorted((r for r in rows if r.get(x) is not None and r.get(y) is not None), key=lambda r: (r[x], r[y]))
+    front: list[Row] = []
+    for r in pts:
+        if not front or r[y] < front[-1][y]:
+            front.append(r)
+    return front
+
+
+def best_within(front: Sequence[Mapping[str, Any]], peak: float, x: str = "peak_abs_U", y: str = "settle_1e-3_worst") -> Any:
+    """The front's best ``y`` with ``x <= peak``, None when no point is within."""
+    within = [r[y] for r in front if r[x] <= peak]
+    return min(within) if within else None
+
+
+def equal_torque(fronts: Mapping[str, Sequence[Mapping[str, Any]]], n: int = 25,
+                 y: str = "settle_1e-3_worst") -> dict[str, Any] | None:
+    """The two laws' fronts (of ``y`` against peak torque) at equal peak torque, at ``n``
+    log-spaced torques over the range both fronts cover: at each, the best ``y`` of each law with
+    a peak within it."""
+    if any(len(f) == 0 for f in fronts.values()):
+        return None
+    lo = max(f[0]["peak_abs_U"] for f in fronts.values())
+    hi = min(f[-1]["peak_abs_U"] for f in fronts.values())
+    if not hi >= lo:
+        return None
+    grid = np.geomspace(lo, hi, n) if hi > lo else np.array([lo])
+    pts = []
+    for p in grid:
+        ft, cs = best_within(fronts["FTSMC"], p, y=y), best_within(fronts["CSMC"], p, y=y)
+        pts.append({"peak": float(p), "FTSMC": ft, "CSMC": cs})
+    ratio = [q["CSMC"] / q["FTSMC"] for q in pts]
+    diff = [q["CSMC"] - q["FTSMC"] for q in pts]
+    return {"lo": float(lo), "hi": float(hi), "points": pts, "ftsmc_faster": sum(d > 0 for d in diff),
+            "csmc_faster": sum(d < 0 for d in diff), "n": len(pts),
+            "ratio_min": min(ratio), "ratio_median": float(np.median(ratio)), "ratio_max": max(ratio),
+            "diff_min": min(diff), "diff_median": float(np.median(diff)), "diff_max": max(diff)}
+
+
+def growth(rows: Sequence[FixedTimeRow], lo: float, hi: float) -> float | None:
+    """Least-squares slope [s/decade] of the 1e-3 settling time against log10(scale) over the
+    scales in [lo, hi]; None unless every one of them settled (and there are two)."""
+    within = [r for r in rows if lo <= r["scale"] <= hi]
+    times = [r["settle_1e-3"] for r in within]
+    if len(within) < 2 or any(t is None for t in times):
+        return None
+    return slope_per_decade([r["scale"] for r in within], [t for t in times if t is not None])
+
+
+def fixed_time_summary(ft_rows: Sequence[FixedTimeRow]) -> list[dict[str, Any]]:
+    out = []
+    for cand in dict.fromkeys(r["candidate"] for r in ft_rows):
+        rows = sorted((r for r in ft_rows if r["candidate"] == cand), key=lambda r: r["scale"])
+        big = [r for r in rows if r["scale"] >= 10]
+        top = max(r["scale"] for r in rows)
+        last = [r for r in rows if r["scale"] >= top / 10 - 1e-9]
+        s_big = growth(rows, 10, top)
+        s_last = growth(last, top / 10, top)
+        peaks = [r["peak_abs_U"] for r in rows if r["peak_abs_U"] is not None]
+        one = next((r for r in rows if r["scale"] == 1.0), None)
+        out.append({
+            "candidate": cand, "beta_i2": rows[0]["beta_i2"], "beta_i1": rows[0]["beta_i1"],
+            "B_factor": rows[0]["B_factor"], "params": rows[0]["params"],
+            "settled": sum(r["settle_1e-3"] is not None for r in rows), "n": len(rows),
+            "failed": sum(not r["ok"] for r in rows),
+            "settle_by_scale": {r["scale"]: r["settle_1e-3"] for r in rows},
+            "peak_by_scale": {r["scale"]: r["peak_abs_U"] for r in rows},
+            "slope_large": s_big, "slope_last_decade": s_last,
+            "max_settle": max((r["settle_1e-3"] for r in rows if r["settle_1e-3"] is not None), default=None),
+            "levels_off": s_last is not None and s_last <= LEVEL_SLOPE and all(r["settle_1e-3"] is not None for r in big),
+            "peak_max": max(peaks) if peaks else None, "peak_x1": one["peak_abs_U"] if one else None,
+        })
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Output: CSV, plots, report section
+# --------------------------------------------------------------------------------------------
+
+def read_table(path: Path) -> list[dict[str, Any]]:
+    """The rows of results/comparison.csv or results/fixed_time.csv, numbers as float, empty
+    cells as None."""
+    return table.read_csv(path, text=("law", "setting", "params", "states", "selection", "candidate", "message"))
+
+
