@@ -13,12 +13,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tcipc import cli
-from tcipc import compare as cmp
-from tcipc import sweep as sw
-from tcipc.fmu import FMIError, Slave
-from tcipc.master import Scenario
-from tcipc.native import NativePair
+from tcipc.cli import cosim
+from tcipc.fmi import FMIError, Slave
+from tcipc.sim.metrics import run_metrics
+from tcipc.sim.native import NativePair
+from tcipc.sim.scenario import Scenario
+from tcipc.studies.compare import design as cmp_design
+from tcipc.studies.compare import run as cmp
+from tcipc.studies.sweep import design as sw_design
+from tcipc.studies.sweep import run as sw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,7 +38,7 @@ SCENARIOS = {
 
 
 def _run(engine: str, args: list[str], out: Path) -> tuple[int, bytes, dict]:
-    code = cli.cosim(["--engine", engine, "--quiet", "--out", str(out / f"{engine}.csv"),
+    code = cosim.main(["--engine", engine, "--quiet", "--out", str(out / f"{engine}.csv"),
                       "--metrics", str(out / f"{engine}.json"), *args])
     metrics = json.loads((out / f"{engine}.json").read_text())
     metrics.pop("wall_time_s")
@@ -79,8 +82,8 @@ def test_an_fmu_error_raises_with_the_fmus_message(plant_fmu, controller_fmu):
 
 
 def test_the_sweeps_disturbed_runs_give_the_same_rows(plant_fmu, controller_fmu):
-    samples = sw.make_samples(4, seed=3)
-    args = (sw.LAWS, 2.0, 1e-3, "gauss-seidel", 1.0, 1e-2, plant_fmu.read_bytes(), controller_fmu.read_bytes())
+    samples = sw_design.make_samples(4, seed=3)
+    args = (sw_design.LAWS, 2.0, 1e-3, "gauss-seidel", 1.0, 1e-2, plant_fmu.read_bytes(), controller_fmu.read_bytes())
     rows = {e: sw.run_batch(samples, *args, engine=e) for e in ("native", "fmpy")}
     for r in rows["native"] + rows["fmpy"]:
         r.pop("wall_s")
@@ -115,28 +118,28 @@ def _same(a: dict, b: dict) -> bool:
 
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])
 def test_the_native_metrics_are_the_python_metrics(version, plant_fmu, controller_fmu):
-    """``NativePair.metrics`` (computed in Rust, no trajectory) equals ``tcipc.sweep.run_metrics``
+    """``NativePair.metrics`` (computed in Rust, no trajectory) equals ``tcipc.sim.metrics.run_metrics``
     (the definition) on the same run's trajectory, value for value, on disturbed sweep runs
     with wide ranges (settled, unsettled and discarded ones), the comparison's fallen runs and
     two tails each."""
     folder = plant_fmu.parent / "fmi3" if version == "fmi3" else plant_fmu.parent
     plant, controller = folder / plant_fmu.name, folder / controller_fmu.name
-    wide = sw.Ranges(theta=1.5, dtheta=3.0, mismatch=0.5, dist_max=60.0)
+    wide = sw_design.Ranges(theta=1.5, dtheta=3.0, mismatch=0.5, dist_max=60.0)
     seen = {"failed": 0, "unsettled": 0, "settled": 0}
     with NativePair(plant, controller) as pair:
-        nominal = {n: float(pair.controller.var(n).start) for n in sw.MISMATCHED}
+        nominal = {n: float(pair.controller.var(n).start) for n in sw_design.MISMATCHED}
         runs = []
-        for s in sw.make_samples(20, seed=5, ranges=wide):
-            for law in sw.LAWS:
+        for s in sw_design.make_samples(20, seed=5, ranges=wide):
+            for law in sw_design.LAWS:
                 sc = sw.scenario_for(s, law, 3.0, 1e-3, "gauss-seidel", nominal)
                 runs.append((sc, (("d1", "d2"), sw.disturbance_table(s, sw.grid(sc))), None))
-        for x0, fallen in (((1.5, 3.0, -1.5, -3.0), 0.5), ((0.3, 0.2, -0.3, 0.1), cmp.FALLEN)):
+        for x0, fallen in (((1.5, 3.0, -1.5, -3.0), 0.5), ((0.3, 0.2, -0.3, 0.1), cmp_design.FALLEN)):
             sc = Scenario(stop=2.0, step=1e-3, law="CSMC", x0=x0, controller_params={"U_max": 5.0})
             runs.append((sc, None, fallen))
         for sc, inputs, fallen in runs:
             for tail in (0.5, 1.5):
                 native = pair.metrics(sc, tail, inputs, fallen=fallen)
-                oracle = sw.run_metrics(pair.run(sc, inputs, fallen=fallen), tail)
+                oracle = run_metrics(pair.run(sc, inputs, fallen=fallen), tail)
                 assert _same(native, oracle), (sc, native, oracle)
             seen["failed" if not native["ok"] else "unsettled" if native["settle_1e-3"] is None else "settled"] += 1
     assert all(n > 0 for n in seen.values()), seen

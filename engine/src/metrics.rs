@@ -1,5 +1,5 @@
 //! The study metrics of a run, taken on the data array in Rust so that a study that wants only
-//! its metrics row gets no trajectory: the arithmetic of `tcipc.sweep.run_metrics` (numpy's
+//! its metrics row gets no trajectory: the arithmetic of `tcipc.sim.metrics.run_metrics` (numpy's
 //! `max`, which propagates NaN, and `nanmax`, which ignores it), so that both give the same
 //! values to the bit (`tests/test_engines.py` keeps the Python functions as the oracle).
 
@@ -15,7 +15,7 @@ pub struct MetricColumns {
     pub u: [usize; 2],
 }
 
-/// The metrics of rows `0..=n_done`, in the sense of `tcipc.sweep.run_metrics`.
+/// The metrics of rows `0..=n_done`, in the sense of `tcipc.sim.metrics.run_metrics`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyMetrics {
     /// Per tolerance of [`SETTLE_TOLERANCES`]: the time after which `max(|e1|, |e2|)` stays

@@ -126,7 +126,7 @@ impl Pair {
     /// `("completed",)`, `("nonfinite", row)`, `("fallen", row)`,
     /// `("discard", slave, function, status, step, last_time, messages)`. `metrics`:
     /// `(tail, [e1, e2, U1, U2] columns)` asks for the study metrics of the run
-    /// (`tcipc.sweep.run_metrics`), `(settle_1e-2, settle_1e-3, peak_abs_U, ultimate_bound)`
+    /// (`tcipc.sim.metrics.run_metrics`), `(settle_1e-2, settle_1e-3, peak_abs_U, ultimate_bound)`
     /// as a fifth element (else None); a run that wants only them passes no `out_columns`.
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (ncol, references, out_columns, t0, h, n_steps, tolerance, order,

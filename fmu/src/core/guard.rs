@@ -7,13 +7,15 @@
 //! call's cheap accept test runs inside it, first ([`guard_or`]); `DoStep`'s is in
 //! [`Instance::do_step`].
 
-use super::api::{instance_tag, Api};
+use super::api::{instance_tag, Api, Name};
 use super::instance::Instance;
+use super::state::Interface;
 use super::state::{Call, State};
-use crate::logging::Category;
+use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{Fail, FmiResult, Status, ERROR, FATAL, OK};
-use std::ffi::c_void;
+use std::ffi::{c_void, CStr};
+use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The instance behind `c`, if `c` is non-null, aligned and starts with the tag of `M` and `V`.
@@ -37,9 +39,7 @@ pub(crate) unsafe fn instance<'a, M: Model, V: Api>(
 /// (FMI 2.0's and FMI 3.0's have the same values): the one place where statuses are made.
 #[inline(always)]
 pub(crate) unsafe fn guard<M: Model, V: Api>(
-    c: *mut c_void,
-    call: &'static Call,
-    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+    c: *mut c_void, call: &'static Call, body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     unsafe { guard_or(c, call, |_| false, body) }
 }
@@ -55,9 +55,7 @@ pub(crate) unsafe fn guard<M: Model, V: Api>(
 /// under its own `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn guard_or<M: Model, V: Api>(
-    c: *mut c_void,
-    call: &'static Call,
-    accept: impl FnOnce(&mut Instance<M, V>) -> bool,
+    c: *mut c_void, call: &'static Call, accept: impl FnOnce(&mut Instance<M, V>) -> bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     // SAFETY: see the module's pointer rules.
@@ -81,8 +79,7 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
 /// inside would go through memory); `failed` catches its own panics.
 #[inline(never)]
 fn run<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &'static Call,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let this = &mut *inst;
@@ -100,8 +97,7 @@ fn run<M: Model, V: Api>(
 #[cold]
 #[inline(never)]
 fn traced<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &'static Call,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let logged = catch_unwind(AssertUnwindSafe(|| {
@@ -137,28 +133,15 @@ fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call, fail: Fail) 
 #[cold]
 #[inline(never)]
 fn panicked<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    call: &Call,
-    payload: Box<dyn std::any::Any + Send>,
+    inst: &mut Instance<M, V>, call: &Call, payload: Box<dyn std::any::Any + Send>,
 ) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let fatal = call.restores;
-        let fail = panic_fail(&*payload, fatal);
+        let message = format!("internal error (panic: {})", panic_message(&*payload));
         drop(payload);
+        let fail = if call.restores { Fail::Fatal(message) } else { Fail::Error(message) };
         report(inst, call.name, &fail)
     }))
     .unwrap_or(FATAL)
-}
-
-/// The failure of a body that panicked: fatal where the instance may be half reset or half
-/// restored, an error elsewhere.
-pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> Fail {
-    let message = format!("internal error (panic: {})", panic_message(payload));
-    if fatal {
-        Fail::Fatal(message)
-    } else {
-        Fail::Error(message)
-    }
 }
 
 /// Turns a failed call of `function` into its status, the same for FMI 2.0 and FMI 3.0: logs
@@ -166,9 +149,7 @@ pub(crate) fn panic_fail(payload: &(dyn std::any::Any + Send), fatal: bool) -> F
 /// FMI 3.0.2 section 2.2.3). A discard changes no state here; the step functions move to
 /// their failed state themselves.
 pub(crate) fn report<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    function: &str,
-    fail: &Fail,
+    inst: &mut Instance<M, V>, function: &str, fail: &Fail,
 ) -> Status {
     let category = match fail {
         Fail::Discard(_) => Category::StatusDiscard,
@@ -197,4 +178,94 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     } else {
         "unknown panic payload".into()
     }
+}
+
+/// A new instance of `interface` (or why the host's arguments ask for none), boxed for the host,
+/// or NULL after logging why through the logger `logger` makes (with whether the host named the
+/// instance): the name must be given, `interface` be one, `given` (the argument
+/// [`Api::IDENTITY`]) be this model's and `option` refuse nothing. The instance's first log line
+/// ends in `details`. No panic leaves it.
+pub(crate) unsafe fn instantiate<M: Model, V: Api>(
+    function: &str, logger: impl FnOnce() -> (Logger, bool),
+    (interface, given, option): (Result<Interface, String>, *const c_char, Option<String>),
+    details: impl FnOnce() -> String,
+) -> *mut c_void {
+    let make = || {
+        let (logger, named) = logger();
+        let refuse = |why: &str| {
+            logger.log(Category::StatusError, || format!("{function}: {why}"));
+            std::ptr::null_mut()
+        };
+        let created = catch_unwind(AssertUnwindSafe(|| {
+            let interface = match (named, interface) {
+                (false, _) => return refuse("instanceName is NULL"),
+                (true, Err(why)) => return refuse(&why),
+                (true, Ok(interface)) => interface,
+            };
+            let identity = V::identity::<M>();
+            // SAFETY: non-null, NUL-terminated by the host.
+            let given = (!given.is_null()).then(|| unsafe { CStr::from_ptr(given) });
+            let (argument, what) = V::IDENTITY;
+            let mismatch = match given {
+                None => Some(format!("{argument} is NULL")),
+                Some(g) if g.to_bytes() != identity.as_bytes() => Some(format!(
+                    "expected {what} {identity} but was {} (the modelDescription.xml does not belong to this binary)",
+                    g.to_string_lossy()
+                )),
+                Some(_) => option,
+            };
+            if let Some(why) = mismatch {
+                return refuse(&why);
+            }
+            let inst = Instance::<M, V>::new(logger.clone(), identity, interface);
+            inst.log(Category::Events, || {
+                format!("instantiated {} {}", M::INFO.model_identifier, details())
+            });
+            Box::into_raw(Box::new(inst)).cast::<c_void>()
+        }));
+        created.unwrap_or_else(|payload| {
+            refuse(&format!("internal error (panic: {})", panic_message(&*payload)))
+        })
+    };
+    catch_unwind(AssertUnwindSafe(make)).unwrap_or(std::ptr::null_mut())
+}
+
+/// `FreeInstance`: allowed in every state, fatal included; NULL is ignored. Frees the FMU
+/// states the host did not free (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
+/// functions allocated).
+pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
+    let _ = catch_unwind(|| {
+        // SAFETY: see the module's pointer rules.
+        if let Some(inst) = unsafe { instance::<M, V>(c) } {
+            inst.log(Category::Events, || "freed".into());
+            // Untag first, so that a later call with the dangling pointer is more likely to
+            // be refused than to use freed memory.
+            inst.tag = 0;
+            // SAFETY: the FMU states this instance made and that are not freed.
+            unsafe { inst.free_fmu_states() };
+            // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed once.
+            drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
+        }
+    });
+}
+
+/// `SetDebugLogging` with `categories[0..n]` (FMI 2.0.5 section 2.1.5, FMI 3.0.2 section
+/// 2.3.2): `n == 0` means every category; an unknown category changes nothing.
+pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
+    c: *mut c_void, call: &'static Call, logging_on: bool,
+    (categories, n): (*const *const c_char, usize),
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let categories = unsafe { super::ptr::slice(categories, n, V::name(Name::Categories)) }?;
+        let mut names = Vec::with_capacity(categories.len());
+        for (i, &p) in categories.iter().enumerate() {
+            if p.is_null() {
+                return crate::status::error!("categories[{i}] is NULL");
+            }
+            // SAFETY: non-null, NUL-terminated by the host; copied before returning.
+            names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
+        }
+        inst.set_debug_logging(logging_on, &names)
+    };
+    unsafe { guard(c, call, body) }
 }

@@ -4,17 +4,13 @@
 //! types, causality, numbers).
 
 use super::api::{instance_tag, Api, Name};
-use super::ptr::max_len;
-use super::state::{settable_in, Interface, State};
-use crate::description::{causality_name, type_name, variability_name};
+use super::state::{Interface, State};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
 use crate::status::{error, Fail, FmiResult, Res};
-use crate::var::{Causality, Kind, Variability, Variable};
+use crate::var::{Causality, Kind, Variable};
 use serde::{Deserialize, Serialize};
-use std::ffi::CStr;
 use std::marker::PhantomData;
-use std::os::raw::c_char;
 
 /// Everything an FMU state holds: all that a master can observe or that influences the
 /// continuation of a run (FMI 2.0.5 section 2.1.8: "the complete internal state").
@@ -118,106 +114,9 @@ pub fn continuous_states<M: Model>() -> Vec<(u32, u32)> {
         .collect()
 }
 
-/// What a `fmi2Get*`/`fmi2Set*` function accepts.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Access {
-    Real,
-    /// Integer and Enumeration (FMI 2.0.5 section 2.1.7: enumerations go through the Integer
-    /// functions).
-    Integer,
-    Boolean,
-    String,
-}
-
-impl Access {
-    const fn accepts(self, kind: &Kind) -> bool {
-        matches!(
-            (self, kind),
-            (Self::Real, Kind::Real { .. })
-                | (
-                    Self::Integer,
-                    Kind::Integer { .. } | Kind::Enumeration { .. }
-                )
-                | (Self::Boolean, Kind::Boolean { .. })
-        )
-    }
-
-    const fn name(self) -> &'static str {
-        match self {
-            Self::Real => "Real",
-            Self::Integer => "Integer or Enumeration",
-            Self::Boolean => "Boolean",
-            Self::String => "String",
-        }
-    }
-}
-
-/// The variable of value reference `vr`, or an error naming the number.
-fn variable<M: Model>(vr: u32) -> FmiResult<&'static Variable> {
-    let variables = M::variables();
-    match variables.get(vr as usize) {
-        Some(v) => Ok(v),
-        None => error!(
-            "unknown value reference {vr} (expected 0 to {})",
-            variables.len().saturating_sub(1)
-        ),
-    }
-}
-
-/// Variable `vr`, a Real of `causality`, which `what` names ("an input").
-fn real_of_causality<M: Model>(
-    vr: u32,
-    causality: Causality,
-    what: &str,
-) -> FmiResult<&'static Variable> {
-    let v = typed::<M>(vr, Access::Real)?;
-    if v.causality == causality {
-        Ok(v)
-    } else {
-        error!(
-            "'{}' is not {what} (causality {})",
-            v.name,
-            causality_name(v.causality)
-        )
-    }
-}
-
-/// The variable of `vr`, checked to be of a type `access` handles.
-fn typed<M: Model>(vr: u32, access: Access) -> FmiResult<&'static Variable> {
-    let v = variable::<M>(vr)?;
-    if access.accepts(&v.kind) {
-        Ok(v)
-    } else {
-        error!(
-            "'{}' (value reference {vr}) is of type {}, expected {}",
-            v.name,
-            type_name(&v.kind),
-            access.name()
-        )
-    }
-}
-
-/// `[min, max]` of a declaration, as a message fragment.
-fn range_text(v: &Variable) -> String {
-    let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
-    let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
-    format!("[{lo}, {hi}]")
-}
-
-fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
-    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-        return error!(
-            "cannot set '{}': expected a value in {} but was {x}",
-            v.name,
-            range_text(v)
-        );
-    }
-    Ok(())
-}
-
 /// A model failure outside `fmi2DoStep` is an error: FMI 2.0.5 section 2.1.3 allows
 /// `fmi2Discard` in co-simulation only from `fmi2DoStep`, the setters and the status queries.
-fn error_only(e: ModelError) -> Fail {
+pub(crate) fn error_only(e: ModelError) -> Fail {
     match e {
         ModelError::Discard { message, .. } | ModelError::Error(message) => Fail::Error(message),
     }
@@ -232,9 +131,7 @@ const TIME_RELATIVE_TOLERANCE: f64 = 1e-9;
 /// less than a few ulps.
 fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
     let scale = a.abs().max(b.abs());
-    (TIME_RELATIVE_TOLERANCE * scale)
-        .min(0.01 * h)
-        .max(4.0 * f64::EPSILON * scale)
+    (TIME_RELATIVE_TOLERANCE * scale).min(0.01 * h).max(4.0 * f64::EPSILON * scale)
 }
 
 /// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can
@@ -261,20 +158,13 @@ pub(crate) fn steps_at_once(tc: f64, h: f64, time: f64, stop: Option<f64>) -> bo
 /// instance builds it once.
 fn real_input_bounds<M: Model>() -> Box<[f64]> {
     let ranges: Vec<_> = M::variables().iter().map(real_input_range).collect();
-    ranges
-        .iter()
-        .map(|r| r.0)
-        .chain(ranges.iter().map(|r| r.1))
-        .collect()
+    ranges.iter().map(|r| r.0).chain(ranges.iter().map(|r| r.1)).collect()
 }
 
 /// The `real_input_bounds` entries `(lo, hi)` of a variable.
 fn real_input_range(v: &Variable) -> (f64, f64) {
     if v.causality == Causality::Input && matches!(v.kind, Kind::Real { .. }) {
-        (
-            v.min.unwrap_or(f64::MIN).max(f64::MIN),
-            v.max.unwrap_or(f64::MAX).min(f64::MAX),
-        )
+        (v.min.unwrap_or(f64::MIN).max(f64::MIN), v.max.unwrap_or(f64::MAX).min(f64::MAX))
     } else {
         (f64::INFINITY, f64::NEG_INFINITY)
     }
@@ -284,19 +174,13 @@ fn real_input_range(v: &Variable) -> (f64, f64) {
 pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Option<Fail> {
     let fail = |m: String| Some(Fail::Error(m));
     if !(h.is_finite() && h > 0.0) {
-        return fail(format!(
-            "expected a finite communicationStepSize > 0 but was {h}"
-        ));
+        return fail(format!("expected a finite communicationStepSize > 0 but was {h}"));
     }
     if !tc.is_finite() {
-        return fail(format!(
-            "expected a finite currentCommunicationPoint but was {tc}"
-        ));
+        return fail(format!("expected a finite currentCommunicationPoint but was {tc}"));
     }
     if (tc - time).abs() > time_tolerance(tc, time, h) {
-        return fail(format!(
-            "expected currentCommunicationPoint = {time} but was {tc}"
-        ));
+        return fail(format!("expected currentCommunicationPoint = {time} but was {tc}"));
     }
     let end = tc + h;
     if !(end.is_finite() && end > tc) {
@@ -306,69 +190,10 @@ pub(super) fn step_check(tc: f64, h: f64, time: f64, stop: Option<f64>) -> Optio
     }
     if let Some(stop) = stop {
         if end - stop > time_tolerance(end, stop, h) {
-            return fail(format!(
-                "the step would end at {end}, past the stop time {stop}"
-            ));
+            return fail(format!("the step would end at {end}, past the stop time {stop}"));
         }
     }
     None
-}
-
-/// An instance's getter of values of type `T`.
-pub(crate) type Getter<M, V, T> = fn(&mut Instance<M, V>, &[u32], &mut [T]) -> FmiResult;
-
-/// Gets `vrs` by `get` into `out`, each value converted (to `fmi2True`/`fmi2False`, to FMI 3.0's
-/// Int64).
-pub(crate) fn get_as<M: Model, V: Api, T: Copy + Default, U: From<T>>(
-    inst: &mut Instance<M, V>,
-    (vrs, out): (&[u32], &mut [U]),
-    get: Getter<M, V, T>,
-) -> FmiResult {
-    let mut values = vec![T::default(); vrs.len()];
-    let res = get(inst, vrs, &mut values)?;
-    for (o, v) in out.iter_mut().zip(values) {
-        *o = U::from(v);
-    }
-    Ok(res)
-}
-
-/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` with their `categories` (FMI 2.0 section
-/// 2.1.5, FMI 3.0 section 2.3.2).
-pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
-    inst: &mut Instance<M, V>,
-    logging_on: bool,
-    categories: &[*const c_char],
-) -> FmiResult {
-    let mut names = Vec::with_capacity(categories.len());
-    for (i, &p) in categories.iter().enumerate() {
-        if p.is_null() {
-            return error!("categories[{i}] is NULL");
-        }
-        // SAFETY: non-null, NUL-terminated by the host; copied before returning.
-        names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
-    }
-    inst.set_debug_logging(logging_on, &names)
-}
-
-/// Why the host's `given` identity of the model description (the argument `name.0`, NULL or
-/// NUL-terminated) is not `expected` (its `name.1`), if it is not.
-pub(crate) unsafe fn identity_mismatch(
-    name: (&str, &str),
-    expected: &str,
-    given: *const c_char,
-) -> Option<String> {
-    if given.is_null() {
-        return Some(format!("{} is NULL", name.0));
-    }
-    // SAFETY: non-null, NUL-terminated by the host.
-    let given = unsafe { CStr::from_ptr(given) };
-    (given.to_bytes() != expected.as_bytes()).then(|| {
-        format!(
-            "expected {} {expected} but was {} (the modelDescription.xml does not belong to this binary)",
-            name.1,
-            given.to_string_lossy()
-        )
-    })
 }
 
 impl<M: Model, V: Api> Instance<M, V> {
@@ -402,23 +227,15 @@ impl<M: Model, V: Api> Instance<M, V> {
 
     /// `fmi2SetDebugLogging` (FMI 2.0.5 section 2.1.5).
     pub(crate) fn set_debug_logging(
-        &mut self,
-        logging_on: bool,
-        categories: &[&[u8]],
+        &mut self, logging_on: bool, categories: &[&[u8]],
     ) -> FmiResult {
-        self.logger
-            .settings
-            .set(logging_on, categories)
-            .map_err(Fail::Error)?;
+        self.logger.settings.set(logging_on, categories).map_err(Fail::Error)?;
         Ok(Res::Ok)
     }
 
     /// `fmi2SetupExperiment` (FMI 2.0.5 section 2.1.6).
     pub(crate) fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
+        &mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
     ) -> FmiResult {
         if !start_time.is_finite() {
             return error!("expected a finite startTime but was {start_time}");
@@ -475,9 +292,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// model for Model Exchange is in eventMode).
     pub(crate) fn exit_initialization_mode(&mut self) -> FmiResult {
         let sim = &mut self.sim;
-        sim.model
-            .initialize(&mut sim.values, sim.start_time)
-            .map_err(error_only)?;
+        sim.model.initialize(&mut sim.values, sim.start_time).map_err(error_only)?;
         sim.dirty = false;
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
@@ -524,360 +339,19 @@ impl<M: Model, V: Api> Instance<M, V> {
     fn refresh_now(&mut self) -> FmiResult<()> {
         let sim = &mut self.sim;
         match sim.state {
-            State::InitializationMode => sim
-                .model
-                .initialize(&mut sim.values, sim.start_time)
-                .map_err(error_only)?,
+            State::InitializationMode => {
+                sim.model.initialize(&mut sim.values, sim.start_time).map_err(error_only)?
+            }
             State::EventMode | State::ContinuousTimeMode => {
                 if sim.needs_validate {
                     Self::validate(sim)?;
                 }
-                sim.model
-                    .evaluate(&mut sim.values, sim.time)
-                    .map_err(error_only)?;
+                sim.model.evaluate(&mut sim.values, sim.time).map_err(error_only)?;
             }
             _ => return Ok(()),
         }
         sim.dirty = false;
         Ok(())
-    }
-
-    /// Gets the values of `vrs`, each checked to be of a type `access` handles; in
-    /// Initialization Mode after the initial unknowns are computed.
-    fn get<T>(
-        &mut self,
-        (vrs, out): (&[u32], &mut [T]),
-        access: Access,
-        read: impl Fn(&Values, u32) -> T,
-    ) -> FmiResult {
-        if !vrs.is_empty() {
-            self.refresh()?;
-        }
-        for (&vr, o) in vrs.iter().zip(out) {
-            typed::<M>(vr, access)?;
-            *o = read(&self.sim.values, vr);
-        }
-        Ok(Res::Ok)
-    }
-
-    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        self.get((vrs, out), Access::Real, Values::real)
-    }
-
-    /// The cheap accept test of `fmi2GetReal` and `fmi3GetFloat64` (`ptr` arrays of `n`
-    /// elements, as the host passed them): true if there is nothing to compute first, both
-    /// arrays can be taken as they are and every value reference is a declared Real, with the
-    /// values in `out`; false (and `out` partly written) for the full checks and their
-    /// messages. Cannot panic: it runs outside `catch_unwind`.
-    ///
-    /// # Safety
-    /// The pointer rules of the C functions: `vrs` and `out` have `n` elements, `out` writable
-    /// and not aliasing `vrs`.
-    #[inline(always)]
-    pub(crate) unsafe fn get_reals_at_once(
-        &self,
-        vrs: *const u32,
-        n: usize,
-        out: *mut f64,
-    ) -> bool {
-        if self.sim.dirty || vrs.is_null() || out.is_null() || n > max_len::<u32, f64>() {
-            return false;
-        }
-        // SAFETY: non-null, of a possible length; the caller's promise.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts_mut(out, n),
-            )
-        };
-        let variables = M::variables();
-        // As long as the declaration (always, but the compiler does not know), so that one
-        // test per value covers both.
-        let Some(reals) = self.sim.values.reals().get(..variables.len()) else {
-            return false;
-        };
-        for (&vr, o) in vrs.iter().zip(out) {
-            match (variables.get(vr as usize), reals.get(vr as usize)) {
-                (
-                    Some(Variable {
-                        kind: Kind::Real { .. },
-                        ..
-                    }),
-                    Some(&x),
-                ) => *o = x,
-                _ => return false,
-            }
-        }
-        true
-    }
-
-    /// Integers and enumerations.
-    pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
-        self.get((vrs, out), Access::Integer, Values::integer)
-    }
-
-    pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> FmiResult {
-        self.get((vrs, out), Access::Boolean, Values::boolean)
-    }
-
-    /// The layer declares no String variables: every value reference is refused.
-    pub(crate) fn check_strings(vrs: &[u32]) -> FmiResult {
-        for &vr in vrs {
-            typed::<M>(vr, Access::String)?;
-        }
-        Ok(Res::Ok)
-    }
-
-    /// The variable of `vr` if a `fmi2Set*` of `access` may set it in the current state.
-    fn settable(&self, vr: u32, access: Access) -> FmiResult<&'static Variable> {
-        let v = typed::<M>(vr, access)?;
-        let state = self.sim.state;
-        match settable_in(v) {
-            Err(why) => error!("cannot set '{}' ({why})", v.name),
-            Ok(mask) if mask & state.bit() == 0 => error!(
-                "cannot set '{}' in state {} (causality {}, variability {}: settable in {})",
-                v.name,
-                V::state_name(state),
-                causality_name(v.causality),
-                variability_name(v.variability),
-                V::state_names(mask)
-            ),
-            Ok(_) => Ok(v),
-        }
-    }
-
-    /// Bookkeeping after a successful set of `vrs`.
-    fn after_set(&mut self, vrs: &[u32]) {
-        let sim = &mut self.sim;
-        match sim.state {
-            State::Instantiated | State::InitializationMode => sim.dirty = true,
-            State::ReadyToStep | State::EventMode | State::ContinuousTimeMode => {
-                // Model Exchange evaluates at the next read (co-simulation at the next step).
-                sim.dirty |= sim.state != State::ReadyToStep;
-                let tunable = vrs.iter().any(|&vr| {
-                    M::variables().get(vr as usize).is_some_and(|v| {
-                        v.causality == Causality::Parameter && v.variability == Variability::Tunable
-                    })
-                });
-                sim.needs_validate |= tunable;
-            }
-            _ => {}
-        }
-    }
-
-    /// The cheap accept test of `fmi2SetReal` and `fmi3SetFloat64` (arrays as in
-    /// [`get_reals_at_once`](Self::get_reals_at_once)): true if the instance is in
-    /// stepComplete and every value is for a Real input and within its range (one range test
-    /// per value, [`real_input_bounds`]), with the values stored; false, with nothing stored,
-    /// for the full checks and their messages. In stepComplete inputs are settable and their
-    /// bookkeeping has nothing to do (inputs are never tunable parameters). Cannot panic.
-    ///
-    /// # Safety
-    /// `vrs` and `values` have `n` elements.
-    #[inline(always)]
-    pub(crate) unsafe fn set_reals_at_once(
-        &mut self,
-        vrs: *const u32,
-        n: usize,
-        values: *const f64,
-    ) -> bool {
-        if self.sim.state != State::ReadyToStep
-            || vrs.is_null()
-            || values.is_null()
-            || n > max_len::<u32, f64>()
-        {
-            return false;
-        }
-        // SAFETY: non-null, of a possible length; the caller's promise.
-        let (vrs, values) = unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts(values, n),
-            )
-        };
-        let len = M::variables().len();
-        // All three as long as the declaration (always, but the compiler does not know), so
-        // that one test per value proves every index in bounds.
-        let (Some((lo, hi)), Some(reals)) = (
-            self.real_input_bounds
-                .get(..2 * len)
-                .map(|b| b.split_at(len)),
-            self.sim.values.reals_mut().get_mut(..len),
-        ) else {
-            return false;
-        };
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let vr = vr as usize;
-            if !(vr < len && x >= lo[vr] && x <= hi[vr]) {
-                return false;
-            }
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            // SAFETY: `vr < len = reals.len()`, tested in the loop above.
-            unsafe { *reals.get_unchecked_mut(vr as usize) = x };
-        }
-        true
-    }
-
-    /// Sets reals, all or none: every value is checked before any is stored.
-    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(vr, Access::Real)?;
-            if !x.is_finite() {
-                return error!(
-                    "cannot set '{}': expected a finite value but was {x}",
-                    v.name
-                );
-            }
-            check_range(v, x)?;
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.sim.values.set_real(vr, x);
-        }
-        self.after_set(vrs);
-        Ok(Res::Ok)
-    }
-
-    /// Sets integers and enumerations, all or none.
-    pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(vr, Access::Integer)?;
-            if let Kind::Enumeration { type_name, .. } = v.kind {
-                let Some(t) = M::INFO.types.iter().find(|t| t.name == type_name) else {
-                    return error!(
-                        "'{}' has the undeclared enumeration type '{type_name}'",
-                        v.name
-                    );
-                };
-                if !t.items.iter().any(|(_, value, _)| *value == x) {
-                    let items: Vec<String> = t
-                        .items
-                        .iter()
-                        .map(|(name, value, _)| format!("{value} ({name})"))
-                        .collect();
-                    return error!(
-                        "cannot set '{}': expected one of {} but was {x}",
-                        v.name,
-                        items.join(", ")
-                    );
-                }
-            }
-            check_range(v, f64::from(x))?;
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.sim.values.set_integer(vr, x);
-        }
-        self.after_set(vrs);
-        Ok(Res::Ok)
-    }
-
-    pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult {
-        for &vr in vrs {
-            self.settable(vr, Access::Boolean)?;
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.sim.values.set_boolean(vr, x);
-        }
-        self.after_set(vrs);
-        Ok(Res::Ok)
-    }
-
-    // ---- derivatives ----------------------------------------------------------------------
-
-    /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
-    /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
-    pub(crate) fn set_input_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &[f64],
-    ) -> FmiResult {
-        if !M::INFO.capabilities.can_interpolate_inputs {
-            return error!("not supported by this model (canInterpolateInputs is false)");
-        }
-        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            let v = real_of_causality::<M>(vr, Causality::Input, "an input")?;
-            if !(1..=InputDerivatives::MAX_ORDER as i32).contains(&order) {
-                return error!(
-                    "derivative of '{}': expected an order in 1..={} but was {order}",
-                    v.name,
-                    InputDerivatives::MAX_ORDER
-                );
-            }
-            if !x.is_finite() {
-                return error!(
-                    "derivative of '{}': expected a finite value but was {x}",
-                    v.name
-                );
-            }
-        }
-        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            // `order` was checked to be in 1..=MAX_ORDER above.
-            self.sim.input_derivatives.set(vr, order.unsigned_abs(), x);
-        }
-        Ok(Res::Ok)
-    }
-
-    /// `fmi2GetRealOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only, orders 1 to
-    /// `maxOutputDerivativeOrder`.
-    pub(crate) fn get_output_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        out: &mut [f64],
-    ) -> FmiResult {
-        let max = M::INFO.capabilities.max_output_derivative_order;
-        if max == 0 {
-            return error!("not supported by this model (maxOutputDerivativeOrder is 0)");
-        }
-        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out) {
-            let v = real_of_causality::<M>(vr, Causality::Output, "an output")?;
-            if order < 1 || order.unsigned_abs() > max {
-                return error!(
-                    "derivative of '{}': expected an order in 1..={max} but was {order}",
-                    v.name
-                );
-            }
-            *o = self
-                .sim
-                .model
-                .output_derivative(&self.sim.values, vr, order.unsigned_abs())
-                .map_err(error_only)?;
-        }
-        Ok(Res::Ok)
-    }
-
-    /// `fmi2GetDirectionalDerivative` (FMI 2.0.5 section 2.1.9):
-    /// `dvUnknown_i = sum_j (d unknown_i / d known_j) dvKnown_j`.
-    pub(crate) fn get_directional_derivative(
-        &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        dv_known: &[f64],
-        dv_unknown: &mut [f64],
-    ) -> FmiResult {
-        if !M::INFO.capabilities.provides_directional_derivative {
-            return error!("not supported by this model (providesDirectionalDerivative is false)");
-        }
-        for &vr in unknowns.iter().chain(knowns) {
-            typed::<M>(vr, Access::Real)?;
-        }
-        if !unknowns.is_empty() {
-            self.refresh()?;
-        }
-        for (&u, out) in unknowns.iter().zip(dv_unknown) {
-            let mut sum = 0.0;
-            for (&k, &dk) in knowns.iter().zip(dv_known) {
-                let partial = self
-                    .sim
-                    .model
-                    .partial_derivative(&self.sim.values, u, k)
-                    .map_err(error_only)?;
-                sum += partial * dk;
-            }
-            *out = sum;
-        }
-        Ok(Res::Ok)
     }
 
     // ---- stepping -------------------------------------------------------------------------
@@ -912,11 +386,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     #[inline]
     fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
-        let step = Step {
-            time: tc,
-            step_size: h,
-            input_derivatives: &sim.input_derivatives,
-        };
+        let step = Step { time: tc, step_size: h, input_derivatives: &sim.input_derivatives };
         sim.model.do_step(&mut sim.values, &step)
     }
 
@@ -946,10 +416,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         let sim = &mut self.sim;
         sim.input_derivatives.clear();
         match e {
-            ModelError::Discard {
-                message,
-                last_successful_time,
-            } => {
+            ModelError::Discard { message, last_successful_time } => {
                 sim.state = State::StepDiscarded;
                 sim.time = last_successful_time;
                 sim.last_successful_time = last_successful_time;
@@ -969,45 +436,13 @@ mod tests {
     fn fast_step_test_is_stricter() {
         let ulps = |x: f64, n: i64| f64::from_bits(x.to_bits().wrapping_add_signed(n));
         let mut times = vec![0.0, -0.0, 1e-4, 0.3, 1.0, 7.25, 1e6, 1e300, -2.5];
-        times.extend([
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-        ]);
-        let steps = [
-            1e-4,
-            1e-3,
-            0.5,
-            1.0,
-            1e-300,
-            5e-324,
-            0.0,
-            -1e-4,
-            f64::NAN,
-            f64::INFINITY,
-            f64::MAX,
-        ];
+        times.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN_POSITIVE]);
+        let steps =
+            [1e-4, 1e-3, 0.5, 1.0, 1e-300, 5e-324, 0.0, -1e-4, f64::NAN, f64::INFINITY, f64::MAX];
         let (mut checked, mut accepted, mut near) = (0, 0, 0);
         for &time in &times {
             let mut starts = vec![time, -time, f64::NAN, f64::INFINITY, 0.0];
-            for n in [
-                -100_000,
-                -9,
-                -5,
-                -4,
-                -3,
-                -1,
-                1,
-                2,
-                3,
-                4,
-                5,
-                9,
-                100_000,
-                1 << 40,
-            ] {
+            for n in [-100_000, -9, -5, -4, -3, -1, 1, 2, 3, 4, 5, 9, 100_000, 1 << 40] {
                 starts.push(ulps(time, n));
             }
             for &h in &steps {
@@ -1032,10 +467,7 @@ mod tests {
                 }
             }
         }
-        assert!(
-            checked > 10_000 && accepted > 1_000 && near > 500,
-            "{checked} {accepted} {near}"
-        );
+        assert!(checked > 10_000 && accepted > 1_000 && near > 500, "{checked} {accepted} {near}");
         // A master computing `n h` (a few ulps off the FMU's `t + h`) or accumulating
         // `t += h` (exactly the FMU's time), up to a stop time it computed as `N h`: only a
         // last step that ends a few ulps past the stop time takes the full checks.
@@ -1064,20 +496,9 @@ mod tests {
     #[test]
     fn real_input_ranges() {
         let input = Variable::real_input(0.0);
-        let bounded = Variable {
-            min: Some(-1.0),
-            max: Some(2.0),
-            ..input
-        };
-        let wide = Variable {
-            min: Some(f64::NEG_INFINITY),
-            max: Some(f64::INFINITY),
-            ..input
-        };
-        let output = Variable {
-            causality: Causality::Output,
-            ..input
-        };
+        let bounded = Variable { min: Some(-1.0), max: Some(2.0), ..input };
+        let wide = Variable { min: Some(f64::NEG_INFINITY), max: Some(f64::INFINITY), ..input };
+        let output = Variable { causality: Causality::Output, ..input };
         let accepts = |v: &Variable, x: f64| {
             let (lo, hi) = real_input_range(v);
             x >= lo && x <= hi
