@@ -1,9 +1,10 @@
 //! The native closed-loop master: a plant FMU and a controller FMU, FMI 2.0 or 3.0
 //! co-simulation, stepped through rust-fmi's importer by the calls of docs/model.md's
-//! "Co-simulation semantics", the same calls with the same arguments in the same order as the
-//! Python master (`src/tcipc/master.py`), so that both give the same trajectories to the bit.
+//! "Co-simulation semantics", the calls of the Python master (`src/tcipc/sim/master.py`) in the
+//! same order, so that both give the same trajectories to the bit; the controller's references
+//! are set again only when they change (an FMU keeps an input's value until it is set).
 //!
-//! The run works on the Python master's data array: one row per communication point
+//! The run works on a data array laid out by the caller: one row per communication point
 //! `t_n = t0 + n h`, the time and the references filled in by the caller, the FMUs' outputs
 //! written in by the run (the exchange of step `n` reads and writes row `n + 1`). The effects
 //! of the robustness study (measurement noise, an input delay, a disturbance table set before

@@ -3,11 +3,12 @@
 
 :class:`NativePair` instantiates a plant and a controller FMU once (FMI 2.0 or 3.0
 co-simulation) on a thread of its own and runs any number of scenarios on them, with the GIL
-released while it steps. A run lays out its data array with the Python master's
-:class:`~tcipc.sim.master.ClosedLoop` (columns, the times ``t_n = t0 + n h``, the references, the
-name checks and ``--map`` mapping), the native master makes the same FMI calls with the same
-arguments in the same order, and the :class:`~tcipc.sim.scenario.Result` is built by the same code:
-both engines give the same rows to the bit. Per-step tables (the references, the plant inputs
+released while it steps. A run checks and maps the names with the Python master's
+:class:`~tcipc.sim.master.ClosedLoop` (``--map``), lays out its data array with the
+:class:`~tcipc.sim.scenario.Result`'s columns first, and the native master makes the Python
+master's FMI calls in the same order (the references set only when they change): both engines
+give the same rows to the bit. :meth:`NativePair.metrics` returns a run's study metrics,
+computed natively, without its trajectory. Per-step tables (the references, the plant inputs
 ``d1, d2`` of a sweep, the robustness study's noise and disturbance) travel as arrays; the
 study's input delay is applied natively too.
 """
