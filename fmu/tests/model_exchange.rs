@@ -14,20 +14,9 @@ use fmu::state::State;
 use spring::{vr, Spring};
 use std::ptr::null_mut;
 
-const INSTANTIATED: &str = "instantiated";
-const INIT: &str = "initializationMode";
 const EVENT: &str = "eventMode";
 const CONTINUOUS: &str = "continuousTimeMode";
-const TERMINATED: &str = "terminated";
-const ERROR_STATE: &str = "error";
-const STATES: [&str; 6] = [
-    INSTANTIATED,
-    INIT,
-    EVENT,
-    CONTINUOUS,
-    TERMINATED,
-    ERROR_STATE,
-];
+const STATES: [&str; 6] = fmi2_states([EVENT, CONTINUOUS]);
 
 fn me() -> Instance<'static> {
     Instance::model_exchange::<Spring>("spring")

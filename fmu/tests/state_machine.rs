@@ -15,21 +15,10 @@ use std::ptr::{null, null_mut};
 
 type Call = fn(&Instance<'static>, fmi2FMUstate, &[u8]) -> fmi2Status;
 
-const INSTANTIATED: &str = "instantiated";
-const INIT: &str = "initializationMode";
 const STEP_COMPLETE: &str = "stepComplete";
 const STEP_FAILED: &str = "stepFailed";
-const TERMINATED: &str = "terminated";
-const ERROR_STATE: &str = "error";
 /// Every state but fatal.
-const STATES: [&str; 6] = [
-    INSTANTIATED,
-    INIT,
-    STEP_COMPLETE,
-    STEP_FAILED,
-    TERMINATED,
-    ERROR_STATE,
-];
+const STATES: [&str; 6] = fmi2_states([STEP_COMPLETE, STEP_FAILED]);
 
 /// The states reachable by this FMU (stepInProgress and stepCanceled never are: no call
 /// returns fmi2Pending) and how to reach them.

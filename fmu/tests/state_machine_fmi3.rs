@@ -33,15 +33,9 @@ fn nx<M: Model>() -> usize {
 /// enters are allowed nowhere.
 fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
     macro_rules! call {
-        // A getter or setter of values, with no value references.
-        ($states:literal, $me:literal, $name:ident, values_out) => {
-            call!($states, $me, $name, |c| f3::$name::<M>(
-                c,
-                null(),
-                0,
-                null_mut(),
-                0
-            ))
+        // A function of value references given none (NULL, 0), its other arguments `rest`.
+        ($states:literal, $me:literal, $name:ident, no_vrs($($rest:expr),*)) => {
+            call!($states, $me, $name, |c| f3::$name::<M>(c, null(), 0, $($rest),*))
         };
         // A getter of a vector of the continuous states' length.
         ($states:literal, $me:literal, $name:ident, states_out) => {
@@ -49,15 +43,6 @@ fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
                 c,
                 vec![0.0; nx::<M>()].as_mut_ptr(),
                 nx::<M>()
-            ))
-        };
-        ($states:literal, $me:literal, $name:ident, values_in) => {
-            call!($states, $me, $name, |c| f3::$name::<M>(
-                c,
-                null(),
-                0,
-                null(),
-                0
             ))
         };
         ($states:literal, $me:literal, $name:ident, |$c:ident| $body:expr) => {
@@ -94,34 +79,6 @@ fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
             let mut x = 0.0;
             f3::fmi3GetFloat64::<M>(c, &0, 1, &mut x, 1)
         }),
-        call!("NSDTE", "NVCTE", fmi3GetBinary, |c| f3::fmi3GetBinary::<M>(
-            c,
-            null(),
-            0,
-            null_mut(),
-            null_mut(),
-            0
-        )),
-        call!("", "", fmi3GetClock, |c| f3::fmi3GetClock::<M>(
-            c,
-            null(),
-            0,
-            null_mut()
-        )),
-        call!("INS", "INVC", fmi3SetBinary, |c| f3::fmi3SetBinary::<M>(
-            c,
-            null(),
-            0,
-            null(),
-            null(),
-            0
-        )),
-        call!("", "", fmi3SetClock, |c| f3::fmi3SetClock::<M>(
-            c,
-            null(),
-            0,
-            null()
-        )),
         call!("INSDTE", "INVCTE", fmi3GetFMUState, |c| {
             let mut s: fmi3FMUState = null_mut();
             let r = f3::fmi3GetFMUState::<M>(c, &mut s);
@@ -141,42 +98,6 @@ fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
         call!("", "", fmi3ExitConfigurationMode, |c| {
             f3::fmi3ExitConfigurationMode::<M>(c)
         }),
-        call!("", "", fmi3GetIntervalDecimal, |c| {
-            f3::fmi3GetIntervalDecimal::<M>(c, null(), 0, null_mut(), null_mut())
-        }),
-        call!("", "", fmi3GetIntervalFraction, |c| {
-            f3::fmi3GetIntervalFraction::<M>(c, null(), 0, null_mut(), null_mut(), null_mut())
-        }),
-        call!(
-            "",
-            "",
-            fmi3GetShiftDecimal,
-            |c| f3::fmi3GetShiftDecimal::<M>(c, null(), 0, null_mut())
-        ),
-        call!(
-            "",
-            "",
-            fmi3GetShiftFraction,
-            |c| f3::fmi3GetShiftFraction::<M>(c, null(), 0, null_mut(), null_mut())
-        ),
-        call!("", "", fmi3SetIntervalDecimal, |c| {
-            f3::fmi3SetIntervalDecimal::<M>(c, null(), 0, null())
-        }),
-        call!("", "", fmi3SetIntervalFraction, |c| {
-            f3::fmi3SetIntervalFraction::<M>(c, null(), 0, null(), null())
-        }),
-        call!(
-            "",
-            "",
-            fmi3SetShiftDecimal,
-            |c| f3::fmi3SetShiftDecimal::<M>(c, null(), 0, null())
-        ),
-        call!(
-            "",
-            "",
-            fmi3SetShiftFraction,
-            |c| f3::fmi3SetShiftFraction::<M>(c, null(), 0, null(), null())
-        ),
         call!("", "", fmi3EvaluateDiscreteStates, |c| {
             f3::fmi3EvaluateDiscreteStates::<M>(c)
         }),
@@ -247,15 +168,6 @@ fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
             let mut s: fmi3FMUState = null_mut();
             f3::fmi3DeserializeFMUState::<M>(c, null(), 0, &mut s)
         }),
-        call!("NSDTE", "NVCTE", fmi3GetDirectionalDerivative, |c| {
-            f3::fmi3GetDirectionalDerivative::<M>(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
-        }),
-        call!("NSDTE", "NVCTE", fmi3GetAdjointDerivative, |c| {
-            f3::fmi3GetAdjointDerivative::<M>(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
-        }),
-        call!("SDTE", "", fmi3GetOutputDerivatives, |c| {
-            f3::fmi3GetOutputDerivatives::<M>(c, null(), 0, null(), null_mut(), 0)
-        }),
         call!("", "", fmi3EnterStepMode, |c| f3::fmi3EnterStepMode::<M>(c)),
         call!("S", "", fmi3DoStep, |c| {
             let (mut a, mut b, mut d, mut t) = (false, false, false, 0.0);
@@ -265,14 +177,41 @@ fn calls<M: Model>() -> Vec<(&'static str, &'static str, &'static str, Call)> {
             f3::fmi3ActivateModelPartition::<M>(c, 0, 0.0)
         }),
     ];
-    // The getters and setters of no value reference, by kind.
+    // The functions of value references given none, by the states they are allowed in: with
+    // the same other arguments, or each with its own.
     macro_rules! each {
-        ($states:literal, $me:literal, $how:ident: $($name:ident)*) => {
-            calls.extend([$(call!($states, $me, $name, $how)),*])
+        ($states:literal, $me:literal, no_vrs$rest:tt: $($name:ident)*) => {
+            calls.extend([$(call!($states, $me, $name, no_vrs$rest)),*])
+        };
+        ($states:literal, $me:literal: $($name:ident$rest:tt)*) => {
+            calls.extend([$(call!($states, $me, $name, no_vrs$rest)),*])
         };
     }
-    each!("NSDTE", "NVCTE", values_out: fmi3GetFloat32 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32 fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString);
-    each!("INS", "INVC", values_in: fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32 fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean fmi3SetString);
+    each!("NSDTE", "NVCTE":
+        fmi3GetBinary(null_mut(), null_mut(), 0)
+        fmi3GetDirectionalDerivative(null(), 0, null(), 0, null_mut(), 0)
+        fmi3GetAdjointDerivative(null(), 0, null(), 0, null_mut(), 0)
+    );
+    each!("", "":
+        fmi3GetClock(null_mut())
+        fmi3SetClock(null())
+        fmi3GetIntervalDecimal(null_mut(), null_mut())
+        fmi3GetIntervalFraction(null_mut(), null_mut(), null_mut())
+        fmi3GetShiftDecimal(null_mut())
+        fmi3GetShiftFraction(null_mut(), null_mut())
+        fmi3SetIntervalDecimal(null())
+        fmi3SetIntervalFraction(null(), null())
+        fmi3SetShiftDecimal(null())
+        fmi3SetShiftFraction(null(), null())
+    );
+    each!("INS", "INVC":
+        fmi3SetBinary(null(), null(), 0)
+    );
+    each!("SDTE", "":
+        fmi3GetOutputDerivatives(null(), null_mut(), 0)
+    );
+    each!("NSDTE", "NVCTE", no_vrs(null_mut(), 0): fmi3GetFloat32 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32 fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString);
+    each!("INS", "INVC", no_vrs(null(), 0): fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32 fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean fmi3SetString);
     calls
 }
 

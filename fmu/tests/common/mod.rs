@@ -243,6 +243,19 @@ pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
 pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
+// The FMI 2.0 states both interfaces have (FMI 2.0.5 sections 3.2.3 and 4.2.4), as the
+// messages name them: written out from the standard, independently of the layer's table.
+pub const INSTANTIATED: &str = "instantiated";
+pub const INIT: &str = "initializationMode";
+pub const TERMINATED: &str = "terminated";
+pub const ERROR_STATE: &str = "error";
+
+/// An FMI 2.0 interface's states but fatal, in order: `own` are the two between
+/// initialization and termination.
+pub const fn fmi2_states(own: [&'static str; 2]) -> [&'static str; 6] {
+    [INSTANTIATED, INIT, own[0], own[1], TERMINATED, ERROR_STATE]
+}
+
 pub fn guid<M: Model>() -> CString {
     CString::new(fmu::xml::guid::<M>()).expect("GUID without NUL")
 }
