@@ -27,10 +27,23 @@ class Names(Protocol):
     mapping: dict[str, str]
     variables: dict[str, Any]
     md: Any
+    fmi3: bool
 
     def resolve(self, name: str) -> str: ...
 
     def var(self, name: str) -> Any: ...
+
+    def enum_value(self, name: str, value: Any) -> int: ...
+
+
+#: The fmpy setter of each kind of :meth:`Slave.setting`, by version (FMI 3.0: ``True``).
+_SETTERS: dict[bool, dict[str, tuple[str, str]]] = {
+    False: {"f64": ("fmi2SetReal", "setReal"), "i32": ("fmi2SetInteger", "setInteger"),
+            "bool": ("fmi2SetBoolean", "setBoolean"), "str": ("fmi2SetString", "setString")},
+    True: {"f64": ("fmi3SetFloat64", "setFloat64"), "i32": ("fmi3SetInt32", "setInt32"),
+           "i64": ("fmi3SetInt64", "setInt64"), "bool": ("fmi3SetBoolean", "setBoolean"),
+           "str": ("fmi3SetString", "setString")},
+}
 
 
 class Slave:
@@ -299,33 +312,31 @@ class Slave:
     def set_value(self, name: str, value: Any) -> None:
         """Set a variable by name; enumerations take an item name or its integer value,
         booleans true/false/1/0; strings from the command line are converted by type."""
+        vr, kind, value = self.setting(name, value)
+        function, method = _SETTERS[self.fmi3][kind]
+        self._call(function, getattr(self.fmu, method), [vr], [value])
+
+    def setting(self: Names, name: str, value: Any) -> tuple[int, str, Any]:
+        """``(vr, kind, value)`` to set a variable: the value converted by the variable's type,
+        the kind one of ``_SETTERS``' (the native engine's kinds)."""
         v = self.var(name)
-        vr = [v.valueReference]
-        if self.fmi3 and v.type in ("Float64", "Int32", "Enumeration"):
-            if v.type == "Float64":
-                self._call("fmi3SetFloat64", self.fmu.setFloat64, vr, [float(value)])
-            elif v.type == "Int32":
-                self._call("fmi3SetInt32", self.fmu.setInt32, vr, [int(value)])
-            else:
-                self._call("fmi3SetInt64", self.fmu.setInt64, vr, [self.enum_value(name, value)])
-            return
-        if v.type == "Real":
-            self._call("fmi2SetReal", self.fmu.setReal, vr, [float(value)])
-        elif v.type == "Integer":
-            self._call("fmi2SetInteger", self.fmu.setInteger, vr, [int(value)])
-        elif v.type == "Enumeration":
-            self._call("fmi2SetInteger", self.fmu.setInteger, vr, [self.enum_value(name, value)])
-        elif v.type == "Boolean":
+        vr = int(v.valueReference)
+        if v.type in ("Real", "Float64"):
+            return vr, "f64", float(value)
+        if v.type in ("Integer", "Int32"):
+            return vr, "i32", int(value)
+        if v.type == "Enumeration":
+            return vr, "i64" if self.fmi3 else "i32", self.enum_value(name, value)
+        if v.type == "Boolean":
             if isinstance(value, str):
                 low = value.strip().lower()
                 if low not in ("true", "false", "1", "0"):
                     raise ValueError(f"{self.name}.{name}: expected true/false but was {value!r}")
                 value = low in ("true", "1")
-            self._call("fmi2SetBoolean", self.fmu.setBoolean, vr, [bool(value)])
-        elif v.type == "String":
-            self._call("fmi2SetString", self.fmu.setString, vr, [str(value)])
-        else:
-            raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
+            return vr, "bool", bool(value)
+        if v.type == "String":
+            return vr, "str", str(value)
+        raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
 
     def enum_value(self: Names, name: str, value: Any) -> int:
         v = self.var(name)

@@ -39,8 +39,6 @@ if TYPE_CHECKING:
 #: The engines of the command lines: ``native`` (this module) and ``fmpy`` (:mod:`tcipc.sim.master`).
 ENGINES = ("native", "fmpy")
 
-Setting = tuple[int, str, Any]
-
 #: The references in the native data array: yr1, yr2 (the Result's) first.
 _REFERENCE_ORDER = ("yr1", "yr2", "dyr1", "ddyr1", "dyr2", "ddyr2")
 _REFERENCE_PERM = [REFERENCES.index(n) for n in _REFERENCE_ORDER]
@@ -57,6 +55,7 @@ class Description:
     names_with = Slave.names_with
     canonical = Slave.canonical
     enum_value = Slave.enum_value
+    setting = Slave.setting
 
     def __init__(self, source: Source, name: str,
                  mapping: Mapping[str, str] | None = None, logging_on: bool = False) -> None:
@@ -87,33 +86,6 @@ class Description:
     def load(self) -> tuple[bytes, bool, str, list[str]]:
         """What ``_native.Pair`` instantiates this FMU from."""
         return self.archive, self.fmi3, self.name, self.categories
-
-    def setting(self, name: str, value: Any) -> Setting:
-        """``(vr, kind, value)`` of a parameter, converted as :meth:`Slave.set_value` converts."""
-        v = self.var(name)
-        vr = int(v.valueReference)
-        if self.fmi3 and v.type in ("Float64", "Int32", "Enumeration"):
-            if v.type == "Float64":
-                return vr, "f64", float(value)
-            if v.type == "Int32":
-                return vr, "i32", int(value)
-            return vr, "i64", self.enum_value(name, value)
-        if v.type == "Real":
-            return vr, "f64", float(value)
-        if v.type == "Integer":
-            return vr, "i32", int(value)
-        if v.type == "Enumeration":
-            return vr, "i32", self.enum_value(name, value)
-        if v.type == "Boolean":
-            if isinstance(value, str):
-                low = value.strip().lower()
-                if low not in ("true", "false", "1", "0"):
-                    raise ValueError(f"{self.name}.{name}: expected true/false but was {value!r}")
-                value = low in ("true", "1")
-            return vr, "bool", bool(value)
-        if v.type == "String":
-            return vr, "str", str(value)
-        raise TypeError(f"{self.name}.{name}: unsupported type {v.type}")
 
     def readback(self, name: str) -> tuple[int, str]:
         """``(vr, kind)`` to read a variable back, as :meth:`Slave.get_value` reads it."""
