@@ -24,11 +24,12 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{Fmi3Error, Fmi3Res};
-use fmi::traits::{FmiImport, FmiInstance};
+use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 use fmu::{InputDerivatives, Model, Step, Values};
 use fmu_host::{Callbacks, Functions, Functions3, Instance, Instance3, Sink};
 use ftsmc_controller::{vars::vr as cvr, Controller};
 use std::ffi::{CStr, CString};
+use std::fmt::Display;
 use tcipc_plant::{vr as pvr, Plant};
 
 /// The paper scenario's communication step.
@@ -401,81 +402,104 @@ fn fmi3_status(r: Result<Fmi3Res, Fmi3Error>) -> u32 {
     }
 }
 
-/// rust-fmi's FMI 2.0 Co-Simulation instance (it takes the GUID from the model description
-/// and gives its own logger, which is never called with logging off: no sink).
-impl<'a> Slave<'a> for fmi::fmi2::instance::InstanceCS {
-    type Source = Fmi2Import;
-    const FMI: &'static str = "FMI 2.0 (rust-fmi)";
+/// What differs between rust-fmi's FMI 2.0 and FMI 3.0 Co-Simulation instances: the rest of
+/// [`Slave`] they share through rust-fmi's version-neutral [`FmiInstance`].
+pub trait RustFmi: FmiInstance + Sized {
+    type Import;
+    /// The version, for messages.
+    const FMI: &'static str;
+    /// What the version's function names start with (`fmi2`, `fmi3`).
+    const PREFIX: &'static str;
+    /// A Co-Simulation instance, not visible, debug logging off.
+    ///
+    /// # Errors
+    /// When the FMU refuses.
+    fn instantiate_cs(source: &Self::Import, name: &str) -> Result<Self, String>;
+    fn step(&mut self, t: f64, h: f64) -> u32;
+    fn get_reals(&mut self, vr: &[u32], out: &mut [f64]) -> u32;
+    fn set_reals(&mut self, vr: &[u32], values: &[f64]) -> u32;
+}
+
+/// rust-fmi's instances take the GUID or token from the model description and give their own
+/// logger, which is never called with logging off: no sink.
+impl<'a, I: RustFmi> Slave<'a> for I
+where
+    I::Import: 'a,
+    <I::Status as FmiStatus>::Err: Display,
+{
+    type Source = I::Import;
+    const FMI: &'static str = <I as RustFmi>::FMI;
     fn token<M: Model>() -> CString {
         CString::default()
     }
     fn instantiate(
-        source: &'a Fmi2Import,
+        source: &'a I::Import,
         name: &CStr,
         _token: &CStr,
         _sink: Option<Box<Sink>>,
     ) -> Result<Self, String> {
-        let name = name.to_str().map_err(|e| e.to_string())?;
-        source
-            .instantiate_cs(name, false, false)
-            .map_err(|e| format!("fmi2Instantiate: {e}"))
+        I::instantiate_cs(source, name.to_str().map_err(|e| e.to_string())?)
     }
     fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
         FmiInstance::enter_initialization_mode(self, None, 0.0, stop)
             .map(drop)
-            .map_err(|e| format!("fmi2EnterInitializationMode: {e}"))
+            .map_err(|e| format!("{}EnterInitializationMode: {e}", I::PREFIX))
     }
     fn exit(&mut self) -> Result<(), String> {
         FmiInstance::exit_initialization_mode(self)
             .map(drop)
-            .map_err(|e| format!("fmi2ExitInitializationMode: {e}"))
+            .map_err(|e| format!("{}ExitInitializationMode: {e}", I::PREFIX))
     }
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> u32 {
-        fmi2_status(fmi::fmi2::instance::CoSimulation::do_step(self, t, h, true))
+        self.step(t, h)
     }
     #[inline]
     fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
-        fmi2_status(fmi::fmi2::instance::Common::get_real(self, vr, out))
+        self.get_reals(vr, out)
     }
     #[inline]
     fn set(&mut self, vr: &[u32], values: &[f64]) -> u32 {
-        fmi2_status(fmi::fmi2::instance::Common::set_real(self, vr, values))
+        self.set_reals(vr, values)
     }
     fn free(self) -> Option<Box<Sink>> {
         None
     }
 }
 
-/// rust-fmi's FMI 3.0 Co-Simulation instance (token and logger as for FMI 2.0).
-impl<'a> Slave<'a> for fmi::fmi3::instance::InstanceCS {
-    type Source = Fmi3Import;
-    const FMI: &'static str = "FMI 3.0 (rust-fmi)";
-    fn token<M: Model>() -> CString {
-        CString::default()
+impl RustFmi for fmi::fmi2::instance::InstanceCS {
+    type Import = Fmi2Import;
+    const FMI: &'static str = "FMI 2.0 (rust-fmi)";
+    const PREFIX: &'static str = "fmi2";
+    fn instantiate_cs(source: &Fmi2Import, name: &str) -> Result<Self, String> {
+        source
+            .instantiate_cs(name, false, false)
+            .map_err(|e| format!("fmi2Instantiate: {e}"))
     }
-    fn instantiate(
-        source: &'a Fmi3Import,
-        name: &CStr,
-        _token: &CStr,
-        _sink: Option<Box<Sink>>,
-    ) -> Result<Self, String> {
-        let name = name.to_str().map_err(|e| e.to_string())?;
+    #[inline]
+    fn step(&mut self, t: f64, h: f64) -> u32 {
+        fmi2_status(fmi::fmi2::instance::CoSimulation::do_step(self, t, h, true))
+    }
+    #[inline]
+    fn get_reals(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
+        fmi2_status(fmi::fmi2::instance::Common::get_real(self, vr, out))
+    }
+    #[inline]
+    fn set_reals(&mut self, vr: &[u32], values: &[f64]) -> u32 {
+        fmi2_status(fmi::fmi2::instance::Common::set_real(self, vr, values))
+    }
+}
+
+impl RustFmi for fmi::fmi3::instance::InstanceCS {
+    type Import = Fmi3Import;
+    const FMI: &'static str = "FMI 3.0 (rust-fmi)";
+    const PREFIX: &'static str = "fmi3";
+    fn instantiate_cs(source: &Fmi3Import, name: &str) -> Result<Self, String> {
         fmi::fmi3::Fmi3Model::instantiate_cs(source, name, false, false, false, false, &[])
             .map_err(|e| format!("fmi3InstantiateCoSimulation: {e}"))
     }
-    fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
-        fmi::fmi3::Common::enter_initialization_mode(self, None, 0.0, stop)
-            .map(drop)
-            .map_err(|e| format!("fmi3EnterInitializationMode: {e}"))
-    }
-    fn exit(&mut self) -> Result<(), String> {
-        fmi::fmi3::Common::exit_initialization_mode(self)
-            .map(drop)
-            .map_err(|e| format!("fmi3ExitInitializationMode: {e}"))
-    }
     #[inline]
-    fn do_step(&mut self, t: f64, h: f64) -> u32 {
+    fn step(&mut self, t: f64, h: f64) -> u32 {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
         fmi3_status(fmi::fmi3::CoSimulation::do_step(
             self,
@@ -489,15 +513,12 @@ impl<'a> Slave<'a> for fmi::fmi3::instance::InstanceCS {
         ))
     }
     #[inline]
-    fn get_into(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
+    fn get_reals(&mut self, vr: &[u32], out: &mut [f64]) -> u32 {
         fmi3_status(fmi::fmi3::GetSet::get_float64(self, vr, out))
     }
     #[inline]
-    fn set(&mut self, vr: &[u32], values: &[f64]) -> u32 {
+    fn set_reals(&mut self, vr: &[u32], values: &[f64]) -> u32 {
         fmi3_status(fmi::fmi3::GetSet::set_float64(self, vr, values))
-    }
-    fn free(self) -> Option<Box<Sink>> {
-        None
     }
 }
 
