@@ -245,7 +245,17 @@ pub fn run(
             0
         }
     ];
-    let readback = initialize(plant, controller, spec, data, &mut u_hist)?;
+    // the references set in Initialization Mode, with the measurements of row 0
+    let mut refs_set = [0.0; 6];
+    let readback = initialize(&mut Exchange {
+        plant: &mut *plant,
+        controller: &mut *controller,
+        spec,
+        row: &mut data[..l.ncol],
+        u_hist: &mut u_hist,
+        refs_set: &mut refs_set,
+        n: 0,
+    })?;
     // the columns checked for non-finite values: all up to the last of the references and
     // the controller's outputs (what comes after them is not read)
     let end_cols = (l.c_ctrl + spec.vr_cout.len()).max(l.c_ref + 6);
@@ -264,9 +274,6 @@ pub fn run(
     // The steps in chunks (one chunk without a fallen check), each ended by a Discard within
     // it, else by its first non-finite row, else by the fallen check at its end: the order in
     // which the Python master's chunked loop meets them.
-    // the references set in Initialization Mode, with the measurements of row 0
-    let mut refs_set = [0.0; 6];
-    refs_set.copy_from_slice(&data[l.c_ref..l.c_ref + 6]);
     let chunk = spec
         .fallen
         .as_ref()
@@ -436,46 +443,50 @@ fn init_check(s: &mut Slave, function: &str, status: i32) -> Result<(), Failure>
     Ok(())
 }
 
-/// Parameters, Initialization Mode and the exchange at `t0` (row 0).
-fn initialize(
-    plant: &mut Slave,
-    controller: &mut Slave,
-    spec: &Spec,
-    data: &mut [f64],
-    u_hist: &mut [f64],
-) -> Result<Vec<Value>, Failure> {
-    let l = &spec.layout;
-    let (np, nc) = (names(plant.fmi3()), names(controller.fmi3()));
+/// The exchange at `t0` (row 0) in Initialization Mode, which it then leaves; the references
+/// it sets into `refs_set`.
+fn initialize(x: &mut Exchange<'_>) -> Result<Vec<Value>, Failure> {
+    let (spec, l) = (x.spec, &x.spec.layout);
+    let (np, nc) = (names(x.plant.fmi3()), names(x.controller.fmi3()));
     let n_other = spec.vr_other.len();
     let n_cout = spec.vr_cout.len();
-    let row = &mut data[..l.ncol];
-    let s = plant.get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]);
-    init_check(plant, np.get, s)?;
+    let row = &mut *x.row;
+    let s = x
+        .plant
+        .get_real(&spec.vr_meas, &mut row[l.c_meas..l.c_meas + 4]);
+    init_check(x.plant, np.get, s)?;
     if n_other > 0 {
-        let s = plant.get_real(&spec.vr_other, &mut row[l.c_other..l.c_other + n_other]);
-        init_check(plant, np.get, s)?;
+        let s = x
+            .plant
+            .get_real(&spec.vr_other, &mut row[l.c_other..l.c_other + n_other]);
+        init_check(x.plant, np.get, s)?;
     }
-    let s = controller.set_real(&spec.vr_cin, &reading(spec, row, 0));
-    init_check(controller, nc.set, s)?;
-    let s = controller.get_real(&spec.vr_cout, &mut row[l.c_ctrl..l.c_ctrl + n_cout]);
-    init_check(controller, nc.get, s)?;
+    let s = x.controller.set_real(&spec.vr_cin, &reading(spec, row, 0));
+    init_check(x.controller, nc.set, s)?;
+    x.refs_set.copy_from_slice(&row[l.c_ref..l.c_ref + 6]);
+    let s = x
+        .controller
+        .get_real(&spec.vr_cout, &mut row[l.c_ctrl..l.c_ctrl + n_cout]);
+    init_check(x.controller, nc.get, s)?;
     let d = spec.input_delay;
     if d > 0 {
-        let s = controller.get_real(&spec.vr_cout[..2], &mut u_hist[2 * d..2 * d + 2]);
-        init_check(controller, nc.get, s)?;
-        let s = plant.set_real(&spec.vr_u, &u_hist[..2]);
-        init_check(plant, np.set, s)?;
+        let s = x
+            .controller
+            .get_real(&spec.vr_cout[..2], &mut x.u_hist[2 * d..2 * d + 2]);
+        init_check(x.controller, nc.get, s)?;
+        let s = x.plant.set_real(&spec.vr_u, &x.u_hist[..2]);
+        init_check(x.plant, np.set, s)?;
     } else {
-        let s = plant.set_real(&spec.vr_u, &row[l.c_ctrl..l.c_ctrl + 2]);
-        init_check(plant, np.set, s)?;
+        let s = x.plant.set_real(&spec.vr_u, &row[l.c_ctrl..l.c_ctrl + 2]);
+        init_check(x.plant, np.set, s)?;
     }
     let readback = spec
         .readback
         .iter()
-        .map(|&(vr, kind)| controller.get_value(vr, kind))
+        .map(|&(vr, kind)| x.controller.get_value(vr, kind))
         .collect::<Result<Vec<_>, _>>()?;
-    plant.exit_initialization_mode()?;
-    controller.exit_initialization_mode()?;
+    x.plant.exit_initialization_mode()?;
+    x.controller.exit_initialization_mode()?;
     Ok(readback)
 }
 
