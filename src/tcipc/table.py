@@ -1,12 +1,13 @@
 """The studies' CSV tables and the numbers in their reports, in one place.
 
 A cell is written so that it reads back bit for bit: ``None`` as an empty cell, booleans as
-``true``/``false``, floats in their shortest round-trip digits (``repr``)."""
+``true``/``false``, floats in their shortest round-trip digits (``repr``), or in 17 significant
+digits for results/robustness.csv (:func:`cell17`)."""
 
 from __future__ import annotations
 
 import csv
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,14 +34,16 @@ def cell17(x: object) -> str:
     return str(x)
 
 
-def write_csv(rows: Sequence[Mapping[str, Any]], columns: Sequence[str], path: Path) -> None:
-    """``rows`` under the header ``columns`` (a missing key is an empty cell), creating the folder."""
+def write_csv(rows: Sequence[Mapping[str, Any]], columns: Sequence[str], path: Path,
+              fmt: Callable[[object], object] = cell) -> None:
+    """``rows`` under the header ``columns`` (a missing key is an empty cell), creating the folder;
+    ``fmt`` writes a cell (:func:`cell`, or :func:`cell17`)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(columns)
         for r in rows:
-            w.writerow([cell(r.get(c)) for c in columns])
+            w.writerow([fmt(r.get(c)) for c in columns])
 
 
 def read_csv(path: Path, text: Collection[str], ints: Collection[str] = ()) -> list[dict[str, Any]]:

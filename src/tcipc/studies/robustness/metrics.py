@@ -25,9 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
+from tcipc import table
 from tcipc.sim.metrics import settle_time
 from tcipc.sim.scenario import Result
-from tcipc.table import cell17
 
 #: |state| above which a run counts as diverged.
 DIVERGED = 50.0
@@ -131,12 +131,8 @@ def row_from_result(res: Result, law: str, lam: float | None, effect: str, level
 
 
 def write_csv(rows: Sequence[Row], path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(CSV_COLUMNS)
-        for r in rows:
-            w.writerow([cell17(getattr(r, fl.name)) for fl in fields(Row)])
+    table.write_csv([dict(zip(CSV_COLUMNS, (getattr(r, fl.name) for fl in fields(Row)))) for r in rows],
+                    CSV_COLUMNS, path, fmt=table.cell17)
 
 
 def read_csv(path: Path) -> list[Row]:
