@@ -13,6 +13,7 @@ if TYPE_CHECKING:
     from distributed import Client, Future, LocalCluster
 
 T = TypeVar("T")
+Row = TypeVar("Row")
 
 
 class shipped:
@@ -44,7 +45,7 @@ def ship_code() -> None:
             cloudpickle.register_pickle_by_value(module)
 
 
-def gather(futures: Sequence[Future[list[dict[str, Any]]]], total: int, progress: bool, desc: str | None = None) -> list[dict[str, Any]]:
+def gather(futures: Sequence[Future[list[Row]]], total: int, progress: bool, desc: str | None = None) -> list[Row]:
     """The rows of every batch future, in the order they complete (a progress bar of ``total``
     runs on stderr if ``progress``); the caller sorts and checks them."""
     from dask.distributed import as_completed
@@ -54,7 +55,7 @@ def gather(futures: Sequence[Future[list[dict[str, Any]]]], total: int, progress
         from tqdm import tqdm
 
         bar = tqdm(total=total, unit="run", desc=desc, file=sys.stderr, smoothing=0.1)
-    rows: list[dict[str, Any]] = []
+    rows: list[Row] = []
     try:
         for future in as_completed(futures):
             got = future.result()

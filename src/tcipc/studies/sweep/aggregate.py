@@ -4,46 +4,61 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Literal, TypedDict, cast
 
 import numpy as np
 
 from tcipc import table
 from tcipc.studies.sweep.design import LAWS
 
-#: Result columns, in CSV order. ``wall_s`` is the only one that may differ between runs of
-#: the same sweep.
-COLUMNS = (
-    "sample", "law",
-    "theta1_0", "dtheta1_0", "theta2_0", "dtheta2_0",
-    "f_m", "f_M", "f_l", "f_k", "mismatch",
-    "A1", "w1", "p1", "A2", "w2", "p2",
-    "ok", "settle_1e-2", "settle_1e-3", "peak_abs_U", "ultimate_bound", "success",
-    "steps", "message", "wall_s",
-)
+#: One run of the sweep, a row of results/sweep.csv: the :class:`~tcipc.studies.sweep.design.Sample`,
+#: the law, its :class:`~tcipc.sim.metrics.RunMetrics`, success and the run's wall time, in CSV
+#: order. ``wall_s`` is the only column that may differ between runs of the same sweep.
+SweepRow = TypedDict("SweepRow", {
+    "sample": int, "law": str,
+    "theta1_0": float, "dtheta1_0": float, "theta2_0": float, "dtheta2_0": float,
+    "f_m": float, "f_M": float, "f_l": float, "f_k": float, "mismatch": float,
+    "A1": float, "w1": float, "p1": float, "A2": float, "w2": float, "p2": float,
+    "ok": bool, "settle_1e-2": "float | None", "settle_1e-3": "float | None", "peak_abs_U": "float | None",
+    "ultimate_bound": "float | None", "success": bool,
+    "steps": int, "message": str, "wall_s": float})
+
+#: The columns of results/sweep.csv.
+COLUMNS = tuple(SweepRow.__annotations__)
+
+#: The summary of one law's runs (:func:`summary`): counts, and percentiles over the completed runs.
+LawSummary = TypedDict("LawSummary", {
+    "runs": int, "success_rate": float, "completed": int, "settled_1e-2": int, "settled_1e-3": int,
+    "settle_1e-2_median": "float | None", "settle_1e-2_p95": "float | None",
+    "settle_1e-3_median": "float | None", "settle_1e-3_p95": "float | None",
+    "peak_abs_U_median": "float | None", "peak_abs_U_max": "float | None",
+    "ultimate_bound_median": "float | None", "ultimate_bound_max": "float | None"})
+
+#: The columns of a row that :func:`summary` takes percentiles of.
+Measured = Literal["settle_1e-2", "settle_1e-3", "peak_abs_U", "ultimate_bound"]
 
 
-
-def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+def write_csv(rows: Sequence[SweepRow], path: Path) -> None:
     """results/sweep.csv."""
     table.write_csv(rows, COLUMNS, path)
 
 
-def read_csv(path: Path) -> list[dict[str, Any]]:
+def read_csv(path: Path) -> list[SweepRow]:
     """The rows of :func:`write_csv`, typed back."""
-    return table.read_csv(path, text=("law", "message"), ints=("sample", "steps"))
+    return cast("list[SweepRow]", table.read_csv(path, text=("law", "message"), ints=("sample", "steps")))
 
 
-def summary(rows: list[dict[str, Any]], laws: Sequence[str] = LAWS) -> dict[str, dict[str, Any]]:
-    out = {}
+def summary(rows: Sequence[SweepRow], laws: Sequence[str] = LAWS) -> dict[str, LawSummary]:
+    """:class:`LawSummary` per law of ``laws`` that has runs."""
+    out: dict[str, LawSummary] = {}
     for law in laws:
         rs = [r for r in rows if r["law"] == law]
         if not rs:
             continue
 
-        def q(key: str, p: float, rs: list[dict[str, Any]] = rs) -> float | None:
+        def q(key: Measured, p: float, rs: list[SweepRow] = rs) -> float | None:
             # over the completed runs: a diverged run's last values are no property of the law
-            v = [r[key] for r in rs if r[key] is not None and r["ok"]]
+            v = [x for r in rs if (x := r[key]) is not None and r["ok"]]
             return float(np.percentile(v, p)) if v else None
 
         out[law] = {

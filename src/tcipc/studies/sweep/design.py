@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypedDict
 
 import numpy as np
 
@@ -17,6 +18,20 @@ MISMATCHED = ("m", "M", "l", "k")
 #: The plant's variables the sweep sets (the drawn initial state, the mismatched parameters,
 #: the disturbances) and connects, by these names: it has no name mapping.
 PLANT_VARIABLES = PLANT_X0 + MISMATCHED + ("d1", "d2") + MEASUREMENTS + PLANT_INPUTS
+
+#: One Monte Carlo sample: its index, the initial state, the factors of the plant's
+#: :data:`MISMATCHED` parameters (``f_<name>``) and their largest deviation from 1, and the
+#: disturbances ``d_k(t) = A_k sin(w_k t + p_k)``.
+Sample = TypedDict("Sample", {
+    "sample": int, "theta1_0": float, "dtheta1_0": float, "theta2_0": float, "dtheta2_0": float,
+    "f_m": float, "f_M": float, "f_l": float, "f_k": float, "mismatch": float,
+    "A1": float, "w1": float, "p1": float, "A2": float, "w2": float, "p2": float})
+
+
+def factor(sample: Sample, name: str) -> float:
+    """The sample's factor of the plant's parameter ``name`` (one of :data:`MISMATCHED`)."""
+    factors = {"m": sample["f_m"], "M": sample["f_M"], "l": sample["f_l"], "k": sample["f_k"]}
+    return factors[name]
 
 # --------------------------------------------------------------------------------------------
 # Samples
@@ -36,7 +51,7 @@ class Ranges:
     dist_freq: tuple[float, float] = (0.5, 5.0)
 
 
-def make_samples(n: int, seed: int, ranges: Ranges = Ranges()) -> list[dict[str, float]]:
+def make_samples(n: int, seed: int, ranges: Ranges = Ranges()) -> list[Sample]:
     """``n`` samples from ``default_rng(seed)``, one fixed-size draw per sample, so sample ``i``
     is the same whatever ``n`` is."""
     if n < 0:
@@ -47,18 +62,16 @@ def make_samples(n: int, seed: int, ranges: Ranges = Ranges()) -> list[dict[str,
     out = []
     for i in range(n):
         r = [float(x) for x in u[i]]  # plain floats: they go to CSV and over the wire
-        s: dict[str, float] = {"sample": i}
-        s["theta1_0"] = ranges.theta * (2 * r[0] - 1)
-        s["dtheta1_0"] = ranges.dtheta * (2 * r[1] - 1)
-        s["theta2_0"] = ranges.theta * (2 * r[2] - 1)
-        s["dtheta2_0"] = ranges.dtheta * (2 * r[3] - 1)
-        for j, name in enumerate(MISMATCHED):
-            s[f"f_{name}"] = 1.0 + ranges.mismatch * (2 * r[4 + j] - 1)
-        s["mismatch"] = max(abs(s[f"f_{name}"] - 1.0) for name in MISMATCHED)
-        for k, i0 in ((1, 8), (2, 11)):
-            s[f"A{k}"] = ranges.dist_max * r[i0]
-            s[f"w{k}"] = lo_w + (hi_w - lo_w) * r[i0 + 1]
-            s[f"p{k}"] = 2 * math.pi * r[i0 + 2]
+        f_m, f_M, f_l, f_k = (1.0 + ranges.mismatch * (2 * x - 1) for x in r[4:8])  # MISMATCHED
+        s: Sample = {
+            "sample": i,
+            "theta1_0": ranges.theta * (2 * r[0] - 1), "dtheta1_0": ranges.dtheta * (2 * r[1] - 1),
+            "theta2_0": ranges.theta * (2 * r[2] - 1), "dtheta2_0": ranges.dtheta * (2 * r[3] - 1),
+            "f_m": f_m, "f_M": f_M, "f_l": f_l, "f_k": f_k,
+            "mismatch": max(abs(f - 1.0) for f in (f_m, f_M, f_l, f_k)),
+            "A1": ranges.dist_max * r[8], "w1": lo_w + (hi_w - lo_w) * r[9], "p1": 2 * math.pi * r[10],
+            "A2": ranges.dist_max * r[11], "w2": lo_w + (hi_w - lo_w) * r[12], "p2": 2 * math.pi * r[13],
+        }
         out.append(s)
     return out
 

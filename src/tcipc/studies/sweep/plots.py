@@ -6,14 +6,15 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Literal
 
 import numpy as np
 
+from tcipc.studies.sweep.aggregate import SweepRow
 from tcipc.studies.sweep.design import LAWS
 
 
-def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, mismatch: float = 0.2,
+def plot(rows: Sequence[SweepRow], out_dir: Path, laws: Sequence[str] = LAWS, mismatch: float = 0.2,
          prefix: str = "sweep") -> list[Path]:
     """Settling-time distributions per law, success rate against the parameter mismatch,
     peak |U| distributions. Returns the files written."""
@@ -27,8 +28,10 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
     written = []
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for ax, key, label in ((axes[0], "settle_1e-2", "1e-2 rad"), (axes[1], "settle_1e-3", "1e-3 rad")):
-        values = [[r[key] for r in rows if r["law"] == law and r[key] is not None] for law in laws]
+    settle: tuple[tuple[Literal["settle_1e-2", "settle_1e-3"], str], ...] = (
+        ("settle_1e-2", "1e-2 rad"), ("settle_1e-3", "1e-3 rad"))
+    for ax, (key, label) in zip(axes, settle):
+        values = [[x for r in rows if r["law"] == law and (x := r[key]) is not None] for law in laws]
         top = max([max(v) for v in values if v] + [1e-3])
         bins = np.linspace(0.0, top, 40)
         for law, v in zip(laws, values):
@@ -45,7 +48,7 @@ def plot(rows: list[dict[str, Any]], out_dir: Path, laws: Sequence[str] = LAWS, 
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     dist_top = max([max(r["A1"], r["A2"]) for r in rows] + [1e-9])
-    measure: Callable[[dict[str, Any]], float]
+    measure: Callable[[SweepRow], float]
     for ax, measure, top, label in (
             (axes[0], lambda r: r["mismatch"], mismatch, "largest plant-parameter mismatch max|f - 1| of m, M, l, k [%]"),
             (axes[1], lambda r: max(r["A1"], r["A2"]), dist_top, "larger disturbance amplitude max(A1, A2) [rad/s^2]")):

@@ -53,9 +53,10 @@ from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_nati
 from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
 from tcipc.sim.master import ClosedLoop
-from tcipc.sim.metrics import failed_run, run_metrics
-from tcipc.sim.scenario import PLANT_X0, Scenario
-from tcipc.studies.sweep.design import LAWS, MISMATCHED, check_plant
+from tcipc.sim.metrics import RunMetrics, failed_run, run_metrics
+from tcipc.sim.scenario import Scenario
+from tcipc.studies.sweep.aggregate import SweepRow
+from tcipc.studies.sweep.design import LAWS, MISMATCHED, Sample, check_plant, factor
 
 # --------------------------------------------------------------------------------------------
 # One run: the master with disturbances
@@ -83,32 +84,32 @@ class DisturbedLoop(ClosedLoop):
         return calls
 
 
-def disturbance_table(sample: dict[str, float], t: np.ndarray) -> np.ndarray:
+def disturbance_table(sample: Sample, t: np.ndarray) -> np.ndarray:
     out = np.empty((len(t), 2))
-    for k in (1, 2):
-        out[:, k - 1] = sample[f"A{k}"] * np.sin(sample[f"w{k}"] * t + sample[f"p{k}"])
+    out[:, 0] = sample["A1"] * np.sin(sample["w1"] * t + sample["p1"])
+    out[:, 1] = sample["A2"] * np.sin(sample["w2"] * t + sample["p2"])
     return out
 
 
-def scenario_for(sample: dict[str, float], law: str, stop: float, step: float, order: str,
+def scenario_for(sample: Sample, law: str, stop: float, step: float, order: str,
                  nominal: dict[str, float]) -> Scenario:
-    plant = {name: nominal[name] * sample[f"f_{name}"] for name in MISMATCHED}
+    plant = {name: nominal[name] * factor(sample, name) for name in MISMATCHED}
     # d(t0) before Initialization Mode: the plant's initial derivatives see it
     plant["d1"] = sample["A1"] * math.sin(sample["p1"])
     plant["d2"] = sample["A2"] * math.sin(sample["p2"])
     return Scenario(
         stop=stop, step=step, law=law, beta="consistent",
-        x0=tuple(sample[n] for n in PLANT_X0), plant_params=plant, order=order)
+        x0=(sample["theta1_0"], sample["dtheta1_0"], sample["theta2_0"], sample["dtheta2_0"]), plant_params=plant, order=order)
 
 
-def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: float, step: float,
+def run_batch(samples: Sequence[Sample], laws: Sequence[str], stop: float, step: float,
               order: str, tail: float, success_bound: float, plant_fmu: bytes,
-              controller_fmu: bytes, engine: str = "native") -> list[dict[str, Any]]:
+              controller_fmu: bytes, engine: str = "native") -> list[SweepRow]:
     """Runs every sample of the batch with every law in this process (a Dask task), on the
     ``native`` or the ``fmpy`` engine (the same rows)."""
     cache: Any = worker_native_cache() if engine == "native" else worker_cache()  # the engine's pairs
     key = source_key(plant_fmu, controller_fmu)
-    rows = []
+    rows: list[SweepRow] = []
     for sample in samples:
         for law in laws:
             pair = cache.get(plant_fmu, controller_fmu, key)
@@ -116,26 +117,26 @@ def run_batch(samples: Sequence[dict[str, float]], laws: Sequence[str], stop: fl
             nominal = {n: float(controller.var(n).start) for n in MISMATCHED}
             sc = scenario_for(sample, law, stop, step, order, nominal)
             t_wall = time.perf_counter()
-            row: dict[str, Any] = dict(sample)
-            row["law"] = law
+            metrics: RunMetrics
             try:
                 table = disturbance_table(sample, grid(sc))
                 if engine == "native":  # the metrics computed natively, no trajectory
-                    row.update(pair.metrics(sc, tail, (("d1", "d2"), table)))
+                    metrics = pair.metrics(sc, tail, (("d1", "d2"), table))
                 else:
                     loop = DisturbedLoop(pair[0], controller, sc, table)
                     loop.initialize()
                     loop.advance()
                     loop.finish()
-                    row.update(run_metrics(loop.result(), tail))
+                    metrics = run_metrics(loop.result(), tail)
             except FMIError as exc:
                 # fmi2Error/Fatal (e.g. a parameter the plant refuses): a failed run, not a
                 # failed sweep; fresh instances for the next run
                 cache.drop(plant_fmu, controller_fmu, key)
-                row.update(failed_run(str(exc).replace("\n", " ")[:500]))
-            b = row["ultimate_bound"]
-            row["success"] = bool(row["ok"] and b is not None and b < success_bound)
-            row["wall_s"] = round(time.perf_counter() - t_wall, 4)
+                metrics = failed_run(str(exc).replace("\n", " ")[:500])
+            b = metrics["ultimate_bound"]
+            row: SweepRow = {**sample, "law": law, **metrics,
+                             "success": bool(metrics["ok"] and b is not None and b < success_bound),
+                             "wall_s": round(time.perf_counter() - t_wall, 4)}
             rows.append(row)
     return rows
 
@@ -145,11 +146,11 @@ def grid(sc: Scenario) -> np.ndarray:
     return sc.start + np.arange(sc.n_steps() + 1) * sc.step
 
 
-def run_sweep(samples: list[dict[str, float]], *, client: Client, plant: Path, controller: Path,
+def run_sweep(samples: list[Sample], *, client: Client, plant: Path, controller: Path,
               laws: Sequence[str] = LAWS, stop: float = 10.0, step: float = 1e-3,
               order: str = "gauss-seidel", tail: float = 5.0, success_bound: float = 1e-2,
               batch_size: int | None = None, progress: bool = False,
-              ship: bool = False, engine: str = "native") -> list[dict[str, Any]]:
+              ship: bool = False, engine: str = "native") -> list[SweepRow]:
     """Runs the sweep on a ``dask.distributed`` client; rows sorted by sample, then law.
 
     ``ship``: send this package's code with the tasks (a cluster without the package), which
