@@ -10,7 +10,6 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 from tcipc.cli import compare as cmp
 from tcipc.fmi.cache import PYTHON_MODELS
@@ -59,9 +58,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     paper = ex.run_all(design.paper_tasks(steps, results), args.jobs, args.plant, args.controller, "paper scenario", args.engine)
     h_plot = min(steps)
     files = plots.plot_paper(paper, h_plot, results)
-    study = {}
-    table: list[dict[str, Any]] = []
-    summary: dict[str, Any] = {}
+    study: dict[str, ex.RunRecord] = {}
+    table: list[aggregate.StudyRow] = []
+    summary: dict[str, aggregate.VariantSummary] = {}
     if not args.no_study:
         study = ex.run_all(design.study_tasks(), args.jobs, args.plant, args.controller, "fixed-time study", args.engine)
         files += plots.plot_study(study, results, ft_bound)

@@ -11,6 +11,8 @@ from typing import TYPE_CHECKING, Any, TypedDict
 import numpy as np
 
 if TYPE_CHECKING:
+    from typing_extensions import NotRequired  # typing has it from Python 3.11 on
+
     from tcipc.sim.scenario import Result
 
 def reaching_bound(v0: float, zeta: float, kappa: float) -> float:
@@ -79,52 +81,83 @@ def _f(x: Any) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def compute_metrics(res: Result) -> dict[str, Any]:
+#: The metrics of one pendulum in :class:`ScenarioMetrics`.
+PendulumMetrics = TypedDict("PendulumMetrics", {
+    "e0": "float | None", "de0": "float | None", "S0": "float | None",
+    "settle_1e-2": "float | None", "settle_1e-3": "float | None", "first_S_below_1e-3": "float | None",
+    "peak_abs_U": "float | None", "final_e": "float | None", "final_de": "float | None",
+    "final_S": "float | None", "max_abs_e_second_half": "float | None"})
+
+#: The metrics of one run of the experiment (:func:`compute_metrics`, JSON-ready: None where
+#: undefined). A run that an FMI error ended has the required keys only; the experiment adds
+#: ``settle_by_tol`` (the settling time per tolerance) and ``floor_last_2s`` (``max |e|`` over
+#: the last 2 s).
+ScenarioMetrics = TypedDict("ScenarioMetrics", {
+    "ok": bool, "message": str, "t_end": "NotRequired[float | None]", "steps": "NotRequired[int]",
+    "wall_time_s": "NotRequired[float]", "parameters": "NotRequired[dict[str, Any]]",
+    "scenario": "NotRequired[dict[str, Any]]",
+    "pendulum1": "NotRequired[PendulumMetrics]", "pendulum2": "NotRequired[PendulumMetrics]",
+    "settle_1e-2": "float | None", "settle_1e-3": "float | None", "reach_S_1e-3": "float | None",
+    "peak_abs_U": "float | None", "V0": "NotRequired[float | None]",
+    "T_reach_bound_V0": "float | None", "T_reach_bound_fixed": "float | None", "T_reach_bound": "float | None",
+    "settle_by_tol": "NotRequired[dict[str, float | None]]", "floor_last_2s": "NotRequired[float | None]"})
+
+
+def failed_scenario(message: str) -> ScenarioMetrics:
+    """The metrics of a run of the experiment that an FMI error ended."""
+    return {"ok": False, "message": message, "settle_1e-2": None, "settle_1e-3": None,
+            "reach_S_1e-3": None, "peak_abs_U": None, "T_reach_bound": None,
+            "T_reach_bound_V0": None, "T_reach_bound_fixed": None}
+
+
+def _pendulum(res: Result, i: int) -> PendulumMetrics:
+    t = res.time[: res.n_done + 1]
+    e = res[f"e{i}"][: res.n_done + 1]
+    S = res[f"S{i}"][: res.n_done + 1]
+    U = res[f"U{i}"][: res.n_done + 1]
+    de = res[f"de{i}"][: res.n_done + 1]
+    tail = t >= t[-1] - 0.5 * (t[-1] - t[0])
+    return {
+        "e0": _f(e[0]), "de0": _f(de[0]), "S0": _f(S[0]),
+        "settle_1e-2": settle_time(t, e, 1e-2) if res.ok else None,
+        "settle_1e-3": settle_time(t, e, 1e-3) if res.ok else None,
+        "first_S_below_1e-3": first_time(t, S, 1e-3),
+        "peak_abs_U": _f(np.nanmax(np.abs(U))),
+        "final_e": _f(e[-1]), "final_de": _f(de[-1]), "final_S": _f(S[-1]),
+        "max_abs_e_second_half": _f(np.nanmax(np.abs(e[tail]))),
+    }
+
+
+def _both(a: float | None, b: float | None) -> float | None:
+    return None if a is None or b is None else max(a, b)
+
+
+def compute_metrics(res: Result) -> ScenarioMetrics:
     """Metrics of one run (JSON-ready: None where undefined)."""
     t = res.time[: res.n_done + 1]
-    m: dict[str, Any] = {"ok": res.ok, "message": res.message, "t_end": _f(t[-1]),
-                         "steps": res.n_done, "wall_time_s": round(res.wall_time, 4),
-                         "parameters": res.parameters, "scenario": res.scenario.to_dict()}
+    p1, p2 = _pendulum(res, 1), _pendulum(res, 2)
     law = res.parameters.get("law", res.scenario.law)
-    for i in (1, 2):
-        e = res[f"e{i}"][: res.n_done + 1]
-        S = res[f"S{i}"][: res.n_done + 1]
-        U = res[f"U{i}"][: res.n_done + 1]
-        de = res[f"de{i}"][: res.n_done + 1]
-        tail = t >= t[-1] - 0.5 * (t[-1] - t[0])
-        m[f"pendulum{i}"] = {
-            "e0": _f(e[0]), "de0": _f(de[0]), "S0": _f(S[0]),
-            "settle_1e-2": settle_time(t, e, 1e-2) if res.ok else None,
-            "settle_1e-3": settle_time(t, e, 1e-3) if res.ok else None,
-            "first_S_below_1e-3": first_time(t, S, 1e-3),
-            "peak_abs_U": _f(np.nanmax(np.abs(U))),
-            "final_e": _f(e[-1]), "final_de": _f(de[-1]), "final_S": _f(S[-1]),
-            "max_abs_e_second_half": _f(np.nanmax(np.abs(e[tail]))),
-        }
-    p1, p2 = m["pendulum1"], m["pendulum2"]
-
-    def both(key: str) -> Any:
-        a, b = p1[key], p2[key]
-        return None if a is None or b is None else max(a, b)
-
-    m["settle_1e-2"] = both("settle_1e-2")
-    m["settle_1e-3"] = both("settle_1e-3")
-    m["reach_S_1e-3"] = both("first_S_below_1e-3")
-    m["peak_abs_U"] = max(p1["peak_abs_U"] or 0.0, p2["peak_abs_U"] or 0.0) if res.n_done >= 0 else None
     S10, S20 = res["S1"][0], res["S2"][0]
     v0 = 0.5 * (S10 ** 2 + S20 ** 2)
-    m["V0"] = _f(v0)
     zeta, kappa = res.parameters.get("zeta"), res.parameters.get("kappa")
     zeta2, kappa2 = res.parameters.get("zeta2", 0.0), res.parameters.get("kappa2", 1.5)
+    tb: float | None = None
+    tf: float | None = None
+    bound: float | None = None
     if law == "FTSMC" and zeta is not None and kappa is not None and math.isfinite(v0):
         tb = reaching_bound(v0, zeta, kappa)
         tf = fixed_time_reaching_bound(zeta, kappa, zeta2, kappa2)
-        m["T_reach_bound_V0"] = tb
-        m["T_reach_bound_fixed"] = tf
-        m["T_reach_bound"] = tb if tf is None else min(tb, tf)
-    else:  # the docs/model.md bound is for the FTSMC reaching law only
-        m["T_reach_bound_V0"] = m["T_reach_bound_fixed"] = m["T_reach_bound"] = None
-    return m
+        bound = tb if tf is None else min(tb, tf)
+    # else: the docs/model.md bound is for the FTSMC reaching law only
+    return {"ok": res.ok, "message": res.message, "t_end": _f(t[-1]),
+            "steps": res.n_done, "wall_time_s": round(res.wall_time, 4),
+            "parameters": res.parameters, "scenario": res.scenario.to_dict(),
+            "pendulum1": p1, "pendulum2": p2,
+            "settle_1e-2": _both(p1["settle_1e-2"], p2["settle_1e-2"]),
+            "settle_1e-3": _both(p1["settle_1e-3"], p2["settle_1e-3"]),
+            "reach_S_1e-3": _both(p1["first_S_below_1e-3"], p2["first_S_below_1e-3"]),
+            "peak_abs_U": max(p1["peak_abs_U"] or 0.0, p2["peak_abs_U"] or 0.0) if res.n_done >= 0 else None,
+            "V0": _f(v0), "T_reach_bound_V0": tb, "T_reach_bound_fixed": tf, "T_reach_bound": bound}
 
 
 #: The metrics of one run of a study (:func:`run_metrics`): settling times to 1e-2 and 1e-3 rad of

@@ -3,14 +3,45 @@ error, from the runs' metrics."""
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Literal, TypedDict
 
 from tcipc.sim.metrics import slope_per_decade
 from tcipc.studies.experiment.design import VARIANTS
 
+if TYPE_CHECKING:
+    from tcipc.studies.experiment.run import RunRecord
 
-def study_table(study: dict[str, Any]) -> list[dict[str, Any]]:
-    rows = []
+#: One run of the fixed-time study, a row of its table (results/metrics.json, REPORT.md).
+StudyRow = TypedDict("StudyRow", {
+    "variant": str, "init": str, "x0": "list[float]", "initial_error": float, "ok": bool,
+    "message": str, "settle_1e-2": "float | None", "settle_1e-3": "float | None",
+    "reach_S_1e-3": "float | None", "peak_abs_U": "float | None", "T_reach_bound": "float | None",
+    "T_reach_bound_V0": "float | None", "T_reach_bound_fixed": "float | None", "V0": "float | None"})
+
+
+class Growth(TypedDict):
+    """:func:`growth`: the slope in s per decade of initial error and the range of the times
+    over the ``n`` runs that settled (``None`` with fewer than two), and how many did not."""
+
+    slope_s_per_decade: float | None
+    min: float | None
+    max: float | None
+    n: int
+    not_settled: int
+
+
+class VariantSummary(TypedDict):
+    """:func:`summary` of one variant."""
+
+    all: Growth
+    scales: Growth
+    max_peak_U: float | None
+    max_reach: float | None
+
+
+def study_table(study: dict[str, RunRecord]) -> list[StudyRow]:
+    rows: list[StudyRow] = []
     for r in study.values():
         m = r["metrics"]
         rows.append({
@@ -27,27 +58,27 @@ def study_table(study: dict[str, Any]) -> list[dict[str, Any]]:
     return rows
 
 
-def growth(rows: list[dict[str, Any]], key: str = "settle_1e-3") -> dict[str, Any]:
+def growth(rows: Sequence[StudyRow], key: Literal["settle_1e-2", "settle_1e-3"] = "settle_1e-3") -> Growth:
     """Least-squares slope of a time against log10(initial error), in s per decade, over the
     runs that settled; and the range of the times."""
     settled = [r for r in rows if r[key] is not None]
     failed = len(rows) - len(settled)
     if len(settled) < 2:
         return {"slope_s_per_decade": None, "min": None, "max": None, "n": len(settled), "not_settled": failed}
-    times = [float(r[key]) for r in settled]
+    times = [float(x) for r in settled if (x := r[key]) is not None]
     return {"slope_s_per_decade": slope_per_decade([r["initial_error"] for r in settled], times),
             "min": min(times), "max": max(times), "n": len(settled), "not_settled": failed}
 
 
-def summary(table: list[dict[str, Any]]) -> dict[str, Any]:
+def summary(table: Sequence[StudyRow]) -> dict[str, VariantSummary]:
     """Per variant: the growth over all initial states and over the scales, the largest peak
     torque and the largest reaching time."""
-    out: dict[str, Any] = {}
+    out: dict[str, VariantSummary] = {}
     for v in VARIANTS:
         rows = [r for r in table if r["variant"] == v]
         scale_rows = [r for r in rows if r["init"].startswith("scale")]
-        peaks = [r["peak_abs_U"] for r in rows if r["peak_abs_U"] is not None]
-        reach = [r["reach_S_1e-3"] for r in rows if r["reach_S_1e-3"] is not None]
+        peaks = [x for r in rows if (x := r["peak_abs_U"]) is not None]
+        reach = [x for r in rows if (x := r["reach_S_1e-3"]) is not None]
         out[v] = {"all": growth(rows), "scales": growth(scale_rows),
                   "max_peak_U": max(peaks) if peaks else None, "max_reach": max(reach) if reach else None}
     return out

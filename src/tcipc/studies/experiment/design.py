@@ -27,11 +27,14 @@ limit of the explicit sampled update (~2).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
 from tcipc.sim.scenario import PAPER_X0, Scenario
+
+if TYPE_CHECKING:
+    from typing_extensions import NotRequired  # typing has it from Python 3.11 on
 
 SEED = 20240611
 ZETA2 = 10.0
@@ -49,23 +52,39 @@ VARIANTS: dict[str, dict[str, Any]] = {
 }
 
 
+class Task(TypedDict):
+    """One run of the experiment: its key, scenario and ``meta`` (what the report groups it by:
+    the paper run's law, beta and step; the study run's variant, initial state and its norm; the
+    run beyond the study's variant, scale and step); ``keep``: return the trajectory, every
+    ``keep_every``-th sample; ``csv``: write it there, every ``csv_every``-th sample."""
+
+    key: str
+    scenario: Scenario
+    meta: dict[str, Any]
+    keep: NotRequired[bool]
+    keep_every: NotRequired[int]
+    csv: NotRequired[str]
+    csv_every: NotRequired[int]
+
+
 # ------------------------------------------------------------------------------------------
 # the scenarios
 # ------------------------------------------------------------------------------------------
 
-def paper_tasks(steps: tuple[float, ...], results: Path | None = None) -> list[dict[str, Any]]:
+def paper_tasks(steps: tuple[float, ...], results: Path | None = None) -> list[Task]:
     """The paper's scenario at each step; with ``results``, each run's CSV goes there."""
-    tasks = []
+    tasks: list[Task] = []
     for h in steps:
         for law in ("FTSMC", "CSMC"):
             for beta in ("consistent", "printed"):
                 key = f"{law}/{beta}/h={h:g}"
                 sc = Scenario(stop=10.0, step=h, law=law, beta=beta, x0=PAPER_X0)
                 every = max(1, round(1e-3 / h))  # plots and CSV at 1 ms resolution
-                task = {"key": key, "scenario": sc, "keep": True, "keep_every": every,
-                        "meta": {"law": law, "beta": beta, "step": h}}
+                task: Task = {"key": key, "scenario": sc, "keep": True, "keep_every": every,
+                              "meta": {"law": law, "beta": beta, "step": h}}
                 if results is not None:
-                    task.update(csv=str(results / f"paper_{law}_{beta}_h{h:g}.csv"), csv_every=every)
+                    task["csv"] = str(results / f"paper_{law}_{beta}_h{h:g}.csv")
+                    task["csv_every"] = every
                 tasks.append(task)
     return tasks
 
@@ -88,11 +107,11 @@ EXTRA_STEPS = (1e-3, 1e-4)
 EXTRA_VARIANTS = ("CSMC", "FTSMC", "FTSMC+start on manifold")
 
 
-def extra_tasks() -> list[dict[str, Any]]:
+def extra_tasks() -> list[Task]:
     """Beyond the study's range: does the growth of the settling time stop somewhere? Larger
     scales (physically meaningless angles; the plant's gravity term is linear as printed) at
     both steps."""
-    tasks = []
+    tasks: list[Task] = []
     for s in EXTRA_SCALES:
         for h in EXTRA_STEPS:
             for variant in EXTRA_VARIANTS:
@@ -105,8 +124,8 @@ def extra_tasks() -> list[dict[str, Any]]:
     return tasks
 
 
-def study_tasks() -> list[dict[str, Any]]:
-    tasks = []
+def study_tasks() -> list[Task]:
+    tasks: list[Task] = []
     for name, x in initial_states():
         for variant, spec in VARIANTS.items():
             sc = Scenario(stop=10.0, step=STUDY_STEP, law=spec["law"], beta="consistent",

@@ -4,12 +4,15 @@ the fixed-time study's settling and reaching times against the initial error."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from tcipc.plots import log_axes, save
 from tcipc.studies.experiment.design import STUDY_STEP, VARIANTS, ZETA2
+
+if TYPE_CHECKING:
+    from tcipc.studies.experiment.run import RunRecord
 
 COLORS = {"CSMC": "tab:red", "FTSMC": "tab:blue", "FTSMC+fixed-time reaching": "tab:green",
           "FTSMC+start on manifold": "tab:purple"}
@@ -19,11 +22,11 @@ MARKERS = {"CSMC": "s", "FTSMC": "o", "FTSMC+fixed-time reaching": "^", "FTSMC+s
 # plots
 # ------------------------------------------------------------------------------------------
 
-def _col(r: dict[str, Any], name: str) -> Any:
+def _col(r: RunRecord, name: str) -> np.ndarray:
     return r["data"][:, r["columns"].index(name)]
 
 
-def plot_paper(paper: dict[str, Any], h: float, outdir: Path) -> list[Path]:
+def plot_paper(paper: dict[str, RunRecord], h: float, outdir: Path) -> list[Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -88,7 +91,7 @@ def plot_paper(paper: dict[str, Any], h: float, outdir: Path) -> list[Path]:
     return files
 
 
-def plot_study(study: dict[str, Any], outdir: Path, ft_bound: float | None) -> list[Path]:
+def plot_study(study: dict[str, RunRecord], outdir: Path, ft_bound: float | None) -> list[Path]:
     """``ft_bound``: the V0-free reaching bound at the controller's ``zeta``, ``kappa``."""
     import matplotlib
     matplotlib.use("Agg")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from tcipc.studies.experiment.design import (
     EXTRA_SCALES,
@@ -23,9 +23,19 @@ from tcipc.studies.experiment.design import (
 )
 from tcipc.table import fixed
 
+if TYPE_CHECKING:
+    from tcipc.studies.experiment.aggregate import StudyRow, VariantSummary
+    from tcipc.studies.experiment.run import RunRecord
 
-def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: dict[str, Any], h_main: float,
-                 runtime: float, path: Path, extra: dict[str, Any] | None = None, *,
+
+def _ratio(a: float | None, b: float | None) -> float:
+    if a is None or b is None:
+        raise ValueError("a paper run has no peak |U|: it failed before its first step")
+    return a / b
+
+
+def write_report(paper: dict[str, RunRecord], table: list[StudyRow], summary: dict[str, VariantSummary],
+                 h_main: float, runtime: float, path: Path, extra: dict[str, RunRecord] | None = None, *,
                  ft_bound: float | None = None) -> None:
     """``ft_bound``: the V0-free reaching bound at the controller's ``zeta``, ``kappa``."""
     P = {t["key"]: paper[t["key"]]["metrics"] for t in paper_tasks(tuple(sorted(
@@ -86,7 +96,7 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     w(f"**At what cost in peak torque?** Peak |U1|, |U2|: FTSMC {fixed(ft['pendulum1']['peak_abs_U'])}, "
       f"{fixed(ft['pendulum2']['peak_abs_U'])} N m; CSMC {fixed(cs['pendulum1']['peak_abs_U'])}, "
       f"{fixed(cs['pendulum2']['peak_abs_U'])} N m (ratio "
-      f"{ft['peak_abs_U'] / cs['peak_abs_U']:.2f}). Over the study, peak |U| against initial error is in "
+      f"{_ratio(ft['peak_abs_U'], cs['peak_abs_U']):.2f}). Over the study, peak |U| against initial error is in "
       "`study_settling_time.png` (right) and in the table below.\n")
 
     w("**Does the settling time grow with the initial error?** Least-squares slope of the 1e-3 rad "
@@ -100,10 +110,10 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
           f"{fixed(s['max_peak_U'])} | {fixed(s['max_reach'])} |")
     w("")
 
-    def at_scale(variant: str, scale: float) -> dict[str, Any]:
+    def at_scale(variant: str, scale: float) -> StudyRow:
         return next(r for r in table if r["variant"] == variant and r["init"] == f"scale {scale:g}")
 
-    def by_scale(cell: Callable[[dict[str, Any]], str], extra_row: str | None = None) -> None:
+    def by_scale(cell: Callable[[StudyRow], str], extra_row: str | None = None) -> None:
         """A table of `cell(run)` per variant and scale, and an optional last row."""
         w("| variant | " + " | ".join(f"x{s:g}" for s in SCALES) + " |")
         w("|---|" + "---|" * len(SCALES))
@@ -117,8 +127,8 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
     by_scale(lambda r: fixed(r["settle_1e-3"]) if r["ok"] else "failed")
     w("Peak |U| [N m] over the scales:\n")
     ratios = []
-    for s in SCALES:
-        a, b = (at_scale(v, s)["peak_abs_U"] for v in ("FTSMC", "CSMC"))
+    for scale in SCALES:
+        a, b = (at_scale(v, scale)["peak_abs_U"] for v in ("FTSMC", "CSMC"))
         ratios.append(fixed(a / b, 2) if a and b else "—")
     by_scale(lambda r: fixed(r["peak_abs_U"]), "| ratio FTSMC / CSMC | " + " | ".join(ratios) + " |")
     w(f"Reaching (first |S| < 1e-3) against the bounds [s] over the scales (bound: V0 form for FTSMC; "
@@ -134,14 +144,15 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         for r in failed:
             w(f"- {r['variant']}, {r['init']} (initial error {r['initial_error']:.3g}): {r['message'][:300]}")
         w("")
-    man = summary.get("FTSMC+start on manifold", {}).get("all", {})
-    fx = summary.get("FTSMC+fixed-time reaching", {})
-    if man.get("slope_s_per_decade") is not None:
+    man = summary.get("FTSMC+start on manifold")
+    man_slope = man["all"]["slope_s_per_decade"] if man else None
+    fx = summary.get("FTSMC+fixed-time reaching")
+    if man_slope is not None:
         w(f"Reaching against settling: with the start on the manifold there is no reaching phase at all "
-          f"(S(0) = 0), yet its settling time still changes by {man['slope_s_per_decade']:+.3f} s per decade "
+          f"(S(0) = 0), yet its settling time still changes by {man_slope:+.3f} s per decade "
           f"of initial error; the fixed-time reaching extension caps the reaching time (at most "
-          f"{fixed(fx.get('max_reach'))} s, V0-free bound {fixed(ft_bound)} s) "
-          f"but its settling time changes by {fixed(fx.get('all', {}).get('slope_s_per_decade'))} s per decade. "
+          f"{fixed(fx['max_reach'] if fx else None)} s, V0-free bound {fixed(ft_bound)} s) "
+          f"but its settling time changes by {fixed(fx['all']['slope_s_per_decade'] if fx else None)} s per decade. "
           "Whatever part of the growth remains comes from the sliding phase (eq. 8), not from reaching.\n")
     # verdicts
     thr = 0.05
@@ -186,17 +197,16 @@ def write_report(paper: dict[str, Any], table: list[dict[str, Any]], summary: di
         for v in EXTRA_VARIANTS:
             for h in EXTRA_STEPS:
                 cells = []
-                for s in EXTRA_SCALES:
-                    m = extra[f"{v}|x{s:g}|h={h:g}"]["metrics"]
+                for scale in EXTRA_SCALES:
+                    m = extra[f"{v}|x{scale:g}|h={h:g}"]["metrics"]
                     if not m.get("ok"):
                         cells.append("failed")
                     else:
                         cells.append(f"{fixed(m['settle_1e-3'])} / {fixed(m['reach_S_1e-3'])} / {fixed(m['T_reach_bound'])}")
                 w(f"| {v} | {h:g} | " + " | ".join(cells) + " |")
         w("")
-        ex_viol = [(k, r["metrics"]) for k, r in extra.items() if r["metrics"].get("reach_S_1e-3") is not None
-                   and r["metrics"].get("T_reach_bound") is not None
-                   and r["metrics"]["reach_S_1e-3"] > r["metrics"]["T_reach_bound"]]
+        ex_viol = [(k, m) for k, r in extra.items() if (reach := (m := r["metrics"])["reach_S_1e-3"]) is not None
+                   and (bound := m["T_reach_bound"]) is not None and reach > bound]
         w("Reaching slower than the bound here: " + (", ".join(
             f"{k} ({m['reach_S_1e-3']:.3f} s > {m['T_reach_bound']:.3f} s)" for k, m in ex_viol)
             if ex_viol else "none") + ". The bound is for the continuous-time law; the sampled loop "

@@ -7,16 +7,29 @@ from __future__ import annotations
 import multiprocessing as mp
 import sys
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
 from tcipc.fmi import FMIError
 from tcipc.fmi.cache import PROCESS, PYTHON_MODELS
 from tcipc.sim.master import run_scenario
-from tcipc.sim.metrics import compute_metrics, settle_time
-from tcipc.sim.scenario import Scenario
-from tcipc.studies.experiment.design import TOLS
+from tcipc.sim.metrics import ScenarioMetrics, compute_metrics, failed_scenario, settle_time
+from tcipc.studies.experiment.design import TOLS, Task
+
+if TYPE_CHECKING:
+    from typing_extensions import NotRequired  # typing has it from Python 3.11 on
+
+
+class RunRecord(TypedDict):
+    """What a run of the experiment gives: its task's key and meta, its metrics, and, when the
+    task keeps it, its trajectory (``data[:, j]`` is column ``columns[j]``)."""
+
+    key: str
+    meta: dict[str, Any]
+    metrics: ScenarioMetrics
+    columns: NotRequired[list[str]]
+    data: NotRequired[np.ndarray]
 
 # ------------------------------------------------------------------------------------------
 # workers: each process instantiates the two FMUs once (tcipc.fmi.cache) and resets them between runs
@@ -32,31 +45,26 @@ def _init_worker(plant: str, controller: str, engine: str = "native") -> None:
     _ENGINE = "fmpy" if plant == PYTHON_MODELS else engine
 
 
-def _run(task: dict[str, Any]) -> dict[str, Any]:
-    sc: Scenario = task["scenario"]
+def _run(task: Task) -> RunRecord:
+    sc = task["scenario"]
     from tcipc.sim import native
 
     cache: Any = native.PROCESS if _ENGINE == "native" else PROCESS
     pair = cache.get(*_SOURCES)
-    out: dict[str, Any] = {"key": task["key"], "meta": task.get("meta", {})}
     try:
         res = pair.run(sc) if _ENGINE == "native" else run_scenario(pair[0], pair[1], sc)
     except FMIError as exc:  # reported as a failed run, not a crash
         cache.drop(*_SOURCES)  # after an FMI error the instances may be unusable
-        out["metrics"] = {"ok": False, "message": str(exc), "settle_1e-2": None, "settle_1e-3": None,
-                          "reach_S_1e-3": None, "peak_abs_U": None, "T_reach_bound": None,
-                          "T_reach_bound_V0": None, "T_reach_bound_fixed": None}
-        return out
+        return {"key": task["key"], "meta": task["meta"], "metrics": failed_scenario(str(exc))}
     m = compute_metrics(res)
     t = res.time
     m["settle_by_tol"] = {f"{tol:g}": (settle_time(t, np.maximum(np.abs(res["e1"]), np.abs(res["e2"])), tol)
                                        if res.ok else None) for tol in TOLS}
     m["floor_last_2s"] = (float(np.nanmax(np.maximum(np.abs(res["e1"]), np.abs(res["e2"]))[t >= t[-1] - 2.0]))
                           if res.ok else None)
-    out["metrics"] = m
-    if task.get("csv"):
-        every = task.get("csv_every", 1)
-        res.write_csv(task["csv"], every)
+    out: RunRecord = {"key": task["key"], "meta": task["meta"], "metrics": m}
+    if "csv" in task:
+        res.write_csv(task["csv"], task.get("csv_every", 1))
     if task.get("keep"):
         every = task.get("keep_every", 1)
         out["columns"] = res.columns
@@ -64,12 +72,12 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def run_all(tasks: list[dict[str, Any]], jobs: int, plant: str, controller: str, label: str,
-            engine: str = "native") -> dict[str, Any]:
+def run_all(tasks: list[Task], jobs: int, plant: str, controller: str, label: str,
+            engine: str = "native") -> dict[str, RunRecord]:
     from tqdm import tqdm
 
     t0 = time.perf_counter()
-    results: dict[str, Any] = {}
+    results: dict[str, RunRecord] = {}
     show = sys.stderr.isatty()
     if jobs <= 1:
         _init_worker(plant, controller, engine)
