@@ -13,8 +13,8 @@ from typing import Any, TypedDict, TypeVar
 import numpy as np
 
 from tcipc import table
-from tcipc.sim.metrics import slope_per_decade
-from tcipc.studies.compare.design import LEVEL_SLOPE, Setting
+from tcipc.sim.metrics import RunMetrics, slope_per_decade
+from tcipc.studies.compare.design import LEVEL_SLOPE, Setting, Spec
 
 #: A row of results/comparison.csv: one setting on one state set (under one actuator limit).
 ComparisonRow = TypedDict("ComparisonRow", {
@@ -35,6 +35,12 @@ FT_COLUMNS = tuple(FixedTimeRow.__annotations__)
 Row = TypeVar("Row", bound=Mapping[str, Any])
 
 
+class CompareRun(Spec, RunMetrics):
+    """A run of the comparison: its spec, its metrics and its wall time on the worker."""
+
+    wall_s: float
+
+
 
 # --------------------------------------------------------------------------------------------
 # Tables: aggregation, Pareto fronts, the fronts at equal torque
@@ -51,7 +57,7 @@ def _settle_stats(values: list[float | None]) -> tuple[int, float | None, float 
     return len(settled), worst, (med if med is not None and math.isfinite(med) else None)
 
 
-def aggregate(runs: list[dict[str, Any]], setting: Setting, u_max: float, states: str,
+def aggregate(runs: Sequence[CompareRun], setting: Setting, u_max: float, states: str,
               selection: str = "") -> ComparisonRow:
     n1, w1, m1 = _settle_stats([r["settle_1e-3"] for r in runs])
     n2, w2, m2 = _settle_stats([r["settle_1e-2"] for r in runs])

@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -85,6 +85,36 @@ def differing(params: dict[str, Any], defaults: dict[str, Any]) -> dict[str, Any
             continue
         out[k] = v
     return out
+
+
+class SpecExtras(TypedDict, total=False):
+    """What a run of the comparison has beyond :class:`Spec`'s required keys: the angle error
+    that ends it as fallen (parts 1-2), part 2's selection, part 3's candidate (its betas,
+    B factor and scale of the paper's x0), and its place in the list of specs (``index``)."""
+
+    fallen: float
+    selection: str
+    candidate: str
+    beta_i2: float
+    beta_i1: float
+    B_factor: float
+    scale: float
+    index: int
+
+
+class Spec(SpecExtras):
+    """One run of the comparison: its part, setting (:meth:`Setting.key`), actuator limit, state
+    set and index in it, initial state, the controller's parameters, stop time and step."""
+
+    part: int
+    setting: str
+    u_max: float
+    states: str
+    i: int
+    x0: list[float]
+    params: dict[str, Any]
+    stop: float
+    step: float
 
 
 @dataclass

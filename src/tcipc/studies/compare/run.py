@@ -14,6 +14,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from distributed import Client, Future
+    from typing_extensions import Unpack  # typing has it from Python 3.11 on
 
 from tcipc.dask.client import batches, gather, ship_code, shipped
 from tcipc.dask.workers import PLUGIN, FmuCachePlugin, worker_cache, worker_native_cache
@@ -21,15 +22,24 @@ from tcipc.fmi import FMIError, Slave
 from tcipc.fmi.cache import source_key
 from tcipc.fmi.description import start_values
 from tcipc.sim.master import ClosedLoop, run_scenario
-from tcipc.sim.metrics import failed_run, run_metrics
+from tcipc.sim.metrics import RunMetrics, failed_run, run_metrics
 from tcipc.sim.scenario import PAPER_X0, Result, Scenario
-from tcipc.studies.compare.aggregate import FixedTimeRow, aggregate, equal_torque, fixed_time_summary, pareto_front
+from tcipc.studies.compare.aggregate import (
+    CompareRun,
+    FixedTimeRow,
+    aggregate,
+    equal_torque,
+    fixed_time_summary,
+    pareto_front,
+)
 from tcipc.studies.compare.design import (
     FALLEN,
     LAWS,
     THETA_BOX,
     Grid,
     Setting,
+    Spec,
+    SpecExtras,
     candidate_params,
     gain_settings,
     paper_setting,
@@ -58,44 +68,43 @@ def run_until_fallen(plant: Slave, controller: Slave, sc: Scenario, fallen: floa
     return loop.result(wall_time=time.perf_counter() - t_wall)
 
 
-def run_batch(specs: Sequence[dict[str, Any]], plant_fmu: bytes, controller_fmu: bytes,
-              engine: str = "native") -> list[dict[str, Any]]:
+def run_batch(specs: Sequence[Spec], plant_fmu: bytes, controller_fmu: bytes,
+              engine: str = "native") -> list[CompareRun]:
     """Runs each spec (``params``, ``x0``, ``stop``, ``step``) on this worker's FMU instances (a
     Dask task), on the ``native`` or the ``fmpy`` engine (the same rows); returns the spec with
     the run's metrics."""
     cache: Any = worker_native_cache() if engine == "native" else worker_cache()
     key = source_key(plant_fmu, controller_fmu)
-    out = []
+    out: list[CompareRun] = []
     for spec in specs:
         pair = cache.get(plant_fmu, controller_fmu, key)
         sc = Scenario(stop=spec["stop"], step=spec["step"], law=None, beta=None, x0=tuple(spec["x0"]),
                       controller_params=dict(spec["params"]))
         t_wall = time.perf_counter()
         try:
-            m = (pair.metrics(sc, 0.5 * spec["stop"], fallen=spec.get("fallen")) if engine == "native"
+            m: RunMetrics = (pair.metrics(sc, 0.5 * spec["stop"], fallen=spec.get("fallen")) if engine == "native"
                  else run_metrics(run_until_fallen(pair[0], pair[1], sc, spec.get("fallen")), tail=0.5 * spec["stop"]))
         except FMIError as exc:
             cache.drop(plant_fmu, controller_fmu, key)
             m = failed_run(str(exc).replace("\n", " ")[:300])
-        # the comparison judges settling, not the ultimate bound
-        out.append({**spec, **{k: v for k, v in m.items() if k != "ultimate_bound"}, "wall_s": time.perf_counter() - t_wall})
+        out.append({**spec, **m, "wall_s": time.perf_counter() - t_wall})
     return out
 
 
-def run_specs(specs: list[dict[str, Any]], client: Client, plant_bytes: bytes, ctrl_bytes: bytes,
+def run_specs(specs: list[Spec], client: Client, plant_bytes: bytes, ctrl_bytes: bytes,
               fmus: list[Future[bytes]], label: str,
-              progress: bool, ship: bool, engine: str = "native") -> list[dict[str, Any]]:
+              progress: bool, ship: bool, engine: str = "native") -> list[CompareRun]:
     """The specs on the Dask client, in batches; results in the order of ``specs``."""
     threads = max(1, sum(client.nthreads().values()))
-    indexed = [{**s, "index": i} for i, s in enumerate(specs)]
+    indexed: list[Spec] = [{**s, "index": i} for i, s in enumerate(specs)]
     # the longest runs first, so that the last batches are short ones
     indexed.sort(key=lambda s: -s["stop"] / s["step"])
     size = max(1, math.ceil(len(indexed) / (6 * threads)))
     task = shipped(run_batch) if ship else run_batch
     futures = [client.submit(task, b, fmus[0], fmus[1], engine, pure=False) for b in batches(indexed, size)]
     got = gather(futures, len(specs), progress, desc=label)
-    got.sort(key=lambda r: r["index"])
-    if [r["index"] for r in got] != list(range(len(specs))):
+    got.sort(key=lambda r: r.get("index", -1))
+    if [r.get("index") for r in got] != list(range(len(specs))):
         raise RuntimeError(f"expected {len(specs)} runs but got {len(got)}")
     return got
 
@@ -124,7 +133,7 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
             for name, data in (("plant", plant_bytes), ("controller", ctrl_bytes))]
 
     def spec(part: int, setting: Setting, u_max: float, states: str, i: int, x0: Sequence[float], stop: float,
-             step: float, **extra: Any) -> dict[str, Any]:
+             step: float, **extra: Unpack[SpecExtras]) -> Spec:
         params = dict(setting.params)
         if u_max:
             params["U_max"] = float(u_max)
@@ -187,7 +196,7 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
                 "peak_abs_U": r["peak_abs_U"], "steps": r["steps"], "stop": r["stop"], "step": r["step"],
                 "message": r["message"]} for r in runs3]
 
-    def part_stats(runs: list[dict[str, Any]]) -> dict[str, float]:
+    def part_stats(runs: list[CompareRun]) -> dict[str, float]:
         return {"runs": len(runs), "steps": int(sum(r["steps"] for r in runs)),
                 "worker_s": float(sum(r["wall_s"] for r in runs))}
 
