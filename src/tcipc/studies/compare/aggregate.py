@@ -35,6 +35,68 @@ FT_COLUMNS = tuple(FixedTimeRow.__annotations__)
 Row = TypeVar("Row", bound=Mapping[str, Any])
 
 
+class TorquePoint(TypedDict):
+    """The two laws' best ``y`` within the peak torque ``peak`` (each front has a point within:
+    ``peak`` is in the range both cover)."""
+
+    peak: float
+    FTSMC: float
+    CSMC: float
+
+
+class EqualTorque(TypedDict):
+    """:func:`equal_torque`: the torque range both fronts cover, the points, how many favour
+    each law, and the ratios CSMC / FTSMC and differences CSMC - FTSMC over them."""
+
+    lo: float
+    hi: float
+    points: list[TorquePoint]
+    ftsmc_faster: int
+    csmc_faster: int
+    n: int
+    ratio_min: float
+    ratio_median: float
+    ratio_max: float
+    diff_min: float
+    diff_median: float
+    diff_max: float
+
+
+class FixedTimeSummary(TypedDict):
+    """:func:`fixed_time_summary` of one part-3 candidate over the scales of the paper's x0."""
+
+    candidate: str
+    beta_i2: float
+    beta_i1: float
+    B_factor: float
+    params: str
+    settled: int
+    n: int
+    failed: int
+    settle_by_scale: dict[float, float | None]
+    peak_by_scale: dict[float, float | None]
+    slope_large: float | None
+    slope_last_decade: float | None
+    max_settle: float | None
+    levels_off: bool
+    peak_max: float | None
+    peak_x1: float | None
+
+
+class PartStats(TypedDict):
+    """A part's runs, their steps and their summed wall time on the workers."""
+
+    runs: int
+    steps: int
+    worker_s: float
+
+
+#: The wall times of the comparison's parts, their :class:`PartStats` and the Dask threads.
+Timing = TypedDict("Timing", {
+    "parts 1+3 wall_s": float, "part 2 wall_s": float, "part 1": PartStats, "part 2": PartStats,
+    "part 3": PartStats, "threads": int})
+
+
 class CompareRun(Spec, RunMetrics):
     """A run of the comparison: its spec, its metrics and its wall time on the worker."""
 
@@ -88,8 +150,30 @@ def best_within(front: Sequence[Mapping[str, Any]], peak: float, x: str = "peak_
     return min(within) if within else None
 
 
+class Comparison(TypedDict):
+    """What :func:`~tcipc.studies.compare.run.run_comparison` gives: the rows of
+    results/comparison.csv and results/fixed_time.csv, the runs of parts 1 and 2, the Pareto
+    fronts and the fronts at equal torque per state set and law, the fixed-time summary, the
+    state sets, the controller's ``zeta``, ``kappa``, a pendulum's gravity torque at the box's
+    edge, and the timing."""
+
+    rows: list[ComparisonRow]
+    fronts: dict[str, dict[str, list[ComparisonRow]]]
+    runs1: list[CompareRun]
+    gravity_torque: float
+    zeta: float
+    kappa: float
+    runs2: list[CompareRun]
+    ft_rows: list[FixedTimeRow]
+    ft_summary: list[FixedTimeSummary]
+    states: dict[str, list[tuple[float, float, float, float]]]
+    equal_torque: dict[str, EqualTorque | None]
+    equal_torque_median: dict[str, EqualTorque | None]
+    timing: Timing
+
+
 def equal_torque(fronts: Mapping[str, Sequence[Mapping[str, Any]]], n: int = 25,
-                 y: str = "settle_1e-3_worst") -> dict[str, Any] | None:
+                 y: str = "settle_1e-3_worst") -> EqualTorque | None:
     """The two laws' fronts (of ``y`` against peak torque) at equal peak torque, at ``n``
     log-spaced torques over the range both fronts cover: at each, the best ``y`` of each law with
     a peak within it."""
@@ -100,7 +184,7 @@ def equal_torque(fronts: Mapping[str, Sequence[Mapping[str, Any]]], n: int = 25,
     if not hi >= lo:
         return None
     grid = np.geomspace(lo, hi, n) if hi > lo else np.array([lo])
-    pts = []
+    pts: list[TorquePoint] = []
     for p in grid:
         ft, cs = best_within(fronts["FTSMC"], p, y=y), best_within(fronts["CSMC"], p, y=y)
         pts.append({"peak": float(p), "FTSMC": ft, "CSMC": cs})
@@ -122,8 +206,8 @@ def growth(rows: Sequence[FixedTimeRow], lo: float, hi: float) -> float | None:
     return slope_per_decade([r["scale"] for r in within], [t for t in times if t is not None])
 
 
-def fixed_time_summary(ft_rows: Sequence[FixedTimeRow]) -> list[dict[str, Any]]:
-    out = []
+def fixed_time_summary(ft_rows: Sequence[FixedTimeRow]) -> list[FixedTimeSummary]:
+    out: list[FixedTimeSummary] = []
     for cand in dict.fromkeys(r["candidate"] for r in ft_rows):
         rows = sorted((r for r in ft_rows if r["candidate"] == cand), key=lambda r: r["scale"])
         big = [r for r in rows if r["scale"] >= 10]

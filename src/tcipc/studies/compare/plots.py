@@ -4,17 +4,20 @@ settle under each actuator limit, and the settling time against the scale of par
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from tcipc.plots import log_axes, save
 from tcipc.studies.compare.design import LAWS, Grid
 
+if TYPE_CHECKING:
+    from tcipc.studies.compare.aggregate import Comparison
+
 COLORS = {"FTSMC": "tab:blue", "CSMC": "tab:orange"}
 
 
-def plot(out: dict[str, Any], grid: Grid, outdir: Path) -> list[Path]:
+def plot(out: Comparison, grid: Grid, outdir: Path) -> list[Path]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -60,14 +63,14 @@ def plot(out: dict[str, Any], grid: Grid, outdir: Path) -> list[Path]:
     for i, law in enumerate(LAWS):
         for j, u in enumerate(limits):
             ax = axes[i, j]
-            rs = [r for r in paper_runs if r["u_max"] == u and r["params"].get("law", "FTSMC") == law]
-            yes = [r for r in rs if r["settle_1e-3"] is not None]
-            no = [r for r in rs if r["settle_1e-3"] is None]
+            runs = [r for r in paper_runs if r["u_max"] == u and r["params"].get("law", "FTSMC") == law]
+            yes = [r for r in runs if r["settle_1e-3"] is not None]
+            no = [r for r in runs if r["settle_1e-3"] is None]
             ax.scatter([r["x0"][0] for r in yes], [r["x0"][2] for r in yes], color="tab:green", s=18,
                        label="settles (1e-3 rad)")
             ax.scatter([r["x0"][0] for r in no], [r["x0"][2] for r in no], color="tab:red", marker="x", s=22,
                        label="does not")
-            ax.set_title(f"{law} paper gains, U_max={u:g}: {len(yes)}/{len(rs)}", fontsize=9)
+            ax.set_title(f"{law} paper gains, U_max={u:g}: {len(yes)}/{len(runs)}", fontsize=9)
             ax.grid(alpha=0.3)
             if i == len(LAWS) - 1:
                 ax.set_xlabel("theta1_0 [rad]")
@@ -79,14 +82,14 @@ def plot(out: dict[str, Any], grid: Grid, outdir: Path) -> list[Path]:
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 5))
     for s in out["ft_summary"]:
-        rs = sorted((r for r in out["ft_rows"] if r["candidate"] == s["candidate"]), key=lambda r: r["scale"])
-        x = [r["scale"] for r in rs]
-        y = [r["settle_1e-3"] if r["settle_1e-3"] is not None else np.nan for r in rs]
+        ft = sorted((r for r in out["ft_rows"] if r["candidate"] == s["candidate"]), key=lambda r: r["scale"])
+        x = [r["scale"] for r in ft]
+        y = [r["settle_1e-3"] if r["settle_1e-3"] is not None else np.nan for r in ft]
         line, = a1.plot(x, y, "o-", label=s["candidate"])
-        bad = [r["scale"] for r in rs if r["settle_1e-3"] is None]
+        bad = [r["scale"] for r in ft if r["settle_1e-3"] is None]
         if bad:
             a1.scatter(bad, [grid.ft_stop] * len(bad), marker="x", color=line.get_color())
-        a2.plot(x, [r["peak_abs_U"] if r["ok"] and r["peak_abs_U"] else np.nan for r in rs], "o-",
+        a2.plot(x, [r["peak_abs_U"] if r["ok"] and r["peak_abs_U"] else np.nan for r in ft], "o-",
                 color=line.get_color(), label=s["candidate"])
     log_axes(a1, "scale of the paper's x0", "settling time to 1e-3 rad [s] (x: not settled or failed)")
     a1.legend(fontsize=7)

@@ -4,17 +4,20 @@ and the answers, every figure from the runs of the same call."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from tcipc.sim.metrics import fixed_time_reaching_bound
 from tcipc.studies.compare.design import DTHETA_BOX, FALLEN, LAWS, LEVEL_SLOPE, SEED, THETA_BOX, Grid
 from tcipc.studies.experiment.design import KAPPA2, ZETA2
 from tcipc.table import short
 
+if TYPE_CHECKING:
+    from tcipc.studies.compare.aggregate import Comparison
+
 BEGIN, END = "<!-- comparison: begin -->", "<!-- comparison: end -->"
 
 
-def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str, runtime: float) -> str:
+def report_section(out: Comparison, grid: Grid, grid_name: str, command: str, runtime: float) -> str:
     L: list[str] = []
     w = L.append
     tm = out["timing"]
@@ -51,10 +54,10 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
                   f"{short(r['settle_1e-3_median'])} | {short(r['settle_1e-2_worst'])} | {r['settled_1e-3']}/{r['n_states']} |")
         w("")
         for law in LAWS:
-            p = next(r for r in out["rows"] if r["law"] == law and r["states"] == name and r["u_max"] == 0.0
-                     and r["selection"] == "paper gains")
-            w(f"- {law} at the paper's gains: peak |U| {short(p['peak_abs_U'])} N m, worst settling "
-              f"{short(p['settle_1e-3_worst'])} s ({p['settled_1e-3']}/{p['n_states']} settled).")
+            paper = next(r for r in out["rows"] if r["law"] == law and r["states"] == name and r["u_max"] == 0.0
+                         and r["selection"] == "paper gains")
+            w(f"- {law} at the paper's gains: peak |U| {short(paper['peak_abs_U'])} N m, worst settling "
+              f"{short(paper['settle_1e-3_worst'])} s ({paper['settled_1e-3']}/{paper['n_states']} settled).")
         w("")
     w("**At equal peak torque, which law settles faster?** At each of 25 log-spaced peak torques P over the range "
       "both fronts cover, the best worst-case settling time of each law among its settings with peak |U| <= P:\n")
@@ -106,11 +109,12 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
     w("| candidate | " + " | ".join(f"x{s:g}" for s in grid.scales) + " | slope x10..x" + f"{max(grid.scales):g}"
       + " [s/dec] | slope last decade [s/dec] | levels off | peak abs U at x1 [N m] | max peak abs U [N m] |")
     w("|---|" + "---|" * (len(grid.scales) + 5))
-    for s in out["ft_summary"]:
-        rs = {r["scale"]: r for r in out["ft_rows"] if r["candidate"] == s["candidate"]}
+    for cand in out["ft_summary"]:
+        rs = {r["scale"]: r for r in out["ft_rows"] if r["candidate"] == cand["candidate"]}
         cells = [("failed" if not rs[x]["ok"] else short(rs[x]["settle_1e-3"])) for x in grid.scales]
-        w(f"| {s['candidate']} | " + " | ".join(cells) + f" | {short(s['slope_large'])} | {short(s['slope_last_decade'])} | "
-          f"{'yes' if s['levels_off'] else 'no'} | {short(s['peak_x1'])} | {short(s['peak_max'])} |")
+        w(f"| {cand['candidate']} | " + " | ".join(cells) + f" | {short(cand['slope_large'])} | "
+          f"{short(cand['slope_last_decade'])} | {'yes' if cand['levels_off'] else 'no'} | {short(cand['peak_x1'])} | "
+          f"{short(cand['peak_max'])} |")
     w("")
     fails = [r for r in out["ft_rows"] if not r["ok"]]
     if fails:
@@ -120,7 +124,7 @@ def report_section(out: dict[str, Any], grid: Grid, grid_name: str, command: str
     return "\n".join(L) + "\n"
 
 
-def answer_equal_torque(out: dict[str, Any]) -> str:
+def answer_equal_torque(out: Comparison) -> str:
     parts = []
     for name in ("paper", "random"):
         eq = out["equal_torque"][name]
@@ -141,7 +145,7 @@ def answer_equal_torque(out: dict[str, Any]) -> str:
     return "**Answer.** " + " ".join(parts)
 
 
-def answer_saturation(out: dict[str, Any], grid: Grid) -> str:
+def answer_saturation(out: Comparison, grid: Grid) -> str:
     def share(law: str, selection: str) -> str:
         cells = []
         for u in grid.u_max:
@@ -158,7 +162,7 @@ def answer_saturation(out: dict[str, Any], grid: Grid) -> str:
             f"{FALLEN:.3g} rad, the run ends there) or whose plant left its divergence bound.\n")
 
 
-def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
+def answer_fixed_time(out: Comparison, grid: Grid) -> str:
     summ = out["ft_summary"]
     fixed = [s for s in summ if s["levels_off"]]
     L = []
@@ -178,11 +182,11 @@ def answer_fixed_time(out: dict[str, Any], grid: Grid) -> str:
         L.append("**Answer.** No candidate is fixed-time within this range by the criterion above.")
     base = next((s for s in summ if s["candidate"] == "paper FTSMC"), None)
     ranked = sorted((s for s in summ if s["slope_last_decade"] is not None and s is not base),
-                    key=lambda s: s["slope_last_decade"])
+                    key=lambda s: s["slope_last_decade"] or 0.0)  # not None: filtered
     if base and base["slope_last_decade"] and ranked:
         b = ranked[0]
         L.append(f" The closest: {b['candidate']}, whose settling time grows by {short(b['slope_last_decade'])} s "
-                 f"per decade over the last decade ({short(b['slope_last_decade'] / base['slope_last_decade'], 2)} "
+                 f"per decade over the last decade ({short((b['slope_last_decade'] or 0.0) / base['slope_last_decade'], 2)} "
                  f"of the paper FTSMC's {short(base['slope_last_decade'])}), at most {short(b['max_settle'])} s "
                  f"over the scales, for a peak |U| of {short(b['peak_x1'])} N m at x1 and {short(b['peak_max'])} N m "
                  "at the largest scale.")
@@ -206,7 +210,7 @@ def write_section(path: Path, section: str) -> None:
     path.write_text(text)
 
 
-def summary_json(out: dict[str, Any], grid_name: str, command: str, runtime: float) -> dict[str, Any]:
+def summary_json(out: Comparison, grid_name: str, command: str, runtime: float) -> dict[str, Any]:
     return {"grid": grid_name, "command": command, "runtime_s": runtime, "timing": out["timing"],
             "equal_torque": out["equal_torque"], "equal_torque_median": out["equal_torque_median"],
             "fronts": out["fronts"], "fixed_time": out["ft_summary"]}

@@ -26,7 +26,9 @@ from tcipc.sim.metrics import RunMetrics, failed_run, run_metrics
 from tcipc.sim.scenario import PAPER_X0, Result, Scenario
 from tcipc.studies.compare.aggregate import (
     CompareRun,
+    Comparison,
     FixedTimeRow,
+    PartStats,
     aggregate,
     equal_torque,
     fixed_time_summary,
@@ -110,7 +112,7 @@ def run_specs(specs: list[Spec], client: Client, plant_bytes: bytes, ctrl_bytes:
 
 
 def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path, progress: bool = False,
-                   ship: bool = False, engine: str = "native") -> dict[str, Any]:
+                   ship: bool = False, engine: str = "native") -> Comparison:
     """Parts 1-3 on the client, on the ``native`` or the ``fmpy`` engine (``ship`` needs
     ``fmpy``: the native engine comes with the installed package); returns the rows, the
     fronts and the timings."""
@@ -196,7 +198,7 @@ def run_comparison(grid: Grid, *, client: Client, plant: Path, controller: Path,
                 "peak_abs_U": r["peak_abs_U"], "steps": r["steps"], "stop": r["stop"], "step": r["step"],
                 "message": r["message"]} for r in runs3]
 
-    def part_stats(runs: list[CompareRun]) -> dict[str, float]:
+    def part_stats(runs: list[CompareRun]) -> PartStats:
         return {"runs": len(runs), "steps": int(sum(r["steps"] for r in runs)),
                 "worker_s": float(sum(r["wall_s"] for r in runs))}
 
