@@ -79,7 +79,7 @@ def tiny(tmp_path_factory, plant_fmu, controller_fmu):
 
 def test_a_tiny_grid_end_to_end(tiny):
     grid = compare_design.GRIDS["tiny"]
-    rows = compare.read_table(tiny / "comparison.csv")
+    rows = compare.read_comparison(tiny / "comparison.csv")
     settings = len(grid.ftsmc_factors) * len(grid.ftsmc_zetas) + len(grid.csmc_lambdas) * len(grid.csmc_zetas)
     part1 = [r for r in rows if r["u_max"] == 0.0]
     assert len(part1) == 2 * settings  # every setting on both state sets
@@ -93,7 +93,7 @@ def test_a_tiny_grid_end_to_end(tiny):
     for r in rows:
         if r["u_max"] > 0 and r["selection"] == "paper gains":
             assert r["peak_abs_U"] <= r["u_max"] * (1 + 1e-12)
-    ft = compare.read_table(tiny / "fixed_time.csv")
+    ft = compare.read_fixed_time(tiny / "fixed_time.csv")
     assert len(ft) == (1 + len(grid.candidates)) * len(grid.scales)
     report = (tiny / "REPORT.md").read_text()
     assert compare_report.BEGIN in report and "scripts/compare --grid tiny" in report
@@ -102,7 +102,7 @@ def test_a_tiny_grid_end_to_end(tiny):
 
 
 def test_a_row_is_reproduced_by_cosim_from_its_params(tiny, tmp_path, plant_fmu, controller_fmu):
-    rows = compare.read_table(tiny / "comparison.csv")
+    rows = compare.read_comparison(tiny / "comparison.csv")
     r = next(r for r in rows if r["states"] == "paper" and r["law"] == "FTSMC" and json.loads(r["params"])
              and r["settle_1e-3_worst"] is not None)
     sets = [a for k, v in json.loads(r["params"]).items() for a in ("--set", f"controller.{k}={v}")]

@@ -8,7 +8,7 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, TypedDict, TypeVar
+from typing import Any, TypedDict, TypeVar, cast
 
 import numpy as np
 
@@ -236,9 +236,15 @@ def fixed_time_summary(ft_rows: Sequence[FixedTimeRow]) -> list[FixedTimeSummary
 # Output: CSV, plots, report section
 # --------------------------------------------------------------------------------------------
 
-def read_table(path: Path) -> list[dict[str, Any]]:
-    """The rows of results/comparison.csv or results/fixed_time.csv, numbers as float, empty
-    cells as None."""
-    return table.read_csv(path, text=("law", "setting", "params", "states", "selection", "candidate", "message"))
+def read_comparison(path: Path) -> list[ComparisonRow]:
+    """The rows of results/comparison.csv typed back (empty cells as None)."""
+    return cast("list[ComparisonRow]", table.read_csv(
+        path, text=("law", "setting", "params", "states", "selection"),
+        ints=("n_states", "settled_1e-3", "settled_1e-2", "failed")))
+
+
+def read_fixed_time(path: Path) -> list[FixedTimeRow]:
+    """The rows of results/fixed_time.csv typed back (empty cells as None)."""
+    return cast("list[FixedTimeRow]", table.read_csv(path, text=("candidate", "params", "message"), ints=("steps",)))
 
 

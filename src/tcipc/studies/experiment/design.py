@@ -44,7 +44,14 @@ N_RANDOM = 20
 STUDY_STEP = 1e-3
 TOLS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 
-VARIANTS: dict[str, dict[str, Any]] = {
+class Variant(TypedDict):
+    """A controller variant of the study: its law and the controller parameters it sets."""
+
+    law: str
+    controller_params: dict[str, Any]
+
+
+VARIANTS: dict[str, Variant] = {
     "CSMC": {"law": "CSMC", "controller_params": {}},
     "FTSMC": {"law": "FTSMC", "controller_params": {}},
     "FTSMC+fixed-time reaching": {"law": "FTSMC", "controller_params": {"zeta2": ZETA2, "kappa2": KAPPA2}},
