@@ -37,13 +37,10 @@ class Names(Protocol):
 
 
 #: The fmpy setter of each kind of :meth:`Slave.setting`, by version (FMI 3.0: ``True``).
-_SETTERS: dict[bool, dict[str, tuple[str, str]]] = {
-    False: {"f64": ("fmi2SetReal", "setReal"), "i32": ("fmi2SetInteger", "setInteger"),
-            "bool": ("fmi2SetBoolean", "setBoolean"), "str": ("fmi2SetString", "setString")},
-    True: {"f64": ("fmi3SetFloat64", "setFloat64"), "i32": ("fmi3SetInt32", "setInt32"),
-           "i64": ("fmi3SetInt64", "setInt64"), "bool": ("fmi3SetBoolean", "setBoolean"),
-           "str": ("fmi3SetString", "setString")},
-}
+_SETTERS: dict[bool, dict[str, tuple[str, str]]] = {fmi3: {
+    kind: (f"fmi{2 + fmi3}Set{t}", f"set{t}") for kind, t in types.items()} for fmi3, types in (
+    (False, {"f64": "Real", "i32": "Integer", "bool": "Boolean", "str": "String"}),
+    (True, {"f64": "Float64", "i32": "Int32", "i64": "Int64", "bool": "Boolean", "str": "String"}))}
 
 
 class Slave:
