@@ -11,6 +11,8 @@
 //!
 //! The signatures' types are resolved with `$crate::fmi2::c::*` in scope.
 
+#![forbid(unsafe_code)]
+
 use proc_macro::TokenStream;
 use quote::{format_ident, quote};
 use syn::{parse_macro_input, FnArg, Ident, Item, ItemMod, ReturnType, Type, Visibility};
