@@ -36,6 +36,30 @@ fn co_simulation(name: &CStr, guid: &CStr, cb: &fmi2CallbackFunctions) -> fmi2Co
     instantiate(Some(name), fmi2Type_fmi2CoSimulation, Some(guid), Some(cb))
 }
 
+/// The one-variable integer and boolean calls of this test, each value read as the status and
+/// the value (a sentinel where not written).
+trait OneValue {
+    fn get_integer(&self, vr: u32) -> (fmi2Status, i32);
+    fn get_boolean(&self, vr: u32) -> (fmi2Status, fmi2Boolean);
+    fn set_boolean(&self, vr: u32, value: fmi2Boolean) -> fmi2Status;
+}
+
+impl OneValue for Instance<'_> {
+    fn get_integer(&self, vr: u32) -> (fmi2Status, i32) {
+        let mut v = [i32::MIN];
+        (self.fmi2GetInteger(Some(&[vr]), 1, Some(&mut v)), v[0])
+    }
+
+    fn get_boolean(&self, vr: u32) -> (fmi2Status, fmi2Boolean) {
+        let mut v = [-7];
+        (self.fmi2GetBoolean(Some(&[vr]), 1, Some(&mut v)), v[0])
+    }
+
+    fn set_boolean(&self, vr: u32, value: fmi2Boolean) -> fmi2Status {
+        self.fmi2SetBoolean(Some(&[vr]), 1, Some(&[value]))
+    }
+}
+
 /// The first message `f` logged with `status`.
 fn first_record(f: &Instance<'static>, status: fmi2Status) -> fmu_host::Record {
     f.records()

@@ -8,10 +8,7 @@ use std::time::Duration;
 pub fn thread_cpu_time() -> Duration {
     #[cfg(target_os = "linux")]
     {
-        let mut t = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 0,
-        };
+        let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
         // SAFETY: a valid out-pointer.
         if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
             let nanos = u32::try_from(t.tv_nsec).unwrap_or(0);

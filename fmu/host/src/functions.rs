@@ -103,33 +103,17 @@ functions3!(table!(Functions3, fmi3, fmi3Instance; fmi3GetVersion; ;
     fmi3InstantiateModelExchange fmi3InstantiateCoSimulation fmi3InstantiateScheduledExecution
     fmi3FreeInstance));
 
-/// A NULL, zero or false argument, for the calls that only check the instance.
-trait Zero {
-    fn zero() -> Self;
-}
-
-impl<T> Zero for *const T {
-    fn zero() -> Self {
-        std::ptr::null()
-    }
-}
-
-impl<T> Zero for *mut T {
-    fn zero() -> Self {
-        std::ptr::null_mut()
-    }
-}
-
-macro_rules! zero {
-    ($($t:ty = $v:expr),*) => {$(
-        impl Zero for $t {
-            fn zero() -> Self {
-                $v
-            }
-        }
-    )*};
-}
-zero!(bool = false, f64 = 0.0, usize = 0, u32 = 0, i32 = 0);
+/// # Safety
+/// All-zero bits are a valid value of the type: NULL, zero or false.
+unsafe trait Zero {}
+// SAFETY: (each) as the trait says.
+unsafe impl<T> Zero for *const T {}
+unsafe impl<T> Zero for *mut T {}
+unsafe impl Zero for bool {}
+unsafe impl Zero for f64 {}
+unsafe impl Zero for usize {}
+unsafe impl Zero for u32 {}
+unsafe impl Zero for i32 {}
 
 /// A function taking an instance: called with every other argument NULL, zero or false.
 trait CallWith {
@@ -138,24 +122,21 @@ trait CallWith {
     unsafe fn call_with(self, c: *mut c_void) -> u32;
 }
 
+/// [`CallWith`] for the functions with each number of arguments up to that of `$a`.
 macro_rules! call_with {
-    ($($a:ident)*) => {
+    () => { call_with!(@); };
+    ($a:ident $($b:ident)*) => { call_with!(@ $a $($b)*); call_with!($($b)*); };
+    (@ $($a:ident)*) => {
         impl<$($a: Zero),*> CallWith for unsafe extern "C" fn(*mut c_void $(, $a)*) -> u32 {
+            #[allow(non_snake_case)]
             unsafe fn call_with(self, c: *mut c_void) -> u32 {
-                // SAFETY: the caller's promise; every other pointer is NULL.
-                unsafe { self(c $(, $a::zero())*) }
+                // SAFETY: the caller's promise; every other argument is NULL, zero or false
+                // (all-zero bits, valid for each `Zero` type).
+                unsafe { self(c $(, std::mem::zeroed::<$a>())*) }
             }
         }
     };
 }
-call_with!();
-call_with!(A);
-call_with!(A B);
-call_with!(A B C);
-call_with!(A B C D);
-call_with!(A B C D E);
-call_with!(A B C D E F);
-call_with!(A B C D E F G);
 call_with!(A B C D E F G H);
 
 /// Each function `$f` of `$table` called with `c` (as [`CallWith`]), then `$free(c)`: each C
@@ -200,6 +181,29 @@ impl Functions3 {
     }
 }
 
+/// A table of an FMU's functions of one FMI version: what [`crate::Handle`] needs of it.
+pub trait Table {
+    /// The version's byte type (`fmi2Byte` is a `char`, `fmi3Byte` a `uint8_t`).
+    type Byte;
+    /// `fmi2FreeInstance` or `fmi3FreeInstance`.
+    fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
+    /// The six FMU-state functions.
+    fn state_functions(&self) -> StateFunctions<Self::Byte>;
+    /// The state of an instance (`fmu::fmi2::instance_state`, `fmu::fmi3::instance_state`).
+    fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
+}
+
+/// One version's six FMU-state functions, with the version's byte type `B`: every other
+/// argument has the same C type in both versions.
+pub struct StateFunctions<B> {
+    pub get: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
+    pub set: unsafe extern "C" fn(*mut c_void, *mut c_void) -> u32,
+    pub free: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
+    pub size: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> u32,
+    pub serialize: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut B, usize) -> u32,
+    pub deserialize: unsafe extern "C" fn(*mut c_void, *const B, usize, *mut *mut c_void) -> u32,
+}
+
 /// `Table` of a table type whose instance functions take `*mut c_void` (both versions').
 macro_rules! table_impl {
     ($($functions:ident, $byte:ty, $constant:ident: $free:ident $get:ident $set:ident
@@ -223,20 +227,16 @@ macro_rules! table_impl {
             }
         }
 
-        impl crate::Table for $functions {
+        impl Table for $functions {
             type Byte = $byte;
             fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void) {
                 self.$free
             }
-            fn state_functions(&self) -> crate::StateFunctions<$byte> {
-                crate::StateFunctions {
-                    get: self.$get,
-                    set: self.$set,
-                    free: self.$free_state,
-                    size: self.$size,
-                    serialize: self.$serialize,
-                    deserialize: self.$deserialize,
-                }
+            fn state_functions(&self) -> StateFunctions<$byte> {
+                let (get, set, free) = (self.$get, self.$set, self.$free_state);
+                let (size, serialize) = (self.$size, self.$serialize);
+                let deserialize = self.$deserialize;
+                StateFunctions { get, set, free, size, serialize, deserialize }
             }
             fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State> {
                 self.instance_state

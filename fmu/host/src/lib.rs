@@ -7,26 +7,28 @@
 //! - [`Functions`], [`Functions3`]: the tables of a model's FMI 2.0 and FMI 3.0 C functions, in
 //!   process ([`Functions::in_process`]), each typed by fmi-sys's alias of the standard's
 //!   headers.
-//! - [`Instance`], [`Instance3`]: one FMI 2.0 or FMI 3.0 instance behind a safe API, including
-//!   the misuse calls (NULL pointers, wrong lengths, NULL instances) made safe as the module
-//!   documentation of `instance` says; [`FmuStates`], their FMU-state calls under one name.
+//! - [`Handle`] ([`Instance`], [`Instance3`]): one FMI 2.0 or FMI 3.0 instance behind a safe
+//!   API, including the misuse calls by C name (NULL pointers, wrong lengths, NULL instances)
+//!   made safe as the module documentation of `calls` says; [`FmuStates`], their FMU-state
+//!   calls under one name.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`, and the
 //!   FMI 3.0 `fmi3LogMessageCallback` [`LOG_MESSAGE`] into the same sinks).
 //! - [`Counting`]: a counting global allocator; [`thread_cpu_time`], to bound a call.
 
 mod args;
+mod calls;
 mod clock;
 mod counting;
 mod functions;
 mod instance;
-mod instance3;
 mod logger;
 mod states;
 
+pub use args::{In, Mut, Out};
+pub use calls::Dependencies;
 pub use clock::thread_cpu_time;
 pub use counting::Counting;
-pub use functions::{Functions, Functions3};
-pub use instance::{Callbacks, Handle, Instance, Table};
-pub use instance3::Instance3;
+pub use functions::{Functions, Functions3, StateFunctions, Table};
+pub use instance::{Callbacks, Handle, Instance, Instance3};
 pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};
-pub use states::{FmuStates, StateArg, StateFunctions, StateId};
+pub use states::{FmuStates, StateArg, StateId};

@@ -11,12 +11,8 @@ use std::sync::Mutex;
 extern "C" {
     /// `src/logger.c`: the variadic `fmi2CallbackLogger`.
     fn fmu_host_logger(
-        env: fmi2ComponentEnvironment,
-        instance: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
-        ...
+        env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status,
+        category: fmi2String, message: fmi2String, ...
     );
 }
 
@@ -31,9 +27,7 @@ pub const LOG_MESSAGE: fmu::fmi3::c::fmi3LogMessageCallback = Some(log_message);
 
 /// `fmi3LogMessageCallback`: not variadic, so in Rust.
 unsafe extern "C" fn log_message(
-    env: fmu::fmi3::c::fmi3InstanceEnvironment,
-    status: c_uint,
-    category: *const c_char,
+    env: fmu::fmi3::c::fmi3InstanceEnvironment, status: c_uint, category: *const c_char,
     message: *const c_char,
 ) {
     // SAFETY: the caller's promise, passed on.
@@ -62,10 +56,7 @@ impl Sink {
     /// Keeps every message.
     #[must_use]
     pub fn recording() -> Self {
-        Self {
-            keep: true,
-            ..Self::default()
-        }
+        Self { keep: true, ..Self::default() }
     }
 
     /// Only counts the messages (nothing allocated per message).
@@ -94,10 +85,7 @@ impl Sink {
 
     /// Takes the records received so far.
     pub fn take(&self) -> Vec<Record> {
-        self.records
-            .lock()
-            .map(|mut r| std::mem::take(&mut *r))
-            .unwrap_or_default()
+        self.records.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default()
     }
 }
 
@@ -116,10 +104,7 @@ fn text(p: *const c_char) -> String {
 /// `env` is NULL or a live [`Sink`]; the strings are NULL or NUL-terminated.
 #[no_mangle]
 pub unsafe extern "C" fn fmu_host_record(
-    env: *mut c_void,
-    instance: *const c_char,
-    status: c_uint,
-    category: *const c_char,
+    env: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char,
     message: *const c_char,
 ) {
     if env.is_null() {

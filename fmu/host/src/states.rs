@@ -29,10 +29,7 @@ pub(crate) struct States(RefCell<Vec<*mut c_void>>);
 impl States {
     pub(crate) fn live(&self, id: StateId) -> *mut c_void {
         let p = self.0.borrow().get(id.0).copied().unwrap_or(null_mut());
-        assert!(
-            !p.is_null(),
-            "{id:?} is not a live FMU state of this instance"
-        );
+        assert!(!p.is_null(), "{id:?} is not a live FMU state of this instance");
         p
     }
 
@@ -56,9 +53,7 @@ impl States {
     /// it names, if any (a `Live` state the FMU moved or cleared is no longer kept under its
     /// old id).
     pub(crate) fn with_arg(
-        &self,
-        arg: StateArg,
-        f: impl FnOnce(*mut *mut c_void) -> u32,
+        &self, arg: StateArg, f: impl FnOnce(*mut *mut c_void) -> u32,
     ) -> (u32, Option<StateId>) {
         match arg {
             StateArg::Null => (f(null_mut()), None),
@@ -81,17 +76,6 @@ impl States {
     }
 }
 
-/// One version's six FMU-state functions, with the version's byte type `B` (`fmi2Byte` is a
-/// `char`, `fmi3Byte` a `uint8_t`): every other argument has the same C type in both.
-pub struct StateFunctions<B> {
-    pub get: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
-    pub set: unsafe extern "C" fn(*mut c_void, *mut c_void) -> u32,
-    pub free: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
-    pub size: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> u32,
-    pub serialize: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut B, usize) -> u32,
-    pub deserialize: unsafe extern "C" fn(*mut c_void, *const B, usize, *mut *mut c_void) -> u32,
-}
-
 /// The FMU-state calls of an instance of either version, under one name each, so that the
 /// reliability harness and the tests drive both with one code: `fmi2GetFMUstate` /
 /// `fmi3GetFMUState` and so on, the state pointers as [`StateArg`] and [`StateId`].
@@ -108,54 +92,6 @@ pub trait FmuStates {
     fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32;
     /// Of the first `n` bytes of `bytes` (NULL for `None`).
     fn deserialize_fmu_state(
-        &self,
-        bytes: Option<&[u8]>,
-        n: usize,
-        arg: StateArg,
+        &self, bytes: Option<&[u8]>, n: usize, arg: StateArg,
     ) -> (u32, Option<StateId>);
-}
-
-impl<F: crate::Table> FmuStates for crate::Handle<'_, F> {
-    fn get_fmu_state(&self, arg: StateArg) -> (u32, Option<StateId>) {
-        let f = self.f.state_functions().get;
-        // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
-        self.states.with_arg(arg, |p| unsafe { f(self.c, p) })
-    }
-
-    fn set_fmu_state(&self, state: Option<StateId>) -> u32 {
-        // SAFETY: NULL or a live state of this instance.
-        unsafe { (self.f.state_functions().set)(self.c, self.states.pointer(state)) }
-    }
-
-    fn free_fmu_state(&self, arg: StateArg) -> (u32, bool) {
-        let f = self.f.state_functions().free;
-        // SAFETY: as for the get call.
-        let (status, left) = self.states.with_arg(arg, |p| unsafe { f(self.c, p) });
-        (status, left.is_none())
-    }
-
-    fn serialized_fmu_state_size(&self, state: Option<StateId>, size: Option<&mut usize>) -> u32 {
-        let p = self.states.pointer(state);
-        // SAFETY: NULL or a live state; NULL or a valid out-pointer.
-        unsafe { (self.f.state_functions().size)(self.c, p, crate::args::out(size)) }
-    }
-
-    fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Option<&mut [u8]>) -> u32 {
-        let (p, buffer) = (self.states.pointer(s), crate::args::array_mut(buffer, n));
-        // SAFETY: NULL or a live state; NULL or `n` writable bytes.
-        unsafe { (self.f.state_functions().serialize)(self.c, p, buffer.cast(), n) }
-    }
-
-    fn deserialize_fmu_state(
-        &self,
-        bytes: Option<&[u8]>,
-        n: usize,
-        arg: StateArg,
-    ) -> (u32, Option<StateId>) {
-        let bytes = crate::args::array(bytes, n).cast();
-        let f = self.f.state_functions().deserialize;
-        // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
-        self.states
-            .with_arg(arg, |p| unsafe { f(self.c, bytes, n, p) })
-    }
 }

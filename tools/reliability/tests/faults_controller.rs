@@ -7,8 +7,8 @@
 
 use fmu::c::*;
 use fmu::state::State;
-use fmu_host::Instance;
 use fmu_host::Sink;
+use fmu_host::{FmuStates, Instance, StateArg};
 use ftsmc_controller::vars::vr;
 use ftsmc_controller::Controller;
 
@@ -119,7 +119,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
             outputs, expected,
             "after restoring past {bad} in input {which}"
         );
-        host.free_state(saved);
+        assert_eq!(host.free_fmu_state(StateArg::Live(saved)), (0, true));
     }
 }
 
@@ -167,5 +167,5 @@ fn huge_finite_measurements_give_finite_outputs_or_a_refused_step() {
     }
     outputs.extend(run(&mut host, 40, n));
     assert_eq!(outputs, expected);
-    host.free_state(saved);
+    assert_eq!(host.free_fmu_state(StateArg::Live(saved)), (0, true));
 }

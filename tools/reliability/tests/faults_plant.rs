@@ -79,7 +79,7 @@ fn fmi3_huge_input_discards_asking_to_terminate_and_reset_recovers() {
         (0..n)
             .map(|k| {
                 assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), fmi3Status_fmi3OK);
-                i.try_get_float64_into(&OUTPUTS, &mut out).unwrap();
+                assert_eq!(i.get_float64_into(&OUTPUTS, &mut out), fmi3Status_fmi3OK);
                 out.iter().map(|x| x.to_bits()).collect()
             })
             .collect()
@@ -87,8 +87,10 @@ fn fmi3_huge_input_discards_asking_to_terminate_and_reset_recovers() {
     let expected = run(&Instance3::with_sink::<Plant>("fresh", None, false), 200);
     let host = Instance3::of::<Plant>("plant3");
     assert_eq!(run(&host, 10).len(), 10);
-    host.try_set_float64(&[vr::U1, vr::U2], &[1e12, -1e12])
-        .unwrap();
+    assert_eq!(
+        host.set_float64(&[vr::U1, vr::U2], &[1e12, -1e12]),
+        fmi3Status_fmi3OK
+    );
     host.take_records();
     let (mut event, mut terminate, mut early, mut last) = (true, false, true, f64::NAN);
     let t = 0.01;

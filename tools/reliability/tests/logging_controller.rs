@@ -70,14 +70,14 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
     (
         "enumeration value not an item",
         Setup::Instantiated,
-        |h| h.set_integers(&[vr::law], &[7]),
+        |h| h.set_integer(vr::law, 7),
         "fmi2SetInteger",
         &["'law'", "expected one of", "but was 7"],
     ),
     (
         "Real through fmi2SetInteger",
         Setup::Instantiated,
-        |h| h.set_integers(&[vr::theta1], &[1]),
+        |h| h.set_integer(vr::theta1, 1),
         "fmi2SetInteger",
         &["'theta1'", "is of type Real"],
     ),
