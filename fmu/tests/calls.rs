@@ -192,14 +192,14 @@ fn the_instance_name_is_copied() {
 /// Sets up the experiment from `start` to `stop` and enters Initialization Mode.
 fn enter_initialization(f: &Instance<'static>, start: f64, stop: Option<f64>) {
     assert_eq!(f.setup(start, stop), OK);
-    assert_eq!(f.enter(), OK);
+    assert_eq!(f.fmi2EnterInitializationMode(), OK);
 }
 
 /// A new instance of `Osc` through Initialization Mode of the experiment from `start` to `stop`.
 fn started(name: &str, start: f64, stop: Option<f64>) -> Instance<'static> {
     let f = Instance::of::<Osc>(name);
     enter_initialization(&f, start, stop);
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     f
 }
 
@@ -355,7 +355,7 @@ fn who_may_be_set_when() {
             "{expected}: {:?}",
             f.messages()
         );
-        assert_eq!(f.reset(), OK);
+        assert_eq!(f.fmi2Reset(), OK);
     };
     let f = Instance::of::<Osc>("settable");
     // Never: outputs, calculated parameters, constants.
@@ -384,13 +384,13 @@ fn who_may_be_set_when() {
         f.set_real(vr::guess, 0.5),
         "fmi2SetReal: cannot set 'guess' in state initializationMode",
     );
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     // stepComplete: inputs and tunable parameters only.
     f.initialize();
     assert_eq!(f.set_real(vr::u, 0.5), OK);
     assert_eq!(f.set_real(vr::k, 0.5), OK);
     refused(&f, f.set_real(vr::x0, 0.5), "fmi2SetReal: cannot set 'x0' in state stepComplete (causality parameter, variability fixed: settable in instantiated, initializationMode)");
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     f.initialize();
     refused(
         &f,
@@ -410,7 +410,7 @@ fn initialization_mode_recomputes_after_a_set() {
     assert_eq!(f.get_real(vr::omega), 4.0);
     assert_eq!(f.set_real(vr::x0, 2.0), OK);
     assert_eq!(f.get_real(vr::x), 2.0);
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     assert_eq!(f.get_real(vr::omega), 4.0);
 }
 
@@ -422,7 +422,7 @@ fn validation() {
     enter_initialization(&f, 0.0, None);
     refused(
         &f,
-        f.exit(),
+        f.fmi2ExitInitializationMode(),
         "fmi2ExitInitializationMode: d = -1: expected d >= 0",
     );
 
@@ -514,7 +514,7 @@ fn the_stop_time_is_not_passed() {
     let i = Instance::of::<Osc>("stop-inf");
     assert_eq!(i.set_integer(vr::substeps, 1000), OK);
     enter_initialization(&i, 0.0, Some(f64::INFINITY));
-    assert_eq!(i.exit(), OK);
+    assert_eq!(i.fmi2ExitInitializationMode(), OK);
     assert_eq!(i.do_step(0.0, 100.0), OK, "{}", i.last_error());
     let n = Instance::of::<Osc>("stop-nan");
     refused(
@@ -582,7 +582,7 @@ fn reset_restores_the_fresh_instance() {
     f.initialize();
     assert_eq!(f.do_step(0.0, 0.5), OK);
     assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
     f.clear_log();
     f.initialize();
@@ -605,7 +605,7 @@ fn a_panic_is_an_error_not_a_crash() {
         "fmi2DoStep: internal error (panic: do_step asked to panic)",
     );
     assert_eq!(f.state(), Some(State::Error));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     f.initialize();
     assert_eq!(f.do_step(0.0, 0.1), OK);
 }
@@ -763,7 +763,7 @@ fn debug_logging_categories() {
     assert!(f.records().is_empty(), "{:?}", f.records());
     // logEvents only.
     assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
-    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.fmi2Terminate(), OK);
     let records = f.records();
     assert!(!records.is_empty());
     assert!(
@@ -774,7 +774,7 @@ fn debug_logging_categories() {
     );
     assert!(has(&f.messages(), "terminated"));
     // n = 0: every category, call traces (logAll) included.
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.set_debug_logging(true, &[]), OK);
     f.clear_log();
     f.initialize();

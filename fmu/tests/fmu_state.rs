@@ -127,9 +127,9 @@ fn get_overwrites_an_existing_state() {
 fn the_state_machine_state_is_restored() {
     let f = Instance::of::<Osc>("modes");
     assert_eq!(f.setup(0.0, None), OK);
-    assert_eq!(f.enter(), OK);
+    assert_eq!(f.fmi2EnterInitializationMode(), OK);
     let s = f.get_raw_state();
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     assert_eq!(unsafe { f.set_raw_state(s) }, OK);
     assert_eq!(f.state(), Some(State::InitializationMode));
     unsafe { f.free_raw_state(s) };
@@ -178,7 +178,7 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
             "expected {expected:?} in {message:?}"
         );
         assert_eq!(g.state(), Some(State::Error));
-        assert_eq!(g.reset(), OK);
+        assert_eq!(g.fmi2Reset(), OK);
     };
     // Every truncation.
     for len in 0..blob.len() {
@@ -268,13 +268,13 @@ fn serialize_checks_its_buffer() {
         ERROR
     );
     assert!(has(&f.messages(), &format!("fmi2SerializeFMUstate: expected a size >= {size} (fmi2SerializedFMUstateSize) but was {}", size - 1)));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(
         unsafe { (f.functions().fmi2SerializeFMUstate)(f.component(), saved, null_mut(), size) },
         ERROR
     );
     assert!(has(&f.messages(), "serializedState is NULL"));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(
         unsafe { (f.functions().fmi2SerializedFMUstateSize)(f.component(), saved, null_mut()) },
         ERROR
@@ -283,7 +283,7 @@ fn serialize_checks_its_buffer() {
         &f.messages(),
         "fmi2SerializedFMUstateSize: size is NULL"
     ));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     unsafe { f.free_raw_state(saved) };
 }
 

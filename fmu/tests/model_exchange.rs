@@ -27,21 +27,21 @@ fn reach(state: &str) -> Instance<'static> {
     let f = me();
     if state != INSTANTIATED {
         assert_eq!(f.setup(0.0, None), OK);
-        assert_eq!(f.enter(), OK);
+        assert_eq!(f.fmi2EnterInitializationMode(), OK);
     }
     match state {
         INSTANTIATED | INIT => {}
-        EVENT => assert_eq!(f.exit(), OK),
+        EVENT => assert_eq!(f.fmi2ExitInitializationMode(), OK),
         CONTINUOUS => {
-            assert_eq!(f.exit(), OK);
+            assert_eq!(f.fmi2ExitInitializationMode(), OK);
             assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
         }
         TERMINATED => {
-            assert_eq!(f.exit(), OK);
-            assert_eq!(f.terminate(), OK);
+            assert_eq!(f.fmi2ExitInitializationMode(), OK);
+            assert_eq!(f.fmi2Terminate(), OK);
         }
         ERROR_STATE => {
-            assert_eq!(f.exit(), OK);
+            assert_eq!(f.fmi2ExitInitializationMode(), OK);
             assert_eq!(f.fmi2SetTime(f64::NAN), ERROR);
         }
         _ => panic!("unknown state {state}"),
@@ -103,7 +103,7 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             |f| f.fmi2GetNominalsOfContinuousStates(Some(&mut [0.0; 2]), 2),
             &[INSTANTIATED, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE],
         ),
-        ("fmi2Terminate", |f| f.terminate(), &[EVENT, CONTINUOUS]),
+        ("fmi2Terminate", |f| f.fmi2Terminate(), &[EVENT, CONTINUOUS]),
         (
             "fmi2SetReal",
             |f| f.set_real(vr::u, 1.0),
@@ -124,7 +124,11 @@ fn table() -> Vec<(&'static str, Call, &'static [&'static str])> {
             },
             READABLE,
         ),
-        ("fmi2ExitInitializationMode", |f| f.exit(), &[INIT]),
+        (
+            "fmi2ExitInitializationMode",
+            |f| f.fmi2ExitInitializationMode(),
+            &[INIT],
+        ),
     ]
 }
 
@@ -155,7 +159,7 @@ fn every_model_exchange_function_in_every_state() {
 #[test]
 fn the_mode_changes_of_the_state_diagram() {
     let f = reach(INIT);
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     assert_eq!(f.state(), Some(State::EventMode));
     assert_eq!(f.fmi2EnterContinuousTimeMode(), OK);
     assert_eq!(f.state(), Some(State::ContinuousTimeMode));
@@ -182,9 +186,9 @@ fn the_mode_changes_of_the_state_diagram() {
         OK
     );
     assert_eq!((enter, terminate), (fmi2False, fmi2False));
-    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.fmi2Terminate(), OK);
     assert_eq!(f.state(), Some(State::Terminated));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
     // Still Model Exchange after the reset.
     f.initialize_me();
@@ -198,8 +202,8 @@ trait InitializeMe {
 impl InitializeMe for Instance<'_> {
     fn initialize_me(&self) {
         assert_eq!(self.setup(0.0, None), OK);
-        assert_eq!(self.enter(), OK);
-        assert_eq!(self.exit(), OK);
+        assert_eq!(self.fmi2EnterInitializationMode(), OK);
+        assert_eq!(self.fmi2ExitInitializationMode(), OK);
         assert_eq!(self.state(), Some(State::EventMode));
     }
 }
@@ -335,7 +339,7 @@ fn derivatives_follow_time_states_and_inputs() {
     let mut x = [0.0; 2];
     assert_eq!(f.fmi2GetContinuousStates(Some(&mut x), 2), OK);
     assert_eq!(x, [1.0, 0.0], "the initial states from x0, v0");
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     let mut dx = [0.0; 2];
     assert_eq!(f.fmi2GetDerivatives(Some(&mut dx), 2), OK);
     assert_eq!(dx, [0.0, -4.0]);
@@ -434,7 +438,7 @@ fn fmu_states_stay_with_their_interface() {
     assert_eq!(f.fmi2SetContinuousStates(Some(&[0.5, 0.25]), 2), OK);
     let s = f.get_state();
     assert_eq!(f.fmi2SetContinuousStates(Some(&[9.0, 9.0]), 2), OK);
-    assert_eq!(f.set_state(s), OK);
+    assert_eq!(f.set_fmu_state(Some(s)), OK);
     assert_eq!(f.state(), Some(State::ContinuousTimeMode));
     let mut x = [0.0; 2];
     assert_eq!(f.fmi2GetContinuousStates(Some(&mut x), 2), OK);
@@ -446,7 +450,10 @@ fn fmu_states_stay_with_their_interface() {
     let bytes = cs.serialize(cs.get_state());
     let (status, restored) = f.deserialize(&bytes);
     assert_eq!(status, OK);
-    assert_eq!(f.set_state(restored.expect("deserialized")), ERROR);
+    assert_eq!(
+        f.set_fmu_state(Some(restored.expect("deserialized"))),
+        ERROR
+    );
     assert!(has(
         &f.messages(),
         "fmi2SetFMUstate: the FMUstate is in state stepComplete, which an instance of fmi2ModelExchange cannot be in"

@@ -28,7 +28,7 @@ fn reach(state: &str) -> Instance<'static> {
         INSTANTIATED => {}
         INIT => {
             assert_eq!(f.setup(0.0, None), OK);
-            assert_eq!(f.enter(), OK);
+            assert_eq!(f.fmi2EnterInitializationMode(), OK);
         }
         STEP_COMPLETE => f.initialize(),
         STEP_FAILED => {
@@ -38,7 +38,7 @@ fn reach(state: &str) -> Instance<'static> {
         }
         TERMINATED => {
             f.initialize();
-            assert_eq!(f.terminate(), OK);
+            assert_eq!(f.fmi2Terminate(), OK);
         }
         ERROR_STATE => {
             f.initialize();
@@ -217,7 +217,7 @@ fn fatal_allows_only_free() {
         let f = Instance::of::<Osc>("fatal");
         f.initialize();
         PANIC_IN_NEW.with(|p| p.set(true));
-        let status = f.reset();
+        let status = f.fmi2Reset();
         PANIC_IN_NEW.with(|p| p.set(false));
         assert_eq!(status, FATAL);
         assert_eq!(f.state(), Some(State::Fatal));
@@ -253,18 +253,18 @@ fn life_cycle() {
     let f = Instance::of::<Osc>("life");
     assert_eq!(f.state(), Some(State::Instantiated));
     assert_eq!(f.setup(0.0, Some(1.0)), OK);
-    assert_eq!(f.enter(), OK);
+    assert_eq!(f.fmi2EnterInitializationMode(), OK);
     assert_eq!(f.state(), Some(State::InitializationMode));
-    assert_eq!(f.exit(), OK);
+    assert_eq!(f.fmi2ExitInitializationMode(), OK);
     assert_eq!(f.state(), Some(State::ReadyToStep));
     let mut t = 0.0;
     for _ in 0..10 {
         assert_eq!(f.do_step(t, 0.1), OK, "{}", f.last_error());
         t += 0.1;
     }
-    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.fmi2Terminate(), OK);
     assert_eq!(f.state(), Some(State::Terminated));
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
     f.initialize();
 }
@@ -279,7 +279,7 @@ fn discard_then_terminate() {
     let kind = fmi2StatusKind_fmi2Terminated;
     assert_eq!(f.fmi2GetBooleanStatus(kind, Some(&mut terminated)), OK);
     assert_eq!(terminated, fmi2True);
-    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.fmi2Terminate(), OK);
     assert_eq!(f.state(), Some(State::Terminated));
 }
 
@@ -291,7 +291,7 @@ fn error_recovery() {
     let saved = f.get_raw_state();
     assert_eq!(f.do_step(1.0, 0.1), ERROR);
     assert_eq!(f.state(), Some(State::Error));
-    assert_eq!(f.terminate(), ERROR);
+    assert_eq!(f.fmi2Terminate(), ERROR);
     assert!(has(
         &f.messages(),
         "fmi2Terminate: not allowed in state error"
@@ -300,7 +300,7 @@ fn error_recovery() {
     assert_eq!(f.state(), Some(State::ReadyToStep));
     assert_eq!(f.do_step(0.0, 0.1), OK);
     assert_eq!(f.do_step(5.0, 0.1), ERROR);
-    assert_eq!(f.reset(), OK);
+    assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
     unsafe { f.free_raw_state(saved) };
 }

@@ -163,10 +163,6 @@ impl<'f, F: Table> Handle<'f, F> {
         id.expect("GetFMUState: OK without a state")
     }
 
-    pub fn set_state(&self, id: StateId) -> u32 {
-        self.set_fmu_state(Some(id))
-    }
-
     /// The serialized form of a state.
     ///
     /// # Panics
@@ -276,14 +272,6 @@ impl<'f> Instance<'f> {
         self.fmi2SetupExperiment(fmi2False, 0.0, start, defined, stop)
     }
 
-    pub fn enter(&self) -> u32 {
-        self.fmi2EnterInitializationMode()
-    }
-
-    pub fn exit(&self) -> u32 {
-        self.fmi2ExitInitializationMode()
-    }
-
     /// Setup (start 0, no stop time), enter and exit Initialization Mode.
     ///
     /// # Panics
@@ -291,8 +279,8 @@ impl<'f> Instance<'f> {
     /// stepComplete.
     pub fn initialize(&self) {
         self.check(self.setup(0.0, None), "fmi2SetupExperiment");
-        self.check(self.enter(), "fmi2EnterInitializationMode");
-        self.check(self.exit(), "fmi2ExitInitializationMode");
+        self.check(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode");
+        self.check(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode");
         assert!(self.state().is_none_or(|s| s == State::ReadyToStep));
     }
 
@@ -302,27 +290,19 @@ impl<'f> Instance<'f> {
     /// When either call is not OK.
     pub fn try_setup(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
         ok(self.setup(start, stop), "fmi2SetupExperiment")?;
-        ok(self.enter(), "fmi2EnterInitializationMode")
+        ok(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode")
     }
 
     /// # Errors
     /// When `fmi2ExitInitializationMode` is not OK.
     pub fn try_exit(&self) -> Result<(), String> {
-        ok(self.exit(), "fmi2ExitInitializationMode")
+        ok(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode")
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
     #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> u32 {
         self.fmi2DoStep(t, h, fmi2True)
-    }
-
-    pub fn terminate(&self) -> u32 {
-        self.fmi2Terminate()
-    }
-
-    pub fn reset(&self) -> u32 {
-        self.fmi2Reset()
     }
 
     /// `fmi2GetReal(vr, out)`; the lengths must agree.

@@ -235,7 +235,7 @@ declaration_only!(
 // ---- the host ------------------------------------------------------------------------------
 
 #[allow(unused_imports)]
-pub use fmu_host::{Functions, Instance, Sink};
+pub use fmu_host::{FmuStates, Functions, Instance, Sink};
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;

@@ -112,7 +112,7 @@ fn non_finite_measurements_are_refused_and_restore_recovers_exactly() {
         let (mut host, mut outputs) = started(k, false);
         let saved = host.get_state();
         refuse(&mut host, k, bad, which);
-        assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
+        assert_eq!(host.set_fmu_state(Some(saved)), fmi2Status_fmi2OK);
         assert_eq!(host.state(), Some(State::ReadyToStep));
         outputs.extend(run(&mut host, k, n));
         assert_eq!(
@@ -129,7 +129,7 @@ fn non_finite_measurements_are_refused_and_reset_recovers_exactly() {
     let expected = clean(n);
     let (mut host, _) = started(50, true);
     refuse(&mut host, 50, f64::NAN, 0);
-    assert_eq!(host.reset(), fmi2Status_fmi2OK);
+    assert_eq!(host.fmi2Reset(), fmi2Status_fmi2OK);
     assert_eq!(host.state(), Some(State::Instantiated));
     host.initialize();
     assert_eq!(run(&mut host, 0, n), expected);
@@ -163,7 +163,7 @@ fn huge_finite_measurements_give_finite_outputs_or_a_refused_step() {
             }
             status => panic!("{x}: status {status}"),
         }
-        assert_eq!(host.set_state(saved), fmi2Status_fmi2OK);
+        assert_eq!(host.set_fmu_state(Some(saved)), fmi2Status_fmi2OK);
     }
     outputs.extend(run(&mut host, 40, n));
     assert_eq!(outputs, expected);

@@ -64,7 +64,7 @@ fn huge_input_discards_with_last_good_time_and_reset_recovers() {
     );
 
     // Usable again after fmi2Reset: the same run as a fresh instance, bit for bit.
-    assert_eq!(host.reset(), fmi2Status_fmi2OK);
+    assert_eq!(host.fmi2Reset(), fmi2Status_fmi2OK);
     assert_eq!(host.state(), Some(State::Instantiated));
     assert_eq!(clean_run(&mut host, 200), expected);
 }

@@ -112,7 +112,7 @@ const REFUSED: &[(&str, Setup, Call, &str, &[&str])] = &[
     (
         "terminate before initialization",
         Setup::Instantiated,
-        |h| h.terminate(),
+        |h| h.fmi2Terminate(),
         "fmi2Terminate",
         &["not allowed in state instantiated"],
     ),
