@@ -15,8 +15,7 @@
 #![allow(non_snake_case)]
 
 use crate::args::{out, ptr, ptr_mut, strings, text, In, Mut, Out};
-use crate::functions::Table;
-use crate::instance::{Handle, Instance, Instance3};
+use crate::instance::{Instance, Instance3};
 use crate::states::{FmuStates, StateArg, StateId};
 use fmu::c::{fmi2Boolean, fmi2EventInfo, fmi2String};
 use std::ffi::CStr;
@@ -161,40 +160,51 @@ impl Instance<'_> {
     }
 }
 
-impl<F: Table> FmuStates for Handle<'_, F> {
-    fn get_fmu_state(&self, arg: StateArg) -> (u32, Option<StateId>) {
-        let f = self.f.state_functions().get;
-        // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
-        self.states.with_arg(arg, |p| unsafe { f(self.c, p) })
-    }
+/// [`FmuStates`] of a version's instances: its six FMU-state functions.
+macro_rules! fmu_states {
+    ($($ty:ident: $get:ident $set:ident $free:ident $size:ident $serialize:ident
+        $deserialize:ident;)*) => {$(
+        impl FmuStates for $ty<'_> {
+            fn get_fmu_state(&self, arg: StateArg) -> (u32, Option<StateId>) {
+                // SAFETY: NULL, or a pointer to NULL or to a live state of this instance.
+                self.states.with_arg(arg, |p| unsafe { (self.f.$get)(self.c, p) })
+            }
 
-    fn set_fmu_state(&self, state: Option<StateId>) -> u32 {
-        // SAFETY: NULL or a live state of this instance.
-        unsafe { (self.f.state_functions().set)(self.c, self.states.pointer(state)) }
-    }
+            fn set_fmu_state(&self, state: Option<StateId>) -> u32 {
+                // SAFETY: NULL or a live state of this instance.
+                unsafe { (self.f.$set)(self.c, self.states.pointer(state)) }
+            }
 
-    fn free_fmu_state(&self, arg: StateArg) -> (u32, bool) {
-        let f = self.f.state_functions().free;
-        // SAFETY: as for the get call.
-        let (status, left) = self.states.with_arg(arg, |p| unsafe { f(self.c, p) });
-        (status, left.is_none())
-    }
+            fn free_fmu_state(&self, arg: StateArg) -> (u32, bool) {
+                // SAFETY: as for the get call.
+                let free = self.f.$free;
+                let (status, left) = self.states.with_arg(arg, |p| unsafe { free(self.c, p) });
+                (status, left.is_none())
+            }
 
-    fn serialized_fmu_state_size(&self, state: Option<StateId>, size: Out<usize>) -> u32 {
-        let p = self.states.pointer(state);
-        // SAFETY: NULL or a live state; NULL or a valid out-pointer.
-        unsafe { (self.f.state_functions().size)(self.c, p, out(size)) }
-    }
+            fn serialized_fmu_state_size(&self, state: Option<StateId>, size: Out<usize>) -> u32 {
+                // SAFETY: NULL or a live state; NULL or a valid out-pointer.
+                unsafe { (self.f.$size)(self.c, self.states.pointer(state), out(size)) }
+            }
 
-    fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Mut<u8>) -> u32 {
-        let (p, buffer) = (self.states.pointer(s), ptr_mut(buffer, n));
-        // SAFETY: NULL or a live state; NULL or `n` writable bytes.
-        unsafe { (self.f.state_functions().serialize)(self.c, p, buffer.cast(), n) }
-    }
+            fn serialize_fmu_state(&self, s: Option<StateId>, n: usize, buffer: Mut<u8>) -> u32 {
+                let (p, buffer) = (self.states.pointer(s), ptr_mut(buffer, n).cast());
+                // SAFETY: NULL or a live state; NULL or `n` writable bytes.
+                unsafe { (self.f.$serialize)(self.c, p, buffer, n) }
+            }
 
-    fn deserialize_fmu_state(&self, b: In<u8>, n: usize, arg: StateArg) -> (u32, Option<StateId>) {
-        let (bytes, f) = (ptr(b, n).cast(), self.f.state_functions().deserialize);
-        // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
-        self.states.with_arg(arg, |p| unsafe { f(self.c, bytes, n, p) })
-    }
+            fn deserialize_fmu_state(&self, b: In<u8>, n: usize, a: StateArg)
+                -> (u32, Option<StateId>) {
+                let (bytes, f) = (ptr(b, n).cast(), self.f.$deserialize);
+                // SAFETY: NULL or `n` readable bytes; the state pointer as for the get call.
+                self.states.with_arg(a, |p| unsafe { f(self.c, bytes, n, p) })
+            }
+        }
+    )*};
+}
+fmu_states! {
+    Instance: fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+        fmi2SerializeFMUstate fmi2DeSerializeFMUstate;
+    Instance3: fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize
+        fmi3SerializeFMUState fmi3DeserializeFMUState;
 }

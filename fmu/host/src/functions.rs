@@ -183,31 +183,15 @@ impl Functions3 {
 
 /// A table of an FMU's functions of one FMI version: what [`crate::Handle`] needs of it.
 pub trait Table {
-    /// The version's byte type (`fmi2Byte` is a `char`, `fmi3Byte` a `uint8_t`).
-    type Byte;
     /// `fmi2FreeInstance` or `fmi3FreeInstance`.
     fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
-    /// The six FMU-state functions.
-    fn state_functions(&self) -> StateFunctions<Self::Byte>;
     /// The state of an instance (`fmu::fmi2::instance_state`, `fmu::fmi3::instance_state`).
     fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
 }
 
-/// One version's six FMU-state functions, with the version's byte type `B`: every other
-/// argument has the same C type in both versions.
-pub struct StateFunctions<B> {
-    pub get: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
-    pub set: unsafe extern "C" fn(*mut c_void, *mut c_void) -> u32,
-    pub free: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> u32,
-    pub size: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> u32,
-    pub serialize: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut B, usize) -> u32,
-    pub deserialize: unsafe extern "C" fn(*mut c_void, *const B, usize, *mut *mut c_void) -> u32,
-}
-
 /// `Table` of a table type whose instance functions take `*mut c_void` (both versions').
 macro_rules! table_impl {
-    ($($functions:ident, $byte:ty, $constant:ident: $free:ident $get:ident $set:ident
-        $free_state:ident $size:ident $serialize:ident $deserialize:ident;)*) => {$(
+    ($($functions:ident, $constant:ident, $free:ident;)*) => {$(
         impl $functions {
             /// Every function that takes an instance (FMI 2.0: those without pointers but the
             /// instance, the value and the status functions), then the version's
@@ -228,15 +212,8 @@ macro_rules! table_impl {
         }
 
         impl Table for $functions {
-            type Byte = $byte;
             fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void) {
                 self.$free
-            }
-            fn state_functions(&self) -> StateFunctions<$byte> {
-                let (get, set, free) = (self.$get, self.$set, self.$free_state);
-                let (size, serialize) = (self.$size, self.$serialize);
-                let deserialize = self.$deserialize;
-                StateFunctions { get, set, free, size, serialize, deserialize }
             }
             fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State> {
                 self.instance_state
@@ -244,12 +221,7 @@ macro_rules! table_impl {
         }
     )*};
 }
-table_impl! {
-    Functions, fmu::c::fmi2Byte, FUNCTIONS: fmi2FreeInstance fmi2GetFMUstate fmi2SetFMUstate
-        fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate;
-    Functions3, u8, FUNCTIONS3: fmi3FreeInstance fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState
-        fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState;
-}
+table_impl!(Functions, FUNCTIONS, fmi2FreeInstance; Functions3, FUNCTIONS3, fmi3FreeInstance;);
 
 /// Holds the in-process table of `M` as a constant, so that a reference to it is `'static`.
 struct InProcess<M>(PhantomData<M>);

@@ -152,7 +152,13 @@ impl<'f, F: Table> Handle<'f, F> {
         // SAFETY: `c` is NULL or a live instance of the table's model.
         unsafe { (self.f.instance_state())(self.c) }
     }
+}
 
+/// The FMU-state calls of a test, on either version.
+impl<F: Table> Handle<'_, F>
+where
+    Self: FmuStates,
+{
     /// A new FMU state, kept by this instance.
     ///
     /// # Panics

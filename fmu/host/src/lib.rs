@@ -28,7 +28,7 @@ pub use args::{In, Mut, Out};
 pub use calls::Dependencies;
 pub use clock::thread_cpu_time;
 pub use counting::Counting;
-pub use functions::{Functions, Functions3, StateFunctions, Table};
+pub use functions::{Functions, Functions3, Table};
 pub use instance::{Callbacks, Handle, Instance, Instance3};
 pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};
 pub use states::{FmuStates, StateArg, StateId};
