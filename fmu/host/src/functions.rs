@@ -1,107 +1,22 @@
 //! The tables of a model's FMI 2.0 and FMI 3.0 C functions, filled in process from the layer's
-//! generic functions ([`Functions::in_process`], [`Functions3::in_process`]). Each field is
-//! typed by fmi-sys's `<name>TYPE` alias of the standard's headers (the layer's `tests/abi.rs`
-//! proves its functions have those types). Calls go straight through these pointers: no
-//! wrapper, no dispatch, nothing allocated.
+//! generic functions ([`Functions::in_process`], [`Functions3::in_process`]). The tables are
+//! written from the layer's own list of its functions (`fmu::__fmi2_functions!`,
+//! `fmu::__fmi3_functions!`), each field typed by the function's signature (the layer's
+//! `tests/abi.rs` proves them the standard headers' types). Calls go straight through these
+//! pointers: no wrapper, no dispatch, nothing allocated.
 
-use fmu::c::{fmi2Boolean, fmi2Type};
-use fmu::c::{fmi2CallbackFunctions, fmi2Component, fmi2EventInfo, fmi2Status, fmi2String};
-use fmu::fmi3::c::fmi3Instance;
 use fmu::state::State;
 use fmu::Model;
 use std::marker::PhantomData;
 use std::os::raw::c_void;
 
-/// The function pointer type an fmi-sys `<name>TYPE` alias (an `Option`) holds.
-pub trait Pointer {
-    type F;
+/// A table of an FMU's functions of one FMI version: what [`crate::Handle`] needs of it.
+pub trait Table {
+    /// `fmi2FreeInstance` or `fmi3FreeInstance`.
+    fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
+    /// The state of an instance (`fmu::fmi2::instance_state`, `fmu::fmi3::instance_state`).
+    fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
 }
-
-impl<F> Pointer for Option<F> {
-    type F = F;
-}
-
-/// The function pointer type of fmi-sys's alias `T`.
-type Raw<T> = <T as Pointer>::F;
-
-/// The table `$table` of the functions `$plain` (not generic), `$own` (typed here: they take
-/// the layer's C structs) and `$f` (typed by fmi-sys's aliases) of `fmu::$v`.
-macro_rules! table {
-    ($table:ident, $v:ident, $c:ty; $($plain:ident)*; $($own:ident: $t:ty),*; $($f:ident)*) => {
-        paste::paste! {
-            /// Every function of the version by its C name. Calling one is `unsafe`: the
-            /// pointer rules of the standard apply. Not `Clone` and not constructible outside
-            /// this crate: a table is `'static` (in process), so that the safe calls of the
-            /// instances only ever go through valid pointers.
-            #[allow(non_snake_case)]
-            #[non_exhaustive]
-            pub struct $table {
-                $( pub $plain: Raw<fmi_sys::$v::[<$plain TYPE>]>, )*
-                $( pub $f: Raw<fmi_sys::$v::[<$f TYPE>]>, )*
-                $( pub $own: $t, )*
-                /// The state-machine state of an instance (`fmu::<version>::instance_state`).
-                pub instance_state: unsafe fn($c) -> Option<State>,
-            }
-
-            impl $table {
-                const fn of<M: Model>() -> Self {
-                    Self {
-                        $( $plain: fmu::$v::$plain, )*
-                        $( $f: fmu::$v::$f::<M>, )*
-                        $( $own: fmu::$v::$own::<M>, )*
-                        instance_state: fmu::$v::instance_state::<M>,
-                    }
-                }
-            }
-        }
-    };
-}
-
-table!(Functions, fmi2, fmi2Component; fmi2GetTypesPlatform fmi2GetVersion;
-    fmi2Instantiate: unsafe extern "C" fn(
-        fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean,
-        fmi2Boolean,
-    ) -> fmi2Component,
-    fmi2NewDiscreteStates: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
-    fmi2SetDebugLogging fmi2FreeInstance fmi2SetupExperiment fmi2EnterInitializationMode
-    fmi2ExitInitializationMode fmi2Terminate fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean
-    fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean fmi2SetString fmi2GetFMUstate
-    fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate
-    fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative fmi2EnterEventMode
-    fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep fmi2SetTime fmi2SetContinuousStates
-    fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinuousStates
-    fmi2GetNominalsOfContinuousStates fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
-    fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
-    fmi2GetBooleanStatus fmi2GetStringStatus);
-
-/// The FMI 3.0 functions that take an instance, but `fmi3FreeInstance`, in the layer's order.
-macro_rules! functions3 {
-    ($then:ident!($($args:tt)*)) => {
-        $then! { $($args)*
-            fmi3SetDebugLogging fmi3EnterInitializationMode fmi3ExitInitializationMode
-            fmi3EnterEventMode fmi3Terminate fmi3Reset fmi3GetFloat32 fmi3GetFloat64 fmi3GetInt8
-            fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32 fmi3GetUInt32 fmi3GetInt64
-            fmi3GetUInt64 fmi3GetBoolean fmi3GetString fmi3GetBinary fmi3GetClock fmi3SetFloat32
-            fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32
-            fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean fmi3SetString fmi3SetBinary
-            fmi3SetClock fmi3GetNumberOfVariableDependencies fmi3GetVariableDependencies
-            fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize
-            fmi3SerializeFMUState fmi3DeserializeFMUState fmi3GetDirectionalDerivative
-            fmi3GetAdjointDerivative fmi3EnterConfigurationMode fmi3ExitConfigurationMode
-            fmi3GetIntervalDecimal fmi3GetIntervalFraction fmi3GetShiftDecimal
-            fmi3GetShiftFraction fmi3SetIntervalDecimal fmi3SetIntervalFraction
-            fmi3SetShiftDecimal fmi3SetShiftFraction fmi3EvaluateDiscreteStates
-            fmi3UpdateDiscreteStates fmi3EnterContinuousTimeMode fmi3CompletedIntegratorStep
-            fmi3SetTime fmi3SetContinuousStates fmi3GetContinuousStateDerivatives
-            fmi3GetEventIndicators fmi3GetContinuousStates fmi3GetNominalsOfContinuousStates
-            fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates fmi3EnterStepMode
-            fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition }
-    };
-}
-
-functions3!(table!(Functions3, fmi3, fmi3Instance; fmi3GetVersion; ;
-    fmi3InstantiateModelExchange fmi3InstantiateCoSimulation fmi3InstantiateScheduledExecution
-    fmi3FreeInstance));
 
 /// # Safety
 /// All-zero bits are a valid value of the type: NULL, zero or false.
@@ -139,68 +54,36 @@ macro_rules! call_with {
 }
 call_with!(A B C D E F G H);
 
-/// Each function `$f` of `$table` called with `c` (as [`CallWith`]), then `$free(c)`: each C
-/// name with its status.
-macro_rules! call_each {
-    ($table:expr, $c:expr, $free:ident; $($f:ident)*) => {{
-        let (t, c) = ($table, $c);
-        // SAFETY (every call): the caller's promise.
-        let calls = vec![$( (stringify!($f), unsafe { CallWith::call_with(t.$f, c) }), )*];
-        // SAFETY: as above.
-        unsafe { (t.$free)(c) };
-        calls
-    }};
-}
+/// The table `$table` of `fmu::$v`'s functions, in the form of the layer's list: `plain` (not
+/// generic), `raw` (generic, no status: instantiation and `FreeInstance`), `guarded` (generic,
+/// a status: every function that takes an instance).
+macro_rules! table {
+    ([$table:ident $v:ident $free:ident $constant:ident]
+     plain { $($p:ident($($pa:ident: $pt:ty),*) $(-> $pr:ty)?;)* }
+     raw { $($r:ident<M>($($ra:ident: $rt:ty),*) $(-> $rr:ty)?;)* }
+     guarded { $($g:ident<M>($($ga:ident: $gt:ty),*) -> $gr:ty;)* }) => {
+        /// Every function of the version by its C name. Calling one is `unsafe`: the pointer
+        /// rules of the standard apply. Not `Clone` and not constructible outside this crate:
+        /// a table is `'static` (in process), so that the safe calls of the instances only
+        /// ever go through valid pointers.
+        #[allow(non_snake_case)]
+        #[non_exhaustive]
+        pub struct $table {
+            $( pub $p: unsafe extern "C" fn($($pt),*) $(-> $pr)?, )*
+            $( pub $r: unsafe extern "C" fn($($rt),*) $(-> $rr)?, )*
+            $( pub $g: unsafe extern "C" fn($($gt),*) -> $gr, )*
+            /// The state-machine state of an instance (`fmu::<version>::instance_state`).
+            pub instance_state: unsafe fn(*mut c_void) -> Option<State>,
+        }
 
-impl Functions {
-    /// Calls the functions without pointers but the instance, and the value and status
-    /// functions (NULL arrays of length 0, NULL out-pointers), with `c`, then
-    /// `fmi2FreeInstance(c)`: each C name with its status.
-    ///
-    /// # Safety
-    /// As `Functions3::call_each`: `c` is no FMI 2.0 instance of this FMU.
-    pub(crate) unsafe fn call_each(&self, c: fmi2Component) -> Vec<(&'static str, fmi2Status)> {
-        call_each!(self, c, fmi2FreeInstance;
-            fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
-            fmi2CancelStep fmi2EnterEventMode fmi2EnterContinuousTimeMode fmi2GetReal fmi2SetReal
-            fmi2GetInteger fmi2SetInteger fmi2GetBoolean fmi2SetBoolean fmi2GetString
-            fmi2SetString fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
-            fmi2GetBooleanStatus fmi2GetStringStatus)
-    }
-}
-
-impl Functions3 {
-    /// Calls every function that takes an instance with `c`, and every other argument NULL,
-    /// zero or false, then `fmi3FreeInstance(c)`: each C name with its status.
-    ///
-    /// # Safety
-    /// `c` is NULL or no FMI 3.0 instance at all, but points to 8 readable bytes (the FMU must
-    /// refuse it by its tag without touching anything else).
-    pub(crate) unsafe fn call_each(&self, c: fmi3Instance) -> Vec<(&'static str, u32)> {
-        functions3!(call_each!(self, c, fmi3FreeInstance;))
-    }
-}
-
-/// A table of an FMU's functions of one FMI version: what [`crate::Handle`] needs of it.
-pub trait Table {
-    /// `fmi2FreeInstance` or `fmi3FreeInstance`.
-    fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void);
-    /// The state of an instance (`fmu::fmi2::instance_state`, `fmu::fmi3::instance_state`).
-    fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
-}
-
-/// `Table` of a table type whose instance functions take `*mut c_void` (both versions').
-macro_rules! table_impl {
-    ($($functions:ident, $constant:ident, $free:ident;)*) => {$(
-        impl $functions {
-            /// Every function that takes an instance (FMI 2.0: those without pointers but the
-            /// instance, the value and the status functions), then the version's
-            /// `FreeInstance`, with a NULL instance and every other argument NULL, zero or
-            /// false: each C name with its status (every call must be refused).
-            #[must_use]
-            pub fn each_with_null_instance(&self) -> Vec<(&'static str, u32)> {
-                // SAFETY: NULL.
-                unsafe { self.call_each(std::ptr::null_mut()) }
+        impl $table {
+            pub(super) const fn of<M: Model>() -> Self {
+                Self {
+                    $( $p: fmu::$v::$p, )*
+                    $( $r: fmu::$v::$r::<M>, )*
+                    $( $g: fmu::$v::$g::<M>, )*
+                    instance_state: fmu::$v::instance_state::<M>,
+                }
             }
 
             /// The layer's generic functions for `M`, in this process: a `'static` table (a
@@ -209,9 +92,31 @@ macro_rules! table_impl {
             pub fn in_process<M: Model>() -> &'static Self {
                 &InProcess::<M>::$constant
             }
+
+            /// Calls every function that takes an instance with `c`, and every other argument
+            /// NULL, zero or false, then the version's `FreeInstance(c)`: each C name with its
+            /// status.
+            ///
+            /// # Safety
+            /// `c` is NULL or no instance of this version at all, but points to 8 readable
+            /// bytes (the FMU must refuse it by its tag without touching anything else).
+            pub(crate) unsafe fn call_each(&self, c: *mut c_void) -> Vec<(&'static str, u32)> {
+                // SAFETY (every call): the caller's promise.
+                let calls = vec![$( (stringify!($g), unsafe { self.$g.call_with(c) }), )*];
+                // SAFETY: as above.
+                unsafe { (self.$free)(c) };
+                calls
+            }
+
+            /// [`Self::call_each`] with a NULL instance (every call must be refused).
+            #[must_use]
+            pub fn each_with_null_instance(&self) -> Vec<(&'static str, u32)> {
+                // SAFETY: NULL.
+                unsafe { self.call_each(std::ptr::null_mut()) }
+            }
         }
 
-        impl Table for $functions {
+        impl crate::Table for $table {
             fn free_instance(&self) -> unsafe extern "C" fn(*mut c_void) {
                 self.$free
             }
@@ -219,9 +124,27 @@ macro_rules! table_impl {
                 self.instance_state
             }
         }
-    )*};
+    };
 }
-table_impl!(Functions, FUNCTIONS, fmi2FreeInstance; Functions3, FUNCTIONS3, fmi3FreeInstance;);
+
+/// The FMI 2.0 table, its signatures read with the version's C types in scope.
+mod fmi2 {
+    use super::{CallWith, InProcess, Model, State};
+    use fmu::fmi2::c::*;
+    use std::os::raw::c_void;
+    fmu::__fmi2_functions!(table; Functions fmi2 fmi2FreeInstance FUNCTIONS);
+}
+
+/// The FMI 3.0 table, the same way.
+mod fmi3 {
+    use super::{CallWith, InProcess, Model, State};
+    use fmu::fmi3::c::*;
+    use std::os::raw::c_void;
+    fmu::__fmi3_functions!(table; Functions3 fmi3 fmi3FreeInstance FUNCTIONS3);
+}
+
+pub use fmi2::Functions;
+pub use fmi3::Functions3;
 
 /// Holds the in-process table of `M` as a constant, so that a reference to it is `'static`.
 struct InProcess<M>(PhantomData<M>);
