@@ -23,17 +23,13 @@ fn size(bytes: usize) -> i64 {
     i64::try_from(bytes).unwrap_or(i64::MAX)
 }
 
-// SAFETY: forwards to the system allocator; only counts.
+// SAFETY: forwards to the system allocator; only counts (`alloc_zeroed` is the trait's, on
+// `alloc`).
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         count(size(layout.size()), true);
         // SAFETY: the caller's layout.
         unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count(size(layout.size()), true);
-        // SAFETY: the caller's layout.
-        unsafe { System.alloc_zeroed(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         count(-size(layout.size()), false);
