@@ -108,7 +108,9 @@ macro_rules! table {
                 calls
             }
 
-            /// [`Self::call_each`] with a NULL instance (every call must be refused).
+            /// Every function that takes an instance, then the version's `FreeInstance`, with a
+            /// NULL instance and every other argument NULL, zero or false: each C name with its
+            /// status (every call must be refused).
             #[must_use]
             pub fn each_with_null_instance(&self) -> Vec<(&'static str, u32)> {
                 // SAFETY: NULL.
