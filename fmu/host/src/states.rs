@@ -40,13 +40,13 @@ impl States {
 
     pub(crate) fn keep(&self, p: *mut c_void) -> StateId {
         let mut states = self.0.borrow_mut();
-        if let Some(i) = states.iter().position(|q| q.is_null()) {
-            states[i] = p;
-            StateId(i)
-        } else {
-            states.push(p);
-            StateId(states.len() - 1)
-        }
+        let free = states.iter().position(|q| q.is_null());
+        let i = free.unwrap_or_else(|| {
+            states.push(null_mut());
+            states.len() - 1
+        });
+        states[i] = p;
+        StateId(i)
     }
 
     /// Calls `f` with the `FMUState*` of `arg`; then keeps what the FMU left there: the state
@@ -55,24 +55,20 @@ impl States {
     pub(crate) fn with_arg(
         &self, arg: StateArg, f: impl FnOnce(*mut *mut c_void) -> u32,
     ) -> (u32, Option<StateId>) {
-        match arg {
-            StateArg::Null => (f(null_mut()), None),
-            StateArg::New => {
-                let mut p = null_mut();
-                let status = f(&mut p);
-                (status, (!p.is_null()).then(|| self.keep(p)))
+        let before = match arg {
+            StateArg::Null => return (f(null_mut()), None),
+            StateArg::New => null_mut(),
+            StateArg::Live(id) => self.live(id),
+        };
+        let mut p = before;
+        let status = f(&mut p);
+        if let StateArg::Live(id) = arg {
+            if p == before {
+                return (status, Some(id));
             }
-            StateArg::Live(id) => {
-                let before = self.live(id);
-                let mut p = before;
-                let status = f(&mut p);
-                if p == before {
-                    return (status, Some(id));
-                }
-                self.0.borrow_mut()[id.0] = null_mut();
-                (status, (!p.is_null()).then(|| self.keep(p)))
-            }
+            self.0.borrow_mut()[id.0] = null_mut();
         }
+        (status, (!p.is_null()).then(|| self.keep(p)))
     }
 }
 
