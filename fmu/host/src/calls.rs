@@ -24,43 +24,46 @@ use std::ptr::{null, null_mut};
 /// The four arrays of `fmi3GetVariableDependencies`.
 pub type Dependencies<'a> = (Mut<'a, usize>, Mut<'a, u32>, Mut<'a, usize>, Mut<'a, u32>);
 
-/// `name(parameters) = arguments after the instance;`: the safe call `name` of the table's
-/// function `name`, each argument made of the parameters by [`ptr`], [`ptr_mut`] and [`out`].
+/// `[plain names] name(parameters) = arguments after the instance;`: the safe call `name` of
+/// the table's function `name`, each argument made of the parameters by [`ptr`], [`ptr_mut`]
+/// and [`out`] (a plain name: no argument but the instance).
 macro_rules! calls {
-    ($ty:ident: $($name:ident($($p:tt: $t:ty),*) = $($a:expr),*;)*) => {
-        impl $ty<'_> {$(
-            #[inline]
-            pub fn $name(&self, $($p: $t),*) -> u32 {
-                // SAFETY: each array is NULL or has the elements the FMU is told, each
-                // out-pointer NULL or valid (see the module documentation); `c` is NULL or
-                // a live instance.
-                unsafe { (self.f.$name)(self.c, $($a),*) }
-            }
-        )*}
+    ($ty:ident: [$($plain:ident)*] $($name:ident($($p:tt: $t:ty),*) = $($a:expr),*;)*) => {
+        impl $ty<'_> {
+            $( calls!(@ $plain() = ); )*
+            $( calls!(@ $name($($p: $t),*) = $($a),*); )*
+        }
+    };
+    (@ $name:ident($($p:tt: $t:ty),*) = $($a:expr),*) => {
+        #[inline]
+        pub fn $name(&self, $($p: $t),*) -> u32 {
+            // SAFETY: each array is NULL or has the elements the FMU is told, each out-pointer
+            // NULL or valid (see the module documentation); `c` is NULL or a live instance.
+            unsafe { (self.f.$name)(self.c, $($a),*) }
+        }
     };
 }
 
-calls! { Instance:
-    fmi2SetDebugLogging(on: fmi2Boolean, n: usize, c: In<Option<&CStr>>) =
-        on, n, ptr(strings(c).as_deref(), n);
-    fmi2SetupExperiment(td: fmi2Boolean, tol: f64, t: f64, sd: fmi2Boolean, s: f64) =
-        td, tol, t, sd, s;
-    fmi2EnterInitializationMode() = ;
-    fmi2ExitInitializationMode() = ;
-    fmi2Terminate() = ;
-    fmi2Reset() = ;
-    fmi2CancelStep() = ;
-    fmi2EnterEventMode() = ;
-    fmi2EnterContinuousTimeMode() = ;
+/// [`calls!`] with the calls of the same C shape in both versions (`$b`: the version's boolean):
+/// debug logging, the experiment, the Model Exchange time, states and reads of `n` reals.
+macro_rules! both {
+    ($ty:ident, $b:ty: $logging:ident $experiment:ident $completed:ident $time:ident $states:ident
+     [$($read:ident)*] $($rest:tt)*) => { calls! { $ty: $($rest)*
+        $logging(on: $b, n: usize, c: In<Option<&CStr>>) = on, n, ptr(strings(c).as_deref(), n);
+        $experiment(td: $b, tol: f64, t: f64, sd: $b, s: f64) = td, tol, t, sd, s;
+        $completed(p: $b, e: Out<$b>, t: Out<$b>) = p, out(e), out(t);
+        $time(time: f64) = time;
+        $states(x: In<f64>, n: usize) = ptr(x, n), n;
+        $( $read(x: Mut<f64>, n: usize) = ptr_mut(x, n), n; )*
+    } };
+}
+
+both! { Instance, fmi2Boolean: fmi2SetDebugLogging fmi2SetupExperiment
+    fmi2CompletedIntegratorStep fmi2SetTime fmi2SetContinuousStates [fmi2GetDerivatives
+    fmi2GetEventIndicators fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates]
+    [fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+    fmi2CancelStep fmi2EnterEventMode fmi2EnterContinuousTimeMode]
     fmi2NewDiscreteStates(info: Out<fmi2EventInfo>) = out(info);
-    fmi2CompletedIntegratorStep(p: fmi2Boolean, e: Out<fmi2Boolean>, t: Out<fmi2Boolean>) =
-        p, out(e), out(t);
-    fmi2SetTime(time: f64) = time;
-    fmi2SetContinuousStates(x: In<f64>, n: usize) = ptr(x, n), n;
-    fmi2GetDerivatives(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi2GetEventIndicators(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi2GetContinuousStates(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi2GetNominalsOfContinuousStates(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
     fmi2DoStep(t: f64, h: f64, no_prior: fmi2Boolean) = t, h, no_prior;
     fmi2GetReal(vr: In<u32>, n: usize, v: Mut<f64>) = ptr(vr, n), n, ptr_mut(v, n);
     fmi2SetReal(vr: In<u32>, n: usize, v: In<f64>) = ptr(vr, n), n, ptr(v, n);
@@ -82,20 +85,13 @@ calls! { Instance:
     fmi2GetBooleanStatus(kind: u32, v: Out<fmi2Boolean>) = kind, out(v);
 }
 
-calls! { Instance3:
-    fmi3SetDebugLogging(on: bool, n: usize, c: In<Option<&CStr>>) =
-        on, n, ptr(strings(c).as_deref(), n);
-    fmi3EnterInitializationMode(td: bool, tol: f64, t: f64, sd: bool, s: f64) =
-        td, tol, t, sd, s;
-    fmi3ExitInitializationMode() = ;
-    fmi3EnterEventMode() = ;
-    fmi3Terminate() = ;
-    fmi3Reset() = ;
-    fmi3EnterConfigurationMode() = ;
-    fmi3ExitConfigurationMode() = ;
-    fmi3EvaluateDiscreteStates() = ;
-    fmi3EnterContinuousTimeMode() = ;
-    fmi3EnterStepMode() = ;
+both! { Instance3, bool: fmi3SetDebugLogging fmi3EnterInitializationMode
+    fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates
+    [fmi3GetContinuousStateDerivatives fmi3GetEventIndicators fmi3GetContinuousStates
+    fmi3GetNominalsOfContinuousStates]
+    [fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset
+    fmi3EnterConfigurationMode fmi3ExitConfigurationMode fmi3EvaluateDiscreteStates
+    fmi3EnterContinuousTimeMode fmi3EnterStepMode]
     fmi3DoStep((t, h, no_prior): (f64, f64, bool), e: Out<bool>, ts: Out<bool>, er: Out<bool>,
         last: Out<f64>) = t, h, no_prior, out(e), out(ts), out(er), out(last);
     fmi3GetDirectionalDerivative((u, nu): (In<u32>, usize), (k, nk): (In<u32>, usize),
@@ -106,13 +102,6 @@ calls! { Instance3:
         ptr(u, nu), nu, ptr(k, nk), nk, ptr(s, ns), ns, ptr_mut(o, no), no;
     fmi3UpdateDiscreteStates([a, b, c, d, e]: [Out<bool>; 5], next: Out<f64>) =
         out(a), out(b), out(c), out(d), out(e), out(next);
-    fmi3CompletedIntegratorStep(p: bool, e: Out<bool>, t: Out<bool>) = p, out(e), out(t);
-    fmi3SetTime(time: f64) = time;
-    fmi3SetContinuousStates(x: In<f64>, n: usize) = ptr(x, n), n;
-    fmi3GetContinuousStateDerivatives(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi3GetEventIndicators(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi3GetContinuousStates(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
-    fmi3GetNominalsOfContinuousStates(x: Mut<f64>, n: usize) = ptr_mut(x, n), n;
     fmi3GetNumberOfContinuousStates(n: Out<usize>) = out(n);
     fmi3GetNumberOfEventIndicators(n: Out<usize>) = out(n);
     fmi3GetOutputDerivatives(vr: In<u32>, nvr: usize, orders: In<i32>, v: Mut<f64>, n: usize) =
@@ -124,7 +113,7 @@ calls! { Instance3:
 
 /// `fmi3Get<Type>` and `fmi3Set<Type>`: `nvr` value references, `n` values.
 macro_rules! values3 {
-    ($($get:ident $set:ident: $t:ty),*) => { calls! { Instance3: $(
+    ($($get:ident $set:ident: $t:ty),*) => { calls! { Instance3: [] $(
         $get(vr: In<u32>, nvr: usize, v: Mut<$t>, n: usize) = ptr(vr, nvr), nvr, ptr_mut(v, n), n;
         $set(vr: In<u32>, nvr: usize, v: In<$t>, n: usize) = ptr(vr, nvr), nvr, ptr(v, n), n;
     )* } };
