@@ -43,8 +43,11 @@ pub(crate) fn strings(a: In<Option<&CStr>>) -> Option<Vec<*const c_char>> {
     a.map(|a| a.iter().copied().map(c_str).collect())
 }
 
-/// A string the FMU returned, copied (NULL as `None`).
-pub(crate) fn text(p: *const c_char) -> Option<String> {
-    // SAFETY: the FMU returns NULL or a NUL-terminated string valid until its next call.
+/// A string the FMU returned or passed, copied (NULL as `None`).
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string.
+pub(crate) unsafe fn text(p: *const c_char) -> Option<String> {
+    // SAFETY: the caller's promise.
     (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }

@@ -131,7 +131,8 @@ impl Instance<'_> {
         // SAFETY: NULL or arrays of `n` elements.
         let status = unsafe { (self.f.fmi2GetString)(self.c, ptr(vr, n), n, p) };
         for (v, p) in value.into_iter().flatten().zip(raw.into_iter().flatten()) {
-            *v = text(p);
+            // SAFETY: NULL (as set above) or a string the FMU returned, valid until its next call.
+            *v = unsafe { text(p) };
         }
         status
     }
@@ -143,7 +144,8 @@ impl Instance<'_> {
         // SAFETY: NULL or a valid out-pointer.
         let status = unsafe { (self.f.fmi2GetStringStatus)(self.c, kind, target) };
         if let Some(v) = value {
-            *v = text(p);
+            // SAFETY: as for `fmi2GetString`.
+            *v = unsafe { text(p) };
         }
         status
     }

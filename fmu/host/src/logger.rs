@@ -3,7 +3,6 @@
 //! the instance's `componentEnvironment`.
 
 use fmu::c::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2String};
-use std::ffi::CStr;
 use std::os::raw::{c_char, c_uint, c_void};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -89,13 +88,10 @@ impl Sink {
     }
 }
 
+/// A string the FMU passed ("<NULL>" for NULL).
 fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".into()
-    } else {
-        // SAFETY: the FMU passes NUL-terminated strings (the tests that read them check it).
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
+    // SAFETY: the FMU passes NUL-terminated strings (the tests that read them check it).
+    unsafe { crate::args::text(p) }.unwrap_or_else(|| "<NULL>".into())
 }
 
 /// Called by the C logger with the formatted message.
