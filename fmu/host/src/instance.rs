@@ -287,7 +287,8 @@ impl<'f> Instance<'f> {
         self.check(self.setup(0.0, None), "fmi2SetupExperiment");
         self.check(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode");
         self.check(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode");
-        assert!(self.state().is_none_or(|s| s == State::ReadyToStep));
+        let state = self.state();
+        assert!(state.is_none_or(|s| s == State::ReadyToStep), "after initialization: {state:?}");
     }
 
     /// `fmi2SetupExperiment` without tolerance, then `fmi2EnterInitializationMode`.
