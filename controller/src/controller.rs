@@ -271,17 +271,19 @@ impl Controller {
 }
 
 impl Model for Controller {
-    const INFO: ModelInfo = ModelInfo::new(
-        "FtsmcController",
-        "Fast terminal sliding mode controller with fixed-time integral manifolds \
-         (and the conventional SMC baseline) for two connected inverted pendulums \
-         on carts, as a sampled co-simulation controller",
-        DefaultExperiment::new(0.0, 10.0, 1e-4),
-    )
-    .author("ftsmc-fmu contributors")
-    .version(env!("CARGO_PKG_VERSION"))
-    .license("MIT OR Apache-2.0")
-    .types(&[CONTROL_LAW, INTEGRAL_START]);
+    const INFO: ModelInfo = ModelInfo {
+        author: "ftsmc-fmu contributors",
+        version: env!("CARGO_PKG_VERSION"),
+        license: "MIT OR Apache-2.0",
+        types: &[CONTROL_LAW, INTEGRAL_START],
+        ..ModelInfo::new(
+            "FtsmcController",
+            "Fast terminal sliding mode controller with fixed-time integral manifolds \
+             (and the conventional SMC baseline) for two connected inverted pendulums \
+             on carts, as a sampled co-simulation controller",
+            DefaultExperiment::new(0.0, 10.0, 1e-4),
+        )
+    };
 
     fn variables() -> &'static [Variable] {
         &vr::VARIABLES

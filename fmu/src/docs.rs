@@ -9,7 +9,7 @@ use crate::version::Fmi;
 use crate::Model;
 use std::fmt::Write as _;
 
-/// The initial (as written in the model description), type, start, unit, min, max and
+/// The initial (as the model description writes it), type, start, unit, min, max and
 /// description cells of `v`'s row, unescaped; enumeration starts name their item, and a
 /// derivative's description the state it belongs to (unless it already says so).
 fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
@@ -36,7 +36,7 @@ fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
         Some(state) => format!("{} (der({state}))", v.description),
         None => v.description.to_owned(),
     };
-    let initial = xml::written_initial(v).map_or("", xml::initial_name);
+    let initial = xml::effective_initial(v).map_or("", xml::initial_name);
     let (unit, min, max) = (v.unit.unwrap_or("").to_owned(), bound(v.min), bound(v.max));
     [initial.into(), ty, start, unit, min, max, description]
 }

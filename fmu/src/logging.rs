@@ -13,10 +13,8 @@
 //!   message as its argument, so that a `%` in a message is never read as a conversion.
 //! - A null logger means no logging at all.
 
-use crate::c::{
-    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
-    fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
-};
+use crate::c::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::status::{DISCARD, ERROR, FATAL, OK, WARNING};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 
@@ -39,84 +37,66 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// A category of [`LOG_CATEGORIES`], by position.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
-    StatusWarning = 0,
-    StatusDiscard = 1,
-    StatusError = 2,
-    StatusFatal = 3,
-    Events = 4,
-    All = 5,
+    StatusWarning,
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    Events,
+    All,
 }
 
-const CATEGORY_COUNT: usize = 6;
-
-impl Category {
-    const fn c_name(self) -> &'static CStr {
-        match self {
-            Self::StatusWarning => c"logStatusWarning",
-            Self::StatusDiscard => c"logStatusDiscard",
-            Self::StatusError => c"logStatusError",
-            Self::StatusFatal => c"logStatusFatal",
-            Self::Events => c"logEvents",
-            Self::All => c"logAll",
-        }
-    }
-}
+/// The categories that are sent whatever the settings.
+const ALWAYS: u8 = 1 << Category::StatusError as u8 | 1 << Category::StatusFatal as u8;
 
 /// Which categories debug logging currently sends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LogSettings {
     pub logging_on: bool,
-    enabled: [bool; CATEGORY_COUNT],
-    /// `sends(Category::All)`, kept so that the call trace every FMI function checks is one
-    /// byte (the fields are only changed by `new` and `set`).
-    traces: bool,
+    /// Bit `c` is set when category `c` is sent, so that the call trace every FMI function
+    /// checks is one test of one byte (only `new` and `set` change the fields).
+    sent: u8,
 }
 
 impl LogSettings {
     /// `loggingOn` of `fmi2Instantiate`: every category, on or off.
     #[must_use]
     pub const fn new(logging_on: bool) -> Self {
-        Self { logging_on, enabled: [true; CATEGORY_COUNT], traces: logging_on }
+        Self { logging_on, sent: if logging_on { u8::MAX } else { ALWAYS } }
     }
 
     /// `fmi2SetDebugLogging(loggingOn, categories)`: an empty list means every category.
     /// Refuses (changing nothing) a name that is not in [`LOG_CATEGORIES`].
     pub fn set(&mut self, logging_on: bool, categories: &[&[u8]]) -> Result<(), String> {
-        let mut enabled = [categories.is_empty(); CATEGORY_COUNT];
+        let mut enabled = if categories.is_empty() { u8::MAX } else { 0 };
         for name in categories {
-            match LOG_CATEGORIES.iter().position(|(n, _)| n.as_bytes() == *name) {
-                Some(i) => enabled[i] = true,
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(format!(
-                        "unknown log category '{}' (expected one of {})",
-                        String::from_utf8_lossy(name),
-                        known.join(", ")
-                    ));
-                }
-            }
+            let Some(i) = LOG_CATEGORIES.iter().position(|(n, _)| n.as_bytes() == *name) else {
+                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                return Err(format!(
+                    "unknown log category '{}' (expected one of {})",
+                    String::from_utf8_lossy(name),
+                    known.join(", ")
+                ));
+            };
+            enabled |= 1 << i;
         }
-        if enabled[Category::All as usize] {
-            enabled = [true; CATEGORY_COUNT];
+        if enabled & 1 << Category::All as u8 != 0 {
+            enabled = u8::MAX;
         }
-        *self = Self { logging_on, enabled, traces: logging_on && enabled[Category::All as usize] };
+        *self = Self { logging_on, sent: if logging_on { enabled | ALWAYS } else { ALWAYS } };
         Ok(())
     }
 
-    /// Whether the `logAll` call trace is sent (if there is a logger): one load.
+    /// Whether the `logAll` call trace is sent (if there is a logger): one test.
     #[must_use]
     #[inline(always)]
     pub const fn traces_calls(&self) -> bool {
-        self.traces
+        self.sends(Category::All)
     }
 
     #[must_use]
     #[inline]
     pub const fn sends(&self, category: Category) -> bool {
-        match category {
-            Category::StatusError | Category::StatusFatal => true,
-            _ => self.logging_on && self.enabled[category as usize],
-        }
+        self.sent & 1 << category as u8 != 0
     }
 }
 
@@ -162,36 +142,36 @@ impl Logger {
     /// otherwise.
     #[inline]
     pub fn log(&self, category: Category, message: impl FnOnce() -> String) {
-        if matches!(self.callback, Callback::Fmi2(None) | Callback::Fmi3(None)) {
-            return;
+        if !matches!(self.callback, Callback::Fmi2(None) | Callback::Fmi3(None))
+            && self.settings.sends(category)
+        {
+            self.send(category, message());
         }
-        if !self.settings.sends(category) {
-            return;
-        }
-        let status = match category {
-            Category::StatusWarning => fmi2Status_fmi2Warning,
-            Category::StatusDiscard => fmi2Status_fmi2Discard,
-            Category::StatusError => fmi2Status_fmi2Error,
-            Category::StatusFatal => fmi2Status_fmi2Fatal,
-            Category::Events | Category::All => fmi2Status_fmi2OK,
-        };
-        self.send(status, category, message());
     }
 
     /// Calls the host's logger with `message`: an FMI 2.0 one with format `"%s"` and the
     /// message as its one argument. The status numbers of both versions are the same (FMI 3.0
     /// has no fmi2Pending).
-    fn send(&self, status: fmi2Status, category: Category, message: String) {
+    fn send(&self, category: Category, message: String) {
+        let status = match category {
+            Category::StatusWarning => WARNING,
+            Category::StatusDiscard => DISCARD,
+            Category::StatusError => ERROR,
+            Category::StatusFatal => FATAL,
+            Category::Events | Category::All => OK,
+        };
         // A NUL inside the message would cut it short in C; show it instead.
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-        let category = category.c_name().as_ptr();
+        let category = CString::new(LOG_CATEGORIES[category as usize].0).unwrap_or_default();
+        let category = category.as_ptr();
         match self.callback {
             // SAFETY: every pointer is a valid NUL-terminated string that outlives the call,
             // and the format "%s" consumes exactly the one `char *` argument passed.
             Callback::Fmi2(Some(callback)) => unsafe {
+                let name = self.instance_name.as_ptr();
                 callback(
                     self.environment,
-                    self.instance_name.as_ptr(),
+                    name,
                     status,
                     category,
                     c"%s".as_ptr(),

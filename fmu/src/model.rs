@@ -22,12 +22,6 @@ impl DefaultExperiment {
     pub const fn new(start_time: f64, stop_time: f64, step_size: f64) -> Self {
         Self { start_time, stop_time, step_size, tolerance: None }
     }
-
-    #[must_use]
-    pub const fn tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = Some(tolerance);
-        self
-    }
 }
 
 /// Co-simulation capabilities that differ between models. The others are the same for every
@@ -48,6 +42,17 @@ pub struct Capabilities {
     pub model_exchange: bool,
 }
 
+impl Capabilities {
+    /// None of the optional capabilities; a model names those it has over these:
+    /// `Capabilities { model_exchange: true, ..Capabilities::NONE }`.
+    pub const NONE: Self = Self {
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        provides_directional_derivative: false,
+        model_exchange: false,
+    };
+}
+
 /// The model-level attributes of `modelDescription.xml`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelInfo {
@@ -62,7 +67,8 @@ pub struct ModelInfo {
     pub capabilities: Capabilities,
 }
 
-/// A declaration reads `ModelInfo::new(..).author(..).version(..)`, naming what the model has.
+/// A declaration names what its model has over [`ModelInfo::new`]'s defaults:
+/// `ModelInfo { author: "..", ..ModelInfo::new(..) }`.
 impl ModelInfo {
     /// A model with no author, version, license or enumeration types (absent from the model
     /// description) and none of the optional capabilities.
@@ -79,61 +85,8 @@ impl ModelInfo {
             license: "",
             default_experiment,
             types: &[],
-            capabilities: Capabilities {
-                can_interpolate_inputs: false,
-                max_output_derivative_order: 0,
-                provides_directional_derivative: false,
-                model_exchange: false,
-            },
+            capabilities: Capabilities::NONE,
         }
-    }
-
-    #[must_use]
-    pub const fn author(mut self, author: &'static str) -> Self {
-        self.author = author;
-        self
-    }
-
-    #[must_use]
-    pub const fn version(mut self, version: &'static str) -> Self {
-        self.version = version;
-        self
-    }
-
-    #[must_use]
-    pub const fn license(mut self, license: &'static str) -> Self {
-        self.license = license;
-        self
-    }
-
-    #[must_use]
-    pub const fn types(mut self, types: &'static [EnumType]) -> Self {
-        self.types = types;
-        self
-    }
-
-    #[must_use]
-    pub const fn can_interpolate_inputs(mut self) -> Self {
-        self.capabilities.can_interpolate_inputs = true;
-        self
-    }
-
-    #[must_use]
-    pub const fn max_output_derivative_order(mut self, order: u32) -> Self {
-        self.capabilities.max_output_derivative_order = order;
-        self
-    }
-
-    #[must_use]
-    pub const fn provides_directional_derivative(mut self) -> Self {
-        self.capabilities.provides_directional_derivative = true;
-        self
-    }
-
-    #[must_use]
-    pub const fn model_exchange(mut self) -> Self {
-        self.capabilities.model_exchange = true;
-        self
     }
 }
 
@@ -177,6 +130,29 @@ impl Values {
         self.reals[vr as usize] = value;
     }
 
+    /// The integer or enumeration value of `vr`.
+    #[must_use]
+    #[inline]
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.integers[vr as usize]
+    }
+
+    #[must_use]
+    #[inline]
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.integer(vr) != 0
+    }
+
+    #[inline]
+    pub fn set_integer(&mut self, vr: u32, value: i32) {
+        self.integers[vr as usize] = value;
+    }
+
+    #[inline]
+    pub fn set_boolean(&mut self, vr: u32, value: bool) {
+        self.set_integer(vr, value.into());
+    }
+
     /// The real values, indexed by value reference (the cheap accept tests, which must not
     /// panic).
     #[inline]
@@ -189,43 +165,14 @@ impl Values {
         &mut self.reals
     }
 
-    /// The integer or enumeration value of `vr`.
-    #[must_use]
-    #[inline]
-    pub fn integer(&self, vr: u32) -> i32 {
-        self.integers[vr as usize]
-    }
-
-    #[inline]
-    pub fn set_integer(&mut self, vr: u32, value: i32) {
-        self.integers[vr as usize] = value;
-    }
-
-    #[must_use]
-    #[inline]
-    pub fn boolean(&self, vr: u32) -> bool {
-        self.integers[vr as usize] != 0
-    }
-
-    #[inline]
-    pub fn set_boolean(&mut self, vr: u32, value: bool) {
-        self.integers[vr as usize] = i32::from(value);
-    }
-
     /// The number of variables these values are for (the layer checks a deserialized FMU
     /// state against the declaration with it).
-    #[must_use]
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         if self.reals.len() == self.integers.len() {
             self.reals.len()
         } else {
             usize::MAX
         }
-    }
-
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 
@@ -266,18 +213,12 @@ impl InputDerivatives {
     }
 
     /// The number of variables these derivatives are for (see [`Values::len`]).
-    #[must_use]
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         if self.first.len() == self.second.len() {
             self.first.len()
         } else {
             usize::MAX
         }
-    }
-
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     /// Forgets every derivative: they hold for one step only.

@@ -34,23 +34,14 @@ pub enum Initial {
     Calculated,
 }
 
-/// The FMI type of a variable, with its start value where it has one.
+/// The FMI type of a variable, with its start value where it has one; an enumeration's
+/// `type_name` names an [`EnumType`] of the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
-    Real {
-        start: Option<f64>,
-    },
-    Integer {
-        start: Option<i32>,
-    },
-    Boolean {
-        start: Option<bool>,
-    },
-    /// An enumeration; `type_name` names an [`EnumType`] of the model.
-    Enumeration {
-        type_name: &'static str,
-        start: Option<i32>,
-    },
+    Real { start: Option<f64> },
+    Integer { start: Option<i32> },
+    Boolean { start: Option<bool> },
+    Enumeration { type_name: &'static str, start: Option<i32> },
 }
 
 /// An enumeration type (`TypeDefinitions/SimpleType/Enumeration`).

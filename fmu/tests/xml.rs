@@ -6,8 +6,8 @@ mod common;
 
 use fmu::xml::{self, DeclarationError, Unknown};
 use fmu::{
-    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Initial, Kind, ModelInfo,
-    Variability, Variable,
+    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Fmi, Initial, Kind,
+    ModelInfo, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -392,7 +392,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         [8, 4, 4, 4, 12]
     );
     assert!(parts[2].starts_with('8'), "version 8");
-    assert_eq!(g, xml::describe_guid(&INFO, &vr::VARIABLES).unwrap());
+    assert_eq!(g, xml::identity(Fmi::V2, &INFO, &vr::VARIABLES).unwrap());
     assert_eq!(g, xml::guid::<TestModel>(), "cached value");
 
     // Every kind of change of the interface changes the GUID.
@@ -419,7 +419,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
     changes.push(v);
     let mut guids = vec![g.clone()];
     for c in &changes {
-        let other = xml::describe_guid(&INFO, c).unwrap();
+        let other = xml::identity(Fmi::V2, &INFO, c).unwrap();
         assert!(!guids.contains(&other), "{other} repeats");
         guids.push(other);
     }
@@ -427,7 +427,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         version: "1.2.4",
         ..INFO
     };
-    assert_ne!(g, xml::describe_guid(&info, &vr::VARIABLES).unwrap());
+    assert_ne!(g, xml::identity(Fmi::V2, &info, &vr::VARIABLES).unwrap());
     let info = ModelInfo {
         default_experiment: DefaultExperiment {
             stop_time: 3.0,
@@ -435,7 +435,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         },
         ..INFO
     };
-    assert_ne!(g, xml::describe_guid(&info, &vr::VARIABLES).unwrap());
+    assert_ne!(g, xml::identity(Fmi::V2, &info, &vr::VARIABLES).unwrap());
 }
 
 #[test]

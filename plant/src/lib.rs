@@ -10,8 +10,8 @@
 pub mod integrator;
 
 use fmu::{
-    DefaultExperiment, InputDerivatives, Model, ModelError, ModelInfo, ModelResult, Step, Values,
-    Variable,
+    Capabilities, DefaultExperiment, InputDerivatives, Model, ModelError, ModelInfo, ModelResult,
+    Step, Values, Variable,
 };
 use integrator::{Failure, Integrator, Point, Policy, Stages, Tolerances, MAX_STEPS};
 use nalgebra::Vector2;
@@ -233,19 +233,23 @@ impl Plant {
 }
 
 impl Model for Plant {
-    const INFO: ModelInfo = ModelInfo::new(
-        "TcipcPlant",
-        "Two connected inverted pendulums on carts (eq. 1), integrated \
-         by an adaptive embedded Runge-Kutta pair inside each communication step",
-        DefaultExperiment::new(0.0, 10.0, 1e-3),
-    )
-    .author("tcipc contributors")
-    .version(env!("CARGO_PKG_VERSION"))
-    .license("MIT OR Apache-2.0")
-    .can_interpolate_inputs()
-    .max_output_derivative_order(1)
-    .provides_directional_derivative()
-    .model_exchange();
+    const INFO: ModelInfo = ModelInfo {
+        author: "tcipc contributors",
+        version: env!("CARGO_PKG_VERSION"),
+        license: "MIT OR Apache-2.0",
+        capabilities: Capabilities {
+            can_interpolate_inputs: true,
+            max_output_derivative_order: 1,
+            provides_directional_derivative: true,
+            model_exchange: true,
+        },
+        ..ModelInfo::new(
+            "TcipcPlant",
+            "Two connected inverted pendulums on carts (eq. 1), integrated \
+             by an adaptive embedded Runge-Kutta pair inside each communication step",
+            DefaultExperiment::new(0.0, 10.0, 1e-3),
+        )
+    };
 
     fn variables() -> &'static [Variable] {
         &vr::VARIABLES

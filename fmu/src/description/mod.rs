@@ -28,12 +28,9 @@ mod units;
 mod writer;
 
 pub use check::DeclarationError;
-pub use render::{describe, describe_fmi3, describe_guid, guid, identity, instantiation_token};
-pub use render::{model_description, try_model_description};
-pub use rules::{
-    allowed_initials, causality_name, combination_allowed, effective_initial, initial_name,
-    start_text, type_name, variability_name, written_initial,
-};
+pub use render::{describe, describe_fmi3, guid, identity, instantiation_token, model_description};
+pub use rules::variability_name;
+pub use rules::{causality_name, effective_initial, initial_name, start_text, type_name};
 pub use structure::{model_structure, ModelStructure, Unknown};
 pub use units::{base_unit, BaseUnit, UNITS};
-pub use writer::{attr, attr_opt, escape, real};
+pub use writer::{attr, escape, real};

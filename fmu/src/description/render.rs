@@ -10,8 +10,8 @@
 //! state of one version is refused by the other).
 
 use super::check::DeclarationError;
-use super::rules::written_initial;
-use super::rules::{causality_name, initial_name, start_text, type_name, variability_name};
+use super::rules::variability_name;
+use super::rules::{causality_name, effective_initial, initial_name, start_text, type_name};
 use super::structure::Structure;
 use super::units::base_unit;
 use super::writer::{attr, attr_opt, escape, real};
@@ -35,15 +35,11 @@ const GENERATION_TOOL: [&str; 2] =
 /// is written or packaged, so a broken declaration never ships.
 #[must_use]
 pub fn model_description<M: Model>() -> String {
-    try_model_description::<M>().unwrap_or_else(|e| panic!("{e}"))
+    describe(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The `modelDescription.xml` of `M`, or every problem of its declaration.
-pub fn try_model_description<M: Model>() -> Result<String, DeclarationError> {
-    describe(&M::INFO, M::variables())
-}
-
-/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order).
+/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order),
+/// or every problem of its declaration.
 pub fn describe(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
     describe_in(Fmi::V2, info, variables)
 }
@@ -56,11 +52,6 @@ pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String,
 fn describe_in(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
     let s = Structure::check(info, vars)?;
     Ok(render(&s, fmi, &guid_of_text(&render(&s, fmi, ""))))
-}
-
-/// The GUID of the model `info` with `variables`: see [`guid`].
-pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    identity(Fmi::V2, info, variables)
 }
 
 /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `info` with the variables `vars`.
@@ -279,7 +270,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         attr_opt(&mut o, "description", v.description);
         attr(&mut o, "causality", causality_name(v.causality));
         attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = written_initial(v) {
+        if let Some(init) = effective_initial(v) {
             attr(&mut o, "initial", initial_name(init));
         }
         if v2 {

@@ -44,47 +44,22 @@ pub fn effective_initial(v: &Variable) -> Option<Initial> {
     v.initial.or(allowed_initials(v.causality, v.variability).first().copied())
 }
 
-/// The `initial` attribute the model description writes for `v`: the effective one, where
-/// section 2.2.7 allows an `initial` at all.
-#[must_use]
-pub fn written_initial(v: &Variable) -> Option<Initial> {
-    let allowed = !allowed_initials(v.causality, v.variability).is_empty();
-    effective_initial(v).filter(|_| allowed)
-}
-
-/// The FMI name of a causality.
+/// The FMI name of a causality (the names in the order of the enumeration's variants).
 #[must_use]
 pub const fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
+    ["parameter", "calculatedParameter", "input", "output", "local", "independent"][c as usize]
 }
 
 /// The FMI name of a variability.
 #[must_use]
 pub const fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
+    ["constant", "fixed", "tunable", "discrete", "continuous"][v as usize]
 }
 
 /// The FMI name of an initial.
 #[must_use]
 pub const fn initial_name(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
+    ["exact", "approx", "calculated"][i as usize]
 }
 
 /// The element name of a variable's type.

@@ -5,8 +5,8 @@
 
 use fmu::c::*;
 use fmu::{
-    Causality, DefaultExperiment, EnumType, Kind, Model, ModelError, ModelInfo, ModelResult, Step,
-    Values, Variability, Variable,
+    Capabilities, Causality, DefaultExperiment, EnumType, Kind, Model, ModelError, ModelInfo,
+    ModelResult, Step, Values, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
@@ -65,10 +65,12 @@ pub const fn test_model(
     stop_time: f64,
 ) -> ModelInfo {
     let experiment = DefaultExperiment::new(0.0, stop_time, 0.1);
-    ModelInfo::new(model_identifier, description, experiment)
-        .author("tests")
-        .version("1")
-        .license("MIT")
+    ModelInfo {
+        author: "tests",
+        version: "1",
+        license: "MIT",
+        ..ModelInfo::new(model_identifier, description, experiment)
+    }
 }
 
 thread_local! {
@@ -91,11 +93,16 @@ impl Osc {
 }
 
 impl Model for Osc {
-    const INFO: ModelInfo = test_model("Osc", "Damped oscillator", 10.0)
-        .types(&[METHOD])
-        .can_interpolate_inputs()
-        .max_output_derivative_order(2)
-        .provides_directional_derivative();
+    const INFO: ModelInfo = ModelInfo {
+        types: &[METHOD],
+        capabilities: Capabilities {
+            can_interpolate_inputs: true,
+            max_output_derivative_order: 2,
+            provides_directional_derivative: true,
+            ..Capabilities::NONE
+        },
+        ..test_model("Osc", "Damped oscillator", 10.0)
+    };
 
     fn variables() -> &'static [Variable] {
         &vr::VARIABLES

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use super::common::test_model;
-use fmu::{Model, ModelInfo, ModelResult, Step, Values, Variable};
+use fmu::{Capabilities, Model, ModelInfo, ModelResult, Step, Values, Variable};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 
@@ -38,13 +38,14 @@ impl Spring {
 }
 
 impl Model for Spring {
-    const INFO: ModelInfo = test_model("Spring", "A spring with a time-dependent force", 1.0)
-        .provides_directional_derivative()
-        .model_exchange();
-
-    fn variables() -> &'static [Variable] {
-        &vr::VARIABLES
-    }
+    const INFO: ModelInfo = ModelInfo {
+        capabilities: Capabilities {
+            provides_directional_derivative: true,
+            model_exchange: true,
+            ..Capabilities::NONE
+        },
+        ..test_model("Spring", "A spring with a time-dependent force", 1.0)
+    };
 
     fn new() -> Self {
         assert!(
@@ -52,6 +53,10 @@ impl Model for Spring {
             "Spring::new asked to panic"
         );
         Self
+    }
+
+    fn variables() -> &'static [Variable] {
+        &vr::VARIABLES
     }
 
     fn initialize(&mut self, values: &mut Values, t0: f64) -> ModelResult {
