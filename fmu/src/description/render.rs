@@ -14,7 +14,7 @@ use super::rules::variability_name;
 use super::rules::{causality_name, effective_initial, initial_name, start_text, type_name};
 use super::structure::Structure;
 use super::units::base_unit;
-use super::writer::{attr, attr_opt, escape, real};
+use super::writer::{attr, real, tag};
 use crate::logging::LOG_CATEGORIES;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
@@ -195,7 +195,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         o.push_str("  <UnitDefinitions>\n");
         for &name in &s.units {
             let Some(b) = base_unit(name) else { continue };
-            let _ = write!(o, "    <Unit name=\"{}\">\n      <BaseUnit", escape(name));
+            tag(&mut o, "    <Unit", &[("name", name)], ">\n      <BaseUnit");
             b.write_attributes(&mut o);
             o.push_str("/>\n    </Unit>\n");
         }
@@ -209,24 +209,17 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
     if !info.types.is_empty() || float_types.is_some_and(|u| !u.is_empty()) {
         o.push_str("  <TypeDefinitions>\n");
         for unit in float_types.into_iter().flatten() {
-            let unit = escape(unit);
-            let _ = writeln!(o, "    <Float64Type name=\"{unit}\" unit=\"{unit}\"/>");
+            tag(&mut o, "    <Float64Type", &[("name", unit), ("unit", unit)], "/>\n");
         }
         let element = if v2 { "SimpleType" } else { "EnumerationType" };
         for t in info.types {
-            let _ = write!(o, "    <{element}");
-            attr(&mut o, "name", t.name);
-            attr_opt(&mut o, "description", t.description);
-            o.push_str(">\n");
-            if v2 {
-                o.push_str("      <Enumeration>\n");
-            }
+            let open = format!("    <{element}");
+            let close = if v2 { ">\n      <Enumeration>\n" } else { ">\n" };
+            tag(&mut o, &open, &[("name", t.name), ("description", t.description)], close);
             for (name, value, description) in t.items {
-                o.push_str(if v2 { "        <Item" } else { "      <Item" });
-                attr(&mut o, "name", name);
-                attr(&mut o, "value", &value.to_string());
-                attr_opt(&mut o, "description", description);
-                o.push_str("/>\n");
+                let item =
+                    [("name", *name), ("value", &value.to_string()), ("description", description)];
+                tag(&mut o, if v2 { "        <Item" } else { "      <Item" }, &item, "/>\n");
             }
             o.push_str(if v2 { "      </Enumeration>\n" } else { "" });
             let _ = writeln!(o, "    </{element}>");
@@ -236,68 +229,59 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
 
     o.push_str("  <LogCategories>\n");
     for (name, description) in LOG_CATEGORIES {
-        let name = escape(name);
-        let d = escape(&description.replace("{fmi}", fmi.prefix()));
-        let _ = writeln!(o, "    <Category name=\"{name}\" description=\"{d}\"/>");
+        let description = description.replace("{fmi}", fmi.prefix());
+        tag(&mut o, "    <Category", &[("name", name), ("description", &description)], "/>\n");
     }
     o.push_str("  </LogCategories>\n");
     let e = &info.default_experiment;
-    o.push_str("  <DefaultExperiment");
-    attr(&mut o, "startTime", &real(e.start_time));
-    attr(&mut o, "stopTime", &real(e.stop_time));
-    if let Some(t) = e.tolerance {
-        attr(&mut o, "tolerance", &real(t));
-    }
-    attr(&mut o, "stepSize", &real(e.step_size));
-    o.push_str("/>\n");
+    let experiment = [
+        ("startTime", &real(e.start_time)[..]),
+        ("stopTime", &real(e.stop_time)),
+        ("tolerance", &e.tolerance.map(real).unwrap_or_default()),
+        ("stepSize", &real(e.step_size)),
+    ];
+    tag(&mut o, "  <DefaultExperiment", &experiment, "/>\n");
 
     // FMI 2.0 names a variable by its 1-based index, FMI 3.0 by its value reference.
     let number = |index: usize| (index - usize::from(!v2)).to_string();
     o.push_str("  <ModelVariables>\n");
     for (i, v) in s.variables.iter().enumerate() {
-        if v2 {
-            let _ = write!(o, "    <!-- {} -->\n    <ScalarVariable", i + 1);
-        } else {
-            o.push_str(match v.kind {
-                Kind::Real { .. } => "    <Float64",
-                Kind::Integer { .. } => "    <Int32",
-                Kind::Boolean { .. } => "    <Boolean",
-                Kind::Enumeration { .. } => "    <Enumeration",
-            });
-        }
-        attr(&mut o, "name", v.name);
-        attr(&mut o, "valueReference", &i.to_string());
-        attr_opt(&mut o, "description", v.description);
-        attr(&mut o, "causality", causality_name(v.causality));
-        attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = effective_initial(v) {
-            attr(&mut o, "initial", initial_name(init));
-        }
-        if v2 {
-            let _ = write!(o, ">\n      <{}", type_name(&v.kind));
-        }
-        // Only Real variables have a unit (checked); FMI 3.0's declare their unit's type.
-        match (v.kind, v.unit) {
-            (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
-            (_, Some(unit)) => attr(&mut o, if v2 { "unit" } else { "declaredType" }, unit),
-            _ => {}
-        }
-        let bound = |x: f64| match v.kind {
-            Kind::Real { .. } => real(x),
-            _ => format!("{}", x as i32), // checked to be integral and in range
+        let open = match v.kind {
+            _ if v2 => format!("    <!-- {} -->\n    <ScalarVariable", i + 1),
+            Kind::Real { .. } => "    <Float64".into(),
+            Kind::Integer { .. } => "    <Int32".into(),
+            ref kind => format!("    <{}", type_name(kind)),
         };
-        for (name, x) in [("min", v.min), ("max", v.max)] {
-            if let Some(x) = x {
-                attr(&mut o, name, &bound(x));
-            }
-        }
-        if let Some(start) = start_text(&v.kind) {
-            attr(&mut o, "start", &start);
-        }
-        if let Some(d) = s.derivative[i] {
-            attr(&mut o, "derivative", &number(d));
-        }
-        o.push_str(if v2 { "/>\n    </ScalarVariable>\n" } else { "/>\n" });
+        let variable = [
+            ("name", v.name),
+            ("valueReference", &i.to_string()),
+            ("description", v.description),
+            ("causality", causality_name(v.causality)),
+            ("variability", variability_name(v.variability)),
+            ("initial", effective_initial(v).map_or("", initial_name)),
+        ];
+        let close = if v2 { format!(">\n      <{}", type_name(&v.kind)) } else { String::new() };
+        tag(&mut o, &open, &variable, &close);
+        // Only Real variables have a unit (checked); FMI 3.0's declare their unit's type.
+        let unit = match (v.kind, v.unit) {
+            (Kind::Enumeration { type_name, .. }, _) => ("declaredType", type_name),
+            (_, Some(unit)) => (if v2 { "unit" } else { "declaredType" }, unit),
+            _ => ("", ""),
+        };
+        let bound = |x: Option<f64>| match (x, v.kind) {
+            (None, _) => String::new(),
+            (Some(x), Kind::Real { .. }) => real(x),
+            (Some(x), _) => format!("{}", x as i32), // checked to be integral and in range
+        };
+        let type_attributes = [
+            unit,
+            ("min", &bound(v.min)),
+            ("max", &bound(v.max)),
+            ("start", &start_text(&v.kind).unwrap_or_default()),
+            ("derivative", &s.derivative[i].map(number).unwrap_or_default()),
+        ];
+        let close = if v2 { "/>\n    </ScalarVariable>\n" } else { "/>\n" };
+        tag(&mut o, "", &type_attributes, close);
     }
     if !v2 {
         let vr = s.variables.len();

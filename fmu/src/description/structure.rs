@@ -110,35 +110,31 @@ impl<'a> Structure<'a> {
         };
         // The unknown of the `i`th variable (0-based) with `dependencies` on such knowns.
         let unknown = |i: usize, dependencies, initialization: bool, p: &mut Vec<String>| {
+            let Dependencies::On(names) = dependencies else {
+                return Unknown { index: i + 1, dependencies: None };
+            };
             let (what, knowns) = match initialization {
                 false => ("output_dependencies", "continuous states"),
                 true => ("initial_dependencies", "variables with initial exact"),
             };
-            let dependencies = match dependencies {
-                Dependencies::All => None,
-                Dependencies::On(names) => Some(names),
-            };
-            let dependencies = dependencies.map(|names| {
-                let mut out = Vec::with_capacity(names.len());
-                for name in names {
-                    let problem = match index.get(name) {
-                        None => format!("names {name:?}, which is not declared"),
-                        Some(&j) if !is_known(j, initialization) => format!(
-                            "names {name}, which is not a known there (only inputs, {knowns} and \
-                             the independent variable are)"
-                        ),
-                        Some(&j) if out.contains(&j) => format!("names {name} twice"),
-                        Some(&j) => {
-                            out.push(j);
-                            continue;
-                        }
-                    };
-                    p.push(format!("variable {}: {what} {problem}", variables[i].name));
-                }
-                out.sort_unstable();
-                out
-            });
-            Unknown { index: i + 1, dependencies }
+            let mut out = Vec::with_capacity(names.len());
+            for name in names {
+                let problem = match index.get(name) {
+                    None => format!("names {name:?}, which is not declared"),
+                    Some(&j) if !is_known(j, initialization) => format!(
+                        "names {name}, which is not a known there (only inputs, {knowns} and \
+                         the independent variable are)"
+                    ),
+                    Some(&j) if out.contains(&j) => format!("names {name} twice"),
+                    Some(&j) => {
+                        out.push(j);
+                        continue;
+                    }
+                };
+                p.push(format!("variable {}: {what} {problem}", variables[i].name));
+            }
+            out.sort_unstable();
+            Unknown { index: i + 1, dependencies: Some(out) }
         };
 
         let computed = |v: &Variable| !matches!(effective_initial(v), None | Some(Initial::Exact));

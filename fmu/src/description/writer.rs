@@ -45,9 +45,12 @@ pub fn attr(out: &mut String, name: &str, value: &str) {
     let _ = write!(out, " {name}=\"{}\"", escape(value));
 }
 
-/// [`attr`], unless `value` is empty (an optional attribute left out).
-pub fn attr_opt(out: &mut String, name: &str, value: &str) {
-    if !value.is_empty() {
+/// `open`, then each of `attributes` whose value is not empty (an optional attribute left
+/// out), then `close`.
+pub fn tag(out: &mut String, open: &str, attributes: &[(&str, &str)], close: &str) {
+    out.push_str(open);
+    for (name, value) in attributes.iter().filter(|(_, value)| !value.is_empty()) {
         attr(out, name, value);
     }
+    out.push_str(close);
 }
