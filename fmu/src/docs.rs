@@ -13,11 +13,6 @@ use std::fmt::Write as _;
 /// description cells of `v`'s row, unescaped; enumeration starts name their item, and a
 /// derivative's description the state it belongs to (unless it already says so).
 fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
-    let bound = |x: Option<f64>| match (x, v.kind) {
-        (None, _) => String::new(),
-        (Some(x), Kind::Real { .. }) => real(x),
-        (Some(x), _) => format!("{x}"),
-    };
     let (ty, item) = match v.kind {
         Kind::Enumeration { type_name, start } => {
             let t = types.iter().find(|t| t.name == type_name);
@@ -37,7 +32,8 @@ fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
         None => v.description.to_owned(),
     };
     let initial = xml::effective_initial(v).map_or("", xml::initial_name);
-    let (unit, min, max) = (v.unit.unwrap_or("").to_owned(), bound(v.min), bound(v.max));
+    let (min, max) = (xml::bound_text(&v.kind, v.min), xml::bound_text(&v.kind, v.max));
+    let unit = v.unit.unwrap_or("").to_owned();
     [initial.into(), ty, start, unit, min, max, description]
 }
 

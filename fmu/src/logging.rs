@@ -153,13 +153,8 @@ impl Logger {
     /// message as its one argument. The status numbers of both versions are the same (FMI 3.0
     /// has no fmi2Pending).
     fn send(&self, category: Category, message: String) {
-        let status = match category {
-            Category::StatusWarning => WARNING,
-            Category::StatusDiscard => DISCARD,
-            Category::StatusError => ERROR,
-            Category::StatusFatal => FATAL,
-            Category::Events | Category::All => OK,
-        };
+        // The status of each category, in the order of `Category`.
+        let status = [WARNING, DISCARD, ERROR, FATAL, OK, OK][category as usize];
         // A NUL inside the message would cut it short in C; show it instead.
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
         let category = CString::new(LOG_CATEGORIES[category as usize].0).unwrap_or_default();
@@ -168,15 +163,8 @@ impl Logger {
             // SAFETY: every pointer is a valid NUL-terminated string that outlives the call,
             // and the format "%s" consumes exactly the one `char *` argument passed.
             Callback::Fmi2(Some(callback)) => unsafe {
-                let name = self.instance_name.as_ptr();
-                callback(
-                    self.environment,
-                    name,
-                    status,
-                    category,
-                    c"%s".as_ptr(),
-                    message.as_ptr(),
-                );
+                let (name, format) = (self.instance_name.as_ptr(), c"%s".as_ptr());
+                callback(self.environment, name, status, category, format, message.as_ptr());
             },
             // SAFETY: both strings are valid, NUL-terminated and outlive the call.
             Callback::Fmi3(Some(callback)) => unsafe {

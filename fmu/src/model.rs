@@ -282,9 +282,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// `fmi2SetupExperiment`'s tolerance (`None` unless `toleranceDefined`), for a model with
     /// an internal integrator (FMI 2.0.5 section 4.2.1: the relative tolerance of the FMU's
     /// integrator). Called before Initialization Mode.
-    fn setup_experiment(&mut self, tolerance: Option<f64>) {
-        let _ = tolerance;
-    }
+    fn setup_experiment(&mut self, _tolerance: Option<f64>) {}
 
     /// Computes the calculated parameters and every initial unknown from the knowns in
     /// `values` (start values, parameters and inputs as set so far), at start time `t0`.
@@ -294,8 +292,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Checks the parameters; called on `fmi2ExitInitializationMode` (after
     /// [`initialize`](Model::initialize)) and before the next step after a tunable parameter
     /// changed. The message names the parameter and its allowed range.
-    fn validate(&self, values: &Values) -> ModelResult {
-        let _ = values;
+    fn validate(&self, _values: &Values) -> ModelResult {
         Ok(())
     }
 
@@ -305,8 +302,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// The `order`-th time derivative of output `vr` at the current communication point
     /// (1 <= order <= `max_output_derivative_order`, `vr` an output: the layer checks both).
-    fn output_derivative(&self, values: &Values, vr: u32, order: u32) -> ModelResult<f64> {
-        let _ = (values, vr, order);
+    fn output_derivative(&self, _values: &Values, _vr: u32, _order: u32) -> ModelResult<f64> {
         Err(ModelError::Error("output derivatives are not provided by this model".into()))
     }
 
@@ -315,15 +311,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// with `derivative_of`) and the outputs into `values`. Called only when
     /// `capabilities.model_exchange` is true, in Event Mode and Continuous-Time Mode, before a
     /// read that follows a change of time, states or inputs.
-    fn evaluate(&mut self, values: &mut Values, t: f64) -> ModelResult {
-        let _ = (values, t);
+    fn evaluate(&mut self, _values: &mut Values, _t: f64) -> ModelResult {
         Err(ModelError::Error("Model Exchange is not provided by this model".into()))
     }
 
     /// The partial derivative of `unknown` with respect to `known` at the current point
     /// (both declared value references, checked by the layer).
-    fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> ModelResult<f64> {
-        let _ = (values, unknown, known);
+    fn partial_derivative(&self, _values: &Values, _unknown: u32, _known: u32) -> ModelResult<f64> {
         Err(ModelError::Error("directional derivatives are not provided by this model".into()))
     }
 }

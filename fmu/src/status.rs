@@ -15,8 +15,8 @@ pub const FATAL: Status = 4;
 /// A successful call: `fmi2OK`, or `fmi2Warning` (whose message was logged where it arose).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Res {
-    Ok,
-    Warning,
+    Ok = OK as isize,
+    Warning = WARNING as isize,
 }
 
 /// A failed call, with the message the boundary logs (without the function name, which the
@@ -36,10 +36,7 @@ pub type FmiResult<T = Res> = Result<T, Fail>;
 impl Res {
     #[must_use]
     pub const fn status(self) -> Status {
-        match self {
-            Self::Ok => OK,
-            Self::Warning => WARNING,
-        }
+        self as Status
     }
 }
 

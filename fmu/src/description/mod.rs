@@ -29,8 +29,8 @@ mod writer;
 
 pub use check::DeclarationError;
 pub use render::{describe, describe_fmi3, guid, identity, instantiation_token, model_description};
-pub use rules::variability_name;
-pub use rules::{causality_name, effective_initial, initial_name, start_text, type_name};
+pub use rules::{bound_text, causality_name, effective_initial, initial_name, start_text};
+pub use rules::{type_name, variability_name};
 pub use structure::{model_structure, ModelStructure, Unknown};
 pub use units::{base_unit, BaseUnit, UNITS};
 pub use writer::{attr, escape, real};

@@ -10,8 +10,8 @@
 //! state of one version is refused by the other).
 
 use super::check::DeclarationError;
-use super::rules::variability_name;
-use super::rules::{causality_name, effective_initial, initial_name, start_text, type_name};
+use super::rules::{bound_text, causality_name, effective_initial, initial_name, start_text};
+use super::rules::{type_name, variability_name};
 use super::structure::Structure;
 use super::units::base_unit;
 use super::writer::{attr, real, tag};
@@ -268,15 +268,10 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
             (_, Some(unit)) => (if v2 { "unit" } else { "declaredType" }, unit),
             _ => ("", ""),
         };
-        let bound = |x: Option<f64>| match (x, v.kind) {
-            (None, _) => String::new(),
-            (Some(x), Kind::Real { .. }) => real(x),
-            (Some(x), _) => format!("{}", x as i32), // checked to be integral and in range
-        };
         let type_attributes = [
             unit,
-            ("min", &bound(v.min)),
-            ("max", &bound(v.max)),
+            ("min", &bound_text(&v.kind, v.min)),
+            ("max", &bound_text(&v.kind, v.max)),
             ("start", &start_text(&v.kind).unwrap_or_default()),
             ("derivative", &s.derivative[i].map(number).unwrap_or_default()),
         ];

@@ -73,6 +73,17 @@ pub const fn type_name(k: &Kind) -> &'static str {
     }
 }
 
+/// A `min` or `max` of `k` as the XML writes it (an integer's is checked to be integral and
+/// in range).
+#[must_use]
+pub fn bound_text(k: &Kind, x: Option<f64>) -> String {
+    match (x, k) {
+        (None, _) => String::new(),
+        (Some(x), Kind::Real { .. }) => real(x),
+        (Some(x), _) => format!("{}", x as i32),
+    }
+}
+
 /// The start value of `k` as the XML writes it.
 #[must_use]
 pub fn start_text(k: &Kind) -> Option<String> {
