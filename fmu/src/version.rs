@@ -12,18 +12,12 @@ impl Fmi {
     /// `fmiVersion` of the model description.
     #[must_use]
     pub const fn number(self) -> &'static str {
-        match self {
-            Self::V2 => "2.0",
-            Self::V3 => "3.0",
-        }
+        ["2.0", "3.0"][self as usize]
     }
 
     /// The prefix of this version's names (`fmi2Warning`, `fmi3Warning`, ...).
     #[must_use]
     pub const fn prefix(self) -> &'static str {
-        match self {
-            Self::V2 => "fmi2",
-            Self::V3 => "fmi3",
-        }
+        ["fmi2", "fmi3"][self as usize]
     }
 }

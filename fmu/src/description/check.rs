@@ -4,6 +4,7 @@
 
 use super::rules::{allowed_initials, causality_name, combination_allowed, effective_initial};
 use super::rules::{initial_name, start_text, type_name, variability_name};
+use super::units::base_unit;
 use super::writer::real;
 use crate::model::ModelInfo;
 use crate::var::{Causality, EnumType, Initial, Kind, Variability, Variable};
@@ -52,18 +53,15 @@ pub(super) fn check_info(info: &ModelInfo, p: &mut Vec<String>) {
     }
     let e = info.default_experiment;
     let (start, stop, step) = (e.start_time, e.stop_time, e.step_size);
+    let mut expected = |m: String| p.push(format!("default experiment: expected {m}"));
     if !(start.is_finite() && stop.is_finite() && start < stop) {
-        p.push(format!(
-            "default experiment: expected finite start time < stop time but was {start} and {stop}"
-        ));
+        expected(format!("finite start time < stop time but was {start} and {stop}"));
     }
     if !(step.is_finite() && step > 0.0 && step <= stop - start) {
-        p.push(format!(
-            "default experiment: expected 0 < step size <= stop - start but was {step}"
-        ));
+        expected(format!("0 < step size <= stop - start but was {step}"));
     }
     if let Some(t) = e.tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
-        p.push(format!("default experiment: expected a positive tolerance but was {t}"));
+        expected(format!("a positive tolerance but was {t}"));
     }
 }
 
@@ -108,34 +106,31 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
     }
     check_string(&format!("variable name {name:?}"), name, p);
     check_string(&format!("description of variable {name}"), v.description, p);
+    let mut problem = |m: String| p.push(format!("variable {name}: {m}"));
 
     let (c, var) = (v.causality, v.variability);
     let combination =
         format!("causality {} with variability {}", causality_name(c), variability_name(var));
     let allowed = allowed_initials(c, var);
     match v.initial {
-        _ if !combination_allowed(c, var) => p.push(format!(
-            "variable {name}: {combination} is not allowed (FMI 2.0.5 section 2.2.7)"
-        )),
-        Some(i) if allowed.is_empty() => p.push(format!(
-            "variable {name}: {combination} takes no initial, but initial {} is declared",
+        _ if !combination_allowed(c, var) => {
+            problem(format!("{combination} is not allowed (FMI 2.0.5 section 2.2.7)"));
+        }
+        Some(i) if allowed.is_empty() => problem(format!(
+            "{combination} takes no initial, but initial {} is declared",
             initial_name(i)
         )),
         Some(i) if !allowed.contains(&i) => {
             let names: Vec<&str> = allowed.iter().map(|&a| initial_name(a)).collect();
-            p.push(format!(
-                "variable {name}: {combination} allows initial {} but not {}",
-                names.join(" or "),
-                initial_name(i)
-            ));
+            let (names, i) = (names.join(" or "), initial_name(i));
+            problem(format!("{combination} allows initial {names} but not {i}"));
         }
         _ => {}
     }
-    if !matches!(v.kind, Kind::Real { .. }) && var == Variability::Continuous {
-        p.push(format!(
-            "variable {name}: only Real variables can be continuous, this is {}",
-            type_name(&v.kind)
-        ));
+    let is_real = matches!(v.kind, Kind::Real { .. });
+    if !is_real && var == Variability::Continuous {
+        let ty = type_name(&v.kind);
+        problem(format!("only Real variables can be continuous, this is {ty}"));
     }
 
     let initial = effective_initial(v);
@@ -147,25 +142,23 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
             Some(i) => format!("initial {}", initial_name(i)),
             None => format!("causality {}", causality_name(c)),
         };
-        p.push(format!("variable {name}: {what} needs a start value"));
+        problem(format!("{what} needs a start value"));
     }
     if has_start && c == Causality::Independent {
-        p.push(format!("variable {name}: the independent variable cannot have a start value"));
+        problem("the independent variable cannot have a start value".into());
     } else if has_start && combination_allowed(c, var) && initial == Some(Initial::Calculated) {
-        p.push(format!("variable {name}: initial calculated cannot have a start value"));
+        problem("initial calculated cannot have a start value".into());
     }
 
     for (what, x) in [("min", v.min), ("max", v.max)] {
         match (x, &v.kind) {
             (None, _) => {}
-            (Some(x), _) if x.is_nan() => p.push(format!("variable {name}: {what} is NaN")),
-            (Some(_), Kind::Boolean { .. }) => {
-                p.push(format!("variable {name}: a Boolean has no {what}"));
-            }
+            (Some(x), _) if x.is_nan() => problem(format!("{what} is NaN")),
+            (Some(_), Kind::Boolean { .. }) => problem(format!("a Boolean has no {what}")),
             (Some(x), Kind::Integer { .. } | Kind::Enumeration { .. })
                 if x.fract() != 0.0 || x < f64::from(i32::MIN) || x > f64::from(i32::MAX) =>
             {
-                p.push(format!("variable {name}: {what} {x} is not a 32-bit integer"));
+                problem(format!("{what} {x} is not a 32-bit integer"));
             }
             _ => {}
         }
@@ -173,7 +166,7 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
     let lo = v.min.unwrap_or(f64::NEG_INFINITY);
     let hi = v.max.unwrap_or(f64::INFINITY);
     if lo > hi {
-        p.push(format!("variable {name}: min {lo} > max {hi}"));
+        problem(format!("min {lo} > max {hi}"));
     }
     let start = match v.kind {
         Kind::Real { start } => start,
@@ -181,28 +174,30 @@ pub(super) fn check_variable(v: &Variable, types: &[EnumType], p: &mut Vec<Strin
         Kind::Boolean { .. } => None,
     };
     if let Some(s) = start.filter(|s| !s.is_finite()) {
-        p.push(format!("variable {name}: expected a finite start value but was {s}"));
+        problem(format!("expected a finite start value but was {s}"));
     }
     if let Some(s) = start.filter(|&s| s < lo || s > hi) {
-        p.push(format!("variable {name}: start {s} is outside [{}, {}]", real(lo), real(hi)));
+        problem(format!("start {s} is outside [{}, {}]", real(lo), real(hi)));
     }
-    if v.unit.is_some() && !matches!(v.kind, Kind::Real { .. }) {
-        p.push(format!("variable {name}: only Real variables have a unit in FMI 2.0"));
+    if v.unit.is_some() && !is_real {
+        problem("only Real variables have a unit in FMI 2.0".into());
+    }
+    if let Some(u) = v.unit.filter(|u| base_unit(u).is_none()) {
+        let add = "add it there with its SI exponents";
+        problem(format!("unit {u:?} is not in fmu::xml::UNITS ({add})"));
     }
     let Kind::Enumeration { type_name, start } = v.kind else {
         return;
     };
     match (types.iter().find(|t| t.name == type_name), start) {
-        (None, _) => p.push(format!(
-            "variable {name}: enumeration type {type_name:?} is not in the model's types"
-        )),
+        (None, _) => {
+            problem(format!("enumeration type {type_name:?} is not in the model's types"));
+        }
         (Some(t), Some(s)) if !t.items.iter().any(|i| i.1 == s) => {
             let values: Vec<String> =
                 t.items.iter().map(|i| format!("{} ({})", i.1, i.0)).collect();
-            p.push(format!(
-                "variable {name}: start {s} is not an item of {type_name}, expected one of {}",
-                values.join(", ")
-            ));
+            let values = values.join(", ");
+            problem(format!("start {s} is not an item of {type_name}, expected one of {values}"));
         }
         _ => {}
     }

@@ -59,36 +59,21 @@ impl<'a> Structure<'a> {
         let mut units = BTreeSet::new();
         let mut derivative = vec![None; variables.len()];
         for (i, v) in variables.iter().enumerate() {
-            let name = v.name;
             check_variable(v, info.types, &mut p);
-            match v.unit {
-                Some(u) if base_unit(u).is_some() => _ = units.insert(u),
-                Some(u) => p.push(format!(
-                    "variable {name}: unit {u:?} is not in fmu::xml::UNITS (add it there with its SI exponents)"
-                )),
-                None => {}
-            }
-            let Some(target) = v.derivative_of else {
-                continue;
-            };
+            units.extend(v.unit.filter(|u| base_unit(u).is_some()));
+            let Some(target) = v.derivative_of else { continue };
+            let mut problem = |m: &str| p.push(format!("variable {}: {m}", v.name));
             match index.get(target) {
-                None => p.push(format!(
-                    "variable {name}: derivative_of names {target:?}, which is not declared"
-                )),
-                Some(&t) if t == i + 1 => {
-                    p.push(format!("variable {name}: is declared its own derivative"));
-                }
+                None => problem(&format!("derivative_of names {target:?}, which is not declared")),
+                Some(&t) if t == i + 1 => problem("is declared its own derivative"),
                 Some(&t) => {
                     let pair = [v, &variables[t - 1]];
+                    let both = "a derivative and its state";
                     if !pair.iter().all(|v| matches!(v.kind, Kind::Real { .. })) {
-                        p.push(format!(
-                            "variable {name}: a derivative and its state {target} must both be Real"
-                        ));
+                        problem(&format!("{both} {target} must both be Real"));
                     }
                     if !pair.iter().all(|v| v.variability == Continuous) {
-                        p.push(format!(
-                            "variable {name}: a derivative and its state {target} must both be continuous"
-                        ));
+                        problem(&format!("{both} {target} must both be continuous"));
                     }
                     derivative[i] = Some(t);
                 }
