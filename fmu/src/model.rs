@@ -103,18 +103,13 @@ impl Values {
     /// The start values of `variables`; variables without a start are 0.
     #[must_use]
     pub fn from_start(variables: &[Variable]) -> Self {
-        let mut values =
-            Self { reals: vec![0.0; variables.len()], integers: vec![0; variables.len()] };
-        for (i, v) in variables.iter().enumerate() {
-            match v.kind {
-                Kind::Real { start } => values.reals[i] = start.unwrap_or(0.0),
-                Kind::Integer { start } | Kind::Enumeration { start, .. } => {
-                    values.integers[i] = start.unwrap_or(0)
-                }
-                Kind::Boolean { start } => values.integers[i] = i32::from(start.unwrap_or(false)),
-            }
-        }
-        values
+        let reals = variables.iter().map(|v| v.real_start().unwrap_or(0.0)).collect();
+        let integers = variables.iter().map(|v| match v.kind {
+            Kind::Integer { start } | Kind::Enumeration { start, .. } => start.unwrap_or(0),
+            Kind::Boolean { start } => start.unwrap_or(false).into(),
+            Kind::Real { .. } => 0,
+        });
+        Self { reals, integers: integers.collect() }
     }
 
     /// The real value of `vr`. Panics on a value reference the model did not declare: model

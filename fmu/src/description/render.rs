@@ -300,14 +300,12 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         if group {
             let _ = writeln!(o, "    <{}>", names[0]);
         }
+        let (open, key) = match v2 {
+            true => ("      <Unknown".to_owned(), "index"),
+            false => (format!("    <{}", names[1]), "valueReference"),
+        };
         for u in list {
-            if v2 {
-                o.push_str("      <Unknown");
-                attr(&mut o, "index", &u.index.to_string());
-            } else {
-                let _ = write!(o, "    <{}", names[1]);
-                attr(&mut o, "valueReference", &number(u.index));
-            }
+            tag(&mut o, &open, &[(key, &number(u.index))], "");
             if let Some(d) = &u.dependencies {
                 let d: Vec<String> = d.iter().map(|&j| number(j)).collect();
                 attr(&mut o, "dependencies", &d.join(" "));

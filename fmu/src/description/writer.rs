@@ -8,14 +8,12 @@ use std::fmt::Write as _;
 /// notation otherwise (so 1e-9 is not written with nine zeros).
 #[must_use]
 pub fn real(x: f64) -> String {
-    if x.is_nan() {
-        "NaN".into()
-    } else if x.is_infinite() {
-        if x > 0.0 { "INF" } else { "-INF" }.into()
-    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
+    match x {
+        f64::INFINITY => "INF".into(),
+        f64::NEG_INFINITY => "-INF".into(),
+        _ if x.is_nan() => "NaN".into(),
+        _ if x == 0.0 || (1e-4..1e15).contains(&x.abs()) => format!("{x}"),
+        _ => format!("{x:e}"),
     }
 }
 
