@@ -175,8 +175,8 @@ impl Values {
 /// (orders 1 and 2; zero where none was given).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InputDerivatives {
-    first: Vec<f64>,
-    second: Vec<f64>,
+    /// The first and the second derivative of each input (in an FMU state as two vectors).
+    orders: [Vec<f64>; 2],
     /// Some derivative was set since the last [`clear`](Self::clear): most masters never
     /// give any, and then a step need not touch the vectors.
     given: bool,
@@ -188,7 +188,7 @@ impl InputDerivatives {
 
     #[must_use]
     pub fn new(len: usize) -> Self {
-        Self { first: vec![0.0; len], second: vec![0.0; len], given: false }
+        Self { orders: [vec![0.0; len], vec![0.0; len]], given: false }
     }
 
     /// Whether any derivative was given for the coming step.
@@ -201,16 +201,14 @@ impl InputDerivatives {
     /// Stores the `order`-th derivative (1 or 2) of input `vr`. The layer checks both.
     pub fn set(&mut self, vr: u32, order: u32, value: f64) {
         self.given = true;
-        match order {
-            1 => self.first[vr as usize] = value,
-            _ => self.second[vr as usize] = value,
-        }
+        self.orders[order as usize - 1][vr as usize] = value;
     }
 
     /// The number of variables these derivatives are for (see [`Values::len`]).
     pub(crate) fn len(&self) -> usize {
-        if self.first.len() == self.second.len() {
-            self.first.len()
+        let [first, second] = &self.orders;
+        if first.len() == second.len() {
+            first.len()
         } else {
             usize::MAX
         }
@@ -220,8 +218,7 @@ impl InputDerivatives {
     #[inline]
     pub fn clear(&mut self) {
         if self.given {
-            self.first.fill(0.0);
-            self.second.fill(0.0);
+            self.orders.iter_mut().for_each(|o| o.fill(0.0));
             self.given = false;
         }
     }
@@ -231,8 +228,8 @@ impl InputDerivatives {
     #[must_use]
     #[inline]
     pub fn extrapolate(&self, values: &Values, vr: u32, dt: f64) -> f64 {
-        let i = vr as usize;
-        values.real(vr) + dt * (self.first[i] + 0.5 * dt * self.second[i])
+        let ([first, second], i) = (&self.orders, vr as usize);
+        values.real(vr) + dt * (first[i] + 0.5 * dt * second[i])
     }
 }
 

@@ -14,8 +14,7 @@ pub struct BaseUnit {
 }
 
 const fn si(kg: i8, m: i8, s: i8, rad: i8, factor: f64) -> BaseUnit {
-    let exponents = [kg, m, s, rad];
-    BaseUnit { exponents, factor }
+    BaseUnit { exponents: [kg, m, s, rad], factor }
 }
 
 /// Every unit a declaration may use, by its Modelica-style name. A unit not in this table is a
