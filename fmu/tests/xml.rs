@@ -86,7 +86,7 @@ struct TestModel;
 declaration_only!(TestModel, INFO, &vr::VARIABLES);
 
 fn describe(vars: &[Variable]) -> Result<String, DeclarationError> {
-    xml::describe(&INFO, vars)
+    xml::describe(Fmi::V2, &INFO, vars)
 }
 
 /// The problems of an invalid declaration, joined for `contains` checks.
@@ -287,7 +287,7 @@ fn initial_unknowns_include_calculated_states_once() {
     vars[vr::x as usize].kind = Kind::Real { start: None };
     // No longer a known for w's initialization.
     vars[vr::w as usize].initial_dependencies = Dependencies::On(&["k"]);
-    let s = xml::describe(&INFO, &vars).unwrap();
+    let s = xml::describe(Fmi::V2, &INFO, &vars).unwrap();
     let iu: Vec<&str> = section(&s, "<InitialUnknowns>", "</InitialUnknowns>");
     let idx: Vec<&str> = iu.iter().map(|l| l.split('"').nth(1).unwrap()).collect();
     assert_eq!(idx, ["5", "6", "7", "8", "9"]);
@@ -566,7 +566,7 @@ fn enumeration_rules() {
         types: &[MODE, BAD],
         ..INFO
     };
-    let e = xml::describe(&info, &vr::VARIABLES)
+    let e = xml::describe(Fmi::V2, &info, &vr::VARIABLES)
         .unwrap_err()
         .to_string();
     assert!(e.contains("enumeration type Mode is declared twice"), "{e}");
@@ -597,7 +597,7 @@ fn model_info_rules() {
         },
         ..INFO
     };
-    let e = xml::describe(&info, &vr::VARIABLES).unwrap_err();
+    let e = xml::describe(Fmi::V2, &info, &vr::VARIABLES).unwrap_err();
     assert_eq!(e.problems.len(), 4, "{e}");
     assert!(e.to_string().contains("is not a C identifier"));
 }

@@ -5,7 +5,9 @@
 //! without it the test fails and says so.
 
 use fmu::xml;
-use fmu::{Capabilities, Causality, DefaultExperiment, EnumType, Initial, ModelInfo, Variable};
+use fmu::{
+    Capabilities, Causality, DefaultExperiment, EnumType, Fmi, Initial, ModelInfo, Variable,
+};
 use std::path::Path;
 use std::process::Command;
 
@@ -101,7 +103,7 @@ fn validates(version: u8, text: &str, check: &str) {
 
 #[test]
 fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
-    let text = xml::describe(&INFO, &vr::VARIABLES).unwrap();
+    let text = xml::describe(Fmi::V2, &INFO, &vr::VARIABLES).unwrap();
     validates(2, &text, "assert m.fmiVersion == '2.0', m.fmiVersion");
 }
 
@@ -110,7 +112,7 @@ fn generated_xml_validates_against_the_fmi2_schema_and_fmpy() {
 /// dependencies).
 #[test]
 fn generated_fmi3_xml_validates_against_the_fmi3_schema_and_fmpy() {
-    let text = xml::describe_fmi3(&INFO, &vr::VARIABLES).unwrap();
+    let text = xml::describe(Fmi::V3, &INFO, &vr::VARIABLES).unwrap();
     assert!(text.contains("instantiationToken=\"{"), "{text}");
     assert!(text.contains("causality=\"independent\""), "{text}");
     validates(

@@ -18,7 +18,8 @@
 //! By concern: `rules` (section 2.2.7 and the standard's names), `check` (the declaration's
 //! checks), `structure` (`ModelStructure`), `units`, `render` (FMI 2.0's and FMI 3.0's
 //! `modelDescription.xml`, GUID and instantiation token) and `writer` (the one XML writer, which
-//! the documentation and the packager's SSP files use too). Everything is re-exported here.
+//! the documentation and the packager's SSP files use too). What the layer, the
+//! documentation, the tools and the tests use is re-exported here.
 
 mod check;
 mod render;
@@ -28,7 +29,7 @@ mod units;
 mod writer;
 
 pub use check::DeclarationError;
-pub use render::{describe, describe_fmi3, guid, identity, instantiation_token, model_description};
+pub use render::{describe, guid, identity, instantiation_token, model_description};
 pub use rules::{bound_text, causality_name, effective_initial, initial_name, start_text};
 pub use rules::{type_name, variability_name};
 pub use structure::{model_structure, ModelStructure, Unknown};

@@ -35,21 +35,12 @@ const GENERATION_TOOL: [&str; 2] =
 /// is written or packaged, so a broken declaration never ships.
 #[must_use]
 pub fn model_description<M: Model>() -> String {
-    describe(&M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
+    describe(Fmi::V2, &M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order),
-/// or every problem of its declaration.
-pub fn describe(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    describe_in(Fmi::V2, info, variables)
-}
-
-/// The FMI 3.0 description of `info` with `variables`.
-pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    describe_in(Fmi::V3, info, variables)
-}
-
-fn describe_in(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
+/// The FMI `fmi` `modelDescription.xml` of the model `info` with the variables `vars` (in
+/// value-reference order), or every problem of its declaration.
+pub fn describe(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
     let s = Structure::check(info, vars)?;
     Ok(render(&s, fmi, &guid_of_text(&render(&s, fmi, ""))))
 }

@@ -42,8 +42,8 @@ impl Fmu {
             id: M::INFO.model_identifier,
             crate_dir,
             lib,
-            model_description: || fmu::xml::describe(&M::INFO, M::variables()),
-            model_description_fmi3: || fmu::xml::describe_fmi3(&M::INFO, M::variables()),
+            model_description: || fmu::xml::describe(fmu::Fmi::V2, &M::INFO, M::variables()),
+            model_description_fmi3: || fmu::xml::describe(fmu::Fmi::V3, &M::INFO, M::variables()),
             html: fmu::docs::html::<M>,
             markdown: fmu::docs::markdown_table::<M>,
         }
