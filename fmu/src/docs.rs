@@ -9,15 +9,10 @@ use crate::version::Fmi;
 use crate::Model;
 use std::fmt::Write as _;
 
-/// The initial (as written in the model description), type, start, unit, min, max and
+/// The initial (as the model description writes it), type, start, unit, min, max and
 /// description cells of `v`'s row, unescaped; enumeration starts name their item, and a
 /// derivative's description the state it belongs to (unless it already says so).
 fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
-    let bound = |x: Option<f64>| match (x, v.kind) {
-        (None, _) => String::new(),
-        (Some(x), Kind::Real { .. }) => real(x),
-        (Some(x), _) => format!("{x}"),
-    };
     let (ty, item) = match v.kind {
         Kind::Enumeration { type_name, start } => {
             let t = types.iter().find(|t| t.name == type_name);
@@ -36,8 +31,9 @@ fn cells(v: &Variable, types: &[EnumType]) -> [String; 7] {
         Some(state) => format!("{} (der({state}))", v.description),
         None => v.description.to_owned(),
     };
-    let initial = xml::written_initial(v).map_or("", xml::initial_name);
-    let (unit, min, max) = (v.unit.unwrap_or("").to_owned(), bound(v.min), bound(v.max));
+    let initial = xml::effective_initial(v).map_or("", xml::initial_name);
+    let (min, max) = (xml::bound_text(&v.kind, v.min), xml::bound_text(&v.kind, v.max));
+    let unit = v.unit.unwrap_or("").to_owned();
     [initial.into(), ty, start, unit, min, max, description]
 }
 

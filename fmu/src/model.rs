@@ -22,12 +22,6 @@ impl DefaultExperiment {
     pub const fn new(start_time: f64, stop_time: f64, step_size: f64) -> Self {
         Self { start_time, stop_time, step_size, tolerance: None }
     }
-
-    #[must_use]
-    pub const fn tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = Some(tolerance);
-        self
-    }
 }
 
 /// Co-simulation capabilities that differ between models. The others are the same for every
@@ -48,6 +42,17 @@ pub struct Capabilities {
     pub model_exchange: bool,
 }
 
+impl Capabilities {
+    /// None of the optional capabilities; a model names those it has over these:
+    /// `Capabilities { model_exchange: true, ..Capabilities::NONE }`.
+    pub const NONE: Self = Self {
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        provides_directional_derivative: false,
+        model_exchange: false,
+    };
+}
+
 /// The model-level attributes of `modelDescription.xml`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelInfo {
@@ -62,7 +67,8 @@ pub struct ModelInfo {
     pub capabilities: Capabilities,
 }
 
-/// A declaration reads `ModelInfo::new(..).author(..).version(..)`, naming what the model has.
+/// A declaration names what its model has over [`ModelInfo::new`]'s defaults:
+/// `ModelInfo { author: "..", ..ModelInfo::new(..) }`.
 impl ModelInfo {
     /// A model with no author, version, license or enumeration types (absent from the model
     /// description) and none of the optional capabilities.
@@ -79,61 +85,8 @@ impl ModelInfo {
             license: "",
             default_experiment,
             types: &[],
-            capabilities: Capabilities {
-                can_interpolate_inputs: false,
-                max_output_derivative_order: 0,
-                provides_directional_derivative: false,
-                model_exchange: false,
-            },
+            capabilities: Capabilities::NONE,
         }
-    }
-
-    #[must_use]
-    pub const fn author(mut self, author: &'static str) -> Self {
-        self.author = author;
-        self
-    }
-
-    #[must_use]
-    pub const fn version(mut self, version: &'static str) -> Self {
-        self.version = version;
-        self
-    }
-
-    #[must_use]
-    pub const fn license(mut self, license: &'static str) -> Self {
-        self.license = license;
-        self
-    }
-
-    #[must_use]
-    pub const fn types(mut self, types: &'static [EnumType]) -> Self {
-        self.types = types;
-        self
-    }
-
-    #[must_use]
-    pub const fn can_interpolate_inputs(mut self) -> Self {
-        self.capabilities.can_interpolate_inputs = true;
-        self
-    }
-
-    #[must_use]
-    pub const fn max_output_derivative_order(mut self, order: u32) -> Self {
-        self.capabilities.max_output_derivative_order = order;
-        self
-    }
-
-    #[must_use]
-    pub const fn provides_directional_derivative(mut self) -> Self {
-        self.capabilities.provides_directional_derivative = true;
-        self
-    }
-
-    #[must_use]
-    pub const fn model_exchange(mut self) -> Self {
-        self.capabilities.model_exchange = true;
-        self
     }
 }
 
@@ -150,18 +103,13 @@ impl Values {
     /// The start values of `variables`; variables without a start are 0.
     #[must_use]
     pub fn from_start(variables: &[Variable]) -> Self {
-        let mut values =
-            Self { reals: vec![0.0; variables.len()], integers: vec![0; variables.len()] };
-        for (i, v) in variables.iter().enumerate() {
-            match v.kind {
-                Kind::Real { start } => values.reals[i] = start.unwrap_or(0.0),
-                Kind::Integer { start } | Kind::Enumeration { start, .. } => {
-                    values.integers[i] = start.unwrap_or(0)
-                }
-                Kind::Boolean { start } => values.integers[i] = i32::from(start.unwrap_or(false)),
-            }
-        }
-        values
+        let reals = variables.iter().map(|v| v.real_start().unwrap_or(0.0)).collect();
+        let integers = variables.iter().map(|v| match v.kind {
+            Kind::Integer { start } | Kind::Enumeration { start, .. } => start.unwrap_or(0),
+            Kind::Boolean { start } => start.unwrap_or(false).into(),
+            Kind::Real { .. } => 0,
+        });
+        Self { reals, integers: integers.collect() }
     }
 
     /// The real value of `vr`. Panics on a value reference the model did not declare: model
@@ -177,6 +125,29 @@ impl Values {
         self.reals[vr as usize] = value;
     }
 
+    /// The integer or enumeration value of `vr`.
+    #[must_use]
+    #[inline]
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.integers[vr as usize]
+    }
+
+    #[must_use]
+    #[inline]
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.integer(vr) != 0
+    }
+
+    #[inline]
+    pub fn set_integer(&mut self, vr: u32, value: i32) {
+        self.integers[vr as usize] = value;
+    }
+
+    #[inline]
+    pub fn set_boolean(&mut self, vr: u32, value: bool) {
+        self.set_integer(vr, value.into());
+    }
+
     /// The real values, indexed by value reference (the cheap accept tests, which must not
     /// panic).
     #[inline]
@@ -189,43 +160,14 @@ impl Values {
         &mut self.reals
     }
 
-    /// The integer or enumeration value of `vr`.
-    #[must_use]
-    #[inline]
-    pub fn integer(&self, vr: u32) -> i32 {
-        self.integers[vr as usize]
-    }
-
-    #[inline]
-    pub fn set_integer(&mut self, vr: u32, value: i32) {
-        self.integers[vr as usize] = value;
-    }
-
-    #[must_use]
-    #[inline]
-    pub fn boolean(&self, vr: u32) -> bool {
-        self.integers[vr as usize] != 0
-    }
-
-    #[inline]
-    pub fn set_boolean(&mut self, vr: u32, value: bool) {
-        self.integers[vr as usize] = i32::from(value);
-    }
-
     /// The number of variables these values are for (the layer checks a deserialized FMU
     /// state against the declaration with it).
-    #[must_use]
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         if self.reals.len() == self.integers.len() {
             self.reals.len()
         } else {
             usize::MAX
         }
-    }
-
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 
@@ -233,8 +175,8 @@ impl Values {
 /// (orders 1 and 2; zero where none was given).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InputDerivatives {
-    first: Vec<f64>,
-    second: Vec<f64>,
+    /// The first and the second derivative of each input (in an FMU state as two vectors).
+    orders: [Vec<f64>; 2],
     /// Some derivative was set since the last [`clear`](Self::clear): most masters never
     /// give any, and then a step need not touch the vectors.
     given: bool,
@@ -246,7 +188,7 @@ impl InputDerivatives {
 
     #[must_use]
     pub fn new(len: usize) -> Self {
-        Self { first: vec![0.0; len], second: vec![0.0; len], given: false }
+        Self { orders: [vec![0.0; len], vec![0.0; len]], given: false }
     }
 
     /// Whether any derivative was given for the coming step.
@@ -259,33 +201,24 @@ impl InputDerivatives {
     /// Stores the `order`-th derivative (1 or 2) of input `vr`. The layer checks both.
     pub fn set(&mut self, vr: u32, order: u32, value: f64) {
         self.given = true;
-        match order {
-            1 => self.first[vr as usize] = value,
-            _ => self.second[vr as usize] = value,
-        }
+        self.orders[order as usize - 1][vr as usize] = value;
     }
 
     /// The number of variables these derivatives are for (see [`Values::len`]).
-    #[must_use]
-    pub fn len(&self) -> usize {
-        if self.first.len() == self.second.len() {
-            self.first.len()
+    pub(crate) fn len(&self) -> usize {
+        let [first, second] = &self.orders;
+        if first.len() == second.len() {
+            first.len()
         } else {
             usize::MAX
         }
-    }
-
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     /// Forgets every derivative: they hold for one step only.
     #[inline]
     pub fn clear(&mut self) {
         if self.given {
-            self.first.fill(0.0);
-            self.second.fill(0.0);
+            self.orders.iter_mut().for_each(|o| o.fill(0.0));
             self.given = false;
         }
     }
@@ -295,8 +228,8 @@ impl InputDerivatives {
     #[must_use]
     #[inline]
     pub fn extrapolate(&self, values: &Values, vr: u32, dt: f64) -> f64 {
-        let i = vr as usize;
-        values.real(vr) + dt * (self.first[i] + 0.5 * dt * self.second[i])
+        let ([first, second], i) = (&self.orders, vr as usize);
+        values.real(vr) + dt * (first[i] + 0.5 * dt * second[i])
     }
 }
 
@@ -341,9 +274,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// `fmi2SetupExperiment`'s tolerance (`None` unless `toleranceDefined`), for a model with
     /// an internal integrator (FMI 2.0.5 section 4.2.1: the relative tolerance of the FMU's
     /// integrator). Called before Initialization Mode.
-    fn setup_experiment(&mut self, tolerance: Option<f64>) {
-        let _ = tolerance;
-    }
+    fn setup_experiment(&mut self, _tolerance: Option<f64>) {}
 
     /// Computes the calculated parameters and every initial unknown from the knowns in
     /// `values` (start values, parameters and inputs as set so far), at start time `t0`.
@@ -353,8 +284,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Checks the parameters; called on `fmi2ExitInitializationMode` (after
     /// [`initialize`](Model::initialize)) and before the next step after a tunable parameter
     /// changed. The message names the parameter and its allowed range.
-    fn validate(&self, values: &Values) -> ModelResult {
-        let _ = values;
+    fn validate(&self, _values: &Values) -> ModelResult {
         Ok(())
     }
 
@@ -364,8 +294,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// The `order`-th time derivative of output `vr` at the current communication point
     /// (1 <= order <= `max_output_derivative_order`, `vr` an output: the layer checks both).
-    fn output_derivative(&self, values: &Values, vr: u32, order: u32) -> ModelResult<f64> {
-        let _ = (values, vr, order);
+    fn output_derivative(&self, _values: &Values, _vr: u32, _order: u32) -> ModelResult<f64> {
         Err(ModelError::Error("output derivatives are not provided by this model".into()))
     }
 
@@ -374,15 +303,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// with `derivative_of`) and the outputs into `values`. Called only when
     /// `capabilities.model_exchange` is true, in Event Mode and Continuous-Time Mode, before a
     /// read that follows a change of time, states or inputs.
-    fn evaluate(&mut self, values: &mut Values, t: f64) -> ModelResult {
-        let _ = (values, t);
+    fn evaluate(&mut self, _values: &mut Values, _t: f64) -> ModelResult {
         Err(ModelError::Error("Model Exchange is not provided by this model".into()))
     }
 
     /// The partial derivative of `unknown` with respect to `known` at the current point
     /// (both declared value references, checked by the layer).
-    fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> ModelResult<f64> {
-        let _ = (values, unknown, known);
+    fn partial_derivative(&self, _values: &Values, _unknown: u32, _known: u32) -> ModelResult<f64> {
         Err(ModelError::Error("directional derivatives are not provided by this model".into()))
     }
 }

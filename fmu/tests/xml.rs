@@ -6,8 +6,8 @@ mod common;
 
 use fmu::xml::{self, DeclarationError, Unknown};
 use fmu::{
-    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Initial, Kind, ModelInfo,
-    Variability, Variable,
+    Capabilities, Causality, DefaultExperiment, Dependencies, EnumType, Fmi, Initial, Kind,
+    ModelInfo, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -86,7 +86,7 @@ struct TestModel;
 declaration_only!(TestModel, INFO, &vr::VARIABLES);
 
 fn describe(vars: &[Variable]) -> Result<String, DeclarationError> {
-    xml::describe(&INFO, vars)
+    xml::describe(Fmi::V2, &INFO, vars)
 }
 
 /// The problems of an invalid declaration, joined for `contains` checks.
@@ -287,7 +287,7 @@ fn initial_unknowns_include_calculated_states_once() {
     vars[vr::x as usize].kind = Kind::Real { start: None };
     // No longer a known for w's initialization.
     vars[vr::w as usize].initial_dependencies = Dependencies::On(&["k"]);
-    let s = xml::describe(&INFO, &vars).unwrap();
+    let s = xml::describe(Fmi::V2, &INFO, &vars).unwrap();
     let iu: Vec<&str> = section(&s, "<InitialUnknowns>", "</InitialUnknowns>");
     let idx: Vec<&str> = iu.iter().map(|l| l.split('"').nth(1).unwrap()).collect();
     assert_eq!(idx, ["5", "6", "7", "8", "9"]);
@@ -392,7 +392,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         [8, 4, 4, 4, 12]
     );
     assert!(parts[2].starts_with('8'), "version 8");
-    assert_eq!(g, xml::describe_guid(&INFO, &vr::VARIABLES).unwrap());
+    assert_eq!(g, xml::identity(Fmi::V2, &INFO, &vr::VARIABLES).unwrap());
     assert_eq!(g, xml::guid::<TestModel>(), "cached value");
 
     // Every kind of change of the interface changes the GUID.
@@ -419,7 +419,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
     changes.push(v);
     let mut guids = vec![g.clone()];
     for c in &changes {
-        let other = xml::describe_guid(&INFO, c).unwrap();
+        let other = xml::identity(Fmi::V2, &INFO, c).unwrap();
         assert!(!guids.contains(&other), "{other} repeats");
         guids.push(other);
     }
@@ -427,7 +427,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         version: "1.2.4",
         ..INFO
     };
-    assert_ne!(g, xml::describe_guid(&info, &vr::VARIABLES).unwrap());
+    assert_ne!(g, xml::identity(Fmi::V2, &info, &vr::VARIABLES).unwrap());
     let info = ModelInfo {
         default_experiment: DefaultExperiment {
             stop_time: 3.0,
@@ -435,7 +435,7 @@ fn guid_is_a_braced_uuid_and_follows_the_interface() {
         },
         ..INFO
     };
-    assert_ne!(g, xml::describe_guid(&info, &vr::VARIABLES).unwrap());
+    assert_ne!(g, xml::identity(Fmi::V2, &info, &vr::VARIABLES).unwrap());
 }
 
 #[test]
@@ -566,7 +566,7 @@ fn enumeration_rules() {
         types: &[MODE, BAD],
         ..INFO
     };
-    let e = xml::describe(&info, &vr::VARIABLES)
+    let e = xml::describe(Fmi::V2, &info, &vr::VARIABLES)
         .unwrap_err()
         .to_string();
     assert!(e.contains("enumeration type Mode is declared twice"), "{e}");
@@ -597,7 +597,7 @@ fn model_info_rules() {
         },
         ..INFO
     };
-    let e = xml::describe(&info, &vr::VARIABLES).unwrap_err();
+    let e = xml::describe(Fmi::V2, &info, &vr::VARIABLES).unwrap_err();
     assert_eq!(e.problems.len(), 4, "{e}");
     assert!(e.to_string().contains("is not a C identifier"));
 }

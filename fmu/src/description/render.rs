@@ -10,11 +10,11 @@
 //! state of one version is refused by the other).
 
 use super::check::DeclarationError;
-use super::rules::written_initial;
-use super::rules::{causality_name, initial_name, start_text, type_name, variability_name};
+use super::rules::{bound_text, causality_name, effective_initial, initial_name, start_text};
+use super::rules::{type_name, variability_name};
 use super::structure::Structure;
 use super::units::base_unit;
-use super::writer::{attr, attr_opt, escape, real};
+use super::writer::{attr, real, tag};
 use crate::logging::LOG_CATEGORIES;
 use crate::model::ModelInfo;
 use crate::var::{Kind, Variable};
@@ -35,32 +35,14 @@ const GENERATION_TOOL: [&str; 2] =
 /// is written or packaged, so a broken declaration never ships.
 #[must_use]
 pub fn model_description<M: Model>() -> String {
-    try_model_description::<M>().unwrap_or_else(|e| panic!("{e}"))
+    describe(Fmi::V2, &M::INFO, M::variables()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The `modelDescription.xml` of `M`, or every problem of its declaration.
-pub fn try_model_description<M: Model>() -> Result<String, DeclarationError> {
-    describe(&M::INFO, M::variables())
-}
-
-/// The `modelDescription.xml` of the model `info` with `variables` (in value-reference order).
-pub fn describe(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    describe_in(Fmi::V2, info, variables)
-}
-
-/// The FMI 3.0 description of `info` with `variables`.
-pub fn describe_fmi3(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    describe_in(Fmi::V3, info, variables)
-}
-
-fn describe_in(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
+/// The FMI `fmi` `modelDescription.xml` of the model `info` with the variables `vars` (in
+/// value-reference order), or every problem of its declaration.
+pub fn describe(fmi: Fmi, info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
     let s = Structure::check(info, vars)?;
     Ok(render(&s, fmi, &guid_of_text(&render(&s, fmi, ""))))
-}
-
-/// The GUID of the model `info` with `variables`: see [`guid`].
-pub fn describe_guid(info: &ModelInfo, variables: &[Variable]) -> Result<String, DeclarationError> {
-    identity(Fmi::V2, info, variables)
 }
 
 /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `info` with the variables `vars`.
@@ -204,7 +186,7 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         o.push_str("  <UnitDefinitions>\n");
         for &name in &s.units {
             let Some(b) = base_unit(name) else { continue };
-            let _ = write!(o, "    <Unit name=\"{}\">\n      <BaseUnit", escape(name));
+            tag(&mut o, "    <Unit", &[("name", name)], ">\n      <BaseUnit");
             b.write_attributes(&mut o);
             o.push_str("/>\n    </Unit>\n");
         }
@@ -218,24 +200,17 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
     if !info.types.is_empty() || float_types.is_some_and(|u| !u.is_empty()) {
         o.push_str("  <TypeDefinitions>\n");
         for unit in float_types.into_iter().flatten() {
-            let unit = escape(unit);
-            let _ = writeln!(o, "    <Float64Type name=\"{unit}\" unit=\"{unit}\"/>");
+            tag(&mut o, "    <Float64Type", &[("name", unit), ("unit", unit)], "/>\n");
         }
         let element = if v2 { "SimpleType" } else { "EnumerationType" };
         for t in info.types {
-            let _ = write!(o, "    <{element}");
-            attr(&mut o, "name", t.name);
-            attr_opt(&mut o, "description", t.description);
-            o.push_str(">\n");
-            if v2 {
-                o.push_str("      <Enumeration>\n");
-            }
+            let open = format!("    <{element}");
+            let close = if v2 { ">\n      <Enumeration>\n" } else { ">\n" };
+            tag(&mut o, &open, &[("name", t.name), ("description", t.description)], close);
             for (name, value, description) in t.items {
-                o.push_str(if v2 { "        <Item" } else { "      <Item" });
-                attr(&mut o, "name", name);
-                attr(&mut o, "value", &value.to_string());
-                attr_opt(&mut o, "description", description);
-                o.push_str("/>\n");
+                let item =
+                    [("name", *name), ("value", &value.to_string()), ("description", description)];
+                tag(&mut o, if v2 { "        <Item" } else { "      <Item" }, &item, "/>\n");
             }
             o.push_str(if v2 { "      </Enumeration>\n" } else { "" });
             let _ = writeln!(o, "    </{element}>");
@@ -245,68 +220,54 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
 
     o.push_str("  <LogCategories>\n");
     for (name, description) in LOG_CATEGORIES {
-        let name = escape(name);
-        let d = escape(&description.replace("{fmi}", fmi.prefix()));
-        let _ = writeln!(o, "    <Category name=\"{name}\" description=\"{d}\"/>");
+        let description = description.replace("{fmi}", fmi.prefix());
+        tag(&mut o, "    <Category", &[("name", name), ("description", &description)], "/>\n");
     }
     o.push_str("  </LogCategories>\n");
     let e = &info.default_experiment;
-    o.push_str("  <DefaultExperiment");
-    attr(&mut o, "startTime", &real(e.start_time));
-    attr(&mut o, "stopTime", &real(e.stop_time));
-    if let Some(t) = e.tolerance {
-        attr(&mut o, "tolerance", &real(t));
-    }
-    attr(&mut o, "stepSize", &real(e.step_size));
-    o.push_str("/>\n");
+    let experiment = [
+        ("startTime", &real(e.start_time)[..]),
+        ("stopTime", &real(e.stop_time)),
+        ("tolerance", &e.tolerance.map(real).unwrap_or_default()),
+        ("stepSize", &real(e.step_size)),
+    ];
+    tag(&mut o, "  <DefaultExperiment", &experiment, "/>\n");
 
     // FMI 2.0 names a variable by its 1-based index, FMI 3.0 by its value reference.
     let number = |index: usize| (index - usize::from(!v2)).to_string();
     o.push_str("  <ModelVariables>\n");
     for (i, v) in s.variables.iter().enumerate() {
-        if v2 {
-            let _ = write!(o, "    <!-- {} -->\n    <ScalarVariable", i + 1);
-        } else {
-            o.push_str(match v.kind {
-                Kind::Real { .. } => "    <Float64",
-                Kind::Integer { .. } => "    <Int32",
-                Kind::Boolean { .. } => "    <Boolean",
-                Kind::Enumeration { .. } => "    <Enumeration",
-            });
-        }
-        attr(&mut o, "name", v.name);
-        attr(&mut o, "valueReference", &i.to_string());
-        attr_opt(&mut o, "description", v.description);
-        attr(&mut o, "causality", causality_name(v.causality));
-        attr(&mut o, "variability", variability_name(v.variability));
-        if let Some(init) = written_initial(v) {
-            attr(&mut o, "initial", initial_name(init));
-        }
-        if v2 {
-            let _ = write!(o, ">\n      <{}", type_name(&v.kind));
-        }
-        // Only Real variables have a unit (checked); FMI 3.0's declare their unit's type.
-        match (v.kind, v.unit) {
-            (Kind::Enumeration { type_name, .. }, _) => attr(&mut o, "declaredType", type_name),
-            (_, Some(unit)) => attr(&mut o, if v2 { "unit" } else { "declaredType" }, unit),
-            _ => {}
-        }
-        let bound = |x: f64| match v.kind {
-            Kind::Real { .. } => real(x),
-            _ => format!("{}", x as i32), // checked to be integral and in range
+        let open = match v.kind {
+            _ if v2 => format!("    <!-- {} -->\n    <ScalarVariable", i + 1),
+            Kind::Real { .. } => "    <Float64".into(),
+            Kind::Integer { .. } => "    <Int32".into(),
+            ref kind => format!("    <{}", type_name(kind)),
         };
-        for (name, x) in [("min", v.min), ("max", v.max)] {
-            if let Some(x) = x {
-                attr(&mut o, name, &bound(x));
-            }
-        }
-        if let Some(start) = start_text(&v.kind) {
-            attr(&mut o, "start", &start);
-        }
-        if let Some(d) = s.derivative[i] {
-            attr(&mut o, "derivative", &number(d));
-        }
-        o.push_str(if v2 { "/>\n    </ScalarVariable>\n" } else { "/>\n" });
+        let variable = [
+            ("name", v.name),
+            ("valueReference", &i.to_string()),
+            ("description", v.description),
+            ("causality", causality_name(v.causality)),
+            ("variability", variability_name(v.variability)),
+            ("initial", effective_initial(v).map_or("", initial_name)),
+        ];
+        let close = if v2 { format!(">\n      <{}", type_name(&v.kind)) } else { String::new() };
+        tag(&mut o, &open, &variable, &close);
+        // Only Real variables have a unit (checked); FMI 3.0's declare their unit's type.
+        let unit = match (v.kind, v.unit) {
+            (Kind::Enumeration { type_name, .. }, _) => ("declaredType", type_name),
+            (_, Some(unit)) => (if v2 { "unit" } else { "declaredType" }, unit),
+            _ => ("", ""),
+        };
+        let type_attributes = [
+            unit,
+            ("min", &bound_text(&v.kind, v.min)),
+            ("max", &bound_text(&v.kind, v.max)),
+            ("start", &start_text(&v.kind).unwrap_or_default()),
+            ("derivative", &s.derivative[i].map(number).unwrap_or_default()),
+        ];
+        let close = if v2 { "/>\n    </ScalarVariable>\n" } else { "/>\n" };
+        tag(&mut o, "", &type_attributes, close);
     }
     if !v2 {
         let vr = s.variables.len();
@@ -330,14 +291,12 @@ fn render(s: &Structure, fmi: Fmi, identity: &str) -> String {
         if group {
             let _ = writeln!(o, "    <{}>", names[0]);
         }
+        let (open, key) = match v2 {
+            true => ("      <Unknown".to_owned(), "index"),
+            false => (format!("    <{}", names[1]), "valueReference"),
+        };
         for u in list {
-            if v2 {
-                o.push_str("      <Unknown");
-                attr(&mut o, "index", &u.index.to_string());
-            } else {
-                let _ = write!(o, "    <{}", names[1]);
-                attr(&mut o, "valueReference", &number(u.index));
-            }
+            tag(&mut o, &open, &[(key, &number(u.index))], "");
             if let Some(d) = &u.dependencies {
                 let d: Vec<String> = d.iter().map(|&j| number(j)).collect();
                 attr(&mut o, "dependencies", &d.join(" "));

@@ -59,36 +59,21 @@ impl<'a> Structure<'a> {
         let mut units = BTreeSet::new();
         let mut derivative = vec![None; variables.len()];
         for (i, v) in variables.iter().enumerate() {
-            let name = v.name;
             check_variable(v, info.types, &mut p);
-            match v.unit {
-                Some(u) if base_unit(u).is_some() => _ = units.insert(u),
-                Some(u) => p.push(format!(
-                    "variable {name}: unit {u:?} is not in fmu::xml::UNITS (add it there with its SI exponents)"
-                )),
-                None => {}
-            }
-            let Some(target) = v.derivative_of else {
-                continue;
-            };
+            units.extend(v.unit.filter(|u| base_unit(u).is_some()));
+            let Some(target) = v.derivative_of else { continue };
+            let mut problem = |m: &str| p.push(format!("variable {}: {m}", v.name));
             match index.get(target) {
-                None => p.push(format!(
-                    "variable {name}: derivative_of names {target:?}, which is not declared"
-                )),
-                Some(&t) if t == i + 1 => {
-                    p.push(format!("variable {name}: is declared its own derivative"));
-                }
+                None => problem(&format!("derivative_of names {target:?}, which is not declared")),
+                Some(&t) if t == i + 1 => problem("is declared its own derivative"),
                 Some(&t) => {
                     let pair = [v, &variables[t - 1]];
+                    let both = "a derivative and its state";
                     if !pair.iter().all(|v| matches!(v.kind, Kind::Real { .. })) {
-                        p.push(format!(
-                            "variable {name}: a derivative and its state {target} must both be Real"
-                        ));
+                        problem(&format!("{both} {target} must both be Real"));
                     }
                     if !pair.iter().all(|v| v.variability == Continuous) {
-                        p.push(format!(
-                            "variable {name}: a derivative and its state {target} must both be continuous"
-                        ));
+                        problem(&format!("{both} {target} must both be continuous"));
                     }
                     derivative[i] = Some(t);
                 }
@@ -110,35 +95,31 @@ impl<'a> Structure<'a> {
         };
         // The unknown of the `i`th variable (0-based) with `dependencies` on such knowns.
         let unknown = |i: usize, dependencies, initialization: bool, p: &mut Vec<String>| {
+            let Dependencies::On(names) = dependencies else {
+                return Unknown { index: i + 1, dependencies: None };
+            };
             let (what, knowns) = match initialization {
                 false => ("output_dependencies", "continuous states"),
                 true => ("initial_dependencies", "variables with initial exact"),
             };
-            let dependencies = match dependencies {
-                Dependencies::All => None,
-                Dependencies::On(names) => Some(names),
-            };
-            let dependencies = dependencies.map(|names| {
-                let mut out = Vec::with_capacity(names.len());
-                for name in names {
-                    let problem = match index.get(name) {
-                        None => format!("names {name:?}, which is not declared"),
-                        Some(&j) if !is_known(j, initialization) => format!(
-                            "names {name}, which is not a known there (only inputs, {knowns} and \
-                             the independent variable are)"
-                        ),
-                        Some(&j) if out.contains(&j) => format!("names {name} twice"),
-                        Some(&j) => {
-                            out.push(j);
-                            continue;
-                        }
-                    };
-                    p.push(format!("variable {}: {what} {problem}", variables[i].name));
-                }
-                out.sort_unstable();
-                out
-            });
-            Unknown { index: i + 1, dependencies }
+            let mut out = Vec::with_capacity(names.len());
+            for name in names {
+                let problem = match index.get(name) {
+                    None => format!("names {name:?}, which is not declared"),
+                    Some(&j) if !is_known(j, initialization) => format!(
+                        "names {name}, which is not a known there (only inputs, {knowns} and \
+                         the independent variable are)"
+                    ),
+                    Some(&j) if out.contains(&j) => format!("names {name} twice"),
+                    Some(&j) => {
+                        out.push(j);
+                        continue;
+                    }
+                };
+                p.push(format!("variable {}: {what} {problem}", variables[i].name));
+            }
+            out.sort_unstable();
+            Unknown { index: i + 1, dependencies: Some(out) }
         };
 
         let computed = |v: &Variable| !matches!(effective_initial(v), None | Some(Initial::Exact));
