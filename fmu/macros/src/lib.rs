@@ -34,11 +34,14 @@ pub fn exports(attr: TokenStream, item: TokenStream) -> TokenStream {
             continue;
         }
         let (name, ret) = (&f.sig.ident, &f.sig.output);
+        // Names of their own, as the function's may be `_`.
         let (names, types): (Vec<_>, Vec<_>) = (f.sig.inputs.iter())
             .filter_map(|a| match a {
-                FnArg::Typed(t) => Some((&t.pat, &t.ty)),
+                FnArg::Typed(t) => Some(&t.ty),
                 FnArg::Receiver(_) => None,
             })
+            .enumerate()
+            .map(|(i, t)| (format_ident!("a{i}"), t))
             .unzip();
         let generic = !f.sig.generics.params.is_empty();
         let model = generic.then(|| quote!(::<$model>));

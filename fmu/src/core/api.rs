@@ -2,9 +2,8 @@
 //! rules in which the versions differ. Each adapter implements [`Api`] once (`fmi2::Fmi2`,
 //! `fmi3::Fmi3`); the core is generic over it, so the choice is made at compile time.
 
-use super::state::{Call, Interface, State};
+use super::state::State;
 use crate::model::Model;
-use crate::status::Fail;
 use crate::var::Kind;
 
 /// One FMI version, as the core needs to know it.
@@ -19,35 +18,22 @@ pub trait Api: 'static {
     /// `CompletedIntegratorStep` to the second last (FMI 3.0.2 section 3.2.1), or not over the
     /// last (FMI 2.0.5 section 3.2.2).
     const SET_TIME_TO_SECOND_LAST_STEP: bool;
-    /// The instantiation argument that names the model description, and what it holds
-    /// (`fmuGUID`, the GUID).
-    const IDENTITY: (&'static str, &'static str);
     /// FMI 3.0: the value reference after the model's variables is the independent variable
     /// `time` (a Float64 that Get reads and Set refuses), and Set of a Float64 sets continuous
     /// states too in Continuous-Time Mode.
     const TIME: bool;
+    /// What this version's text calls things.
+    const WORDS: Words;
 
     /// What this version's model description of `M` identifies it by (the GUID, the
     /// instantiation token).
     fn identity<M: Model>() -> String;
 
-    /// What this version calls `name`.
-    fn name(name: Name) -> &'static str;
-
-    /// This version's name of the type of a variable of `kind` (`None`: `time`).
-    fn kind_name(kind: Option<&Kind>) -> &'static str;
-
-    /// This version's name of what a Get or Set function of `ty` handles.
-    fn type_name(ty: Type) -> &'static str;
-
     /// `state` as this version's text writes it.
-    fn state_name(state: State) -> &'static str;
-
-    /// How this version names an instance of `interface` in messages.
-    fn instance_of(interface: Interface) -> &'static str;
-
-    /// Why `call` is refused in `state` of an instance of `interface`.
-    fn refusal(state: State, interface: Interface, call: &Call) -> Fail;
+    #[must_use]
+    fn state_name(state: State) -> &'static str {
+        Self::WORDS.states[state as usize]
+    }
 
     /// The states of `mask`, by [`Api::state_name`].
     #[must_use]
@@ -61,36 +47,46 @@ pub trait Api: 'static {
     }
 }
 
-/// Something a message names that the two versions call differently.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Name {
-    /// `fmi2SetupExperiment`; FMI 3.0 passes the experiment to `fmi3EnterInitializationMode`.
-    SetupExperiment,
-    GetFmuState,
-    DeserializeFmuState,
-    SerializedFmuStateSize,
-    CompletedIntegratorStep,
-    EnterEventMode,
-    /// The FMU-state argument.
-    FmuState,
-    /// The continuous-state vector argument of `Set/GetContinuousStates`.
-    States,
-    /// The number of continuous states, as the Model Exchange functions' argument.
-    StateCount,
-    /// The number of event indicators, as `GetEventIndicators`' argument.
-    IndicatorCount,
-    /// The arrays of the Get and Set functions.
-    ValueReferences,
-    Values,
-    /// The bytes of `DeSerializeFMUstate`.
-    SerializedState,
-    /// The arrays of `Get/SetContinuousStates` and `GetNominalsOfContinuousStates`.
-    StatesArray,
-    Nominals,
-    /// The array of `SetDebugLogging`.
-    Categories,
-    /// The orders of `GetRealOutputDerivatives`.
-    Orders,
+/// The words of one version's messages: names of functions, arguments, types and states.
+pub struct Words {
+    /// By [`State`], in declaration order.
+    pub states: [&'static str; 9],
+    /// How an instance of Model Exchange and of Co-Simulation is named (`fmuType`, the
+    /// instantiation function).
+    pub instance_of: [&'static str; 2],
+    /// The refusal of a function of the other interface (`{as}`: the instance's
+    /// [`Words::instance_of`], `{why}`: the entry's reason) and of one allowed nowhere.
+    pub not_served: &'static str,
+    pub absent: &'static str,
+    /// By [`Type`]: what a Get or Set function of it handles.
+    pub types: [&'static str; 5],
+    /// The types of variables, Real, Integer, Boolean and Enumeration.
+    pub kinds: [&'static str; 4],
+    /// The instantiation argument that names the model description, and what it holds.
+    pub identity: (&'static str, &'static str),
+    pub free_instance: &'static str,
+    pub setup_experiment: &'static str,
+    pub get_fmu_state: &'static str,
+    pub deserialize_fmu_state: &'static str,
+    pub serialized_fmu_state_size: &'static str,
+    pub completed_integrator_step: &'static str,
+    pub enter_event_mode: &'static str,
+    /// The arguments: the FMU state, the continuous-state vector (as a whole and as an array),
+    /// the numbers of states and event indicators, the arrays of the Get and Set functions,
+    /// serialized states, nominals, categories, orders and partial derivatives.
+    pub fmu_state: &'static str,
+    pub states_vector: &'static str,
+    pub states_array: &'static str,
+    pub state_count: &'static str,
+    pub indicator_count: &'static str,
+    pub value_references: &'static str,
+    pub values: &'static str,
+    pub serialized_state: &'static str,
+    pub nominals: &'static str,
+    pub categories: &'static str,
+    pub orders: &'static str,
+    /// Unknowns, knowns, seed and sensitivity of `GetDirectionalDerivative`.
+    pub partials: [&'static str; 4],
 }
 
 /// Tag at the start of every instance of `M` made by version `V`, checked on every call so that
@@ -147,4 +143,32 @@ impl Type {
                 | (Self::Boolean, Some(Kind::Boolean { .. }))
         )
     }
+
+    /// Its name in version `V`'s words.
+    pub(crate) fn name<V: Api>(self) -> &'static str {
+        match self {
+            Self::Other(name) => name,
+            _ => V::WORDS.types[self.index()],
+        }
+    }
+
+    const fn index(self) -> usize {
+        match self {
+            Self::Real => 0,
+            Self::Integer => 1,
+            Self::Int32 => 2,
+            Self::Enumeration => 3,
+            _ => 4,
+        }
+    }
+}
+
+/// Version `V`'s name of the type of a variable of `kind` (`None`: `time`).
+pub(crate) fn kind_name<V: Api>(kind: Option<&Kind>) -> &'static str {
+    V::WORDS.kinds[match kind {
+        None | Some(Kind::Real { .. }) => 0,
+        Some(Kind::Integer { .. }) => 1,
+        Some(Kind::Boolean { .. }) => 2,
+        Some(Kind::Enumeration { .. }) => 3,
+    }]
 }

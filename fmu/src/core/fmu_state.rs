@@ -10,7 +10,7 @@
 //! the payload are accepted (a host may pass a larger, zero-padded buffer); others are not.
 
 pub use super::api::fnv1a;
-use super::api::{Api, Name};
+use super::api::Api;
 use super::guard::guard;
 use super::instance::{Instance, Snapshot};
 use super::ptr::{out, slice, slice_mut};
@@ -131,7 +131,7 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
 unsafe fn fmu_state_mut<'a, M: Model, V: Api>(
     p: *mut c_void, tag: u64,
 ) -> FmiResult<&'a mut FmuState<M>> {
-    let word = V::name(Name::FmuState);
+    let word = V::WORDS.fmu_state;
     if p.is_null() {
         return error!("{word} is NULL");
     }
@@ -142,8 +142,8 @@ unsafe fn fmu_state_mut<'a, M: Model, V: Api>(
     {
         return error!(
             "{word} was not made by this FMU's {} or {}, or was freed",
-            V::name(Name::GetFmuState),
-            V::name(Name::DeserializeFmuState)
+            V::WORDS.get_fmu_state,
+            V::WORDS.deserialize_fmu_state
         );
     }
     // SAFETY: tagged as a live `FmuState<M>` of this model.
@@ -175,10 +175,10 @@ impl<M: Model, V: Api> Instance<M, V> {
 
 /// `GetFMUstate` into `*slot`: a new FMU state if it is NULL, else overwrites the one there.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
+    c: *mut c_void, name: &'static str, call: &'static Call, slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
+        let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
         let tag = state_tag(&inst.guid);
         if slot.is_null() {
             *slot = boxed_state(tag, inst.sim.clone());
@@ -189,12 +189,12 @@ pub(crate) unsafe fn get<M: Model, V: Api>(
         inst.log(Category::Events, || "FMU state stored".into());
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `SetFMUstate` from `p`: the instance becomes exactly what it was when the state was taken.
 pub(crate) unsafe fn set<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, p: *mut c_void,
+    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
@@ -202,9 +202,9 @@ pub(crate) unsafe fn set<M: Model, V: Api>(
         if !state.belongs_to(inst.interface) {
             return error!(
                 "the {} is in state {}, which an instance of {} cannot be in",
-                V::name(Name::FmuState),
+                V::WORDS.fmu_state,
                 V::state_name(state),
-                V::instance_of(inst.interface)
+                V::WORDS.instance_of[inst.interface as usize]
             );
         }
         inst.sim = stored.snapshot.clone();
@@ -212,22 +212,22 @@ pub(crate) unsafe fn set<M: Model, V: Api>(
         inst.log(Category::Events, || format!("FMU state restored (state {state}, time {time})"));
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `FreeFMUstate` of `*slot`, then NULL there; a NULL `*slot` is fine.
 pub(crate) unsafe fn free<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
+    c: *mut c_void, name: &'static str, call: &'static Call, slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
+        let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
         if slot.is_null() {
             return Ok(Res::Ok);
         }
         // Only the instance that made a state frees it: its FreeInstance would free it again
         // otherwise.
         let Some(i) = inst.fmu_states.iter().position(|&a| a == *slot as usize) else {
-            let word = V::name(Name::FmuState);
+            let word = V::WORDS.fmu_state;
             return error!("the {word} was not made by this instance (or is already freed)");
         };
         let stored = unsafe { fmu_state_mut::<M, V>(*slot, state_tag(&inst.guid)) }?;
@@ -238,12 +238,12 @@ pub(crate) unsafe fn free<M: Model, V: Api>(
         *slot = std::ptr::null_mut();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `SerializedFMUstateSize` of `p` into `*size`: the length of [`serialize`]'s form.
 pub(crate) unsafe fn size<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, p: *mut c_void, size: *mut usize,
+    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void, size: *mut usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let size = unsafe { out(size, "size") }?;
@@ -251,38 +251,40 @@ pub(crate) unsafe fn size<M: Model, V: Api>(
         *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `SerializeFMUstate` of `p` into `buffer[0..size]`; `size` must be at least what
 /// `SerializedFMUstateSize` answered (bytes past it are zeroed).
-pub(crate) unsafe fn serialize_to<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, p: *mut c_void, buffer: *mut u8, size: usize,
+pub(crate) unsafe fn serialize_to<M: Model, V: Api, B>(
+    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void, buffer: *mut B,
+    size: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
         let bytes = serialize::<M, V>(&stored.snapshot, &inst.guid)?;
         if size < bytes.len() {
-            let (n, function) = (bytes.len(), V::name(Name::SerializedFmuStateSize));
+            let (n, function) = (bytes.len(), V::WORDS.serialized_fmu_state_size);
             return error!("expected a size >= {n} ({function}) but was {size}");
         }
-        let buffer = unsafe { slice_mut(buffer, size, "serializedState") }?;
+        let buffer = unsafe { slice_mut(buffer.cast::<u8>(), size, "serializedState") }?;
         let (head, tail) = buffer.split_at_mut(bytes.len());
         head.copy_from_slice(&bytes);
         tail.fill(0);
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `DeSerializeFMUstate` of `bytes[0..size]` into `*slot` (a new FMU state if NULL, else
 /// overwritten). A truncated, corrupt or foreign blob is refused and leaves `*slot` unchanged.
-pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, bytes: *const u8, size: usize, slot: *mut *mut c_void,
+pub(crate) unsafe fn deserialize_to<M: Model, V: Api, B>(
+    c: *mut c_void, name: &'static str, call: &'static Call, bytes: *const B, size: usize,
+    slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let slot = unsafe { out(slot, V::name(Name::FmuState)) }?;
-        let bytes = unsafe { slice(bytes, size, V::name(Name::SerializedState)) }?;
+        let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
+        let bytes = unsafe { slice(bytes.cast::<u8>(), size, V::WORDS.serialized_state) }?;
         let tag = state_tag(&inst.guid);
         // Check an existing target before decoding, so that nothing changes on error.
         let target = match slot.is_null() {
@@ -299,5 +301,5 @@ pub(crate) unsafe fn deserialize_to<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }

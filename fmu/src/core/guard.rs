@@ -7,10 +7,10 @@
 //! call's cheap accept test runs inside it, first ([`guard_or`]); `DoStep`'s is in
 //! [`Instance::do_step`].
 
-use super::api::{instance_tag, Api, Name};
+use super::api::{instance_tag, Api};
 use super::instance::Instance;
-use super::state::Interface;
-use super::state::{Call, State};
+use super::ptr::out;
+use super::state::{Call, Interface, State};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::status::{Fail, FmiResult, Status, ERROR, FATAL, OK};
@@ -34,14 +34,16 @@ pub(crate) unsafe fn instance<'a, M: Model, V: Api>(
     Some(unsafe { &mut *c.cast::<Instance<M, V>>() })
 }
 
-/// Runs `body` on the instance behind `c` if it is one of `M` and `V` and `call` is allowed in
-/// its state and interface (else the version's refusal), and turns the outcome into a status
-/// (FMI 2.0's and FMI 3.0's have the same values): the one place where statuses are made.
+/// Runs `body` on the instance behind `c` if it is one of `M` and `V` and the function `name`
+/// with the state-table entry `call` is allowed in its state and interface (else refused), and
+/// turns the outcome into a status (FMI 2.0's and FMI 3.0's have the same values): the one
+/// place where statuses are made.
 #[inline(always)]
 pub(crate) unsafe fn guard<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+    c: *mut c_void, name: &'static str, call: &'static Call,
+    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
-    unsafe { guard_or(c, call, |_| false, body) }
+    unsafe { guard_or(c, name, call, |_| false, body) }
 }
 
 /// [`guard`] with a cheap accept test: `accept` runs first on an instance whose state and
@@ -55,7 +57,8 @@ pub(crate) unsafe fn guard<M: Model, V: Api>(
 /// under its own `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn guard_or<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, accept: impl FnOnce(&mut Instance<M, V>) -> bool,
+    c: *mut c_void, name: &'static str, call: &'static Call,
+    accept: impl FnOnce(&mut Instance<M, V>) -> bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     // SAFETY: see the module's pointer rules.
@@ -64,32 +67,32 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
         return ERROR;
     };
     if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
-        return refused(inst, call);
+        return refused(inst, name, call);
     }
     if inst.logger.settings.traces_calls() {
-        return traced(inst, call, body);
+        return traced(inst, name, call.restores, body);
     }
     if accept(inst) {
         return OK;
     }
-    run(inst, call, body)
+    run(inst, name, call.restores, body)
 }
 
 /// The body under `catch_unwind`. Only the status crosses it (a `Result` with a `String`
 /// inside would go through memory); `failed` catches its own panics.
 #[inline(never)]
 fn run<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, call: &'static Call,
+    inst: &mut Instance<M, V>, name: &'static str, restores: bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let this = &mut *inst;
     let run = move || match body(&mut *this) {
         Ok(res) => res.status(),
-        Err(fail) => failed(this, call, fail),
+        Err(fail) => failed(this, name, fail),
     };
     match catch_unwind(AssertUnwindSafe(run)) {
         Ok(status) => status,
-        Err(payload) => panicked(inst, call, payload),
+        Err(payload) => panicked(inst, name, restores, payload),
     }
 }
 
@@ -97,26 +100,43 @@ fn run<M: Model, V: Api>(
 #[cold]
 #[inline(never)]
 fn traced<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, call: &'static Call,
+    inst: &mut Instance<M, V>, name: &'static str, restores: bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let logged = catch_unwind(AssertUnwindSafe(|| {
-        inst.log(Category::All, || format!("{} called", call.name));
+        inst.log(Category::All, || format!("{name} called"));
     }));
     match logged {
-        Ok(()) => run(inst, call, body),
+        Ok(()) => run(inst, name, restores, body),
         // Nothing is left to report it with but the status.
         Err(_) => FATAL,
     }
 }
 
-/// A call the state table refuses, with the version's words for why.
+/// A call the state table refuses, with the version's words for why: in fatal, of the other
+/// interface, of what the FMU does not offer, or in a state the entry does not allow.
 #[cold]
 #[inline(never)]
-fn refused<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call) -> Status {
+fn refused<M: Model, V: Api>(inst: &mut Instance<M, V>, name: &str, call: &Call) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let fail = V::refusal(inst.sim.state, inst.interface, call);
-        report(inst, call.name, &fail)
+        let (w, state) = (&V::WORDS, inst.sim.state);
+        let why = call.absent.unwrap_or("not a function of this interface");
+        let fail = if state == State::Fatal {
+            let only = w.free_instance;
+            Fail::Fatal(format!("not allowed in state fatal (only {only} is)"))
+        } else if !call.serves(inst.interface) {
+            let as_ = w.instance_of[inst.interface as usize];
+            Fail::Error(w.not_served.replace("{as}", as_).replace("{why}", why))
+        } else if call.allowed == 0 {
+            Fail::Error(w.absent.replace("{state}", V::state_name(state)).replace("{why}", why))
+        } else {
+            Fail::Error(format!(
+                "not allowed in state {} (expected one of: {})",
+                V::state_name(state),
+                V::state_names(call.allowed)
+            ))
+        };
+        report(inst, name, &fail)
     }))
     .unwrap_or(FATAL)
 }
@@ -124,8 +144,8 @@ fn refused<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call) -> Status {
 /// A body that returned a failure.
 #[cold]
 #[inline(never)]
-fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call, fail: Fail) -> Status {
-    catch_unwind(AssertUnwindSafe(|| report(inst, call.name, &fail))).unwrap_or(FATAL)
+fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, name: &str, fail: Fail) -> Status {
+    catch_unwind(AssertUnwindSafe(|| report(inst, name, &fail))).unwrap_or(FATAL)
 }
 
 /// A body that panicked: fatal where the instance may be half reset or half restored
@@ -133,13 +153,13 @@ fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, call: &Call, fail: Fail) 
 #[cold]
 #[inline(never)]
 fn panicked<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, call: &Call, payload: Box<dyn std::any::Any + Send>,
+    inst: &mut Instance<M, V>, name: &str, restores: bool, payload: Box<dyn std::any::Any + Send>,
 ) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
         let message = format!("internal error (panic: {})", panic_message(&*payload));
         drop(payload);
-        let fail = if call.restores { Fail::Fatal(message) } else { Fail::Error(message) };
-        report(inst, call.name, &fail)
+        let fail = if restores { Fail::Fatal(message) } else { Fail::Error(message) };
+        report(inst, name, &fail)
     }))
     .unwrap_or(FATAL)
 }
@@ -183,12 +203,11 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// A new instance of `interface` (or why the host's arguments ask for none), boxed for the host,
 /// or NULL after logging why through the logger `logger` makes (with whether the host named the
 /// instance): the name must be given, `interface` be one, `given` (the argument
-/// [`Api::IDENTITY`]) be this model's and `option` refuse nothing. The instance's first log line
-/// ends in `details`. No panic leaves it.
+/// [`Words::identity`](super::api::Words::identity)) be this model's and `option` refuse
+/// nothing. The instance's first log line ends in `details`. No panic leaves it.
 pub(crate) unsafe fn instantiate<M: Model, V: Api>(
-    function: &str, logger: impl FnOnce() -> (Logger, bool),
-    (interface, given, option): (Result<Interface, String>, *const c_char, Option<String>),
-    details: impl FnOnce() -> String,
+    function: &str, logger: impl FnOnce() -> (Logger, bool), interface: Result<Interface, String>,
+    given: *const c_char, option: Option<String>, details: impl FnOnce() -> String,
 ) -> *mut c_void {
     let make = || {
         let (logger, named) = logger();
@@ -205,7 +224,7 @@ pub(crate) unsafe fn instantiate<M: Model, V: Api>(
             let identity = V::identity::<M>();
             // SAFETY: non-null, NUL-terminated by the host.
             let given = (!given.is_null()).then(|| unsafe { CStr::from_ptr(given) });
-            let (argument, what) = V::IDENTITY;
+            let (argument, what) = V::WORDS.identity;
             let mismatch = match given {
                 None => Some(format!("{argument} is NULL")),
                 Some(g) if g.to_bytes() != identity.as_bytes() => Some(format!(
@@ -251,12 +270,12 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
 
 /// `SetDebugLogging` with `categories[0..n]` (FMI 2.0.5 section 2.1.5, FMI 3.0.2 section
 /// 2.3.2): `n == 0` means every category; an unknown category changes nothing.
-pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, logging_on: bool,
-    (categories, n): (*const *const c_char, usize),
+pub(crate) unsafe fn set_debug_logging<M: Model, V: Api, B: Into<i32>>(
+    c: *mut c_void, name: &'static str, call: &'static Call, logging_on: B, n: usize,
+    categories: *const *const c_char,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let categories = unsafe { super::ptr::slice(categories, n, V::name(Name::Categories)) }?;
+        let categories = unsafe { super::ptr::slice(categories, n, V::WORDS.categories) }?;
         let mut names = Vec::with_capacity(categories.len());
         for (i, &p) in categories.iter().enumerate() {
             if p.is_null() {
@@ -265,7 +284,37 @@ pub(crate) unsafe fn set_debug_logging<M: Model, V: Api>(
             // SAFETY: non-null, NUL-terminated by the host; copied before returning.
             names.push(unsafe { CStr::from_ptr(p) }.to_bytes());
         }
-        inst.set_debug_logging(logging_on, &names)
+        inst.set_debug_logging(logging_on.into() != 0, &names)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
+}
+
+/// FMI 3.0's `DoStep`: the step of [`Instance::do_step`] and its out-arguments: never an event
+/// or an early return; `terminateSimulation` with a discard (a model discards only when it
+/// cannot go on past `lastSuccessfulTime`).
+#[inline(always)]
+pub(crate) unsafe fn do_step<M: Model, V: Api>(
+    c: *mut c_void, name: &'static str, call: &'static Call, tc: f64, h: f64, _no_set_prior: bool,
+    event_handling_needed: *mut bool, terminate_simulation: *mut bool, early_return: *mut bool,
+    last_successful_time: *mut f64,
+) -> Status {
+    let body = move |inst: &mut Instance<M, V>| {
+        let event_handling_needed = unsafe { out(event_handling_needed, "eventHandlingNeeded") }?;
+        let terminate_simulation = unsafe { out(terminate_simulation, "terminateSimulation") }?;
+        let early_return = unsafe { out(early_return, "earlyReturn") }?;
+        let last_successful_time = unsafe { out(last_successful_time, "lastSuccessfulTime") }?;
+        let outcome = inst.do_step(tc, h);
+        (*event_handling_needed, *early_return) = (false, false);
+        *terminate_simulation = matches!(outcome, Err(Fail::Discard(_)));
+        *last_successful_time = inst.sim.last_successful_time;
+        outcome
+    };
+    unsafe { guard(c, name, call, body) }
+}
+
+/// A function of what the FMU does not offer: its state-table entry refuses it in every state.
+pub(crate) unsafe fn absent<M: Model, V: Api>(
+    c: *mut c_void, name: &'static str, call: &'static Call,
+) -> Status {
+    unsafe { guard::<M, V>(c, name, call, |_| crate::status::error!("not offered by this FMU")) }
 }

@@ -3,7 +3,7 @@
 //! and the call's state mask; the methods here check everything else (value references,
 //! types, causality, numbers).
 
-use super::api::{instance_tag, Api, Name};
+use super::api::{instance_tag, Api};
 use super::state::{Interface, State};
 use crate::logging::{Category, LogSettings, Logger};
 use crate::model::{InputDerivatives, Model, ModelError, Step, Values};
@@ -255,7 +255,7 @@ impl<M: Model, V: Api> Instance<M, V> {
                 self.log(Category::StatusWarning, || {
                     format!(
                         "{}: expected a finite tolerance > 0 but was {tol}; ignored",
-                        V::name(Name::SetupExperiment)
+                        V::WORDS.setup_experiment
                     )
                 });
                 res = Res::Warning;
@@ -277,6 +277,16 @@ impl<M: Model, V: Api> Instance<M, V> {
                 tolerance.map_or("undefined".into(), |t| t.to_string())
             )
         });
+        Ok(res)
+    }
+
+    /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then
+    /// Initialization Mode.
+    pub(crate) fn enter_initialization(
+        &mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
+    ) -> FmiResult {
+        let res = self.setup_experiment(tolerance, start_time, stop_time)?;
+        self.enter_initialization_mode()?;
         Ok(res)
     }
 

@@ -7,7 +7,7 @@
 //! evaluate ([`Model::evaluate`]) only when something is read after one of them changed. The
 //! layer's models have no events: the event functions report nothing to do.
 
-use super::api::{Api, Name};
+use super::api::Api;
 use super::guard::guard;
 use super::instance::Instance;
 use super::ptr::{out, slice, slice_mut};
@@ -27,7 +27,7 @@ fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
 
 /// `EnterEventMode`, `EnterContinuousTimeMode`: to `state`.
 pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, state: State,
+    c: *mut c_void, name: &'static str, call: &'static Call, state: State,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         inst.sim.state = state;
@@ -37,33 +37,54 @@ pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
         inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
-/// The out-arguments of an event iteration, as FMI 3.0's `fmi3UpdateDiscreteStates` orders
-/// them (FMI 2.0's `fmi2EventInfo` has the same fields): `discreteStatesNeedUpdate`,
-/// `terminateSimulation`, `nominalsOfContinuousStatesChanged`,
-/// `valuesOfContinuousStatesChanged`, `nextEventTimeDefined` (booleans of either version's
-/// type), `nextEventTime`.
-pub(crate) type EventUpdate<'a, B> = ([&'a mut B; 5], &'a mut f64);
+/// `fmi3UpdateDiscreteStates`, the event iteration: nothing is discrete and the prescribed
+/// signals are functions of time, so there is nothing to update and no next event.
+pub(crate) unsafe fn update_discrete_states<M: Model, V: Api>(
+    c: *mut c_void, name: &'static str, call: &'static Call, need_update: *mut bool,
+    terminate: *mut bool, nominals_changed: *mut bool, values_changed: *mut bool,
+    next_time_defined: *mut bool, next_time: *mut f64,
+) -> Status {
+    let body = |_: &mut Instance<M, V>| {
+        let flags = [
+            (need_update, "discreteStatesNeedUpdate"),
+            (terminate, "terminateSimulation"),
+            (nominals_changed, "nominalsOfContinuousStatesChanged"),
+            (values_changed, "valuesOfContinuousStatesChanged"),
+            (next_time_defined, "nextEventTimeDefined"),
+        ];
+        for (p, what) in flags {
+            unsafe { out(p, what) }?;
+        }
+        *unsafe { out(next_time, "nextEventTime") }? = 0.0;
+        for (p, _) in flags {
+            // SAFETY: non-null, checked above.
+            unsafe { *p = false };
+        }
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, name, call, body) }
+}
 
-/// The event iteration: nothing is discrete and the prescribed signals are functions of time,
-/// so there is nothing to update and no next event.
-pub(crate) fn update_discrete_states<M: Model, V: Api, B: From<bool>>(
-    inst: &mut Instance<M, V>, (flags, next_event_time): EventUpdate<B>,
-) -> FmiResult {
-    let _ = inst;
-    for flag in flags {
-        *flag = false.into();
-    }
-    *next_event_time = 0.0;
-    Ok(Res::Ok)
+/// `fmi2NewDiscreteStates`: as [`update_discrete_states`], into the `fmi2EventInfo` `info`
+/// (all zero: nothing to update, no next event).
+pub(crate) unsafe fn new_discrete_states<M: Model, V: Api, T: Default>(
+    c: *mut c_void, name: &'static str, call: &'static Call, info: *mut T,
+) -> Status {
+    let body = |_: &mut Instance<M, V>| {
+        *unsafe { out(info, "fmi2eventInfo") }? = T::default();
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `CompletedIntegratorStep`: no step event, no end (either version's booleans).
 /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
 pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
-    c: *mut c_void, call: &'static Call, enter_event_mode: *mut B, terminate_simulation: *mut B,
+    c: *mut c_void, name: &'static str, call: &'static Call, _no_set_fmu_state_prior: B,
+    enter_event_mode: *mut B, terminate_simulation: *mut B,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let enter_event_mode = unsafe { out(enter_event_mode, "enterEventMode") }?;
@@ -74,7 +95,7 @@ pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
         *terminate_simulation = false.into();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// The earliest time `SetTime` may set, and what sets it: FMI 3.0.2 section 3.2.1 lists
@@ -88,8 +109,8 @@ fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String
     } else {
         (None, sim.integrator_steps[0].map(|t| (t, "the last")))
     };
-    let completed = V::name(Name::CompletedIntegratorStep);
-    let enter_event_mode = V::name(Name::EnterEventMode);
+    let (completed, enter_event_mode) =
+        (V::WORDS.completed_integrator_step, V::WORDS.enter_event_mode);
     let bounds = [
         start.map(|t| (t, "startTime".to_owned())),
         step.map(|(t, which)| (t, format!("the time of {which} {completed}"))),
@@ -100,7 +121,7 @@ fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String
 
 /// `SetTime`: a finite time, not before [`earliest_time`].
 pub(crate) unsafe fn set_time<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, time: f64,
+    c: *mut c_void, name: &'static str, call: &'static Call, time: f64,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         if !time.is_finite() {
@@ -115,20 +136,20 @@ pub(crate) unsafe fn set_time<M: Model, V: Api>(
         inst.sim.dirty = true;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
 /// `SetContinuousStates`: `x[0..nx]`, `nx` the model's number, all finite, all or none stored.
 pub(crate) unsafe fn set_continuous_states<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, x: *const f64, nx: usize,
+    c: *mut c_void, name: &'static str, call: &'static Call, x: *const f64, nx: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let x = unsafe { slice(x, nx, V::name(Name::StatesArray)) }?;
-        check_count(V::name(Name::StateCount), inst.continuous.len(), nx)?;
+        let x = unsafe { slice(x, nx, V::WORDS.states_array) }?;
+        check_count(V::WORDS.state_count, inst.continuous.len(), nx)?;
         for (i, (&value, &(state, _))) in x.iter().zip(inst.continuous.iter()).enumerate() {
             if !value.is_finite() {
                 let name = M::variables()[state as usize].name;
-                let x = V::name(Name::States);
+                let x = V::WORDS.states_vector;
                 return error!("expected finite states but {x}[{i}] ('{name}') was {value}");
             }
         }
@@ -138,44 +159,34 @@ pub(crate) unsafe fn set_continuous_states<M: Model, V: Api>(
         inst.sim.dirty = true;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
-/// The vectors the Model Exchange get functions read: of one element per continuous state
-/// each, but the event indicators (the models have none).
+/// What the Model Exchange get functions read: the continuous states, their derivatives or
+/// nominals (1 for every state), or the event indicators (the models have none).
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Vector {
     States,
     Derivatives,
-    /// 1 for every state.
     Nominals,
     EventIndicators,
 }
 
-impl Vector {
-    /// The name of its length argument, and the length, for `inst`.
-    fn length<M: Model, V: Api>(self, inst: &Instance<M, V>) -> (&'static str, usize) {
-        match self {
-            Self::EventIndicators => (V::name(Name::IndicatorCount), 0),
-            _ => (V::name(Name::StateCount), inst.continuous.len()),
-        }
-    }
-}
-
 /// Reads `vector` into `values[0..n]`, after the model has evaluated what changed.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, vector: Vector, (values, n): (*mut f64, usize),
+    c: *mut c_void, name: &'static str, call: &'static Call, vector: Vector, values: *mut f64,
+    n: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let array = match vector {
-            Vector::States => V::name(Name::StatesArray),
-            Vector::Derivatives => "derivatives[]",
-            Vector::Nominals => V::name(Name::Nominals),
-            Vector::EventIndicators => "eventIndicators[]",
+        let (w, states) = (&V::WORDS, inst.continuous.len());
+        let (array, count, expected) = match vector {
+            Vector::States => (w.states_array, w.state_count, states),
+            Vector::Derivatives => ("derivatives[]", w.state_count, states),
+            Vector::Nominals => (w.nominals, w.state_count, states),
+            Vector::EventIndicators => ("eventIndicators[]", w.indicator_count, 0),
         };
         let out = unsafe { slice_mut(values, n, array) }?;
-        let (name, expected) = vector.length(inst);
-        check_count(name, expected, n)?;
+        check_count(count, expected, n)?;
         let pick = match vector {
             Vector::Nominals => {
                 out.fill(1.0);
@@ -191,18 +202,21 @@ pub(crate) unsafe fn get<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }
 
-/// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`: the length of
-/// `vector` into `*n`.
+/// `fmi3GetNumberOfContinuousStates` (`indicators` false), `fmi3GetNumberOfEventIndicators`:
+/// the number into `*n`.
 pub(crate) unsafe fn number_of<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, vector: Vector, n: *mut usize,
+    c: *mut c_void, name: &'static str, call: &'static Call, indicators: bool, n: *mut usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let name = vector.length(inst).0;
-        *unsafe { out(n, name) }? = vector.length(inst).1;
+        let (what, number) = match indicators {
+            true => (V::WORDS.indicator_count, 0),
+            false => (V::WORDS.state_count, inst.continuous.len()),
+        };
+        *unsafe { out(n, what) }? = number;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
 }

@@ -12,6 +12,8 @@
 //!
 //! The adapters `fmi2` and `fmi3` translate the C signatures, names and wording: each has its
 //! C types, its table of states per function and its functions, which call in here.
+// The C functions' arguments, in the order of their C signatures.
+#![allow(clippy::too_many_arguments)]
 
 mod api;
 pub(crate) mod c;
@@ -23,5 +25,5 @@ pub(crate) mod ptr;
 pub mod state;
 pub mod values;
 
-pub use api::{fnv1a, instance_tag, Api, Name, Type};
+pub use api::{fnv1a, instance_tag, Api, Type, Words};
 pub use instance::{continuous_states, Instance};

@@ -91,16 +91,15 @@ pub(crate) const READY: u16 = State::ReadyToStep.bit();
 pub(crate) const DISCARDED: u16 = State::StepDiscarded.bit();
 pub(crate) const TERMINATED: u16 = State::Terminated.bit();
 pub(crate) const ERROR: u16 = State::Error.bit();
-pub(crate) const FATAL: u16 = State::Fatal.bit();
 pub(crate) const EVENT: u16 = State::EventMode.bit();
 pub(crate) const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
 
-/// One FMI function: its name (for messages), the states it may be called in, the interfaces
-/// it belongs to ([`Interface::bit`]) and, for a function of what the FMU does not offer, why
-/// (FMI 3.0's functions of clocks, Event Mode of Co-Simulation and the like).
+/// A state-table entry: the states a function may be called in, the interfaces it belongs to
+/// ([`Interface::bit`]) and, for a function of what the FMU does not offer, why (FMI 3.0's
+/// functions of clocks, Event Mode of Co-Simulation and the like). Functions of the same rules
+/// share an entry; the guard names the function from the call.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Call {
-    pub name: &'static str,
     pub allowed: u16,
     pub interfaces: u8,
     pub absent: Option<&'static str>,
@@ -112,17 +111,13 @@ const BOTH: u8 = Interface::ModelExchange.bit() | Interface::CoSimulation.bit();
 
 impl Call {
     /// A function of both interfaces.
-    pub(crate) const fn new(name: &'static str, allowed: u16) -> Self {
-        Self::for_interfaces(BOTH, name, allowed)
+    pub(crate) const fn new(allowed: u16) -> Self {
+        Self { allowed, interfaces: BOTH, absent: None, restores: false }
     }
 
     /// A function of one interface only.
-    pub(crate) const fn of(interface: Interface, name: &'static str, allowed: u16) -> Self {
-        Self::for_interfaces(interface.bit(), name, allowed)
-    }
-
-    const fn for_interfaces(interfaces: u8, name: &'static str, allowed: u16) -> Self {
-        Self { name, allowed, interfaces, absent: None, restores: false }
+    pub(crate) const fn of(interface: Interface, allowed: u16) -> Self {
+        Self { interfaces: interface.bit(), ..Self::new(allowed) }
     }
 
     /// This function, which replaces the instance's data (`Reset`, `SetFMUstate`).
@@ -131,8 +126,8 @@ impl Call {
     }
 
     /// A function of nothing the FMU offers: allowed nowhere, refused with `why`.
-    pub(crate) const fn absent(name: &'static str, why: &'static str) -> Self {
-        Self::new(name, 0).because(why)
+    pub(crate) const fn absent(why: &'static str) -> Self {
+        Self::new(0).because(why)
     }
 
     /// This function, refused with `why` where its interfaces do not serve.
@@ -152,6 +147,38 @@ impl Call {
         self.allowed & state.bit() != 0
     }
 }
+
+// The entries both versions share (FMI 2.0.5 sections 4.2.4 and 3.2.3, FMI 3.0.2 sections
+// 4.3.1, 3.2 and 2.3), named by their rules; each adapter's `state` has the rest.
+
+/// Every state but fatal (FMI 3.0's super state FMU State Setable, section 2.3.1): fatal allows
+/// nothing but `FreeInstance` (FMI 2.0.5 section 2.1.3).
+const ANY: u16 = INSTANTIATED | INIT | READY | DISCARDED | EVENT | CONTINUOUS | TERMINATED | ERROR;
+/// Where Model Exchange evaluates its equations for reading (FMI 3.0.2 sections 2.3.3, 2.3.5,
+/// 3.2.1 and 2.3.10; FMI 2.0.5 section 3.2.3), and the error state for diagnosis.
+const EVALUATED: u16 = INIT | EVENT | CONTINUOUS | TERMINATED | ERROR;
+const CS: Interface = Interface::CoSimulation;
+const ME: Interface = Interface::ModelExchange;
+const CS_ONLY: &str = "a function of Co-Simulation only";
+const ME_ONLY: &str = "a function of Model Exchange only";
+
+pub(crate) const ANYWHERE: Call = Call::new(ANY);
+pub(crate) const RESTORING: Call = Call::new(ANY).restoring();
+pub(crate) const INSTANTIATED_ONLY: Call = Call::new(INSTANTIATED);
+pub(crate) const INITIALIZING: Call = Call::new(INIT);
+/// Not after an error (FMI 2.0.5 section 4.2.4: stepComplete and stepFailed only): the way out
+/// of the error state is a reset, an FMU state or freeing.
+pub(crate) const TERMINATING: Call = Call::new(READY | DISCARDED | EVENT | CONTINUOUS);
+/// After a discard, termination or an error for diagnosis only (section 4.2.4).
+pub(crate) const GETTING: Call = Call::new(EVALUATED | READY | DISCARDED);
+/// Which variables may be set in which of these states is [`settable_in`]'s business.
+pub(crate) const SETTING: Call = Call::new(INSTANTIATED | INIT | READY | EVENT | CONTINUOUS);
+pub(crate) const STEPPING: Call = Call::of(CS, READY).because(CS_ONLY);
+pub(crate) const OUTPUT_DERIVATIVES: Call =
+    Call::of(CS, READY | DISCARDED | TERMINATED | ERROR).because(CS_ONLY);
+pub(crate) const ME_EVENT: Call = Call::of(ME, EVENT).because(ME_ONLY);
+pub(crate) const ME_CONTINUOUS: Call = Call::of(ME, CONTINUOUS).because(ME_ONLY);
+pub(crate) const ME_EVALUATED: Call = Call::of(ME, EVALUATED).because(ME_ONLY);
 
 /// The states in which a `Set` function may set `v`, or why it never may.
 ///

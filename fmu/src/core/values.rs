@@ -3,7 +3,7 @@
 //! version's words), the state in which it may be set, the checks of each value, all or none.
 //! `GetReal`/`GetFloat64` and `SetReal`/`SetFloat64` run their cheap accept test first.
 
-use super::api::{Api, Name, Type};
+use super::api::{kind_name, Api, Type};
 use super::guard::{guard, guard_or};
 use super::instance::{error_only, Instance};
 use super::ptr::{max_len, slice, slice_mut};
@@ -67,8 +67,8 @@ pub(crate) fn typed<M: Model, V: Api>(vr: u32, ty: Type) -> FmiResult<Option<&'s
     error!(
         "'{}' (value reference {vr}) is of type {}, expected {}",
         v.map_or("time", |v| v.name),
-        V::kind_name(v.map(|v| &v.kind)),
-        V::type_name(ty)
+        kind_name::<V>(v.map(|v| &v.kind)),
+        ty.name::<V>()
     )
 }
 
@@ -98,22 +98,6 @@ pub(crate) fn check_partials<M: Model, V: Api>(unknowns: &[u32], knowns: &[u32])
 
 fn check_types<M: Model, V: Api>(vrs: &[u32], ty: Type) -> FmiResult<()> {
     vrs.iter().try_for_each(|&vr| typed::<M, V>(vr, ty).map(|_| ()))
-}
-
-/// The array `ptr[0..n]` of an FMI 3.0 array function, whose `nValues` must be `n` (every
-/// variable is a scalar; FMI 2.0 passes `n`).
-#[inline(always)]
-pub(crate) unsafe fn values<'a, T>(ptr: *const T, n: usize, n_values: usize) -> FmiResult<&'a [T]> {
-    check_n_values(n, n_values)?;
-    unsafe { slice(ptr, n, "values[]") }
-}
-
-#[inline(always)]
-pub(crate) unsafe fn values_mut<'a, T>(
-    ptr: *mut T, n: usize, n_values: usize,
-) -> FmiResult<&'a mut [T]> {
-    check_n_values(n, n_values)?;
-    unsafe { slice_mut(ptr, n, "values[]") }
 }
 
 #[inline(always)]
@@ -153,31 +137,32 @@ fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
 /// A Get function: `values[0..nvr]` (`nValues` long in FMI 3.0) of the value references
 /// `vr[0..nvr]` of type `ty`.
 pub(crate) unsafe fn get<M: Model, V: Api, T: Value>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize),
-    (values, n_values): (*mut T, usize), ty: Type,
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    values: *mut T, n_values: usize, ty: Type,
 ) -> Status {
-    unsafe { guard::<M, V>(c, call, move |inst| inst.get(vr, nvr, (values, n_values), ty)) }
+    unsafe { guard::<M, V>(c, name, call, move |inst| inst.get(vr, nvr, values, n_values, ty)) }
 }
 
 /// A Set function, as [`get`]: all or none.
 pub(crate) unsafe fn set<M: Model, V: Api, T: Value>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize),
-    (values, n_values): (*const T, usize), ty: Type,
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    values: *const T, n_values: usize, ty: Type,
 ) -> Status {
-    unsafe { guard::<M, V>(c, call, move |inst| inst.set(vr, nvr, (values, n_values), ty)) }
+    unsafe { guard::<M, V>(c, name, call, move |inst| inst.set(vr, nvr, values, n_values, ty)) }
 }
 
 /// A Get or Set function of a type no variable has (named by the function's name after
 /// `fmi2Get`, `fmi3Set`, ...): every value reference is refused, the values never touched.
 pub(crate) unsafe fn none<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize), n_values: usize,
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    n_values: usize,
 ) -> Status {
-    let vrs = move || unsafe { slice(vr, nvr, V::name(Name::ValueReferences)) };
+    let vrs = move || unsafe { slice(vr, nvr, V::WORDS.value_references) };
     unsafe {
-        guard::<M, V>(c, call, move |_| {
+        guard::<M, V>(c, name, call, move |_| {
             let vrs = vrs()?;
             check_n_values(nvr, n_values)?;
-            check_types::<M, V>(vrs, Type::Other(&call.name[7..]))?;
+            check_types::<M, V>(vrs, Type::Other(&name[7..]))?;
             Ok(Res::Ok)
         })
     }
@@ -186,16 +171,15 @@ pub(crate) unsafe fn none<M: Model, V: Api>(
 /// `GetReal`, `GetFloat64`: the cheap accept test first, the full checks for the rest.
 #[inline(always)]
 pub(crate) unsafe fn get_reals<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize),
-    (values, n_values): (*mut f64, usize),
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    values: *mut f64, n_values: usize,
 ) -> Status {
     let accept = move |inst: &mut Instance<M, V>| {
         n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
     };
-    let body = move |inst: &mut Instance<M, V>| unsafe {
-        inst.get(vr, nvr, (values, n_values), Type::Real)
-    };
-    unsafe { guard_or(c, call, accept, body) }
+    let body =
+        move |inst: &mut Instance<M, V>| unsafe { inst.get(vr, nvr, values, n_values, Type::Real) };
+    unsafe { guard_or(c, name, call, accept, body) }
 }
 
 /// `SetReal`, `SetFloat64`: a non-finite or out-of-range value, or a variable that may not be
@@ -203,29 +187,28 @@ pub(crate) unsafe fn get_reals<M: Model, V: Api>(
 /// the full checks for the rest.
 #[inline(always)]
 pub(crate) unsafe fn set_reals<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize),
-    (values, n_values): (*const f64, usize),
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    values: *const f64, n_values: usize,
 ) -> Status {
     let accept = move |inst: &mut Instance<M, V>| {
         n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
     };
-    let body = move |inst: &mut Instance<M, V>| unsafe {
-        inst.set(vr, nvr, (values, n_values), Type::Real)
-    };
-    unsafe { guard_or(c, call, accept, body) }
+    let body =
+        move |inst: &mut Instance<M, V>| unsafe { inst.set(vr, nvr, values, n_values, Type::Real) };
+    unsafe { guard_or(c, name, call, accept, body) }
 }
 
 /// `GetRealOutputDerivatives`, `GetOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only,
 /// orders 1 to `maxOutputDerivativeOrder`.
 pub(crate) unsafe fn get_output_derivatives<M: Model, V: Api>(
-    c: *mut c_void, call: &'static Call, (vr, nvr): (*const u32, usize), orders: *const i32,
-    (values, n_values): (*mut f64, usize),
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    orders: *const i32, values: *mut f64, n_values: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
-        let vrs = unsafe { slice(vr, nvr, V::name(Name::ValueReferences)) }?;
-        let orders = unsafe { slice(orders, nvr, V::name(Name::Orders)) }?;
+        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
+        let orders = unsafe { slice(orders, nvr, V::WORDS.orders) }?;
         check_n_values(nvr, n_values)?;
-        let out = unsafe { slice_mut(values, nvr, V::name(Name::Values)) }?;
+        let out = unsafe { slice_mut(values, nvr, V::WORDS.values) }?;
         let max = M::INFO.capabilities.max_output_derivative_order;
         if max == 0 {
             return error!("not supported by this model (maxOutputDerivativeOrder is 0)");
@@ -243,19 +226,78 @@ pub(crate) unsafe fn get_output_derivatives<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, call, body) }
+    unsafe { guard(c, name, call, body) }
+}
+
+/// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
+/// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
+pub(crate) unsafe fn set_input_derivatives<M: Model, V: Api>(
+    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
+    orders: *const i32, values: *const f64,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
+        let orders = unsafe { slice(orders, nvr, V::WORDS.orders) }?;
+        let values = unsafe { slice(values, nvr, V::WORDS.values) }?;
+        inst.set_input_derivatives(vrs, orders, values)
+    };
+    unsafe { guard(c, name, call, body) }
+}
+
+/// `GetDirectionalDerivative` (`sensitivity = J seed`, of `nKnowns` seeds and `nUnknowns`
+/// sensitivities) and, `adjoint`, FMI 3.0's `GetAdjointDerivative` (`sensitivity_j = sum_i
+/// seed_i d unknown_i / d known_j`, of `nUnknowns` seeds and `nKnowns` sensitivities), from
+/// the model's partial derivatives. FMI 2.0 passes the lengths it implies as `nSeed` and
+/// `nSensitivity`, and checks the capability before the value references.
+pub(crate) unsafe fn partial_derivatives<M: Model, V: Api>(
+    c: *mut c_void, name: &'static str, call: &'static Call, adjoint: bool, unknowns: *const u32,
+    n_unknowns: usize, knowns: *const u32, n_knowns: usize, seed: *const f64, n_seed: usize,
+    sensitivity: *mut f64, n_sensitivity: usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, V>| {
+        let [u, k, s, r] = V::WORDS.partials;
+        let unknowns = unsafe { slice(unknowns, n_unknowns, u) }?;
+        let knowns = unsafe { slice(knowns, n_knowns, k) }?;
+        let (n_in, n_out) = if adjoint { (n_unknowns, n_knowns) } else { (n_knowns, n_unknowns) };
+        check_n_values(n_in, n_seed)?;
+        let seed = unsafe { slice(seed, n_in, s) }?;
+        check_n_values(n_out, n_sensitivity)?;
+        let sensitivity = unsafe { slice_mut(sensitivity, n_out, r) }?;
+        if V::TIME {
+            check_partials::<M, V>(unknowns, knowns)?;
+        }
+        if !adjoint {
+            return inst.get_directional_derivative(unknowns, knowns, seed, sensitivity);
+        }
+        let mut sums = vec![0.0; knowns.len()];
+        for (&u, &s) in unknowns.iter().zip(seed) {
+            // Row `u` of the Jacobian: its directional derivatives along each known.
+            for (j, &k) in knowns.iter().enumerate() {
+                let mut partial = [0.0];
+                inst.get_directional_derivative(&[u], &[k], &[1.0], &mut partial)?;
+                sums[j] += s * partial[0];
+            }
+        }
+        if knowns.is_empty() || unknowns.is_empty() {
+            // Nothing to compute, but the capability is still checked.
+            inst.get_directional_derivative(&[], &[], &[], &mut [])?;
+        }
+        sensitivity.copy_from_slice(&sums);
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, name, call, body) }
 }
 
 impl<M: Model, V: Api> Instance<M, V> {
     /// Every type checked first, then (in Initialization Mode, Event Mode and Continuous-Time
     /// Mode, after a change) the model's values brought up to date, then the values read.
     unsafe fn get<T: Value>(
-        &mut self, vr: *const u32, nvr: usize, (values, n_values): (*mut T, usize), ty: Type,
+        &mut self, vr: *const u32, nvr: usize, values: *mut T, n_values: usize, ty: Type,
     ) -> FmiResult {
-        let vrs = unsafe { slice(vr, nvr, V::name(Name::ValueReferences)) }?;
+        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
         check_n_values(nvr, n_values)?;
         check_types::<M, V>(vrs, ty)?;
-        let out = unsafe { slice_mut(values, nvr, V::name(Name::Values)) }?;
+        let out = unsafe { slice_mut(values, nvr, V::WORDS.values) }?;
         let time = M::variables().len();
         if vrs.iter().any(|&vr| vr as usize != time) {
             self.refresh()?;
@@ -274,12 +316,12 @@ impl<M: Model, V: Api> Instance<M, V> {
     /// Every value checked before any is stored. FMI 3.0 sets continuous states in
     /// Continuous-Time Mode too (FMI 3.0.2 section 3.2.1): they must be finite.
     unsafe fn set<T: Value>(
-        &mut self, vr: *const u32, nvr: usize, (values, n_values): (*const T, usize), ty: Type,
+        &mut self, vr: *const u32, nvr: usize, values: *const T, n_values: usize, ty: Type,
     ) -> FmiResult {
-        let vrs = unsafe { slice(vr, nvr, V::name(Name::ValueReferences)) }?;
+        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
         check_n_values(nvr, n_values)?;
         check_types::<M, V>(vrs, ty)?;
-        let values = unsafe { slice(values, nvr, V::name(Name::Values)) }?;
+        let values = unsafe { slice(values, nvr, V::WORDS.values) }?;
         // FMI 3.0's Int64 enumeration values outside `i32` are no item of any type.
         for (&vr, &x) in vrs.iter().zip(values) {
             let Some(v) = variable::<M, V>(vr)? else { continue };
@@ -322,9 +364,7 @@ impl<M: Model, V: Api> Instance<M, V> {
 
     /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
     /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
-    pub(crate) fn set_input_derivatives(
-        &mut self, vrs: &[u32], orders: &[i32], values: &[f64],
-    ) -> FmiResult {
+    fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
         if !M::INFO.capabilities.can_interpolate_inputs {
             return error!("not supported by this model (canInterpolateInputs is false)");
         }

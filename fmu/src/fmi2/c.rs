@@ -18,6 +18,9 @@ c_types! {
     fmi2Char = c_char, fmi2String = *const fmi2Char, fmi2Byte = c_char,
 }
 
+/// The value-reference arrays of the functions (a shorthand of this layer, not of the headers).
+pub type Vr = *const fmi2ValueReference;
+
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 

@@ -31,14 +31,11 @@ pub mod state;
 
 pub use functions::*;
 
-use crate::core::guard;
-use crate::core::ptr::{out, slice, slice_mut};
-use crate::core::state::{Call, Interface, State};
-use crate::core::{Api, Name, Type};
+use crate::core::ptr::out;
+use crate::core::state::{Interface, State};
+use crate::core::{guard, Api, Words};
 use crate::model::Model;
-use crate::status::{error, Res};
-use crate::status::{Fail, FmiResult};
-use crate::var::Kind;
+use crate::status::{error, Fail, FmiResult, Res};
 use c::*;
 
 /// FMI 2.0, for the core.
@@ -62,96 +59,50 @@ impl Api for Fmi2 {
         State::ContinuousTimeMode,
     ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = false;
-    const IDENTITY: (&'static str, &'static str) = ("fmuGUID", "GUID");
     const TIME: bool = false;
+    const WORDS: Words = Words {
+        states: [
+            "instantiated",
+            "initializationMode",
+            "stepComplete",
+            "stepFailed",
+            "eventMode",
+            "continuousTimeMode",
+            "terminated",
+            "error",
+            "fatal",
+        ],
+        // `fmuType` of `fmi2Instantiate`.
+        instance_of: ["fmi2ModelExchange", "fmi2CoSimulation"],
+        not_served: "not a function of this instance's interface (it was instantiated as {as})",
+        absent: "not allowed in state {state} ({why})",
+        types: ["Real", "Integer or Enumeration", "Integer", "Enumeration", "Boolean"],
+        kinds: ["Real", "Integer", "Boolean", "Enumeration"],
+        identity: ("fmuGUID", "GUID"),
+        free_instance: "fmi2FreeInstance",
+        setup_experiment: "fmi2SetupExperiment",
+        get_fmu_state: "fmi2GetFMUstate",
+        deserialize_fmu_state: "fmi2DeSerializeFMUstate",
+        serialized_fmu_state_size: "fmi2SerializedFMUstateSize",
+        completed_integrator_step: "fmi2CompletedIntegratorStep",
+        enter_event_mode: "fmi2EnterEventMode",
+        fmu_state: "FMUstate",
+        states_vector: "x",
+        states_array: "x[]",
+        state_count: "nx",
+        indicator_count: "ni",
+        value_references: "vr[]",
+        values: "value[]",
+        serialized_state: "serializedState",
+        nominals: "x_nominal[]",
+        categories: "categories",
+        orders: "order[]",
+        partials: ["vUnknown_ref[]", "vKnown_ref[]", "dvKnown[]", "dvUnknown[]"],
+    };
 
     fn identity<M: Model>() -> String {
         crate::description::guid::<M>()
     }
-
-    fn name(name: Name) -> &'static str {
-        match name {
-            Name::SetupExperiment => "fmi2SetupExperiment",
-            Name::GetFmuState => "fmi2GetFMUstate",
-            Name::DeserializeFmuState => "fmi2DeSerializeFMUstate",
-            Name::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            Name::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-            Name::EnterEventMode => "fmi2EnterEventMode",
-            Name::FmuState => "FMUstate",
-            Name::States => "x",
-            Name::StateCount => "nx",
-            Name::IndicatorCount => "ni",
-            Name::ValueReferences => "vr[]",
-            Name::Values => "value[]",
-            Name::SerializedState => "serializedState",
-            Name::StatesArray => "x[]",
-            Name::Nominals => "x_nominal[]",
-            Name::Categories => "categories",
-            Name::Orders => "order[]",
-        }
-    }
-
-    fn kind_name(kind: Option<&Kind>) -> &'static str {
-        kind.map_or("Real", crate::description::type_name)
-    }
-
-    fn type_name(ty: Type) -> &'static str {
-        match ty {
-            Type::Real => "Real",
-            Type::Integer => "Integer or Enumeration",
-            Type::Int32 => "Integer",
-            Type::Enumeration => "Enumeration",
-            Type::Boolean => "Boolean",
-            Type::Other(name) => name,
-        }
-    }
-
-    fn state_name(state: State) -> &'static str {
-        match state {
-            State::Instantiated => "instantiated",
-            State::InitializationMode => "initializationMode",
-            State::ReadyToStep => "stepComplete",
-            State::StepDiscarded => "stepFailed",
-            State::Terminated => "terminated",
-            State::Error => "error",
-            State::Fatal => "fatal",
-            State::EventMode => "eventMode",
-            State::ContinuousTimeMode => "continuousTimeMode",
-        }
-    }
-
-    /// `fmuType` of `fmi2Instantiate`.
-    fn instance_of(interface: Interface) -> &'static str {
-        match interface {
-            Interface::ModelExchange => "fmi2ModelExchange",
-            Interface::CoSimulation => "fmi2CoSimulation",
-        }
-    }
-
-    fn refusal(state: State, interface: Interface, call: &Call) -> Fail {
-        if state == State::Fatal {
-            return Fail::Fatal("not allowed in state fatal (only fmi2FreeInstance is)".into());
-        }
-        if !call.serves(interface) {
-            return Fail::Error(format!(
-                "not a function of this instance's interface (it was instantiated as {})",
-                Self::instance_of(interface)
-            ));
-        }
-        let allowed = match call.absent {
-            Some(why) if call.allowed == 0 => why.to_owned(),
-            _ => format!("expected one of: {}", Self::state_names(call.allowed)),
-        };
-        Fail::Error(format!("not allowed in state {} ({allowed})", Self::state_name(state)))
-    }
-}
-
-/// The one guard (`core::guard`), for FMI 2.0.
-#[inline(always)]
-unsafe fn guard<M: Model>(
-    c: fmi2Component, call: &'static Call, body: impl FnOnce(&mut Instance<M>) -> FmiResult,
-) -> fmi2Status {
-    unsafe { guard::guard(c, call, body) }
 }
 
 /// The state an instance is in, for tests and diagnostics; `None` for a null or foreign `c`.
@@ -162,35 +113,14 @@ pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
     unsafe { guard::instance::<M, Fmi2>(c) }.map(|inst| inst.sim.state)
 }
 
-// Co-simulation's status queries (section 4.2.3).
-#[allow(non_upper_case_globals)] // The C names of the kinds.
-fn status_kind_name(kind: fmi2StatusKind) -> Option<&'static str> {
-    match kind {
-        fmi2StatusKind_fmi2DoStepStatus => Some("fmi2DoStepStatus"),
-        fmi2StatusKind_fmi2PendingStatus => Some("fmi2PendingStatus"),
-        fmi2StatusKind_fmi2LastSuccessfulTime => Some("fmi2LastSuccessfulTime"),
-        fmi2StatusKind_fmi2Terminated => Some("fmi2Terminated"),
-        _ => None,
-    }
-}
-
+/// A co-simulation status query (section 4.2.3) `name` of kind `s` into `*value`: the value
+/// of `answer` if `s` is its kind (the one kind with a value of this type, `of_type`), else
 /// `fmi2Discard` for a status this FMU cannot give (section 2.1.3: "fmi2Discard is returned
-/// also if the slave is not able to return the required status information"; section 4.2.3);
-/// `fmi2Error` for a kind that does not exist.
-fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
-    match status_kind_name(kind) {
-        Some(name) => Err(Fail::Discard(format!(
-            "{name} has no {of_type} value for this FMU (fmi2DoStep never returns fmi2Pending)"
-        ))),
-        None => error!("unknown fmi2StatusKind {kind} (expected 0 to 3)"),
-    }
-}
-
-/// A status query of kind `s` into `*value`: the value of `answer` if `s` is its kind (the one
-/// kind with a value of this type, `of_type`), else none.
+/// also if the slave is not able to return the required status information") and `fmi2Error`
+/// for a kind that does not exist.
 #[allow(clippy::type_complexity)]
 unsafe fn query<M: Model, T>(
-    c: fmi2Component, call: &'static Call, (s, value): (fmi2StatusKind, *mut T), of_type: &str,
+    c: fmi2Component, name: &'static str, s: fmi2StatusKind, value: *mut T, of_type: &str,
     answer: Option<(fmi2StatusKind, fn(&Instance<M>) -> T)>,
 ) -> fmi2Status {
     let body = |inst: &mut Instance<M>| {
@@ -201,21 +131,36 @@ unsafe fn query<M: Model, T>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard::<M>(c, call, body) }
+    unsafe { guard::guard(c, name, &state::STATUS_QUERY, body) }
+}
+
+#[cold]
+fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
+    let names = ["fmi2DoStepStatus", "fmi2PendingStatus", "fmi2LastSuccessfulTime"];
+    match names.iter().chain(&["fmi2Terminated"]).nth(kind as usize) {
+        Some(name) => Err(Fail::Discard(format!(
+            "{name} has no {of_type} value for this FMU (fmi2DoStep never returns fmi2Pending)"
+        ))),
+        None => error!("unknown fmi2StatusKind {kind} (expected 0 to 3)"),
+    }
 }
 
 #[fmu_macros::exports(fmi2)]
 mod functions {
     //! The FMI 2.0 C functions (FMI 2.0.5 `fmi2FunctionTypes.h`), generic over the model, with
     //! exactly the C signatures; [`export_fmu!`](crate::export_fmu) exports each under its name.
-    //! Every function with an instance runs in the [`guard`] with its entry of the state table.
+    //! Every function with an instance runs in the guard with its entry of the state table,
+    //! which it shares with the functions of the same rules.
     #![allow(clippy::too_many_arguments)]
 
+    use super::state::*;
     use super::*;
-    use crate::core::fmu_state;
-    use crate::core::me::{self, Vector};
-    use crate::core::values;
-    use crate::core::Type::*;
+    use crate::core::guard::{free_instance, guard, set_debug_logging};
+    use crate::core::me::{self, Vector::*};
+    use crate::core::state::*;
+    use crate::core::values::{get, get_output_derivatives, get_reals, none};
+    use crate::core::values::{partial_derivatives, set, set_input_derivatives, set_reals};
+    use crate::core::{fmu_state as fs, Type::*};
     use crate::logging::{Callback, Logger};
     use std::os::raw::c_char;
 
@@ -237,17 +182,16 @@ mod functions {
     /// `loggingOn` switches debug logging (every category). The models need no resources.
     #[allow(non_upper_case_globals)] // The C names of the types.
     pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
-        instance_name: fmi2String, fmu_type: fmi2Type, fmu_guid: fmi2String,
-        _fmu_resource_location: fmi2String, functions: *const fmi2CallbackFunctions,
-        visible: fmi2Boolean, logging_on: fmi2Boolean,
+        name: fmi2String, fmu_type: fmi2Type, guid: fmi2String, _: fmi2String,
+        functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging_on: fmi2Boolean,
     ) -> fmi2Component {
         // SAFETY: the host promises a valid pointer when non-null; it is copied at once.
         let Some(&callbacks) = (unsafe { functions.as_ref() }) else {
             return std::ptr::null_mut();
         };
-        let (log, env, on) =
-            (callbacks.logger, callbacks.componentEnvironment, logging_on != fmi2False);
-        let logger = || unsafe { Logger::new(Callback::Fmi2(log), env, instance_name, on) };
+        let (log, env) = (callbacks.logger, callbacks.componentEnvironment);
+        let (visible, on) = (visible != fmi2False, logging_on != fmi2False);
+        let logger = || unsafe { Logger::new(Callback::Fmi2(log), env, name, on) };
         let interface = match fmu_type {
             fmi2Type_fmi2CoSimulation => Ok(Interface::CoSimulation),
             fmi2Type_fmi2ModelExchange if M::INFO.capabilities.model_exchange => {
@@ -260,34 +204,30 @@ mod functions {
                 "expected fmuType fmi2ModelExchange ({fmi2Type_fmi2ModelExchange}) or fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type}"
             )),
         };
-        let details = || {
-            let as_ = Fmi2::instance_of(interface.clone().unwrap_or(Interface::CoSimulation));
-            let (visible, on) = (visible != fmi2False, logging_on != fmi2False);
-            format!("as {as_} (visible = {visible}, loggingOn = {on})")
-        };
-        let function = "fmi2Instantiate";
-        let checks = (interface.clone(), fmu_guid, None);
-        unsafe { guard::instantiate::<M, Fmi2>(function, logger, checks, details) }
+        let as_ =
+            Fmi2::WORDS.instance_of[interface.clone().unwrap_or(Interface::CoSimulation) as usize];
+        let details = || format!("as {as_} (visible = {visible}, loggingOn = {on})");
+        guard::instantiate::<M, Fmi2>("fmi2Instantiate", logger, interface, guid, None, details)
     }
 
     pub unsafe extern "C" fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
-        unsafe { guard::free_instance::<M, Fmi2>(c) }
+        free_instance::<M, Fmi2>(c)
     }
 
     /// `fmi2GetReal` (section 2.1.7): the cheap accept test first, the full checks for the rest.
     pub unsafe extern "C" fn fmi2GetReal<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Real,
     ) -> fmi2Status {
-        unsafe { values::get_reals::<M, Fmi2>(c, &state::GET_REAL, (vr, nvr), (value, nvr)) }
+        get_reals::<M, Fmi2>(c, "fmi2GetReal", &GETTING, vr, nvr, value, nvr)
     }
 
     /// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range value, or a
     /// variable that may not be set in this state, refuses the whole call (`fmi2Error`) and
     /// stores nothing. The cheap accept test first, the full checks for the rest.
     pub unsafe extern "C" fn fmi2SetReal<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Real,
     ) -> fmi2Status {
-        unsafe { values::set_reals::<M, Fmi2>(c, &state::SET_REAL, (vr, nvr), (value, nvr)) }
+        set_reals::<M, Fmi2>(c, "fmi2SetReal", &SETTING, vr, nvr, value, nvr)
     }
 
     /// `fmi2DoStep` (section 4.2.2; the rules: `Instance::do_step`).
@@ -295,232 +235,186 @@ mod functions {
     /// nothing is saved by knowing it). `fmi2Discard` moves to stepFailed; the step
     /// never returns `fmi2Pending`.
     pub unsafe extern "C" fn fmi2DoStep<M: Model>(
-        c: fmi2Component, current_communication_point: fmi2Real, communication_step_size: fmi2Real,
-        _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+        c: fmi2Component, tc: fmi2Real, h: fmi2Real, _: fmi2Boolean,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::DO_STEP, move |inst| {
-                inst.do_step(current_communication_point, communication_step_size)
-            })
-        }
+        guard::<M, Fmi2>(c, "fmi2DoStep", &STEPPING, move |i| i.do_step(tc, h))
     }
 
     /// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every
     /// category; an unknown category is `fmi2Error` and changes nothing.
     pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
-        c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize,
-        categories: *const fmi2String,
+        c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String,
     ) -> fmi2Status {
-        let (call, on) = (&state::SET_DEBUG_LOGGING, logging_on != fmi2False);
-        unsafe { guard::set_debug_logging::<M, Fmi2>(c, call, on, (categories, n_categories)) }
+        set_debug_logging::<M, Fmi2, _>(c, "fmi2SetDebugLogging", &ANYWHERE, on, n, categories)
     }
 
     /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
     /// time optional.
     pub unsafe extern "C" fn fmi2SetupExperiment<M: Model>(
-        c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real,
-        start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real,
+        c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start: fmi2Real,
+        stop_defined: fmi2Boolean, stop: fmi2Real,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SETUP_EXPERIMENT, move |inst| {
-                inst.setup_experiment(
-                    (tolerance_defined != fmi2False).then_some(tolerance),
-                    start_time,
-                    (stop_time_defined != fmi2False).then_some(stop_time),
-                )
-            })
-        }
+        let tolerance = (tolerance_defined != fmi2False).then_some(tolerance);
+        let stop = (stop_defined != fmi2False).then_some(stop);
+        let setup = move |i: &mut Instance<M>| i.setup_experiment(tolerance, start, stop);
+        guard::<M, Fmi2>(c, "fmi2SetupExperiment", &INSTANTIATED_ONLY, setup)
     }
 
     pub unsafe extern "C" fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::ENTER_INITIALIZATION_MODE, move |inst| {
-                inst.enter_initialization_mode()
-            })
-        }
+        let enter = |i: &mut Instance<M>| i.enter_initialization_mode();
+        guard::<M, Fmi2>(c, "fmi2EnterInitializationMode", &INSTANTIATED_ONLY, enter)
     }
 
     pub unsafe extern "C" fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::EXIT_INITIALIZATION_MODE, move |inst| {
-                inst.exit_initialization_mode()
-            })
-        }
+        let exit = |i: &mut Instance<M>| i.exit_initialization_mode();
+        guard::<M, Fmi2>(c, "fmi2ExitInitializationMode", &INITIALIZING, exit)
     }
 
     /// `fmi2Terminate`: allowed in stepComplete and stepFailed only, so refused
     /// after an error.
     pub unsafe extern "C" fn fmi2Terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe { guard::<M>(c, &state::TERMINATE, move |inst| inst.terminate()) }
+        guard::<M, Fmi2>(c, "fmi2Terminate", &TERMINATING, |i| i.terminate())
     }
 
     /// `fmi2Reset`: back to freshly instantiated (see `Instance::reset`).
     pub unsafe extern "C" fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe { guard::<M>(c, &state::RESET, move |inst| inst.reset()) }
+        guard::<M, Fmi2>(c, "fmi2Reset", &RESTORING, |i| i.reset())
     }
 
     /// Integers and enumerations.
     pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Integer,
     ) -> fmi2Status {
-        unsafe {
-            values::get::<M, Fmi2, _>(c, &state::GET_INTEGER, (vr, nvr), (value, nvr), Integer)
-        }
+        get::<M, Fmi2, _>(c, "fmi2GetInteger", &GETTING, vr, nvr, value, nvr, Integer)
     }
 
     /// Booleans are `fmi2True` (1) or `fmi2False` (0).
     pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Boolean,
     ) -> fmi2Status {
-        unsafe {
-            values::get::<M, Fmi2, _>(c, &state::GET_BOOLEAN, (vr, nvr), (value, nvr), Boolean)
-        }
+        get::<M, Fmi2, _>(c, "fmi2GetBoolean", &GETTING, vr, nvr, value, nvr, Boolean)
     }
 
     /// The layer's models have no String variables: any value reference is
     /// refused.
     pub unsafe extern "C" fn fmi2GetString<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2String,
+        c: fmi2Component, vr: Vr, nvr: usize, _: *mut fmi2String,
     ) -> fmi2Status {
-        unsafe { values::none::<M, Fmi2>(c, &state::GET_STRING, (vr, nvr), nvr) }
+        none::<M, Fmi2>(c, "fmi2GetString", &GETTING, vr, nvr, nvr)
     }
 
     /// Sets integers and enumerations (an enumeration value must be one of its
     /// type's items), all or none.
     pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Integer,
     ) -> fmi2Status {
-        unsafe {
-            values::set::<M, Fmi2, _>(c, &state::SET_INTEGER, (vr, nvr), (value, nvr), Integer)
-        }
+        set::<M, Fmi2, _>(c, "fmi2SetInteger", &SETTING, vr, nvr, value, nvr, Integer)
     }
 
     /// Any non-zero `fmi2Boolean` is true, as in C; it is stored as 1.
     pub unsafe extern "C" fn fmi2SetBoolean<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean,
+        c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Boolean,
     ) -> fmi2Status {
-        unsafe {
-            values::set::<M, Fmi2, _>(c, &state::SET_BOOLEAN, (vr, nvr), (value, nvr), Boolean)
-        }
+        set::<M, Fmi2, _>(c, "fmi2SetBoolean", &SETTING, vr, nvr, value, nvr, Boolean)
     }
 
     /// See `fmi2GetString`.
     pub unsafe extern "C" fn fmi2SetString<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2String,
+        c: fmi2Component, vr: Vr, nvr: usize, _: *const fmi2String,
     ) -> fmi2Status {
-        unsafe { values::none::<M, Fmi2>(c, &state::SET_STRING, (vr, nvr), nvr) }
+        none::<M, Fmi2>(c, "fmi2SetString", &SETTING, vr, nvr, nvr)
     }
 
     /// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites
     /// the one there.
     pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
-        c: fmi2Component, fmu_state: *mut fmi2FMUstate,
+        c: fmi2Component, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe { fmu_state::get::<M, Fmi2>(c, &state::GET_FMU_STATE, fmu_state) }
+        fs::get::<M, Fmi2>(c, "fmi2GetFMUstate", &ANYWHERE, s)
     }
 
     /// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state
     /// was taken (values, model, time, state-machine state, input derivatives,
     /// last successful time).
     pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
-        c: fmi2Component, fmu_state: fmi2FMUstate,
+        c: fmi2Component, s: fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe { fmu_state::set::<M, Fmi2>(c, &state::SET_FMU_STATE, fmu_state) }
+        fs::set::<M, Fmi2>(c, "fmi2SetFMUstate", &RESTORING, s)
     }
 
     /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL
     /// `*FMUstate` is fine.
     pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
-        c: fmi2Component, fmu_state: *mut fmi2FMUstate,
+        c: fmi2Component, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        unsafe { fmu_state::free::<M, Fmi2>(c, &state::FREE_FMU_STATE, fmu_state) }
+        fs::free::<M, Fmi2>(c, "fmi2FreeFMUstate", &ANYWHERE, s)
     }
 
     pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
-        c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize,
+        c: fmi2Component, s: fmi2FMUstate, size: *mut usize,
     ) -> fmi2Status {
-        unsafe { fmu_state::size::<M, Fmi2>(c, &state::SERIALIZED_FMU_STATE_SIZE, fmu_state, size) }
+        fs::size::<M, Fmi2>(c, "fmi2SerializedFMUstateSize", &ANYWHERE, s, size)
     }
 
     /// Writes the serialized state to `serializedState[0..size]`; `size` must be at
     /// least what `fmi2SerializedFMUstateSize` answered (bytes past it are zeroed).
     pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
-        c: fmi2Component, fmu_state: fmi2FMUstate, serialized_state: *mut fmi2Byte, size: usize,
+        c: fmi2Component, s: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize,
     ) -> fmi2Status {
-        let (call, bytes) = (&state::SERIALIZE_FMU_STATE, serialized_state.cast());
-        unsafe { fmu_state::serialize_to::<M, Fmi2>(c, call, fmu_state, bytes, size) }
+        fs::serialize_to::<M, Fmi2, _>(c, "fmi2SerializeFMUstate", &ANYWHERE, s, bytes, size)
     }
 
     /// Reads a serialized state into `*FMUstate` (a new one if NULL, else
     /// overwritten). A truncated, corrupt or foreign blob is `fmi2Error` and leaves
     /// `*FMUstate` unchanged.
     pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
-        c: fmi2Component, serialized_state: *const fmi2Byte, size: usize,
-        fmu_state: *mut fmi2FMUstate,
+        c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        let (call, bytes) = (&state::DESERIALIZE_FMU_STATE, serialized_state.cast());
-        unsafe { fmu_state::deserialize_to::<M, Fmi2>(c, call, bytes, size, fmu_state) }
+        fs::deserialize_to::<M, Fmi2, _>(c, "fmi2DeSerializeFMUstate", &ANYWHERE, bytes, size, s)
     }
 
     /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` from the model's
     /// partial derivatives; `fmi2Error` unless the model provides directional
     /// derivatives.
     pub unsafe extern "C" fn fmi2GetDirectionalDerivative<M: Model>(
-        c: fmi2Component, v_unknown_ref: *const fmi2ValueReference, n_unknown: usize,
-        v_known_ref: *const fmi2ValueReference, n_known: usize, dv_known: *const fmi2Real,
-        dv_unknown: *mut fmi2Real,
+        c: fmi2Component, unknowns: Vr, nu: usize, knowns: Vr, nk: usize,
+        dv_known: *const fmi2Real, dv_unknown: *mut fmi2Real,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::GET_DIRECTIONAL_DERIVATIVE, move |inst| {
-                inst.get_directional_derivative(
-                    slice(v_unknown_ref, n_unknown, "vUnknown_ref[]")?,
-                    slice(v_known_ref, n_known, "vKnown_ref[]")?,
-                    slice(dv_known, n_known, "dvKnown[]")?,
-                    slice_mut(dv_unknown, n_unknown, "dvUnknown[]")?,
-                )
-            })
-        }
+        let (name, (s, r)) = ("fmi2GetDirectionalDerivative", (dv_known, dv_unknown));
+        partial_derivatives::<M, Fmi2>(
+            c, name, &GETTING, false, unknowns, nu, knowns, nk, s, nk, r, nu,
+        )
     }
 
     pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
-        value: *const fmi2Real,
+        c: fmi2Component, vr: Vr, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::SET_REAL_INPUT_DERIVATIVES, move |inst| {
-                inst.set_input_derivatives(
-                    slice(vr, nvr, "vr[]")?,
-                    slice(order, nvr, "order[]")?,
-                    slice(value, nvr, "value[]")?,
-                )
-            })
-        }
+        let (name, call) = ("fmi2SetRealInputDerivatives", &SET_REAL_INPUT_DERIVATIVES);
+        set_input_derivatives::<M, Fmi2>(c, name, call, vr, nvr, order, value)
     }
 
     pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
-        c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
-        value: *mut fmi2Real,
+        c: fmi2Component, vr: Vr, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real,
     ) -> fmi2Status {
-        let (call, values) = (&state::GET_REAL_OUTPUT_DERIVATIVES, (value, nvr));
-        unsafe { values::get_output_derivatives::<M, Fmi2>(c, call, (vr, nvr), order, values) }
+        let (name, call) = ("fmi2GetRealOutputDerivatives", &OUTPUT_DERIVATIVES);
+        get_output_derivatives::<M, Fmi2>(c, name, call, vr, nvr, order, value, nvr)
     }
 
     /// `fmi2CancelStep`: only allowed in stepInProgress, which this FMU never
     /// enters (it never returns `fmi2Pending`), so the state table always refuses
     /// it.
     pub unsafe extern "C" fn fmi2CancelStep<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::CANCEL_STEP, move |_inst| {
-                error!("no asynchronous step to cancel (fmi2DoStep never returns fmi2Pending)")
-            })
-        }
+        let never = |_: &mut Instance<M>| {
+            error!("no asynchronous step to cancel (fmi2DoStep never returns fmi2Pending)")
+        };
+        guard::<M, Fmi2>(c, "fmi2CancelStep", &CANCEL_STEP, never)
     }
 
     /// `fmi2GetStatus`: no kind has a value, since no step is ever pending.
     pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status,
     ) -> fmi2Status {
-        unsafe { query::<M, _>(c, &state::GET_STATUS, (s, value), "fmi2Status", None) }
+        query::<M, _>(c, "fmi2GetStatus", s, value, "fmi2Status", None)
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed
@@ -530,13 +424,13 @@ mod functions {
     ) -> fmi2Status {
         let last: fn(&Instance<M>) -> f64 = |i| i.sim.last_successful_time;
         let answer = Some((fmi2StatusKind_fmi2LastSuccessfulTime, last));
-        unsafe { query::<M, _>(c, &state::GET_REAL_STATUS, (s, value), "Real", answer) }
+        query::<M, _>(c, "fmi2GetRealStatus", s, value, "Real", answer)
     }
 
     pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer,
     ) -> fmi2Status {
-        unsafe { query::<M, _>(c, &state::GET_INTEGER_STATUS, (s, value), "Integer", None) }
+        query::<M, _>(c, "fmi2GetIntegerStatus", s, value, "Integer", None)
     }
 
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a discarded step
@@ -548,60 +442,48 @@ mod functions {
     ) -> fmi2Status {
         let discarded: fn(&Instance<M>) -> _ = |i| (i.sim.state == State::StepDiscarded).into();
         let answer = Some((fmi2StatusKind_fmi2Terminated, discarded));
-        unsafe { query::<M, _>(c, &state::GET_BOOLEAN_STATUS, (s, value), "Boolean", answer) }
+        query::<M, _>(c, "fmi2GetBooleanStatus", s, value, "Boolean", answer)
     }
 
     pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String,
     ) -> fmi2Status {
-        unsafe { query::<M, _>(c, &state::GET_STRING_STATUS, (s, value), "String", None) }
+        query::<M, _>(c, "fmi2GetStringStatus", s, value, "String", None)
     }
 
     // Model Exchange (section 3.2): the semantics are `me`'s.
     /// `fmi2EnterEventMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterEventMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        unsafe { me::enter_mode::<M, Fmi2>(c, &state::ENTER_EVENT_MODE, State::EventMode) }
+        me::enter_mode::<M, Fmi2>(c, "fmi2EnterEventMode", &EVENT_OR_CONTINUOUS, State::EventMode)
     }
 
     /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
     pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
-        c: fmi2Component, event_info: *mut fmi2EventInfo,
+        c: fmi2Component, info: *mut fmi2EventInfo,
     ) -> fmi2Status {
-        unsafe {
-            guard::<M>(c, &state::NEW_DISCRETE_STATES, move |inst| {
-                let info = out(event_info, "fmi2eventInfo")?;
-                let flags = [
-                    &mut info.newDiscreteStatesNeeded,
-                    &mut info.terminateSimulation,
-                    &mut info.nominalsOfContinuousStatesChanged,
-                    &mut info.valuesOfContinuousStatesChanged,
-                    &mut info.nextEventTimeDefined,
-                ];
-                me::update_discrete_states(inst, (flags, &mut info.nextEventTime))
-            })
-        }
+        me::new_discrete_states::<M, Fmi2, _>(c, "fmi2NewDiscreteStates", &ME_EVENT, info)
     }
 
     /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterContinuousTimeMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        let call = &state::ENTER_CONTINUOUS_TIME_MODE;
-        unsafe { me::enter_mode::<M, Fmi2>(c, call, State::ContinuousTimeMode) }
+        let (name, state) = ("fmi2EnterContinuousTimeMode", State::ContinuousTimeMode);
+        me::enter_mode::<M, Fmi2>(c, name, &ME_EVENT, state)
     }
 
     /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
     /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
     pub unsafe extern "C" fn fmi2CompletedIntegratorStep<M: Model>(
-        c: fmi2Component, _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-        enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean,
+        c: fmi2Component, no_set_prior: fmi2Boolean, enter_event_mode: *mut fmi2Boolean,
+        terminate: *mut fmi2Boolean,
     ) -> fmi2Status {
-        let (call, flags) =
-            (&state::COMPLETED_INTEGRATOR_STEP, (enter_event_mode, terminate_simulation));
-        unsafe { me::completed_integrator_step::<M, Fmi2, _>(c, call, flags.0, flags.1) }
+        let (name, n, e, t) =
+            ("fmi2CompletedIntegratorStep", no_set_prior, enter_event_mode, terminate);
+        me::completed_integrator_step::<M, Fmi2, _>(c, name, &ME_CONTINUOUS, n, e, t)
     }
 
     /// `fmi2SetTime` (section 3.2.1): a finite time.
     pub unsafe extern "C" fn fmi2SetTime<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-        unsafe { me::set_time::<M, Fmi2>(c, &state::SET_TIME, time) }
+        me::set_time::<M, Fmi2>(c, "fmi2SetTime", &EVENT_OR_CONTINUOUS, time)
     }
 
     /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
@@ -609,38 +491,36 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
         c: fmi2Component, x: *const fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe { me::set_continuous_states::<M, Fmi2>(c, &state::SET_CONTINUOUS_STATES, x, nx) }
+        me::set_continuous_states::<M, Fmi2>(c, "fmi2SetContinuousStates", &ME_CONTINUOUS, x, nx)
     }
 
     /// `fmi2GetDerivatives` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
         c: fmi2Component, derivatives: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe {
-            me::get::<M, Fmi2>(c, &state::GET_DERIVATIVES, Vector::Derivatives, (derivatives, nx))
-        }
+        me::get::<M, Fmi2>(c, "fmi2GetDerivatives", &GET_DERIVATIVES, Derivatives, derivatives, nx)
     }
 
     /// `fmi2GetEventIndicators` (section 3.2.2): the models have none (`ni = 0`).
     pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
-        c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize,
+        c: fmi2Component, indicators: *mut fmi2Real, ni: usize,
     ) -> fmi2Status {
-        let (call, vector) = (&state::GET_EVENT_INDICATORS, Vector::EventIndicators);
-        unsafe { me::get::<M, Fmi2>(c, call, vector, (event_indicators, ni)) }
+        let (name, i) = ("fmi2GetEventIndicators", indicators);
+        me::get::<M, Fmi2>(c, name, &ME_EVALUATED, EventIndicators, i, ni)
     }
 
     /// `fmi2GetContinuousStates` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
         c: fmi2Component, x: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        unsafe { me::get::<M, Fmi2>(c, &state::GET_CONTINUOUS_STATES, Vector::States, (x, nx)) }
+        me::get::<M, Fmi2>(c, "fmi2GetContinuousStates", &ME_EVALUATED, States, x, nx)
     }
 
     /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
     pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
         c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        let (call, vector) = (&state::GET_NOMINALS_OF_CONTINUOUS_STATES, Vector::Nominals);
-        unsafe { me::get::<M, Fmi2>(c, call, vector, (x_nominal, nx)) }
+        let name = "fmi2GetNominalsOfContinuousStates";
+        me::get::<M, Fmi2>(c, name, &GET_NOMINALS, Nominals, x_nominal, nx)
     }
 }

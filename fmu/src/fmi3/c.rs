@@ -15,6 +15,9 @@ c_types! {
     fmi3Byte = u8, fmi3Binary = *const fmi3Byte, fmi3Clock = bool,
 }
 
+/// The value-reference arrays of the functions (a shorthand of this layer, not of the headers).
+pub type Vr = *const fmi3ValueReference;
+
 pub const fmi3True: fmi3Boolean = true;
 pub const fmi3False: fmi3Boolean = false;
 

@@ -1,46 +1,16 @@
-//! The bodies of the FMI 3.0 functions beyond a call of the core.
+//! The FMI 3.0 functions the core does not have: the variable dependencies.
 
 use super::c::*;
 use super::{time_vr, Fmi3, Instance};
+use crate::core::guard::guard;
+use crate::core::ptr::{out, slice_mut};
 use crate::core::state::State;
-use crate::core::values::{check_partials, variable};
+use crate::core::state::ANYWHERE;
+use crate::core::values::variable;
 use crate::description::effective_initial;
 use crate::model::Model;
 use crate::status::{error, FmiResult, Res};
 use crate::var::{Causality, Initial, Variable};
-
-/// A body the state table never runs (its mask is empty: the refusal names the reason).
-pub(super) fn unreachable() -> FmiResult {
-    error!("not offered by this FMU")
-}
-
-/// `fmi3GetDirectionalDerivative` (`sensitivity = J seed`, as `fmi2GetDirectionalDerivative`)
-/// and, `adjoint`, `fmi3GetAdjointDerivative` (`sensitivity_j = sum_i seed_i d unknown_i / d
-/// known_j`, from the same partial derivatives).
-pub(super) fn partial_derivatives<M: Model>(
-    inst: &mut Instance<M>, (unknowns, knowns): (&[u32], &[u32]),
-    (seed, sensitivity): (&[f64], &mut [f64]), adjoint: bool,
-) -> FmiResult {
-    check_partials::<M, Fmi3>(unknowns, knowns)?;
-    if !adjoint {
-        return inst.get_directional_derivative(unknowns, knowns, seed, sensitivity);
-    }
-    let mut sums = vec![0.0; knowns.len()];
-    for (&u, &s) in unknowns.iter().zip(seed) {
-        // Row `u` of the Jacobian: its directional derivatives along each known.
-        for (j, &k) in knowns.iter().enumerate() {
-            let mut partial = [0.0];
-            inst.get_directional_derivative(&[u], &[k], &[1.0], &mut partial)?;
-            sums[j] += s * partial[0];
-        }
-    }
-    if knowns.is_empty() || unknowns.is_empty() {
-        // Nothing to compute, but the capability is still checked.
-        inst.get_directional_derivative(&[], &[], &[], &mut [])?;
-    }
-    sensitivity.copy_from_slice(&sums);
-    Ok(Res::Ok)
-}
 
 /// Whether `inst` is before `fmi3ExitInitializationMode`, where the dependencies are the
 /// initial ones (FMI 3.0.2 section 2.2.10).
@@ -89,7 +59,7 @@ fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>
 /// The dependencies of `vr` in the current state: those its `ModelStructure` entry lists, or
 /// every known where it lists none (section 2.4.8: "If dependencies is not present, it must be
 /// assumed that the unknown depends on all knowns").
-pub(super) fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
+fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResult<Vec<u32>> {
     variable::<M, Fmi3>(vr)?;
     match unknowns(inst)?.into_iter().find(|(u, _)| *u == vr) {
         Some((_, Some(d))) => Ok(d),
@@ -101,31 +71,43 @@ pub(super) fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> FmiResul
     }
 }
 
+/// `fmi3GetNumberOfVariableDependencies` of `vr` into `*n`.
+pub(super) unsafe fn number_of_dependencies<M: Model>(
+    c: fmi3Instance, vr: fmi3ValueReference, n: *mut usize,
+) -> fmi3Status {
+    let body = |inst: &mut Instance<M>| {
+        *unsafe { out(n, "nDependencies") }? = dependencies_of(inst, vr)?.len();
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, "fmi3GetNumberOfVariableDependencies", &ANYWHERE, body) }
+}
+
 /// `fmi3GetVariableDependencies`: `nDependencies` must be what
 /// `fmi3GetNumberOfVariableDependencies` answered; every element index is 0 (scalars) and
 /// every kind `fmi3Dependent` (the model description gives no `dependenciesKind`).
-pub(super) fn dependencies<M: Model>(
-    inst: &mut Instance<M>, dependent: u32,
-    (element_of_dependent, independents, element_of_independents, kinds): (
-        &mut [usize],
-        &mut [u32],
-        &mut [usize],
-        &mut [fmi3DependencyKind],
-    ),
-) -> FmiResult {
-    let d = dependencies_of(inst, dependent)?;
-    if d.len() != independents.len() {
-        return error!(
-            "expected nDependencies = {} (fmi3GetNumberOfVariableDependencies) but was {}",
-            d.len(),
-            independents.len()
-        );
-    }
-    for (i, vr) in d.into_iter().enumerate() {
-        element_of_dependent[i] = 0;
-        independents[i] = vr;
-        element_of_independents[i] = 0;
-        kinds[i] = fmi3DependencyKind_fmi3Dependent;
-    }
-    Ok(Res::Ok)
+pub(super) unsafe fn dependencies<M: Model>(
+    c: fmi3Instance, dependent: fmi3ValueReference, elements: *mut usize,
+    independents: *mut fmi3ValueReference, independent_elements: *mut usize,
+    kinds: *mut fmi3DependencyKind, n: usize,
+) -> fmi3Status {
+    let body = |inst: &mut Instance<M>| {
+        let elements = unsafe { slice_mut(elements, n, "elementIndicesOfDependent[]") }?;
+        let independents = unsafe { slice_mut(independents, n, "independents[]") }?;
+        let independent_elements =
+            unsafe { slice_mut(independent_elements, n, "elementIndicesOfIndependents[]") }?;
+        let kinds = unsafe { slice_mut(kinds, n, "dependencyKinds[]") }?;
+        let d = dependencies_of(inst, dependent)?;
+        if d.len() != n {
+            return error!(
+                "expected nDependencies = {} (fmi3GetNumberOfVariableDependencies) but was {n}",
+                d.len()
+            );
+        }
+        for (i, vr) in d.into_iter().enumerate() {
+            (elements[i], independents[i], independent_elements[i]) = (0, vr, 0);
+            kinds[i] = fmi3DependencyKind_fmi3Dependent;
+        }
+        Ok(Res::Ok)
+    };
+    unsafe { guard(c, "fmi3GetVariableDependencies", &ANYWHERE, body) }
 }
