@@ -67,7 +67,7 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
         return ERROR;
     };
     if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
-        return refused(inst, name, call);
+        return report(inst, name, |inst| refusal(inst, call));
     }
     if inst.logger.settings.traces_calls() {
         return traced(inst, name, call.restores, body);
@@ -79,7 +79,7 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
 }
 
 /// The body under `catch_unwind`. Only the status crosses it (a `Result` with a `String`
-/// inside would go through memory); `failed` catches its own panics.
+/// inside would go through memory); `report` catches its own panics.
 #[inline(never)]
 fn run<M: Model, V: Api>(
     inst: &mut Instance<M, V>, name: &'static str, restores: bool,
@@ -88,12 +88,21 @@ fn run<M: Model, V: Api>(
     let this = &mut *inst;
     let run = move || match body(&mut *this) {
         Ok(res) => res.status(),
-        Err(fail) => failed(this, name, fail),
+        Err(fail) => report(this, name, |_| fail),
     };
-    match catch_unwind(AssertUnwindSafe(run)) {
-        Ok(status) => status,
-        Err(payload) => panicked(inst, name, restores, payload),
-    }
+    // A panic is fatal where the instance may be half reset or half restored (`Reset`,
+    // `SetFMUstate`), an error elsewhere.
+    catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|payload| {
+        report(inst, name, move |_| {
+            let message = format!("internal error (panic: {})", panic_message(&*payload));
+            drop(payload);
+            if restores {
+                Fail::Fatal(message)
+            } else {
+                Fail::Error(message)
+            }
+        })
+    })
 }
 
 /// A call with the `logAll` trace: the trace, then the body.
@@ -113,80 +122,54 @@ fn traced<M: Model, V: Api>(
     }
 }
 
-/// A call the state table refuses, with the version's words for why: in fatal, of the other
+/// Why the state table refuses a call, in the version's words: in fatal, of the other
 /// interface, of what the FMU does not offer, or in a state the entry does not allow.
-#[cold]
-#[inline(never)]
-fn refused<M: Model, V: Api>(inst: &mut Instance<M, V>, name: &str, call: &Call) -> Status {
-    catch_unwind(AssertUnwindSafe(|| {
-        let (w, state) = (&V::WORDS, inst.sim.state);
-        let why = call.absent.unwrap_or("not a function of this interface");
-        let fail = if state == State::Fatal {
-            let only = w.free_instance;
-            Fail::Fatal(format!("not allowed in state fatal (only {only} is)"))
-        } else if !call.serves(inst.interface) {
-            let as_ = w.instance_of[inst.interface as usize];
-            Fail::Error(w.not_served.replace("{as}", as_).replace("{why}", why))
-        } else if call.allowed == 0 {
-            Fail::Error(w.absent.replace("{state}", V::state_name(state)).replace("{why}", why))
-        } else {
-            Fail::Error(format!(
-                "not allowed in state {} (expected one of: {})",
-                V::state_name(state),
-                V::state_names(call.allowed)
-            ))
-        };
-        report(inst, name, &fail)
-    }))
-    .unwrap_or(FATAL)
-}
-
-/// A body that returned a failure.
-#[cold]
-#[inline(never)]
-fn failed<M: Model, V: Api>(inst: &mut Instance<M, V>, name: &str, fail: Fail) -> Status {
-    catch_unwind(AssertUnwindSafe(|| report(inst, name, &fail))).unwrap_or(FATAL)
-}
-
-/// A body that panicked: fatal where the instance may be half reset or half restored
-/// (`Reset`, `SetFMUstate`), an error elsewhere.
-#[cold]
-#[inline(never)]
-fn panicked<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, name: &str, restores: bool, payload: Box<dyn std::any::Any + Send>,
-) -> Status {
-    catch_unwind(AssertUnwindSafe(|| {
-        let message = format!("internal error (panic: {})", panic_message(&*payload));
-        drop(payload);
-        let fail = if restores { Fail::Fatal(message) } else { Fail::Error(message) };
-        report(inst, name, &fail)
-    }))
-    .unwrap_or(FATAL)
-}
-
-/// Turns a failed call of `function` into its status, the same for FMI 2.0 and FMI 3.0: logs
-/// `"<function>: <message>"` and moves to the error or fatal state (FMI 2.0.5 section 2.1.3,
-/// FMI 3.0.2 section 2.2.3). A discard changes no state here; the step functions move to
-/// their failed state themselves.
-pub(crate) fn report<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, function: &str, fail: &Fail,
-) -> Status {
-    let category = match fail {
-        Fail::Discard(_) => Category::StatusDiscard,
-        Fail::Error(_) => Category::StatusError,
-        Fail::Fatal(_) => Category::StatusFatal,
-    };
-    inst.log(category, || format!("{function}: {}", fail.message()));
-    match fail {
-        Fail::Discard(_) => {}
-        Fail::Error(_) => {
-            if inst.sim.state != State::Fatal {
-                inst.sim.state = State::Error;
-            }
-        }
-        Fail::Fatal(_) => inst.sim.state = State::Fatal,
+fn refusal<M: Model, V: Api>(inst: &Instance<M, V>, call: &Call) -> Fail {
+    let (w, state) = (&V::WORDS, inst.sim.state);
+    let why = call.absent.unwrap_or("not a function of this interface");
+    if state == State::Fatal {
+        let only = w.free_instance;
+        Fail::Fatal(format!("not allowed in state fatal (only {only} is)"))
+    } else if !call.serves(inst.interface) {
+        let as_ = w.instance_of[inst.interface as usize];
+        Fail::Error(w.not_served.replace("{as}", as_).replace("{why}", why))
+    } else if call.allowed == 0 {
+        Fail::Error(w.absent.replace("{state}", V::state_name(state)).replace("{why}", why))
+    } else {
+        Fail::Error(format!(
+            "not allowed in state {} (expected one of: {})",
+            V::state_name(state),
+            V::state_names(call.allowed)
+        ))
     }
-    fail.status()
+}
+
+/// Turns the failure `fail` makes of a call of `function` into its status, the same for FMI
+/// 2.0 and FMI 3.0: logs `"<function>: <message>"` and moves to the error or fatal state (FMI
+/// 2.0.5 section 2.1.3, FMI 3.0.2 section 2.2.3). A discard changes no state here; the step
+/// functions move to their failed state themselves. A panic while reporting is fatal.
+#[cold]
+#[inline(never)]
+fn report<M: Model, V: Api>(
+    inst: &mut Instance<M, V>, function: &str, fail: impl FnOnce(&Instance<M, V>) -> Fail,
+) -> Status {
+    let reported = catch_unwind(AssertUnwindSafe(|| {
+        let fail = fail(inst);
+        let category = match fail {
+            Fail::Discard(_) => Category::StatusDiscard,
+            Fail::Error(_) => Category::StatusError,
+            Fail::Fatal(_) => Category::StatusFatal,
+        };
+        inst.log(category, || format!("{function}: {}", fail.message()));
+        match fail {
+            Fail::Discard(_) => {}
+            Fail::Error(_) if inst.sim.state != State::Fatal => inst.sim.state = State::Error,
+            Fail::Error(_) => {}
+            Fail::Fatal(_) => inst.sim.state = State::Fatal,
+        }
+        fail.status()
+    }));
+    reported.unwrap_or(FATAL)
 }
 
 /// The text of a panic's payload.

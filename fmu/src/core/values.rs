@@ -10,7 +10,7 @@ use super::ptr::{max_len, slice, slice_mut};
 use super::state::{settable_in, Call, State};
 use crate::description::{causality_name, variability_name};
 use crate::model::{InputDerivatives, Model};
-use crate::status::{error, Fail, FmiResult, Res, Status};
+use crate::status::{error, FmiResult, Res, Status};
 use crate::var::{Causality, Kind, Variability, Variable};
 use std::ffi::c_void;
 use std::fmt::Display;
@@ -100,36 +100,21 @@ fn check_types<M: Model, V: Api>(vrs: &[u32], ty: Type) -> FmiResult<()> {
     vrs.iter().try_for_each(|&vr| typed::<M, V>(vr, ty).map(|_| ()))
 }
 
-#[inline(always)]
+/// FMI 3.0's `nValues` must be `n` (every variable is a scalar; FMI 2.0 passes `n`).
 fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
-    if n == n_values {
-        return Ok(());
+    if n != n_values {
+        return error!(
+            "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
+        );
     }
-    Err(n_values_mismatch(n, n_values))
-}
-
-#[cold]
-#[inline(never)]
-fn n_values_mismatch(n: usize, n_values: usize) -> Fail {
-    Fail::Error(format!(
-        "expected {n} values (one per value reference: every variable is a scalar) but nValues was {n_values}"
-    ))
-}
-
-/// `[min, max]` of a declaration, as a message fragment.
-fn range_text(v: &Variable) -> String {
-    let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
-    let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
-    format!("[{lo}, {hi}]")
+    Ok(())
 }
 
 fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
     if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-        return error!(
-            "cannot set '{}': expected a value in {} but was {x}",
-            v.name,
-            range_text(v)
-        );
+        let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
+        let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
+        return error!("cannot set '{}': expected a value in [{lo}, {hi}] but was {x}", v.name);
     }
     Ok(())
 }
