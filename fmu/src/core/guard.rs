@@ -1,5 +1,6 @@
-//! The one guard every call with an instance goes through, of either version, and the pointer
-//! helpers of the C functions.
+//! The one guard every call with an instance goes through, of either version, and the calls
+//! that are little more than it: instantiating, freeing, `SetDebugLogging`, FMI 3.0's `DoStep`
+//! and the functions of what the FMU does not offer.
 //!
 //! The guard checks the instance pointer (null, alignment, the version's tag), checks the
 //! call against its state-table entry and the instance's interface, runs the body under
@@ -53,8 +54,8 @@ pub(crate) unsafe fn guard<M: Model, V: Api>(
 ///
 /// The way to `accept` is the tag check, the state table's bit test, the interface's bit test
 /// and one byte for the call trace; everything else (the body under `catch_unwind`, a refusal,
-/// the trace, a failure, a panic) is out of line, the reports in `#[cold]` functions, each
-/// under its own `catch_unwind`, so that a panic while reporting is fatal.
+/// the trace, a failure, a panic) is out of line, the reports in the one `#[cold]` function
+/// `report`, under its own `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn guard_or<M: Model, V: Api>(
     c: *mut c_void, name: &'static str, call: &'static Call,

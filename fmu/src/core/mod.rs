@@ -11,7 +11,7 @@
 //! - `api`: what a version tells the core (tags, words, the rules that differ).
 //!
 //! The adapters `fmi2` and `fmi3` translate the C signatures, names and wording: each has its
-//! C types, its table of states per function and its functions, which call in here.
+//! C types, its own state-table entries and its functions, which call in here.
 // The C functions' arguments, in the order of their C signatures.
 #![allow(clippy::too_many_arguments)]
 

@@ -1,7 +1,7 @@
-//! The states of an instance, the interfaces, and what a state table entry says about a
-//! function: the masks of the states it may be called in and the interfaces it serves. Each
-//! version's table of its functions is in its adapter (`fmi2::state`, `fmi3::state`), and its
-//! names of the states in its [`Api`](super::Api).
+//! The states of an instance, the interfaces, and what a state-table entry says about a
+//! function: the mask of the states it may be called in and the interfaces it serves. The
+//! entries both versions share are here, each version's own in its adapter (`fmi2::state`,
+//! `fmi3::state`), and its names of the states in its [`Api::WORDS`](super::Api::WORDS).
 
 use crate::description::effective_initial;
 use crate::var::{Causality, Initial, Variability, Variable};

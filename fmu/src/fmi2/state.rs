@@ -1,7 +1,8 @@
 //! The FMI 2.0 state machines (FMI 2.0.5 section 4.2.4, "State Machine of Calling Sequence from
-//! Master to Slave", and section 3.2.3 for Model Exchange) as a table: each function has a bit
-//! mask of the states it may be called in and the interfaces it serves, checked once, by the
-//! guard, at the top of every function.
+//! Master to Slave", and section 3.2.3 for Model Exchange) as state-table entries: the mask of
+//! the states a function may be called in and the interfaces it serves, checked once, by the
+//! guard, at the top of every function. The entries FMI 3.0 shares are the core's
+//! (`core::state`); these are FMI 2.0's own.
 
 use crate::core::state::{Call, Interface, CONTINUOUS, ERROR, EVENT, INIT, INSTANTIATED, READY};
 use crate::core::state::{DISCARDED, TERMINATED};

@@ -1,7 +1,8 @@
 //! The FMI 3.0 state machines of Co-Simulation (FMI 3.0.2 section 4.3.1) and Model Exchange
-//! (section 3.2, with the common states of section 2.3) as a table over the states this FMU
-//! enters: each function has a bit mask of the states it may be called in and the interfaces
-//! it serves, checked once, at the top of every function.
+//! (section 3.2, with the common states of section 2.3) as state-table entries over the states
+//! this FMU enters: the mask of the states a function may be called in and the interfaces it
+//! serves, checked once, by the guard. The entries FMI 2.0 shares are the core's
+//! (`core::state`); these are FMI 3.0's own.
 //!
 //! The states are the core's, under FMI 3.0's names ([`Fmi3`]): ReadyToStep is Step Mode,
 //! StepDiscarded the Step Mode after a discarded step that asked to terminate
