@@ -12,8 +12,6 @@ pub trait Api: 'static {
     const TAG: u64;
     /// The first bytes of a serialized FMU state this version writes and reads.
     const STATE_MAGIC: [u8; 8];
-    /// The states an instance of this version can be in, in the order messages list them.
-    const STATES: &'static [State];
     /// Whether `SetTime` may go back to the start time and over the last
     /// `CompletedIntegratorStep` to the second last (FMI 3.0.2 section 3.2.1), or not over the
     /// last (FMI 2.0.5 section 3.2.2).
@@ -32,25 +30,23 @@ pub trait Api: 'static {
     /// `state` as this version's text writes it.
     #[must_use]
     fn state_name(state: State) -> &'static str {
-        Self::WORDS.states[state as usize]
+        Self::WORDS.states.iter().find(|(s, _)| *s == state).map_or("", |(_, name)| name)
     }
 
-    /// The states of `mask`, by [`Api::state_name`].
+    /// The states of `mask`, by [`Api::state_name`], in the order of [`Words::states`].
     #[must_use]
     fn state_names(mask: u16) -> String {
-        let names: Vec<&str> = Self::STATES
-            .iter()
-            .filter(|s| mask & s.bit() != 0)
-            .map(|s| Self::state_name(*s))
-            .collect();
+        let names: Vec<&str> =
+            Self::WORDS.states.iter().filter(|(s, _)| mask & s.bit() != 0).map(|s| s.1).collect();
         names.join(", ")
     }
 }
 
 /// The words of one version's messages: names of functions, arguments, types and states.
 pub struct Words {
-    /// By [`State`], in declaration order.
-    pub states: [&'static str; 9],
+    /// The states an instance of this version can be in, with their names, in the order
+    /// messages list them.
+    pub states: [(State, &'static str); 9],
     /// How an instance of Model Exchange and of Co-Simulation is named (`fmuType`, the
     /// instantiation function).
     pub instance_of: [&'static str; 2],

@@ -47,30 +47,19 @@ pub type Instance<M> = crate::core::Instance<M, Fmi2>;
 impl Api for Fmi2 {
     const TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
     const STATE_MAGIC: [u8; 8] = *b"FMI2STAT";
-    const STATES: &'static [State] = &[
-        State::Instantiated,
-        State::InitializationMode,
-        State::ReadyToStep,
-        State::StepDiscarded,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-        State::EventMode,
-        State::ContinuousTimeMode,
-    ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = false;
     const TIME: bool = false;
     const WORDS: Words = Words {
         states: [
-            "instantiated",
-            "initializationMode",
-            "stepComplete",
-            "stepFailed",
-            "eventMode",
-            "continuousTimeMode",
-            "terminated",
-            "error",
-            "fatal",
+            (State::Instantiated, "instantiated"),
+            (State::InitializationMode, "initializationMode"),
+            (State::ReadyToStep, "stepComplete"),
+            (State::StepDiscarded, "stepFailed"),
+            (State::Terminated, "terminated"),
+            (State::Error, "error"),
+            (State::Fatal, "fatal"),
+            (State::EventMode, "eventMode"),
+            (State::ContinuousTimeMode, "continuousTimeMode"),
         ],
         // `fmuType` of `fmi2Instantiate`.
         instance_of: ["fmi2ModelExchange", "fmi2CoSimulation"],

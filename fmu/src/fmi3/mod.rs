@@ -45,30 +45,19 @@ impl Api for Fmi3 {
     // "FMI2INST" with "FMI3" mixed into its high half.
     const TAG: u64 = 0x464d_4932_494e_5354 ^ 0x464d_4933_0000_0000;
     const STATE_MAGIC: [u8; 8] = *b"FMI3STAT";
-    const STATES: &'static [State] = &[
-        State::Instantiated,
-        State::InitializationMode,
-        State::ReadyToStep,
-        State::StepDiscarded,
-        State::EventMode,
-        State::ContinuousTimeMode,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
     const SET_TIME_TO_SECOND_LAST_STEP: bool = true;
     const TIME: bool = true;
     const WORDS: Words = Words {
         states: [
-            "Instantiated",
-            "Initialization Mode",
-            "Step Mode",
-            "Step Mode after a discarded step (terminateSimulation)",
-            "Event Mode",
-            "Continuous-Time Mode",
-            "Terminated",
-            "error",
-            "fatal",
+            (State::Instantiated, "Instantiated"),
+            (State::InitializationMode, "Initialization Mode"),
+            (State::ReadyToStep, "Step Mode"),
+            (State::StepDiscarded, "Step Mode after a discarded step (terminateSimulation)"),
+            (State::EventMode, "Event Mode"),
+            (State::ContinuousTimeMode, "Continuous-Time Mode"),
+            (State::Terminated, "Terminated"),
+            (State::Error, "error"),
+            (State::Fatal, "fatal"),
         ],
         // The instantiation functions (FMI 3.0 has no type argument).
         instance_of: ["fmi3InstantiateModelExchange", "fmi3InstantiateCoSimulation"],

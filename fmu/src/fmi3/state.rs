@@ -20,7 +20,7 @@ use crate::core::Api;
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
 #[must_use]
 pub fn states(interface: Interface) -> Vec<State> {
-    Fmi3::STATES.iter().copied().filter(|s| s.belongs_to(interface)).collect()
+    Fmi3::WORDS.states.iter().map(|s| s.0).filter(|s| s.belongs_to(interface)).collect()
 }
 
 const ME: Interface = Interface::ModelExchange;
