@@ -193,8 +193,7 @@ mod functions {
                 "expected fmuType fmi2ModelExchange ({fmi2Type_fmi2ModelExchange}) or fmi2CoSimulation ({fmi2Type_fmi2CoSimulation}) but was {fmu_type}"
             )),
         };
-        let as_ =
-            Fmi2::WORDS.instance_of[interface.clone().unwrap_or(Interface::CoSimulation) as usize];
+        let as_ = interface.as_ref().map_or("", |&i| Fmi2::WORDS.instance_of[i as usize]);
         let details = || format!("as {as_} (visible = {visible}, loggingOn = {on})");
         guard::instantiate::<M, Fmi2>("fmi2Instantiate", logger, interface, guid, None, details)
     }
