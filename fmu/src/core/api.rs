@@ -142,19 +142,14 @@ impl Type {
 
     /// Its name in version `V`'s words.
     pub(crate) fn name<V: Api>(self) -> &'static str {
+        let [real, integer, int32, enumeration, boolean] = V::WORDS.types;
         match self {
+            Self::Real => real,
+            Self::Integer => integer,
+            Self::Int32 => int32,
+            Self::Enumeration => enumeration,
+            Self::Boolean => boolean,
             Self::Other(name) => name,
-            _ => V::WORDS.types[self.index()],
-        }
-    }
-
-    const fn index(self) -> usize {
-        match self {
-            Self::Real => 0,
-            Self::Integer => 1,
-            Self::Int32 => 2,
-            Self::Enumeration => 3,
-            _ => 4,
         }
     }
 }
