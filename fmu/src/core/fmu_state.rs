@@ -175,7 +175,7 @@ impl<M: Model, V: Api> Instance<M, V> {
 
 /// `GetFMUstate` into `*slot`: a new FMU state if it is NULL, else overwrites the one there.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, slot: *mut *mut c_void,
+    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
@@ -189,12 +189,12 @@ pub(crate) unsafe fn get<M: Model, V: Api>(
         inst.log(Category::Events, || "FMU state stored".into());
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `SetFMUstate` from `p`: the instance becomes exactly what it was when the state was taken.
 pub(crate) unsafe fn set<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void,
+    c: *mut c_void, call: &'static Call, p: *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
@@ -212,12 +212,12 @@ pub(crate) unsafe fn set<M: Model, V: Api>(
         inst.log(Category::Events, || format!("FMU state restored (state {state}, time {time})"));
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `FreeFMUstate` of `*slot`, then NULL there; a NULL `*slot` is fine.
 pub(crate) unsafe fn free<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, slot: *mut *mut c_void,
+    c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
@@ -238,12 +238,12 @@ pub(crate) unsafe fn free<M: Model, V: Api>(
         *slot = std::ptr::null_mut();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `SerializedFMUstateSize` of `p` into `*size`: the length of [`serialize`]'s form.
 pub(crate) unsafe fn size<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void, size: *mut usize,
+    c: *mut c_void, call: &'static Call, p: *mut c_void, size: *mut usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let size = unsafe { out(size, "size") }?;
@@ -251,14 +251,13 @@ pub(crate) unsafe fn size<M: Model, V: Api>(
         *size = serialize::<M, V>(&stored.snapshot, &inst.guid)?.len();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `SerializeFMUstate` of `p` into `buffer[0..size]`; `size` must be at least what
 /// `SerializedFMUstateSize` answered (bytes past it are zeroed).
 pub(crate) unsafe fn serialize_to<M: Model, V: Api, B>(
-    c: *mut c_void, name: &'static str, call: &'static Call, p: *mut c_void, buffer: *mut B,
-    size: usize,
+    c: *mut c_void, call: &'static Call, p: *mut c_void, buffer: *mut B, size: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let stored = unsafe { fmu_state_mut::<M, V>(p, state_tag(&inst.guid)) }?;
@@ -273,14 +272,13 @@ pub(crate) unsafe fn serialize_to<M: Model, V: Api, B>(
         tail.fill(0);
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `DeSerializeFMUstate` of `bytes[0..size]` into `*slot` (a new FMU state if NULL, else
 /// overwritten). A truncated, corrupt or foreign blob is refused and leaves `*slot` unchanged.
 pub(crate) unsafe fn deserialize_to<M: Model, V: Api, B>(
-    c: *mut c_void, name: &'static str, call: &'static Call, bytes: *const B, size: usize,
-    slot: *mut *mut c_void,
+    c: *mut c_void, call: &'static Call, bytes: *const B, size: usize, slot: *mut *mut c_void,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let slot = unsafe { out(slot, V::WORDS.fmu_state) }?;
@@ -301,5 +299,5 @@ pub(crate) unsafe fn deserialize_to<M: Model, V: Api, B>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }

@@ -35,16 +35,15 @@ pub(crate) unsafe fn instance<'a, M: Model, V: Api>(
     Some(unsafe { &mut *c.cast::<Instance<M, V>>() })
 }
 
-/// Runs `body` on the instance behind `c` if it is one of `M` and `V` and the function `name`
-/// with the state-table entry `call` is allowed in its state and interface (else refused), and
-/// turns the outcome into a status (FMI 2.0's and FMI 3.0's have the same values): the one
-/// place where statuses are made.
+/// Runs `body` on the instance behind `c` if it is one of `M` and `V` and the function of the
+/// state-table entry `call` is allowed in its state and interface (else refused), and turns the
+/// outcome into a status (FMI 2.0's and FMI 3.0's have the same values): the one place where
+/// statuses are made.
 #[inline(always)]
 pub(crate) unsafe fn guard<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call,
-    body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
+    c: *mut c_void, call: &'static Call, body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
-    unsafe { guard_or(c, name, call, |_| false, body) }
+    unsafe { guard_or(c, call, |_| false, body) }
 }
 
 /// [`guard`] with a cheap accept test: `accept` runs first on an instance whose state and
@@ -58,8 +57,7 @@ pub(crate) unsafe fn guard<M: Model, V: Api>(
 /// `report`, under its own `catch_unwind`, so that a panic while reporting is fatal.
 #[inline(always)]
 pub(crate) unsafe fn guard_or<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call,
-    accept: impl FnOnce(&mut Instance<M, V>) -> bool,
+    c: *mut c_void, call: &'static Call, accept: impl FnOnce(&mut Instance<M, V>) -> bool,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     // SAFETY: see the module's pointer rules.
@@ -68,36 +66,36 @@ pub(crate) unsafe fn guard_or<M: Model, V: Api>(
         return ERROR;
     };
     if !call.allows(inst.sim.state) || !call.serves(inst.interface) {
-        return report(inst, name, |inst| refusal(inst, call));
+        return report(inst, call.name, |inst| refusal(inst, call));
     }
     if inst.logger.settings.traces_calls() {
-        return traced(inst, name, call.restores, body);
+        return traced(inst, call, body);
     }
     if accept(inst) {
         return OK;
     }
-    run(inst, name, call.restores, body)
+    run(inst, call, body)
 }
 
 /// The body under `catch_unwind`. Only the status crosses it (a `Result` with a `String`
 /// inside would go through memory); `report` catches its own panics.
 #[inline(never)]
 fn run<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, name: &'static str, restores: bool,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let this = &mut *inst;
     let run = move || match body(&mut *this) {
         Ok(res) => res.status(),
-        Err(fail) => report(this, name, |_| fail),
+        Err(fail) => report(this, call.name, |_| fail),
     };
     // A panic is fatal where the instance may be half reset or half restored (`Reset`,
     // `SetFMUstate`), an error elsewhere.
     catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|payload| {
-        report(inst, name, move |_| {
+        report(inst, call.name, move |_| {
             let message = format!("internal error (panic: {})", panic_message(&*payload));
             drop(payload);
-            if restores {
+            if call.restores {
                 Fail::Fatal(message)
             } else {
                 Fail::Error(message)
@@ -110,14 +108,14 @@ fn run<M: Model, V: Api>(
 #[cold]
 #[inline(never)]
 fn traced<M: Model, V: Api>(
-    inst: &mut Instance<M, V>, name: &'static str, restores: bool,
+    inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let logged = catch_unwind(AssertUnwindSafe(|| {
-        inst.log(Category::All, || format!("{name} called"));
+        inst.log(Category::All, || format!("{} called", call.name));
     }));
     match logged {
-        Ok(()) => run(inst, name, restores, body),
+        Ok(()) => run(inst, call, body),
         // Nothing is left to report it with but the status.
         Err(_) => FATAL,
     }
@@ -255,8 +253,7 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
 /// `SetDebugLogging` with `categories[0..n]` (FMI 2.0.5 section 2.1.5, FMI 3.0.2 section
 /// 2.3.2): `n == 0` means every category; an unknown category changes nothing.
 pub(crate) unsafe fn set_debug_logging<M: Model, V: Api, B: Into<i32>>(
-    c: *mut c_void, name: &'static str, call: &'static Call, logging_on: B, n: usize,
-    categories: *const *const c_char,
+    c: *mut c_void, call: &'static Call, logging_on: B, n: usize, categories: *const *const c_char,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let categories = unsafe { super::ptr::slice(categories, n, V::WORDS.categories) }?;
@@ -270,7 +267,7 @@ pub(crate) unsafe fn set_debug_logging<M: Model, V: Api, B: Into<i32>>(
         }
         inst.set_debug_logging(logging_on.into() != 0, &names)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// FMI 3.0's `DoStep`: the step of [`Instance::do_step`] and its out-arguments: never an event
@@ -278,7 +275,7 @@ pub(crate) unsafe fn set_debug_logging<M: Model, V: Api, B: Into<i32>>(
 /// cannot go on past `lastSuccessfulTime`).
 #[inline(always)]
 pub(crate) unsafe fn do_step<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, tc: f64, h: f64, _no_set_prior: bool,
+    c: *mut c_void, call: &'static Call, tc: f64, h: f64, _no_set_prior: bool,
     event_handling_needed: *mut bool, terminate_simulation: *mut bool, early_return: *mut bool,
     last_successful_time: *mut f64,
 ) -> Status {
@@ -293,12 +290,10 @@ pub(crate) unsafe fn do_step<M: Model, V: Api>(
         *last_successful_time = inst.sim.last_successful_time;
         outcome
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// A function of what the FMU does not offer: its state-table entry refuses it in every state.
-pub(crate) unsafe fn absent<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call,
-) -> Status {
-    unsafe { guard::<M, V>(c, name, call, |_| crate::status::error!("not offered by this FMU")) }
+pub(crate) unsafe fn absent<M: Model, V: Api>(c: *mut c_void, call: &'static Call) -> Status {
+    unsafe { guard::<M, V>(c, call, |_| crate::status::error!("not offered by this FMU")) }
 }

@@ -27,7 +27,7 @@ fn check_count(what: &str, expected: usize, given: usize) -> FmiResult<()> {
 
 /// `EnterEventMode`, `EnterContinuousTimeMode`: to `state`.
 pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, state: State,
+    c: *mut c_void, call: &'static Call, state: State,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         inst.sim.state = state;
@@ -37,15 +37,15 @@ pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
         inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `fmi3UpdateDiscreteStates`, the event iteration: nothing is discrete and the prescribed
 /// signals are functions of time, so there is nothing to update and no next event.
 pub(crate) unsafe fn update_discrete_states<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, need_update: *mut bool,
-    terminate: *mut bool, nominals_changed: *mut bool, values_changed: *mut bool,
-    next_time_defined: *mut bool, next_time: *mut f64,
+    c: *mut c_void, call: &'static Call, need_update: *mut bool, terminate: *mut bool,
+    nominals_changed: *mut bool, values_changed: *mut bool, next_time_defined: *mut bool,
+    next_time: *mut f64,
 ) -> Status {
     let body = |_: &mut Instance<M, V>| {
         let flags = [
@@ -65,26 +65,26 @@ pub(crate) unsafe fn update_discrete_states<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `fmi2NewDiscreteStates`: as [`update_discrete_states`], into the `fmi2EventInfo` `info`
 /// (all zero: nothing to update, no next event).
 pub(crate) unsafe fn new_discrete_states<M: Model, V: Api, T: Default>(
-    c: *mut c_void, name: &'static str, call: &'static Call, info: *mut T,
+    c: *mut c_void, call: &'static Call, info: *mut T,
 ) -> Status {
     let body = |_: &mut Instance<M, V>| {
         *unsafe { out(info, "fmi2eventInfo") }? = T::default();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `CompletedIntegratorStep`: no step event, no end (either version's booleans).
 /// `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states are full copies).
 pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
-    c: *mut c_void, name: &'static str, call: &'static Call, _no_set_fmu_state_prior: B,
-    enter_event_mode: *mut B, terminate_simulation: *mut B,
+    c: *mut c_void, call: &'static Call, _no_set_fmu_state_prior: B, enter_event_mode: *mut B,
+    terminate_simulation: *mut B,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let enter_event_mode = unsafe { out(enter_event_mode, "enterEventMode") }?;
@@ -95,7 +95,7 @@ pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
         *terminate_simulation = false.into();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// The earliest time `SetTime` may set, and what sets it: FMI 3.0.2 section 3.2.1 lists
@@ -121,7 +121,7 @@ fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String
 
 /// `SetTime`: a finite time, not before [`earliest_time`].
 pub(crate) unsafe fn set_time<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, time: f64,
+    c: *mut c_void, call: &'static Call, time: f64,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         if !time.is_finite() {
@@ -136,12 +136,12 @@ pub(crate) unsafe fn set_time<M: Model, V: Api>(
         inst.sim.dirty = true;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `SetContinuousStates`: `x[0..nx]`, `nx` the model's number, all finite, all or none stored.
 pub(crate) unsafe fn set_continuous_states<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, x: *const f64, nx: usize,
+    c: *mut c_void, call: &'static Call, x: *const f64, nx: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let x = unsafe { slice(x, nx, V::WORDS.states_array) }?;
@@ -159,7 +159,7 @@ pub(crate) unsafe fn set_continuous_states<M: Model, V: Api>(
         inst.sim.dirty = true;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// What the Model Exchange get functions read: the continuous states, their derivatives or
@@ -174,8 +174,7 @@ pub(crate) enum Vector {
 
 /// Reads `vector` into `values[0..n]`, after the model has evaluated what changed.
 pub(crate) unsafe fn get<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vector: Vector, values: *mut f64,
-    n: usize,
+    c: *mut c_void, call: &'static Call, vector: Vector, values: *mut f64, n: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let (w, states) = (&V::WORDS, inst.continuous.len());
@@ -202,13 +201,13 @@ pub(crate) unsafe fn get<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `fmi3GetNumberOfContinuousStates` (`indicators` false), `fmi3GetNumberOfEventIndicators`:
 /// the number into `*n`.
 pub(crate) unsafe fn number_of<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, indicators: bool, n: *mut usize,
+    c: *mut c_void, call: &'static Call, indicators: bool, n: *mut usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let (what, number) = match indicators {
@@ -218,5 +217,5 @@ pub(crate) unsafe fn number_of<M: Model, V: Api>(
         *unsafe { out(n, what) }? = number;
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }

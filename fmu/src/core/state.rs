@@ -94,12 +94,13 @@ pub(crate) const ERROR: u16 = State::Error.bit();
 pub(crate) const EVENT: u16 = State::EventMode.bit();
 pub(crate) const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
 
-/// A state-table entry: the states a function may be called in, the interfaces it belongs to
-/// ([`Interface::bit`]) and, for a function of what the FMU does not offer, why (FMI 3.0's
-/// functions of clocks, Event Mode of Co-Simulation and the like). Functions of the same rules
-/// share an entry; the guard names the function from the call.
+/// A function's state-table entry: its name (for messages), the states it may be called in,
+/// the interfaces it belongs to ([`Interface::bit`]) and, for a function of what the FMU does
+/// not offer, why (FMI 3.0's functions of clocks, Event Mode of Co-Simulation and the like).
+/// The rules that functions share are entries without a name, which [`Call::named`] names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Call {
+    pub name: &'static str,
     pub allowed: u16,
     pub interfaces: u8,
     pub absent: Option<&'static str>,
@@ -112,7 +113,12 @@ const BOTH: u8 = Interface::ModelExchange.bit() | Interface::CoSimulation.bit();
 impl Call {
     /// A function of both interfaces.
     pub(crate) const fn new(allowed: u16) -> Self {
-        Self { allowed, interfaces: BOTH, absent: None, restores: false }
+        Self { name: "", allowed, interfaces: BOTH, absent: None, restores: false }
+    }
+
+    /// The entry of the function `name`, with these rules.
+    pub(crate) const fn named(self, name: &'static str) -> Self {
+        Self { name, ..self }
     }
 
     /// A function of one interface only.

@@ -122,32 +122,31 @@ fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
 /// A Get function: `values[0..nvr]` (`nValues` long in FMI 3.0) of the value references
 /// `vr[0..nvr]` of type `ty`.
 pub(crate) unsafe fn get<M: Model, V: Api, T: Value>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    values: *mut T, n_values: usize, ty: Type,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, values: *mut T,
+    n_values: usize, ty: Type,
 ) -> Status {
-    unsafe { guard::<M, V>(c, name, call, move |inst| inst.get(vr, nvr, values, n_values, ty)) }
+    unsafe { guard::<M, V>(c, call, move |inst| inst.get(vr, nvr, values, n_values, ty)) }
 }
 
 /// A Set function, as [`get`]: all or none.
 pub(crate) unsafe fn set<M: Model, V: Api, T: Value>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    values: *const T, n_values: usize, ty: Type,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, values: *const T,
+    n_values: usize, ty: Type,
 ) -> Status {
-    unsafe { guard::<M, V>(c, name, call, move |inst| inst.set(vr, nvr, values, n_values, ty)) }
+    unsafe { guard::<M, V>(c, call, move |inst| inst.set(vr, nvr, values, n_values, ty)) }
 }
 
 /// A Get or Set function of a type no variable has (named by the function's name after
 /// `fmi2Get`, `fmi3Set`, ...): every value reference is refused, the values never touched.
 pub(crate) unsafe fn none<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    n_values: usize,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, n_values: usize,
 ) -> Status {
     let vrs = move || unsafe { slice(vr, nvr, V::WORDS.value_references) };
     unsafe {
-        guard::<M, V>(c, name, call, move |_| {
+        guard::<M, V>(c, call, move |_| {
             let vrs = vrs()?;
             check_n_values(nvr, n_values)?;
-            check_types::<M, V>(vrs, Type::Other(&name[7..]))?;
+            check_types::<M, V>(vrs, Type::Other(&call.name[7..]))?;
             Ok(Res::Ok)
         })
     }
@@ -156,15 +155,15 @@ pub(crate) unsafe fn none<M: Model, V: Api>(
 /// `GetReal`, `GetFloat64`: the cheap accept test first, the full checks for the rest.
 #[inline(always)]
 pub(crate) unsafe fn get_reals<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    values: *mut f64, n_values: usize,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, values: *mut f64,
+    n_values: usize,
 ) -> Status {
     let accept = move |inst: &mut Instance<M, V>| {
         n_values == nvr && unsafe { inst.get_reals_at_once(vr, nvr, values) }
     };
     let body =
         move |inst: &mut Instance<M, V>| unsafe { inst.get(vr, nvr, values, n_values, Type::Real) };
-    unsafe { guard_or(c, name, call, accept, body) }
+    unsafe { guard_or(c, call, accept, body) }
 }
 
 /// `SetReal`, `SetFloat64`: a non-finite or out-of-range value, or a variable that may not be
@@ -172,22 +171,22 @@ pub(crate) unsafe fn get_reals<M: Model, V: Api>(
 /// the full checks for the rest.
 #[inline(always)]
 pub(crate) unsafe fn set_reals<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    values: *const f64, n_values: usize,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, values: *const f64,
+    n_values: usize,
 ) -> Status {
     let accept = move |inst: &mut Instance<M, V>| {
         n_values == nvr && unsafe { inst.set_reals_at_once(vr, nvr, values) }
     };
     let body =
         move |inst: &mut Instance<M, V>| unsafe { inst.set(vr, nvr, values, n_values, Type::Real) };
-    unsafe { guard_or(c, name, call, accept, body) }
+    unsafe { guard_or(c, call, accept, body) }
 }
 
 /// `GetRealOutputDerivatives`, `GetOutputDerivatives` (FMI 2.0.5 section 4.2.1): outputs only,
 /// orders 1 to `maxOutputDerivativeOrder`.
 pub(crate) unsafe fn get_output_derivatives<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    orders: *const i32, values: *mut f64, n_values: usize,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, orders: *const i32,
+    values: *mut f64, n_values: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
@@ -211,14 +210,14 @@ pub(crate) unsafe fn get_output_derivatives<M: Model, V: Api>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
 /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
 pub(crate) unsafe fn set_input_derivatives<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, vr: *const u32, nvr: usize,
-    orders: *const i32, values: *const f64,
+    c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, orders: *const i32,
+    values: *const f64,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
@@ -226,7 +225,7 @@ pub(crate) unsafe fn set_input_derivatives<M: Model, V: Api>(
         let values = unsafe { slice(values, nvr, V::WORDS.values) }?;
         inst.set_input_derivatives(vrs, orders, values)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 /// `GetDirectionalDerivative` (`sensitivity = J seed`, of `nKnowns` seeds and `nUnknowns`
@@ -235,9 +234,9 @@ pub(crate) unsafe fn set_input_derivatives<M: Model, V: Api>(
 /// the model's partial derivatives. FMI 2.0 passes the lengths it implies as `nSeed` and
 /// `nSensitivity`, and checks the capability before the value references.
 pub(crate) unsafe fn partial_derivatives<M: Model, V: Api>(
-    c: *mut c_void, name: &'static str, call: &'static Call, adjoint: bool, unknowns: *const u32,
-    n_unknowns: usize, knowns: *const u32, n_knowns: usize, seed: *const f64, n_seed: usize,
-    sensitivity: *mut f64, n_sensitivity: usize,
+    c: *mut c_void, call: &'static Call, adjoint: bool, unknowns: *const u32, n_unknowns: usize,
+    knowns: *const u32, n_knowns: usize, seed: *const f64, n_seed: usize, sensitivity: *mut f64,
+    n_sensitivity: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M, V>| {
         let [u, k, s, r] = V::WORDS.partials;
@@ -270,7 +269,7 @@ pub(crate) unsafe fn partial_derivatives<M: Model, V: Api>(
         sensitivity.copy_from_slice(&sums);
         Ok(Res::Ok)
     };
-    unsafe { guard(c, name, call, body) }
+    unsafe { guard(c, call, body) }
 }
 
 impl<M: Model, V: Api> Instance<M, V> {

@@ -32,7 +32,7 @@ pub mod state;
 pub use functions::*;
 
 use crate::core::ptr::out;
-use crate::core::state::{Interface, State};
+use crate::core::state::{Call, State};
 use crate::core::{guard, Api, Words};
 use crate::model::Model;
 use crate::status::{error, Fail, FmiResult, Res};
@@ -102,14 +102,14 @@ pub unsafe fn instance_state<M: Model>(c: fmi2Component) -> Option<State> {
     unsafe { guard::instance::<M, Fmi2>(c) }.map(|inst| inst.sim.state)
 }
 
-/// A co-simulation status query (section 4.2.3) `name` of kind `s` into `*value`: the value
+/// A co-simulation status query (section 4.2.3) `call` of kind `s` into `*value`: the value
 /// of `answer` if `s` is its kind (the one kind with a value of this type, `of_type`), else
 /// `fmi2Discard` for a status this FMU cannot give (section 2.1.3: "fmi2Discard is returned
 /// also if the slave is not able to return the required status information") and `fmi2Error`
 /// for a kind that does not exist.
 #[allow(clippy::type_complexity)]
 unsafe fn query<M: Model, T>(
-    c: fmi2Component, name: &'static str, s: fmi2StatusKind, value: *mut T, of_type: &str,
+    c: fmi2Component, call: &'static Call, s: fmi2StatusKind, value: *mut T, of_type: &str,
     answer: Option<(fmi2StatusKind, fn(&Instance<M>) -> T)>,
 ) -> fmi2Status {
     let body = |inst: &mut Instance<M>| {
@@ -120,7 +120,7 @@ unsafe fn query<M: Model, T>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard::guard(c, name, &state::STATUS_QUERY, body) }
+    unsafe { guard::guard(c, call, body) }
 }
 
 #[cold]
@@ -138,8 +138,9 @@ fn no_status(kind: fmi2StatusKind, of_type: &str) -> FmiResult {
 mod functions {
     //! The FMI 2.0 C functions (FMI 2.0.5 `fmi2FunctionTypes.h`), generic over the model, with
     //! exactly the C signatures; [`export_fmu!`](crate::export_fmu) exports each under its name.
-    //! Every function with an instance runs in the guard with its entry of the state table,
-    //! which it shares with the functions of the same rules.
+    //! Every function with an instance runs in the guard with its entry of the state table: the
+    //! entry of its rules (shared with the functions of the same rules), named in place by an
+    //! inline `const`, so that the guard reads name and rules through one constant pointer.
     #![allow(clippy::too_many_arguments)]
 
     use super::state::*;
@@ -206,7 +207,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetReal<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Real,
     ) -> fmi2Status {
-        get_reals::<M, Fmi2>(c, "fmi2GetReal", &GETTING, vr, nvr, value, nvr)
+        get_reals::<M, Fmi2>(c, &const { GETTING.named("fmi2GetReal") }, vr, nvr, value, nvr)
     }
 
     /// `fmi2SetReal` (section 2.1.7): all or none, a non-finite or out-of-range value, or a
@@ -215,7 +216,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetReal<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Real,
     ) -> fmi2Status {
-        set_reals::<M, Fmi2>(c, "fmi2SetReal", &SETTING, vr, nvr, value, nvr)
+        set_reals::<M, Fmi2>(c, &const { SETTING.named("fmi2SetReal") }, vr, nvr, value, nvr)
     }
 
     /// `fmi2DoStep` (section 4.2.2; the rules: `Instance::do_step`).
@@ -225,7 +226,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2DoStep<M: Model>(
         c: fmi2Component, tc: fmi2Real, h: fmi2Real, _: fmi2Boolean,
     ) -> fmi2Status {
-        guard::<M, Fmi2>(c, "fmi2DoStep", &STEPPING, move |i| i.do_step(tc, h))
+        guard::<M, Fmi2>(c, &const { STEPPING.named("fmi2DoStep") }, move |i| i.do_step(tc, h))
     }
 
     /// `fmi2SetDebugLogging` (section 2.1.5): `nCategories == 0` means every
@@ -233,7 +234,8 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetDebugLogging<M: Model>(
         c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String,
     ) -> fmi2Status {
-        set_debug_logging::<M, Fmi2, _>(c, "fmi2SetDebugLogging", &ANYWHERE, on, n, categories)
+        let call = &const { ANYWHERE.named("fmi2SetDebugLogging") };
+        set_debug_logging::<M, Fmi2, _>(c, call, on, n, categories)
     }
 
     /// `fmi2SetupExperiment` (section 2.1.6): the tolerance is stored, the stop
@@ -245,42 +247,45 @@ mod functions {
         let tolerance = (tolerance_defined != fmi2False).then_some(tolerance);
         let stop = (stop_defined != fmi2False).then_some(stop);
         let setup = move |i: &mut Instance<M>| i.setup_experiment(tolerance, start, stop);
-        guard::<M, Fmi2>(c, "fmi2SetupExperiment", &INSTANTIATED_ONLY, setup)
+        guard::<M, Fmi2>(c, &const { INSTANTIATED_ONLY.named("fmi2SetupExperiment") }, setup)
     }
 
     pub unsafe extern "C" fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
+        let call = &const { INSTANTIATED_ONLY.named("fmi2EnterInitializationMode") };
         let enter = |i: &mut Instance<M>| i.enter_initialization_mode();
-        guard::<M, Fmi2>(c, "fmi2EnterInitializationMode", &INSTANTIATED_ONLY, enter)
+        guard::<M, Fmi2>(c, call, enter)
     }
 
     pub unsafe extern "C" fn fmi2ExitInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {
         let exit = |i: &mut Instance<M>| i.exit_initialization_mode();
-        guard::<M, Fmi2>(c, "fmi2ExitInitializationMode", &INITIALIZING, exit)
+        guard::<M, Fmi2>(c, &const { INITIALIZING.named("fmi2ExitInitializationMode") }, exit)
     }
 
     /// `fmi2Terminate`: allowed in stepComplete and stepFailed only, so refused
     /// after an error.
     pub unsafe extern "C" fn fmi2Terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-        guard::<M, Fmi2>(c, "fmi2Terminate", &TERMINATING, |i| i.terminate())
+        guard::<M, Fmi2>(c, &const { TERMINATING.named("fmi2Terminate") }, |i| i.terminate())
     }
 
     /// `fmi2Reset`: back to freshly instantiated (see `Instance::reset`).
     pub unsafe extern "C" fn fmi2Reset<M: Model>(c: fmi2Component) -> fmi2Status {
-        guard::<M, Fmi2>(c, "fmi2Reset", &RESTORING, |i| i.reset())
+        guard::<M, Fmi2>(c, &const { RESTORING.named("fmi2Reset") }, |i| i.reset())
     }
 
     /// Integers and enumerations.
     pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Integer,
     ) -> fmi2Status {
-        get::<M, Fmi2, _>(c, "fmi2GetInteger", &GETTING, vr, nvr, value, nvr, Integer)
+        let call = &const { GETTING.named("fmi2GetInteger") };
+        get::<M, Fmi2, _>(c, call, vr, nvr, value, nvr, Integer)
     }
 
     /// Booleans are `fmi2True` (1) or `fmi2False` (0).
     pub unsafe extern "C" fn fmi2GetBoolean<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *mut fmi2Boolean,
     ) -> fmi2Status {
-        get::<M, Fmi2, _>(c, "fmi2GetBoolean", &GETTING, vr, nvr, value, nvr, Boolean)
+        let call = &const { GETTING.named("fmi2GetBoolean") };
+        get::<M, Fmi2, _>(c, call, vr, nvr, value, nvr, Boolean)
     }
 
     /// The layer's models have no String variables: any value reference is
@@ -288,7 +293,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetString<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, _: *mut fmi2String,
     ) -> fmi2Status {
-        none::<M, Fmi2>(c, "fmi2GetString", &GETTING, vr, nvr, nvr)
+        none::<M, Fmi2>(c, &const { GETTING.named("fmi2GetString") }, vr, nvr, nvr)
     }
 
     /// Sets integers and enumerations (an enumeration value must be one of its
@@ -296,21 +301,23 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Integer,
     ) -> fmi2Status {
-        set::<M, Fmi2, _>(c, "fmi2SetInteger", &SETTING, vr, nvr, value, nvr, Integer)
+        let call = &const { SETTING.named("fmi2SetInteger") };
+        set::<M, Fmi2, _>(c, call, vr, nvr, value, nvr, Integer)
     }
 
     /// Any non-zero `fmi2Boolean` is true, as in C; it is stored as 1.
     pub unsafe extern "C" fn fmi2SetBoolean<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, value: *const fmi2Boolean,
     ) -> fmi2Status {
-        set::<M, Fmi2, _>(c, "fmi2SetBoolean", &SETTING, vr, nvr, value, nvr, Boolean)
+        let call = &const { SETTING.named("fmi2SetBoolean") };
+        set::<M, Fmi2, _>(c, call, vr, nvr, value, nvr, Boolean)
     }
 
     /// See `fmi2GetString`.
     pub unsafe extern "C" fn fmi2SetString<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, _: *const fmi2String,
     ) -> fmi2Status {
-        none::<M, Fmi2>(c, "fmi2SetString", &SETTING, vr, nvr, nvr)
+        none::<M, Fmi2>(c, &const { SETTING.named("fmi2SetString") }, vr, nvr, nvr)
     }
 
     /// `fmi2GetFMUstate`: a new snapshot if `*FMUstate` is NULL, else overwrites
@@ -318,7 +325,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetFMUstate<M: Model>(
         c: fmi2Component, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        fs::get::<M, Fmi2>(c, "fmi2GetFMUstate", &ANYWHERE, s)
+        fs::get::<M, Fmi2>(c, &const { ANYWHERE.named("fmi2GetFMUstate") }, s)
     }
 
     /// `fmi2SetFMUstate`: the instance becomes exactly what it was when the state
@@ -327,7 +334,7 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetFMUstate<M: Model>(
         c: fmi2Component, s: fmi2FMUstate,
     ) -> fmi2Status {
-        fs::set::<M, Fmi2>(c, "fmi2SetFMUstate", &RESTORING, s)
+        fs::set::<M, Fmi2>(c, &const { RESTORING.named("fmi2SetFMUstate") }, s)
     }
 
     /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; a NULL
@@ -335,13 +342,13 @@ mod functions {
     pub unsafe extern "C" fn fmi2FreeFMUstate<M: Model>(
         c: fmi2Component, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        fs::free::<M, Fmi2>(c, "fmi2FreeFMUstate", &ANYWHERE, s)
+        fs::free::<M, Fmi2>(c, &const { ANYWHERE.named("fmi2FreeFMUstate") }, s)
     }
 
     pub unsafe extern "C" fn fmi2SerializedFMUstateSize<M: Model>(
         c: fmi2Component, s: fmi2FMUstate, size: *mut usize,
     ) -> fmi2Status {
-        fs::size::<M, Fmi2>(c, "fmi2SerializedFMUstateSize", &ANYWHERE, s, size)
+        fs::size::<M, Fmi2>(c, &const { ANYWHERE.named("fmi2SerializedFMUstateSize") }, s, size)
     }
 
     /// Writes the serialized state to `serializedState[0..size]`; `size` must be at
@@ -349,7 +356,8 @@ mod functions {
     pub unsafe extern "C" fn fmi2SerializeFMUstate<M: Model>(
         c: fmi2Component, s: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize,
     ) -> fmi2Status {
-        fs::serialize_to::<M, Fmi2, _>(c, "fmi2SerializeFMUstate", &ANYWHERE, s, bytes, size)
+        let call = &const { ANYWHERE.named("fmi2SerializeFMUstate") };
+        fs::serialize_to::<M, Fmi2, _>(c, call, s, bytes, size)
     }
 
     /// Reads a serialized state into `*FMUstate` (a new one if NULL, else
@@ -358,7 +366,8 @@ mod functions {
     pub unsafe extern "C" fn fmi2DeSerializeFMUstate<M: Model>(
         c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate,
     ) -> fmi2Status {
-        fs::deserialize_to::<M, Fmi2, _>(c, "fmi2DeSerializeFMUstate", &ANYWHERE, bytes, size, s)
+        let call = &const { ANYWHERE.named("fmi2DeSerializeFMUstate") };
+        fs::deserialize_to::<M, Fmi2, _>(c, call, bytes, size, s)
     }
 
     /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` from the model's
@@ -368,41 +377,42 @@ mod functions {
         c: fmi2Component, unknowns: Vr, nu: usize, knowns: Vr, nk: usize,
         dv_known: *const fmi2Real, dv_unknown: *mut fmi2Real,
     ) -> fmi2Status {
-        let (name, (s, r)) = ("fmi2GetDirectionalDerivative", (dv_known, dv_unknown));
-        partial_derivatives::<M, Fmi2>(
-            c, name, &GETTING, false, unknowns, nu, knowns, nk, s, nk, r, nu,
-        )
+        let call = &const { GETTING.named("fmi2GetDirectionalDerivative") };
+        let (s, r) = (dv_known, dv_unknown);
+        partial_derivatives::<M, Fmi2>(c, call, false, unknowns, nu, knowns, nk, s, nk, r, nu)
     }
 
     pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real,
     ) -> fmi2Status {
-        let (name, call) = ("fmi2SetRealInputDerivatives", &SET_REAL_INPUT_DERIVATIVES);
-        set_input_derivatives::<M, Fmi2>(c, name, call, vr, nvr, order, value)
+        let call = &const { SET_REAL_INPUT_DERIVATIVES.named("fmi2SetRealInputDerivatives") };
+        set_input_derivatives::<M, Fmi2>(c, call, vr, nvr, order, value)
     }
 
     pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
         c: fmi2Component, vr: Vr, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real,
     ) -> fmi2Status {
-        let (name, call) = ("fmi2GetRealOutputDerivatives", &OUTPUT_DERIVATIVES);
-        get_output_derivatives::<M, Fmi2>(c, name, call, vr, nvr, order, value, nvr)
+        let call = &const { OUTPUT_DERIVATIVES.named("fmi2GetRealOutputDerivatives") };
+        get_output_derivatives::<M, Fmi2>(c, call, vr, nvr, order, value, nvr)
     }
 
     /// `fmi2CancelStep`: only allowed in stepInProgress, which this FMU never
     /// enters (it never returns `fmi2Pending`), so the state table always refuses
     /// it.
     pub unsafe extern "C" fn fmi2CancelStep<M: Model>(c: fmi2Component) -> fmi2Status {
+        let call = &const { CANCEL_STEP.named("fmi2CancelStep") };
         let never = |_: &mut Instance<M>| {
             error!("no asynchronous step to cancel (fmi2DoStep never returns fmi2Pending)")
         };
-        guard::<M, Fmi2>(c, "fmi2CancelStep", &CANCEL_STEP, never)
+        guard::<M, Fmi2>(c, call, never)
     }
 
     /// `fmi2GetStatus`: no kind has a value, since no step is ever pending.
     pub unsafe extern "C" fn fmi2GetStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status,
     ) -> fmi2Status {
-        query::<M, _>(c, "fmi2GetStatus", s, value, "fmi2Status", None)
+        let call = &const { STATUS_QUERY.named("fmi2GetStatus") };
+        query::<M, _>(c, call, s, value, "fmi2Status", None)
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed
@@ -410,15 +420,17 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetRealStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real,
     ) -> fmi2Status {
+        let call = &const { STATUS_QUERY.named("fmi2GetRealStatus") };
         let last: fn(&Instance<M>) -> f64 = |i| i.sim.last_successful_time;
         let answer = Some((fmi2StatusKind_fmi2LastSuccessfulTime, last));
-        query::<M, _>(c, "fmi2GetRealStatus", s, value, "Real", answer)
+        query::<M, _>(c, call, s, value, "Real", answer)
     }
 
     pub unsafe extern "C" fn fmi2GetIntegerStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer,
     ) -> fmi2Status {
-        query::<M, _>(c, "fmi2GetIntegerStatus", s, value, "Integer", None)
+        let call = &const { STATUS_QUERY.named("fmi2GetIntegerStatus") };
+        query::<M, _>(c, call, s, value, "Integer", None)
     }
 
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a discarded step
@@ -428,34 +440,39 @@ mod functions {
     pub unsafe extern "C" fn fmi2GetBooleanStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean,
     ) -> fmi2Status {
+        let call = &const { STATUS_QUERY.named("fmi2GetBooleanStatus") };
         let discarded: fn(&Instance<M>) -> _ = |i| (i.sim.state == State::StepDiscarded).into();
         let answer = Some((fmi2StatusKind_fmi2Terminated, discarded));
-        query::<M, _>(c, "fmi2GetBooleanStatus", s, value, "Boolean", answer)
+        query::<M, _>(c, call, s, value, "Boolean", answer)
     }
 
     pub unsafe extern "C" fn fmi2GetStringStatus<M: Model>(
         c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String,
     ) -> fmi2Status {
-        query::<M, _>(c, "fmi2GetStringStatus", s, value, "String", None)
+        let call = &const { STATUS_QUERY.named("fmi2GetStringStatus") };
+        query::<M, _>(c, call, s, value, "String", None)
     }
 
     // Model Exchange (section 3.2): the semantics are `me`'s.
     /// `fmi2EnterEventMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterEventMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        me::enter_mode::<M, Fmi2>(c, "fmi2EnterEventMode", &EVENT_OR_CONTINUOUS, State::EventMode)
+        let call = &const { EVENT_OR_CONTINUOUS.named("fmi2EnterEventMode") };
+        me::enter_mode::<M, Fmi2>(c, call, State::EventMode)
     }
 
     /// `fmi2NewDiscreteStates` (section 3.2.2): nothing to update, no next event.
     pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
         c: fmi2Component, info: *mut fmi2EventInfo,
     ) -> fmi2Status {
-        me::new_discrete_states::<M, Fmi2, _>(c, "fmi2NewDiscreteStates", &ME_EVENT, info)
+        let call = &const { ME_EVENT.named("fmi2NewDiscreteStates") };
+        me::new_discrete_states::<M, Fmi2, _>(c, call, info)
     }
 
     /// `fmi2EnterContinuousTimeMode` (section 3.2.2).
     pub unsafe extern "C" fn fmi2EnterContinuousTimeMode<M: Model>(c: fmi2Component) -> fmi2Status {
-        let (name, state) = ("fmi2EnterContinuousTimeMode", State::ContinuousTimeMode);
-        me::enter_mode::<M, Fmi2>(c, name, &ME_EVENT, state)
+        let call = &const { ME_EVENT.named("fmi2EnterContinuousTimeMode") };
+        let state = State::ContinuousTimeMode;
+        me::enter_mode::<M, Fmi2>(c, call, state)
     }
 
     /// `fmi2CompletedIntegratorStep` (section 3.2.2): no step event, no end.
@@ -464,14 +481,14 @@ mod functions {
         c: fmi2Component, no_set_prior: fmi2Boolean, enter_event_mode: *mut fmi2Boolean,
         terminate: *mut fmi2Boolean,
     ) -> fmi2Status {
-        let (name, n, e, t) =
-            ("fmi2CompletedIntegratorStep", no_set_prior, enter_event_mode, terminate);
-        me::completed_integrator_step::<M, Fmi2, _>(c, name, &ME_CONTINUOUS, n, e, t)
+        let call = &const { ME_CONTINUOUS.named("fmi2CompletedIntegratorStep") };
+        let (n, e, t) = (no_set_prior, enter_event_mode, terminate);
+        me::completed_integrator_step::<M, Fmi2, _>(c, call, n, e, t)
     }
 
     /// `fmi2SetTime` (section 3.2.1): a finite time.
     pub unsafe extern "C" fn fmi2SetTime<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-        me::set_time::<M, Fmi2>(c, "fmi2SetTime", &EVENT_OR_CONTINUOUS, time)
+        me::set_time::<M, Fmi2>(c, &const { EVENT_OR_CONTINUOUS.named("fmi2SetTime") }, time)
     }
 
     /// `fmi2SetContinuousStates` (section 3.2.1): `nx` states, all finite, all
@@ -479,36 +496,40 @@ mod functions {
     pub unsafe extern "C" fn fmi2SetContinuousStates<M: Model>(
         c: fmi2Component, x: *const fmi2Real, nx: usize,
     ) -> fmi2Status {
-        me::set_continuous_states::<M, Fmi2>(c, "fmi2SetContinuousStates", &ME_CONTINUOUS, x, nx)
+        let call = &const { ME_CONTINUOUS.named("fmi2SetContinuousStates") };
+        me::set_continuous_states::<M, Fmi2>(c, call, x, nx)
     }
 
     /// `fmi2GetDerivatives` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
         c: fmi2Component, derivatives: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        me::get::<M, Fmi2>(c, "fmi2GetDerivatives", &GET_DERIVATIVES, Derivatives, derivatives, nx)
+        let call = &const { GET_DERIVATIVES.named("fmi2GetDerivatives") };
+        me::get::<M, Fmi2>(c, call, Derivatives, derivatives, nx)
     }
 
     /// `fmi2GetEventIndicators` (section 3.2.2): the models have none (`ni = 0`).
     pub unsafe extern "C" fn fmi2GetEventIndicators<M: Model>(
         c: fmi2Component, indicators: *mut fmi2Real, ni: usize,
     ) -> fmi2Status {
-        let (name, i) = ("fmi2GetEventIndicators", indicators);
-        me::get::<M, Fmi2>(c, name, &ME_EVALUATED, EventIndicators, i, ni)
+        let call = &const { ME_EVALUATED.named("fmi2GetEventIndicators") };
+        let i = indicators;
+        me::get::<M, Fmi2>(c, call, EventIndicators, i, ni)
     }
 
     /// `fmi2GetContinuousStates` (section 3.2.2).
     pub unsafe extern "C" fn fmi2GetContinuousStates<M: Model>(
         c: fmi2Component, x: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        me::get::<M, Fmi2>(c, "fmi2GetContinuousStates", &ME_EVALUATED, States, x, nx)
+        let call = &const { ME_EVALUATED.named("fmi2GetContinuousStates") };
+        me::get::<M, Fmi2>(c, call, States, x, nx)
     }
 
     /// `fmi2GetNominalsOfContinuousStates` (section 3.2.2): 1 for every state.
     pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates<M: Model>(
         c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize,
     ) -> fmi2Status {
-        let name = "fmi2GetNominalsOfContinuousStates";
-        me::get::<M, Fmi2>(c, name, &GET_NOMINALS, Nominals, x_nominal, nx)
+        let call = &const { GET_NOMINALS.named("fmi2GetNominalsOfContinuousStates") };
+        me::get::<M, Fmi2>(c, call, Nominals, x_nominal, nx)
     }
 }

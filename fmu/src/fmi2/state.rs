@@ -4,8 +4,7 @@
 //! guard, at the top of every function. The entries FMI 3.0 shares are the core's
 //! (`core::state`); these are FMI 2.0's own.
 
-use crate::core::state::{Call, Interface, CONTINUOUS, ERROR, EVENT, INIT, INSTANTIATED, READY};
-use crate::core::state::{DISCARDED, TERMINATED};
+use crate::core::state::*;
 
 const CS: Interface = Interface::CoSimulation;
 const ME: Interface = Interface::ModelExchange;

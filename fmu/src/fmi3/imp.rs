@@ -79,7 +79,7 @@ pub(super) unsafe fn number_of_dependencies<M: Model>(
         *unsafe { out(n, "nDependencies") }? = dependencies_of(inst, vr)?.len();
         Ok(Res::Ok)
     };
-    unsafe { guard(c, "fmi3GetNumberOfVariableDependencies", &ANYWHERE, body) }
+    unsafe { guard(c, &const { ANYWHERE.named("fmi3GetNumberOfVariableDependencies") }, body) }
 }
 
 /// `fmi3GetVariableDependencies`: `nDependencies` must be what
@@ -109,5 +109,5 @@ pub(super) unsafe fn dependencies<M: Model>(
         }
         Ok(Res::Ok)
     };
-    unsafe { guard(c, "fmi3GetVariableDependencies", &ANYWHERE, body) }
+    unsafe { guard(c, &const { ANYWHERE.named("fmi3GetVariableDependencies") }, body) }
 }

@@ -125,7 +125,9 @@ mod functions {
     //! The FMI 3.0 C functions (FMI 3.0.2 section 2.3, `fmi3FunctionTypes.h`), generic over the
     //! model, with exactly the C signatures; [`export_fmu!`](crate::export_fmu) exports each under
     //! its name. Every function with an instance runs in the guard with its entry of the state
-    //! table, which it shares with the functions of the same rules.
+    //! table: the entry of its rules (shared with the functions of the same rules), named in
+    //! place by an inline `const`, so that the guard reads name and rules through one constant
+    //! pointer.
     #![allow(clippy::too_many_arguments)]
 
     use super::state::*;
@@ -210,7 +212,8 @@ mod functions {
     pub unsafe extern "C" fn fmi3SetDebugLogging<M: Model>(
         c: fmi3Instance, on: fmi3Boolean, n: usize, categories: *const fmi3String,
     ) -> fmi3Status {
-        set_debug_logging::<M, Fmi3, _>(c, "fmi3SetDebugLogging", &ANYWHERE, on, n, categories)
+        let call = &const { ANYWHERE.named("fmi3SetDebugLogging") };
+        set_debug_logging::<M, Fmi3, _>(c, call, on, n, categories)
     }
 
     /// `fmi3EnterInitializationMode` (section 2.3.4) with the experiment: the
@@ -219,125 +222,124 @@ mod functions {
         c: fmi3Instance, tolerance_defined: fmi3Boolean, tolerance: fmi3Float64,
         start_time: fmi3Float64, stop_time_defined: fmi3Boolean, stop_time: fmi3Float64,
     ) -> fmi3Status {
+        let call = &const { INSTANTIATED_ONLY.named("fmi3EnterInitializationMode") };
         let (tolerance, stop) =
             (tolerance_defined.then_some(tolerance), stop_time_defined.then_some(stop_time));
-        let (name, call) = ("fmi3EnterInitializationMode", &INSTANTIATED_ONLY);
-        guard::<M, Fmi3>(c, name, call, move |i| {
-            i.enter_initialization(tolerance, start_time, stop)
-        })
+        guard::<M, Fmi3>(c, call, move |i| i.enter_initialization(tolerance, start_time, stop))
     }
 
     /// Leaves for Step Mode (Co-Simulation: no Event Mode) or Event Mode (Model Exchange).
     pub unsafe extern "C" fn fmi3ExitInitializationMode<M: Model>(c: fmi3Instance) -> fmi3Status {
         let exit = |i: &mut Instance<M>| i.exit_initialization_mode();
-        guard::<M, Fmi3>(c, "fmi3ExitInitializationMode", &INITIALIZING, exit)
+        guard::<M, Fmi3>(c, &const { INITIALIZING.named("fmi3ExitInitializationMode") }, exit)
     }
 
     /// From Continuous-Time Mode (Model Exchange).
     pub unsafe extern "C" fn fmi3EnterEventMode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        me::enter_mode::<M, Fmi3>(c, "fmi3EnterEventMode", &ENTER_EVENT_MODE, State::EventMode)
+        let call = &const { ENTER_EVENT_MODE.named("fmi3EnterEventMode") };
+        me::enter_mode::<M, Fmi3>(c, call, State::EventMode)
     }
 
     pub unsafe extern "C" fn fmi3Terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
-        guard::<M, Fmi3>(c, "fmi3Terminate", &TERMINATING, |i| i.terminate())
+        guard::<M, Fmi3>(c, &const { TERMINATING.named("fmi3Terminate") }, |i| i.terminate())
     }
 
     /// Back to Instantiated, as after instantiation.
     pub unsafe extern "C" fn fmi3Reset<M: Model>(c: fmi3Instance) -> fmi3Status {
-        guard::<M, Fmi3>(c, "fmi3Reset", &RESTORING, |i| i.reset())
+        guard::<M, Fmi3>(c, &const { RESTORING.named("fmi3Reset") }, |i| i.reset())
     }
 
     pub unsafe extern "C" fn fmi3GetFloat32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3Float32, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetFloat32", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetFloat32") }, vr, nvr, nv)
     }
 
     /// Float64 variables and `time`.
     pub unsafe extern "C" fn fmi3GetFloat64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *mut fmi3Float64, nv: usize,
     ) -> fmi3Status {
-        get_reals::<M, Fmi3>(c, "fmi3GetFloat64", &GETTING, vr, nvr, v, nv)
+        get_reals::<M, Fmi3>(c, &const { GETTING.named("fmi3GetFloat64") }, vr, nvr, v, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetInt8<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3Int8, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetInt8", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetInt8") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetUInt8<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3UInt8, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetUInt8", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetUInt8") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetInt16<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3Int16, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetInt16", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetInt16") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetUInt16<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3UInt16, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetUInt16", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetUInt16") }, vr, nvr, nv)
     }
 
     /// Integer variables (FMI 2.0's Integer is FMI 3.0's Int32).
     pub unsafe extern "C" fn fmi3GetInt32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *mut fmi3Int32, nv: usize,
     ) -> fmi3Status {
-        get::<M, Fmi3, _>(c, "fmi3GetInt32", &GETTING, vr, nvr, v, nv, Int32)
+        get::<M, Fmi3, _>(c, &const { GETTING.named("fmi3GetInt32") }, vr, nvr, v, nv, Int32)
     }
 
     pub unsafe extern "C" fn fmi3GetUInt32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3UInt32, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetUInt32", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetUInt32") }, vr, nvr, nv)
     }
 
     /// Enumerations (section 2.4.7.5: their values are Int64).
     pub unsafe extern "C" fn fmi3GetInt64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *mut fmi3Int64, nv: usize,
     ) -> fmi3Status {
-        get::<M, Fmi3, _>(c, "fmi3GetInt64", &GETTING, vr, nvr, v, nv, Enumeration)
+        get::<M, Fmi3, _>(c, &const { GETTING.named("fmi3GetInt64") }, vr, nvr, v, nv, Enumeration)
     }
 
     pub unsafe extern "C" fn fmi3GetUInt64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3UInt64, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetUInt64", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetUInt64") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetBoolean<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *mut fmi3Boolean, nv: usize,
     ) -> fmi3Status {
-        get::<M, Fmi3, _>(c, "fmi3GetBoolean", &GETTING, vr, nvr, v, nv, Boolean)
+        get::<M, Fmi3, _>(c, &const { GETTING.named("fmi3GetBoolean") }, vr, nvr, v, nv, Boolean)
     }
 
     pub unsafe extern "C" fn fmi3GetString<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut fmi3String, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetString", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetString") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetBinary<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *mut usize, _: *mut fmi3Binary, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3GetBinary", &GETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { GETTING.named("fmi3GetBinary") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3GetClock<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *mut fmi3Clock,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3GetClock", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3GetClock") })
     }
 
     pub unsafe extern "C" fn fmi3SetFloat32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3Float32, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetFloat32", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetFloat32") }, vr, nvr, nv)
     }
 
     /// All or none, with the checks of `fmi2SetReal`; `time` is never settable; in
@@ -345,80 +347,80 @@ mod functions {
     pub unsafe extern "C" fn fmi3SetFloat64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *const fmi3Float64, nv: usize,
     ) -> fmi3Status {
-        set_reals::<M, Fmi3>(c, "fmi3SetFloat64", &SETTING, vr, nvr, v, nv)
+        set_reals::<M, Fmi3>(c, &const { SETTING.named("fmi3SetFloat64") }, vr, nvr, v, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetInt8<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3Int8, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetInt8", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetInt8") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetUInt8<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3UInt8, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetUInt8", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetUInt8") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetInt16<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3Int16, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetInt16", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetInt16") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetUInt16<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3UInt16, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetUInt16", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetUInt16") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetInt32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *const fmi3Int32, nv: usize,
     ) -> fmi3Status {
-        set::<M, Fmi3, _>(c, "fmi3SetInt32", &SETTING, vr, nvr, v, nv, Int32)
+        set::<M, Fmi3, _>(c, &const { SETTING.named("fmi3SetInt32") }, vr, nvr, v, nv, Int32)
     }
 
     pub unsafe extern "C" fn fmi3SetUInt32<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3UInt32, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetUInt32", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetUInt32") }, vr, nvr, nv)
     }
 
     /// Enumerations: a value must be one of the type's items.
     pub unsafe extern "C" fn fmi3SetInt64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *const fmi3Int64, nv: usize,
     ) -> fmi3Status {
-        set::<M, Fmi3, _>(c, "fmi3SetInt64", &SETTING, vr, nvr, v, nv, Enumeration)
+        set::<M, Fmi3, _>(c, &const { SETTING.named("fmi3SetInt64") }, vr, nvr, v, nv, Enumeration)
     }
 
     pub unsafe extern "C" fn fmi3SetUInt64<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3UInt64, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetUInt64", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetUInt64") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetBoolean<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, v: *const fmi3Boolean, nv: usize,
     ) -> fmi3Status {
-        set::<M, Fmi3, _>(c, "fmi3SetBoolean", &SETTING, vr, nvr, v, nv, Boolean)
+        set::<M, Fmi3, _>(c, &const { SETTING.named("fmi3SetBoolean") }, vr, nvr, v, nv, Boolean)
     }
 
     pub unsafe extern "C" fn fmi3SetString<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const fmi3String, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetString", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetString") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
         c: fmi3Instance, vr: Vr, nvr: usize, _: *const usize, _: *const fmi3Binary, nv: usize,
     ) -> fmi3Status {
-        none::<M, Fmi3>(c, "fmi3SetBinary", &SETTING, vr, nvr, nv)
+        none::<M, Fmi3>(c, &const { SETTING.named("fmi3SetBinary") }, vr, nvr, nv)
     }
 
     pub unsafe extern "C" fn fmi3SetClock<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *const fmi3Clock,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3SetClock", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3SetClock") })
     }
 
     /// The dependencies of an unknown in the current state (section 2.3.9): the
@@ -443,37 +445,39 @@ mod functions {
     pub unsafe extern "C" fn fmi3GetFMUState<M: Model>(
         c: fmi3Instance, s: *mut fmi3FMUState,
     ) -> fmi3Status {
-        fs::get::<M, Fmi3>(c, "fmi3GetFMUState", &ANYWHERE, s)
+        fs::get::<M, Fmi3>(c, &const { ANYWHERE.named("fmi3GetFMUState") }, s)
     }
 
     pub unsafe extern "C" fn fmi3SetFMUState<M: Model>(
         c: fmi3Instance, s: fmi3FMUState,
     ) -> fmi3Status {
-        fs::set::<M, Fmi3>(c, "fmi3SetFMUState", &RESTORING, s)
+        fs::set::<M, Fmi3>(c, &const { RESTORING.named("fmi3SetFMUState") }, s)
     }
 
     pub unsafe extern "C" fn fmi3FreeFMUState<M: Model>(
         c: fmi3Instance, s: *mut fmi3FMUState,
     ) -> fmi3Status {
-        fs::free::<M, Fmi3>(c, "fmi3FreeFMUState", &ANYWHERE, s)
+        fs::free::<M, Fmi3>(c, &const { ANYWHERE.named("fmi3FreeFMUState") }, s)
     }
 
     pub unsafe extern "C" fn fmi3SerializedFMUStateSize<M: Model>(
         c: fmi3Instance, s: fmi3FMUState, size: *mut usize,
     ) -> fmi3Status {
-        fs::size::<M, Fmi3>(c, "fmi3SerializedFMUStateSize", &ANYWHERE, s, size)
+        fs::size::<M, Fmi3>(c, &const { ANYWHERE.named("fmi3SerializedFMUStateSize") }, s, size)
     }
 
     pub unsafe extern "C" fn fmi3SerializeFMUState<M: Model>(
         c: fmi3Instance, s: fmi3FMUState, bytes: *mut fmi3Byte, size: usize,
     ) -> fmi3Status {
-        fs::serialize_to::<M, Fmi3, _>(c, "fmi3SerializeFMUState", &ANYWHERE, s, bytes, size)
+        let call = &const { ANYWHERE.named("fmi3SerializeFMUState") };
+        fs::serialize_to::<M, Fmi3, _>(c, call, s, bytes, size)
     }
 
     pub unsafe extern "C" fn fmi3DeserializeFMUState<M: Model>(
         c: fmi3Instance, bytes: *const fmi3Byte, size: usize, s: *mut fmi3FMUState,
     ) -> fmi3Status {
-        fs::deserialize_to::<M, Fmi3, _>(c, "fmi3DeserializeFMUState", &ANYWHERE, bytes, size, s)
+        let call = &const { ANYWHERE.named("fmi3DeserializeFMUState") };
+        fs::deserialize_to::<M, Fmi3, _>(c, call, bytes, size, s)
     }
 
     /// `sensitivity = J seed` (section 2.3.11); `nSeed` is `nKnowns`,
@@ -482,8 +486,8 @@ mod functions {
         c: fmi3Instance, u: Vr, nu: usize, k: Vr, nk: usize, s: *const fmi3Float64, ns: usize,
         r: *mut fmi3Float64, nr: usize,
     ) -> fmi3Status {
-        let name = "fmi3GetDirectionalDerivative";
-        partial_derivatives::<M, Fmi3>(c, name, &GETTING, false, u, nu, k, nk, s, ns, r, nr)
+        let call = &const { GETTING.named("fmi3GetDirectionalDerivative") };
+        partial_derivatives::<M, Fmi3>(c, call, false, u, nu, k, nk, s, ns, r, nr)
     }
 
     /// `sensitivity = seed^T J`; `nSeed` is `nUnknowns`, `nSensitivity` is `nKnowns`.
@@ -491,69 +495,69 @@ mod functions {
         c: fmi3Instance, u: Vr, nu: usize, k: Vr, nk: usize, s: *const fmi3Float64, ns: usize,
         r: *mut fmi3Float64, nr: usize,
     ) -> fmi3Status {
-        let name = "fmi3GetAdjointDerivative";
-        partial_derivatives::<M, Fmi3>(c, name, &GETTING, true, u, nu, k, nk, s, ns, r, nr)
+        let call = &const { GETTING.named("fmi3GetAdjointDerivative") };
+        partial_derivatives::<M, Fmi3>(c, call, true, u, nu, k, nk, s, ns, r, nr)
     }
 
     pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3EnterConfigurationMode", &CONFIGURATION)
+        absent::<M, Fmi3>(c, &const { CONFIGURATION.named("fmi3EnterConfigurationMode") })
     }
 
     pub unsafe extern "C" fn fmi3ExitConfigurationMode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3ExitConfigurationMode", &CONFIGURATION)
+        absent::<M, Fmi3>(c, &const { CONFIGURATION.named("fmi3ExitConfigurationMode") })
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalDecimal<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *mut fmi3Float64, _: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3GetIntervalDecimal", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3GetIntervalDecimal") })
     }
 
     pub unsafe extern "C" fn fmi3GetIntervalFraction<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *mut fmi3UInt64, _: *mut fmi3UInt64,
         _: *mut fmi3IntervalQualifier,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3GetIntervalFraction", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3GetIntervalFraction") })
     }
 
     pub unsafe extern "C" fn fmi3GetShiftDecimal<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *mut fmi3Float64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3GetShiftDecimal", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3GetShiftDecimal") })
     }
 
     pub unsafe extern "C" fn fmi3GetShiftFraction<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *mut fmi3UInt64, _: *mut fmi3UInt64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3GetShiftFraction", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3GetShiftFraction") })
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalDecimal<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *const fmi3Float64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3SetIntervalDecimal", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3SetIntervalDecimal") })
     }
 
     pub unsafe extern "C" fn fmi3SetIntervalFraction<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *const fmi3UInt64, _: *const fmi3UInt64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3SetIntervalFraction", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3SetIntervalFraction") })
     }
 
     pub unsafe extern "C" fn fmi3SetShiftDecimal<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *const fmi3Float64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3SetShiftDecimal", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3SetShiftDecimal") })
     }
 
     pub unsafe extern "C" fn fmi3SetShiftFraction<M: Model>(
         c: fmi3Instance, _: Vr, _: usize, _: *const fmi3UInt64, _: *const fmi3UInt64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3SetShiftFraction", &CLOCKS)
+        absent::<M, Fmi3>(c, &const { CLOCKS.named("fmi3SetShiftFraction") })
     }
 
     pub unsafe extern "C" fn fmi3EvaluateDiscreteStates<M: Model>(c: fmi3Instance) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3EvaluateDiscreteStates", &EVENTS)
+        absent::<M, Fmi3>(c, &const { EVENTS.named("fmi3EvaluateDiscreteStates") })
     }
 
     /// Section 2.3.5: nothing to update, no next event (the models have no events).
@@ -562,18 +566,19 @@ mod functions {
         nominals_changed: *mut fmi3Boolean, values_changed: *mut fmi3Boolean,
         next_time_defined: *mut fmi3Boolean, next_time: *mut fmi3Float64,
     ) -> fmi3Status {
-        let (name, call) = ("fmi3UpdateDiscreteStates", &UPDATE_DISCRETE_STATES);
+        let call = &const { UPDATE_DISCRETE_STATES.named("fmi3UpdateDiscreteStates") };
         let (u, t, n, v, d) =
             (need_update, terminate, nominals_changed, values_changed, next_time_defined);
-        me::update_discrete_states::<M, Fmi3>(c, name, call, u, t, n, v, d, next_time)
+        me::update_discrete_states::<M, Fmi3>(c, call, u, t, n, v, d, next_time)
     }
 
     /// Model Exchange (section 3.2): the core's semantics (`core::me`),
     /// with FMI 3.0's names and types; `nContinuousStates` and `nEventIndicators` must
     /// be the model's numbers, states and time finite.
     pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        let (name, state) = ("fmi3EnterContinuousTimeMode", State::ContinuousTimeMode);
-        me::enter_mode::<M, Fmi3>(c, name, &ME_EVENT, state)
+        let call = &const { ME_EVENT.named("fmi3EnterContinuousTimeMode") };
+        let state = State::ContinuousTimeMode;
+        me::enter_mode::<M, Fmi3>(c, call, state)
     }
 
     /// No step event, no end; `noSetFMUStatePriorToCurrentPoint` is ignored (FMU states
@@ -582,60 +587,68 @@ mod functions {
         c: fmi3Instance, no_set_prior: fmi3Boolean, enter_event_mode: *mut fmi3Boolean,
         terminate: *mut fmi3Boolean,
     ) -> fmi3Status {
-        let (name, e, t) = ("fmi3CompletedIntegratorStep", enter_event_mode, terminate);
-        me::completed_integrator_step::<M, Fmi3, _>(c, name, &ME_CONTINUOUS, no_set_prior, e, t)
+        let call = &const { ME_CONTINUOUS.named("fmi3CompletedIntegratorStep") };
+        let (e, t) = (enter_event_mode, terminate);
+        me::completed_integrator_step::<M, Fmi3, _>(c, call, no_set_prior, e, t)
     }
 
     pub unsafe extern "C" fn fmi3SetTime<M: Model>(
         c: fmi3Instance, time: fmi3Float64,
     ) -> fmi3Status {
-        me::set_time::<M, Fmi3>(c, "fmi3SetTime", &ME_CONTINUOUS, time)
+        me::set_time::<M, Fmi3>(c, &const { ME_CONTINUOUS.named("fmi3SetTime") }, time)
     }
 
     pub unsafe extern "C" fn fmi3SetContinuousStates<M: Model>(
         c: fmi3Instance, x: *const fmi3Float64, nx: usize,
     ) -> fmi3Status {
-        me::set_continuous_states::<M, Fmi3>(c, "fmi3SetContinuousStates", &ME_CONTINUOUS, x, nx)
+        let call = &const { ME_CONTINUOUS.named("fmi3SetContinuousStates") };
+        me::set_continuous_states::<M, Fmi3>(c, call, x, nx)
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives<M: Model>(
         c: fmi3Instance, d: *mut fmi3Float64, n: usize,
     ) -> fmi3Status {
-        me::get::<M, Fmi3>(c, "fmi3GetContinuousStateDerivatives", &ME_EVALUATED, Derivatives, d, n)
+        let call = &const { ME_EVALUATED.named("fmi3GetContinuousStateDerivatives") };
+        me::get::<M, Fmi3>(c, call, Derivatives, d, n)
     }
 
     pub unsafe extern "C" fn fmi3GetEventIndicators<M: Model>(
         c: fmi3Instance, i: *mut fmi3Float64, n: usize,
     ) -> fmi3Status {
-        me::get::<M, Fmi3>(c, "fmi3GetEventIndicators", &ME_EVALUATED, EventIndicators, i, n)
+        let call = &const { ME_EVALUATED.named("fmi3GetEventIndicators") };
+        me::get::<M, Fmi3>(c, call, EventIndicators, i, n)
     }
 
     pub unsafe extern "C" fn fmi3GetContinuousStates<M: Model>(
         c: fmi3Instance, x: *mut fmi3Float64, n: usize,
     ) -> fmi3Status {
-        me::get::<M, Fmi3>(c, "fmi3GetContinuousStates", &ME_EVALUATED, States, x, n)
+        let call = &const { ME_EVALUATED.named("fmi3GetContinuousStates") };
+        me::get::<M, Fmi3>(c, call, States, x, n)
     }
 
     pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates<M: Model>(
         c: fmi3Instance, x: *mut fmi3Float64, n: usize,
     ) -> fmi3Status {
-        me::get::<M, Fmi3>(c, "fmi3GetNominalsOfContinuousStates", &ME_EVALUATED, Nominals, x, n)
+        let call = &const { ME_EVALUATED.named("fmi3GetNominalsOfContinuousStates") };
+        me::get::<M, Fmi3>(c, call, Nominals, x, n)
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators<M: Model>(
         c: fmi3Instance, n: *mut usize,
     ) -> fmi3Status {
-        me::number_of::<M, Fmi3>(c, "fmi3GetNumberOfEventIndicators", &ME_NUMBERS, true, n)
+        let call = &const { ME_NUMBERS.named("fmi3GetNumberOfEventIndicators") };
+        me::number_of::<M, Fmi3>(c, call, true, n)
     }
 
     pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates<M: Model>(
         c: fmi3Instance, n: *mut usize,
     ) -> fmi3Status {
-        me::number_of::<M, Fmi3>(c, "fmi3GetNumberOfContinuousStates", &ME_NUMBERS, false, n)
+        let call = &const { ME_NUMBERS.named("fmi3GetNumberOfContinuousStates") };
+        me::number_of::<M, Fmi3>(c, call, false, n)
     }
 
     pub unsafe extern "C" fn fmi3EnterStepMode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3EnterStepMode", &EVENTS)
+        absent::<M, Fmi3>(c, &const { EVENTS.named("fmi3EnterStepMode") })
     }
 
     /// Outputs only, orders 1 to `maxOutputDerivativeOrder`; `nValues` is
@@ -644,8 +657,8 @@ mod functions {
         c: fmi3Instance, vr: Vr, nvr: usize, orders: *const fmi3Int32, v: *mut fmi3Float64,
         nv: usize,
     ) -> fmi3Status {
-        let (name, call) = ("fmi3GetOutputDerivatives", &OUTPUT_DERIVATIVES);
-        get_output_derivatives::<M, Fmi3>(c, name, call, vr, nvr, orders, v, nv)
+        let call = &const { OUTPUT_DERIVATIVES.named("fmi3GetOutputDerivatives") };
+        get_output_derivatives::<M, Fmi3>(c, call, vr, nvr, orders, v, nv)
     }
 
     /// `fmi3DoStep` (section 4.2.1): the step of `fmi2DoStep`, and its
@@ -657,12 +670,12 @@ mod functions {
         last_successful_time: *mut fmi3Float64,
     ) -> fmi3Status {
         let (n, e, t, r, l) = (no_set_prior, event, terminate, early_return, last_successful_time);
-        do_step::<M, Fmi3>(c, "fmi3DoStep", &STEPPING, tc, h, n, e, t, r, l)
+        do_step::<M, Fmi3>(c, &const { STEPPING.named("fmi3DoStep") }, tc, h, n, e, t, r, l)
     }
 
     pub unsafe extern "C" fn fmi3ActivateModelPartition<M: Model>(
         c: fmi3Instance, _: fmi3ValueReference, _: fmi3Float64,
     ) -> fmi3Status {
-        absent::<M, Fmi3>(c, "fmi3ActivateModelPartition", &SCHEDULED)
+        absent::<M, Fmi3>(c, &const { SCHEDULED.named("fmi3ActivateModelPartition") })
     }
 }

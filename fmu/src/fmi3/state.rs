@@ -14,7 +14,7 @@
 //! Co-Simulation) and a reason.
 
 use super::Fmi3;
-use crate::core::state::{Call, Interface, State, CONTINUOUS, EVENT, INSTANTIATED};
+use crate::core::state::*;
 use crate::core::Api;
 
 /// The states an FMI 3.0 instance of `interface` can be in, for tests.
