@@ -13,12 +13,9 @@
 //!   calls under one name.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`, and the
 //!   FMI 3.0 `fmi3LogMessageCallback` [`LOG_MESSAGE`] into the same sinks).
-//! - [`Counting`]: a counting global allocator; [`thread_cpu_time`], to bound a call.
 
 mod args;
 mod calls;
-mod clock;
-mod counting;
 mod functions;
 mod instance;
 mod logger;
@@ -26,8 +23,6 @@ mod states;
 
 pub use args::{In, Mut, Out};
 pub use calls::Dependencies;
-pub use clock::thread_cpu_time;
-pub use counting::Counting;
 pub use functions::{Functions, Functions3, Table};
 pub use instance::{Callbacks, Handle, Instance, Instance3};
 pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};

@@ -1,5 +1,5 @@
-//! Heap use of both FMUs through the layer's C functions, counted with a counting global
-//! allocator (per thread, so that the test harness's own allocations are not counted):
+//! Heap use of both FMUs through the layer's C functions, counted with `allocation-counter`'s
+//! global allocator (per thread, so that the test harness's own allocations are not counted):
 //!
 //! - heap bytes per instance (live after `fmi2Instantiate` / `fmi3InstantiateCoSimulation`)
 //!   and the allocations it makes;
@@ -12,28 +12,18 @@
 //!
 //! `cargo test -p bench --test allocations -- --nocapture` prints the figures.
 
+use allocation_counter::measure;
 use bench::closed_loop::{
     Master, Pair, Slave, Source, CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS,
 };
 use fmu::Model;
-use fmu_host::{Counting, Instance, Instance3, Sink};
+use fmu_host::{Instance, Instance3, Sink};
 use ftsmc_controller::Controller;
 use tcipc_plant::Plant;
 
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    Counting::allocations()
-}
-
-fn live_bytes() -> i64 {
-    Counting::live_bytes()
-}
-
-/// Allocations made by `f`.
+/// Allocations made by `f` on this thread (`allocation-counter`'s global allocator).
 fn allocations_in(f: impl FnOnce()) -> u64 {
-    Counting::allocations_in(f)
+    measure(f).count_total
 }
 
 /// An instance of `M` with the host's logger into a counting sink, debug logging off. The sink
@@ -67,10 +57,10 @@ fn check<'a, M: Model, I: Slave<'a, Source = Source>>(
     // second is what every further instance costs.
     let first: I = instantiate(source, c"first", &token, Box::new(Sink::counting()));
     let sink = Box::new(Sink::counting());
-    let (live0, allocs0) = (live_bytes(), allocations());
-    let mut slave: I = instantiate(source, c"second", &token, sink);
-    let bytes = live_bytes() - live0;
-    let instantiate_allocs = allocations() - allocs0;
+    let mut second = None;
+    let made = measure(|| second = Some(instantiate(source, c"second", &token, sink)));
+    let (bytes, instantiate_allocs) = (made.bytes_current, made.count_total);
+    let mut slave: I = second.unwrap();
     let first_logs = first.free().map(|s| s.count());
 
     slave.enter(None).unwrap();
@@ -105,9 +95,8 @@ fn check<'a, M: Model, I: Slave<'a, Source = Source>>(
             ok(slave.set(inputs, input_values), "set");
         }
     });
-    let live_before_free = live_bytes();
-    let sink = slave.free();
-    let freed = live_before_free - live_bytes();
+    let mut sink = None;
+    let freed = -measure(|| sink = slave.free()).bytes_current;
 
     println!(
         "{name}: {bytes} heap bytes per instance ({instantiate_allocs} allocations in \

@@ -5,12 +5,9 @@
 
 use fmu::c::*;
 use fmu_host::Sink;
-use fmu_host::{Counting, FmuStates, Functions, Instance, StateArg};
+use fmu_host::{FmuStates, Functions, Instance, StateArg};
 use ftsmc_controller::vars::vr;
 use ftsmc_controller::Controller;
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
 
 // ---- the table of refused calls -------------------------------------------------------------
 
@@ -203,18 +200,19 @@ fn workload(host: &mut Instance) -> u64 {
     let inputs = [vr::theta1, vr::dtheta1, vr::theta2, vr::dtheta2];
     let outputs = [vr::U1, vr::U2, vr::S1, vr::S2];
     let mut out = [0.0; 4];
-    let before = Counting::allocations();
-    for i in 0..500 {
-        let t = i as f64 * 1e-3;
-        assert_eq!(
-            host.set_reals(&inputs, &[0.1, 0.0, -0.1, 0.0]),
-            fmi2Status_fmi2OK
-        );
-        assert_eq!(host.do_step(t, 1e-3), fmi2Status_fmi2OK);
-        assert_eq!(host.get_reals_into(&outputs, &mut out), fmi2Status_fmi2OK);
-        let _ = host.last_successful_time();
-    }
-    Counting::allocations() - before
+    let calls = allocation_counter::measure(|| {
+        for i in 0..500 {
+            let t = i as f64 * 1e-3;
+            assert_eq!(
+                host.set_reals(&inputs, &[0.1, 0.0, -0.1, 0.0]),
+                fmi2Status_fmi2OK
+            );
+            assert_eq!(host.do_step(t, 1e-3), fmi2Status_fmi2OK);
+            assert_eq!(host.get_reals_into(&outputs, &mut out), fmi2Status_fmi2OK);
+            let _ = host.last_successful_time();
+        }
+    });
+    calls.count_total
 }
 
 #[test]

@@ -55,7 +55,7 @@ mod version;
 
 use fmu::state::State;
 use fmu::{Kind, Model};
-use fmu_host::{thread_cpu_time, Functions, Functions3, Instance, Instance3, StateId};
+use fmu_host::{Functions, Functions3, Instance, Instance3, StateId};
 use input::Bytes;
 use oracle::{check, Call};
 use states::Blob;
@@ -340,7 +340,7 @@ impl<'a> Host<'a> {
     ) -> u32 {
         let before = self.state_of::<V>(s);
         let clock = std::time::Instant::now();
-        let cpu = thread_cpu_time();
+        let cpu = cpu_time::ThreadTime::now();
         let status = match V::slots(self)[s].as_ref() {
             Some(slot) => f(&slot.instance),
             None => f(V::null(self)),
@@ -351,7 +351,7 @@ impl<'a> Host<'a> {
             status,
             before,
             elapsed: clock.elapsed(),
-            cpu: thread_cpu_time().saturating_sub(cpu),
+            cpu: cpu.elapsed(),
         };
         check::<V>(&call, self.limit, V::slots_mut(self)[s].as_mut());
         status
