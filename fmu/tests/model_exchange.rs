@@ -18,8 +18,13 @@ const EVENT: &str = "eventMode";
 const CONTINUOUS: &str = "continuousTimeMode";
 const STATES: [&str; 6] = fmi2_states([EVENT, CONTINUOUS]);
 
+/// A Model Exchange instance with a recording logger and debug logging on.
 fn me() -> Instance<'static> {
-    Instance::model_exchange::<Spring>("spring")
+    let logger = fmu_host::Callbacks::Logger(Box::new(Sink::recording()));
+    let (f, guid) = (Functions::in_process::<Spring>(), guid::<Spring>());
+    let (me, name) = (fmi2Type_fmi2ModelExchange, Some(c"spring"));
+    Instance::fmi2Instantiate(f, name, me, Some(&guid), None, logger, fmi2False, fmi2True)
+        .unwrap_or_else(|records| panic!("fmi2Instantiate refused: {records:?}"))
 }
 
 /// A Model Exchange instance in `state`, its log cleared.

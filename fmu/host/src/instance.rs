@@ -7,6 +7,7 @@ use crate::args::{c_str, ptr};
 use crate::functions::{Functions, Functions3, Table};
 use crate::logger::{Record, Sink, LOGGER, LOG_MESSAGE};
 use crate::states::{FmuStates, StateArg, StateId, States};
+use fmu::c::fmi2Type_fmi2CoSimulation as fmi2CoSimulation;
 use fmu::c::{fmi2Boolean, fmi2CallbackFunctions, fmi2False, fmi2True, fmi2Type};
 use fmu::state::State;
 use fmu::Model;
@@ -55,18 +56,6 @@ impl<F: Table> Drop for Handle<'_, F> {
 /// `Ok` for an OK status, else `what` and the status.
 fn ok(status: u32, what: &str) -> Result<(), String> {
     (status == 0).then_some(()).ok_or_else(|| format!("{what} returned status {status}"))
-}
-
-/// `instantiate(name, token)` with both as C strings; its refusal as a message naming
-/// `function` and what was logged.
-fn named<T>(
-    function: &str, (name, token): (&str, &str),
-    instantiate: impl FnOnce(&CStr, &CStr) -> Result<T, Vec<Record>>,
-) -> Result<T, String> {
-    let name = CString::new(name).map_err(|e| e.to_string())?;
-    let token = CString::new(token).map_err(|e| e.to_string())?;
-    let refused = |r| format!("{function} returned NULL for {}: {r:?}", name.to_string_lossy());
-    instantiate(&name, &token).map_err(refused)
 }
 
 impl<'f, F: Table> Handle<'f, F> {
@@ -188,20 +177,21 @@ where
 }
 
 /// The in-process constructors of both versions (`$token` gives the model's GUID or token,
-/// `$cs` makes a Co-Simulation instance).
+/// `$instantiate` names the version's Co-Simulation instantiation).
 macro_rules! constructors {
-    ($ty:ident, $functions:ident, $($token:ident)::+, $cs:ident) => {
+    ($ty:ident, $functions:ident, $($token:ident)::+, $instantiate:literal) => {
         impl $ty<'static> {
             /// An in-process Co-Simulation instance of `M` logging into `sink` (`None`: no
             /// logger).
             ///
             /// # Panics
-            /// When the FMU refuses.
+            /// When the FMU refuses, or `name` contains a NUL.
             #[must_use]
             pub fn with_sink<M: Model>(name: &str, sink: Option<Sink>, logging_on: bool) -> Self {
-                let (token, f) = ($($token)::+::<M>(), $functions::in_process::<M>());
-                Self::$cs(f, (name, &token), sink.map(Box::new), logging_on)
-                    .unwrap_or_else(|e| panic!("{e}"))
+                let token = CString::new($($token)::+::<M>()).unwrap();
+                let (name, f) = (CString::new(name).unwrap(), $functions::in_process::<M>());
+                Self::co_simulation(f, &name, &token, sink.map(Box::new), logging_on)
+                    .unwrap_or_else(|r| panic!(concat!($instantiate, " refused {:?}: {:?}"), name, r))
             }
 
             /// An in-process instance of `M` with a recording logger and debug logging on.
@@ -218,8 +208,8 @@ macro_rules! constructors {
         }
     };
 }
-constructors!(Instance, Functions, fmu::xml::guid, co_simulation);
-constructors!(Instance3, Functions3, fmu::xml::instantiation_token, co_simulation);
+constructors!(Instance, Functions, fmu::xml::guid, "fmi2Instantiate");
+constructors!(Instance3, Functions3, fmu::xml::instantiation_token, "fmi3InstantiateCoSimulation");
 
 #[allow(non_snake_case)]
 impl<'f> Instance<'f> {
@@ -253,23 +243,16 @@ impl<'f> Instance<'f> {
         Self::made(f, c, sink)
     }
 
-    /// An instance for `fmu_type` (`fmi2ModelExchange` or `fmi2CoSimulation`), not visible,
-    /// logging into `sink` (`None`: no logger).
-    fn of_type(
-        f: &'f Functions, fmu_type: fmi2Type, names: (&str, &str), sink: Option<Box<Sink>>,
-        on: bool,
-    ) -> Result<Self, String> {
-        let callbacks = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
-        named("fmi2Instantiate", names, |name, guid| {
-            let (name, guid, on) = (Some(name), Some(guid), fmi2Boolean::from(on));
-            Self::fmi2Instantiate(f, name, fmu_type, guid, None, callbacks, fmi2False, on)
-        })
-    }
-
-    fn co_simulation(
-        f: &'f Functions, names: (&str, &str), sink: Option<Box<Sink>>, on: bool,
-    ) -> Result<Self, String> {
-        Self::of_type(f, fmu::c::fmi2Type_fmi2CoSimulation, names, sink, on)
+    /// A Co-Simulation instance, not visible, logging into `sink` (`None`: no logger).
+    ///
+    /// # Errors
+    /// When `fmi2Instantiate` returns NULL: the records of the sink (if any).
+    pub fn co_simulation(
+        f: &'f Functions, name: &CStr, guid: &CStr, sink: Option<Box<Sink>>, on: bool,
+    ) -> Result<Self, Vec<Record>> {
+        let (callbacks, cs) =
+            (sink.map_or(Callbacks::NoLogger, Callbacks::Logger), fmi2CoSimulation);
+        Self::fmi2Instantiate(f, Some(name), cs, Some(guid), None, callbacks, fmi2False, on.into())
     }
 
     /// `fmi2SetupExperiment` without tolerance.
@@ -390,20 +373,6 @@ impl<'f> Instance<'f> {
     }
 }
 
-impl Instance<'static> {
-    /// An in-process Model Exchange instance of `M` with a recording logger and debug
-    /// logging on.
-    ///
-    /// # Panics
-    /// When `fmi2Instantiate` refuses.
-    #[must_use]
-    pub fn model_exchange<M: Model>(name: &str) -> Self {
-        let (f, sink) = (Functions::in_process::<M>(), Some(Box::new(Sink::recording())));
-        let (guid, me) = (fmu::xml::guid::<M>(), fmu::c::fmi2Type_fmi2ModelExchange);
-        Self::of_type(f, me, (name, &guid), sink, true).unwrap_or_else(|e| panic!("{e}"))
-    }
-}
-
 /// The instance environment and `logMessage` of an instantiation logging into `sink`: NULL
 /// for `None`.
 fn logging(sink: Option<&Sink>) -> (*mut c_void, fmu::fmi3::c::fmi3LogMessageCallback) {
@@ -452,13 +421,16 @@ impl<'f> Instance3<'f> {
         Self::made(f, c, sink)
     }
 
-    fn co_simulation(
-        f: &'f Functions3, names: (&str, &str), sink: Option<Box<Sink>>, on: bool,
-    ) -> Result<Self, String> {
-        named("fmi3InstantiateCoSimulation", names, |name, token| {
-            let (name, token, options) = (Some(name), Some(token), (false, on, false, false));
-            Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
-        })
+    /// A Co-Simulation instance, not visible, without event mode or early return, logging into
+    /// `sink` (`None`: no logger).
+    ///
+    /// # Errors
+    /// When `fmi3InstantiateCoSimulation` returns NULL: the records of the sink (if any).
+    pub fn co_simulation(
+        f: &'f Functions3, name: &CStr, token: &CStr, sink: Option<Box<Sink>>, on: bool,
+    ) -> Result<Self, Vec<Record>> {
+        let (name, token, options) = (Some(name), Some(token), (false, on, false, false));
+        Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
     }
 
     /// `fmi3EnterInitializationMode` without tolerance, starting at `start`, up to `stop`.
@@ -515,23 +487,5 @@ impl<'f> Instance3<'f> {
     pub fn fmi2_calls_with_this(&self, f2: &Functions) -> Vec<(&'static str, u32)> {
         // SAFETY: as for `fmi3_calls_with_this`.
         unsafe { f2.call_each(self.c) }
-    }
-}
-
-impl Instance3<'static> {
-    /// An in-process Model Exchange instance of `M` with a recording logger, debug logging
-    /// `logging_on`.
-    ///
-    /// # Panics
-    /// When `fmi3InstantiateModelExchange` refuses.
-    #[must_use]
-    pub fn model_exchange<M: Model>(name: &str, logging_on: bool) -> Self {
-        let token = fmu::xml::instantiation_token::<M>();
-        let (f, sink) = (Functions3::in_process::<M>(), Some(Box::new(Sink::recording())));
-        named("fmi3InstantiateModelExchange", (name, &token), |name, token| {
-            let strings = (Some(name), Some(token), None);
-            Self::fmi3InstantiateModelExchange(f, strings, (false, logging_on), sink)
-        })
-        .unwrap_or_else(|e| panic!("{e}"))
     }
 }

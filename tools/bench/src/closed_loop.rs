@@ -26,7 +26,7 @@ use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{Fmi3Error, Fmi3Res};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 use fmu::{InputDerivatives, Model, Step, Values};
-use fmu_host::{Callbacks, Functions, Functions3, Instance, Instance3, Sink};
+use fmu_host::{Functions, Functions3, Instance, Instance3, Sink};
 use ftsmc_controller::{vars::vr as cvr, Controller};
 use std::ffi::{CStr, CString};
 use std::fmt::Display;
@@ -318,11 +318,11 @@ pub trait Slave<'a>: Sized {
     fn free(self) -> Option<Box<Sink>>;
 }
 
-/// `Slave` for an instance type: its version's name and token, its instantiation (the
-/// closure), the call that enters Initialization Mode, and its get and set of reals.
+/// `Slave` for an instance type: its version's name and token, its table in the source, the
+/// call that enters Initialization Mode, and its get and set of reals.
 macro_rules! slave {
-    ($ty:ident, $fmi:literal, $($token:ident)::+, $enter:ident, $get:ident, $set:ident,
-     |$source:ident, $name:ident, $t:ident, $sink:ident| $instantiate:expr) => {
+    ($ty:ident, $fmi:literal, $($token:ident)::+, $table:tt, $enter:ident, $get:ident,
+     $set:ident) => {
         impl<'a> Slave<'a> for $ty<'a> {
             type Source = Source;
             const FMI: &'static str = $fmi;
@@ -330,12 +330,13 @@ macro_rules! slave {
                 CString::new($($token)::+::<M>()).unwrap_or_default()
             }
             fn instantiate(
-                $source: &'a Self::Source,
-                $name: &CStr,
-                $t: &CStr,
-                $sink: Option<Box<Sink>>,
+                source: &'a Self::Source,
+                name: &CStr,
+                token: &CStr,
+                sink: Option<Box<Sink>>,
             ) -> Result<Self, String> {
-                $instantiate
+                $ty::co_simulation(source.$table, name, token, sink, false)
+                    .map_err(|records| format!("{} refused: {records:?}", $fmi))
             }
             fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
                 self.$enter(0.0, stop)
@@ -362,24 +363,9 @@ macro_rules! slave {
     };
 }
 
-slave! { Instance, "FMI 2.0", fmu::xml::guid, try_setup, get_reals_into, set_reals,
-    |source, name, token, sink| {
-        let logger = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
-        let (co_simulation, off) = (fmu::c::fmi2Type_fmi2CoSimulation, fmu::c::fmi2False);
-        let (name, token) = (Some(name), Some(token));
-        Instance::fmi2Instantiate(source.0, name, co_simulation, token, None, logger, off, off)
-            .map_err(|records| format!("fmi2Instantiate refused: {records:?}"))
-    }
-}
-
-slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, try_enter, get_float64_into, set_float64,
-    |source, name, token, sink| {
-        let no_options = (false, false, false, false);
-        let (f, name, token) = (source.1, Some(name), Some(token));
-        Instance3::fmi3InstantiateCoSimulation(f, name, token, None, no_options, None, 0, sink)
-            .map_err(|records| format!("fmi3InstantiateCoSimulation refused: {records:?}"))
-    }
-}
+slave! { Instance, "FMI 2.0", fmu::xml::guid, 0, try_setup, get_reals_into, set_reals }
+slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, 1, try_enter, get_float64_into,
+set_float64 }
 
 /// rust-fmi's FMI 2.0 result as the C status (`fmi2OK`, `fmi2Warning`, else `fmi2Error`: the
 /// master only asks for OK).

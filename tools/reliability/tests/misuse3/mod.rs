@@ -76,7 +76,14 @@ fn instance_of<M: Model>(interface: Interface, state: State) -> Instance3<'stati
         Interface::CoSimulation => {
             Instance3::with_sink::<M>("misuse", Some(fmu_host::Sink::recording()), false)
         }
-        Interface::ModelExchange => Instance3::model_exchange::<M>("misuse-me", false),
+        Interface::ModelExchange => {
+            let token = std::ffi::CString::new(fmu::xml::instantiation_token::<M>()).unwrap();
+            let strings = (Some(c"misuse-me"), Some(token.as_c_str()), None);
+            let sink = Some(Box::new(fmu_host::Sink::recording()));
+            let f = Functions3::in_process::<M>();
+            Instance3::fmi3InstantiateModelExchange(f, strings, (false, false), sink)
+                .unwrap_or_else(|records| panic!("fmi3InstantiateModelExchange: {records:?}"))
+        }
     };
     let ok = |status| assert_eq!(status, fmi3Status_fmi3OK, "{state:?}");
     match state {
