@@ -584,7 +584,7 @@ fn reset_restores_the_fresh_instance() {
     assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
     assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
-    f.clear_log();
+    f.take_records();
     f.initialize();
     assert_eq!(f.get_real(vr::k), 4.0);
     assert_eq!(f.get_real(vr::x), 1.0);
@@ -776,7 +776,7 @@ fn debug_logging_categories() {
     // n = 0: every category, call traces (logAll) included.
     assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.set_debug_logging(true, &[]), OK);
-    f.clear_log();
+    f.take_records();
     f.initialize();
     assert!(f.records().iter().any(|r| r.category == "logAll"));
     assert!(f.records().iter().any(|r| r.category == "logEvents"));

@@ -164,7 +164,7 @@ fn truncated_corrupt_and_foreign_blobs_are_refused() {
     unsafe { f.free_raw_state(saved) };
     let g = Instance::of::<Osc>("checker");
     let refuse = |bytes: &[u8], expected: &str| {
-        g.clear_log();
+        g.take_records();
         let (s, state) = g.deserialize_raw(bytes);
         assert_eq!(s, ERROR, "accepted a bad blob ({expected})");
         assert!(state.is_null());

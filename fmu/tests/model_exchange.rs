@@ -52,7 +52,7 @@ fn reach(state: &str) -> Instance<'static> {
         _ => panic!("unknown state {state}"),
     }
     assert_eq!(f.state().map(Fmi2::state_name), Some(state));
-    f.clear_log();
+    f.take_records();
     f
 }
 
@@ -426,7 +426,7 @@ fn each_interface_refuses_the_others_functions() {
     for (name, call, _) in table().into_iter().take(10) {
         let f = Instance::of::<Spring>("cs");
         f.initialize();
-        f.clear_log();
+        f.take_records();
         assert_eq!(call(&f), ERROR, "{name}");
         assert!(
             interface(&f, name, "fmi2CoSimulation"),

@@ -47,7 +47,7 @@ fn reach(state: &str) -> Instance<'static> {
         _ => panic!("unknown state {state}"),
     }
     assert_eq!(f.state().map(Fmi2::state_name), Some(state));
-    f.clear_log();
+    f.take_records();
     f
 }
 

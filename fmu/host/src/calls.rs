@@ -24,11 +24,12 @@ use std::ptr::{null, null_mut};
 /// The four arrays of `fmi3GetVariableDependencies`.
 pub type Dependencies<'a> = (Mut<'a, usize>, Mut<'a, u32>, Mut<'a, usize>, Mut<'a, u32>);
 
-/// `[plain names] name(parameters) = arguments after the instance;`: the safe call `name` of
-/// the table's function `name`, each argument made of the parameters by [`ptr`], [`ptr_mut`]
-/// and [`out`] (a plain name: no argument but the instance).
+/// `no_arguments: [names]`, then `name(parameters) = arguments after the instance;`: the safe
+/// call `name` of the table's function `name`, each argument made of the parameters by [`ptr`],
+/// [`ptr_mut`] and [`out`] (`no_arguments`: no argument but the instance).
 macro_rules! calls {
-    ($ty:ident: [$($plain:ident)*] $($name:ident($($p:tt: $t:ty),*) = $($a:expr),*;)*) => {
+    ($ty:ident, no_arguments: [$($plain:ident)*]
+     $($name:ident($($p:tt: $t:ty),*) = $($a:expr),*;)*) => {
         impl $ty<'_> {
             $( calls!(@ $plain() = ); )*
             $( calls!(@ $name($($p: $t),*) = $($a),*); )*
@@ -44,11 +45,12 @@ macro_rules! calls {
     };
 }
 
-/// [`calls!`] with the calls of the same C shape in both versions (`$b`: the version's boolean):
-/// debug logging, the experiment, the Model Exchange time, states and reads of `n` reals.
+/// [`calls!`] with the calls of the same C shape in both versions, each labelled with what it
+/// does (`boolean`: the version's boolean type; `reads`: reads of `n` reals).
 macro_rules! both {
-    ($ty:ident, $b:ty: $logging:ident $experiment:ident $completed:ident $time:ident $states:ident
-     [$($read:ident)*] $($rest:tt)*) => { calls! { $ty: $($rest)*
+    ($ty:ident, boolean: $b:ty, logging: $logging:ident, experiment: $experiment:ident,
+     completed: $completed:ident, time: $time:ident, states: $states:ident,
+     reads: [$($read:ident)*], $($rest:tt)*) => { calls! { $ty, $($rest)*
         $logging(on: $b, n: usize, c: In<Option<&CStr>>) = on, n, ptr(strings(c).as_deref(), n);
         $experiment(td: $b, tol: f64, t: f64, sd: $b, s: f64) = td, tol, t, sd, s;
         $completed(p: $b, e: Out<$b>, t: Out<$b>) = p, out(e), out(t);
@@ -58,11 +60,12 @@ macro_rules! both {
     } };
 }
 
-both! { Instance, fmi2Boolean: fmi2SetDebugLogging fmi2SetupExperiment
-    fmi2CompletedIntegratorStep fmi2SetTime fmi2SetContinuousStates [fmi2GetDerivatives
-    fmi2GetEventIndicators fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates]
-    [fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
-    fmi2CancelStep fmi2EnterEventMode fmi2EnterContinuousTimeMode]
+both! { Instance, boolean: fmi2Boolean, logging: fmi2SetDebugLogging,
+    experiment: fmi2SetupExperiment, completed: fmi2CompletedIntegratorStep, time: fmi2SetTime,
+    states: fmi2SetContinuousStates, reads: [fmi2GetDerivatives fmi2GetEventIndicators
+    fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates], no_arguments: [fmi2Terminate
+    fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Reset fmi2CancelStep
+    fmi2EnterEventMode fmi2EnterContinuousTimeMode]
     fmi2NewDiscreteStates(info: Out<fmi2EventInfo>) = out(info);
     fmi2DoStep(t: f64, h: f64, no_prior: fmi2Boolean) = t, h, no_prior;
     fmi2GetReal(vr: In<u32>, n: usize, v: Mut<f64>) = ptr(vr, n), n, ptr_mut(v, n);
@@ -85,11 +88,11 @@ both! { Instance, fmi2Boolean: fmi2SetDebugLogging fmi2SetupExperiment
     fmi2GetBooleanStatus(kind: u32, v: Out<fmi2Boolean>) = kind, out(v);
 }
 
-both! { Instance3, bool: fmi3SetDebugLogging fmi3EnterInitializationMode
-    fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates
-    [fmi3GetContinuousStateDerivatives fmi3GetEventIndicators fmi3GetContinuousStates
-    fmi3GetNominalsOfContinuousStates]
-    [fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset
+both! { Instance3, boolean: bool, logging: fmi3SetDebugLogging,
+    experiment: fmi3EnterInitializationMode, completed: fmi3CompletedIntegratorStep,
+    time: fmi3SetTime, states: fmi3SetContinuousStates, reads: [fmi3GetEventIndicators
+    fmi3GetContinuousStateDerivatives fmi3GetContinuousStates fmi3GetNominalsOfContinuousStates],
+    no_arguments: [fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset
     fmi3EnterConfigurationMode fmi3ExitConfigurationMode fmi3EvaluateDiscreteStates
     fmi3EnterContinuousTimeMode fmi3EnterStepMode]
     fmi3DoStep((t, h, no_prior): (f64, f64, bool), e: Out<bool>, ts: Out<bool>, er: Out<bool>,
@@ -113,7 +116,7 @@ both! { Instance3, bool: fmi3SetDebugLogging fmi3EnterInitializationMode
 
 /// `fmi3Get<Type>` and `fmi3Set<Type>`: `nvr` value references, `n` values.
 macro_rules! values3 {
-    ($($get:ident $set:ident: $t:ty),*) => { calls! { Instance3: [] $(
+    ($($get:ident $set:ident: $t:ty),*) => { calls! { Instance3, no_arguments: [] $(
         $get(vr: In<u32>, nvr: usize, v: Mut<$t>, n: usize) = ptr(vr, nvr), nvr, ptr_mut(v, n), n;
         $set(vr: In<u32>, nvr: usize, v: In<$t>, n: usize) = ptr(vr, nvr), nvr, ptr(v, n), n;
     )* } };

@@ -115,10 +115,6 @@ impl<'f, F: Table> Handle<'f, F> {
         self.records().into_iter().map(|r| r.message).collect()
     }
 
-    pub fn clear_log(&self) {
-        let _ = self.take_records();
-    }
-
     /// The last message of status error or fatal ("" if none; the numbers are the same
     /// in both versions).
     #[must_use]
@@ -267,9 +263,8 @@ impl<'f> Instance<'f> {
     /// Unless every call is OK and (where the host knows the state) the instance is in
     /// stepComplete.
     pub fn initialize(&self) {
-        self.check(self.setup(0.0, None), "fmi2SetupExperiment");
-        self.check(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode");
-        self.check(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode");
+        let done = self.try_setup(0.0, None).and_then(|()| self.try_exit());
+        assert!(done.is_ok(), "{done:?}: {}", self.last_error());
         let state = self.state();
         assert!(state.is_none_or(|s| s == State::ReadyToStep), "after initialization: {state:?}");
     }

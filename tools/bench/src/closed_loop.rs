@@ -330,7 +330,7 @@ macro_rules! slave {
                 CString::new($($token)::+::<M>()).unwrap_or_default()
             }
             fn instantiate(
-                source: &'a Self::Source,
+                source: &'a Source,
                 name: &CStr,
                 token: &CStr,
                 sink: Option<Box<Sink>>,

@@ -188,7 +188,7 @@ fn wrong_version<M: Model>() {
     two.initialize();
     let three = Instance3::of::<M>("fmi3");
     three.initialize();
-    two.clear_log();
+    two.take_records();
     three.take_records();
     let calls = two.fmi3_calls_with_this(Functions3::in_process::<M>());
     assert!(calls.len() >= 70);
