@@ -72,6 +72,13 @@ fn messages(log: &Sink) -> Vec<String> {
     log.records().into_iter().map(|r| r.message).collect()
 }
 
+/// `fmi2SetDebugLogging(on, categories)` (NULL for no categories).
+fn set_debug_logging(f: &Instance, on: bool, categories: &[&CStr]) -> fmi2Status {
+    let names: Vec<Option<&CStr>> = categories.iter().map(|&c| Some(c)).collect();
+    let some = (!names.is_empty()).then_some(&names[..]);
+    f.fmi2SetDebugLogging(fmi2Boolean::from(on), names.len(), some)
+}
+
 #[test]
 fn instantiate_refuses_bad_arguments() {
     let good = guid::<Osc>();
@@ -581,7 +588,7 @@ fn reset_restores_the_fresh_instance() {
     assert_eq!(f.set_real(vr::k, 9.0), OK);
     f.initialize();
     assert_eq!(f.do_step(0.0, 0.5), OK);
-    assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(set_debug_logging(&f, true, &[c"logEvents"]), OK);
     assert_eq!(f.fmi2Reset(), OK);
     assert_eq!(f.state(), Some(State::Instantiated));
     f.take_records();
@@ -762,7 +769,7 @@ fn debug_logging_categories() {
     f.initialize();
     assert!(f.records().is_empty(), "{:?}", f.records());
     // logEvents only.
-    assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(set_debug_logging(&f, true, &[c"logEvents"]), OK);
     assert_eq!(f.fmi2Terminate(), OK);
     let records = f.records();
     assert!(!records.is_empty());
@@ -775,7 +782,7 @@ fn debug_logging_categories() {
     assert!(has(&f.messages(), "terminated"));
     // n = 0: every category, call traces (logAll) included.
     assert_eq!(f.fmi2Reset(), OK);
-    assert_eq!(f.set_debug_logging(true, &[]), OK);
+    assert_eq!(set_debug_logging(&f, true, &[]), OK);
     f.take_records();
     f.initialize();
     assert!(f.records().iter().any(|r| r.category == "logAll"));
@@ -786,7 +793,10 @@ fn debug_logging_categories() {
 fn unknown_categories_are_refused() {
     let f = Instance::of::<Osc>("cat");
     // A `%` in the text must reach the host as text, never as a format.
-    assert_eq!(f.set_debug_logging(true, &["logEvents", "%s%n%s"]), ERROR);
+    assert_eq!(
+        set_debug_logging(&f, true, &[c"logEvents", c"%s%n%s"]),
+        ERROR
+    );
     let r = first_record(&f, ERROR);
     assert!(
         r.message.starts_with(
@@ -803,7 +813,7 @@ fn unknown_categories_are_refused() {
 fn errors_are_reported_with_logging_off() {
     let f = with_logging::<Osc>("off", false);
     f.initialize();
-    assert_eq!(f.set_debug_logging(false, &[]), OK);
+    assert_eq!(set_debug_logging(&f, false, &[]), OK);
     assert_eq!(f.set_real(vr::x, 1.0), ERROR);
     let records = f.records();
     assert_eq!(records.len(), 1, "{records:?}");
@@ -865,7 +875,7 @@ fn an_instance_moves_between_threads() {
 fn instances_are_independent() {
     let a = with_logging::<Osc>("a", false);
     let b = with_logging::<Osc>("b", false);
-    assert_eq!(a.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(set_debug_logging(&a, true, &[c"logEvents"]), OK);
     assert_eq!(a.set_real(vr::k, 9.0), OK);
     a.initialize();
     b.initialize();

@@ -5,6 +5,7 @@
 //! `tests/abi.rs` proves them the standard headers' types). Calls go straight through these
 //! pointers: no wrapper, no dispatch, nothing allocated.
 
+use bytemuck::Zeroable;
 use fmu::state::State;
 use fmu::Model;
 use std::marker::PhantomData;
@@ -18,18 +19,6 @@ pub trait Table {
     fn instance_state(&self) -> unsafe fn(*mut c_void) -> Option<State>;
 }
 
-/// # Safety
-/// All-zero bits are a valid value of the type: NULL, zero or false.
-unsafe trait Zero {}
-// SAFETY: (each) as the trait says.
-unsafe impl<T> Zero for *const T {}
-unsafe impl<T> Zero for *mut T {}
-unsafe impl Zero for bool {}
-unsafe impl Zero for f64 {}
-unsafe impl Zero for usize {}
-unsafe impl Zero for u32 {}
-unsafe impl Zero for i32 {}
-
 /// A function taking an instance: called with every other argument NULL, zero or false.
 trait CallWith {
     /// # Safety
@@ -42,12 +31,10 @@ macro_rules! call_with {
     () => { call_with!(@); };
     ($a:ident $($b:ident)*) => { call_with!(@ $a $($b)*); call_with!($($b)*); };
     (@ $($a:ident)*) => {
-        impl<$($a: Zero),*> CallWith for unsafe extern "C" fn(*mut c_void $(, $a)*) -> u32 {
-            #[allow(non_snake_case)]
+        impl<$($a: Zeroable),*> CallWith for unsafe extern "C" fn(*mut c_void $(, $a)*) -> u32 {
             unsafe fn call_with(self, c: *mut c_void) -> u32 {
-                // SAFETY: the caller's promise; every other argument is NULL, zero or false
-                // (all-zero bits, valid for each `Zero` type).
-                unsafe { self(c $(, std::mem::zeroed::<$a>())*) }
+                // SAFETY: the caller's promise; every other argument is NULL, zero or false.
+                unsafe { self(c $(, $a::zeroed())*) }
             }
         }
     };

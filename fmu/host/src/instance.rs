@@ -5,7 +5,7 @@
 
 use crate::args::{c_str, ptr};
 use crate::functions::{Functions, Functions3, Table};
-use crate::logger::{Record, Sink, LOGGER, LOG_MESSAGE};
+use crate::logger::{log_message, Record, Sink, LOGGER};
 use crate::states::{FmuStates, StateArg, StateId, States};
 use fmu::c::fmi2Type_fmi2CoSimulation as fmi2CoSimulation;
 use fmu::c::{fmi2Boolean, fmi2CallbackFunctions, fmi2False, fmi2True, fmi2Type};
@@ -335,17 +335,6 @@ impl<'f> Instance<'f> {
         self.fmi2SetInteger(Some(&[vr]), 1, Some(&[value]))
     }
 
-    /// `fmi2SetDebugLogging(on, categories)` (NULL for no categories).
-    ///
-    /// # Panics
-    /// If a category contains a NUL.
-    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> u32 {
-        let owned: Vec<CString> = categories.iter().map(|&c| CString::new(c).unwrap()).collect();
-        let names: Vec<Option<&CStr>> = owned.iter().map(|c| Some(c.as_c_str())).collect();
-        let some = (!names.is_empty()).then_some(&names[..]);
-        self.fmi2SetDebugLogging(fmi2Boolean::from(on), names.len(), some)
-    }
-
     /// `fmi2LastSuccessfulTime`.
     ///
     /// # Panics
@@ -371,7 +360,7 @@ impl<'f> Instance<'f> {
 /// The instance environment and `logMessage` of an instantiation logging into `sink`: NULL
 /// for `None`.
 fn logging(sink: Option<&Sink>) -> (*mut c_void, fmu::fmi3::c::fmi3LogMessageCallback) {
-    sink.map_or((null_mut(), None), |s| (s.env(), LOG_MESSAGE))
+    sink.map_or((null_mut(), None), |s| (s.env(), Some(log_message)))
 }
 
 #[allow(non_snake_case)]

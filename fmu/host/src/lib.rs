@@ -12,7 +12,7 @@
 //!   made safe as the module documentation of `calls` says; [`FmuStates`], their FMU-state
 //!   calls under one name.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`, and the
-//!   FMI 3.0 `fmi3LogMessageCallback` [`LOG_MESSAGE`] into the same sinks).
+//!   FMI 3.0 `fmi3LogMessageCallback` [`log_message`] into the same sinks).
 
 mod args;
 mod calls;
@@ -25,5 +25,5 @@ pub use args::{In, Mut, Out};
 pub use calls::Dependencies;
 pub use functions::{Functions, Functions3, Table};
 pub use instance::{Callbacks, Handle, Instance, Instance3};
-pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};
+pub use logger::{fmu_host_record, log_message, Record, Sink, LOGGER};
 pub use states::{FmuStates, StateArg, StateId};

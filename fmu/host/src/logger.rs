@@ -19,13 +19,14 @@ extern "C" {
 /// [`Sink`] (see [`Sink::env`]) or NULL.
 pub const LOGGER: fmi2CallbackLogger = Some(fmu_host_logger);
 
-/// The host's FMI 3.0 `logMessage`, for `fmi3Instantiate*`; its environment must be a live
-/// [`Sink`] or NULL. FMI 3.0 passes no instance name: the records' `instance` is empty (the
-/// environment, one sink per instance, says whose a message is).
-pub const LOG_MESSAGE: fmu::fmi3::c::fmi3LogMessageCallback = Some(log_message);
-
-/// `fmi3LogMessageCallback`: not variadic, so in Rust.
-unsafe extern "C" fn log_message(
+/// The host's FMI 3.0 `fmi3LogMessageCallback` (not variadic, so in Rust), for
+/// `fmi3Instantiate*`; its environment must be a live [`Sink`] or NULL. FMI 3.0 passes no
+/// instance name: the records' `instance` is empty (the environment, one sink per instance,
+/// says whose a message is).
+///
+/// # Safety
+/// `env` is NULL or a live [`Sink`]; the strings are NULL or NUL-terminated.
+pub unsafe extern "C" fn log_message(
     env: fmu::fmi3::c::fmi3InstanceEnvironment, status: c_uint, category: *const c_char,
     message: *const c_char,
 ) {
