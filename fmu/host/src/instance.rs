@@ -53,11 +53,6 @@ impl<F: Table> Drop for Handle<'_, F> {
     }
 }
 
-/// `Ok` for an OK status, else `what` and the status.
-fn ok(status: u32, what: &str) -> Result<(), String> {
-    (status == 0).then_some(()).ok_or_else(|| format!("{what} returned status {status}"))
-}
-
 impl<'f, F: Table> Handle<'f, F> {
     /// The instance `c` an instantiation returned, logging into `sink`; NULL: `Err` with
     /// what the sink received.
@@ -263,25 +258,11 @@ impl<'f> Instance<'f> {
     /// Unless every call is OK and (where the host knows the state) the instance is in
     /// stepComplete.
     pub fn initialize(&self) {
-        let done = self.try_setup(0.0, None).and_then(|()| self.try_exit());
-        assert!(done.is_ok(), "{done:?}: {}", self.last_error());
+        self.check(self.setup(0.0, None), "fmi2SetupExperiment");
+        self.check(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode");
+        self.check(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode");
         let state = self.state();
         assert!(state.is_none_or(|s| s == State::ReadyToStep), "after initialization: {state:?}");
-    }
-
-    /// `fmi2SetupExperiment` without tolerance, then `fmi2EnterInitializationMode`.
-    ///
-    /// # Errors
-    /// When either call is not OK.
-    pub fn try_setup(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        ok(self.setup(start, stop), "fmi2SetupExperiment")?;
-        ok(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode")
-    }
-
-    /// # Errors
-    /// When `fmi2ExitInitializationMode` is not OK.
-    pub fn try_exit(&self) -> Result<(), String> {
-        ok(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode")
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
@@ -290,10 +271,9 @@ impl<'f> Instance<'f> {
         self.fmi2DoStep(t, h, fmi2True)
     }
 
-    /// `fmi2GetReal(vr, out)`; the lengths must agree.
+    /// `fmi2GetReal(vr, out)`; `out` has at least as many elements as `vr`.
     #[inline]
     pub fn get_reals_into(&self, vr: &[u32], out: &mut [f64]) -> u32 {
-        assert_eq!(vr.len(), out.len());
         self.fmi2GetReal(Some(vr), vr.len(), Some(out))
     }
 
@@ -320,10 +300,9 @@ impl<'f> Instance<'f> {
         self.reals(&[vr])[0]
     }
 
-    /// `fmi2SetReal(vr, values)`; the lengths must agree.
+    /// `fmi2SetReal(vr, values)`; `values` has at least as many elements as `vr`.
     #[inline]
     pub fn set_reals(&self, vr: &[u32], values: &[f64]) -> u32 {
-        assert_eq!(vr.len(), values.len());
         self.fmi2SetReal(Some(vr), vr.len(), Some(values))
     }
 
@@ -417,29 +396,14 @@ impl<'f> Instance3<'f> {
         Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
     }
 
-    /// `fmi3EnterInitializationMode` without tolerance, starting at `start`, up to `stop`.
-    ///
-    /// # Errors
-    /// When it is not OK.
-    pub fn try_enter(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        let (defined, stop) = (stop.is_some(), stop.unwrap_or(0.0));
-        let status = self.fmi3EnterInitializationMode(false, 0.0, start, defined, stop);
-        ok(status, "fmi3EnterInitializationMode")
-    }
-
-    /// # Errors
-    /// When `fmi3ExitInitializationMode` is not OK.
-    pub fn try_exit(&self) -> Result<(), String> {
-        ok(self.fmi3ExitInitializationMode(), "fmi3ExitInitializationMode")
-    }
-
     /// Enter (start 0, no stop time) and exit Initialization Mode.
     ///
     /// # Panics
     /// Unless both calls are OK.
     pub fn initialize(&self) {
-        let done = self.try_enter(0.0, None).and_then(|()| self.try_exit());
-        assert!(done.is_ok(), "{done:?}: {}", self.last_error());
+        let status = self.fmi3EnterInitializationMode(false, 0.0, 0.0, false, 0.0);
+        self.check(status, "fmi3EnterInitializationMode");
+        self.check(self.fmi3ExitInitializationMode(), "fmi3ExitInitializationMode");
     }
 
     /// `fmi3DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`, its out-arguments dropped.
@@ -450,17 +414,15 @@ impl<'f> Instance3<'f> {
         self.fmi3DoStep((t, h, true), outs.0, outs.1, outs.2, Some(&mut last))
     }
 
-    /// `fmi3GetFloat64(vr, out)`; the lengths must agree.
+    /// `fmi3GetFloat64(vr, out)`; `out` has at least as many elements as `vr`.
     #[inline]
     pub fn get_float64_into(&self, vr: &[u32], out: &mut [f64]) -> u32 {
-        assert_eq!(vr.len(), out.len());
         self.fmi3GetFloat64(Some(vr), vr.len(), Some(out), vr.len())
     }
 
-    /// `fmi3SetFloat64(vr, values)`; the lengths must agree.
+    /// `fmi3SetFloat64(vr, values)`; `values` has at least as many elements as `vr`.
     #[inline]
     pub fn set_float64(&self, vr: &[u32], values: &[f64]) -> u32 {
-        assert_eq!(vr.len(), values.len());
         self.fmi3SetFloat64(Some(vr), vr.len(), Some(values), vr.len())
     }
 

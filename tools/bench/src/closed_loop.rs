@@ -319,10 +319,10 @@ pub trait Slave<'a>: Sized {
 }
 
 /// `Slave` for an instance type: its version's name and token, its table in the source, the
-/// call that enters Initialization Mode, and its get and set of reals.
+/// function that enters Initialization Mode and the call that exits it, its get and set of reals.
 macro_rules! slave {
-    ($ty:ident, $fmi:literal, $($token:ident)::+, $table:tt, $enter:ident, $get:ident,
-     $set:ident) => {
+    ($ty:ident, $fmi:literal, $($token:ident)::+, $table:tt, $enter:ident, $exit:ident,
+     $get:ident, $set:ident) => {
         impl<'a> Slave<'a> for $ty<'a> {
             type Source = Source;
             const FMI: &'static str = $fmi;
@@ -339,10 +339,10 @@ macro_rules! slave {
                     .map_err(|records| format!("{} refused: {records:?}", $fmi))
             }
             fn enter(&mut self, stop: Option<f64>) -> Result<(), String> {
-                self.$enter(0.0, stop)
+                $enter(self, stop)
             }
             fn exit(&mut self) -> Result<(), String> {
-                self.try_exit()
+                ok(self.$exit(), stringify!($exit))
             }
             #[inline]
             fn do_step(&mut self, t: f64, h: f64) -> u32 {
@@ -363,9 +363,34 @@ macro_rules! slave {
     };
 }
 
-slave! { Instance, "FMI 2.0", fmu::xml::guid, 0, try_setup, get_reals_into, set_reals }
-slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, 1, try_enter, get_float64_into,
-set_float64 }
+slave! { Instance, "FMI 2.0", fmu::xml::guid, 0, enter2, fmi2ExitInitializationMode,
+get_reals_into, set_reals }
+slave! { Instance3, "FMI 3.0", fmu::xml::instantiation_token, 1, enter3,
+fmi3ExitInitializationMode, get_float64_into, set_float64 }
+
+/// `Ok` for an OK status, else `what` and the status.
+fn ok(status: u32, what: &str) -> Result<(), String> {
+    (status == 0)
+        .then_some(())
+        .ok_or_else(|| format!("{what} returned status {status}"))
+}
+
+/// `fmi2SetupExperiment` without tolerance from time 0 up to `stop`, then
+/// `fmi2EnterInitializationMode`.
+fn enter2(i: &Instance, stop: Option<f64>) -> Result<(), String> {
+    ok(i.setup(0.0, stop), "fmi2SetupExperiment")?;
+    ok(
+        i.fmi2EnterInitializationMode(),
+        "fmi2EnterInitializationMode",
+    )
+}
+
+/// `fmi3EnterInitializationMode` without tolerance from time 0 up to `stop`.
+fn enter3(i: &Instance3, stop: Option<f64>) -> Result<(), String> {
+    let (defined, stop) = (stop.is_some(), stop.unwrap_or(0.0));
+    let status = i.fmi3EnterInitializationMode(false, 0.0, 0.0, defined, stop);
+    ok(status, "fmi3EnterInitializationMode")
+}
 
 /// rust-fmi's FMI 2.0 result as the C status (`fmi2OK`, `fmi2Warning`, else `fmi2Error`: the
 /// master only asks for OK).

@@ -88,7 +88,7 @@ fn instance_of<M: Model>(interface: Interface, state: State) -> Instance3<'stati
     let ok = |status| assert_eq!(status, fmi3Status_fmi3OK, "{state:?}");
     match state {
         State::Instantiated => {}
-        State::InitializationMode => i.try_enter(0.0, None).unwrap(),
+        State::InitializationMode => ok(i.fmi3EnterInitializationMode(false, 0.0, 0.0, false, 0.0)),
         State::ReadyToStep | State::EventMode => i.initialize(),
         State::ContinuousTimeMode => {
             i.initialize();
