@@ -5,8 +5,9 @@
 
 use crate::args::{c_str, ptr};
 use crate::functions::{Functions, Functions3, Table};
-use crate::logger::{Record, Sink, LOGGER, LOG_MESSAGE};
+use crate::logger::{log_message, Record, Sink, LOGGER};
 use crate::states::{FmuStates, StateArg, StateId, States};
+use fmu::c::fmi2Type_fmi2CoSimulation as fmi2CoSimulation;
 use fmu::c::{fmi2Boolean, fmi2CallbackFunctions, fmi2False, fmi2True, fmi2Type};
 use fmu::state::State;
 use fmu::Model;
@@ -50,23 +51,6 @@ impl<F: Table> Drop for Handle<'_, F> {
         // SAFETY: `c` is NULL or a live instance, freed once.
         unsafe { (self.f.free_instance())(self.c) }
     }
-}
-
-/// `Ok` for an OK status, else `what` and the status.
-fn ok(status: u32, what: &str) -> Result<(), String> {
-    (status == 0).then_some(()).ok_or_else(|| format!("{what} returned status {status}"))
-}
-
-/// `instantiate(name, token)` with both as C strings; its refusal as a message naming
-/// `function` and what was logged.
-fn named<T>(
-    function: &str, (name, token): (&str, &str),
-    instantiate: impl FnOnce(&CStr, &CStr) -> Result<T, Vec<Record>>,
-) -> Result<T, String> {
-    let name = CString::new(name).map_err(|e| e.to_string())?;
-    let token = CString::new(token).map_err(|e| e.to_string())?;
-    let refused = |r| format!("{function} returned NULL for {}: {r:?}", name.to_string_lossy());
-    instantiate(&name, &token).map_err(refused)
 }
 
 impl<'f, F: Table> Handle<'f, F> {
@@ -124,10 +108,6 @@ impl<'f, F: Table> Handle<'f, F> {
     #[must_use]
     pub fn messages(&self) -> Vec<String> {
         self.records().into_iter().map(|r| r.message).collect()
-    }
-
-    pub fn clear_log(&self) {
-        let _ = self.take_records();
     }
 
     /// The last message of status error or fatal ("" if none; the numbers are the same
@@ -188,20 +168,21 @@ where
 }
 
 /// The in-process constructors of both versions (`$token` gives the model's GUID or token,
-/// `$cs` makes a Co-Simulation instance).
+/// `$instantiate` names the version's Co-Simulation instantiation).
 macro_rules! constructors {
-    ($ty:ident, $functions:ident, $($token:ident)::+, $cs:ident) => {
+    ($ty:ident, $functions:ident, $($token:ident)::+, $instantiate:literal) => {
         impl $ty<'static> {
             /// An in-process Co-Simulation instance of `M` logging into `sink` (`None`: no
             /// logger).
             ///
             /// # Panics
-            /// When the FMU refuses.
+            /// When the FMU refuses, or `name` contains a NUL.
             #[must_use]
             pub fn with_sink<M: Model>(name: &str, sink: Option<Sink>, logging_on: bool) -> Self {
-                let (token, f) = ($($token)::+::<M>(), $functions::in_process::<M>());
-                Self::$cs(f, (name, &token), sink.map(Box::new), logging_on)
-                    .unwrap_or_else(|e| panic!("{e}"))
+                let token = CString::new($($token)::+::<M>()).unwrap();
+                let (name, f) = (CString::new(name).unwrap(), $functions::in_process::<M>());
+                Self::co_simulation(f, &name, &token, sink.map(Box::new), logging_on)
+                    .unwrap_or_else(|r| panic!(concat!($instantiate, " refused {:?}: {:?}"), name, r))
             }
 
             /// An in-process instance of `M` with a recording logger and debug logging on.
@@ -218,8 +199,8 @@ macro_rules! constructors {
         }
     };
 }
-constructors!(Instance, Functions, fmu::xml::guid, co_simulation);
-constructors!(Instance3, Functions3, fmu::xml::instantiation_token, co_simulation);
+constructors!(Instance, Functions, fmu::xml::guid, "fmi2Instantiate");
+constructors!(Instance3, Functions3, fmu::xml::instantiation_token, "fmi3InstantiateCoSimulation");
 
 #[allow(non_snake_case)]
 impl<'f> Instance<'f> {
@@ -253,23 +234,16 @@ impl<'f> Instance<'f> {
         Self::made(f, c, sink)
     }
 
-    /// An instance for `fmu_type` (`fmi2ModelExchange` or `fmi2CoSimulation`), not visible,
-    /// logging into `sink` (`None`: no logger).
-    fn of_type(
-        f: &'f Functions, fmu_type: fmi2Type, names: (&str, &str), sink: Option<Box<Sink>>,
-        on: bool,
-    ) -> Result<Self, String> {
-        let callbacks = sink.map_or(Callbacks::NoLogger, Callbacks::Logger);
-        named("fmi2Instantiate", names, |name, guid| {
-            let (name, guid, on) = (Some(name), Some(guid), fmi2Boolean::from(on));
-            Self::fmi2Instantiate(f, name, fmu_type, guid, None, callbacks, fmi2False, on)
-        })
-    }
-
-    fn co_simulation(
-        f: &'f Functions, names: (&str, &str), sink: Option<Box<Sink>>, on: bool,
-    ) -> Result<Self, String> {
-        Self::of_type(f, fmu::c::fmi2Type_fmi2CoSimulation, names, sink, on)
+    /// A Co-Simulation instance, not visible, logging into `sink` (`None`: no logger).
+    ///
+    /// # Errors
+    /// When `fmi2Instantiate` returns NULL: the records of the sink (if any).
+    pub fn co_simulation(
+        f: &'f Functions, name: &CStr, guid: &CStr, sink: Option<Box<Sink>>, on: bool,
+    ) -> Result<Self, Vec<Record>> {
+        let (callbacks, cs) =
+            (sink.map_or(Callbacks::NoLogger, Callbacks::Logger), fmi2CoSimulation);
+        Self::fmi2Instantiate(f, Some(name), cs, Some(guid), None, callbacks, fmi2False, on.into())
     }
 
     /// `fmi2SetupExperiment` without tolerance.
@@ -291,31 +265,15 @@ impl<'f> Instance<'f> {
         assert!(state.is_none_or(|s| s == State::ReadyToStep), "after initialization: {state:?}");
     }
 
-    /// `fmi2SetupExperiment` without tolerance, then `fmi2EnterInitializationMode`.
-    ///
-    /// # Errors
-    /// When either call is not OK.
-    pub fn try_setup(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        ok(self.setup(start, stop), "fmi2SetupExperiment")?;
-        ok(self.fmi2EnterInitializationMode(), "fmi2EnterInitializationMode")
-    }
-
-    /// # Errors
-    /// When `fmi2ExitInitializationMode` is not OK.
-    pub fn try_exit(&self) -> Result<(), String> {
-        ok(self.fmi2ExitInitializationMode(), "fmi2ExitInitializationMode")
-    }
-
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
     #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> u32 {
         self.fmi2DoStep(t, h, fmi2True)
     }
 
-    /// `fmi2GetReal(vr, out)`; the lengths must agree.
+    /// `fmi2GetReal(vr, out)`; `out` has at least as many elements as `vr`.
     #[inline]
     pub fn get_reals_into(&self, vr: &[u32], out: &mut [f64]) -> u32 {
-        assert_eq!(vr.len(), out.len());
         self.fmi2GetReal(Some(vr), vr.len(), Some(out))
     }
 
@@ -342,10 +300,9 @@ impl<'f> Instance<'f> {
         self.reals(&[vr])[0]
     }
 
-    /// `fmi2SetReal(vr, values)`; the lengths must agree.
+    /// `fmi2SetReal(vr, values)`; `values` has at least as many elements as `vr`.
     #[inline]
     pub fn set_reals(&self, vr: &[u32], values: &[f64]) -> u32 {
-        assert_eq!(vr.len(), values.len());
         self.fmi2SetReal(Some(vr), vr.len(), Some(values))
     }
 
@@ -355,17 +312,6 @@ impl<'f> Instance<'f> {
 
     pub fn set_integer(&self, vr: u32, value: i32) -> u32 {
         self.fmi2SetInteger(Some(&[vr]), 1, Some(&[value]))
-    }
-
-    /// `fmi2SetDebugLogging(on, categories)` (NULL for no categories).
-    ///
-    /// # Panics
-    /// If a category contains a NUL.
-    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> u32 {
-        let owned: Vec<CString> = categories.iter().map(|&c| CString::new(c).unwrap()).collect();
-        let names: Vec<Option<&CStr>> = owned.iter().map(|c| Some(c.as_c_str())).collect();
-        let some = (!names.is_empty()).then_some(&names[..]);
-        self.fmi2SetDebugLogging(fmi2Boolean::from(on), names.len(), some)
     }
 
     /// `fmi2LastSuccessfulTime`.
@@ -390,24 +336,10 @@ impl<'f> Instance<'f> {
     }
 }
 
-impl Instance<'static> {
-    /// An in-process Model Exchange instance of `M` with a recording logger and debug
-    /// logging on.
-    ///
-    /// # Panics
-    /// When `fmi2Instantiate` refuses.
-    #[must_use]
-    pub fn model_exchange<M: Model>(name: &str) -> Self {
-        let (f, sink) = (Functions::in_process::<M>(), Some(Box::new(Sink::recording())));
-        let (guid, me) = (fmu::xml::guid::<M>(), fmu::c::fmi2Type_fmi2ModelExchange);
-        Self::of_type(f, me, (name, &guid), sink, true).unwrap_or_else(|e| panic!("{e}"))
-    }
-}
-
 /// The instance environment and `logMessage` of an instantiation logging into `sink`: NULL
 /// for `None`.
 fn logging(sink: Option<&Sink>) -> (*mut c_void, fmu::fmi3::c::fmi3LogMessageCallback) {
-    sink.map_or((null_mut(), None), |s| (s.env(), LOG_MESSAGE))
+    sink.map_or((null_mut(), None), |s| (s.env(), Some(log_message)))
 }
 
 #[allow(non_snake_case)]
@@ -452,29 +384,16 @@ impl<'f> Instance3<'f> {
         Self::made(f, c, sink)
     }
 
-    fn co_simulation(
-        f: &'f Functions3, names: (&str, &str), sink: Option<Box<Sink>>, on: bool,
-    ) -> Result<Self, String> {
-        named("fmi3InstantiateCoSimulation", names, |name, token| {
-            let (name, token, options) = (Some(name), Some(token), (false, on, false, false));
-            Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
-        })
-    }
-
-    /// `fmi3EnterInitializationMode` without tolerance, starting at `start`, up to `stop`.
+    /// A Co-Simulation instance, not visible, without event mode or early return, logging into
+    /// `sink` (`None`: no logger).
     ///
     /// # Errors
-    /// When it is not OK.
-    pub fn try_enter(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        let (defined, stop) = (stop.is_some(), stop.unwrap_or(0.0));
-        let status = self.fmi3EnterInitializationMode(false, 0.0, start, defined, stop);
-        ok(status, "fmi3EnterInitializationMode")
-    }
-
-    /// # Errors
-    /// When `fmi3ExitInitializationMode` is not OK.
-    pub fn try_exit(&self) -> Result<(), String> {
-        ok(self.fmi3ExitInitializationMode(), "fmi3ExitInitializationMode")
+    /// When `fmi3InstantiateCoSimulation` returns NULL: the records of the sink (if any).
+    pub fn co_simulation(
+        f: &'f Functions3, name: &CStr, token: &CStr, sink: Option<Box<Sink>>, on: bool,
+    ) -> Result<Self, Vec<Record>> {
+        let (name, token, options) = (Some(name), Some(token), (false, on, false, false));
+        Self::fmi3InstantiateCoSimulation(f, name, token, None, options, None, 0, sink)
     }
 
     /// Enter (start 0, no stop time) and exit Initialization Mode.
@@ -482,8 +401,9 @@ impl<'f> Instance3<'f> {
     /// # Panics
     /// Unless both calls are OK.
     pub fn initialize(&self) {
-        let done = self.try_enter(0.0, None).and_then(|()| self.try_exit());
-        assert!(done.is_ok(), "{done:?}: {}", self.last_error());
+        let status = self.fmi3EnterInitializationMode(false, 0.0, 0.0, false, 0.0);
+        self.check(status, "fmi3EnterInitializationMode");
+        self.check(self.fmi3ExitInitializationMode(), "fmi3ExitInitializationMode");
     }
 
     /// `fmi3DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`, its out-arguments dropped.
@@ -494,17 +414,15 @@ impl<'f> Instance3<'f> {
         self.fmi3DoStep((t, h, true), outs.0, outs.1, outs.2, Some(&mut last))
     }
 
-    /// `fmi3GetFloat64(vr, out)`; the lengths must agree.
+    /// `fmi3GetFloat64(vr, out)`; `out` has at least as many elements as `vr`.
     #[inline]
     pub fn get_float64_into(&self, vr: &[u32], out: &mut [f64]) -> u32 {
-        assert_eq!(vr.len(), out.len());
         self.fmi3GetFloat64(Some(vr), vr.len(), Some(out), vr.len())
     }
 
-    /// `fmi3SetFloat64(vr, values)`; the lengths must agree.
+    /// `fmi3SetFloat64(vr, values)`; `values` has at least as many elements as `vr`.
     #[inline]
     pub fn set_float64(&self, vr: &[u32], values: &[f64]) -> u32 {
-        assert_eq!(vr.len(), values.len());
         self.fmi3SetFloat64(Some(vr), vr.len(), Some(values), vr.len())
     }
 
@@ -515,23 +433,5 @@ impl<'f> Instance3<'f> {
     pub fn fmi2_calls_with_this(&self, f2: &Functions) -> Vec<(&'static str, u32)> {
         // SAFETY: as for `fmi3_calls_with_this`.
         unsafe { f2.call_each(self.c) }
-    }
-}
-
-impl Instance3<'static> {
-    /// An in-process Model Exchange instance of `M` with a recording logger, debug logging
-    /// `logging_on`.
-    ///
-    /// # Panics
-    /// When `fmi3InstantiateModelExchange` refuses.
-    #[must_use]
-    pub fn model_exchange<M: Model>(name: &str, logging_on: bool) -> Self {
-        let token = fmu::xml::instantiation_token::<M>();
-        let (f, sink) = (Functions3::in_process::<M>(), Some(Box::new(Sink::recording())));
-        named("fmi3InstantiateModelExchange", (name, &token), |name, token| {
-            let strings = (Some(name), Some(token), None);
-            Self::fmi3InstantiateModelExchange(f, strings, (false, logging_on), sink)
-        })
-        .unwrap_or_else(|e| panic!("{e}"))
     }
 }

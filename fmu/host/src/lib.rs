@@ -12,13 +12,10 @@
 //!   made safe as the module documentation of `calls` says; [`FmuStates`], their FMU-state
 //!   calls under one name.
 //! - [`Sink`]: a capturing logger (a C variadic `fmi2CallbackLogger`, `src/logger.c`, and the
-//!   FMI 3.0 `fmi3LogMessageCallback` [`LOG_MESSAGE`] into the same sinks).
-//! - [`Counting`]: a counting global allocator; [`thread_cpu_time`], to bound a call.
+//!   FMI 3.0 `fmi3LogMessageCallback` [`log_message`] into the same sinks).
 
 mod args;
 mod calls;
-mod clock;
-mod counting;
 mod functions;
 mod instance;
 mod logger;
@@ -26,9 +23,7 @@ mod states;
 
 pub use args::{In, Mut, Out};
 pub use calls::Dependencies;
-pub use clock::thread_cpu_time;
-pub use counting::Counting;
 pub use functions::{Functions, Functions3, Table};
 pub use instance::{Callbacks, Handle, Instance, Instance3};
-pub use logger::{fmu_host_record, Record, Sink, LOGGER, LOG_MESSAGE};
+pub use logger::{fmu_host_record, log_message, Record, Sink, LOGGER};
 pub use states::{FmuStates, StateArg, StateId};
