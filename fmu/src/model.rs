@@ -160,14 +160,10 @@ impl Values {
         &mut self.reals
     }
 
-    /// The number of variables these values are for (the layer checks a deserialized FMU
-    /// state against the declaration with it).
-    pub(crate) fn len(&self) -> usize {
-        if self.reals.len() == self.integers.len() {
-            self.reals.len()
-        } else {
-            usize::MAX
-        }
+    /// Whether these values are for `n` variables (the layer checks a deserialized FMU state
+    /// against the declaration with it).
+    pub(crate) fn fit(&self, n: usize) -> bool {
+        self.reals.len() == n && self.integers.len() == n
     }
 }
 
@@ -204,14 +200,9 @@ impl InputDerivatives {
         self.orders[order as usize - 1][vr as usize] = value;
     }
 
-    /// The number of variables these derivatives are for (see [`Values::len`]).
-    pub(crate) fn len(&self) -> usize {
-        let [first, second] = &self.orders;
-        if first.len() == second.len() {
-            first.len()
-        } else {
-            usize::MAX
-        }
+    /// Whether these derivatives are for `n` variables (see [`Values::fit`]).
+    pub(crate) fn fit(&self, n: usize) -> bool {
+        self.orders.iter().all(|o| o.len() == n)
     }
 
     /// Forgets every derivative: they hold for one step only.

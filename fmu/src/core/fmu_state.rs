@@ -121,7 +121,8 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
         Ok(s) => s,
         Err(e) => return error!("the serialized FMU state is corrupt: {e}"),
     };
-    if !snapshot.fits_declaration() {
+    let n = M::variables().len();
+    if !(snapshot.values.fit(n) && snapshot.input_derivatives.fit(n)) {
         return error!("the serialized FMU state does not fit this model's variables");
     }
     Ok(snapshot)
@@ -154,25 +155,6 @@ fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> *mut c_void {
     Box::into_raw(Box::new(FmuState { tag, snapshot })).cast::<std::os::raw::c_void>()
 }
 
-impl<M: Model, V: Api> Instance<M, V> {
-    /// Frees the FMU states this instance handed out and that are not freed yet
-    /// (`FreeInstance` frees them, FMI 2.0.5 section 2.1.5).
-    ///
-    /// # Safety
-    /// Each address was registered by `GetFMUstate`/`DeSerializeFMUstate` from `Box::into_raw`,
-    /// and removed from the list when `FreeFMUstate` freed it.
-    pub(crate) unsafe fn free_fmu_states(&mut self) {
-        for &address in &self.fmu_states {
-            let p = address as *mut FmuState<M>;
-            // SAFETY: see the function's contract.
-            unsafe {
-                (*p).tag = 0;
-                drop(Box::from_raw(p));
-            }
-        }
-    }
-}
-
 /// `GetFMUstate` into `*slot`: a new FMU state if it is NULL, else overwrites the one there.
 pub(crate) unsafe fn get<M: Model, V: Api>(
     c: *mut c_void, call: &'static Call, slot: *mut *mut c_void,
@@ -186,7 +168,7 @@ pub(crate) unsafe fn get<M: Model, V: Api>(
         } else {
             unsafe { fmu_state_mut::<M, V>(*slot, tag) }?.snapshot = inst.sim.clone();
         }
-        inst.log(Category::Events, || "FMU state stored".into());
+        inst.logger.log(Category::Events, || "FMU state stored".into());
         Ok(Res::Ok)
     };
     unsafe { guard(c, call, body) }
@@ -209,7 +191,8 @@ pub(crate) unsafe fn set<M: Model, V: Api>(
         }
         inst.sim = stored.snapshot.clone();
         let (state, time) = (V::state_name(inst.sim.state), inst.sim.time);
-        inst.log(Category::Events, || format!("FMU state restored (state {state}, time {time})"));
+        inst.logger
+            .log(Category::Events, || format!("FMU state restored (state {state}, time {time})"));
         Ok(Res::Ok)
     };
     unsafe { guard(c, call, body) }

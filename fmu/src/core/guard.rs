@@ -9,6 +9,7 @@
 //! [`Instance::do_step`].
 
 use super::api::{instance_tag, Api};
+use super::fmu_state::FmuState;
 use super::instance::Instance;
 use super::ptr::out;
 use super::state::{Call, Interface, State};
@@ -112,7 +113,7 @@ fn traced<M: Model, V: Api>(
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
     let logged = catch_unwind(AssertUnwindSafe(|| {
-        inst.log(Category::All, || format!("{} called", call.name));
+        inst.logger.log(Category::All, || format!("{} called", call.name));
     }));
     match logged {
         Ok(()) => run(inst, call, body),
@@ -159,7 +160,7 @@ fn report<M: Model, V: Api>(
             Fail::Error(_) => Category::StatusError,
             Fail::Fatal(_) => Category::StatusFatal,
         };
-        inst.log(category, || format!("{function}: {}", fail.message()));
+        inst.logger.log(category, || format!("{function}: {}", fail.message()));
         match fail {
             Fail::Discard(_) => {}
             Fail::Error(_) if inst.sim.state != State::Fatal => inst.sim.state = State::Error,
@@ -219,7 +220,7 @@ pub(crate) unsafe fn instantiate<M: Model, V: Api>(
                 return refuse(&why);
             }
             let inst = Instance::<M, V>::new(logger.clone(), identity, interface);
-            inst.log(Category::Events, || {
+            inst.logger.log(Category::Events, || {
                 format!("instantiated {} {}", M::INFO.model_identifier, details())
             });
             Box::into_raw(Box::new(inst)).cast::<c_void>()
@@ -238,12 +239,19 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
     let _ = catch_unwind(|| {
         // SAFETY: see the module's pointer rules.
         if let Some(inst) = unsafe { instance::<M, V>(c) } {
-            inst.log(Category::Events, || "freed".into());
+            inst.logger.log(Category::Events, || "freed".into());
             // Untag first, so that a later call with the dangling pointer is more likely to
             // be refused than to use freed memory.
             inst.tag = 0;
-            // SAFETY: the FMU states this instance made and that are not freed.
-            unsafe { inst.free_fmu_states() };
+            for &address in &inst.fmu_states {
+                let p = address as *mut FmuState<M>;
+                // SAFETY: each address was registered by `GetFMUstate`/`DeSerializeFMUstate`
+                // from `Box::into_raw`, and removed from the list when `FreeFMUstate` freed it.
+                unsafe {
+                    (*p).tag = 0;
+                    drop(Box::from_raw(p));
+                }
+            }
             // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed once.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
         }

@@ -61,13 +61,6 @@ impl<M: Model> Snapshot<M> {
             needs_validate: false,
         }
     }
-
-    /// Whether the vectors of a deserialized snapshot fit the model's declaration.
-    #[must_use]
-    pub fn fits_declaration(&self) -> bool {
-        let n = M::variables().len();
-        self.values.len() == n && self.input_derivatives.len() == n
-    }
 }
 
 /// An FMU instance of model `M`, made by version `V`. `repr(C)` keeps `tag` first, where the
@@ -217,12 +210,6 @@ impl<M: Model, V: Api> Instance<M, V> {
         }
     }
 
-    /// Logs a debug message of `category` (built only if it is sent).
-    #[inline]
-    pub(crate) fn log(&self, category: Category, message: impl FnOnce() -> String) {
-        self.logger.log(category, message);
-    }
-
     // ---- logging, experiment, mode changes ----------------------------------------------
 
     /// `fmi2SetDebugLogging` (FMI 2.0.5 section 2.1.5).
@@ -252,7 +239,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         let mut res = Res::Ok;
         let tolerance = match tolerance {
             Some(tol) if !(tol.is_finite() && tol > 0.0) => {
-                self.log(Category::StatusWarning, || {
+                self.logger.log(Category::StatusWarning, || {
                     format!(
                         "{}: expected a finite tolerance > 0 but was {tol}; ignored",
                         V::WORDS.setup_experiment
@@ -270,7 +257,7 @@ impl<M: Model, V: Api> Instance<M, V> {
         sim.stop_time = stop_time;
         sim.time = start_time;
         sim.last_successful_time = start_time;
-        self.log(Category::Events, || {
+        self.logger.log(Category::Events, || {
             format!(
                 "experiment: start {start_time}, stop {}, tolerance {}",
                 stop_time.map_or("undefined".into(), |t| t.to_string()),
@@ -280,20 +267,10 @@ impl<M: Model, V: Api> Instance<M, V> {
         Ok(res)
     }
 
-    /// `fmi3EnterInitializationMode`: the experiment of `fmi2SetupExperiment`, then
-    /// Initialization Mode.
-    pub(crate) fn enter_initialization(
-        &mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>,
-    ) -> FmiResult {
-        let res = self.setup_experiment(tolerance, start_time, stop_time)?;
-        self.enter_initialization_mode()?;
-        Ok(res)
-    }
-
     pub(crate) fn enter_initialization_mode(&mut self) -> FmiResult {
         self.sim.state = State::InitializationMode;
         self.sim.dirty = true;
-        self.log(Category::Events, || "entered initializationMode".into());
+        self.logger.log(Category::Events, || "entered initializationMode".into());
         Ok(Res::Ok)
     }
 
@@ -306,15 +283,18 @@ impl<M: Model, V: Api> Instance<M, V> {
         sim.dirty = false;
         sim.model.validate(&sim.values).map_err(error_only)?;
         sim.needs_validate = false;
-        sim.state = self.interface.initialized();
+        sim.state = match self.interface {
+            Interface::ModelExchange => State::EventMode,
+            Interface::CoSimulation => State::ReadyToStep,
+        };
         let name = V::state_name(sim.state);
-        self.log(Category::Events, || format!("entered {name}"));
+        self.logger.log(Category::Events, || format!("entered {name}"));
         Ok(Res::Ok)
     }
 
     pub(crate) fn terminate(&mut self) -> FmiResult {
         self.sim.state = State::Terminated;
-        self.log(Category::Events, || "terminated".into());
+        self.logger.log(Category::Events, || "terminated".into());
         Ok(Res::Ok)
     }
 
@@ -324,7 +304,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     pub(crate) fn reset(&mut self) -> FmiResult {
         self.sim = Snapshot::fresh();
         self.logger.settings = LogSettings::new(self.initial_logging_on);
-        self.log(Category::Events, || "reset to instantiated".into());
+        self.logger.log(Category::Events, || "reset to instantiated".into());
         Ok(Res::Ok)
     }
 

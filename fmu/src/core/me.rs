@@ -34,7 +34,7 @@ pub(crate) unsafe fn enter_mode<M: Model, V: Api>(
         if state == State::EventMode {
             inst.sim.event_time = Some(inst.sim.time);
         }
-        inst.log(Category::Events, || format!("entered {}", V::state_name(state)));
+        inst.logger.log(Category::Events, || format!("entered {}", V::state_name(state)));
         Ok(Res::Ok)
     };
     unsafe { guard(c, call, body) }

@@ -65,24 +65,6 @@ impl Interface {
     pub const fn bit(self) -> u8 {
         1 << self as u8
     }
-
-    /// The interface's name as the standards' text writes it.
-    #[must_use]
-    pub const fn title(self) -> &'static str {
-        match self {
-            Self::ModelExchange => "Model Exchange",
-            Self::CoSimulation => "Co-Simulation",
-        }
-    }
-
-    /// The state that `ExitInitializationMode` leads to.
-    #[must_use]
-    pub const fn initialized(self) -> State {
-        match self {
-            Self::ModelExchange => State::EventMode,
-            Self::CoSimulation => State::ReadyToStep,
-        }
-    }
 }
 
 pub(crate) const INSTANTIATED: u16 = State::Instantiated.bit();

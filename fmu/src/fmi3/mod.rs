@@ -225,7 +225,11 @@ mod functions {
         let call = &const { INSTANTIATED_ONLY.named("fmi3EnterInitializationMode") };
         let (tolerance, stop) =
             (tolerance_defined.then_some(tolerance), stop_time_defined.then_some(stop_time));
-        guard::<M, Fmi3>(c, call, move |i| i.enter_initialization(tolerance, start_time, stop))
+        guard::<M, Fmi3>(c, call, move |i| {
+            let res = i.setup_experiment(tolerance, start_time, stop)?;
+            i.enter_initialization_mode()?;
+            Ok(res)
+        })
     }
 
     /// Leaves for Step Mode (Co-Simulation: no Event Mode) or Event Mode (Model Exchange).
