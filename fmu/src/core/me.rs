@@ -98,28 +98,10 @@ pub(crate) unsafe fn completed_integrator_step<M: Model, V: Api, B: From<bool>>(
     unsafe { guard(c, call, body) }
 }
 
-/// The earliest time `SetTime` may set, and what sets it: FMI 3.0.2 section 3.2.1 lists
-/// the start time, the time of the second last `fmi3CompletedIntegratorStep` and of the last
-/// `fmi3EnterEventMode`; FMI 2.0.5 section 3.2.2 forbids going back over the previous
+/// `SetTime`: a finite time, not before the earliest time `SetTime` may set: FMI 3.0.2 section
+/// 3.2.1 lists the start time, the time of the second last `fmi3CompletedIntegratorStep` and of
+/// the last `fmi3EnterEventMode`; FMI 2.0.5 section 3.2.2 forbids going back over the previous
 /// `fmi2CompletedIntegratorStep` or `fmi2EnterEventMode` (and names no start time).
-fn earliest_time<M: Model, V: Api>(inst: &Instance<M, V>) -> Option<(f64, String)> {
-    let sim = &inst.sim;
-    let (start, step) = if V::SET_TIME_TO_SECOND_LAST_STEP {
-        (Some(sim.start_time), sim.integrator_steps[1].map(|t| (t, "the second last")))
-    } else {
-        (None, sim.integrator_steps[0].map(|t| (t, "the last")))
-    };
-    let (completed, enter_event_mode) =
-        (V::WORDS.completed_integrator_step, V::WORDS.enter_event_mode);
-    let bounds = [
-        start.map(|t| (t, "startTime".to_owned())),
-        step.map(|(t, which)| (t, format!("the time of {which} {completed}"))),
-        sim.event_time.map(|t| (t, format!("the time of the last {enter_event_mode}"))),
-    ];
-    bounds.into_iter().flatten().max_by(|a, b| a.0.total_cmp(&b.0))
-}
-
-/// `SetTime`: a finite time, not before [`earliest_time`].
 pub(crate) unsafe fn set_time<M: Model, V: Api>(
     c: *mut c_void, call: &'static Call, time: f64,
 ) -> Status {
@@ -127,10 +109,22 @@ pub(crate) unsafe fn set_time<M: Model, V: Api>(
         if !time.is_finite() {
             return error!("expected a finite time but was {time}");
         }
-        if let Some((earliest, what)) = earliest_time(inst) {
-            if time < earliest {
-                return error!("expected a time >= {earliest} ({what}) but was {time}");
-            }
+        let sim = &inst.sim;
+        let (start, step) = if V::SET_TIME_TO_SECOND_LAST_STEP {
+            (Some(sim.start_time), sim.integrator_steps[1].map(|t| (t, "the second last")))
+        } else {
+            (None, sim.integrator_steps[0].map(|t| (t, "the last")))
+        };
+        let (completed, enter_event_mode) =
+            (V::WORDS.completed_integrator_step, V::WORDS.enter_event_mode);
+        let bounds = [
+            start.map(|t| (t, "startTime".to_owned())),
+            step.map(|(t, which)| (t, format!("the time of {which} {completed}"))),
+            sim.event_time.map(|t| (t, format!("the time of the last {enter_event_mode}"))),
+        ];
+        let earliest = bounds.into_iter().flatten().max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((earliest, what)) = earliest.filter(|&(t, _)| time < t) {
+            return error!("expected a time >= {earliest} ({what}) but was {time}");
         }
         inst.sim.time = time;
         inst.sim.dirty = true;

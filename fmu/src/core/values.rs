@@ -110,15 +110,6 @@ fn check_n_values(n: usize, n_values: usize) -> FmiResult<()> {
     Ok(())
 }
 
-fn check_range(v: &Variable, x: f64) -> FmiResult<()> {
-    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-        let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
-        let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
-        return error!("cannot set '{}': expected a value in [{lo}, {hi}] but was {x}", v.name);
-    }
-    Ok(())
-}
-
 /// A Get function: `values[0..nvr]` (`nValues` long in FMI 3.0) of the value references
 /// `vr[0..nvr]` of type `ty`.
 pub(crate) unsafe fn get<M: Model, V: Api, T: Value>(
@@ -141,10 +132,9 @@ pub(crate) unsafe fn set<M: Model, V: Api, T: Value>(
 pub(crate) unsafe fn none<M: Model, V: Api>(
     c: *mut c_void, call: &'static Call, vr: *const u32, nvr: usize, n_values: usize,
 ) -> Status {
-    let vrs = move || unsafe { slice(vr, nvr, V::WORDS.value_references) };
     unsafe {
         guard::<M, V>(c, call, move |_| {
-            let vrs = vrs()?;
+            let vrs = slice(vr, nvr, V::WORDS.value_references)?;
             check_n_values(nvr, n_values)?;
             check_types::<M, V>(vrs, Type::Other(&call.name[7..]))?;
             Ok(Res::Ok)
@@ -223,7 +213,27 @@ pub(crate) unsafe fn set_input_derivatives<M: Model, V: Api>(
         let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
         let orders = unsafe { slice(orders, nvr, V::WORDS.orders) }?;
         let values = unsafe { slice(values, nvr, V::WORDS.values) }?;
-        inst.set_input_derivatives(vrs, orders, values)
+        if !M::INFO.capabilities.can_interpolate_inputs {
+            return error!("not supported by this model (canInterpolateInputs is false)");
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = real_of_causality::<M, V>(vr, Causality::Input, "an input")?;
+            if !(1..=InputDerivatives::MAX_ORDER as i32).contains(&order) {
+                return error!(
+                    "derivative of '{}': expected an order in 1..={} but was {order}",
+                    v.name,
+                    InputDerivatives::MAX_ORDER
+                );
+            }
+            if !x.is_finite() {
+                return error!("derivative of '{}': expected a finite value but was {x}", v.name);
+            }
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            // `order` was checked to be in 1..=MAX_ORDER above.
+            inst.sim.input_derivatives.set(vr, order.unsigned_abs(), x);
+        }
+        Ok(Res::Ok)
     };
     unsafe { guard(c, call, body) }
 }
@@ -345,32 +355,6 @@ impl<M: Model, V: Api> Instance<M, V> {
     }
 
     // ---- derivatives ----------------------------------------------------------------------
-
-    /// `fmi2SetRealInputDerivatives` (FMI 2.0.5 section 4.2.1): Real inputs only, orders
-    /// 1 to [`InputDerivatives::MAX_ORDER`], only if the model can interpolate inputs.
-    fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
-        if !M::INFO.capabilities.can_interpolate_inputs {
-            return error!("not supported by this model (canInterpolateInputs is false)");
-        }
-        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            let v = real_of_causality::<M, V>(vr, Causality::Input, "an input")?;
-            if !(1..=InputDerivatives::MAX_ORDER as i32).contains(&order) {
-                return error!(
-                    "derivative of '{}': expected an order in 1..={} but was {order}",
-                    v.name,
-                    InputDerivatives::MAX_ORDER
-                );
-            }
-            if !x.is_finite() {
-                return error!("derivative of '{}': expected a finite value but was {x}", v.name);
-            }
-        }
-        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            // `order` was checked to be in 1..=MAX_ORDER above.
-            self.sim.input_derivatives.set(vr, order.unsigned_abs(), x);
-        }
-        Ok(Res::Ok)
-    }
 
     /// `fmi2GetDirectionalDerivative` (FMI 2.0.5 section 2.1.9):
     /// `dvUnknown_i = sum_j (d unknown_i / d known_j) dvKnown_j`.
@@ -523,27 +507,29 @@ fn check_value<M: Model>(v: &Variable, x: impl Value) -> FmiResult<()> {
             return error!("cannot set '{}': expected a finite value but was {x}", v.name);
         }
         Kind::Real { .. } => x.real(),
-        Kind::Integer { .. } | Kind::Enumeration { .. } => {
+        Kind::Integer { .. } => x.integer() as f64,
+        Kind::Enumeration { type_name, .. } => {
             // An `i32`: checked before.
-            let i = x.integer() as i32;
-            if let Kind::Enumeration { type_name, .. } = v.kind {
-                check_item::<M>(v, type_name, i)?;
+            let x = x.integer() as i32;
+            let Some(t) = M::INFO.types.iter().find(|t| t.name == type_name) else {
+                return error!("'{}' has the undeclared enumeration type '{type_name}'", v.name);
+            };
+            if !t.items.iter().any(|(_, value, _)| *value == x) {
+                let items: Vec<String> =
+                    t.items.iter().map(|(name, value, _)| format!("{value} ({name})")).collect();
+                let items = items.join(", ");
+                return error!("cannot set '{}': expected one of {items} but was {x}", v.name);
             }
-            f64::from(i)
+            f64::from(x)
         }
     };
-    check_range(v, number)
-}
-
-/// Whether `x` is an item of the enumeration type `type_name` of `v`.
-fn check_item<M: Model>(v: &Variable, type_name: &str, x: i32) -> FmiResult<()> {
-    let Some(t) = M::INFO.types.iter().find(|t| t.name == type_name) else {
-        return error!("'{}' has the undeclared enumeration type '{type_name}'", v.name);
-    };
-    if t.items.iter().any(|(_, value, _)| *value == x) {
-        return Ok(());
+    if v.min.is_some_and(|lo| number < lo) || v.max.is_some_and(|hi| number > hi) {
+        let lo = v.min.map_or("-inf".to_string(), |x| x.to_string());
+        let hi = v.max.map_or("inf".to_string(), |x| x.to_string());
+        return error!(
+            "cannot set '{}': expected a value in [{lo}, {hi}] but was {number}",
+            v.name
+        );
     }
-    let items: Vec<String> =
-        t.items.iter().map(|(name, value, _)| format!("{value} ({name})")).collect();
-    error!("cannot set '{}': expected one of {} but was {x}", v.name, items.join(", "))
+    Ok(())
 }
