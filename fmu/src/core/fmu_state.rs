@@ -17,7 +17,7 @@ use super::ptr::{out, slice, slice_mut};
 use super::state::Call;
 use crate::logging::Category;
 use crate::model::Model;
-use crate::status::{error, FmiResult, Res, Status};
+use crate::status::{error, Fail, FmiResult, Res, Status};
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 use std::ffi::c_void;
@@ -55,10 +55,9 @@ fn options(limit: u64) -> impl Options {
 
 /// The serialized form of `snapshot`.
 pub fn serialize<M: Model, V: Api>(snapshot: &Snapshot<M>, guid: &str) -> FmiResult<Vec<u8>> {
-    let payload = match options(u64::MAX).allow_trailing_bytes().serialize(snapshot) {
-        Ok(p) => p,
-        Err(e) => return error!("cannot serialize the FMU state: {e}"),
-    };
+    let payload = options(u64::MAX).serialize(snapshot);
+    let payload =
+        payload.map_err(|e| Fail::Error(format!("cannot serialize the FMU state: {e}")))?;
     let header = Header {
         magic: V::STATE_MAGIC,
         version: FORMAT_VERSION,
@@ -66,10 +65,9 @@ pub fn serialize<M: Model, V: Api>(snapshot: &Snapshot<M>, guid: &str) -> FmiRes
         payload_len: payload.len() as u64,
         checksum: fnv1a(&payload),
     };
-    let mut out = match options(u64::MAX).allow_trailing_bytes().serialize(&header) {
-        Ok(h) => h,
-        Err(e) => return error!("cannot serialize the FMU state header: {e}"),
-    };
+    let mut out = options(u64::MAX)
+        .serialize(&header)
+        .map_err(|e| Fail::Error(format!("cannot serialize the FMU state header: {e}")))?;
     out.extend_from_slice(&payload);
     Ok(out)
 }
@@ -78,15 +76,13 @@ pub fn serialize<M: Model, V: Api>(snapshot: &Snapshot<M>, guid: &str) -> FmiRes
 pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snapshot<M>> {
     let limit = blob.len() as u64;
     let mut rest = blob;
-    let header: Header = match options(limit).allow_trailing_bytes().deserialize_from(&mut rest) {
-        Ok(h) => h,
-        Err(e) => {
-            return error!(
-                "not a serialized FMU state of this FMU ({} bytes; header unreadable: {e})",
-                blob.len()
-            )
-        }
-    };
+    let header = options(limit).allow_trailing_bytes().deserialize_from(&mut rest);
+    let header: Header = header.map_err(|e| {
+        let n = blob.len();
+        Fail::Error(format!(
+            "not a serialized FMU state of this FMU ({n} bytes; header unreadable: {e})"
+        ))
+    })?;
     if header.magic != V::STATE_MAGIC {
         return error!(
             "not a serialized FMU state of this FMU version (wrong magic {}, expected {})",
@@ -117,10 +113,9 @@ pub fn deserialize<M: Model, V: Api>(blob: &[u8], guid: &str) -> FmiResult<Snaps
     if fnv1a(rest) != header.checksum {
         return error!("the serialized FMU state is corrupt (checksum mismatch)");
     }
-    let snapshot: Snapshot<M> = match options(header.payload_len).deserialize(rest) {
-        Ok(s) => s,
-        Err(e) => return error!("the serialized FMU state is corrupt: {e}"),
-    };
+    let snapshot = options(header.payload_len).deserialize::<Snapshot<M>>(rest);
+    let snapshot =
+        snapshot.map_err(|e| Fail::Error(format!("the serialized FMU state is corrupt: {e}")))?;
     let n = M::variables().len();
     if !(snapshot.values.fit(n) && snapshot.input_derivatives.fit(n)) {
         return error!("the serialized FMU state does not fit this model's variables");
