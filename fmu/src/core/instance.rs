@@ -363,31 +363,15 @@ impl<M: Model, V: Api> Instance<M, V> {
         if self.sim.needs_validate {
             Self::validate(&mut self.sim)?;
         }
-        match self.step_model(tc, h) {
-            Ok(()) => {
-                self.step_completed(tc + h);
-                Ok(Res::Ok)
-            }
-            Err(e) => Err(self.step_failed(e)),
-        }
-    }
-
-    /// The model's step from `tc` over `h`.
-    #[inline]
-    fn step_model(&mut self, tc: f64, h: f64) -> Result<(), ModelError> {
         let sim = &mut self.sim;
         let step = Step { time: tc, step_size: h, input_derivatives: &sim.input_derivatives };
-        sim.model.do_step(&mut sim.values, &step)
-    }
-
-    /// The bookkeeping after the model completed its step to `end`.
-    #[inline]
-    fn step_completed(&mut self, end: f64) {
-        let sim = &mut self.sim;
+        if let Err(e) = sim.model.do_step(&mut sim.values, &step) {
+            return Err(self.step_failed(e));
+        }
         // Input derivatives describe the input over the coming step only (section 4.2.1).
         sim.input_derivatives.clear();
-        sim.time = end;
-        sim.last_successful_time = end;
+        (sim.time, sim.last_successful_time) = (tc + h, tc + h);
+        Ok(Res::Ok)
     }
 
     #[cold]
