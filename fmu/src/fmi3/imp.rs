@@ -9,7 +9,7 @@ use crate::core::state::ANYWHERE;
 use crate::core::values::variable;
 use crate::description::effective_initial;
 use crate::model::Model;
-use crate::status::{error, FmiResult, Res};
+use crate::status::{error, Fail, FmiResult, Res};
 use crate::var::{Causality, Initial, Variable};
 
 /// Whether `inst` is before `fmi3ExitInitializationMode`, where the dependencies are the
@@ -42,10 +42,7 @@ fn knowns<M: Model>(initial: bool) -> Vec<u32> {
 /// The unknowns of the model description for the current state, with their dependencies
 /// (value references), `None` where an unknown depends on every known.
 fn unknowns<M: Model>(inst: &Instance<M>) -> FmiResult<Vec<(u32, Option<Vec<u32>>)>> {
-    let s = match crate::description::model_structure::<M>() {
-        Ok(s) => s,
-        Err(e) => return error!("{e}"),
-    };
+    let s = crate::description::model_structure::<M>().map_err(|e| Fail::Error(e.to_string()))?;
     let initial = before_exit_initialization(inst);
     let lists = if initial { vec![s.initial_unknowns] } else { vec![s.outputs, s.derivatives] };
     let to_vr = |index: usize| u32::try_from(index - 1).unwrap_or(u32::MAX);
