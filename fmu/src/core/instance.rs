@@ -115,16 +115,13 @@ pub(crate) fn error_only(e: ModelError) -> Fail {
     }
 }
 
-/// The relative tolerance with which communication points are compared: masters that
-/// compute `t += h` drift from `t0 + n h` by a few ulps per step.
-const TIME_RELATIVE_TOLERANCE: f64 = 1e-9;
-
 /// How far apart two times `a`, `b` may be and still be the same communication point of a
-/// step of size `h`: relative to the times, never more than a hundredth of the step, never
-/// less than a few ulps.
+/// step of size `h`: relative to the times (1e-9: masters that compute `t += h` drift from
+/// `t0 + n h` by a few ulps per step), never more than a hundredth of the step, never less
+/// than a few ulps.
 fn time_tolerance(a: f64, b: f64, h: f64) -> f64 {
     let scale = a.abs().max(b.abs());
-    (TIME_RELATIVE_TOLERANCE * scale).min(0.01 * h).max(4.0 * f64::EPSILON * scale)
+    (1e-9 * scale).min(0.01 * h).max(4.0 * f64::EPSILON * scale)
 }
 
 /// Whether `fmi2DoStep(tc, h)` from communication point `time`, with stop time `stop`, can

@@ -108,11 +108,6 @@ impl Call {
         Self { interfaces: interface.bit(), ..Self::new(allowed) }
     }
 
-    /// This function, which replaces the instance's data (`Reset`, `SetFMUstate`).
-    pub(crate) const fn restoring(self) -> Self {
-        Self { restores: true, ..self }
-    }
-
     /// A function of nothing the FMU offers: allowed nowhere, refused with `why`.
     pub(crate) const fn absent(why: &'static str) -> Self {
         Self::new(0).because(why)
@@ -151,7 +146,8 @@ const CS_ONLY: &str = "a function of Co-Simulation only";
 const ME_ONLY: &str = "a function of Model Exchange only";
 
 pub(crate) const ANYWHERE: Call = Call::new(ANY);
-pub(crate) const RESTORING: Call = Call::new(ANY).restoring();
+/// The functions that replace the instance's data (`Reset`, `SetFMUstate`).
+pub(crate) const RESTORING: Call = Call { restores: true, ..Call::new(ANY) };
 pub(crate) const INSTANTIATED_ONLY: Call = Call::new(INSTANTIATED);
 pub(crate) const INITIALIZING: Call = Call::new(INIT);
 /// Not after an error (FMI 2.0.5 section 4.2.4: stepComplete and stepFailed only): the way out
