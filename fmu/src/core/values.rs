@@ -96,8 +96,15 @@ pub(crate) fn check_partials<M: Model, V: Api>(unknowns: &[u32], knowns: &[u32])
     Ok(())
 }
 
-fn check_types<M: Model, V: Api>(vrs: &[u32], ty: Type) -> FmiResult<()> {
-    vrs.iter().try_for_each(|&vr| typed::<M, V>(vr, ty).map(|_| ()))
+/// The value references `vr[0..nvr]` of a Get or Set function, `nValues` of them (FMI 3.0),
+/// each of type `ty`.
+unsafe fn value_references<'a, M: Model, V: Api>(
+    vr: *const u32, nvr: usize, n_values: usize, ty: Type,
+) -> FmiResult<&'a [u32]> {
+    let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
+    check_n_values(nvr, n_values)?;
+    vrs.iter().try_for_each(|&vr| typed::<M, V>(vr, ty).map(|_| ()))?;
+    Ok(vrs)
 }
 
 /// FMI 3.0's `nValues` must be `n` (every variable is a scalar; FMI 2.0 passes `n`).
@@ -134,9 +141,7 @@ pub(crate) unsafe fn none<M: Model, V: Api>(
 ) -> Status {
     unsafe {
         guard::<M, V>(c, call, move |_| {
-            let vrs = slice(vr, nvr, V::WORDS.value_references)?;
-            check_n_values(nvr, n_values)?;
-            check_types::<M, V>(vrs, Type::Other(&call.name[7..]))?;
+            value_references::<M, V>(vr, nvr, n_values, Type::Other(&call.name[7..]))?;
             Ok(Res::Ok)
         })
     }
@@ -288,9 +293,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     unsafe fn get<T: Value>(
         &mut self, vr: *const u32, nvr: usize, values: *mut T, n_values: usize, ty: Type,
     ) -> FmiResult {
-        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
-        check_n_values(nvr, n_values)?;
-        check_types::<M, V>(vrs, ty)?;
+        let vrs = unsafe { value_references::<M, V>(vr, nvr, n_values, ty) }?;
         let out = unsafe { slice_mut(values, nvr, V::WORDS.values) }?;
         let time = M::variables().len();
         if vrs.iter().any(|&vr| vr as usize != time) {
@@ -312,9 +315,7 @@ impl<M: Model, V: Api> Instance<M, V> {
     unsafe fn set<T: Value>(
         &mut self, vr: *const u32, nvr: usize, values: *const T, n_values: usize, ty: Type,
     ) -> FmiResult {
-        let vrs = unsafe { slice(vr, nvr, V::WORDS.value_references) }?;
-        check_n_values(nvr, n_values)?;
-        check_types::<M, V>(vrs, ty)?;
+        let vrs = unsafe { value_references::<M, V>(vr, nvr, n_values, ty) }?;
         let values = unsafe { slice(values, nvr, V::WORDS.values) }?;
         // FMI 3.0's Int64 enumeration values outside `i32` are no item of any type.
         for (&vr, &x) in vrs.iter().zip(values) {
