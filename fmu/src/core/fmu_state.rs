@@ -263,10 +263,8 @@ pub(crate) unsafe fn deserialize_to<M: Model, V: Api, B>(
         let bytes = unsafe { slice(bytes.cast::<u8>(), size, V::WORDS.serialized_state) }?;
         let tag = state_tag(&inst.guid);
         // Check an existing target before decoding, so that nothing changes on error.
-        let target = match slot.is_null() {
-            true => None,
-            false => Some(unsafe { fmu_state_mut::<M, V>(*slot, tag) }?),
-        };
+        let target = (!slot.is_null()).then(|| unsafe { fmu_state_mut::<M, V>(*slot, tag) });
+        let target = target.transpose()?;
         let snapshot = deserialize::<M, V>(bytes, &inst.guid)?;
         match target {
             Some(existing) => existing.snapshot = snapshot,

@@ -112,12 +112,10 @@ fn traced<M: Model, V: Api>(
     inst: &mut Instance<M, V>, call: &'static Call,
     body: impl FnOnce(&mut Instance<M, V>) -> FmiResult,
 ) -> Status {
-    let logged = catch_unwind(AssertUnwindSafe(|| {
-        inst.logger.log(Category::All, || format!("{} called", call.name));
-    }));
-    match logged {
+    let trace = || inst.logger.log(Category::All, || format!("{} called", call.name));
+    // A panic while tracing leaves nothing to report it with but the status.
+    match catch_unwind(AssertUnwindSafe(trace)) {
         Ok(()) => run(inst, call, body),
-        // Nothing is left to report it with but the status.
         Err(_) => FATAL,
     }
 }
