@@ -36,7 +36,7 @@ struct Header {
 
 /// A boxed FMU state as handed to the host (`fmi2FMUstate`, `fmi3FMUState`). `repr(C)` keeps
 /// `tag` first,
-/// where [`fmu_state_mut`] checks it before using the pointer.
+/// where `fmu_state_mut` checks it before using the pointer.
 #[repr(C)]
 pub struct FmuState<M> {
     pub tag: u64,
@@ -148,6 +148,25 @@ unsafe fn fmu_state_mut<'a, M: Model, V: Api>(
 
 fn boxed_state<M: Model>(tag: u64, snapshot: Snapshot<M>) -> *mut c_void {
     Box::into_raw(Box::new(FmuState { tag, snapshot })).cast::<std::os::raw::c_void>()
+}
+
+impl<M: Model, V: Api> Instance<M, V> {
+    /// Frees the FMU states this instance handed out and that are not freed yet
+    /// (`FreeInstance` frees them, FMI 2.0.5 section 2.1.5).
+    ///
+    /// # Safety
+    /// Each address was registered by `GetFMUstate`/`DeSerializeFMUstate` from `Box::into_raw`,
+    /// and removed from the list when `FreeFMUstate` freed it.
+    pub(crate) unsafe fn free_fmu_states(&mut self) {
+        for &address in &self.fmu_states {
+            let p = address as *mut FmuState<M>;
+            // SAFETY: see the function's contract.
+            unsafe {
+                (*p).tag = 0;
+                drop(Box::from_raw(p));
+            }
+        }
+    }
 }
 
 /// `GetFMUstate` into `*slot`: a new FMU state if it is NULL, else overwrites the one there.

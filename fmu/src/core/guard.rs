@@ -9,7 +9,6 @@
 //! [`Instance::do_step`].
 
 use super::api::{instance_tag, Api};
-use super::fmu_state::FmuState;
 use super::instance::Instance;
 use super::ptr::out;
 use super::state::{Call, Interface, State};
@@ -237,15 +236,8 @@ pub(crate) unsafe fn free_instance<M: Model, V: Api>(c: *mut c_void) {
             // Untag first, so that a later call with the dangling pointer is more likely to
             // be refused than to use freed memory.
             inst.tag = 0;
-            for &address in &inst.fmu_states {
-                let p = address as *mut FmuState<M>;
-                // SAFETY: each address was registered by `GetFMUstate`/`DeSerializeFMUstate`
-                // from `Box::into_raw`, and removed from the list when `FreeFMUstate` freed it.
-                unsafe {
-                    (*p).tag = 0;
-                    drop(Box::from_raw(p));
-                }
-            }
+            // SAFETY: the FMU states this instance made and that are not freed.
+            unsafe { inst.free_fmu_states() };
             // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed once.
             drop(unsafe { Box::from_raw(c.cast::<Instance<M, V>>()) });
         }

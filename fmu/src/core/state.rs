@@ -79,7 +79,7 @@ pub(crate) const CONTINUOUS: u16 = State::ContinuousTimeMode.bit();
 /// A function's state-table entry: its name (for messages), the states it may be called in,
 /// the interfaces it belongs to ([`Interface::bit`]) and, for a function of what the FMU does
 /// not offer, why (FMI 3.0's functions of clocks, Event Mode of Co-Simulation and the like).
-/// The rules that functions share are entries without a name, which [`Call::named`] names.
+/// The rules that functions share are entries without a name, which `Call::named` names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Call {
     pub name: &'static str,

@@ -37,7 +37,7 @@ pub const fn allowed_initials(
 }
 
 /// The `initial` that holds for `v`: the declared one, else the standard's default (FMI 2.0.5
-/// section 2.2.7, table 1: the first of [`allowed_initials`]), or `None` where `initial` is not
+/// section 2.2.7, table 1: the first of `allowed_initials`), or `None` where `initial` is not
 /// allowed (inputs, the independent variable) or the combination itself is not.
 #[must_use]
 pub fn effective_initial(v: &Variable) -> Option<Initial> {
