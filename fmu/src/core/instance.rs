@@ -80,7 +80,7 @@ pub struct Instance<M, V> {
     /// ([`continuous_states`]); empty for co-simulation.
     pub(crate) continuous: Box<[(u32, u32)]>,
     pub(crate) sim: Snapshot<M>,
-    /// The ranges of the cheap accept test of `Instance::set_reals_at_once` ([`real_input_bounds`]).
+    /// The ranges of the cheap accept test of `set_reals_at_once` ([`real_input_bounds`]).
     pub(crate) real_input_bounds: Box<[f64]>,
     /// The addresses of the FMU states this instance handed out and that are not freed yet:
     /// `fmi2FreeInstance` frees them (FMI 2.0.5 section 2.1.5: it frees everything the FMU's
